@@ -1,0 +1,67 @@
+# drumca: the Yanagita (PRL 82, 3488, 1999) rotating-drum segregation automaton.
+cmake_minimum_required(VERSION 3.18)
+project(drumca VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(DRUMCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DRUMCA_WERROR "Treat warnings as errors" ON)
+option(DRUMCA_TESTS "Build the test suite" ON)
+
+set(DRUMCA_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion
+    -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef)
+if(DRUMCA_WERROR)
+  list(APPEND DRUMCA_WARNINGS -Werror)
+endif()
+if(DRUMCA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+find_package(ZLIB REQUIRED)
+find_library(MATH_LIBRARY m)
+
+configure_file(include/drumca/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/drumca/version.h @ONLY)
+
+add_library(drumca STATIC
+  src/model/status.c
+  src/model/params.c
+  src/model/lattice.c
+  src/model/slide.c
+  src/model/rotation.c
+  src/engine/rng.c
+  src/engine/sim.c
+  src/observe/observe.c
+  src/io/npy.c
+  src/io/vti.c
+  src/io/config.c
+  src/io/runinfo.c
+  src/io/timeseries.c
+)
+target_include_directories(drumca PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_compile_options(drumca PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(drumca PUBLIC PkgConfig::FFTW3 PkgConfig::CJSON
+                      PkgConfig::INIH ZLIB::ZLIB ${MATH_LIBRARY})
+
+add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/progress.c)
+set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
+target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(drumca_cli PRIVATE drumca)
+
+if(DRUMCA_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,79 @@
+/*
+ * config.h: a whole run's settings (the model's parameters plus what to run
+ * and write), set by name from flags or from an INI file.
+ *
+ * Every setting has one name, used alike as `--name value` on the command
+ * line and as `name = value` in a file given by --config (in any section).
+ * Invariant: a drumca_config that passed drumca_config_validate can be run.
+ */
+#ifndef DRUMCA_CONFIG_H
+#define DRUMCA_CONFIG_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "drumca/params.h"
+#include "drumca/status.h"
+
+#define DRUMCA_PATH_MAX 4096
+
+typedef enum drumca_progress_mode {
+  DRUMCA_PROGRESS_AUTO = 0, /* a progress line when stderr is a terminal */
+  DRUMCA_PROGRESS_ON = 1,
+  DRUMCA_PROGRESS_OFF = 2
+} drumca_progress_mode;
+
+typedef struct drumca_config {
+  drumca_params model;
+  long steps;
+  long sample_every;
+  long average_from; /* < 0: the second half of the run, steps / 2 */
+  long *snapshot_at; /* sorted, without duplicates; owned */
+  size_t n_snapshots;
+  char out_dir[DRUMCA_PATH_MAX];
+  bool force;
+  drumca_progress_mode progress;
+} drumca_config;
+
+/* The defaults: drumca_params_default() and a 1000-step demonstration run
+ * sampled every 10 steps into ./drumca-out. */
+void drumca_config_init(drumca_config *cfg);
+
+/* Frees what the config owns (the snapshot list); the struct stays valid as
+ * an empty default-less shell, and may be initialised again. */
+void drumca_config_free(drumca_config *cfg);
+
+/* Sets the setting `name` from text. Returns DRUMCA_OK, or DRUMCA_EINVAL
+ * with a message naming the setting and the problem (unknown name, a value
+ * that is not a number, out of range...). "h0" and "fill" are one choice:
+ * setting one clears the other. Flags without a value (force, progress)
+ * take "true"/"false" (also on/off, yes/no, 1/0). */
+drumca_status drumca_config_set(drumca_config *cfg, const char *name,
+                                const char *value, drumca_error *err);
+
+/* True if `name` is a setting that needs no value on the command line. */
+bool drumca_config_is_switch(const char *name);
+
+/* Reads `name = value` lines from an INI file into cfg (sections ignored;
+ * `#` and `;` start comments). Returns DRUMCA_OK, DRUMCA_EIO when the file
+ * cannot be read, or DRUMCA_EINVAL naming the file, line and problem. */
+drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
+                                     drumca_error *err);
+
+/* Checks the model's parameters and the run's settings together (steps >= 0,
+ * sample-every >= 1, snapshots within [0, steps]). */
+drumca_status drumca_config_validate(const drumca_config *cfg,
+                                     drumca_error *err);
+
+/* The first step whose sample enters the time averages. */
+long drumca_config_average_from(const drumca_config *cfg);
+
+/* One entry per setting, in help order, ending with {NULL}. */
+typedef struct drumca_setting_info {
+  const char *name;
+  const char *arg;  /* metavariable, or NULL for a switch */
+  const char *help;
+} drumca_setting_info;
+const drumca_setting_info *drumca_config_settings(void);
+
+#endif

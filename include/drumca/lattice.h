@@ -1,0 +1,67 @@
+/*
+ * lattice.h: the state of the drum, sigma(x,y,z) and the column heights.
+ *
+ * Layout: sigma is one byte a cell in C order (x, y, z), z fastest, so a
+ * column is contiguous and a snapshot is the array as it lies in memory.
+ *
+ * Invariant (SPEC.md "State"): sigma(x,y,z) != 0 exactly when z < h(x,y);
+ * every column is packed by gravity. Each function below keeps it.
+ */
+#ifndef DRUMCA_LATTICE_H
+#define DRUMCA_LATTICE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "drumca/params.h"
+#include "drumca/rng.h"
+#include "drumca/status.h"
+
+enum { DRUMCA_EMPTY = 0, DRUMCA_A = 1, DRUMCA_B = 2 };
+
+typedef struct drumca_lattice {
+  int nx, ny, nz;
+  uint8_t *sigma; /* nx*ny*nz cells */
+  int32_t *h;     /* nx*ny column heights, index x*ny + y */
+} drumca_lattice;
+
+/* Index of column (x, y) in h; the column's cells start at col * nz. */
+static inline size_t drumca_col(const drumca_lattice *lat, int x, int y) {
+  return (size_t)x * (size_t)lat->ny + (size_t)y;
+}
+
+static inline uint8_t *drumca_column(drumca_lattice *lat, int x, int y) {
+  return lat->sigma + drumca_col(lat, x, y) * (size_t)lat->nz;
+}
+
+static inline uint8_t drumca_cell(const drumca_lattice *lat, int x, int y,
+                                  int z) {
+  return lat->sigma[drumca_col(lat, x, y) * (size_t)lat->nz + (size_t)z];
+}
+
+/* Bytes an nx*ny*nz lattice needs, or 0 if that overflows size_t. */
+size_t drumca_lattice_bytes(int nx, int ny, int nz);
+
+/* Allocates an empty lattice. Returns NULL with err set (ENOMEM, naming the
+ * bytes it would need) on failure. The caller owns the result and frees it
+ * with drumca_lattice_free. */
+drumca_lattice *drumca_lattice_alloc(int nx, int ny, int nz, drumca_error *err);
+
+/* Frees lat and its arrays; NULL is a no-op. */
+void drumca_lattice_free(drumca_lattice *lat);
+
+/* The initial state of SPEC.md: every column filled to h0, exactly
+ * round(lambda * N) of the N particles A, placed by a Fisher-Yates shuffle
+ * drawn from rng (one drumca_rng_below per position, from the last down). */
+void drumca_lattice_init_mixed(drumca_lattice *lat, int h0, double lambda,
+                               drumca_rng *rng);
+
+/* Counts particles of each species: counts[1] A, counts[2] B. */
+void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]);
+
+/* Checks the packing invariant, that every cell holds 0, 1 or 2 and that
+ * 0 <= h <= nz. Returns DRUMCA_OK, or DRUMCA_EFORMAT naming the first column
+ * that breaks it. */
+drumca_status drumca_lattice_check(const drumca_lattice *lat, drumca_error *err);
+
+#endif

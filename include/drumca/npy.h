@@ -1,0 +1,56 @@
+/*
+ * npy.h: NumPy .npy files (format version 1.0), written by hand: a magic
+ * string, a little-endian header dict padded to a multiple of 64 bytes, the
+ * raw C-order data.
+ *
+ * Whole-array writers write to PATH.tmp, fsync and rename, so an existing
+ * file at PATH is either kept or replaced whole, never left half-written.
+ */
+#ifndef DRUMCA_NPY_H
+#define DRUMCA_NPY_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "drumca/status.h"
+
+typedef enum drumca_npy_dtype {
+  DRUMCA_NPY_U8,  /* '|u1' */
+  DRUMCA_NPY_F32, /* '<f4' */
+  DRUMCA_NPY_F64  /* '<f8' */
+} drumca_npy_dtype;
+
+/* Writes an array of `ndim` (1..4) dimensions `shape` from `data` (C order).
+ * Returns DRUMCA_OK, or DRUMCA_EIO naming the path and the system error. */
+drumca_status drumca_npy_write(const char *path, drumca_npy_dtype dtype,
+                               const void *data, const size_t *shape, int ndim,
+                               drumca_error *err);
+
+/* A 2-D float32 array (rows, ncols) written a row at a time, for data whose
+ * row count is not known ahead (the samples of a run). The header reserves
+ * room for any row count; drumca_npy_stream_close writes the true count. */
+typedef struct drumca_npy_stream drumca_npy_stream;
+
+/* Creates (truncating) `path`. NULL with err set on failure. */
+drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
+                                          drumca_error *err);
+
+/* Appends one row of ncols values. DRUMCA_EIO on a write error. */
+drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
+                                       drumca_error *err);
+
+/* Rows appended so far. */
+size_t drumca_npy_stream_rows(const drumca_npy_stream *s);
+
+/* Writes the final row count into the header, flushes, fsyncs and closes;
+ * frees s in every case. DRUMCA_EIO on failure. NULL is a no-op. */
+drumca_status drumca_npy_stream_close(drumca_npy_stream *s, drumca_error *err);
+
+/* Reads the header of an .npy file: dtype, ndim and shape (up to 4 dims),
+ * and the data offset. DRUMCA_EIO if unreadable, DRUMCA_EFORMAT if not a
+ * version 1.0 .npy of a supported dtype in C order. */
+drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
+                                     size_t shape[4], int *ndim,
+                                     size_t *data_offset, drumca_error *err);
+
+#endif

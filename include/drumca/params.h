@@ -1,0 +1,82 @@
+/*
+ * params.h: the model's parameters, with SPEC.md's defaults and ranges.
+ *
+ * Invariant: a drumca_params that passed drumca_params_validate describes a
+ * runnable model: even nx >= 2, ny >= 1, nz >= 1, a fill that fits, frictions
+ * that are finite and non-negative, 0 <= lambda <= 1, r >= 1.
+ */
+#ifndef DRUMCA_PARAMS_H
+#define DRUMCA_PARAMS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "drumca/status.h"
+
+/* What a cell outside the box holds, as seen by the friction sum. The values
+ * of A and B equal their sigma codes. PERIODIC is only valid for end-wall. */
+typedef enum drumca_wall {
+  DRUMCA_WALL_EMPTY = 0,
+  DRUMCA_WALL_A = 1,
+  DRUMCA_WALL_B = 2,
+  DRUMCA_WALL_PERIODIC = 3
+} drumca_wall;
+
+typedef enum drumca_slide_unit {
+  DRUMCA_SLIDE_UNIT_SWEEP = 0,  /* r sweeps of Nx*Ny attempts per step */
+  DRUMCA_SLIDE_UNIT_ATTEMPT = 1 /* r single attempts per step (literal) */
+} drumca_slide_unit;
+
+typedef enum drumca_friction_side {
+  DRUMCA_FRICTION_UPHILL = 0,  /* ex in {0,-1}, as printed */
+  DRUMCA_FRICTION_DOWNHILL = 1 /* ex in {0,+1} */
+} drumca_friction_side;
+
+/* The default fill (h0 = round(fill * nz)); docs/interpretation.md says how
+ * it was chosen. */
+#define DRUMCA_DEFAULT_FILL 0.3
+
+/* Largest accepted friction value; 12 of them in nano-units fit in int64. */
+#define DRUMCA_FRICTION_MAX 1.0e6
+/* Frictions are compared in units of 1e-9 (see slide.h). */
+#define DRUMCA_FRICTION_SCALE 1000000000LL
+
+typedef struct drumca_params {
+  int nx, ny, nz;
+  int h0;      /* initial column height in cells; < 0 means "use fill" */
+  double fill; /* h0 = round(fill * nz) when h0 < 0 */
+  double faa, fab, fbb;
+  long r;        /* slide sweeps (or attempts) per rotation */
+  double lambda; /* fraction of A particles */
+  uint64_t seed;
+  drumca_wall end_wall, x_wall, floor;
+  drumca_slide_unit slide_unit;
+  drumca_friction_side friction_side;
+  bool self_term;
+} drumca_params;
+
+/* The paper's parameters (SPEC.md) with drumca's default fill. */
+drumca_params drumca_params_default(void);
+
+/* The initial column height the parameters ask for (h0, or fill * nz). */
+int drumca_params_h0(const drumca_params *p);
+
+/* Returns DRUMCA_OK, or DRUMCA_EINVAL with a message naming the first bad
+ * value. */
+drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err);
+
+/* Names of enum values as used in flags and files ("B", "periodic",
+ * "sweep", "uphill", "on"...). The parse functions return DRUMCA_EINVAL with
+ * a message listing the valid names when `name` is not one of them. */
+const char *drumca_wall_name(drumca_wall w);
+const char *drumca_slide_unit_name(drumca_slide_unit u);
+const char *drumca_friction_side_name(drumca_friction_side s);
+drumca_status drumca_wall_parse(const char *name, bool allow_periodic,
+                                drumca_wall *out, drumca_error *err);
+drumca_status drumca_slide_unit_parse(const char *name, drumca_slide_unit *out,
+                                      drumca_error *err);
+drumca_status drumca_friction_side_parse(const char *name,
+                                         drumca_friction_side *out,
+                                         drumca_error *err);
+
+#endif

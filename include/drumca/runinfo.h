@@ -1,0 +1,35 @@
+/*
+ * runinfo.h: run.json, the metadata of a run (cJSON): every setting as used,
+ * defaults included, the program version, start and end time, attempts,
+ * accepted slides, wall time, and how the run ended.
+ */
+#ifndef DRUMCA_RUNINFO_H
+#define DRUMCA_RUNINFO_H
+
+#include <stdint.h>
+
+#include "drumca/config.h"
+#include "drumca/status.h"
+
+typedef struct drumca_runinfo {
+  char start_time[32]; /* ISO 8601 UTC */
+  char end_time[32];   /* empty while running */
+  long steps_done;
+  uint64_t attempts;
+  uint64_t accepted;
+  double wall_seconds;
+  long profile_samples; /* samples averaged into profile_h.csv */
+  const char *status;   /* "running", "completed", "overflow", "error" */
+  const char *message;  /* the error line, or NULL */
+} drumca_runinfo;
+
+/* Writes run.json at path (temp file, fsync, rename). DRUMCA_ENOMEM or
+ * DRUMCA_EIO on failure. */
+drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
+                                   const drumca_runinfo *info,
+                                   drumca_error *err);
+
+/* Fills buf (>= 32 bytes) with the current UTC time as ISO 8601. */
+void drumca_utc_now(char *buf, size_t size);
+
+#endif

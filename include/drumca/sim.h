@@ -1,0 +1,51 @@
+/*
+ * sim.h: a running simulation, Rule 3 of SPEC.md: one time step is r sweeps
+ * of slide attempts (or r single attempts with slide-unit = attempt), then
+ * one rotation.
+ *
+ * Draw protocol of one attempt (the reproducibility contract every engine
+ * keeps): one value u = drumca_rng_below(rng, 6 * nx * ny); the column is
+ * u / 6 (x = column / ny, y = column % ny) and the direction d = u % 6 gives
+ * dx = d / 3 and dy = d % 3 - 1. The initial state is drawn first, from the
+ * same stream 0 of the seed (lattice.h).
+ */
+#ifndef DRUMCA_SIM_H
+#define DRUMCA_SIM_H
+
+#include <stdint.h>
+
+#include "drumca/lattice.h"
+#include "drumca/params.h"
+#include "drumca/rng.h"
+#include "drumca/slide.h"
+#include "drumca/status.h"
+
+typedef struct drumca_sim {
+  drumca_params params;
+  drumca_rules rules;
+  drumca_lattice *lat;
+  drumca_rng rng;
+  long t;            /* completed steps */
+  uint64_t attempts; /* slide attempts made since step 0 */
+  uint64_t accepted; /* slides accepted since step 0 */
+} drumca_sim;
+
+/* Validates p, allocates the lattice and draws the initial state.
+ * Returns NULL with err set (EINVAL, ENOMEM) on failure; a failed call frees
+ * what it took. The caller frees the result with drumca_sim_free. */
+drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
+
+void drumca_sim_free(drumca_sim *sim);
+
+/* Slide attempts in one step: r * nx * ny, or r with slide-unit = attempt. */
+uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim);
+
+/* Makes `n` slide attempts by the draw protocol. */
+void drumca_sim_slides(drumca_sim *sim, uint64_t n);
+
+/* One time step. Returns DRUMCA_OK and advances t, or DRUMCA_EOVERFLOW
+ * (err set) when the rotation would overflow: then the step's slides have
+ * been made, the rotation has not, and t is unchanged. */
+drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err);
+
+#endif

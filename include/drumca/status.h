@@ -1,0 +1,38 @@
+/*
+ * status.h: how every drumca library call reports failure.
+ *
+ * The library never prints and never exits. A call that can fail returns a
+ * drumca_status and, when given a non-NULL drumca_error, writes one line of
+ * text into it naming the problem (no trailing newline). The caller (the CLI,
+ * a test, another program) decides what to print and how to exit.
+ */
+#ifndef DRUMCA_STATUS_H
+#define DRUMCA_STATUS_H
+
+#include <stddef.h>
+
+typedef enum drumca_status {
+  DRUMCA_OK = 0,
+  DRUMCA_EINVAL,    /* a parameter or input value is out of range or malformed */
+  DRUMCA_ENOMEM,    /* an allocation failed */
+  DRUMCA_EIO,       /* a file could not be read or written */
+  DRUMCA_EOVERFLOW, /* the rotation would push a column past Nz */
+  DRUMCA_EFORMAT    /* a file exists but its contents are not what was expected */
+} drumca_status;
+
+#define DRUMCA_ERROR_LEN 512
+
+typedef struct drumca_error {
+  char msg[DRUMCA_ERROR_LEN];
+} drumca_error;
+
+/* Formats a message into err (if err is non-NULL) and returns code, so that a
+ * failing call can `return drumca_fail(err, DRUMCA_EINVAL, "...", ...)`. */
+drumca_status drumca_fail(drumca_error *err, drumca_status code,
+                          const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* A short static name for a status code ("invalid input", "I/O error"...). */
+const char *drumca_status_name(drumca_status code);
+
+#endif

@@ -1,0 +1,66 @@
+/*
+ * sim.c: the reference engine (see sim.h). A plain loop over Rule 1 and
+ * Rule 2, kept obviously right; faster engines must match it bit for bit.
+ */
+#include "drumca/sim.h"
+
+#include <stdlib.h>
+
+#include "drumca/rotation.h"
+
+drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
+  if (drumca_params_validate(p, err) != DRUMCA_OK)
+    return NULL;
+  drumca_sim *sim = calloc(1, sizeof *sim);
+  if (sim == NULL) {
+    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a simulation");
+    return NULL;
+  }
+  sim->params = *p;
+  sim->lat = drumca_lattice_alloc(p->nx, p->ny, p->nz, err);
+  if (sim->lat == NULL) {
+    free(sim);
+    return NULL;
+  }
+  drumca_rules_init(&sim->rules, p);
+  drumca_rng_seed(&sim->rng, p->seed, 0);
+  drumca_lattice_init_mixed(sim->lat, drumca_params_h0(p), p->lambda, &sim->rng);
+  return sim;
+}
+
+void drumca_sim_free(drumca_sim *sim) {
+  if (sim == NULL)
+    return;
+  drumca_lattice_free(sim->lat);
+  free(sim);
+}
+
+uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim) {
+  const uint64_t r = (uint64_t)sim->params.r;
+  if (sim->params.slide_unit == DRUMCA_SLIDE_UNIT_ATTEMPT)
+    return r;
+  return r * (uint64_t)sim->params.nx * (uint64_t)sim->params.ny;
+}
+
+void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
+  drumca_lattice *lat = sim->lat;
+  const uint64_t ny = (uint64_t)lat->ny;
+  const uint64_t choices = 6 * (uint64_t)lat->nx * ny;
+  uint64_t accepted = 0;
+  for (uint64_t i = 0; i < n; i++) {
+    const uint64_t u = drumca_rng_below(&sim->rng, choices);
+    const uint64_t col = u / 6, d = u % 6;
+    accepted += drumca_slide(lat, &sim->rules, (int)(col / ny), (int)(col % ny),
+                             (int)(d / 3), (int)(d % 3) - 1, NULL);
+  }
+  sim->attempts += n;
+  sim->accepted += accepted;
+}
+
+drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
+  drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
+  const drumca_status st = drumca_rotate(sim->lat, err);
+  if (st == DRUMCA_OK)
+    sim->t++;
+  return st;
+}

@@ -1,0 +1,120 @@
+/*
+ * lattice.c: allocation, the mixed initial state, and invariant checks of
+ * the drum lattice (see lattice.h).
+ */
+#include "drumca/lattice.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+size_t drumca_lattice_bytes(int nx, int ny, int nz) {
+  if (nx <= 0 || ny <= 0 || nz <= 0)
+    return 0;
+  const size_t cols = (size_t)nx * (size_t)ny;
+  if (cols / (size_t)nx != (size_t)ny)
+    return 0;
+  const size_t cells = cols * (size_t)nz;
+  if (cells / (size_t)nz != cols)
+    return 0;
+  const size_t heights = cols * sizeof(int32_t);
+  if (heights / sizeof(int32_t) != cols || cells + heights < cells)
+    return 0;
+  return cells + heights;
+}
+
+drumca_lattice *drumca_lattice_alloc(int nx, int ny, int nz, drumca_error *err) {
+  const size_t bytes = drumca_lattice_bytes(nx, ny, nz);
+  if (bytes == 0) {
+    drumca_fail(err, DRUMCA_EINVAL,
+                "a %d x %d x %d lattice is too large to address", nx, ny, nz);
+    return NULL;
+  }
+  drumca_lattice *lat = calloc(1, sizeof *lat);
+  if (lat == NULL) {
+    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a lattice");
+    return NULL;
+  }
+  lat->nx = nx;
+  lat->ny = ny;
+  lat->nz = nz;
+  const size_t cols = (size_t)nx * (size_t)ny;
+  lat->sigma = calloc(cols * (size_t)nz, 1);
+  lat->h = calloc(cols, sizeof *lat->h);
+  if (lat->sigma == NULL || lat->h == NULL) {
+    drumca_lattice_free(lat);
+    drumca_fail(err, DRUMCA_ENOMEM,
+                "out of memory: a %d x %d x %d lattice needs %.3g GB", nx, ny,
+                nz, (double)bytes / 1e9);
+    return NULL;
+  }
+  return lat;
+}
+
+void drumca_lattice_free(drumca_lattice *lat) {
+  if (lat == NULL)
+    return;
+  free(lat->sigma);
+  free(lat->h);
+  free(lat);
+}
+
+void drumca_lattice_init_mixed(drumca_lattice *lat, int h0, double lambda,
+                               drumca_rng *rng) {
+  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
+  const size_t nz = (size_t)lat->nz;
+  memset(lat->sigma, DRUMCA_EMPTY, cols * nz);
+  const size_t per_col = (size_t)h0;
+  const size_t n = cols * per_col;
+  const size_t n_a = (size_t)llround(lambda * (double)n);
+  /* Lay the particles out in column order: position i is column i / h0,
+   * height i % h0. First n_a are A, then shuffle. */
+  for (size_t c = 0; c < cols; c++) {
+    lat->h[c] = (int32_t)h0;
+    for (size_t z = 0; z < per_col; z++) {
+      const size_t i = c * per_col + z;
+      lat->sigma[c * nz + z] = i < n_a ? DRUMCA_A : DRUMCA_B;
+    }
+  }
+  for (size_t i = n; i > 1; i--) {
+    const size_t j = (size_t)drumca_rng_below(rng, (uint64_t)i);
+    uint8_t *a = &lat->sigma[((i - 1) / per_col) * nz + (i - 1) % per_col];
+    uint8_t *b = &lat->sigma[(j / per_col) * nz + j % per_col];
+    const uint8_t tmp = *a;
+    *a = *b;
+    *b = tmp;
+  }
+}
+
+void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]) {
+  counts[0] = counts[1] = counts[2] = 0;
+  const size_t cells = (size_t)lat->nx * (size_t)lat->ny * (size_t)lat->nz;
+  for (size_t i = 0; i < cells; i++)
+    counts[lat->sigma[i] <= 2 ? lat->sigma[i] : 0]++;
+}
+
+drumca_status drumca_lattice_check(const drumca_lattice *lat, drumca_error *err) {
+  for (int x = 0; x < lat->nx; x++) {
+    for (int y = 0; y < lat->ny; y++) {
+      const int32_t hc = lat->h[drumca_col(lat, x, y)];
+      if (hc < 0 || hc > lat->nz)
+        return drumca_fail(err, DRUMCA_EFORMAT,
+                           "column (%d, %d) has height %d outside [0, %d]", x,
+                           y, (int)hc, lat->nz);
+      for (int z = 0; z < lat->nz; z++) {
+        const uint8_t s = drumca_cell(lat, x, y, z);
+        if (s > DRUMCA_B)
+          return drumca_fail(err, DRUMCA_EFORMAT,
+                             "cell (%d, %d, %d) holds %u, not 0, 1 or 2", x, y,
+                             z, (unsigned)s);
+        if ((s != DRUMCA_EMPTY) != (z < hc))
+          return drumca_fail(err, DRUMCA_EFORMAT,
+                             "column (%d, %d) is not packed: cell z = %d is "
+                             "%s but h = %d",
+                             x, y, z, s ? "full" : "empty", (int)hc);
+      }
+    }
+  }
+  return DRUMCA_OK;
+}

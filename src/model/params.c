@@ -1,0 +1,152 @@
+/*
+ * params.c: defaults, validation and option names of the model parameters
+ * (see params.h and SPEC.md).
+ */
+#include "drumca/params.h"
+
+#include <math.h>
+#include <string.h>
+
+/* The largest size accepted along any axis; keeps index arithmetic far from
+ * overflow. Whether the whole lattice fits in memory is the allocator's
+ * question (lattice.h). */
+#define DRUMCA_AXIS_MAX (1 << 30)
+
+drumca_params drumca_params_default(void) {
+  drumca_params p;
+  memset(&p, 0, sizeof p);
+  p.nx = 10;
+  p.ny = 200;
+  p.nz = 40;
+  p.h0 = -1;
+  p.fill = DRUMCA_DEFAULT_FILL;
+  p.faa = 0.4;
+  p.fab = 0.44;
+  p.fbb = 1.0;
+  p.r = 30;
+  p.lambda = 0.5;
+  p.seed = 1;
+  p.end_wall = DRUMCA_WALL_B;
+  p.x_wall = DRUMCA_WALL_EMPTY;
+  p.floor = DRUMCA_WALL_EMPTY;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_SWEEP;
+  p.friction_side = DRUMCA_FRICTION_UPHILL;
+  p.self_term = true;
+  return p;
+}
+
+int drumca_params_h0(const drumca_params *p) {
+  if (p->h0 >= 0)
+    return p->h0;
+  return (int)lround(p->fill * p->nz);
+}
+
+static drumca_status check_friction(const char *name, double f,
+                                    drumca_error *err) {
+  if (!isfinite(f) || f < 0.0 || f > DRUMCA_FRICTION_MAX)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s = %g is out of range: a friction must be in [0, %g]",
+                       name, f, DRUMCA_FRICTION_MAX);
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) {
+  if (p->nx < 2 || p->nx > DRUMCA_AXIS_MAX)
+    return drumca_fail(err, DRUMCA_EINVAL, "nx = %d is out of range [2, %d]",
+                       p->nx, DRUMCA_AXIS_MAX);
+  if (p->nx % 2 != 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "nx = %d is odd: the rotation splits the box at nx/2, "
+                       "so nx must be even",
+                       p->nx);
+  if (p->ny < 1 || p->ny > DRUMCA_AXIS_MAX)
+    return drumca_fail(err, DRUMCA_EINVAL, "ny = %d is out of range [1, %d]",
+                       p->ny, DRUMCA_AXIS_MAX);
+  if (p->nz < 1 || p->nz > DRUMCA_AXIS_MAX)
+    return drumca_fail(err, DRUMCA_EINVAL, "nz = %d is out of range [1, %d]",
+                       p->nz, DRUMCA_AXIS_MAX);
+  if (p->h0 < 0 && (!isfinite(p->fill) || p->fill < 0.0 || p->fill > 1.0))
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "fill = %g is out of range [0, 1]", p->fill);
+  const int h0 = drumca_params_h0(p);
+  if (h0 > p->nz)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "h0 = %d is larger than nz = %d", h0, p->nz);
+  drumca_status st;
+  if ((st = check_friction("faa", p->faa, err)) != DRUMCA_OK ||
+      (st = check_friction("fab", p->fab, err)) != DRUMCA_OK ||
+      (st = check_friction("fbb", p->fbb, err)) != DRUMCA_OK)
+    return st;
+  if (p->r < 1)
+    return drumca_fail(err, DRUMCA_EINVAL, "r = %ld is out of range: r >= 1",
+                       p->r);
+  if (!isfinite(p->lambda) || p->lambda < 0.0 || p->lambda > 1.0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "lambda = %g is out of range [0, 1]", p->lambda);
+  if (p->end_wall > DRUMCA_WALL_PERIODIC)
+    return drumca_fail(err, DRUMCA_EINVAL, "end-wall has an unknown value");
+  if (p->x_wall > DRUMCA_WALL_B || p->floor > DRUMCA_WALL_B)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "x-wall and floor must be empty, A or B");
+  if (p->slide_unit > DRUMCA_SLIDE_UNIT_ATTEMPT ||
+      p->friction_side > DRUMCA_FRICTION_DOWNHILL)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "slide-unit or friction-side has an unknown value");
+  return DRUMCA_OK;
+}
+
+/* ---------------------------------------------------------------- names -- */
+
+static const char *const wall_names[] = {"empty", "A", "B", "periodic"};
+static const char *const slide_unit_names[] = {"sweep", "attempt"};
+static const char *const friction_side_names[] = {"uphill", "downhill"};
+
+const char *drumca_wall_name(drumca_wall w) {
+  return (unsigned)w < 4 ? wall_names[w] : "?";
+}
+
+const char *drumca_slide_unit_name(drumca_slide_unit u) {
+  return (unsigned)u < 2 ? slide_unit_names[u] : "?";
+}
+
+const char *drumca_friction_side_name(drumca_friction_side s) {
+  return (unsigned)s < 2 ? friction_side_names[s] : "?";
+}
+
+drumca_status drumca_wall_parse(const char *name, bool allow_periodic,
+                                drumca_wall *out, drumca_error *err) {
+  const unsigned n = allow_periodic ? 4u : 3u;
+  for (unsigned i = 0; i < n; i++) {
+    if (strcmp(name, wall_names[i]) == 0) {
+      *out = (drumca_wall)i;
+      return DRUMCA_OK;
+    }
+  }
+  return drumca_fail(err, DRUMCA_EINVAL, "'%s' is not one of: B, A, empty%s",
+                     name, allow_periodic ? ", periodic" : "");
+}
+
+drumca_status drumca_slide_unit_parse(const char *name, drumca_slide_unit *out,
+                                      drumca_error *err) {
+  for (unsigned i = 0; i < 2; i++) {
+    if (strcmp(name, slide_unit_names[i]) == 0) {
+      *out = (drumca_slide_unit)i;
+      return DRUMCA_OK;
+    }
+  }
+  return drumca_fail(err, DRUMCA_EINVAL, "'%s' is not one of: sweep, attempt",
+                     name);
+}
+
+drumca_status drumca_friction_side_parse(const char *name,
+                                         drumca_friction_side *out,
+                                         drumca_error *err) {
+  for (unsigned i = 0; i < 2; i++) {
+    if (strcmp(name, friction_side_names[i]) == 0) {
+      *out = (drumca_friction_side)i;
+      return DRUMCA_OK;
+    }
+  }
+  return drumca_fail(err, DRUMCA_EINVAL, "'%s' is not one of: uphill, downhill",
+                     name);
+}

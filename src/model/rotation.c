@@ -1,0 +1,43 @@
+/*
+ * rotation.c: Rule 2 of SPEC.md (see rotation.h). All-or-nothing: every
+ * pair is checked for overflow before any column moves, so a failed
+ * rotation leaves a valid state behind.
+ */
+#include "drumca/rotation.h"
+
+#include <string.h>
+
+drumca_status drumca_rotate(drumca_lattice *lat, drumca_error *err) {
+  const int half = lat->nx / 2;
+  const size_t nz = (size_t)lat->nz;
+  for (int y = 0; y < lat->ny; y++) {
+    for (int xl = lat->nx - 1; xl >= half; xl--) {
+      const int xh = lat->nx - 1 - xl;
+      if (lat->h[drumca_col(lat, xl, y)] > 0 &&
+          lat->h[drumca_col(lat, xh, y)] >= lat->nz)
+        return drumca_fail(
+            err, DRUMCA_EOVERFLOW,
+            "overflow: the rotation would push column (x = %d, y = %d) past "
+            "nz = %d; use a larger --nz or a smaller --fill/--h0",
+            xh, y, lat->nz);
+    }
+  }
+  for (int xl = half; xl < lat->nx; xl++) {
+    const int xh = lat->nx - 1 - xl;
+    for (int y = 0; y < lat->ny; y++) {
+      const size_t cl = drumca_col(lat, xl, y), ch = drumca_col(lat, xh, y);
+      const int32_t hl = lat->h[cl], hh = lat->h[ch];
+      if (hl == 0)
+        continue;
+      uint8_t *low = lat->sigma + cl * nz, *high = lat->sigma + ch * nz;
+      const uint8_t bottom = low[0];
+      memmove(low, low + 1, (size_t)(hl - 1));
+      low[hl - 1] = 0;
+      memmove(high + 1, high, (size_t)hh);
+      high[0] = bottom;
+      lat->h[cl] = hl - 1;
+      lat->h[ch] = hh + 1;
+    }
+  }
+  return DRUMCA_OK;
+}

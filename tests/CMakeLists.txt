@@ -1,0 +1,44 @@
+# The test suite: cmocka unit tests per module, then whole-program tests that
+# run the drumca binary and read its outputs with real readers (numpy, VTK).
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+function(drumca_unit_test name)
+  add_executable(${name} ${name}.c ${ARGN})
+  target_compile_options(${name} PRIVATE ${DRUMCA_WARNINGS})
+  target_link_libraries(${name} PRIVATE drumca PkgConfig::CMOCKA)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+drumca_unit_test(test_rng)
+drumca_unit_test(test_params)
+drumca_unit_test(test_lattice)
+drumca_unit_test(test_slide)
+drumca_unit_test(test_rotation)
+drumca_unit_test(test_sim)
+drumca_unit_test(test_observe)
+drumca_unit_test(test_npy)
+drumca_unit_test(test_vti)
+drumca_unit_test(test_timeseries)
+drumca_unit_test(test_config)
+
+# Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
+# PATH usually does not, so prefer /usr/bin.
+find_program(DRUMCA_PYTHON NAMES python3 HINTS /usr/bin NO_DEFAULT_PATH)
+if(NOT DRUMCA_PYTHON)
+  find_program(DRUMCA_PYTHON NAMES python3)
+endif()
+
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+add_test(NAME readers COMMAND ${DRUMCA_PYTHON}
+         ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/readers_work)
+add_test(NAME npy_vti_readers COMMAND ${DRUMCA_PYTHON}
+         ${CMAKE_CURRENT_SOURCE_DIR}/check_writers.py
+         $<TARGET_FILE:write_fixtures> ${CMAKE_CURRENT_BINARY_DIR}/writers_work)
+set_tests_properties(readers npy_vti_readers PROPERTIES SKIP_RETURN_CODE 77)
+
+# Writes small known arrays through the library's writers for check_writers.py.
+add_executable(write_fixtures write_fixtures.c)
+target_compile_options(write_fixtures PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(write_fixtures PRIVATE drumca)
