@@ -1,7 +1,111 @@
+/* test_params.c: defaults (the paper's values, SPEC.md), validation, names. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
-static void placeholder(void **state) { (void)state; }
-int main(void) { const struct CMUnitTest t[] = {cmocka_unit_test(placeholder)}; return cmocka_run_group_tests(t, NULL, NULL); }
+#include <math.h>
+#include <string.h>
+
+#include "drumca/params.h"
+
+/* The paper: fAA = 0.4, fAB = 0.44, fBB = 1.0, r = 30, lambda = 0.5,
+ * Nx = 10, Ny = 200, Nz = 40 (Fig. 1); SPEC.md's literal defaults for the
+ * open choices. */
+static void test_defaults_are_the_papers(void **state) {
+  (void)state;
+  const drumca_params p = drumca_params_default();
+  assert_int_equal(p.nx, 10);
+  assert_int_equal(p.ny, 200);
+  assert_int_equal(p.nz, 40);
+  assert_true(p.faa == 0.4 && p.fab == 0.44 && p.fbb == 1.0);
+  assert_int_equal(p.r, 30);
+  assert_true(p.lambda == 0.5);
+  assert_int_equal(p.end_wall, DRUMCA_WALL_B);
+  assert_int_equal(p.x_wall, DRUMCA_WALL_EMPTY);
+  assert_int_equal(p.floor, DRUMCA_WALL_EMPTY);
+  assert_int_equal(p.slide_unit, DRUMCA_SLIDE_UNIT_SWEEP);
+  assert_int_equal(p.friction_side, DRUMCA_FRICTION_UPHILL);
+  assert_true(p.self_term);
+  assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_params_h0(&p),
+                   (int)lround(DRUMCA_DEFAULT_FILL * 40));
+}
+
+static void expect_invalid(drumca_params p, const char *needle) {
+  drumca_error err;
+  assert_int_equal(drumca_params_validate(&p, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, needle));
+}
+
+static void test_validation(void **state) {
+  (void)state;
+  const drumca_params d = drumca_params_default();
+  drumca_params p = d;
+  p.nx = 9;
+  expect_invalid(p, "odd");
+  p = d;
+  p.nx = 0;
+  expect_invalid(p, "nx");
+  p = d;
+  p.ny = -3;
+  expect_invalid(p, "ny");
+  p = d;
+  p.nz = 0;
+  expect_invalid(p, "nz");
+  p = d;
+  p.h0 = 41;
+  expect_invalid(p, "h0");
+  p = d;
+  p.fill = 1.5;
+  expect_invalid(p, "fill");
+  p = d;
+  p.faa = -0.1;
+  expect_invalid(p, "faa");
+  p = d;
+  p.fbb = NAN;
+  expect_invalid(p, "fbb");
+  p = d;
+  p.lambda = 1.01;
+  expect_invalid(p, "lambda");
+  p = d;
+  p.r = 0;
+  expect_invalid(p, "r = 0");
+  p = d;
+  p.x_wall = DRUMCA_WALL_PERIODIC;
+  expect_invalid(p, "x-wall");
+  p = d;
+  p.h0 = 40; /* full is allowed: the first rotation will report overflow */
+  assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
+}
+
+static void test_names(void **state) {
+  (void)state;
+  drumca_wall w;
+  assert_int_equal(drumca_wall_parse("periodic", true, &w, NULL), DRUMCA_OK);
+  assert_int_equal(w, DRUMCA_WALL_PERIODIC);
+  assert_int_equal(drumca_wall_parse("b", false, &w, NULL), DRUMCA_OK);
+  assert_int_equal(w, DRUMCA_WALL_B);
+  assert_int_equal(drumca_wall_parse("periodic", false, &w, NULL),
+                   DRUMCA_EINVAL);
+  assert_int_equal(drumca_wall_parse("wood", true, &w, NULL), DRUMCA_EINVAL);
+  drumca_slide_unit u;
+  assert_int_equal(drumca_slide_unit_parse("attempt", &u, NULL), DRUMCA_OK);
+  assert_int_equal(u, DRUMCA_SLIDE_UNIT_ATTEMPT);
+  drumca_friction_side s;
+  assert_int_equal(drumca_friction_side_parse("downhill", &s, NULL), DRUMCA_OK);
+  assert_int_equal(s, DRUMCA_FRICTION_DOWNHILL);
+  assert_string_equal(drumca_wall_name(DRUMCA_WALL_EMPTY), "empty");
+  assert_string_equal(drumca_slide_unit_name(DRUMCA_SLIDE_UNIT_SWEEP), "sweep");
+  assert_string_equal(drumca_friction_side_name(DRUMCA_FRICTION_UPHILL),
+                      "uphill");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_defaults_are_the_papers),
+      cmocka_unit_test(test_validation),
+      cmocka_unit_test(test_names),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

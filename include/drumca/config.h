@@ -68,12 +68,12 @@ drumca_status drumca_config_validate(const drumca_config *cfg,
 /* The first step whose sample enters the time averages. */
 long drumca_config_average_from(const drumca_config *cfg);
 
-/* One entry per setting, in help order, ending with {NULL}. */
+/* The i-th setting in help order, or NULL past the last. */
 typedef struct drumca_setting_info {
   const char *name;
   const char *arg;  /* metavariable, or NULL for a switch */
   const char *help;
 } drumca_setting_info;
-const drumca_setting_info *drumca_config_settings(void);
+const drumca_setting_info *drumca_config_setting(size_t i);
 
 #endif

@@ -1,2 +1,57 @@
-int main(void);
-int main(void) { return 0; }
+/*
+ * main.c: the drumca program's entry point: dispatches subcommands and
+ * answers --help and --version.
+ */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "drumca/version.h"
+
+void cli_error(const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fputs("drumca: error: ", stderr);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  va_end(ap);
+}
+
+static void usage(FILE *out) {
+  fputs("usage: drumca <command> [options]\n"
+        "\n"
+        "drumca simulates the segregation of a binary granular mixture (smooth\n"
+        "A, rough B grains) in a slowly rotating drum, with the 3-D cellular\n"
+        "automaton of T. Yanagita, Phys. Rev. Lett. 82, 3488 (1999).\n"
+        "\n"
+        "commands:\n"
+        "  run        run a simulation and write its outputs (drumca run --help)\n"
+        "  help       show this help\n"
+        "\n"
+        "options:\n"
+        "  --help     show this help\n"
+        "  --version  print the version\n",
+        out);
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return CLI_EXIT_USAGE;
+  }
+  const char *cmd = argv[1];
+  if (strcmp(cmd, "run") == 0)
+    return cli_run(argc - 1, argv + 1);
+  if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 ||
+      strcmp(cmd, "-h") == 0) {
+    usage(stdout);
+    return CLI_EXIT_OK;
+  }
+  if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
+    printf("drumca %s\n", DRUMCA_VERSION);
+    return CLI_EXIT_OK;
+  }
+  cli_error("unknown command '%s' (try 'drumca --help')", cmd);
+  return CLI_EXIT_USAGE;
+}

@@ -1,1 +1,427 @@
-/* placeholder: being written */
+/*
+ * config.c: a run's settings by name, from flags or an INI file (inih).
+ *
+ * Invariant: the table below is the one list of settings; the CLI's help,
+ * its flag parser, the INI reader and run.json all walk it, so a setting
+ * cannot exist in one place and be missing from another.
+ */
+#include "drumca/config.h"
+
+#include <errno.h>
+#include <ini.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void drumca_config_init(drumca_config *cfg) {
+  memset(cfg, 0, sizeof *cfg);
+  cfg->model = drumca_params_default();
+  cfg->steps = 1000;
+  cfg->sample_every = 10;
+  cfg->average_from = -1;
+  snprintf(cfg->out_dir, sizeof cfg->out_dir, "%s", "drumca-out");
+  cfg->progress = DRUMCA_PROGRESS_AUTO;
+}
+
+void drumca_config_free(drumca_config *cfg) {
+  free(cfg->snapshot_at);
+  cfg->snapshot_at = NULL;
+  cfg->n_snapshots = 0;
+}
+
+long drumca_config_average_from(const drumca_config *cfg) {
+  return cfg->average_from >= 0 ? cfg->average_from : cfg->steps / 2;
+}
+
+/* --------------------------------------------------------- value parsers -- */
+
+static drumca_status parse_long(const char *name, const char *text, long lo,
+                                long hi, long *out, drumca_error *err) {
+  char *end = NULL;
+  errno = 0;
+  const long v = strtol(text, &end, 10);
+  if (end == text || *end != '\0')
+    return drumca_fail(err, DRUMCA_EINVAL, "%s: '%s' is not an integer", name,
+                       text);
+  if (errno == ERANGE || v < lo || v > hi)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s = %s is out of range [%ld, %ld]", name, text, lo, hi);
+  *out = v;
+  return DRUMCA_OK;
+}
+
+static drumca_status parse_int(const char *name, const char *text, int lo,
+                               int *out, drumca_error *err) {
+  long v = 0;
+  const drumca_status st = parse_long(name, text, lo, INT_MAX, &v, err);
+  if (st == DRUMCA_OK)
+    *out = (int)v;
+  return st;
+}
+
+static drumca_status parse_double(const char *name, const char *text, double lo,
+                                  double hi, double *out, drumca_error *err) {
+  char *end = NULL;
+  errno = 0;
+  const double v = strtod(text, &end);
+  if (end == text || *end != '\0' || !isfinite(v))
+    return drumca_fail(err, DRUMCA_EINVAL, "%s: '%s' is not a finite number",
+                       name, text);
+  if (v < lo || v > hi)
+    return drumca_fail(err, DRUMCA_EINVAL, "%s = %s is out of range [%g, %g]",
+                       name, text, lo, hi);
+  *out = v;
+  return DRUMCA_OK;
+}
+
+static drumca_status parse_seed(const char *text, uint64_t *out,
+                                drumca_error *err) {
+  char *end = NULL;
+  errno = 0;
+  if (text[0] == '-' || text[0] == '+' || text[0] == ' ' || text[0] == '\0')
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "seed: '%s' is not an integer in [0, 2^64)", text);
+  const unsigned long long v = strtoull(text, &end, 10);
+  if (*end != '\0' || errno == ERANGE)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "seed: '%s' is not an integer in [0, 2^64)", text);
+  *out = (uint64_t)v;
+  return DRUMCA_OK;
+}
+
+static drumca_status parse_bool(const char *name, const char *text, bool *out,
+                                drumca_error *err) {
+  static const char *const yes[] = {"on", "true", "yes", "1"};
+  static const char *const no[] = {"off", "false", "no", "0"};
+  for (size_t i = 0; i < 4; i++) {
+    if (strcmp(text, yes[i]) == 0) {
+      *out = true;
+      return DRUMCA_OK;
+    }
+    if (strcmp(text, no[i]) == 0) {
+      *out = false;
+      return DRUMCA_OK;
+    }
+  }
+  return drumca_fail(err, DRUMCA_EINVAL, "%s: '%s' is not one of: on, off",
+                     name, text);
+}
+
+static int compare_long(const void *a, const void *b) {
+  const long x = *(const long *)a, y = *(const long *)b;
+  return (x > y) - (x < y);
+}
+
+/* "t1,t2,..." into a sorted list without duplicates; "" or "none" clears. */
+static drumca_status parse_snapshots(drumca_config *cfg, const char *text,
+                                     drumca_error *err) {
+  size_t cap = 1;
+  for (const char *c = text; *c; c++)
+    cap += *c == ',';
+  long *times = calloc(cap, sizeof *times);
+  char *copy = malloc(strlen(text) + 1);
+  if (times == NULL || copy == NULL) {
+    free(times);
+    free(copy);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading snapshot-at");
+  }
+  strcpy(copy, text);
+  size_t n = 0;
+  drumca_status st = DRUMCA_OK;
+  if (strcmp(copy, "") != 0 && strcmp(copy, "none") != 0) {
+    char *item = copy;
+    for (;;) {
+      char *comma = strchr(item, ',');
+      if (comma != NULL)
+        *comma = '\0';
+      st = parse_long("snapshot-at", item, 0, LONG_MAX, &times[n], err);
+      if (st != DRUMCA_OK)
+        break;
+      n++;
+      if (comma == NULL)
+        break;
+      item = comma + 1;
+    }
+  }
+  free(copy);
+  if (st != DRUMCA_OK) {
+    free(times);
+    return st;
+  }
+  qsort(times, n, sizeof *times, compare_long);
+  size_t unique = 0;
+  for (size_t i = 0; i < n; i++)
+    if (unique == 0 || times[i] != times[unique - 1])
+      times[unique++] = times[i];
+  free(cfg->snapshot_at);
+  cfg->snapshot_at = times;
+  cfg->n_snapshots = unique;
+  return DRUMCA_OK;
+}
+
+/* ----------------------------------------------------------- the table -- */
+
+typedef drumca_status (*setter_fn)(drumca_config *, const char *,
+                                   drumca_error *);
+
+#define SETTER(fname) \
+  static drumca_status fname(drumca_config *c, const char *v, drumca_error *e)
+
+SETTER(set_nx) { return parse_int("nx", v, 1, &c->model.nx, e); }
+SETTER(set_ny) { return parse_int("ny", v, 1, &c->model.ny, e); }
+SETTER(set_nz) { return parse_int("nz", v, 1, &c->model.nz, e); }
+SETTER(set_h0) {
+  const drumca_status st = parse_int("h0", v, 0, &c->model.h0, e);
+  if (st == DRUMCA_OK)
+    c->model.fill = NAN;
+  return st;
+}
+SETTER(set_fill) {
+  const drumca_status st = parse_double("fill", v, 0.0, 1.0, &c->model.fill, e);
+  if (st == DRUMCA_OK)
+    c->model.h0 = -1;
+  return st;
+}
+SETTER(set_faa) {
+  return parse_double("faa", v, 0.0, DRUMCA_FRICTION_MAX, &c->model.faa, e);
+}
+SETTER(set_fab) {
+  return parse_double("fab", v, 0.0, DRUMCA_FRICTION_MAX, &c->model.fab, e);
+}
+SETTER(set_fbb) {
+  return parse_double("fbb", v, 0.0, DRUMCA_FRICTION_MAX, &c->model.fbb, e);
+}
+SETTER(set_r) { return parse_long("r", v, 1, LONG_MAX, &c->model.r, e); }
+SETTER(set_lambda) {
+  return parse_double("lambda", v, 0.0, 1.0, &c->model.lambda, e);
+}
+SETTER(set_steps) { return parse_long("steps", v, 0, LONG_MAX, &c->steps, e); }
+SETTER(set_seed) { return parse_seed(v, &c->model.seed, e); }
+SETTER(set_end_wall) {
+  return drumca_wall_parse(v, true, &c->model.end_wall, e) == DRUMCA_OK
+             ? DRUMCA_OK
+             : drumca_fail(e, DRUMCA_EINVAL,
+                           "end-wall: '%s' is not one of: B, A, empty, periodic",
+                           v);
+}
+SETTER(set_x_wall) {
+  return drumca_wall_parse(v, false, &c->model.x_wall, e) == DRUMCA_OK
+             ? DRUMCA_OK
+             : drumca_fail(e, DRUMCA_EINVAL,
+                           "x-wall: '%s' is not one of: empty, A, B", v);
+}
+SETTER(set_floor) {
+  return drumca_wall_parse(v, false, &c->model.floor, e) == DRUMCA_OK
+             ? DRUMCA_OK
+             : drumca_fail(e, DRUMCA_EINVAL,
+                           "floor: '%s' is not one of: empty, A, B", v);
+}
+SETTER(set_slide_unit) {
+  return drumca_slide_unit_parse(v, &c->model.slide_unit, e) == DRUMCA_OK
+             ? DRUMCA_OK
+             : drumca_fail(e, DRUMCA_EINVAL,
+                           "slide-unit: '%s' is not one of: sweep, attempt", v);
+}
+SETTER(set_friction_side) {
+  return drumca_friction_side_parse(v, &c->model.friction_side, e) == DRUMCA_OK
+             ? DRUMCA_OK
+             : drumca_fail(e, DRUMCA_EINVAL,
+                           "friction-side: '%s' is not one of: uphill, "
+                           "downhill",
+                           v);
+}
+SETTER(set_self_term) {
+  return parse_bool("self-term", v, &c->model.self_term, e);
+}
+SETTER(set_sample_every) {
+  return parse_long("sample-every", v, 1, LONG_MAX, &c->sample_every, e);
+}
+SETTER(set_snapshot_at) { return parse_snapshots(c, v, e); }
+SETTER(set_average_from) {
+  return parse_long("average-from", v, 0, LONG_MAX, &c->average_from, e);
+}
+SETTER(set_out) {
+  if (v[0] == '\0')
+    return drumca_fail(e, DRUMCA_EINVAL, "out: the directory name is empty");
+  if (strlen(v) >= sizeof c->out_dir - 64)
+    return drumca_fail(e, DRUMCA_EINVAL, "out: the directory name is too long");
+  snprintf(c->out_dir, sizeof c->out_dir, "%s", v);
+  return DRUMCA_OK;
+}
+SETTER(set_force) { return parse_bool("force", v, &c->force, e); }
+SETTER(set_progress) {
+  bool on = false;
+  const drumca_status st = parse_bool("progress", v, &on, e);
+  if (st == DRUMCA_OK)
+    c->progress = on ? DRUMCA_PROGRESS_ON : DRUMCA_PROGRESS_OFF;
+  return st;
+}
+
+typedef struct setting {
+  drumca_setting_info info;
+  setter_fn set;
+} setting;
+
+static const setting settings[] = {
+    {{"nx", "N", "cells across the drum, even (default 10)"}, set_nx},
+    {{"ny", "N", "cells along the axis (default 200)"}, set_ny},
+    {{"nz", "N", "cells in height (default 40)"}, set_nz},
+    {{"h0", "N", "initial column height in cells (instead of --fill)"}, set_h0},
+    {{"fill", "F", "initial height as a fraction of nz, h0 = round(F*nz)"},
+     set_fill},
+    {{"faa", "F", "friction between two A grains (default 0.4)"}, set_faa},
+    {{"fab", "F", "friction between an A and a B grain (default 0.44)"},
+     set_fab},
+    {{"fbb", "F", "friction between two B grains (default 1.0)"}, set_fbb},
+    {{"r", "N", "slide sweeps per rotation, omega = 1/r (default 30)"}, set_r},
+    {{"lambda", "F", "fraction of A grains (default 0.5)"}, set_lambda},
+    {{"steps", "N", "time steps (rotations) to run (default 1000)"}, set_steps},
+    {{"seed", "N", "random seed, 0 .. 2^64-1 (default 1)"}, set_seed},
+    {{"end-wall", "W", "end walls at y=-1, y=ny: B, A, empty, periodic (B)"},
+     set_end_wall},
+    {{"x-wall", "W", "cells at x outside the box: empty, A, B (empty)"},
+     set_x_wall},
+    {{"floor", "W", "cells below z=0: empty, A, B (empty)"}, set_floor},
+    {{"slide-unit", "U", "r counts: sweep (Nx*Ny attempts) or attempt (sweep)"},
+     set_slide_unit},
+    {{"friction-side", "S", "stencil side: uphill (ex in 0,-1) or downhill "
+                            "(uphill)"},
+     set_friction_side},
+    {{"self-term", "on|off", "the particle's own cell in the friction (on)"},
+     set_self_term},
+    {{"sample-every", "N", "steps between samples (default 10)"},
+     set_sample_every},
+    {{"snapshot-at", "T,...", "steps at which to write sigma_<t>.npy/.vti"},
+     set_snapshot_at},
+    {{"average-from", "T", "first step of the profile average (steps/2)"},
+     set_average_from},
+    {{"out", "DIR", "output directory (default drumca-out)"}, set_out},
+    {{"force", NULL, "write into a non-empty --out directory"}, set_force},
+    {{"progress", NULL, "show the progress line even when not a terminal"},
+     set_progress},
+};
+
+#define N_SETTINGS (sizeof settings / sizeof settings[0])
+
+const drumca_setting_info *drumca_config_setting(size_t i) {
+  return i < N_SETTINGS ? &settings[i].info : NULL;
+}
+
+static const setting *find_setting(const char *name) {
+  for (size_t i = 0; i < N_SETTINGS; i++)
+    if (strcmp(settings[i].info.name, name) == 0)
+      return &settings[i];
+  return NULL;
+}
+
+bool drumca_config_is_switch(const char *name) {
+  const setting *s = find_setting(name);
+  return s != NULL && s->info.arg == NULL;
+}
+
+drumca_status drumca_config_set(drumca_config *cfg, const char *name,
+                                const char *value, drumca_error *err) {
+  const setting *s = find_setting(name);
+  if (s == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "unknown setting '%s'", name);
+  return s->set(cfg, value, err);
+}
+
+/* ------------------------------------------------------------ INI files -- */
+
+/* inih's handler is not told its line, so the reader counts lines and the
+ * handler notes the count when it fails. */
+typedef struct ini_ctx {
+  drumca_config *cfg;
+  drumca_error *err;
+  drumca_status status;
+  FILE *f;
+  int lines_read;
+  int error_line;
+} ini_ctx;
+
+/* fgets would end a line silently at a NUL byte; a file holding one is not
+ * a text file, and is refused rather than half-read. */
+static char *read_ini_line(char *str, int num, void *stream) {
+  ini_ctx *ctx = stream;
+  int n = 0, c = EOF;
+  while (n < num - 1 && (c = fgetc(ctx->f)) != EOF) {
+    if (c == '\0') {
+      if (ctx->status == DRUMCA_OK) {
+        ctx->error_line = ctx->lines_read + 1;
+        ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
+                                  "holds a NUL byte: not a text file");
+      }
+      return NULL;
+    }
+    str[n++] = (char)c;
+    if (c == '\n')
+      break;
+  }
+  if (n == 0)
+    return NULL;
+  str[n] = '\0';
+  ctx->lines_read++;
+  return str;
+}
+
+static int on_ini_pair(void *user, const char *section, const char *name,
+                       const char *value) {
+  (void)section;
+  ini_ctx *ctx = user;
+  if (ctx->status != DRUMCA_OK)
+    return 0;
+  ctx->error_line = ctx->lines_read;
+  if (strcmp(name, "config") == 0) {
+    ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
+                              "a config file cannot name another config file");
+    return 0;
+  }
+  ctx->status = drumca_config_set(ctx->cfg, name, value, ctx->err);
+  return ctx->status == DRUMCA_OK;
+}
+
+drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
+                                     drumca_error *err) {
+  FILE *f = fopen(path, "r");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot read config file '%s': %s",
+                       path, strerror(errno));
+  drumca_error inner = {{0}};
+  ini_ctx ctx = {cfg, &inner, DRUMCA_OK, f, 0, 0};
+  const int rc = ini_parse_stream(read_ini_line, &ctx, on_ini_pair, &ctx);
+  fclose(f);
+  if (ctx.status != DRUMCA_OK)
+    return drumca_fail(err, ctx.status, "%s:%d: %s", path, ctx.error_line,
+                       inner.msg);
+  if (rc == -2)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading '%s'", path);
+  if (rc != 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s:%d: not a 'name = value' line or [section]", path,
+                       rc);
+  return DRUMCA_OK;
+}
+
+/* ------------------------------------------------------------ validation -- */
+
+drumca_status drumca_config_validate(const drumca_config *cfg,
+                                     drumca_error *err) {
+  const drumca_status st = drumca_params_validate(&cfg->model, err);
+  if (st != DRUMCA_OK)
+    return st;
+  if (cfg->steps < 0)
+    return drumca_fail(err, DRUMCA_EINVAL, "steps = %ld is negative",
+                       cfg->steps);
+  if (cfg->sample_every < 1)
+    return drumca_fail(err, DRUMCA_EINVAL, "sample-every = %ld must be >= 1",
+                       cfg->sample_every);
+  for (size_t i = 0; i < cfg->n_snapshots; i++)
+    if (cfg->snapshot_at[i] > cfg->steps)
+      return drumca_fail(err, DRUMCA_EINVAL,
+                         "snapshot-at %ld is after the last step (steps = %ld)",
+                         cfg->snapshot_at[i], cfg->steps);
+  return DRUMCA_OK;
+}

@@ -1,1 +1,594 @@
-/* placeholder: being written */
+/*
+ * npy.c: NumPy .npy writer and header reader (format 1.0), see npy.h.
+ *
+ * Invariant: the header we write is byte for byte the one numpy >= 1.23's
+ * np.save writes for the same dtype and shape: the sorted dict, then the
+ * spare spaces numpy reserves so the first dimension can grow to 21 digits,
+ * then spaces and '\n' to a multiple of 64 bytes. Because of that reserve
+ * the header's length does not depend on the row count, which is what lets
+ * the stream writer rewrite its header in place on close. A whole-array
+ * file at PATH only ever appears complete: it is built in PATH.tmp, synced
+ * and renamed over PATH.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "drumca/npy.h"
+
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* The raw data is written as it lies in memory and labelled little-endian. */
+#if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
+#if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "npy.c writes host-order data labelled '<': little-endian hosts only"
+#endif
+#endif
+
+enum {
+  NPY_MAGIC_LEN = 6,
+  NPY_PREFIX_LEN = 10, /* magic, two version bytes, uint16 header length */
+  NPY_ALIGN = 64,
+  NPY_GROWTH_DIGITS = 21, /* numpy's GROWTH_AXIS_MAX_DIGITS */
+  NPY_MAX_DIMS = 4,
+  NPY_HEADER_CAP = 512 /* far above the longest header of <= 4 dims */
+};
+
+static const char npy_magic[NPY_MAGIC_LEN] = {'\x93', 'N', 'U', 'M', 'P', 'Y'};
+
+static const char *npy_descr(drumca_npy_dtype dtype) {
+  switch (dtype) {
+  case DRUMCA_NPY_U8: return "|u1";
+  case DRUMCA_NPY_F32: return "<f4";
+  case DRUMCA_NPY_F64: return "<f8";
+  }
+  return NULL;
+}
+
+static size_t npy_itemsize(drumca_npy_dtype dtype) {
+  switch (dtype) {
+  case DRUMCA_NPY_U8: return 1;
+  case DRUMCA_NPY_F32: return 4;
+  case DRUMCA_NPY_F64: return 8;
+  }
+  return 0;
+}
+
+/* Bytes of data for shape, or 0 with *ok cleared on size_t overflow (a
+ * zero-sized array is legitimate, hence the separate flag). */
+static size_t npy_nbytes(drumca_npy_dtype dtype, const size_t *shape, int ndim,
+                         int *ok) {
+  size_t n = npy_itemsize(dtype);
+  *ok = 1;
+  for (int i = 0; i < ndim; i++) {
+    if (shape[i] != 0 && n > SIZE_MAX / shape[i]) {
+      *ok = 0;
+      return 0;
+    }
+    n *= shape[i];
+  }
+  return n;
+}
+
+/* Formats the full header (prefix included) into buf, as numpy would.
+ * Returns its length, or 0 if it does not fit (cannot happen for <= 4
+ * dims, checked anyway since the result sizes a file region). */
+static size_t npy_format_header(char *buf, size_t cap, drumca_npy_dtype dtype,
+                                const size_t *shape, int ndim) {
+  char dict[NPY_HEADER_CAP];
+  size_t len = 0;
+  int n = snprintf(dict, sizeof dict,
+                   "{'descr': '%s', 'fortran_order': False, 'shape': (",
+                   npy_descr(dtype));
+  if (n < 0)
+    return 0;
+  len = (size_t)n;
+  for (int i = 0; i < ndim; i++) {
+    const char *sep = (i + 1 < ndim) ? ", " : (ndim == 1 ? "," : "");
+    n = snprintf(dict + len, sizeof dict - len, "%zu%s", shape[i], sep);
+    if (n < 0 || (size_t)n >= sizeof dict - len)
+      return 0;
+    len += (size_t)n;
+  }
+  n = snprintf(dict + len, sizeof dict - len, "), }");
+  if (n < 0 || (size_t)n >= sizeof dict - len)
+    return 0;
+  len += (size_t)n;
+
+  /* numpy's spare room for the first dimension to grow in place. */
+  char digits[32];
+  n = snprintf(digits, sizeof digits, "%zu", shape[0]);
+  if (n < 0 || n > NPY_GROWTH_DIGITS)
+    return 0;
+  size_t spaces = (size_t)(NPY_GROWTH_DIGITS - n);
+
+  /* numpy: padlen = 64 - ((10 + hlen) % 64), hlen counting the '\n'; so an
+   * already aligned header still gets 64 spaces. Kept for identical bytes. */
+  const size_t hlen = len + spaces + 1;
+  spaces += NPY_ALIGN - (NPY_PREFIX_LEN + hlen) % NPY_ALIGN;
+  const size_t total = NPY_PREFIX_LEN + len + spaces + 1;
+  if (total > cap || total - NPY_PREFIX_LEN > UINT16_MAX)
+    return 0;
+
+  memcpy(buf, npy_magic, NPY_MAGIC_LEN);
+  buf[6] = 1;
+  buf[7] = 0;
+  const size_t header_len = total - NPY_PREFIX_LEN;
+  buf[8] = (char)(header_len & 0xffu);
+  buf[9] = (char)(header_len >> 8);
+  memcpy(buf + NPY_PREFIX_LEN, dict, len);
+  memset(buf + NPY_PREFIX_LEN + len, ' ', spaces);
+  buf[total - 1] = '\n';
+  return total;
+}
+
+/* ------------------------------------------------- temp file + rename -- */
+
+/* Opens PATH.tmp for writing; *tmp_out is malloc'd and owned by the caller
+ * on success. */
+static drumca_status tmp_open(const char *path, char **tmp_out, FILE **f_out,
+                              drumca_error *err) {
+  const size_t n = strlen(path);
+  char *tmp = malloc(n + 5);
+  if (tmp == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
+  memcpy(tmp, path, n);
+  memcpy(tmp + n, ".tmp", 5);
+  FILE *f = fopen(tmp, "wb");
+  if (f == NULL) {
+    const int e = errno;
+    /* Not removed: we did not create whatever is (or is not) there. */
+    drumca_status st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s",
+                                   tmp, strerror(e));
+    free(tmp);
+    return st;
+  }
+  *tmp_out = tmp;
+  *f_out = f;
+  return DRUMCA_OK;
+}
+
+/* Syncs, closes and renames tmp over path, or removes tmp and leaves path
+ * as it was. Frees tmp and closes f in every case. */
+static drumca_status tmp_commit(FILE *f, char *tmp, const char *path,
+                                drumca_error *err) {
+  drumca_status st = DRUMCA_OK;
+  if (fflush(f) != 0 || fsync(fileno(f)) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+    fclose(f);
+  } else if (fclose(f) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+  } else if (rename(tmp, path) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp, path,
+                     strerror(errno));
+  }
+  if (st != DRUMCA_OK)
+    remove(tmp);
+  free(tmp);
+  return st;
+}
+
+/* Closes and removes tmp after a failed write; the caller has set err. */
+static void tmp_abort(FILE *f, char *tmp) {
+  fclose(f);
+  remove(tmp);
+  free(tmp);
+}
+
+/* ------------------------------------------------------ whole arrays -- */
+
+drumca_status drumca_npy_write(const char *path, drumca_npy_dtype dtype,
+                               const void *data, const size_t *shape, int ndim,
+                               drumca_error *err) {
+  if (path == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy: no path given");
+  if (npy_descr(dtype) == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy %s: unknown dtype %d", path,
+                       (int)dtype);
+  if (shape == NULL || ndim < 1 || ndim > NPY_MAX_DIMS)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "npy %s: %d dimensions (1 to %d supported)", path, ndim,
+                       NPY_MAX_DIMS);
+  int ok;
+  const size_t nbytes = npy_nbytes(dtype, shape, ndim, &ok);
+  if (!ok)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy %s: array size overflows",
+                       path);
+  if (nbytes > 0 && data == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy %s: no data given", path);
+
+  char header[NPY_HEADER_CAP];
+  const size_t hlen = npy_format_header(header, sizeof header, dtype, shape,
+                                        ndim);
+  if (hlen == 0)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy %s: header too long", path);
+
+  char *tmp = NULL;
+  FILE *f = NULL;
+  drumca_status st = tmp_open(path, &tmp, &f, err);
+  if (st != DRUMCA_OK)
+    return st;
+  if (fwrite(header, 1, hlen, f) != hlen ||
+      (nbytes > 0 && fwrite(data, 1, nbytes, f) != nbytes)) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+    tmp_abort(f, tmp);
+    return st;
+  }
+  return tmp_commit(f, tmp, path, err);
+}
+
+/* ------------------------------------------------------------ stream -- */
+
+struct drumca_npy_stream {
+  FILE *f;
+  char *path;
+  size_t ncols;
+  size_t rows;
+  size_t header_len; /* fixed at open; close must write exactly as many */
+};
+
+static void stream_free(drumca_npy_stream *s) {
+  free(s->path);
+  free(s);
+}
+
+drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
+                                          drumca_error *err) {
+  if (path == NULL) {
+    drumca_fail(err, DRUMCA_EINVAL, "npy stream: no path given");
+    return NULL;
+  }
+  if (ncols > SIZE_MAX / sizeof(float)) {
+    drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: %zu columns is too many",
+                path, ncols);
+    return NULL;
+  }
+  drumca_npy_stream *s = calloc(1, sizeof *s);
+  const size_t n = strlen(path);
+  char *copy = malloc(n + 1);
+  if (s == NULL || copy == NULL) {
+    free(s);
+    free(copy);
+    drumca_fail(err, DRUMCA_ENOMEM, "out of memory opening %s", path);
+    return NULL;
+  }
+  memcpy(copy, path, n + 1);
+  s->path = copy;
+  s->ncols = ncols;
+
+  char header[NPY_HEADER_CAP];
+  const size_t shape[2] = {0, ncols};
+  s->header_len = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
+                                    shape, 2);
+  if (s->header_len == 0) {
+    drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: header too long", path);
+    stream_free(s);
+    return NULL;
+  }
+  s->f = fopen(path, "wb");
+  if (s->f == NULL) {
+    drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s", path,
+                strerror(errno));
+    stream_free(s);
+    return NULL;
+  }
+  if (fwrite(header, 1, s->header_len, s->f) != s->header_len ||
+      fflush(s->f) != 0) {
+    drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", path, strerror(errno));
+    fclose(s->f);
+    stream_free(s);
+    return NULL;
+  }
+  return s;
+}
+
+drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
+                                       drumca_error *err) {
+  if (s == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy stream: append to NULL");
+  if (s->ncols > 0 && row == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: no row given",
+                       s->path);
+  if (s->ncols > 0 && fwrite(row, sizeof *row, s->ncols, s->f) != s->ncols)
+    return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", s->path,
+                       strerror(errno));
+  s->rows++;
+  return DRUMCA_OK;
+}
+
+size_t drumca_npy_stream_rows(const drumca_npy_stream *s) {
+  return s == NULL ? 0 : s->rows;
+}
+
+drumca_status drumca_npy_stream_close(drumca_npy_stream *s, drumca_error *err) {
+  if (s == NULL)
+    return DRUMCA_OK;
+  drumca_status st = DRUMCA_OK;
+  char header[NPY_HEADER_CAP];
+  const size_t shape[2] = {s->rows, s->ncols};
+  const size_t hlen = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
+                                        shape, 2);
+  if (hlen != s->header_len) {
+    st = drumca_fail(err, DRUMCA_EFORMAT,
+                     "npy stream %s: header for %zu rows does not fit",
+                     s->path, s->rows);
+  } else if (fflush(s->f) != 0 || fseek(s->f, 0, SEEK_SET) != 0 ||
+             fwrite(header, 1, hlen, s->f) != hlen || fflush(s->f) != 0 ||
+             fsync(fileno(s->f)) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", s->path,
+                     strerror(errno));
+  }
+  if (fclose(s->f) != 0 && st == DRUMCA_OK)
+    st = drumca_fail(err, DRUMCA_EIO, "cannot close %s: %s", s->path,
+                     strerror(errno));
+  stream_free(s);
+  return st;
+}
+
+/* ------------------------------------------------------------ reader -- */
+
+/* A cursor over the header dict text. Every read checks p < end, so any
+ * byte string is safe to parse. */
+typedef struct npy_cursor {
+  const char *p, *end;
+} npy_cursor;
+
+static void skip_space(npy_cursor *c) {
+  while (c->p < c->end && (*c->p == ' ' || *c->p == '\t' || *c->p == '\n' ||
+                           *c->p == '\r'))
+    c->p++;
+}
+
+static int expect(npy_cursor *c, char ch) {
+  skip_space(c);
+  if (c->p < c->end && *c->p == ch) {
+    c->p++;
+    return 1;
+  }
+  return 0;
+}
+
+/* A quoted Python string without escapes (none of our keys or values need
+ * them), returned as a pointer into the header and a length. */
+static int parse_string(npy_cursor *c, const char **s, size_t *len) {
+  skip_space(c);
+  if (c->p >= c->end || (*c->p != '\'' && *c->p != '"'))
+    return 0;
+  const char q = *c->p++;
+  const char *start = c->p;
+  while (c->p < c->end && *c->p != q) {
+    if (*c->p == '\\' || *c->p == '\n')
+      return 0;
+    c->p++;
+  }
+  if (c->p >= c->end)
+    return 0;
+  *s = start;
+  *len = (size_t)(c->p - start);
+  c->p++;
+  return 1;
+}
+
+static int str_is(const char *s, size_t len, const char *lit) {
+  return strlen(lit) == len && memcmp(s, lit, len) == 0;
+}
+
+static int parse_size(npy_cursor *c, size_t *out) {
+  skip_space(c);
+  if (c->p >= c->end || *c->p < '0' || *c->p > '9')
+    return 0;
+  size_t v = 0;
+  while (c->p < c->end && *c->p >= '0' && *c->p <= '9') {
+    const size_t d = (size_t)(*c->p - '0');
+    if (v > (SIZE_MAX - d) / 10)
+      return 0;
+    v = v * 10 + d;
+    c->p++;
+  }
+  *out = v;
+  return 1;
+}
+
+/* A tuple of up to NPY_MAX_DIMS non-negative ints, Python syntax: "()",
+ * "(5,)", "(3, 4)", a trailing comma allowed. */
+static int parse_shape(npy_cursor *c, size_t shape[NPY_MAX_DIMS], int *ndim) {
+  if (!expect(c, '('))
+    return 0;
+  int n = 0;
+  if (expect(c, ')')) {
+    *ndim = 0;
+    return 1;
+  }
+  for (;;) {
+    if (n == NPY_MAX_DIMS || !parse_size(c, &shape[n]))
+      return 0;
+    n++;
+    const int comma = expect(c, ',');
+    if (expect(c, ')')) {
+      /* (5) is an int in Python, not a tuple; one element needs "(5,)". */
+      if (n == 1 && !comma)
+        return 0;
+      break;
+    }
+    if (!comma)
+      return 0;
+  }
+  *ndim = n;
+  return 1;
+}
+
+static int parse_bool(npy_cursor *c, int *out) {
+  skip_space(c);
+  const size_t left = (size_t)(c->end - c->p);
+  if (left >= 4 && memcmp(c->p, "True", 4) == 0) {
+    c->p += 4;
+    *out = 1;
+    return 1;
+  }
+  if (left >= 5 && memcmp(c->p, "False", 5) == 0) {
+    c->p += 5;
+    *out = 0;
+    return 1;
+  }
+  return 0;
+}
+
+/* Parses the dict; returns NULL or a static description of what is wrong. */
+static const char *parse_dict(npy_cursor *c, drumca_npy_dtype *dtype,
+                              size_t shape[NPY_MAX_DIMS], int *ndim) {
+  int have_descr = 0, have_order = 0, have_shape = 0;
+  if (!expect(c, '{'))
+    return "header is not a dict";
+  for (;;) {
+    if (expect(c, '}'))
+      break;
+    const char *key;
+    size_t klen;
+    if (!parse_string(c, &key, &klen) || !expect(c, ':'))
+      return "malformed header dict";
+    if (str_is(key, klen, "descr")) {
+      const char *v;
+      size_t vlen;
+      if (have_descr++ || !parse_string(c, &v, &vlen))
+        return "malformed descr";
+      if (str_is(v, vlen, "|u1") || str_is(v, vlen, "<u1") ||
+          str_is(v, vlen, ">u1") || str_is(v, vlen, "u1"))
+        *dtype = DRUMCA_NPY_U8;
+      else if (str_is(v, vlen, "<f4"))
+        *dtype = DRUMCA_NPY_F32;
+      else if (str_is(v, vlen, "<f8"))
+        *dtype = DRUMCA_NPY_F64;
+      else
+        return "unsupported dtype (need |u1, <f4 or <f8)";
+    } else if (str_is(key, klen, "fortran_order")) {
+      int fortran;
+      if (have_order++ || !parse_bool(c, &fortran))
+        return "malformed fortran_order";
+      if (fortran)
+        return "array is in Fortran order, not C order";
+    } else if (str_is(key, klen, "shape")) {
+      if (have_shape++ || !parse_shape(c, shape, ndim))
+        return "malformed shape (a tuple of up to 4 ints)";
+    } else {
+      return "unknown key in header dict";
+    }
+    if (!expect(c, ',')) {
+      if (!expect(c, '}'))
+        return "malformed header dict";
+      break;
+    }
+  }
+  if (!have_descr || !have_order || !have_shape)
+    return "header dict lacks descr, fortran_order or shape";
+  skip_space(c);
+  if (c->p != c->end)
+    return "trailing bytes after header dict";
+  return NULL;
+}
+
+drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
+                                     size_t shape[4], int *ndim,
+                                     size_t *data_offset, drumca_error *err) {
+  if (path == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy: no path given");
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
+                       strerror(errno));
+  drumca_status st = DRUMCA_OK;
+  char *text = NULL;
+  unsigned char prefix[NPY_PREFIX_LEN];
+  if (fread(prefix, 1, sizeof prefix, f) != sizeof prefix) {
+    st = ferror(f) ? drumca_fail(err, DRUMCA_EIO, "cannot read %s: %s", path,
+                                 strerror(errno))
+                   : drumca_fail(err, DRUMCA_EFORMAT,
+                                 "%s: not a .npy file (truncated)", path);
+    goto done;
+  }
+  if (memcmp(prefix, npy_magic, NPY_MAGIC_LEN) != 0) {
+    st = drumca_fail(err, DRUMCA_EFORMAT, "%s: not a .npy file (bad magic)",
+                     path);
+    goto done;
+  }
+  if (prefix[6] != 1 || prefix[7] != 0) {
+    st = drumca_fail(err, DRUMCA_EFORMAT,
+                     "%s: .npy format version %u.%u (only 1.0 is supported)",
+                     path, (unsigned)prefix[6], (unsigned)prefix[7]);
+    goto done;
+  }
+  const size_t hlen = (size_t)prefix[8] | ((size_t)prefix[9] << 8);
+  text = malloc(hlen + 1);
+  if (text == NULL) {
+    st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
+    goto done;
+  }
+  if (fread(text, 1, hlen, f) != hlen) {
+    st = ferror(f) ? drumca_fail(err, DRUMCA_EIO, "cannot read %s: %s", path,
+                                 strerror(errno))
+                   : drumca_fail(err, DRUMCA_EFORMAT,
+                                 "%s: .npy header truncated", path);
+    goto done;
+  }
+  text[hlen] = '\0';
+  if (hlen == 0 || text[hlen - 1] != '\n') {
+    st = drumca_fail(err, DRUMCA_EFORMAT,
+                     "%s: .npy header does not end in a newline", path);
+    goto done;
+  }
+
+  drumca_npy_dtype dt = DRUMCA_NPY_U8;
+  size_t shp[NPY_MAX_DIMS] = {0, 0, 0, 0};
+  int nd = 0;
+  npy_cursor c = {text, text + hlen};
+  const char *why = parse_dict(&c, &dt, shp, &nd);
+  if (why == NULL && nd < 1)
+    why = "0-dimensional arrays are not supported";
+  if (why != NULL) {
+    st = drumca_fail(err, DRUMCA_EFORMAT, "%s: %s", path, why);
+    goto done;
+  }
+
+  int ok;
+  const size_t nbytes = npy_nbytes(dt, shp, nd, &ok);
+  const size_t offset = NPY_PREFIX_LEN + hlen;
+  struct stat sb;
+  if (fstat(fileno(f), &sb) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot stat %s: %s", path,
+                     strerror(errno));
+    goto done;
+  }
+  if (!ok || nbytes > SIZE_MAX - offset) {
+    st = drumca_fail(err, DRUMCA_EFORMAT, "%s: array size overflows", path);
+    goto done;
+  }
+  /* A regular file must hold all the data the header promises. */
+  if (S_ISREG(sb.st_mode) && (sb.st_size < 0 ||
+                              (uintmax_t)sb.st_size < offset + nbytes)) {
+    st = drumca_fail(err, DRUMCA_EFORMAT,
+                     "%s: truncated: %jd bytes, the header needs %zu", path,
+                     (intmax_t)sb.st_size, offset + nbytes);
+    goto done;
+  }
+
+  if (dtype != NULL)
+    *dtype = dt;
+  if (shape != NULL)
+    for (int i = 0; i < NPY_MAX_DIMS; i++)
+      shape[i] = i < nd ? shp[i] : 0;
+  if (ndim != NULL)
+    *ndim = nd;
+  if (data_offset != NULL)
+    *data_offset = offset;
+
+done:
+  free(text);
+  fclose(f);
+  return st;
+}

@@ -1,1 +1,129 @@
-/* placeholder: being written */
+/*
+ * runinfo.c: run.json (see runinfo.h). The parameters object holds every
+ * setting under the name it has on the command line and in INI files, with
+ * the value as used, so a run can be redone from its run.json alone.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "drumca/runinfo.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "drumca/version.h"
+
+void drumca_utc_now(char *buf, size_t size) {
+  const time_t now = time(NULL);
+  struct tm tm;
+  gmtime_r(&now, &tm);
+  strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
+static cJSON *parameters_json(const drumca_config *cfg) {
+  const drumca_params *p = &cfg->model;
+  cJSON *o = cJSON_CreateObject();
+  if (o == NULL)
+    return NULL;
+  char seed[32];
+  snprintf(seed, sizeof seed, "%llu", (unsigned long long)p->seed);
+  cJSON_AddNumberToObject(o, "nx", p->nx);
+  cJSON_AddNumberToObject(o, "ny", p->ny);
+  cJSON_AddNumberToObject(o, "nz", p->nz);
+  cJSON_AddNumberToObject(o, "h0", drumca_params_h0(p));
+  if (p->h0 < 0)
+    cJSON_AddNumberToObject(o, "fill", p->fill);
+  else
+    cJSON_AddNullToObject(o, "fill");
+  cJSON_AddNumberToObject(o, "faa", p->faa);
+  cJSON_AddNumberToObject(o, "fab", p->fab);
+  cJSON_AddNumberToObject(o, "fbb", p->fbb);
+  cJSON_AddNumberToObject(o, "r", (double)p->r);
+  cJSON_AddNumberToObject(o, "lambda", p->lambda);
+  cJSON_AddNumberToObject(o, "steps", (double)cfg->steps);
+  /* A string: JSON numbers are doubles and would round seeds above 2^53. */
+  cJSON_AddStringToObject(o, "seed", seed);
+  cJSON_AddStringToObject(o, "end-wall", drumca_wall_name(p->end_wall));
+  cJSON_AddStringToObject(o, "x-wall", drumca_wall_name(p->x_wall));
+  cJSON_AddStringToObject(o, "floor", drumca_wall_name(p->floor));
+  cJSON_AddStringToObject(o, "slide-unit",
+                          drumca_slide_unit_name(p->slide_unit));
+  cJSON_AddStringToObject(o, "friction-side",
+                          drumca_friction_side_name(p->friction_side));
+  cJSON_AddStringToObject(o, "self-term", p->self_term ? "on" : "off");
+  cJSON_AddNumberToObject(o, "sample-every", (double)cfg->sample_every);
+  cJSON *snaps = cJSON_AddArrayToObject(o, "snapshot-at");
+  for (size_t i = 0; snaps != NULL && i < cfg->n_snapshots; i++)
+    cJSON_AddItemToArray(snaps, cJSON_CreateNumber((double)cfg->snapshot_at[i]));
+  cJSON_AddNumberToObject(o, "average-from",
+                          (double)drumca_config_average_from(cfg));
+  cJSON_AddStringToObject(o, "out", cfg->out_dir);
+  return o;
+}
+
+static drumca_status write_text_atomically(const char *path, const char *text,
+                                           drumca_error *err) {
+  char tmp[DRUMCA_PATH_MAX + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot write '%s': %s", tmp,
+                       strerror(errno));
+  const size_t n = strlen(text);
+  const bool ok = fwrite(text, 1, n, f) == n && fputc('\n', f) != EOF &&
+                  fflush(f) == 0 && fsync(fileno(f)) == 0;
+  const int saved = errno;
+  if (fclose(f) != 0 || !ok) {
+    remove(tmp);
+    return drumca_fail(err, DRUMCA_EIO, "cannot write '%s': %s", tmp,
+                       strerror(ok ? errno : saved));
+  }
+  if (rename(tmp, path) != 0) {
+    const int e = errno;
+    remove(tmp);
+    return drumca_fail(err, DRUMCA_EIO, "cannot rename '%s' to '%s': %s", tmp,
+                       path, strerror(e));
+  }
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
+                                   const drumca_runinfo *info,
+                                   drumca_error *err) {
+  cJSON *root = cJSON_CreateObject();
+  cJSON *params = parameters_json(cfg);
+  if (root == NULL || params == NULL) {
+    cJSON_Delete(root);
+    cJSON_Delete(params);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory building run.json");
+  }
+  cJSON_AddStringToObject(root, "program", "drumca");
+  cJSON_AddStringToObject(root, "version", DRUMCA_VERSION);
+  cJSON_AddStringToObject(root, "engine", "reference");
+  cJSON_AddItemToObject(root, "parameters", params);
+  cJSON_AddStringToObject(root, "status", info->status);
+  if (info->message != NULL)
+    cJSON_AddStringToObject(root, "message", info->message);
+  cJSON_AddStringToObject(root, "start_time", info->start_time);
+  cJSON_AddStringToObject(root, "end_time", info->end_time);
+  cJSON_AddNumberToObject(root, "steps_done", (double)info->steps_done);
+  cJSON_AddNumberToObject(root, "attempts", (double)info->attempts);
+  cJSON_AddNumberToObject(root, "accepted", (double)info->accepted);
+  cJSON_AddNumberToObject(root, "wall_seconds", info->wall_seconds);
+  cJSON_AddNumberToObject(root, "attempts_per_second",
+                          info->wall_seconds > 0
+                              ? (double)info->attempts / info->wall_seconds
+                              : 0.0);
+  cJSON_AddNumberToObject(root, "profile_samples",
+                          (double)info->profile_samples);
+  char *text = cJSON_Print(root);
+  cJSON_Delete(root);
+  if (text == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory printing run.json");
+  const drumca_status st = write_text_atomically(path, text, err);
+  cJSON_free(text);
+  return st;
+}

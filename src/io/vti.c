@@ -1,1 +1,210 @@
-/* placeholder: being written */
+/*
+ * vti.c: VTK XML ImageData snapshots of sigma (see vti.h).
+ *
+ * Invariant: the appended section is exactly what vtkXMLImageDataReader
+ * expects of vtkZLibDataCompressor with UInt64 headers: a header of
+ * (number of blocks, uncompressed block size, uncompressed size of a
+ * partial last block or 0 when the last block is full, compressed size of
+ * each block), all little-endian UInt64, then the zlib streams back to back.
+ * The uncompressed data is sigma in VTK point order (x fastest), reordered
+ * from the lattice's z-fastest layout one block at a time, so a snapshot
+ * never needs a second lattice-sized buffer. The file appears at PATH only
+ * complete: it is built in PATH.tmp, synced and renamed.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "drumca/vti.h"
+
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <zlib.h>
+
+/* VTK's own default block size, so readers see the layout they are tuned
+ * for; the header costs 8 bytes per 32 KiB. */
+enum { VTI_BLOCK = 32768 };
+
+static void put_u64le(unsigned char *p, uint64_t v) {
+  for (int i = 0; i < 8; i++)
+    p[i] = (unsigned char)(v >> (8 * i));
+}
+
+/* ------------------------------------------------- temp file + rename -- */
+/* The same discipline as npy.c; duplicated because the io files share no
+ * private header. */
+
+static drumca_status tmp_open(const char *path, char **tmp_out, FILE **f_out,
+                              drumca_error *err) {
+  const size_t n = strlen(path);
+  char *tmp = malloc(n + 5);
+  if (tmp == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
+  memcpy(tmp, path, n);
+  memcpy(tmp + n, ".tmp", 5);
+  FILE *f = fopen(tmp, "wb");
+  if (f == NULL) {
+    /* Not removed: we did not create whatever is (or is not) there. */
+    drumca_status st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s",
+                                   tmp, strerror(errno));
+    free(tmp);
+    return st;
+  }
+  *tmp_out = tmp;
+  *f_out = f;
+  return DRUMCA_OK;
+}
+
+static drumca_status tmp_commit(FILE *f, char *tmp, const char *path,
+                                drumca_error *err) {
+  drumca_status st = DRUMCA_OK;
+  if (fflush(f) != 0 || fsync(fileno(f)) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+    fclose(f);
+  } else if (fclose(f) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+  } else if (rename(tmp, path) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp, path,
+                     strerror(errno));
+  }
+  if (st != DRUMCA_OK)
+    remove(tmp);
+  free(tmp);
+  return st;
+}
+
+/* ----------------------------------------------------------- writer -- */
+
+/* Fills out with the next n points in VTK order, starting at (*x, *y, *z)
+ * and advancing it. */
+static void gather(const drumca_lattice *lat, unsigned char *out, size_t n,
+                   int *x, int *y, int *z) {
+  const size_t ny = (size_t)lat->ny, nz = (size_t)lat->nz;
+  int cx = *x, cy = *y, cz = *z;
+  for (size_t i = 0; i < n; i++) {
+    out[i] = lat->sigma[((size_t)cx * ny + (size_t)cy) * nz + (size_t)cz];
+    if (++cx == lat->nx) {
+      cx = 0;
+      if (++cy == lat->ny) {
+        cy = 0;
+        cz++;
+      }
+    }
+  }
+  *x = cx;
+  *y = cy;
+  *z = cz;
+}
+
+static int write_xml_head(FILE *f, const drumca_lattice *lat) {
+  const int ex = lat->nx - 1, ey = lat->ny - 1, ez = lat->nz - 1;
+  return fprintf(
+             f,
+             "<?xml version=\"1.0\"?>\n"
+             "<VTKFile type=\"ImageData\" version=\"1.0\" "
+             "byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+             "compressor=\"vtkZLibDataCompressor\">\n"
+             "  <ImageData WholeExtent=\"0 %d 0 %d 0 %d\" Origin=\"0 0 0\" "
+             "Spacing=\"1 1 1\">\n"
+             "    <Piece Extent=\"0 %d 0 %d 0 %d\">\n"
+             "      <PointData Scalars=\"sigma\">\n"
+             "        <DataArray type=\"UInt8\" Name=\"sigma\" "
+             "format=\"appended\" offset=\"0\"/>\n"
+             "      </PointData>\n"
+             "      <CellData>\n"
+             "      </CellData>\n"
+             "    </Piece>\n"
+             "  </ImageData>\n"
+             "  <AppendedData encoding=\"raw\">\n"
+             "   _",
+             ex, ey, ez, ex, ey, ez) >= 0;
+}
+
+drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
+                               drumca_error *err) {
+  if (path == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "vti: no path given");
+  if (lat == NULL || lat->sigma == NULL || lat->nx <= 0 || lat->ny <= 0 ||
+      lat->nz <= 0)
+    return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write",
+                       path);
+
+  /* The lattice was allocated, so its cell count fits size_t. */
+  const size_t total = (size_t)lat->nx * (size_t)lat->ny * (size_t)lat->nz;
+  const size_t nblocks = total / VTI_BLOCK + (total % VTI_BLOCK != 0);
+  const size_t last = total % VTI_BLOCK;
+  const uLong bound = compressBound(VTI_BLOCK);
+  const size_t head_bytes = (3 + nblocks) * 8;
+
+  unsigned char *head = malloc(head_bytes);
+  unsigned char *raw = malloc(VTI_BLOCK);
+  unsigned char *packed = malloc((size_t)bound);
+  if (head == NULL || raw == NULL || packed == NULL) {
+    free(head);
+    free(raw);
+    free(packed);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
+  }
+  put_u64le(head, (uint64_t)nblocks);
+  put_u64le(head + 8, (uint64_t)VTI_BLOCK);
+  put_u64le(head + 16, (uint64_t)last);
+
+  char *tmp = NULL;
+  FILE *f = NULL;
+  drumca_status st = tmp_open(path, &tmp, &f, err);
+  if (st != DRUMCA_OK)
+    goto out;
+
+  long head_pos = -1;
+  if (!write_xml_head(f, lat) || (head_pos = ftell(f)) < 0 ||
+      fwrite(head, 1, head_bytes, f) != head_bytes) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+    goto fail;
+  }
+
+  /* The compressed sizes are known only after compressing, so the block
+   * header written above is a placeholder, rewritten once all are known. */
+  int x = 0, y = 0, z = 0;
+  for (size_t b = 0; b < nblocks; b++) {
+    const size_t n = (b + 1 < nblocks || last == 0) ? VTI_BLOCK : last;
+    gather(lat, raw, n, &x, &y, &z);
+    uLongf clen = bound;
+    const int zr = compress2(packed, &clen, raw, (uLong)n,
+                             Z_DEFAULT_COMPRESSION);
+    if (zr != Z_OK) {
+      st = drumca_fail(err, zr == Z_MEM_ERROR ? DRUMCA_ENOMEM : DRUMCA_EIO,
+                       "vti %s: zlib compress2 failed (%d)", path, zr);
+      goto fail;
+    }
+    put_u64le(head + 24 + 8 * b, (uint64_t)clen);
+    if (fwrite(packed, 1, (size_t)clen, f) != (size_t)clen) {
+      st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                       strerror(errno));
+      goto fail;
+    }
+  }
+  if (fputs("\n  </AppendedData>\n</VTKFile>\n", f) < 0 ||
+      fseek(f, head_pos, SEEK_SET) != 0 ||
+      fwrite(head, 1, head_bytes, f) != head_bytes) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+    goto fail;
+  }
+  st = tmp_commit(f, tmp, path, err);
+  goto out;
+
+fail:
+  fclose(f);
+  remove(tmp);
+  free(tmp);
+out:
+  free(head);
+  free(raw);
+  free(packed);
+  return st;
+}

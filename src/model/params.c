@@ -113,11 +113,22 @@ const char *drumca_friction_side_name(drumca_friction_side s) {
   return (unsigned)s < 2 ? friction_side_names[s] : "?";
 }
 
+/* Wall names are matched without regard to case: "b" and "B" are one. */
+static bool same_name_ignoring_case(const char *a, const char *b) {
+  for (; *a && *b; a++, b++) {
+    const char ca = (*a >= 'A' && *a <= 'Z') ? (char)(*a - 'A' + 'a') : *a;
+    const char cb = (*b >= 'A' && *b <= 'Z') ? (char)(*b - 'A' + 'a') : *b;
+    if (ca != cb)
+      return false;
+  }
+  return *a == *b;
+}
+
 drumca_status drumca_wall_parse(const char *name, bool allow_periodic,
                                 drumca_wall *out, drumca_error *err) {
   const unsigned n = allow_periodic ? 4u : 3u;
   for (unsigned i = 0; i < n; i++) {
-    if (strcmp(name, wall_names[i]) == 0) {
+    if (same_name_ignoring_case(name, wall_names[i])) {
       *out = (drumca_wall)i;
       return DRUMCA_OK;
     }

@@ -1,1 +1,369 @@
-/* placeholder: being written */
+/*
+ * observe.c: the observables of observe.h, read off a lattice at the end of
+ * a step; docs/observables.md defines each one.
+ *
+ * Invariant: nothing here writes to a lattice, and nothing allocates after
+ * drumca_spectrum_alloc / drumca_observer_alloc: the FFTW plan and every
+ * buffer are made once, so sampling inside the run loop cannot fail, and the
+ * same lattice always gives the same bytes (an FFTW_ESTIMATE plan does not
+ * depend on timing, as an FFTW_MEASURE plan would).
+ *
+ * Every count relies on the lattice invariant (lattice.h): a column holds
+ * exactly h particles, in cells z < h, so only those cells are read.
+ */
+#include "drumca/observe.h"
+
+#include <fftw3.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdlib.h>
+
+struct drumca_spectrum {
+  int ny;
+  double *in;        /* ny: rho - mean, the plan's input */
+  fftw_complex *out; /* ny/2 + 1 */
+  double *power;     /* ny/2 + 1 */
+  fftw_plan plan;    /* NULL only while alloc is unwinding */
+};
+
+struct drumca_observer {
+  int nx, ny;
+  double *rho;  /* ny */
+  float *rho_f; /* ny, what snapshots store */
+  drumca_spectrum *spec;
+  double *h_sum;  /* nx: sum over samples of the mean of h over y */
+  double *h_mean; /* nx: h_sum / n_profile, kept current so the const
+                     accessor need not compute; NaN while n_profile == 0 */
+  long n_profile;
+};
+
+static int32_t column_b(const drumca_lattice *lat, size_t col) {
+  const uint8_t *c = lat->sigma + col * (size_t)lat->nz;
+  const int32_t hc = lat->h[col];
+  int32_t nb = 0;
+  for (int32_t z = 0; z < hc; z++)
+    nb += c[z] == DRUMCA_B;
+  return nb;
+}
+
+/* |x + 1/2 - nx/2| < nx/4, scaled by 4 so that it is decided in integers and
+ * the boundary columns (x = 2 and 7 for nx = 10, which sit exactly at the
+ * limit) are outer without depending on rounding. 64 bits because an axis
+ * may be 2^30 long. */
+static bool is_middle(int x, int nx) {
+  int64_t d = 4 * (int64_t)x + 2 - 2 * (int64_t)nx;
+  if (d < 0)
+    d = -d;
+  return d < (int64_t)nx;
+}
+
+/* ------------------------------------------------------- pure observables */
+
+double drumca_b_fraction(const drumca_lattice *lat) {
+  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
+  uint64_t nb = 0, n = 0;
+  for (size_t c = 0; c < cols; c++) {
+    nb += (uint64_t)column_b(lat, c);
+    n += (uint64_t)lat->h[c];
+  }
+  return n > 0 ? (double)nb / (double)n : 0.0;
+}
+
+void drumca_rho_y(const drumca_lattice *lat, double *rho) {
+  for (int y = 0; y < lat->ny; y++) {
+    uint64_t nb = 0, n = 0;
+    for (int x = 0; x < lat->nx; x++) {
+      const size_t c = drumca_col(lat, x, y);
+      nb += (uint64_t)column_b(lat, c);
+      n += (uint64_t)lat->h[c];
+    }
+    rho[y] = n > 0 ? (double)nb / (double)n : 0.0;
+  }
+}
+
+void drumca_rho_xy(const drumca_lattice *lat, double *rho) {
+  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
+  for (size_t c = 0; c < cols; c++) {
+    const int32_t hc = lat->h[c];
+    rho[c] = hc > 0 ? (double)column_b(lat, c) / (double)hc : 0.0;
+  }
+}
+
+double drumca_surface_b_fraction(const drumca_lattice *lat) {
+  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
+  const size_t nz = (size_t)lat->nz;
+  uint64_t top_b = 0, full = 0;
+  for (size_t c = 0; c < cols; c++) {
+    const int32_t hc = lat->h[c];
+    if (hc <= 0)
+      continue;
+    full++;
+    top_b += lat->sigma[c * nz + (size_t)(hc - 1)] == DRUMCA_B;
+  }
+  return full > 0 ? (double)top_b / (double)full : 0.0;
+}
+
+/* The fractions are pooled (B over particles of the whole set), not a mean
+ * of per-column fractions, so that a nearly empty column weighs as little as
+ * the particles it holds. */
+double drumca_radial_index(const drumca_lattice *lat) {
+  uint64_t nb[2] = {0, 0}, n[2] = {0, 0}; /* [0] outer, [1] middle */
+  for (int x = 0; x < lat->nx; x++) {
+    const int side = is_middle(x, lat->nx);
+    for (int y = 0; y < lat->ny; y++) {
+      const size_t c = drumca_col(lat, x, y);
+      nb[side] += (uint64_t)column_b(lat, c);
+      n[side] += (uint64_t)lat->h[c];
+    }
+  }
+  if (n[0] == 0 || n[1] == 0)
+    return 0.0;
+  return (double)nb[1] / (double)n[1] - (double)nb[0] / (double)n[0];
+}
+
+double drumca_axial_index(const double *rho, int ny, double phi) {
+  /* Written so that a NaN phi also lands here. */
+  if (ny < 1 || !(phi > 0.0 && phi < 1.0))
+    return 0.0;
+  double mean = 0.0;
+  for (int y = 0; y < ny; y++)
+    mean += rho[y];
+  mean /= (double)ny;
+  double var = 0.0;
+  for (int y = 0; y < ny; y++) {
+    const double d = rho[y] - mean;
+    var += d * d;
+  }
+  var /= (double)ny;
+  return var / (phi * (1.0 - phi));
+}
+
+int drumca_count_bands(const double *rho, int ny, double phi, double delta) {
+  int bands = 0;
+  int kind = 0; /* 0 before the first crossing, +1 in a B band, -1 in A */
+  for (int y = 0; y < ny; y++) {
+    int k = kind;
+    if (rho[y] > phi + delta)
+      k = +1;
+    else if (rho[y] < phi - delta)
+      k = -1;
+    if (k != kind) {
+      bands++;
+      kind = k;
+    }
+  }
+  return bands;
+}
+
+void drumca_mean_heights(const drumca_lattice *lat, double *high,
+                         double *low) {
+  const int half = lat->nx / 2;
+  int64_t sum[2] = {0, 0}; /* [0] high side x < nx/2, [1] low side */
+  for (int x = 0; x < lat->nx; x++) {
+    const int side = x >= half;
+    for (int y = 0; y < lat->ny; y++)
+      sum[side] += lat->h[drumca_col(lat, x, y)];
+  }
+  const double cols_high = (double)half * (double)lat->ny;
+  const double cols_low = (double)(lat->nx - half) * (double)lat->ny;
+  *high = cols_high > 0 ? (double)sum[0] / cols_high : 0.0;
+  *low = cols_low > 0 ? (double)sum[1] / cols_low : 0.0;
+}
+
+/* ------------------------------------------------------------- spectrum -- */
+
+void drumca_spectrum_free(drumca_spectrum *spec) {
+  if (spec == NULL)
+    return;
+  if (spec->plan != NULL)
+    fftw_destroy_plan(spec->plan);
+  if (spec->in != NULL)
+    fftw_free(spec->in);
+  if (spec->out != NULL)
+    fftw_free(spec->out);
+  free(spec->power);
+  free(spec);
+}
+
+/* FFTW's planner is not thread-safe: two threads must not call this (or any
+ * other FFTW planning) at once. Executing distinct plans concurrently is. */
+drumca_spectrum *drumca_spectrum_alloc(int ny, drumca_error *err) {
+  if (ny < 1) {
+    drumca_fail(err, DRUMCA_EINVAL, "a spectrum needs ny >= 1, not %d", ny);
+    return NULL;
+  }
+  drumca_spectrum *spec = calloc(1, sizeof *spec);
+  if (spec == NULL) {
+    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a spectrum");
+    return NULL;
+  }
+  spec->ny = ny;
+  const size_t nm = (size_t)ny / 2 + 1;
+  spec->in = fftw_malloc(sizeof(double) * (size_t)ny);
+  spec->out = fftw_malloc(sizeof(fftw_complex) * nm);
+  /* calloc so that the power reads as zeros before the first compute. */
+  spec->power = calloc(nm, sizeof *spec->power);
+  if (spec->in == NULL || spec->out == NULL || spec->power == NULL) {
+    drumca_spectrum_free(spec);
+    drumca_fail(err, DRUMCA_ENOMEM,
+                "out of memory allocating a spectrum of length %d", ny);
+    return NULL;
+  }
+  /* FFTW_ESTIMATE leaves in and out untouched while planning. */
+  spec->plan = fftw_plan_dft_r2c_1d(ny, spec->in, spec->out, FFTW_ESTIMATE);
+  if (spec->plan == NULL) {
+    drumca_spectrum_free(spec);
+    drumca_fail(err, DRUMCA_ENOMEM, "FFTW could not plan a length-%d r2c "
+                "transform", ny);
+    return NULL;
+  }
+  return spec;
+}
+
+double drumca_spectrum_compute(drumca_spectrum *spec, const double *rho) {
+  const int ny = spec->ny;
+  const size_t nm = (size_t)ny / 2 + 1;
+  /* A constant rho has no spectrum, but its mean can be off by an ulp, and
+   * the transform of that residue would pick an m* out of rounding noise.
+   * Testing for it exactly keeps k* = 0 there (and covers ny = 1). */
+  bool constant = true;
+  for (int y = 1; y < ny && constant; y++)
+    constant = rho[y] == rho[0];
+  if (constant) {
+    for (size_t m = 0; m < nm; m++)
+      spec->power[m] = 0.0;
+    return 0.0;
+  }
+  double mean = 0.0;
+  for (int y = 0; y < ny; y++)
+    mean += rho[y];
+  mean /= (double)ny;
+  for (int y = 0; y < ny; y++)
+    spec->in[y] = rho[y] - mean;
+  fftw_execute(spec->plan);
+  size_t best = 0;
+  double best_power = 0.0;
+  for (size_t m = 0; m < nm; m++) {
+    const double re = spec->out[m][0], im = spec->out[m][1];
+    const double p = (re * re + im * im) / (double)ny;
+    spec->power[m] = p;
+    /* Strictly greater, so ties go to the smallest m. */
+    if (m >= 1 && p > best_power) {
+      best = m;
+      best_power = p;
+    }
+  }
+  if (best == 0)
+    return 0.0;
+  const double two_pi = 6.28318530717958647692528676655900577;
+  return two_pi * (double)best / (double)ny;
+}
+
+const double *drumca_spectrum_power(const drumca_spectrum *spec, size_t *n) {
+  if (n != NULL)
+    *n = (size_t)spec->ny / 2 + 1;
+  return spec->power;
+}
+
+/* --------------------------------------------------------------- sample -- */
+
+void drumca_observer_free(drumca_observer *obs) {
+  if (obs == NULL)
+    return;
+  drumca_spectrum_free(obs->spec);
+  free(obs->rho);
+  free(obs->rho_f);
+  free(obs->h_sum);
+  free(obs->h_mean);
+  free(obs);
+}
+
+drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err) {
+  if (nx < 1 || ny < 1) {
+    drumca_fail(err, DRUMCA_EINVAL,
+                "an observer needs nx, ny >= 1, not %d x %d", nx, ny);
+    return NULL;
+  }
+  drumca_observer *obs = calloc(1, sizeof *obs);
+  if (obs == NULL) {
+    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating an observer");
+    return NULL;
+  }
+  obs->nx = nx;
+  obs->ny = ny;
+  obs->rho = calloc((size_t)ny, sizeof *obs->rho);
+  obs->rho_f = calloc((size_t)ny, sizeof *obs->rho_f);
+  obs->h_sum = calloc((size_t)nx, sizeof *obs->h_sum);
+  obs->h_mean = calloc((size_t)nx, sizeof *obs->h_mean);
+  if (obs->rho == NULL || obs->rho_f == NULL || obs->h_sum == NULL ||
+      obs->h_mean == NULL) {
+    drumca_observer_free(obs);
+    drumca_fail(err, DRUMCA_ENOMEM,
+                "out of memory allocating an observer for %d x %d columns", nx,
+                ny);
+    return NULL;
+  }
+  obs->spec = drumca_spectrum_alloc(ny, err);
+  if (obs->spec == NULL) {
+    drumca_observer_free(obs);
+    return NULL;
+  }
+  for (int x = 0; x < nx; x++)
+    obs->h_mean[x] = NAN;
+  return obs;
+}
+
+/* A lattice of another shape than the observer's would overrun its buffers;
+ * the API has no error path here, so the result is poisoned with NaN (and
+ * n_bands = -1) where a caller will see it, instead. */
+void drumca_observe(drumca_observer *obs, const drumca_lattice *lat,
+                    drumca_sample *out) {
+  if (lat->nx != obs->nx || lat->ny != obs->ny) {
+    out->surface_b_fraction = out->radial_index = out->axial_index = NAN;
+    out->k_star = out->mean_h_high = out->mean_h_low = NAN;
+    out->n_bands = -1;
+    return;
+  }
+  const int ny = obs->ny;
+  drumca_rho_y(lat, obs->rho);
+  for (int y = 0; y < ny; y++)
+    obs->rho_f[y] = (float)obs->rho[y];
+  const double phi = drumca_b_fraction(lat);
+  out->surface_b_fraction = drumca_surface_b_fraction(lat);
+  out->radial_index = drumca_radial_index(lat);
+  out->axial_index = drumca_axial_index(obs->rho, ny, phi);
+  out->k_star = drumca_spectrum_compute(obs->spec, obs->rho);
+  out->n_bands = drumca_count_bands(obs->rho, ny, phi, DRUMCA_BAND_DELTA);
+  drumca_mean_heights(lat, &out->mean_h_high, &out->mean_h_low);
+}
+
+const float *drumca_observer_rho_y(const drumca_observer *obs) {
+  return obs->rho_f;
+}
+
+/* A mismatched lattice still counts as a sample but turns the profile NaN
+ * for good, for the reason given at drumca_observe. */
+void drumca_observer_add_profile(drumca_observer *obs,
+                                 const drumca_lattice *lat) {
+  const bool fits = lat->nx == obs->nx && lat->ny == obs->ny;
+  obs->n_profile++;
+  const double n = (double)obs->n_profile;
+  for (int x = 0; x < obs->nx; x++) {
+    if (fits) {
+      int64_t sum = 0;
+      for (int y = 0; y < obs->ny; y++)
+        sum += lat->h[drumca_col(lat, x, y)];
+      obs->h_sum[x] += (double)sum / (double)obs->ny;
+    } else {
+      obs->h_sum[x] = NAN;
+    }
+    obs->h_mean[x] = obs->h_sum[x] / n;
+  }
+}
+
+const double *drumca_observer_profile(const drumca_observer *obs,
+                                      long *n_samples) {
+  if (n_samples != NULL)
+    *n_samples = obs->n_profile;
+  return obs->h_mean;
+}

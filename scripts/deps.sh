@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# deps.sh [build|test]: makes sure the Debian packages drumca needs are
+# installed, installing the missing ones with apt-get (as root, or through
+# sudo). Nothing is fetched from anywhere but Debian's archive.
+set -euo pipefail
+build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
+  libfftw3-dev zlib1g-dev)
+test_pkgs=(python3-numpy python3-vtk9)
+want=("${build_pkgs[@]}")
+[ "${1:-build}" = test ] && want+=("${test_pkgs[@]}")
+
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' ||
+    missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "drumca: installing Debian packages: ${missing[*]}" >&2
+if [ "$(id -u)" -eq 0 ]; then
+  SUDO=()
+elif command -v sudo >/dev/null 2>&1; then
+  SUDO=(sudo)
+else
+  echo "drumca: error: missing packages ${missing[*]}; run as root:" \
+    "apt-get install ${missing[*]}" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${SUDO[@]}" apt-get update -qq
+"${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

@@ -1,0 +1,144 @@
+#!/usr/bin/env bash
+# cli_test.sh BIN WORKDIR: the drumca program as a user meets it: help and
+# version, every kind of bad input (exit 2, one "drumca: error:" line),
+# --out refusal, overflow (exit 3, outputs kept), config files with flags
+# overriding them, progress output, and byte-for-byte determinism.
+set -u
+BIN=$1
+WORK=$2
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK" || exit 1
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok: $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
+
+# expect_usage_error NAME NEEDLE ARGS...: exit 2, exactly one stderr line,
+# starting "drumca: error:" and containing NEEDLE; nothing on stdout.
+expect_usage_error() {
+  local name=$1 needle=$2
+  shift 2
+  "$BIN" "$@" >out.txt 2>err.txt
+  local rc=$? lines
+  lines=$(wc -l <err.txt)
+  if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && grep -q '^drumca: error:' err.txt &&
+    grep -qF -- "$needle" err.txt && [ ! -s out.txt ]; then
+    ok "$name"
+  else
+    bad "$name (rc=$rc, stderr: $(head -c 300 err.txt))"
+  fi
+}
+
+small=(--nx 6 --ny 12 --nz 16 --h0 5 --r 2 --steps 20 --sample-every 5)
+
+# --------------------------------------------------------------- basics --
+"$BIN" --version >out.txt 2>&1 && grep -qE '^drumca [0-9]+\.[0-9]+\.[0-9]+$' out.txt &&
+  ok "--version" || bad "--version"
+"$BIN" --help >out.txt 2>&1 && grep -q 'run' out.txt && ok "--help" || bad "--help"
+"$BIN" run --help >out.txt 2>&1
+rc=$?
+missing=""
+for f in nx ny nz h0 fill faa fab fbb r lambda steps seed end-wall x-wall floor \
+  slide-unit friction-side self-term sample-every snapshot-at out config; do
+  grep -q -- "--$f" out.txt || missing="$missing $f"
+done
+[ $rc -eq 0 ] && [ -z "$missing" ] && ok "run --help lists every flag" ||
+  bad "run --help (rc=$rc, missing:$missing)"
+
+# ------------------------------------------------------------ bad input --
+expect_usage_error "negative size" "nx" run --nx -4
+expect_usage_error "odd nx" "odd" run --nx 9
+expect_usage_error "zero ny" "ny" run --ny 0
+expect_usage_error "lambda above 1" "lambda" run --lambda 1.5
+expect_usage_error "lambda below 0" "lambda" run --lambda -0.1
+expect_usage_error "negative friction" "faa" run --faa -1
+expect_usage_error "not a number" "fbb" run --fbb abc
+expect_usage_error "unknown option" "--colour" run --colour red
+expect_usage_error "missing value" "--nx" run --nx
+expect_usage_error "positional argument" "stray" run stray
+expect_usage_error "unknown command" "walk" walk
+expect_usage_error "h0 and fill" "not both" run --h0 5 --fill 0.3
+expect_usage_error "h0 above nz" "h0" run --nz 10 --h0 11
+expect_usage_error "negative steps" "steps" run --steps -1
+expect_usage_error "bad wall" "end-wall" run --end-wall wood
+expect_usage_error "bad switch value" "self-term" run --self-term maybe
+expect_usage_error "snapshot after end" "snapshot-at" run --steps 10 --snapshot-at 20
+expect_usage_error "unreadable config" "nope.ini" run --config nope.ini
+printf 'nx = 10\nthis line is wrong\n' >broken.ini
+expect_usage_error "corrupt config" "broken.ini:2" run --config broken.ini
+printf 'nx = 11\n' >odd.ini
+expect_usage_error "bad value in config" "odd" run --config odd.ini
+printf '\x00\xff\xfe garbage\n' >binary.ini
+expect_usage_error "binary config" "binary.ini" run --config binary.ini
+[ ! -e drumca-out ] && ok "no output written on bad input" ||
+  bad "bad input wrote drumca-out"
+
+# ----------------------------------------------------------- a real run --
+"$BIN" run "${small[@]}" --seed 5 --snapshot-at 0,20 --out r1 >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && [ ! -s err.txt ] && grep -q 'output in r1/' out.txt &&
+  ok "small run, quiet stderr when not a terminal" ||
+  bad "small run (rc=$rc): $(cat err.txt)"
+for f in run.json timeseries.csv rho_y.npy profile_h.csv sigma_0.npy \
+  sigma_0.vti sigma_20.npy sigma_20.vti; do
+  [ -s "r1/$f" ] || bad "missing r1/$f"
+done
+rows=$(($(wc -l <r1/timeseries.csv) - 1))
+[ "$rows" -eq 5 ] && ok "samples at t = 0, 5, 10, 15, 20" || bad "rows = $rows"
+
+# ------------------------------------------------------- determinism ----
+"$BIN" run "${small[@]}" --seed 5 --snapshot-at 0,20 --out r2 >/dev/null 2>&1
+same=1
+for f in timeseries.csv rho_y.npy profile_h.csv sigma_0.npy sigma_0.vti \
+  sigma_20.npy sigma_20.vti; do
+  cmp -s "r1/$f" "r2/$f" || same=0
+done
+strip_times() { grep -vE '"(start_time|end_time|wall_seconds|attempts_per_second|out)"' "$1"; }
+[ "$(strip_times r1/run.json)" = "$(strip_times r2/run.json)" ] || same=0
+[ $same -eq 1 ] && ok "same seed, same bytes" || bad "same seed gave different outputs"
+"$BIN" run "${small[@]}" --seed 6 --snapshot-at 20 --out r3 >/dev/null 2>&1
+cmp -s r1/sigma_20.npy r3/sigma_20.npy && bad "different seed, same state" ||
+  ok "different seed, different trajectory"
+
+# ------------------------------------------------------- --out refusal --
+sum_before=$(cat r1/* | md5sum)
+expect_usage_error "non-empty --out refused" "--force" run "${small[@]}" --out r1
+[ "$(cat r1/* | md5sum)" = "$sum_before" ] && ok "refused run left r1 intact" ||
+  bad "refused run changed r1"
+"$BIN" run "${small[@]}" --seed 5 --snapshot-at 0,20 --out r1 --force >/dev/null 2>&1 &&
+  [ "$(cat r1/* | md5sum)" != "" ] && cmp -s r1/timeseries.csv r2/timeseries.csv &&
+  ok "--force rewrites" || bad "--force"
+touch afile
+expect_usage_error "--out is a file" "not a directory" run "${small[@]}" --out afile
+
+# ------------------------------------------------------- config files ---
+printf '[run]\nny = 16\nsteps = 4\nfbb = 0.7\n' >c.ini
+"$BIN" run --config c.ini --ny 24 --nx 6 --nz 16 --h0 4 --r 1 --out rc >/dev/null 2>&1
+grep -q '"ny":[[:space:]]*24' rc/run.json && grep -q '"fbb":[[:space:]]*0.7' rc/run.json &&
+  grep -q '"steps":[[:space:]]*4' rc/run.json && ok "flag overrides config" ||
+  bad "config + flags: $(grep -E '"(ny|fbb|steps)"' rc/run.json | tr -d '\n')"
+"$BIN" run --ny 24 --config c.ini --nx 6 --nz 16 --h0 4 --r 1 --out rc2 >/dev/null 2>&1
+grep -q '"ny":[[:space:]]*24' rc2/run.json && ok "flag overrides config in any order" ||
+  bad "flag before --config lost"
+
+# ----------------------------------------------------------- overflow ---
+"$BIN" run --nx 6 --ny 4 --nz 10 --h0 10 --steps 5 --out ro >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 3 ] && [ "$(wc -l <err.txt)" -eq 1 ] && grep -q overflow err.txt &&
+  grep -q '"status":[[:space:]]*"overflow"' ro/run.json &&
+  [ "$(wc -l <ro/timeseries.csv)" -eq 2 ] && ok "overflow: exit 3, outputs kept" ||
+  bad "overflow (rc=$rc): $(cat err.txt)"
+
+# ----------------------------------------------------------- progress ---
+"$BIN" run "${small[@]}" --out rp --progress >/dev/null 2>err.txt
+grep -q 'steps/s' err.txt && grep -q 'ETA' err.txt && ok "--progress" ||
+  bad "--progress printed: $(cat err.txt)"
+
+# --------------------------------------------------- the default demo ---
+"$BIN" run --steps 3 >out.txt 2>err.txt && grep -q 'output in drumca-out/' out.txt &&
+  grep -q '"ny":[[:space:]]*200' drumca-out/run.json && ok "defaults: paper's drum into drumca-out" ||
+  bad "default run: $(cat err.txt)"
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
