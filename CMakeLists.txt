@@ -43,6 +43,7 @@ add_library(drumca STATIC
   src/engine/rng.c
   src/engine/sim.c
   src/observe/observe.c
+  src/io/atomic_file.c
   src/io/npy.c
   src/io/vti.c
   src/io/config.c

@@ -98,6 +98,7 @@ for t in [0, 20, STEPS]:
     check(abs(h[: NX // 2].mean() - ts["mean_h_high"][row]) < 1e-12 and
           abs(h[NX // 2:].mean() - ts["mean_h_low"][row]) < 1e-12,
           f"mean heights at t = {t}")
+    check(h.max() == ts["h_max"][row], f"h_max at t = {t}")
 
     reader = vtkXMLImageDataReader()
     reader.SetFileName(os.path.join(out, f"sigma_{t}.vti"))

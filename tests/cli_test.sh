@@ -135,6 +135,16 @@ rc=$?
 grep -q 'steps/s' err.txt && grep -q 'ETA' err.txt && ok "--progress" ||
   bad "--progress printed: $(cat err.txt)"
 
+# On a terminal the progress line appears without --progress (script(1)
+# gives the program a pseudo-terminal).
+if command -v script >/dev/null 2>&1; then
+  script -qec "$BIN run ${small[*]} --out rt" /dev/null >tty.txt 2>&1
+  grep -q 'steps/s' tty.txt && ok "progress line on a terminal" ||
+    bad "no progress line on a terminal: $(head -c 200 tty.txt)"
+else
+  echo "skip: script(1) not installed, terminal progress not tested"
+fi
+
 # --------------------------------------------------- the default demo ---
 "$BIN" run --steps 3 >out.txt 2>err.txt && grep -q 'output in drumca-out/' out.txt &&
   grep -q '"ny":[[:space:]]*200' drumca-out/run.json && ok "defaults: paper's drum into drumca-out" ||

@@ -298,6 +298,8 @@ static void test_mean_heights(void **state) {
   drumca_mean_heights(lat, &high, &low);
   assert_near(high, 2.0, EPS);
   assert_near(low, 0.5, EPS);
+  /* The tallest of heights 3, 1, 0, 1. */
+  assert_int_equal(drumca_max_height(lat), 3);
   drumca_lattice_free(lat);
 }
 
@@ -470,6 +472,7 @@ static drumca_sample observe_consistently(const drumca_lattice *lat) {
                    drumca_count_bands(rho, lat->ny, phi, DRUMCA_BAND_DELTA));
   assert_near(s.mean_h_high, high, 0.0);
   assert_near(s.mean_h_low, low, 0.0);
+  assert_int_equal(s.h_max, drumca_max_height(lat));
   const float *rf = drumca_observer_rho_y(obs);
   for (int y = 0; y < lat->ny; y++)
     assert_true(rf[y] == (float)rho[y]);
@@ -500,6 +503,7 @@ static void test_observe_banded(void **state) {
   assert_near(s.k_star, TWO_PI * 2.0 / 16.0, EPS);
   assert_near(s.mean_h_high, 3.0, EPS);
   assert_near(s.mean_h_low, 3.0, EPS);
+  assert_int_equal(s.h_max, 3);
   drumca_lattice_free(lat);
 }
 
@@ -539,6 +543,7 @@ static void test_observe_empty(void **state) {
   assert_int_equal(s.n_bands, 0);
   assert_near(s.mean_h_high, 0.0, 0.0);
   assert_near(s.mean_h_low, 0.0, 0.0);
+  assert_int_equal(s.h_max, 0);
   drumca_lattice_free(lat);
 }
 

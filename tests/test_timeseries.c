@@ -68,7 +68,7 @@ static void test_header_constant(void **state) {
   (void)state;
   assert_string_equal(drumca_timeseries_header,
                       "t,accepted,surface_b_fraction,radial_index,axial_index,"
-                      "k_star,n_bands,mean_h_high,mean_h_low");
+                      "k_star,n_bands,mean_h_high,mean_h_low,h_max");
 }
 
 static void test_rows_exact_bytes(void **state) {
@@ -83,7 +83,7 @@ static void test_rows_exact_bytes(void **state) {
   char *text = slurp(path);
   assert_string_equal(text, "t,accepted,surface_b_fraction,radial_index,"
                             "axial_index,k_star,n_bands,mean_h_high,"
-                            "mean_h_low\n");
+                            "mean_h_low,h_max\n");
   free(text);
 
   const drumca_sample a = {.t = 1000,
@@ -94,7 +94,8 @@ static void test_rows_exact_bytes(void **state) {
                            .k_star = 0.0,
                            .n_bands = 7,
                            .mean_h_high = 12.5,
-                           .mean_h_low = 1e-300};
+                           .mean_h_low = 1e-300,
+                           .h_max = 38};
   assert_int_equal(drumca_timeseries_append(&ts, &a, &err), DRUMCA_OK);
   /* Flushed per row: readable before close. */
   text = slurp(path);
@@ -109,7 +110,8 @@ static void test_rows_exact_bytes(void **state) {
                            .k_star = 2.0943951023931953,
                            .n_bands = 0,
                            .mean_h_high = -0.0,
-                           .mean_h_low = 123456789012345680.0};
+                           .mean_h_low = 123456789012345680.0,
+                           .h_max = 0};
   assert_int_equal(drumca_timeseries_append(&ts, &b, &err), DRUMCA_OK);
   assert_int_equal(drumca_timeseries_close(&ts, &err), DRUMCA_OK);
   assert_null(ts.f);
@@ -119,10 +121,10 @@ static void test_rows_exact_bytes(void **state) {
   assert_string_equal(
       text,
       "t,accepted,surface_b_fraction,radial_index,axial_index,k_star,n_bands,"
-      "mean_h_high,mean_h_low\n"
+      "mean_h_high,mean_h_low,h_max\n"
       "1000,18446744073709551615,0.10000000000000001,-0.25,"
-      "0.33333333333333331,0,7,12.5,1e-300\n"
-      "-3,0,nan,nan,inf,2.0943951023931953,0,-0,1.2345678901234568e+17\n");
+      "0.33333333333333331,0,7,12.5,1e-300,38\n"
+      "-3,0,nan,nan,inf,2.0943951023931953,0,-0,1.2345678901234568e+17,0\n");
   free(text);
 }
 

@@ -55,6 +55,9 @@ int drumca_count_bands(const double *rho, int ny, double phi, double delta);
 /* Mean column height over the high side (x < nx/2) and the low side. */
 void drumca_mean_heights(const drumca_lattice *lat, double *high, double *low);
 
+/* The tallest column's height: how close the run is to overflowing nz. */
+int drumca_max_height(const drumca_lattice *lat);
+
 /* ------------------------------------------------------------- spectrum -- */
 
 typedef struct drumca_spectrum drumca_spectrum;
@@ -86,6 +89,7 @@ typedef struct drumca_sample {
   double k_star;
   int n_bands;
   double mean_h_high, mean_h_low;
+  int h_max;
 } drumca_sample;
 
 typedef struct drumca_observer drumca_observer;

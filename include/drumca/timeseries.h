@@ -13,7 +13,9 @@
 #include "drumca/observe.h"
 #include "drumca/status.h"
 
-/* The header line of timeseries.csv (without newline). */
+/* The header line of timeseries.csv (without newline): t, accepted,
+ * surface_b_fraction, radial_index, axial_index, k_star, n_bands,
+ * mean_h_high, mean_h_low, h_max. */
 extern const char drumca_timeseries_header[];
 
 typedef struct drumca_timeseries {

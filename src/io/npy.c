@@ -8,7 +8,7 @@
  * the header's length does not depend on the row count, which is what lets
  * the stream writer rewrite its header in place on close. A whole-array
  * file at PATH only ever appears complete: it is built in PATH.tmp, synced
- * and renamed over PATH.
+ * and renamed over PATH (atomic_file.h).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -21,6 +21,8 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include "atomic_file.h"
 
 /* The raw data is written as it lies in memory and labelled little-endian. */
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
@@ -126,61 +128,6 @@ static size_t npy_format_header(char *buf, size_t cap, drumca_npy_dtype dtype,
   return total;
 }
 
-/* ------------------------------------------------- temp file + rename -- */
-
-/* Opens PATH.tmp for writing; *tmp_out is malloc'd and owned by the caller
- * on success. */
-static drumca_status tmp_open(const char *path, char **tmp_out, FILE **f_out,
-                              drumca_error *err) {
-  const size_t n = strlen(path);
-  char *tmp = malloc(n + 5);
-  if (tmp == NULL)
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
-  memcpy(tmp, path, n);
-  memcpy(tmp + n, ".tmp", 5);
-  FILE *f = fopen(tmp, "wb");
-  if (f == NULL) {
-    const int e = errno;
-    /* Not removed: we did not create whatever is (or is not) there. */
-    drumca_status st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s",
-                                   tmp, strerror(e));
-    free(tmp);
-    return st;
-  }
-  *tmp_out = tmp;
-  *f_out = f;
-  return DRUMCA_OK;
-}
-
-/* Syncs, closes and renames tmp over path, or removes tmp and leaves path
- * as it was. Frees tmp and closes f in every case. */
-static drumca_status tmp_commit(FILE *f, char *tmp, const char *path,
-                                drumca_error *err) {
-  drumca_status st = DRUMCA_OK;
-  if (fflush(f) != 0 || fsync(fileno(f)) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
-                     strerror(errno));
-    fclose(f);
-  } else if (fclose(f) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
-                     strerror(errno));
-  } else if (rename(tmp, path) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp, path,
-                     strerror(errno));
-  }
-  if (st != DRUMCA_OK)
-    remove(tmp);
-  free(tmp);
-  return st;
-}
-
-/* Closes and removes tmp after a failed write; the caller has set err. */
-static void tmp_abort(FILE *f, char *tmp) {
-  fclose(f);
-  remove(tmp);
-  free(tmp);
-}
-
 /* ------------------------------------------------------ whole arrays -- */
 
 drumca_status drumca_npy_write(const char *path, drumca_npy_dtype dtype,
@@ -209,19 +156,18 @@ drumca_status drumca_npy_write(const char *path, drumca_npy_dtype dtype,
   if (hlen == 0)
     return drumca_fail(err, DRUMCA_EINVAL, "npy %s: header too long", path);
 
-  char *tmp = NULL;
-  FILE *f = NULL;
-  drumca_status st = tmp_open(path, &tmp, &f, err);
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "wb", err);
   if (st != DRUMCA_OK)
     return st;
-  if (fwrite(header, 1, hlen, f) != hlen ||
-      (nbytes > 0 && fwrite(data, 1, nbytes, f) != nbytes)) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+  if (fwrite(header, 1, hlen, af.f) != hlen ||
+      (nbytes > 0 && fwrite(data, 1, nbytes, af.f) != nbytes)) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
                      strerror(errno));
-    tmp_abort(f, tmp);
+    drumca_atomic_abort(&af);
     return st;
   }
-  return tmp_commit(f, tmp, path, err);
+  return drumca_atomic_commit(&af, err);
 }
 
 /* ------------------------------------------------------------ stream -- */
@@ -316,7 +262,9 @@ drumca_status drumca_npy_stream_close(drumca_npy_stream *s, drumca_error *err) {
   const size_t hlen = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
                                         shape, 2);
   if (hlen != s->header_len) {
-    st = drumca_fail(err, DRUMCA_EFORMAT,
+    /* Cannot happen (numpy's growth room covers 21 digits); kept because
+     * writing a longer header would overwrite the first row. */
+    st = drumca_fail(err, DRUMCA_EIO,
                      "npy stream %s: header for %zu rows does not fit",
                      s->path, s->rows);
   } else if (fflush(s->f) != 0 || fseek(s->f, 0, SEEK_SET) != 0 ||

@@ -2,6 +2,8 @@
  * runinfo.c: run.json (see runinfo.h). The parameters object holds every
  * setting under the name it has on the command line and in INI files, with
  * the value as used, so a run can be redone from its run.json alone.
+ * run.json is replaced whole (PATH.tmp, fsync, rename: atomic_file.h), so
+ * a reader never sees half of it.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "drumca/runinfo.h"
@@ -12,9 +14,10 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "drumca/version.h"
+
+#include "atomic_file.h"
 
 void drumca_utc_now(char *buf, size_t size) {
   const time_t now = time(NULL);
@@ -64,32 +67,6 @@ static cJSON *parameters_json(const drumca_config *cfg) {
   return o;
 }
 
-static drumca_status write_text_atomically(const char *path, const char *text,
-                                           drumca_error *err) {
-  char tmp[DRUMCA_PATH_MAX + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot write '%s': %s", tmp,
-                       strerror(errno));
-  const size_t n = strlen(text);
-  const bool ok = fwrite(text, 1, n, f) == n && fputc('\n', f) != EOF &&
-                  fflush(f) == 0 && fsync(fileno(f)) == 0;
-  const int saved = errno;
-  if (fclose(f) != 0 || !ok) {
-    remove(tmp);
-    return drumca_fail(err, DRUMCA_EIO, "cannot write '%s': %s", tmp,
-                       strerror(ok ? errno : saved));
-  }
-  if (rename(tmp, path) != 0) {
-    const int e = errno;
-    remove(tmp);
-    return drumca_fail(err, DRUMCA_EIO, "cannot rename '%s' to '%s': %s", tmp,
-                       path, strerror(e));
-  }
-  return DRUMCA_OK;
-}
-
 drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
                                    const drumca_runinfo *info,
                                    drumca_error *err) {
@@ -123,7 +100,18 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
   cJSON_Delete(root);
   if (text == NULL)
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory printing run.json");
-  const drumca_status st = write_text_atomically(path, text, err);
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "w", err);
+  if (st == DRUMCA_OK) {
+    const size_t n = strlen(text);
+    if (fwrite(text, 1, n, af.f) != n || fputc('\n', af.f) == EOF) {
+      st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
+                       strerror(errno));
+      drumca_atomic_abort(&af);
+    } else {
+      st = drumca_atomic_commit(&af, err);
+    }
+  }
   cJSON_free(text);
   return st;
 }

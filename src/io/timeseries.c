@@ -8,7 +8,7 @@
  * differ between runs that agree), integers as integers. timeseries.csv is
  * flushed after each row so a killed run keeps every row it wrote;
  * profile_h.csv appears at its path only complete (PATH.tmp, fsync,
- * rename).
+ * rename: atomic_file.h).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -21,9 +21,11 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
+
 const char drumca_timeseries_header[] =
     "t,accepted,surface_b_fraction,radial_index,axial_index,k_star,n_bands,"
-    "mean_h_high,mean_h_low";
+    "mean_h_high,mean_h_low,h_max";
 
 /* Room for %.17g of any double ("-1.2345678901234567e-308"). */
 enum { NUM_LEN = 32 };
@@ -67,11 +69,11 @@ drumca_status drumca_timeseries_append(drumca_timeseries *ts,
     return drumca_fail(err, DRUMCA_EINVAL,
                        "timeseries: append to a series that is not open");
   char a[NUM_LEN], b[NUM_LEN], c[NUM_LEN], d[NUM_LEN], e[NUM_LEN], g[NUM_LEN];
-  if (fprintf(ts->f, "%ld,%" PRIu64 ",%s,%s,%s,%s,%d,%s,%s\n", s->t,
+  if (fprintf(ts->f, "%ld,%" PRIu64 ",%s,%s,%s,%s,%d,%s,%s,%d\n", s->t,
               s->accepted, fmt_double(a, s->surface_b_fraction),
               fmt_double(b, s->radial_index), fmt_double(c, s->axial_index),
               fmt_double(d, s->k_star), s->n_bands,
-              fmt_double(e, s->mean_h_high), fmt_double(g, s->mean_h_low)) < 0 ||
+              fmt_double(e, s->mean_h_high), fmt_double(g, s->mean_h_low), s->h_max) < 0 ||
       fflush(ts->f) != 0)
     return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", ts->path,
                        strerror(errno));
@@ -99,40 +101,20 @@ drumca_status drumca_profile_write(const char *path, const double *h_mean,
   if (nx < 0 || (nx > 0 && h_mean == NULL))
     return drumca_fail(err, DRUMCA_EINVAL, "profile %s: no data (nx = %d)",
                        path, nx);
-  const size_t n = strlen(path);
-  char *tmp = malloc(n + 5);
-  if (tmp == NULL)
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
-  memcpy(tmp, path, n);
-  memcpy(tmp + n, ".tmp", 5);
-
-  drumca_status st = DRUMCA_OK;
-  FILE *f = fopen(tmp, "w");
-  if (f == NULL) {
-    /* Not removed: we did not create whatever is (or is not) there. */
-    st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s", tmp,
-                     strerror(errno));
-    free(tmp);
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "w", err);
+  if (st != DRUMCA_OK)
     return st;
-  }
-  int ok = fputs("x,h_mean\n", f) >= 0;
+  int ok = fputs("x,h_mean\n", af.f) >= 0;
   for (int x = 0; ok && x < nx; x++) {
     char buf[NUM_LEN];
-    ok = fprintf(f, "%d,%s\n", x, fmt_double(buf, h_mean[x])) >= 0;
+    ok = fprintf(af.f, "%d,%s\n", x, fmt_double(buf, h_mean[x])) >= 0;
   }
-  if (!ok || fflush(f) != 0 || fsync(fileno(f)) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+  if (!ok) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
                      strerror(errno));
-    fclose(f);
-  } else if (fclose(f) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
-                     strerror(errno));
-  } else if (rename(tmp, path) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp, path,
-                     strerror(errno));
+    drumca_atomic_abort(&af);
+    return st;
   }
-  if (st != DRUMCA_OK)
-    remove(tmp);
-  free(tmp);
-  return st;
+  return drumca_atomic_commit(&af, err);
 }

@@ -9,7 +9,7 @@
  * The uncompressed data is sigma in VTK point order (x fastest), reordered
  * from the lattice's z-fastest layout one block at a time, so a snapshot
  * never needs a second lattice-sized buffer. The file appears at PATH only
- * complete: it is built in PATH.tmp, synced and renamed.
+ * complete: it is built in PATH.tmp, synced and renamed (atomic_file.h).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -20,8 +20,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include <zlib.h>
+
+#include "atomic_file.h"
 
 /* VTK's own default block size, so readers see the layout they are tuned
  * for; the header costs 8 bytes per 32 KiB. */
@@ -30,51 +31,6 @@ enum { VTI_BLOCK = 32768 };
 static void put_u64le(unsigned char *p, uint64_t v) {
   for (int i = 0; i < 8; i++)
     p[i] = (unsigned char)(v >> (8 * i));
-}
-
-/* ------------------------------------------------- temp file + rename -- */
-/* The same discipline as npy.c; duplicated because the io files share no
- * private header. */
-
-static drumca_status tmp_open(const char *path, char **tmp_out, FILE **f_out,
-                              drumca_error *err) {
-  const size_t n = strlen(path);
-  char *tmp = malloc(n + 5);
-  if (tmp == NULL)
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
-  memcpy(tmp, path, n);
-  memcpy(tmp + n, ".tmp", 5);
-  FILE *f = fopen(tmp, "wb");
-  if (f == NULL) {
-    /* Not removed: we did not create whatever is (or is not) there. */
-    drumca_status st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s",
-                                   tmp, strerror(errno));
-    free(tmp);
-    return st;
-  }
-  *tmp_out = tmp;
-  *f_out = f;
-  return DRUMCA_OK;
-}
-
-static drumca_status tmp_commit(FILE *f, char *tmp, const char *path,
-                                drumca_error *err) {
-  drumca_status st = DRUMCA_OK;
-  if (fflush(f) != 0 || fsync(fileno(f)) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
-                     strerror(errno));
-    fclose(f);
-  } else if (fclose(f) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
-                     strerror(errno));
-  } else if (rename(tmp, path) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp, path,
-                     strerror(errno));
-  }
-  if (st != DRUMCA_OK)
-    remove(tmp);
-  free(tmp);
-  return st;
 }
 
 /* ----------------------------------------------------------- writer -- */
@@ -153,16 +109,16 @@ drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
   put_u64le(head + 8, (uint64_t)VTI_BLOCK);
   put_u64le(head + 16, (uint64_t)last);
 
-  char *tmp = NULL;
-  FILE *f = NULL;
-  drumca_status st = tmp_open(path, &tmp, &f, err);
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "wb", err);
   if (st != DRUMCA_OK)
     goto out;
+  FILE *const f = af.f;
 
   long head_pos = -1;
   if (!write_xml_head(f, lat) || (head_pos = ftell(f)) < 0 ||
       fwrite(head, 1, head_bytes, f) != head_bytes) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
                      strerror(errno));
     goto fail;
   }
@@ -183,7 +139,7 @@ drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
     }
     put_u64le(head + 24 + 8 * b, (uint64_t)clen);
     if (fwrite(packed, 1, (size_t)clen, f) != (size_t)clen) {
-      st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+      st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
                        strerror(errno));
       goto fail;
     }
@@ -191,17 +147,15 @@ drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
   if (fputs("\n  </AppendedData>\n</VTKFile>\n", f) < 0 ||
       fseek(f, head_pos, SEEK_SET) != 0 ||
       fwrite(head, 1, head_bytes, f) != head_bytes) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
                      strerror(errno));
     goto fail;
   }
-  st = tmp_commit(f, tmp, path, err);
+  st = drumca_atomic_commit(&af, err);
   goto out;
 
 fail:
-  fclose(f);
-  remove(tmp);
-  free(tmp);
+  drumca_atomic_abort(&af);
 out:
   free(head);
   free(raw);

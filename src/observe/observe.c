@@ -170,6 +170,15 @@ void drumca_mean_heights(const drumca_lattice *lat, double *high,
   *low = cols_low > 0 ? (double)sum[1] / cols_low : 0.0;
 }
 
+int drumca_max_height(const drumca_lattice *lat) {
+  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
+  int32_t top = 0;
+  for (size_t c = 0; c < cols; c++)
+    if (lat->h[c] > top)
+      top = lat->h[c];
+  return (int)top;
+}
+
 /* ------------------------------------------------------------- spectrum -- */
 
 void drumca_spectrum_free(drumca_spectrum *spec) {
@@ -322,6 +331,7 @@ void drumca_observe(drumca_observer *obs, const drumca_lattice *lat,
     out->surface_b_fraction = out->radial_index = out->axial_index = NAN;
     out->k_star = out->mean_h_high = out->mean_h_low = NAN;
     out->n_bands = -1;
+    out->h_max = -1;
     return;
   }
   const int ny = obs->ny;
@@ -335,6 +345,7 @@ void drumca_observe(drumca_observer *obs, const drumca_lattice *lat,
   out->k_star = drumca_spectrum_compute(obs->spec, obs->rho);
   out->n_bands = drumca_count_bands(obs->rho, ny, phi, DRUMCA_BAND_DELTA);
   drumca_mean_heights(lat, &out->mean_h_high, &out->mean_h_low);
+  out->h_max = drumca_max_height(lat);
 }
 
 const float *drumca_observer_rho_y(const drumca_observer *obs) {

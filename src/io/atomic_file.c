@@ -1,0 +1,137 @@
+/*
+ * atomic_file.c: whole-file replacement by temp file, fsync and rename (see
+ * atomic_file.h), the one copy of the discipline every whole-file writer of
+ * the library uses (.npy arrays, .vti snapshots, profile_h.csv, run.json).
+ *
+ * Invariant: PATH is either its old content (or absent, if it was) or the
+ * complete new content, never partial. New content goes to PATH.tmp, which
+ * is flushed, fsynced and closed before it is renamed over PATH; rename(2)
+ * replaces PATH in one step. The containing directory is then fsynced so
+ * that the rename survives a crash too. Whatever fails before the rename
+ * removes PATH.tmp and leaves PATH alone.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "atomic_file.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Closes nothing and frees the temp name; leaves the handle inert, so a
+ * second abort (or an abort after a failed open) does nothing. */
+static void atomic_release(drumca_atomic_file *af) {
+  free(af->tmp);
+  af->f = NULL;
+  af->tmp = NULL;
+}
+
+/* Fsyncs the directory holding af->path, reusing af->tmp (which begins with
+ * af->path and is no longer needed once renamed) for the directory's name.
+ * A directory that cannot be opened is not an error: there is then nothing
+ * we can sync, and the rename has happened. A failed fsync is, except
+ * EINVAL/ENOTSUP: some filesystems cannot sync a directory at all. */
+static drumca_status sync_dir(drumca_atomic_file *af, drumca_error *err) {
+  const char *slash = strrchr(af->path, '/');
+  const char *dir = ".";
+  if (slash != NULL) {
+    const size_t len = slash == af->path ? 1 : (size_t)(slash - af->path);
+    af->tmp[len] = '\0';
+    dir = af->tmp;
+  }
+  const int fd = open(dir, O_RDONLY | O_DIRECTORY);
+  if (fd < 0)
+    return DRUMCA_OK;
+  drumca_status st = DRUMCA_OK;
+  if (fsync(fd) != 0 && errno != EINVAL && errno != ENOTSUP)
+    st = drumca_fail(err, DRUMCA_EIO, "cannot sync directory %s (for %s): %s",
+                     dir, af->path, strerror(errno));
+  close(fd);
+  return st;
+}
+
+/* Creates (or truncates) PATH.tmp with fopen(3) MODE ("wb" or "w") and
+ * fills *af: af->f is the stream to write the new content to, af->tmp the
+ * temp file's name (for error messages), af->path is PATH itself, borrowed:
+ * the caller keeps it alive until drumca_atomic_commit or
+ * drumca_atomic_abort, one of which must follow every successful open.
+ *
+ * Returns DRUMCA_OK, or on failure DRUMCA_ENOMEM ("out of memory writing
+ * PATH") or DRUMCA_EIO ("cannot create PATH.tmp: <strerror>") with err set
+ * and nothing left to release (af->f and af->tmp are NULL). A PATH.tmp that
+ * could not be opened is never removed: it is not ours (a directory in the
+ * way, say). PATH is never touched here. */
+drumca_status drumca_atomic_open(drumca_atomic_file *af, const char *path,
+                                 const char *mode, drumca_error *err) {
+  af->f = NULL;
+  af->tmp = NULL;
+  af->path = path;
+  const size_t n = strlen(path);
+  char *tmp = malloc(n + sizeof ".tmp");
+  if (tmp == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
+  memcpy(tmp, path, n);
+  memcpy(tmp + n, ".tmp", sizeof ".tmp");
+  FILE *f = fopen(tmp, mode);
+  if (f == NULL) {
+    const drumca_status st = drumca_fail(err, DRUMCA_EIO,
+                                         "cannot create %s: %s", tmp,
+                                         strerror(errno));
+    free(tmp);
+    return st;
+  }
+  af->f = f;
+  af->tmp = tmp;
+  return DRUMCA_OK;
+}
+
+/* Makes the content written to af->f the content of PATH: fflush, fsync and
+ * fclose PATH.tmp, rename it over PATH, then fsync PATH's directory.
+ *
+ * Returns DRUMCA_OK, or DRUMCA_EIO with err set: "cannot write PATH.tmp:
+ * <strerror>" when flushing, syncing or closing fails, "cannot rename
+ * PATH.tmp to PATH: <strerror>" when the rename does; in both cases PATH.tmp
+ * is removed and PATH keeps its old content. If only the directory fsync
+ * fails ("cannot sync directory DIR (for PATH): <strerror>"), PATH already
+ * holds the complete new content but the rename may not survive a crash.
+ *
+ * In every case the stream is closed and the handle's memory freed; af is
+ * left inert (a later drumca_atomic_abort on it does nothing). */
+drumca_status drumca_atomic_commit(drumca_atomic_file *af, drumca_error *err) {
+  if (af->f == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "atomic file: commit of a file "
+                                           "that is not open");
+  drumca_status st = DRUMCA_OK;
+  if (fflush(af->f) != 0 || fsync(fileno(af->f)) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af->tmp,
+                     strerror(errno));
+    fclose(af->f);
+  } else if (fclose(af->f) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af->tmp,
+                     strerror(errno));
+  } else if (rename(af->tmp, af->path) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", af->tmp,
+                     af->path, strerror(errno));
+  }
+  if (st != DRUMCA_OK)
+    remove(af->tmp);
+  else
+    st = sync_dir(af, err); /* PATH.tmp is gone: nothing to remove */
+  atomic_release(af);
+  return st;
+}
+
+/* Gives up on the new content after a failed write: closes af->f, removes
+ * PATH.tmp and frees the handle's memory. PATH is left exactly as it was.
+ * Sets no error (the caller reports what went wrong, naming af->tmp if it
+ * likes, before calling this) and cannot fail. Safe on an inert handle: one
+ * whose open failed, or already committed or aborted. */
+void drumca_atomic_abort(drumca_atomic_file *af) {
+  if (af->f == NULL)
+    return;
+  fclose(af->f);
+  remove(af->tmp);
+  atomic_release(af);
+}
