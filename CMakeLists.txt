@@ -43,6 +43,7 @@ add_library(drumca STATIC
   src/engine/rng.c
   src/engine/sim.c
   src/observe/observe.c
+  src/observe/averages.c
   src/io/atomic_file.c
   src/io/npy.c
   src/io/vti.c
@@ -56,6 +57,9 @@ target_include_directories(drumca PUBLIC
 target_compile_options(drumca PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca PUBLIC PkgConfig::FFTW3 PkgConfig::CJSON
                       PkgConfig::INIH ZLIB::ZLIB ${MATH_LIBRARY})
+
+# --- plot begin (figures through PLplot; owned by the plot module)
+# --- plot end
 
 add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/progress.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)

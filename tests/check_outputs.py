@@ -121,5 +121,38 @@ check(info["profile_samples"] == len(window), "profile sample count")
 check(abs(prof["h_mean"].mean() - H0) < 1e-9,
       "profile mean over x equals h0 (particles are conserved)")
 
+# With --average-from = steps - 1 the maps average one sample (t = steps,
+# samples fall every 10 steps) and the fluxes one step; the maps equal the
+# fields of the last snapshot, recomputed here with numpy.
+out2 = os.path.join(WORK, "window")
+res = subprocess.run(cmd[:-1] + [out2, "--average-from", str(STEPS - 1)],
+                     capture_output=True, text=True)
+check(res.returncode == 0, "run with --average-from = steps")
+sigma = np.load(os.path.join(out2, f"sigma_{STEPS}.npy"))
+h = (sigma > 0).sum(axis=2).astype(np.float64)
+b = (sigma == 2).sum(axis=2)
+h_xy = np.load(os.path.join(out2, "h_xy.npy"))
+rho_xy = np.load(os.path.join(out2, "rho_xy.npy"))
+grad = np.load(os.path.join(out2, "grad_h.npy"))
+check(h_xy.shape == (NX, NY) and h_xy.dtype == np.float64, "h_xy.npy (nx, ny) float64")
+check(np.array_equal(h_xy, h), "h_xy equals the snapshot's heights")
+check(np.allclose(rho_xy, np.where(h > 0, b / np.maximum(h, 1), 0), atol=1e-15),
+      "rho_xy equals the snapshot's B / h")
+gx, gy = np.gradient(h)
+check(grad.shape == (2, NX, NY) and np.array_equal(grad[0], gx) and
+      np.array_equal(grad[1], gy), "grad_h equals numpy.gradient of h")
+for name in ["flux_a", "flux_b"]:
+    f = np.load(os.path.join(out2, name + ".npy"))
+    # one step in the window: the mean per step is the integer sum itself
+    check(f.shape == (2, NX, NY) and np.array_equal(f, np.round(f)) and
+          (f[0] >= 0).all(), f"{name}.npy: integer displacements, dx >= 0")
+fa = np.load(os.path.join(out2, "flux_a.npy"))
+fb = np.load(os.path.join(out2, "flux_b.npy"))
+info2 = json.load(open(os.path.join(out2, "run.json")))
+ts2 = np.genfromtxt(os.path.join(out2, "timeseries.csv"), delimiter=",", names=True)
+moved_x = fa[0].sum() + fb[0].sum()
+check(0 < moved_x <= ts2["accepted"][-1],
+      "x-displacements of the last step bounded by its accepted slides")
+
 print(f"{checks - failures} passed, {failures} failed")
 sys.exit(1 if failures else 0)

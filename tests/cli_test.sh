@@ -81,7 +81,8 @@ rc=$?
   ok "small run, quiet stderr when not a terminal" ||
   bad "small run (rc=$rc): $(cat err.txt)"
 for f in run.json timeseries.csv rho_y.npy profile_h.csv sigma_0.npy \
-  sigma_0.vti sigma_20.npy sigma_20.vti; do
+  sigma_0.vti sigma_20.npy sigma_20.vti rho_xy.npy h_xy.npy grad_h.npy \
+  flux_a.npy flux_b.npy; do
   [ -s "r1/$f" ] || bad "missing r1/$f"
 done
 rows=$(($(wc -l <r1/timeseries.csv) - 1))
@@ -90,10 +91,11 @@ rows=$(($(wc -l <r1/timeseries.csv) - 1))
 # ------------------------------------------------------- determinism ----
 "$BIN" run "${small[@]}" --seed 5 --snapshot-at 0,20 --out r2 >/dev/null 2>&1
 same=1
-for f in timeseries.csv rho_y.npy profile_h.csv sigma_0.npy sigma_0.vti \
-  sigma_20.npy sigma_20.vti; do
-  cmp -s "r1/$f" "r2/$f" || same=0
+for f in r1/*; do
+  f=${f#r1/}
+  [ "$f" = run.json ] || cmp -s "r1/$f" "r2/$f" || same=0
 done
+[ "$(ls r1 | wc -l)" -eq 13 ] || same=0
 strip_times() { grep -vE '"(start_time|end_time|wall_seconds|attempts_per_second|out)"' "$1"; }
 [ "$(strip_times r1/run.json)" = "$(strip_times r2/run.json)" ] || same=0
 [ $same -eq 1 ] && ok "same seed, same bytes" || bad "same seed gave different outputs"

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "drumca/observe.h"
+#include "drumca/rotation.h"
 #include "drumca/sim.h"
 
 static drumca_params small_params(void) {
@@ -164,6 +165,57 @@ static void test_radial_core_forms(void **state) {
   assert_true(none < 0.08 && none > -0.08);
 }
 
+/* Sum of the x and y coordinates of every particle of species s. */
+static void coordinate_sums(const drumca_lattice *lat, uint8_t s, int64_t *sx,
+                            int64_t *sy) {
+  *sx = *sy = 0;
+  for (int x = 0; x < lat->nx; x++)
+    for (int y = 0; y < lat->ny; y++)
+      for (int z = 0; z < lat->h[drumca_col(lat, x, y)]; z++)
+        if (drumca_cell(lat, x, y, z) == s) {
+          *sx += x;
+          *sy += y;
+        }
+}
+
+/* Each accepted slide moves one particle by exactly (dx, dy), and slides
+ * are the only moves inside drumca_sim_slides (walls, no wrap), so the flux
+ * sums of a species equal the change of the sum of its coordinates. */
+static void test_flux_sums_are_displacements(void **state) {
+  (void)state;
+  drumca_params p = small_params();
+  p.faa = p.fab = p.fbb = 0.05;
+  p.h0 = 9;
+  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_enable_flux(sim, NULL), DRUMCA_OK);
+  int64_t ax0, ay0, bx0, by0, ax1, ay1, bx1, by1;
+  /* Three rotations pile up the high side, so that slides happen. */
+  for (int i = 0; i < 3; i++)
+    assert_int_equal(drumca_rotate(sim->lat, NULL), DRUMCA_OK);
+  coordinate_sums(sim->lat, DRUMCA_A, &ax0, &ay0);
+  coordinate_sums(sim->lat, DRUMCA_B, &bx0, &by0);
+  const uint64_t accepted0 = sim->accepted;
+  drumca_sim_slides(sim, 2000);
+  coordinate_sums(sim->lat, DRUMCA_A, &ax1, &ay1);
+  coordinate_sums(sim->lat, DRUMCA_B, &bx1, &by1);
+  const size_t cols = 6 * 8;
+  int64_t sum[4] = {0, 0, 0, 0};
+  for (size_t k = 0; k < 4; k++)
+    for (size_t c = 0; c < cols; c++)
+      sum[k] += sim->flux[k * cols + c];
+  assert_true(sim->accepted - accepted0 > 50);
+  assert_int_equal(sum[0], ax1 - ax0);
+  assert_int_equal(sum[1], ay1 - ay0);
+  assert_int_equal(sum[2], bx1 - bx0);
+  assert_int_equal(sum[3], by1 - by0);
+  /* dx is never negative. */
+  for (size_t c = 0; c < cols; c++)
+    assert_true(sim->flux[c] >= 0 && sim->flux[2 * cols + c] >= 0);
+  assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+  assert_int_equal(sim->flux_steps, 1);
+  drumca_sim_free(sim);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_invariants_on_random_parameters),
@@ -172,6 +224,7 @@ int main(void) {
       cmocka_unit_test(test_invalid_parameters_refused),
       cmocka_unit_test(test_overflow_reported),
       cmocka_unit_test(test_radial_core_forms),
+      cmocka_unit_test(test_flux_sums_are_displacements),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -28,6 +28,8 @@ typedef struct drumca_sim {
   long t;            /* completed steps */
   uint64_t attempts; /* slide attempts made since step 0 */
   uint64_t accepted; /* slides accepted since step 0 */
+  int64_t *flux;     /* NULL, or the slide-flux sums (drumca_sim_enable_flux) */
+  long flux_steps;   /* steps completed while the flux sums were on */
 } drumca_sim;
 
 /* Validates p, allocates the lattice and draws the initial state.
@@ -36,6 +38,14 @@ typedef struct drumca_sim {
 drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
 
 void drumca_sim_free(drumca_sim *sim);
+
+/* Turns on the slide-flux sums: from now on every accepted slide adds its
+ * dx and dy to its species' sums at its source column, in
+ * sim->flux[(2 * (species - 1) + component) * nx * ny + x * ny + y]
+ * (component 0 = dx, 1 = dy), and each completed step counts in
+ * flux_steps; the mean flux per step is a sum over flux_steps. Calling it
+ * again keeps the sums. DRUMCA_ENOMEM with err set on failure. */
+drumca_status drumca_sim_enable_flux(drumca_sim *sim, drumca_error *err);
 
 /* Slide attempts in one step: r * nx * ny, or r with slide-unit = attempt. */
 uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim);

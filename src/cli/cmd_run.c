@@ -9,6 +9,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "drumca/averages.h"
 #include "drumca/config.h"
 #include "drumca/npy.h"
 #include "drumca/observe.h"
@@ -202,6 +204,7 @@ typedef struct run_state {
   const drumca_config *cfg;
   drumca_sim *sim;
   drumca_observer *obs;
+  drumca_averages *avg;
   drumca_timeseries ts;
   drumca_npy_stream *rho;
   uint64_t accepted_at_last_sample;
@@ -221,9 +224,13 @@ static drumca_status take_sample(run_state *rs, drumca_error *err) {
   s.t = rs->sim->t;
   s.accepted = rs->sim->accepted - rs->accepted_at_last_sample;
   rs->accepted_at_last_sample = rs->sim->accepted;
-  if (rs->sim->t >= drumca_config_average_from(rs->cfg))
+  drumca_status st = DRUMCA_OK;
+  if (rs->sim->t >= drumca_config_average_from(rs->cfg)) {
     drumca_observer_add_profile(rs->obs, rs->sim->lat);
-  drumca_status st = drumca_timeseries_append(&rs->ts, &s, err);
+    st = drumca_averages_add(rs->avg, rs->sim->lat, err);
+  }
+  if (st == DRUMCA_OK)
+    st = drumca_timeseries_append(&rs->ts, &s, err);
   if (st == DRUMCA_OK)
     st = drumca_npy_stream_append(rs->rho, drumca_observer_rho_y(rs->obs), err);
   return st;
@@ -268,6 +275,44 @@ static drumca_status write_runinfo(run_state *rs, double started,
                               err);
 }
 
+/* Writes the time-averaged maps (rho_xy, h_xy, grad_h) and the mean slide
+ * fluxes per step (flux_a, flux_b) as float64 .npy; NaN where nothing was
+ * averaged. */
+static drumca_status write_averages(run_state *rs, drumca_error *err) {
+  const size_t nx = (size_t)rs->cfg->model.nx, ny = (size_t)rs->cfg->model.ny;
+  const size_t cols = nx * ny;
+  double *buf = malloc(4 * cols * sizeof *buf);
+  if (buf == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing averages");
+  const size_t map[2] = {nx, ny}, field[3] = {2, nx, ny};
+  drumca_averages_rho(rs->avg, buf);
+  drumca_status st = drumca_npy_write(out_path(rs, "rho_xy.npy"), DRUMCA_NPY_F64,
+                                      buf, map, 2, err);
+  if (st == DRUMCA_OK) {
+    drumca_averages_h(rs->avg, buf);
+    st = drumca_npy_write(out_path(rs, "h_xy.npy"), DRUMCA_NPY_F64, buf, map, 2,
+                          err);
+  }
+  if (st == DRUMCA_OK) {
+    drumca_averages_grad(rs->avg, buf);
+    st = drumca_npy_write(out_path(rs, "grad_h.npy"), DRUMCA_NPY_F64, buf,
+                          field, 3, err);
+  }
+  const drumca_sim *sim = rs->sim;
+  for (size_t i = 0; i < 4 * cols; i++)
+    buf[i] = sim->flux != NULL && sim->flux_steps > 0
+                 ? (double)sim->flux[i] / (double)sim->flux_steps
+                 : NAN;
+  if (st == DRUMCA_OK)
+    st = drumca_npy_write(out_path(rs, "flux_a.npy"), DRUMCA_NPY_F64, buf,
+                          field, 3, err);
+  if (st == DRUMCA_OK)
+    st = drumca_npy_write(out_path(rs, "flux_b.npy"), DRUMCA_NPY_F64,
+                          buf + 2 * cols, field, 3, err);
+  free(buf);
+  return st;
+}
+
 /* Runs the time loop; returns the library status that ended it. */
 static drumca_status run_loop(run_state *rs, drumca_error *err) {
   const drumca_config *cfg = rs->cfg;
@@ -277,7 +322,12 @@ static drumca_status run_loop(run_state *rs, drumca_error *err) {
   cli_progress_start(&progress, show, cfg->steps);
   drumca_status st = observe_step(rs, cfg->steps == 0, err);
   while (st == DRUMCA_OK && rs->sim->t < cfg->steps) {
-    st = drumca_sim_step(rs->sim, err);
+    /* The fluxes average the steps after average-from, as the maps average
+     * the samples from it on. */
+    if (rs->sim->t >= drumca_config_average_from(cfg))
+      st = drumca_sim_enable_flux(rs->sim, err);
+    if (st == DRUMCA_OK)
+      st = drumca_sim_step(rs->sim, err);
     if (st == DRUMCA_OK)
       st = observe_step(rs, rs->sim->t == cfg->steps, err);
     cli_progress_update(&progress, rs->sim->t);
@@ -311,6 +361,11 @@ int cli_run(int argc, char **argv) {
   if (st == DRUMCA_OK &&
       (rs.obs = drumca_observer_alloc(cfg.model.nx, cfg.model.ny, &err)) == NULL)
     st = DRUMCA_ENOMEM;
+  if (st == DRUMCA_OK &&
+      (rs.avg = drumca_averages_alloc(
+           cfg.model.nx, cfg.model.ny,
+           cfg.model.end_wall == DRUMCA_WALL_PERIODIC, &err)) == NULL)
+    st = DRUMCA_ENOMEM;
   if (st == DRUMCA_OK)
     st = drumca_timeseries_open(&rs.ts, out_path(&rs, "timeseries.csv"), &err);
   if (st == DRUMCA_OK &&
@@ -330,12 +385,14 @@ int cli_run(int argc, char **argv) {
   const drumca_status ns = drumca_npy_stream_close(rs.rho, &close_err);
   if (cs == DRUMCA_OK)
     cs = ns;
-  if (rs.sim != NULL && rs.obs != NULL) {
+  if (rs.sim != NULL && rs.obs != NULL && rs.avg != NULL) {
     long n = 0;
     const double *profile = drumca_observer_profile(rs.obs, &n);
     if (cs == DRUMCA_OK)
       cs = drumca_profile_write(out_path(&rs, "profile_h.csv"), profile,
                                 cfg.model.nx, &close_err);
+    if (cs == DRUMCA_OK)
+      cs = write_averages(&rs, &close_err);
     drumca_utc_now(rs.info.end_time, sizeof rs.info.end_time);
     rs.info.status = run_status == DRUMCA_OK         ? "completed"
                      : run_status == DRUMCA_EOVERFLOW ? "overflow"
@@ -360,6 +417,7 @@ int cli_run(int argc, char **argv) {
            secs > 0 ? (double)rs.sim->attempts / secs : 0.0, cfg.out_dir);
     code = CLI_EXIT_OK;
   }
+  drumca_averages_free(rs.avg);
   drumca_observer_free(rs.obs);
   drumca_sim_free(rs.sim);
   drumca_config_free(&cfg);

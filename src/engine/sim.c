@@ -32,7 +32,20 @@ void drumca_sim_free(drumca_sim *sim) {
   if (sim == NULL)
     return;
   drumca_lattice_free(sim->lat);
+  free(sim->flux);
   free(sim);
+}
+
+drumca_status drumca_sim_enable_flux(drumca_sim *sim, drumca_error *err) {
+  if (sim->flux != NULL)
+    return DRUMCA_OK;
+  const size_t cols = (size_t)sim->params.nx * (size_t)sim->params.ny;
+  sim->flux = calloc(4 * cols, sizeof *sim->flux);
+  if (sim->flux == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory for the slide fluxes of %zu columns",
+                       cols);
+  return DRUMCA_OK;
 }
 
 uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim) {
@@ -46,12 +59,22 @@ void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
   drumca_lattice *lat = sim->lat;
   const uint64_t ny = (uint64_t)lat->ny;
   const uint64_t choices = 6 * (uint64_t)lat->nx * ny;
+  const size_t cols = (size_t)choices / 6;
   uint64_t accepted = 0;
   for (uint64_t i = 0; i < n; i++) {
     const uint64_t u = drumca_rng_below(&sim->rng, choices);
     const uint64_t col = u / 6, d = u % 6;
-    accepted += drumca_slide(lat, &sim->rules, (int)(col / ny), (int)(col % ny),
-                             (int)(d / 3), (int)(d % 3) - 1, NULL);
+    const int dx = (int)(d / 3), dy = (int)(d % 3) - 1;
+    drumca_slide_result res;
+    if (!drumca_slide(lat, &sim->rules, (int)(col / ny), (int)(col % ny), dx,
+                      dy, &res))
+      continue;
+    accepted++;
+    if (sim->flux != NULL) {
+      int64_t *sums = sim->flux + 2 * (size_t)(res.species - 1) * cols;
+      sums[col] += dx;
+      sums[cols + col] += dy;
+    }
   }
   sim->attempts += n;
   sim->accepted += accepted;
@@ -60,7 +83,9 @@ void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
 drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
   drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
   const drumca_status st = drumca_rotate(sim->lat, err);
-  if (st == DRUMCA_OK)
+  if (st == DRUMCA_OK) {
     sim->t++;
+    sim->flux_steps += sim->flux != NULL;
+  }
   return st;
 }
