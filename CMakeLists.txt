@@ -42,6 +42,7 @@ add_library(drumca STATIC
   src/model/rotation.c
   src/engine/rng.c
   src/engine/sim.c
+  src/engine/fast.c
   src/observe/observe.c
   src/observe/averages.c
   src/io/atomic_file.c

@@ -21,6 +21,7 @@ drumca_unit_test(test_vti)
 drumca_unit_test(test_timeseries)
 drumca_unit_test(test_config)
 drumca_unit_test(test_averages)
+drumca_unit_test(test_engines)
 
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
 # PATH usually does not, so prefer /usr/bin.

@@ -13,6 +13,7 @@
 #include <stddef.h>
 
 #include "drumca/params.h"
+#include "drumca/sim.h"
 #include "drumca/status.h"
 
 #define DRUMCA_PATH_MAX 4096
@@ -25,6 +26,7 @@ typedef enum drumca_progress_mode {
 
 typedef struct drumca_config {
   drumca_params model;
+  drumca_engine engine;
   long steps;
   long sample_every;
   long average_from; /* < 0: the second half of the run, steps / 2 */

@@ -20,6 +20,20 @@
 #include "drumca/slide.h"
 #include "drumca/status.h"
 
+/* How slide attempts are carried out. Both make the same moves from the same
+ * draws: the reference follows SPEC.md line by line; fast caches friction
+ * thresholds and pads the heights (src/engine/fast.c). */
+typedef enum drumca_engine {
+  DRUMCA_ENGINE_REFERENCE = 0,
+  DRUMCA_ENGINE_FAST = 1
+} drumca_engine;
+
+const char *drumca_engine_name(drumca_engine e);
+drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
+                                  drumca_error *err);
+
+struct drumca_fast;
+
 typedef struct drumca_sim {
   drumca_params params;
   drumca_rules rules;
@@ -30,14 +44,23 @@ typedef struct drumca_sim {
   uint64_t accepted; /* slides accepted since step 0 */
   int64_t *flux;     /* NULL, or the slide-flux sums (drumca_sim_enable_flux) */
   long flux_steps;   /* steps completed while the flux sums were on */
+  drumca_engine engine;
+  struct drumca_fast *fast; /* the fast engine's workspace, or NULL */
 } drumca_sim;
 
-/* Validates p, allocates the lattice and draws the initial state.
+/* Validates p, allocates the lattice and draws the initial state; the
+ * engine is the reference until drumca_sim_set_engine says otherwise.
  * Returns NULL with err set (EINVAL, ENOMEM) on failure; a failed call frees
  * what it took. The caller frees the result with drumca_sim_free. */
 drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
 
 void drumca_sim_free(drumca_sim *sim);
+
+/* Selects the engine for the following attempts; the trajectory does not
+ * depend on it. DRUMCA_ENOMEM or DRUMCA_EINVAL (fast: nz > 65534) with err
+ * set on failure, the engine then unchanged. */
+drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
+                                    drumca_error *err);
 
 /* Turns on the slide-flux sums: from now on every accepted slide adds its
  * dx and dy to its species' sums at its source column, in

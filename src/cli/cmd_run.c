@@ -358,6 +358,8 @@ int cli_run(int argc, char **argv) {
   rs.sim = drumca_sim_alloc(&cfg.model, &err);
   if (rs.sim == NULL)
     st = DRUMCA_ENOMEM;
+  if (st == DRUMCA_OK)
+    st = drumca_sim_set_engine(rs.sim, cfg.engine, &err);
   if (st == DRUMCA_OK &&
       (rs.obs = drumca_observer_alloc(cfg.model.nx, cfg.model.ny, &err)) == NULL)
     st = DRUMCA_ENOMEM;

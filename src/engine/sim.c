@@ -6,7 +6,10 @@
 
 #include <stdlib.h>
 
+#include <string.h>
+
 #include "drumca/rotation.h"
+#include "fast.h"
 
 drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
   if (drumca_params_validate(p, err) != DRUMCA_OK)
@@ -31,9 +34,39 @@ drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
 void drumca_sim_free(drumca_sim *sim) {
   if (sim == NULL)
     return;
+  drumca_fast_free(sim->fast);
   drumca_lattice_free(sim->lat);
   free(sim->flux);
   free(sim);
+}
+
+const char *drumca_engine_name(drumca_engine e) {
+  return e == DRUMCA_ENGINE_FAST ? "fast" : "reference";
+}
+
+drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
+                                  drumca_error *err) {
+  if (strcmp(name, "reference") == 0)
+    *out = DRUMCA_ENGINE_REFERENCE;
+  else if (strcmp(name, "fast") == 0)
+    *out = DRUMCA_ENGINE_FAST;
+  else
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "engine: '%s' is not one of: fast, reference", name);
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
+                                    drumca_error *err) {
+  if (engine == DRUMCA_ENGINE_FAST && sim->fast == NULL) {
+    const drumca_status st = drumca_fast_alloc(sim, &sim->fast, err);
+    if (st != DRUMCA_OK)
+      return st;
+  }
+  if (engine == DRUMCA_ENGINE_FAST)
+    drumca_fast_reload(sim->fast, sim);
+  sim->engine = engine;
+  return DRUMCA_OK;
 }
 
 drumca_status drumca_sim_enable_flux(drumca_sim *sim, drumca_error *err) {
@@ -56,6 +89,10 @@ uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim) {
 }
 
 void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
+  if (sim->engine == DRUMCA_ENGINE_FAST) {
+    drumca_fast_slides(sim->fast, sim, n);
+    return;
+  }
   drumca_lattice *lat = sim->lat;
   const uint64_t ny = (uint64_t)lat->ny;
   const uint64_t choices = 6 * (uint64_t)lat->nx * ny;
@@ -83,6 +120,8 @@ void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
 drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
   drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
   const drumca_status st = drumca_rotate(sim->lat, err);
+  if (sim->engine == DRUMCA_ENGINE_FAST)
+    drumca_fast_reload(sim->fast, sim);
   if (st == DRUMCA_OK) {
     sim->t++;
     sim->flux_steps += sim->flux != NULL;

@@ -18,6 +18,7 @@
 void drumca_config_init(drumca_config *cfg) {
   memset(cfg, 0, sizeof *cfg);
   cfg->model = drumca_params_default();
+  cfg->engine = DRUMCA_ENGINE_FAST;
   cfg->steps = 1000;
   cfg->sample_every = 10;
   cfg->average_from = -1;
@@ -235,6 +236,7 @@ SETTER(set_friction_side) {
 SETTER(set_self_term) {
   return parse_bool("self-term", v, &c->model.self_term, e);
 }
+SETTER(set_engine) { return drumca_engine_parse(v, &c->engine, e); }
 SETTER(set_sample_every) {
   return parse_long("sample-every", v, 1, LONG_MAX, &c->sample_every, e);
 }
@@ -291,6 +293,8 @@ static const setting settings[] = {
      set_friction_side},
     {{"self-term", "on|off", "the particle's own cell in the friction (on)"},
      set_self_term},
+    {{"engine", "E", "fast (default) or reference: the same trajectory"},
+     set_engine},
     {{"sample-every", "N", "steps between samples (default 10)"},
      set_sample_every},
     {{"snapshot-at", "T,...", "steps at which to write sigma_<t>.npy/.vti"},

@@ -57,6 +57,7 @@ static cJSON *parameters_json(const drumca_config *cfg) {
   cJSON_AddStringToObject(o, "friction-side",
                           drumca_friction_side_name(p->friction_side));
   cJSON_AddStringToObject(o, "self-term", p->self_term ? "on" : "off");
+  cJSON_AddStringToObject(o, "engine", drumca_engine_name(cfg->engine));
   cJSON_AddNumberToObject(o, "sample-every", (double)cfg->sample_every);
   cJSON *snaps = cJSON_AddArrayToObject(o, "snapshot-at");
   for (size_t i = 0; snaps != NULL && i < cfg->n_snapshots; i++)
@@ -79,7 +80,7 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
   }
   cJSON_AddStringToObject(root, "program", "drumca");
   cJSON_AddStringToObject(root, "version", DRUMCA_VERSION);
-  cJSON_AddStringToObject(root, "engine", "reference");
+  cJSON_AddStringToObject(root, "engine", drumca_engine_name(cfg->engine));
   cJSON_AddItemToObject(root, "parameters", params);
   cJSON_AddStringToObject(root, "status", info->status);
   if (info->message != NULL)

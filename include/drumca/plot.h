@@ -1,0 +1,171 @@
+/*
+ * plot.h: the figures of a finished run (`drumca plot`), drawn with PLplot's
+ * cairo driver into PNG files, and the small readers and derived quantities
+ * they need (a CSV table keyed by column name, the B-core height of a
+ * column, the plateaus of the mean profile). docs/figures.md describes every
+ * figure and every definition used here.
+ *
+ * Invariant: like the rest of libdrumca this module never prints and never
+ * exits; every failure is a drumca_status with one line in drumca_error.
+ * Every size read from a file is checked against run.json before it is used.
+ * PLplot keeps global state, so the figure calls are not thread-safe; its
+ * messages are captured (plsError) and its fatal errors (plexit) are turned
+ * into a DRUMCA_EIO return, after which every further figure call fails.
+ *
+ * It lives in its own library, drumca_plot, which links PLplot; libdrumca
+ * itself does not depend on PLplot.
+ */
+#ifndef DRUMCA_PLOT_H
+#define DRUMCA_PLOT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "drumca/status.h"
+
+/* ---------------------------------------------------------------- table -- */
+
+/* A CSV file of numbers with a header line of column names. Every field is
+ * parsed as a double (strtod: "nan" and "inf" are accepted); values are kept
+ * column by column, data[c * nrows + r]. */
+typedef struct drumca_table {
+  size_t ncols, nrows;
+  char **names; /* ncols column names, as in the header */
+  double *data; /* ncols * nrows values */
+} drumca_table;
+
+/* Reads path into *t (which the caller frees with drumca_table_free, also
+ * after a failure). DRUMCA_EIO if the file cannot be read; DRUMCA_EFORMAT
+ * naming the line for an empty file, an empty or repeated column name, a row
+ * with the wrong number of fields, or a field that is not a number. Blank
+ * lines, a trailing newline and CRLF line ends are accepted. */
+drumca_status drumca_table_read_csv(const char *path, drumca_table *t,
+                                    drumca_error *err);
+
+/* The nrows values of the column called name, or NULL if there is none. */
+const double *drumca_table_column(const drumca_table *t, const char *name);
+
+/* Frees what drumca_table_read_csv allocated and zeroes *t. NULL-safe. */
+void drumca_table_free(drumca_table *t);
+
+/* ------------------------------------------------------ derived values -- */
+
+/* The height of the B core of one packed column of height h, whose cells
+ * from the floor up are column[0 .. h-1] (0 empty, 1 A, 2 B): the largest k
+ * in 0..h for which more than half of the k bottom cells are B, so 0 when
+ * the bottom cell is A and no taller B-majority base exists, and h for a
+ * column that is B-majority as a whole. */
+int drumca_core_height(const uint8_t *column, int h);
+
+/* A plateau of the mean profile h(x): the columns x0..x1 (inclusive, at
+ * least two) where |h(x+1) - h(x)| < tau for every x0 <= x < x1, maximal. */
+typedef struct drumca_plateau {
+  int x0, x1;    /* first and last column; x0 = x1 = -1 when there is none */
+  double h_mean; /* mean of h over x0..x1 */
+} drumca_plateau;
+
+/* The threshold drumca plot uses: a quarter of the mean slope,
+ * tau = (max h - min h) / (4 (nx - 1)); 0 when nx < 2 or h is flat or holds a
+ * NaN. */
+double drumca_plateau_threshold(const double *h, int nx);
+
+/* Finds the upper plateau (the one with the largest mean h) and the lower
+ * one (the smallest mean h) of h(x), x = 0..nx-1, for threshold tau. Returns
+ * the number of plateaus found (0, 1: both outputs are that one, or more).
+ * Columns with a NaN break plateaus. */
+int drumca_find_plateaus(const double *h, int nx, double tau,
+                         drumca_plateau *upper, drumca_plateau *lower);
+
+/* ------------------------------------------------------------- the run -- */
+
+/* A run directory read for plotting: run.json, timeseries.csv, rho_y.npy and
+ * profile_h.csv, and the list of its sigma_<t>.npy snapshots. The optional
+ * time-averaged arrays and the snapshots themselves are read by the figures
+ * that need them. */
+typedef struct drumca_plot_run drumca_plot_run;
+
+/* Reads the run in dir. NULL with err set on failure: DRUMCA_EINVAL when dir
+ * is not a run directory (no run.json), DRUMCA_EFORMAT when a file is there
+ * but malformed or its shape disagrees with run.json, DRUMCA_EIO when a file
+ * cannot be read, DRUMCA_ENOMEM. */
+drumca_plot_run *drumca_plot_run_load(const char *dir, drumca_error *err);
+
+/* Frees a run. NULL-safe. */
+void drumca_plot_run_free(drumca_plot_run *run);
+
+/* The steps of the run's snapshots in increasing order; *n of them. Owned by
+ * run. */
+const long *drumca_plot_run_snapshots(const drumca_plot_run *run, size_t *n);
+
+/* The number of samples (rows of timeseries.csv and of rho_y.npy) and the
+ * step of sample i. */
+size_t drumca_plot_run_samples(const drumca_plot_run *run);
+long drumca_plot_run_sample_t(const drumca_plot_run *run, size_t i);
+
+/* -------------------------------------------------------------- figures -- */
+
+typedef enum drumca_figure {
+  DRUMCA_FIG1_CORE,     /* fig1_core_<t>.png: h and the B core in 3-D */
+  DRUMCA_FIG1_TOP,      /* fig1_top_<t>.png: top particle per column */
+  DRUMCA_FIG1_FRONT,    /* fig1_front_<t>.png: the x = 0 face */
+  DRUMCA_FIG3_PROFILE,  /* fig3_profile.png: h(x) and its plateaus */
+  DRUMCA_FIG4_GRAD,     /* fig4_grad.png: grad h over rho(x,y) */
+  DRUMCA_FIG4_FLUX_A,   /* fig4_flux_a.png: A flux over rho(x,y) */
+  DRUMCA_FIG4_FLUX_B,   /* fig4_flux_b.png: B flux over rho(x,y) */
+  DRUMCA_FIG5_RHO,      /* fig5_rho.png: rho(y) at t1 and t2 */
+  DRUMCA_FIG5_SPECTRUM, /* fig5_spectrum.png: power spectra at t1, t2 */
+  DRUMCA_FIG5_KSTAR,    /* fig5_kstar.png: k*(t) */
+  DRUMCA_FIG_SPACETIME, /* spacetime.png: rho(y, t) */
+  DRUMCA_FIG_BANDS,     /* bands.png: n_bands(t) */
+  DRUMCA_FIG_COUNT
+} drumca_figure;
+
+/* The figure's name, the one --only takes ("fig1_core", ..., "bands"). */
+const char *drumca_figure_name(drumca_figure fig);
+
+/* Parses a comma-separated --only list into selected[] (all false, then true
+ * for each named figure). A name is a figure name or a group: "fig1",
+ * "fig4" and "fig5" select the figures whose names start with "<group>_".
+ * DRUMCA_EINVAL naming the first unknown or empty name. */
+drumca_status drumca_figure_select(const char *list,
+                                   bool selected[DRUMCA_FIG_COUNT],
+                                   drumca_error *err);
+
+/* The two times of Fig. 5: a negative value asks for the default (t1: the
+ * first sample with t >= 2500, or the first sample; t2: the last sample). */
+typedef struct drumca_plot_opts {
+  long t1, t2;
+} drumca_plot_opts;
+
+/* Resolves opts against the run's samples: *i1 and *i2 are the indices of
+ * the first sample with t >= t1 (resp. t2). DRUMCA_EINVAL when a time is
+ * past the last sample or the run has no sample. */
+drumca_status drumca_plot_pick_samples(const drumca_plot_run *run,
+                                       const drumca_plot_opts *opts,
+                                       size_t *i1, size_t *i2,
+                                       drumca_error *err);
+
+/* Called once per figure file written (path set, note NULL) and once per
+ * figure left out because its input is absent or empty (path NULL, note a
+ * one-line reason). */
+typedef void (*drumca_plot_report)(void *ctx, const char *path,
+                                   const char *note);
+
+/* Draws the figure fig of run into out_dir (which must exist), one file, or
+ * one per snapshot for the fig1 figures, each written as NAME.tmp and renamed
+ * into place only when complete. Reports each file or skip through report
+ * (may be NULL). DRUMCA_EINVAL for bad opts, DRUMCA_EFORMAT for a malformed
+ * input file, DRUMCA_EIO when a file cannot be read or written or PLplot
+ * fails, DRUMCA_ENOMEM. */
+drumca_status drumca_plot_figure(const drumca_plot_run *run, drumca_figure fig,
+                                 const char *out_dir,
+                                 const drumca_plot_opts *opts,
+                                 drumca_plot_report report, void *ctx,
+                                 drumca_error *err);
+
+/* Releases what PLplot keeps between figures (its loaded drivers). Call
+ * once when done; drawing again afterwards reloads them. */
+void drumca_plot_shutdown(void);
+
+#endif

@@ -1,0 +1,288 @@
+/*
+ * fast.c: the fast engine. It draws exactly the reference engine's random
+ * numbers (sim.h) and makes exactly its moves, but decides most attempts
+ * from three array reads:
+ *
+ * - Heights live again in a padded array with a ghost column at each end
+ *   of every x row and a ghost row at x = nx. Ghosts hold a height no
+ *   column can reach, so a target outside the box gives dh < 0 and is
+ *   rejected like any downhill-less move, with no bounds test; with
+ *   periodic ends the ghosts mirror the columns across the seam instead.
+ * - The friction of Rule 1 depends only on the source column's
+ *   neighbourhood, not on the direction, and enters as "accept when
+ *   dh >= floor(F / 1e9) + 1" (F >= 0 an integer in units of 1e-9, dh an
+ *   integer: the same test as the reference's dh * 1e9 > F). That threshold
+ *   is cached per column, 0 meaning "not known", and computed when an
+ *   attempt with dh > 0 needs it, from the counts of A and B in the 12-cell
+ *   stencil through a table.
+ *
+ * Invariant: every cached threshold that is not 0 equals the one the
+ * reference would compute now, and every padded height equals lat->h (or
+ * its ghost value). An accepted slide clears the cache of every column
+ * whose stencil holds its source or target; a rotation clears it all.
+ * drumca_fast_check verifies this in the tests.
+ */
+#include "fast.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* A ghost height: far above any column (nz <= 65534 here), far from
+ * overflow when subtracted. */
+#define GHOST_HEIGHT (INT32_MAX / 4)
+/* The threshold cache is uint16; "never" must exceed every dh <= nz. */
+#define FAST_NZ_MAX 65534
+
+struct drumca_fast {
+  int nx, ny, nz;
+  size_t stride;        /* ny + 2 */
+  int32_t *hp;          /* (nx + 2) rows of stride: rows x = -1 .. nx */
+  uint16_t *thr;        /* same layout; 0 = unknown */
+  int64_t off[6];       /* index offset of the target of direction d */
+  uint64_t ny_inverse;  /* floor((2^64 - 1) / ny), for col / ny */
+  uint16_t table[2][13][13]; /* threshold by species (A, B), nA, nB */
+};
+
+static size_t padded(const drumca_fast *f, int x, int y) {
+  return (size_t)(x + 1) * f->stride + (size_t)(y + 1);
+}
+
+void drumca_fast_free(drumca_fast *fast) {
+  if (fast == NULL)
+    return;
+  free(fast->hp);
+  free(fast->thr);
+  free(fast);
+}
+
+static void fill_table(drumca_fast *f, const drumca_rules *rules) {
+  const int64_t never = (int64_t)f->nz + 1;
+  for (int s = 1; s <= 2; s++)
+    for (int na = 0; na <= 12; na++)
+      for (int nb = 0; nb + na <= 12; nb++) {
+        const int64_t friction = na * rules->f_nano[s] + nb * rules->f_nano[2 * s];
+        int64_t t = friction / DRUMCA_FRICTION_SCALE + 1;
+        if (t > never)
+          t = never;
+        f->table[s - 1][na][nb] = (uint16_t)t;
+      }
+}
+
+drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
+                                drumca_error *err) {
+  const drumca_lattice *lat = sim->lat;
+  *out = NULL;
+  if (lat->nz > FAST_NZ_MAX)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "the fast engine supports nz <= %d, not %d; use "
+                       "--engine reference",
+                       FAST_NZ_MAX, lat->nz);
+  drumca_fast *f = calloc(1, sizeof *f);
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for the fast engine");
+  f->nx = lat->nx;
+  f->ny = lat->ny;
+  f->nz = lat->nz;
+  f->stride = (size_t)lat->ny + 2;
+  const size_t n = ((size_t)lat->nx + 2) * f->stride;
+  f->hp = malloc(n * sizeof *f->hp);
+  f->thr = calloc(n, sizeof *f->thr);
+  if (f->hp == NULL || f->thr == NULL) {
+    drumca_fast_free(f);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for the fast engine");
+  }
+  for (int d = 0; d < 6; d++)
+    f->off[d] = (d / 3) * (int64_t)f->stride + (d % 3) - 1;
+  f->ny_inverse = UINT64_MAX / (uint64_t)lat->ny;
+  fill_table(f, &sim->rules);
+  drumca_fast_reload(f, sim);
+  *out = f;
+  return DRUMCA_OK;
+}
+
+/* Copies the heights and sets the ghosts; clears the threshold cache. */
+void drumca_fast_reload(drumca_fast *f, const drumca_sim *sim) {
+  const drumca_lattice *lat = sim->lat;
+  const size_t n = ((size_t)f->nx + 2) * f->stride;
+  for (size_t i = 0; i < n; i++)
+    f->hp[i] = GHOST_HEIGHT;
+  for (int x = 0; x < f->nx; x++) {
+    memcpy(f->hp + padded(f, x, 0), lat->h + drumca_col(lat, x, 0),
+           (size_t)f->ny * sizeof *f->hp);
+    if (sim->rules.periodic_y) {
+      f->hp[padded(f, x, -1)] = lat->h[drumca_col(lat, x, f->ny - 1)];
+      f->hp[padded(f, x, f->ny)] = lat->h[drumca_col(lat, x, 0)];
+    }
+  }
+  memset(f->thr, 0, n * sizeof *f->thr);
+}
+
+/* ------------------------------------------------------- the threshold -- */
+
+/* The reference's material lookup (slide.c) for the two cells z and z - 1
+ * of stencil column (xq, yq), counted into n[material]. */
+static void count_column(const drumca_lattice *lat, const drumca_rules *rules,
+                         int xq, int yq, int z, bool skip_top, int n[3]) {
+  if (xq < 0 || xq >= lat->nx) {
+    n[rules->x_wall] += 2 - skip_top;
+    return;
+  }
+  if (yq < 0 || yq >= lat->ny) {
+    if (!rules->periodic_y) {
+      n[rules->end_wall] += 2 - skip_top;
+      return;
+    }
+    yq = yq < 0 ? yq + lat->ny : yq - lat->ny;
+  }
+  const size_t c = drumca_col(lat, xq, yq);
+  const int32_t hq = lat->h[c];
+  const uint8_t *cells = lat->sigma + c * (size_t)lat->nz;
+  if (!skip_top)
+    n[z < hq ? cells[z] : DRUMCA_EMPTY]++;
+  n[z < 1 ? rules->floor : (z - 1 < hq ? cells[z - 1] : DRUMCA_EMPTY)]++;
+}
+
+/* The acceptance threshold of the top particle of column (x, y), which is
+ * not empty. */
+static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
+                          int y) {
+  const drumca_lattice *lat = sim->lat;
+  const drumca_rules *rules = &sim->rules;
+  const size_t c = drumca_col(lat, x, y);
+  const int z = lat->h[c] - 1;
+  const uint8_t s = lat->sigma[c * (size_t)lat->nz + (size_t)z];
+  int n[3] = {0, 0, 0};
+  for (int i = 0; i < 2; i++) {
+    const int xq = x + i * rules->ex;
+    for (int ey = -1; ey <= 1; ey++)
+      count_column(lat, rules, xq, y + ey, z,
+                   !rules->self_term && i == 0 && ey == 0, n);
+  }
+  return f->table[s - 1][n[DRUMCA_A]][n[DRUMCA_B]];
+}
+
+/* Forgets the thresholds of every column whose stencil holds (a, b). */
+static void invalidate_around(drumca_fast *f, const drumca_rules *rules, int a,
+                              int b) {
+  for (int i = 0; i < 2; i++) {
+    const int x = a - i * rules->ex;
+    if (x < 0 || x >= f->nx)
+      continue;
+    for (int ey = -1; ey <= 1; ey++) {
+      int y = b + ey;
+      if (rules->periodic_y)
+        y = y < 0 ? y + f->ny : (y >= f->ny ? y - f->ny : y);
+      /* Out-of-range y lands on a ghost entry, which is never read. */
+      f->thr[padded(f, x, y)] = 0;
+    }
+  }
+}
+
+/* Keeps the height of column (x, y) and its periodic mirror current. */
+static void set_height(drumca_fast *f, drumca_lattice *lat, bool periodic,
+                       int x, int y, int32_t h) {
+  lat->h[drumca_col(lat, x, y)] = h;
+  f->hp[padded(f, x, y)] = h;
+  if (periodic) {
+    if (y == 0)
+      f->hp[padded(f, x, f->ny)] = h;
+    if (y == f->ny - 1)
+      f->hp[padded(f, x, -1)] = h;
+  }
+}
+
+/* --------------------------------------------------------------- slides -- */
+
+void drumca_fast_slides(drumca_fast *f, drumca_sim *sim, uint64_t n) {
+  __extension__ typedef unsigned __int128 u128;
+  drumca_lattice *lat = sim->lat;
+  const drumca_rules *rules = &sim->rules;
+  const bool periodic = rules->periodic_y;
+  const uint64_t ny = (uint64_t)f->ny, cols = (uint64_t)f->nx * ny;
+  const uint64_t choices = 6 * cols;
+  const size_t nz = (size_t)f->nz;
+  const size_t row = f->stride;
+  int32_t *hp = f->hp;
+  uint16_t *thr = f->thr;
+  uint64_t accepted = 0;
+  drumca_rng rng = sim->rng;
+  for (uint64_t i = 0; i < n; i++) {
+    const uint64_t u = drumca_rng_below(&rng, choices);
+    const uint64_t col = u / 6, d = u - 6 * (u / 6);
+    /* col / ny: the high word of col * floor((2^64 - 1) / ny) is the
+     * quotient or one less (col < 2^62), so one correction makes it exact. */
+    uint64_t x = (uint64_t)(((u128)col * f->ny_inverse) >> 64);
+    if ((x + 1) * ny <= col)
+      x++;
+    const size_t p = (size_t)(col + 2 * x + row + 1);
+    const int32_t dh = hp[p] - hp[(int64_t)p + f->off[d]];
+    if (dh <= 0)
+      continue;
+    const int y = (int)(col - x * ny);
+    uint16_t t = thr[p];
+    if (t == 0)
+      t = thr[p] = threshold(f, sim, (int)x, y);
+    if (dh < t)
+      continue;
+
+    /* Accepted: the reference's move. */
+    const int dx = (int)(d / 3), dy = (int)(d % 3) - 1;
+    const int sx = (int)x, tx = sx + dx;
+    int ty = y + dy;
+    if (periodic)
+      ty = ty < 0 ? ty + f->ny : (ty >= f->ny ? ty - f->ny : ty);
+    const size_t src = (size_t)col, dst = drumca_col(lat, tx, ty);
+    const int32_t hs = lat->h[src], ht = lat->h[dst];
+    const uint8_t s = lat->sigma[src * nz + (size_t)(hs - 1)];
+    lat->sigma[src * nz + (size_t)(hs - 1)] = DRUMCA_EMPTY;
+    lat->sigma[dst * nz + (size_t)ht] = s;
+    set_height(f, lat, periodic, sx, y, hs - 1);
+    set_height(f, lat, periodic, tx, ty, ht + 1);
+    invalidate_around(f, rules, sx, y);
+    invalidate_around(f, rules, tx, ty);
+    accepted++;
+    if (sim->flux != NULL) {
+      int64_t *sums = sim->flux + 2 * (size_t)(s - 1) * (size_t)cols;
+      sums[src] += dx;
+      sums[(size_t)cols + src] += dy;
+    }
+  }
+  sim->rng = rng;
+  sim->attempts += n;
+  sim->accepted += accepted;
+}
+
+/* ---------------------------------------------------------------- check -- */
+
+drumca_status drumca_fast_check(const drumca_fast *f, const drumca_sim *sim,
+                                drumca_error *err) {
+  const drumca_lattice *lat = sim->lat;
+  for (int x = 0; x < f->nx; x++) {
+    for (int y = 0; y < f->ny; y++) {
+      const size_t p = padded(f, x, y);
+      const int32_t h = lat->h[drumca_col(lat, x, y)];
+      if (f->hp[p] != h)
+        return drumca_fail(err, DRUMCA_EFORMAT,
+                           "fast engine: padded height of (%d, %d) is %d, "
+                           "lattice says %d",
+                           x, y, (int)f->hp[p], (int)h);
+      if (f->thr[p] != 0 && h > 0 && f->thr[p] != threshold(f, sim, x, y))
+        return drumca_fail(err, DRUMCA_EFORMAT,
+                           "fast engine: cached threshold of (%d, %d) is "
+                           "stale (%u, now %u)",
+                           x, y, (unsigned)f->thr[p],
+                           (unsigned)threshold(f, sim, x, y));
+    }
+    const int32_t left = f->hp[padded(f, x, -1)], right = f->hp[padded(f, x, f->ny)];
+    const int32_t want_left = sim->rules.periodic_y
+                                  ? lat->h[drumca_col(lat, x, f->ny - 1)]
+                                  : GHOST_HEIGHT;
+    const int32_t want_right =
+        sim->rules.periodic_y ? lat->h[drumca_col(lat, x, 0)] : GHOST_HEIGHT;
+    if (left != want_left || right != want_right)
+      return drumca_fail(err, DRUMCA_EFORMAT,
+                         "fast engine: ghost heights of row x = %d are stale",
+                         x);
+  }
+  return DRUMCA_OK;
+}

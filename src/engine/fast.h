@@ -1,0 +1,38 @@
+/*
+ * fast.h (private to the engine): the fast engine, which follows the
+ * reference engine's trajectory bit for bit (see sim.h for the draw
+ * protocol) with cheaper bookkeeping.
+ */
+#ifndef DRUMCA_ENGINE_FAST_H
+#define DRUMCA_ENGINE_FAST_H
+
+#include <stdint.h>
+
+#include "drumca/sim.h"
+#include "drumca/status.h"
+
+typedef struct drumca_fast drumca_fast;
+
+/* Makes a workspace for sim's lattice into *out, reading the current
+ * heights. DRUMCA_OK, DRUMCA_EINVAL (nz too tall for the threshold cache)
+ * or DRUMCA_ENOMEM, with err set and *out NULL. */
+drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
+                                drumca_error *err);
+void drumca_fast_free(drumca_fast *fast);
+
+/* Makes n slide attempts on sim by the draw protocol of sim.h, exactly as
+ * drumca_sim_slides does with the reference rules. */
+void drumca_fast_slides(drumca_fast *fast, drumca_sim *sim, uint64_t n);
+
+/* Re-reads every height from sim->lat and forgets every cached friction
+ * threshold: to be called after anything but drumca_fast_slides changed the
+ * lattice (the rotation). */
+void drumca_fast_reload(drumca_fast *fast, const drumca_sim *sim);
+
+/* Compares every cached threshold and padded height with a recomputation
+ * from the lattice. DRUMCA_OK, or DRUMCA_EFORMAT naming the first stale
+ * entry (for tests). */
+drumca_status drumca_fast_check(const drumca_fast *fast, const drumca_sim *sim,
+                                drumca_error *err);
+
+#endif

@@ -1,0 +1,171 @@
+/*
+ * test_engines.c: the fast engine against the reference: over random
+ * parameter sets (every option, tiny and odd sizes included) and seeds, the
+ * two make the same moves from the same draws, so lattice, heights, random
+ * state, counters and flux sums agree bit for bit after every step; the
+ * fast engine's caches are checked against a recomputation as well.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <string.h>
+
+#include "../src/engine/fast.h"
+#include "drumca/sim.h"
+
+static void assert_same(const drumca_sim *a, const drumca_sim *b) {
+  const drumca_lattice *la = a->lat, *lb = b->lat;
+  const size_t cols = (size_t)la->nx * (size_t)la->ny;
+  assert_memory_equal(la->sigma, lb->sigma, cols * (size_t)la->nz);
+  assert_memory_equal(la->h, lb->h, cols * sizeof *la->h);
+  assert_memory_equal(a->rng.s, b->rng.s, sizeof a->rng.s);
+  assert_int_equal(a->t, b->t);
+  assert_int_equal(a->attempts, b->attempts);
+  assert_int_equal(a->accepted, b->accepted);
+  assert_int_equal(a->flux_steps, b->flux_steps);
+  assert_true((a->flux == NULL) == (b->flux == NULL));
+  if (a->flux != NULL)
+    assert_memory_equal(a->flux, b->flux, 4 * cols * sizeof *a->flux);
+}
+
+static drumca_params random_params(drumca_rng *pick) {
+  drumca_params p = drumca_params_default();
+  p.nx = 2 * (1 + (int)drumca_rng_below(pick, 6));
+  p.ny = 1 + (int)drumca_rng_below(pick, 12);
+  p.nz = 4 + (int)drumca_rng_below(pick, 30);
+  p.h0 = (int)drumca_rng_below(pick, (uint64_t)p.nz / 2 + 1);
+  /* Frictions on a grid of 0.05 hit dh == F exactly now and then. */
+  p.faa = 0.05 * (double)drumca_rng_below(pick, 30);
+  p.fab = 0.05 * (double)drumca_rng_below(pick, 30);
+  p.fbb = 0.05 * (double)drumca_rng_below(pick, 30);
+  p.lambda = drumca_rng_uniform(pick);
+  p.r = 1 + (long)drumca_rng_below(pick, 4);
+  p.seed = drumca_rng_next(pick);
+  p.end_wall = (drumca_wall)drumca_rng_below(pick, 4);
+  p.x_wall = (drumca_wall)drumca_rng_below(pick, 3);
+  p.floor = (drumca_wall)drumca_rng_below(pick, 3);
+  p.slide_unit = (drumca_slide_unit)drumca_rng_below(pick, 2);
+  p.friction_side = (drumca_friction_side)drumca_rng_below(pick, 2);
+  p.self_term = drumca_rng_below(pick, 2) == 1;
+  return p;
+}
+
+static void test_random_parameters_bit_for_bit(void **state) {
+  (void)state;
+  drumca_rng pick;
+  drumca_rng_seed(&pick, 99, 0);
+  for (int run = 0; run < 600; run++) {
+    const drumca_params p = random_params(&pick);
+    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+    drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+    assert_non_null(ref);
+    assert_non_null(fast);
+    assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
+                     DRUMCA_OK);
+    assert_int_equal(drumca_sim_enable_flux(ref, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_enable_flux(fast, NULL), DRUMCA_OK);
+    for (int t = 0; t < 40; t++) {
+      const drumca_status a = drumca_sim_step(ref, NULL);
+      const drumca_status b = drumca_sim_step(fast, NULL);
+      assert_int_equal(a, b);
+      assert_same(ref, fast);
+      drumca_error err;
+      if (drumca_fast_check(fast->fast, fast, &err) != DRUMCA_OK)
+        fail_msg("run %d step %d: %s", run, t, err.msg);
+      if (a != DRUMCA_OK)
+        break;
+    }
+    drumca_sim_free(ref);
+    drumca_sim_free(fast);
+  }
+}
+
+/* The checks inside a step: the caches stay exact between slides too. */
+static void test_caches_exact_between_attempts(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 16;
+  p.end_wall = DRUMCA_WALL_PERIODIC;
+  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
+  for (int t = 0; t < 30; t++) {
+    for (int k = 0; k < 30; k++) {
+      drumca_sim_slides(sim, 160);
+      assert_int_equal(drumca_fast_check(sim->fast, sim, NULL), DRUMCA_OK);
+    }
+    assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+  }
+  drumca_sim_free(sim);
+}
+
+/* The paper's drum, longer: 10 x 64 x 40 for 200 steps both ways. */
+static void test_paper_drum(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 64;
+  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+  drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
+  for (int t = 0; t < 200; t++) {
+    assert_int_equal(drumca_sim_step(ref, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_step(fast, NULL), DRUMCA_OK);
+  }
+  assert_same(ref, fast);
+  /* Switching engines mid-run changes nothing either. */
+  assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_REFERENCE, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_sim_step(ref, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_step(fast, NULL), DRUMCA_OK);
+  assert_same(ref, fast);
+  drumca_sim_free(ref);
+  drumca_sim_free(fast);
+}
+
+/* A long axis (ny = 2^20 + 7, not a power of two) exercises the fast
+ * engine's division of column indices by ny over the whole index range. */
+static void test_long_axis(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.nx = 2;
+  p.ny = (1 << 20) + 7;
+  p.nz = 4;
+  p.h0 = 2;
+  p.r = 1;
+  p.faa = p.fab = p.fbb = 0.1; /* so that the ramp of one rotation slides */
+  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+  drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
+  for (int t = 0; t < 2; t++) {
+    assert_int_equal(drumca_sim_step(ref, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_step(fast, NULL), DRUMCA_OK);
+  }
+  assert_true(ref->accepted > 0);
+  assert_same(ref, fast);
+  drumca_sim_free(ref);
+  drumca_sim_free(fast);
+}
+
+static void test_engine_names(void **state) {
+  (void)state;
+  drumca_engine e;
+  assert_int_equal(drumca_engine_parse("fast", &e, NULL), DRUMCA_OK);
+  assert_int_equal(e, DRUMCA_ENGINE_FAST);
+  assert_int_equal(drumca_engine_parse("quick", &e, NULL), DRUMCA_EINVAL);
+  assert_string_equal(drumca_engine_name(DRUMCA_ENGINE_REFERENCE), "reference");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_random_parameters_bit_for_bit),
+      cmocka_unit_test(test_caches_exact_between_attempts),
+      cmocka_unit_test(test_paper_drum),
+      cmocka_unit_test(test_long_axis),
+      cmocka_unit_test(test_engine_names),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
