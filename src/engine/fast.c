@@ -24,6 +24,8 @@
  */
 #include "fast.h"
 
+#include "drumca/rotation.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -119,17 +121,30 @@ void drumca_fast_reload(drumca_fast *f, const drumca_sim *sim) {
 
 /* ------------------------------------------------------- the threshold -- */
 
-/* The reference's material lookup (slide.c) for the two cells z and z - 1
- * of stencil column (xq, yq), counted into n[material]. */
+/* Adds material m to the A and B counts without a data-dependent branch:
+ * the heights that decide m are random, so a branch would be mispredicted
+ * about as often as taken. */
+static inline void tally(uint8_t m, int *na, int *nb) {
+  *na += m == DRUMCA_A;
+  *nb += m == DRUMCA_B;
+}
+
+/* The reference's material lookup (slide.c) for the cells z and z - 1 of
+ * stencil column (xq, yq), the top one skipped for the self term when
+ * asked, tallied into the A and B counts. */
 static void count_column(const drumca_lattice *lat, const drumca_rules *rules,
-                         int xq, int yq, int z, bool skip_top, int n[3]) {
+                         int xq, int yq, int z, bool skip_top, int *na,
+                         int *nb) {
+  const int cells_counted = 2 - skip_top;
   if (xq < 0 || xq >= lat->nx) {
-    n[rules->x_wall] += 2 - skip_top;
+    *na += cells_counted * (rules->x_wall == DRUMCA_A);
+    *nb += cells_counted * (rules->x_wall == DRUMCA_B);
     return;
   }
   if (yq < 0 || yq >= lat->ny) {
     if (!rules->periodic_y) {
-      n[rules->end_wall] += 2 - skip_top;
+      *na += cells_counted * (rules->end_wall == DRUMCA_A);
+      *nb += cells_counted * (rules->end_wall == DRUMCA_B);
       return;
     }
     yq = yq < 0 ? yq + lat->ny : yq - lat->ny;
@@ -137,33 +152,43 @@ static void count_column(const drumca_lattice *lat, const drumca_rules *rules,
   const size_t c = drumca_col(lat, xq, yq);
   const int32_t hq = lat->h[c];
   const uint8_t *cells = lat->sigma + c * (size_t)lat->nz;
+  /* z < nz and z - 1 >= 0 keep both reads inside the column. */
+  const uint8_t top = cells[z];
+  const uint8_t below = cells[z > 0 ? z - 1 : 0];
   if (!skip_top)
-    n[z < hq ? cells[z] : DRUMCA_EMPTY]++;
-  n[z < 1 ? rules->floor : (z - 1 < hq ? cells[z - 1] : DRUMCA_EMPTY)]++;
+    tally(z < hq ? top : DRUMCA_EMPTY, na, nb);
+  tally(z < 1 ? rules->floor : (z - 1 < hq ? below : DRUMCA_EMPTY), na, nb);
 }
 
-/* The acceptance threshold of the top particle of column (x, y), which is
- * not empty. */
+/* The acceptance threshold of the top particle of column (x, y); for an
+ * empty column one that no dh reaches. */
 static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
                           int y) {
   const drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const size_t c = drumca_col(lat, x, y);
   const int z = lat->h[c] - 1;
+  if (z < 0)
+    return (uint16_t)(f->nz + 1);
   const uint8_t s = lat->sigma[c * (size_t)lat->nz + (size_t)z];
-  int n[3] = {0, 0, 0};
+  int na = 0, nb = 0;
   for (int i = 0; i < 2; i++) {
     const int xq = x + i * rules->ex;
     for (int ey = -1; ey <= 1; ey++)
       count_column(lat, rules, xq, y + ey, z,
-                   !rules->self_term && i == 0 && ey == 0, n);
+                   !rules->self_term && i == 0 && ey == 0, &na, &nb);
   }
-  return f->table[s - 1][n[DRUMCA_A]][n[DRUMCA_B]];
+  return f->table[s - 1][na][nb];
 }
 
-/* Forgets the thresholds of every column whose stencil holds (a, b). */
+/* The cell at height `level` of column (a, b) has just changed (a particle
+ * left or arrived there). Forgets the threshold of (a, b), whose top
+ * changed, and of every column whose stencil reads that cell: a column c
+ * with (a, b) in its stencil reads the cells h(c) - 1 and h(c) - 2 of its
+ * stencil columns, so only those with h(c) = level + 1 or level + 2. */
 static void invalidate_around(drumca_fast *f, const drumca_rules *rules, int a,
-                              int b) {
+                              int b, int32_t level) {
+  f->thr[padded(f, a, b)] = 0;
   for (int i = 0; i < 2; i++) {
     const int x = a - i * rules->ex;
     if (x < 0 || x >= f->nx)
@@ -173,7 +198,10 @@ static void invalidate_around(drumca_fast *f, const drumca_rules *rules, int a,
       if (rules->periodic_y)
         y = y < 0 ? y + f->ny : (y >= f->ny ? y - f->ny : y);
       /* Out-of-range y lands on a ghost entry, which is never read. */
-      f->thr[padded(f, x, y)] = 0;
+      const size_t p = padded(f, x, y);
+      const int32_t above = f->hp[p] - level;
+      if (above == 1 || above == 2)
+        f->thr[p] = 0;
     }
   }
 }
@@ -191,61 +219,146 @@ static void set_height(drumca_fast *f, drumca_lattice *lat, bool periodic,
   }
 }
 
+/* -------------------------------------------------------------- rotation -- */
+
+/* How far the rotation moves the contents of column (x, y), from the heights
+ * before it: a high column rises when its mirror feeds it, a low one sinks
+ * when it is not empty. */
+static int rotation_shift(const drumca_fast *f, int x, int y) {
+  if (x < f->nx / 2)
+    return f->hp[padded(f, f->nx - 1 - x, y)] > 0;
+  return -(f->hp[padded(f, x, y)] > 0);
+}
+
+/* Whether the threshold of (x, y) survives the rotation, from the heights
+ * before it. The stencil reads the cells h - 1 and h - 2 of each column,
+ * counted from the source's top: if every column of the stencil shifts with
+ * the source, those cells hold what they held, unless the reads touch the
+ * floor (a rising column gains a new bottom, a sinking one loses its own).
+ * An empty stencil column stays empty unless fed, and reads as empty. */
+static bool threshold_survives(const drumca_fast *f, const drumca_rules *rules,
+                               int x, int y) {
+  const int32_t h = f->hp[padded(f, x, y)];
+  const int shift = rotation_shift(f, x, y);
+  if (h == 0 || (shift > 0 && h < 2) || (shift < 0 && h < 3))
+    return false;
+  for (int i = 0; i < 2; i++) {
+    const int xq = x + i * rules->ex;
+    if (xq < 0 || xq >= f->nx)
+      continue;
+    for (int ey = -1; ey <= 1; ey++) {
+      int yq = y + ey;
+      if (yq < 0 || yq >= f->ny) {
+        if (!rules->periodic_y)
+          continue;
+        yq = yq < 0 ? yq + f->ny : yq - f->ny;
+      }
+      const int sq = rotation_shift(f, xq, yq);
+      if (sq != shift && (sq != 0 || f->hp[padded(f, xq, yq)] != 0))
+        return false;
+    }
+  }
+  return true;
+}
+
+drumca_status drumca_fast_rotate(drumca_fast *f, drumca_sim *sim,
+                                 drumca_error *err) {
+  const drumca_status st = drumca_rotate(sim->lat, err);
+  if (st != DRUMCA_OK)
+    return st;
+  /* hp still holds the heights before the rotation. */
+  for (int x = 0; x < f->nx; x++)
+    for (int y = 0; y < f->ny; y++)
+      if (!threshold_survives(f, &sim->rules, x, y))
+        f->thr[padded(f, x, y)] = 0;
+  const drumca_lattice *lat = sim->lat;
+  for (int x = 0; x < f->nx; x++) {
+    memcpy(f->hp + padded(f, x, 0), lat->h + drumca_col(lat, x, 0),
+           (size_t)f->ny * sizeof *f->hp);
+    if (sim->rules.periodic_y) {
+      f->hp[padded(f, x, -1)] = lat->h[drumca_col(lat, x, f->ny - 1)];
+      f->hp[padded(f, x, f->ny)] = lat->h[drumca_col(lat, x, 0)];
+    }
+  }
+  return DRUMCA_OK;
+}
+
 /* --------------------------------------------------------------- slides -- */
 
-void drumca_fast_slides(drumca_fast *f, drumca_sim *sim, uint64_t n) {
-  __extension__ typedef unsigned __int128 u128;
+/* The accepted move of the top of column col (x, y) in direction d: the
+ * reference's move, plus the cache upkeep. Kept out of line: it runs for
+ * about 1 attempt in 100, and inlining it would crowd the loop's registers. */
+__attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
+                                           uint64_t col, int x, int y,
+                                           uint64_t d) {
   drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const bool periodic = rules->periodic_y;
-  const uint64_t ny = (uint64_t)f->ny, cols = (uint64_t)f->nx * ny;
-  const uint64_t choices = 6 * cols;
   const size_t nz = (size_t)f->nz;
+  const int dx = (int)(d / 3), dy = (int)(d % 3) - 1;
+  const int tx = x + dx;
+  int ty = y + dy;
+  if (periodic)
+    ty = ty < 0 ? ty + f->ny : (ty >= f->ny ? ty - f->ny : ty);
+  const size_t src = (size_t)col, dst = drumca_col(lat, tx, ty);
+  const int32_t hs = lat->h[src], ht = lat->h[dst];
+  const uint8_t s = lat->sigma[src * nz + (size_t)(hs - 1)];
+  lat->sigma[src * nz + (size_t)(hs - 1)] = DRUMCA_EMPTY;
+  lat->sigma[dst * nz + (size_t)ht] = s;
+  set_height(f, lat, periodic, x, y, hs - 1);
+  set_height(f, lat, periodic, tx, ty, ht + 1);
+  invalidate_around(f, rules, x, y, hs - 1);
+  invalidate_around(f, rules, tx, ty, ht);
+  if (sim->flux != NULL) {
+    const size_t cols = (size_t)f->nx * (size_t)f->ny;
+    int64_t *sums = sim->flux + 2 * (size_t)(s - 1) * cols;
+    sums[src] += dx;
+    sums[cols + src] += dy;
+  }
+}
+
+__attribute__((noinline)) static uint16_t learn_threshold(drumca_fast *f,
+                                                          const drumca_sim *sim,
+                                                          size_t p, int x,
+                                                          int y) {
+  return f->thr[p] = threshold(f, sim, x, y);
+}
+
+void drumca_fast_slides(drumca_fast *f, drumca_sim *sim, uint64_t n) {
+  __extension__ typedef unsigned __int128 u128;
+  const uint64_t ny = (uint64_t)f->ny;
+  const uint64_t choices = 6 * (uint64_t)f->nx * ny;
+  const uint64_t inverse = f->ny_inverse;
   const size_t row = f->stride;
-  int32_t *hp = f->hp;
-  uint16_t *thr = f->thr;
+  const int32_t *hp = f->hp;
+  const uint16_t *thr = f->thr;
+  const int64_t *off = f->off;
   uint64_t accepted = 0;
   drumca_rng rng = sim->rng;
   for (uint64_t i = 0; i < n; i++) {
     const uint64_t u = drumca_rng_below(&rng, choices);
     const uint64_t col = u / 6, d = u - 6 * (u / 6);
     /* col / ny: the high word of col * floor((2^64 - 1) / ny) is the
-     * quotient or one less (col < 2^62), so one correction makes it exact. */
-    uint64_t x = (uint64_t)(((u128)col * f->ny_inverse) >> 64);
-    if ((x + 1) * ny <= col)
-      x++;
+     * quotient or one less, so one correction makes it exact. */
+    uint64_t x = (uint64_t)(((u128)col * inverse) >> 64);
+    x += (x + 1) * ny <= col;
     const size_t p = (size_t)(col + 2 * x + row + 1);
-    const int32_t dh = hp[p] - hp[(int64_t)p + f->off[d]];
-    if (dh <= 0)
+    const int32_t dh = hp[p] - hp[(int64_t)p + off[d]];
+    /* One test decides nearly every attempt without a branch the predictor
+     * misses: a known threshold t >= 1 rejects dh < t (and every dh <= 0,
+     * ghosts included); an unknown one (0) lets dh >= 0 through to learn
+     * it. */
+    uint16_t t = thr[p];
+    if (dh < (int32_t)t)
       continue;
     const int y = (int)(col - x * ny);
-    uint16_t t = thr[p];
-    if (t == 0)
-      t = thr[p] = threshold(f, sim, (int)x, y);
-    if (dh < t)
-      continue;
-
-    /* Accepted: the reference's move. */
-    const int dx = (int)(d / 3), dy = (int)(d % 3) - 1;
-    const int sx = (int)x, tx = sx + dx;
-    int ty = y + dy;
-    if (periodic)
-      ty = ty < 0 ? ty + f->ny : (ty >= f->ny ? ty - f->ny : ty);
-    const size_t src = (size_t)col, dst = drumca_col(lat, tx, ty);
-    const int32_t hs = lat->h[src], ht = lat->h[dst];
-    const uint8_t s = lat->sigma[src * nz + (size_t)(hs - 1)];
-    lat->sigma[src * nz + (size_t)(hs - 1)] = DRUMCA_EMPTY;
-    lat->sigma[dst * nz + (size_t)ht] = s;
-    set_height(f, lat, periodic, sx, y, hs - 1);
-    set_height(f, lat, periodic, tx, ty, ht + 1);
-    invalidate_around(f, rules, sx, y);
-    invalidate_around(f, rules, tx, ty);
-    accepted++;
-    if (sim->flux != NULL) {
-      int64_t *sums = sim->flux + 2 * (size_t)(s - 1) * (size_t)cols;
-      sums[src] += dx;
-      sums[(size_t)cols + src] += dy;
+    if (t == 0) {
+      t = learn_threshold(f, sim, p, (int)x, y);
+      if (dh < (int32_t)t)
+        continue;
     }
+    move(f, sim, col, (int)x, y, d);
+    accepted++;
   }
   sim->rng = rng;
   sim->attempts += n;
@@ -266,7 +379,7 @@ drumca_status drumca_fast_check(const drumca_fast *f, const drumca_sim *sim,
                            "fast engine: padded height of (%d, %d) is %d, "
                            "lattice says %d",
                            x, y, (int)f->hp[p], (int)h);
-      if (f->thr[p] != 0 && h > 0 && f->thr[p] != threshold(f, sim, x, y))
+      if (f->thr[p] != 0 && f->thr[p] != threshold(f, sim, x, y))
         return drumca_fail(err, DRUMCA_EFORMAT,
                            "fast engine: cached threshold of (%d, %d) is "
                            "stale (%u, now %u)",

@@ -24,6 +24,13 @@ void drumca_fast_free(drumca_fast *fast);
  * drumca_sim_slides does with the reference rules. */
 void drumca_fast_slides(drumca_fast *fast, drumca_sim *sim, uint64_t n);
 
+/* Rule 2 on sim's lattice (drumca_rotate) with the cache kept: a column
+ * keeps its threshold when the rotation shifts it and every column of its
+ * stencil by the same amount, away from the floor. Returns what
+ * drumca_rotate returns; on overflow nothing changed. */
+drumca_status drumca_fast_rotate(drumca_fast *fast, drumca_sim *sim,
+                                 drumca_error *err);
+
 /* Re-reads every height from sim->lat and forgets every cached friction
  * threshold: to be called after anything but drumca_fast_slides changed the
  * lattice (the rotation). */

@@ -119,9 +119,9 @@ void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
 
 drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
   drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
-  const drumca_status st = drumca_rotate(sim->lat, err);
-  if (sim->engine == DRUMCA_ENGINE_FAST)
-    drumca_fast_reload(sim->fast, sim);
+  const drumca_status st = sim->engine == DRUMCA_ENGINE_FAST
+                               ? drumca_fast_rotate(sim->fast, sim, err)
+                               : drumca_rotate(sim->lat, err);
   if (st == DRUMCA_OK) {
     sim->t++;
     sim->flux_steps += sim->flux != NULL;
