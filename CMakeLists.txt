@@ -30,6 +30,7 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 find_package(ZLIB REQUIRED)
 find_library(MATH_LIBRARY m)
+find_package(OpenMP REQUIRED COMPONENTS C)
 
 configure_file(include/drumca/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/drumca/version.h @ONLY)
@@ -57,12 +58,27 @@ target_include_directories(drumca PUBLIC
   ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_compile_options(drumca PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca PUBLIC PkgConfig::FFTW3 PkgConfig::CJSON
-                      PkgConfig::INIH ZLIB::ZLIB ${MATH_LIBRARY})
+                      PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
+                      ${MATH_LIBRARY})
 
 # --- plot begin (figures through PLplot; owned by the plot module)
+# The figures live in their own library, drumca_plot, so that libdrumca does
+# not depend on PLplot; the drumca program links both.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+add_library(drumca_plot STATIC
+  src/plot/table.c
+  src/plot/derive.c
+  src/plot/rundata.c
+  src/plot/figures.c
+)
+target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)
+# drumca_cli is defined just below; link it once this file has been read.
+cmake_language(DEFER CALL target_link_libraries drumca_cli PRIVATE drumca_plot)
 # --- plot end
 
-add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/progress.c)
+add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/progress.c
+               src/cli/cmd_plot.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca)

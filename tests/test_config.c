@@ -150,9 +150,9 @@ static void test_settings_table(void **state) {
     n++;
   /* The core contract's flags (issue: nx ny nz h0 fill faa fab fbb r lambda
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
-   * sample-every snapshot-at out) plus engine, average-from, force,
+   * sample-every snapshot-at out) plus engine, sectors, threads, average-from, force,
    * progress. */
-  assert_int_equal(n, 25);
+  assert_int_equal(n, 27);
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
 }

@@ -150,6 +150,109 @@ static void test_long_axis(void **state) {
   drumca_sim_free(fast);
 }
 
+/* The sector mode, both engines: bit for bit alike over random parameters
+ * and sector counts, and the same bytes on 1 and on 2 threads. */
+static void test_sectors_bit_for_bit_and_thread_independent(void **state) {
+  (void)state;
+  drumca_rng pick;
+  drumca_rng_seed(&pick, 2718, 0);
+  int runs = 0;
+  while (runs < 150) {
+    drumca_params p = random_params(&pick);
+    p.slide_unit = DRUMCA_SLIDE_UNIT_SWEEP;
+    p.ny = 4 + (int)drumca_rng_below(&pick, 40);
+    const int kmax = p.ny / DRUMCA_SECTOR_MIN_WIDTH;
+    int k = 1 + (int)drumca_rng_below(&pick, (uint64_t)kmax);
+    if (p.end_wall == DRUMCA_WALL_PERIODIC && k > 1 && k % 2 != 0)
+      k--;
+    drumca_sim *sims[3];
+    for (int i = 0; i < 3; i++) {
+      sims[i] = drumca_sim_alloc(&p, NULL);
+      assert_non_null(sims[i]);
+      assert_int_equal(drumca_sim_enable_flux(sims[i], NULL), DRUMCA_OK);
+    }
+    assert_int_equal(drumca_sim_set_engine(sims[1], DRUMCA_ENGINE_FAST, NULL),
+                     DRUMCA_OK);
+    assert_int_equal(drumca_sim_set_engine(sims[2], DRUMCA_ENGINE_FAST, NULL),
+                     DRUMCA_OK);
+    assert_int_equal(drumca_sim_set_sectors(sims[0], k, 1, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_set_sectors(sims[1], k, 1, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_set_sectors(sims[2], k, 2, NULL), DRUMCA_OK);
+    for (int t = 0; t < 25; t++) {
+      const drumca_status a = drumca_sim_step(sims[0], NULL);
+      assert_int_equal(drumca_sim_step(sims[1], NULL), a);
+      assert_int_equal(drumca_sim_step(sims[2], NULL), a);
+      assert_same(sims[0], sims[1]);
+      assert_same(sims[1], sims[2]);
+      for (int i = 0; i < k; i++)
+        assert_memory_equal(sims[0]->sectors[i].rng.s, sims[2]->sectors[i].rng.s,
+                            sizeof sims[0]->sectors[i].rng.s);
+      assert_int_equal(drumca_fast_check(sims[2]->fast, sims[2], NULL),
+                       DRUMCA_OK);
+      if (a != DRUMCA_OK)
+        break;
+    }
+    for (int i = 0; i < 3; i++)
+      drumca_sim_free(sims[i]);
+    runs++;
+  }
+}
+
+/* The paper's drum in 8 sectors on 2 threads: same as on 1; different from
+ * 4 sectors and from serial updating (other streams, other dynamics). */
+static void test_sectors_depend_on_k_not_threads(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 64;
+  drumca_sim *a = drumca_sim_alloc(&p, NULL), *b = drumca_sim_alloc(&p, NULL);
+  drumca_sim *c = drumca_sim_alloc(&p, NULL), *serial = drumca_sim_alloc(&p, NULL);
+  drumca_sim *all[4] = {a, b, c, serial};
+  for (int i = 0; i < 4; i++)
+    assert_int_equal(drumca_sim_set_engine(all[i], DRUMCA_ENGINE_FAST, NULL),
+                     DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_sectors(a, 8, 1, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_sectors(b, 8, 2, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_sectors(c, 4, 2, NULL), DRUMCA_OK);
+  for (int t = 0; t < 100; t++)
+    for (int i = 0; i < 4; i++)
+      assert_int_equal(drumca_sim_step(all[i], NULL), DRUMCA_OK);
+  const size_t cells = 10 * 64 * 40;
+  assert_memory_equal(a->lat->sigma, b->lat->sigma, cells);
+  assert_true(memcmp(a->lat->sigma, c->lat->sigma, cells) != 0);
+  assert_true(memcmp(a->lat->sigma, serial->lat->sigma, cells) != 0);
+  assert_int_equal(a->attempts, serial->attempts);
+  for (int i = 0; i < 4; i++)
+    drumca_sim_free(all[i]);
+}
+
+static void test_sector_validation(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 20;
+  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_error err;
+  assert_int_equal(drumca_sim_set_sectors(sim, 6, 1, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "at most 5 sectors"));
+  assert_int_equal(drumca_sim_set_sectors(sim, 2, 0, &err), DRUMCA_EINVAL);
+  assert_int_equal(drumca_sim_set_sectors(sim, -1, 1, &err), DRUMCA_EINVAL);
+  assert_int_equal(drumca_sim_set_sectors(sim, 5, 2, NULL), DRUMCA_OK);
+  assert_int_equal(sim->sectors[4].y0 + sim->sectors[4].width, 20);
+  assert_int_equal(drumca_sim_set_sectors(sim, 0, 1, NULL), DRUMCA_OK);
+  assert_int_equal(sim->n_sectors, 0);
+  drumca_sim_free(sim);
+  p.end_wall = DRUMCA_WALL_PERIODIC;
+  sim = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_set_sectors(sim, 3, 1, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "odd"));
+  assert_int_equal(drumca_sim_set_sectors(sim, 4, 1, NULL), DRUMCA_OK);
+  drumca_sim_free(sim);
+  p.end_wall = DRUMCA_WALL_B;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_ATTEMPT;
+  sim = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_set_sectors(sim, 2, 1, &err), DRUMCA_EINVAL);
+  drumca_sim_free(sim);
+}
+
 static void test_engine_names(void **state) {
   (void)state;
   drumca_engine e;
@@ -165,6 +268,9 @@ int main(void) {
       cmocka_unit_test(test_caches_exact_between_attempts),
       cmocka_unit_test(test_paper_drum),
       cmocka_unit_test(test_long_axis),
+      cmocka_unit_test(test_sectors_bit_for_bit_and_thread_independent),
+      cmocka_unit_test(test_sectors_depend_on_k_not_threads),
+      cmocka_unit_test(test_sector_validation),
       cmocka_unit_test(test_engine_names),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

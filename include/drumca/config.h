@@ -27,6 +27,8 @@ typedef enum drumca_progress_mode {
 typedef struct drumca_config {
   drumca_params model;
   drumca_engine engine;
+  int sectors; /* 0: serial updating */
+  int threads; /* threads of the sector mode; 0: one per processor */
   long steps;
   long sample_every;
   long average_from; /* < 0: the second half of the run, steps / 2 */

@@ -34,6 +34,23 @@ drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
 
 struct drumca_fast;
 
+/* One sector of the sector mode: the slab y0 <= y < y0 + width of the axis,
+ * with its own random stream (stream 1 + its index). */
+typedef struct drumca_sector {
+  int y0, width;
+  uint64_t width_inverse; /* floor((2^64 - 1) / width), for index / width */
+  drumca_rng rng;
+  uint64_t accepted;      /* accepted slides of the current step */
+} drumca_sector;
+
+/* The reach of one slide attempt along y, which sizes the sectors: it reads
+ * columns y-1..y+1 (the friction stencil, the target's height) and writes
+ * y-1..y+1 (source and target), and the fast engine's cache upkeep writes
+ * y-2..y+2. Two slabs of one colour have a slab of width W between them; the
+ * writes of one (up to 2 past its edge) miss those of the other (from 2
+ * before its edge) when W >= 4, and its reads (from 1 before) when W >= 3. */
+#define DRUMCA_SECTOR_MIN_WIDTH 4
+
 typedef struct drumca_sim {
   drumca_params params;
   drumca_rules rules;
@@ -46,6 +63,9 @@ typedef struct drumca_sim {
   long flux_steps;   /* steps completed while the flux sums were on */
   drumca_engine engine;
   struct drumca_fast *fast; /* the fast engine's workspace, or NULL */
+  int n_sectors;            /* 0: serial random-sequential updating */
+  drumca_sector *sectors;
+  int threads;              /* OpenMP threads of the sector mode */
 } drumca_sim;
 
 /* Validates p, allocates the lattice and draws the initial state; the
@@ -57,10 +77,32 @@ drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
 void drumca_sim_free(drumca_sim *sim);
 
 /* Selects the engine for the following attempts; the trajectory does not
- * depend on it. DRUMCA_ENOMEM or DRUMCA_EINVAL (fast: nz > 65534) with err
+ * depend on it. DRUMCA_ENOMEM or DRUMCA_EINVAL (fast: nz > 16383) with err
  * set on failure, the engine then unchanged. */
 drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
                                     drumca_error *err);
+
+/* Switches to the sector mode (k >= 1 sectors) or back to serial updating
+ * (k = 0). In the sector mode the axis is cut into k slabs of near-equal
+ * width; each sweep of a step updates the even slabs, all at once, then the
+ * odd ones, each slab making nx * width attempts with the serial draw
+ * protocol restricted to itself (docs/sectors.md). Slabs of one colour are
+ * at least DRUMCA_SECTOR_MIN_WIDTH apart, so the result depends on the seed
+ * and k, never on `threads` (>= 1) nor on the order of the slabs. Each slab
+ * draws from stream 1 + its index of the seed, seeded when the mode is set.
+ *
+ * DRUMCA_EINVAL with err set (nothing changed) when a slab would be
+ * narrower than DRUMCA_SECTOR_MIN_WIDTH, when k is odd and > 1 with periodic
+ * ends (the last slab would touch the first), when slide-unit is attempt,
+ * or threads < 1; DRUMCA_ENOMEM on allocation failure. */
+drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
+                                     drumca_error *err);
+
+/* The checks of drumca_sim_set_sectors on parameters alone, for validating
+ * a configuration before anything runs (threads = 0 passes: "one per
+ * processor" is resolved by the caller). */
+drumca_status drumca_sectors_validate(const drumca_params *p, int k,
+                                      int threads, drumca_error *err);
 
 /* Turns on the slide-flux sums: from now on every accepted slide adds its
  * dx and dy to its species' sums at its source column, in

@@ -9,6 +9,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
+#include <omp.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -360,6 +361,10 @@ int cli_run(int argc, char **argv) {
     st = DRUMCA_ENOMEM;
   if (st == DRUMCA_OK)
     st = drumca_sim_set_engine(rs.sim, cfg.engine, &err);
+  if (cfg.threads == 0)
+    cfg.threads = omp_get_num_procs();
+  if (st == DRUMCA_OK && cfg.sectors > 0)
+    st = drumca_sim_set_sectors(rs.sim, cfg.sectors, cfg.threads, &err);
   if (st == DRUMCA_OK &&
       (rs.obs = drumca_observer_alloc(cfg.model.nx, cfg.model.ny, &err)) == NULL)
     st = DRUMCA_ENOMEM;

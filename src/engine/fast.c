@@ -23,25 +23,32 @@
  * drumca_fast_check verifies this in the tests.
  */
 #include "fast.h"
+#include "sectors.h"
 
 #include "drumca/rotation.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-/* A ghost height: far above any column (nz <= 65534 here), far from
- * overflow when subtracted. */
-#define GHOST_HEIGHT (INT32_MAX / 4)
-/* The threshold cache is uint16; "never" must exceed every dh <= nz. */
-#define FAST_NZ_MAX 65534
+/* Heights are int16 so that a column's height and threshold share 4 bytes
+ * and the padded array of a 10 x 1024 drum fits in a 48 KiB L1 cache. A
+ * ghost's height exceeds every column's (nz <= FAST_NZ_MAX), and a
+ * threshold never exceeds nz + 1. */
+#define GHOST_HEIGHT INT16_MAX
+#define FAST_NZ_MAX 16383
+
+typedef struct fast_cell {
+  int16_t h;    /* the column's height, or a ghost's */
+  uint16_t thr; /* smallest dh that moves the top particle; 0 = unknown */
+} fast_cell;
 
 struct drumca_fast {
   int nx, ny, nz;
   size_t stride;        /* ny + 2 */
-  int32_t *hp;          /* (nx + 2) rows of stride: rows x = -1 .. nx */
-  uint16_t *thr;        /* same layout; 0 = unknown */
+  fast_cell *cells;     /* (nx + 2) rows of stride: rows x = -1 .. nx */
   int64_t off[6];       /* index offset of the target of direction d */
   uint64_t ny_inverse;  /* floor((2^64 - 1) / ny), for col / ny */
+  uint64_t stride_inverse; /* the same for the stride */
   uint16_t table[2][13][13]; /* threshold by species (A, B), nA, nB */
 };
 
@@ -52,8 +59,7 @@ static size_t padded(const drumca_fast *f, int x, int y) {
 void drumca_fast_free(drumca_fast *fast) {
   if (fast == NULL)
     return;
-  free(fast->hp);
-  free(fast->thr);
+  free(fast->cells);
   free(fast);
 }
 
@@ -87,36 +93,41 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
   f->nz = lat->nz;
   f->stride = (size_t)lat->ny + 2;
   const size_t n = ((size_t)lat->nx + 2) * f->stride;
-  f->hp = malloc(n * sizeof *f->hp);
-  f->thr = calloc(n, sizeof *f->thr);
-  if (f->hp == NULL || f->thr == NULL) {
+  f->cells = calloc(n, sizeof *f->cells);
+  if (f->cells == NULL) {
     drumca_fast_free(f);
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for the fast engine");
   }
   for (int d = 0; d < 6; d++)
     f->off[d] = (d / 3) * (int64_t)f->stride + (d % 3) - 1;
   f->ny_inverse = UINT64_MAX / (uint64_t)lat->ny;
+  f->stride_inverse = UINT64_MAX / (uint64_t)f->stride;
   fill_table(f, &sim->rules);
   drumca_fast_reload(f, sim);
   *out = f;
   return DRUMCA_OK;
 }
 
+/* Copies the heights from the lattice into the padded array and sets the
+ * ghosts; the thresholds are left as they are. */
+static void copy_heights(drumca_fast *f, const drumca_sim *sim) {
+  const drumca_lattice *lat = sim->lat;
+  for (int x = 0; x < f->nx; x++) {
+    fast_cell *row = f->cells + padded(f, x, 0);
+    const int32_t *h = lat->h + drumca_col(lat, x, 0);
+    for (int y = 0; y < f->ny; y++)
+      row[y].h = (int16_t)h[y];
+    row[-1].h = sim->rules.periodic_y ? row[f->ny - 1].h : GHOST_HEIGHT;
+    row[f->ny].h = sim->rules.periodic_y ? row[0].h : GHOST_HEIGHT;
+  }
+}
+
 /* Copies the heights and sets the ghosts; clears the threshold cache. */
 void drumca_fast_reload(drumca_fast *f, const drumca_sim *sim) {
-  const drumca_lattice *lat = sim->lat;
   const size_t n = ((size_t)f->nx + 2) * f->stride;
   for (size_t i = 0; i < n; i++)
-    f->hp[i] = GHOST_HEIGHT;
-  for (int x = 0; x < f->nx; x++) {
-    memcpy(f->hp + padded(f, x, 0), lat->h + drumca_col(lat, x, 0),
-           (size_t)f->ny * sizeof *f->hp);
-    if (sim->rules.periodic_y) {
-      f->hp[padded(f, x, -1)] = lat->h[drumca_col(lat, x, f->ny - 1)];
-      f->hp[padded(f, x, f->ny)] = lat->h[drumca_col(lat, x, 0)];
-    }
-  }
-  memset(f->thr, 0, n * sizeof *f->thr);
+    f->cells[i] = (fast_cell){GHOST_HEIGHT, 0};
+  copy_heights(f, sim);
 }
 
 /* ------------------------------------------------------- the threshold -- */
@@ -188,7 +199,7 @@ static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
  * stencil columns, so only those with h(c) = level + 1 or level + 2. */
 static void invalidate_around(drumca_fast *f, const drumca_rules *rules, int a,
                               int b, int32_t level) {
-  f->thr[padded(f, a, b)] = 0;
+  f->cells[padded(f, a, b)].thr = 0;
   for (int i = 0; i < 2; i++) {
     const int x = a - i * rules->ex;
     if (x < 0 || x >= f->nx)
@@ -199,9 +210,9 @@ static void invalidate_around(drumca_fast *f, const drumca_rules *rules, int a,
         y = y < 0 ? y + f->ny : (y >= f->ny ? y - f->ny : y);
       /* Out-of-range y lands on a ghost entry, which is never read. */
       const size_t p = padded(f, x, y);
-      const int32_t above = f->hp[p] - level;
+      const int32_t above = f->cells[p].h - level;
       if (above == 1 || above == 2)
-        f->thr[p] = 0;
+        f->cells[p].thr = 0;
     }
   }
 }
@@ -210,12 +221,12 @@ static void invalidate_around(drumca_fast *f, const drumca_rules *rules, int a,
 static void set_height(drumca_fast *f, drumca_lattice *lat, bool periodic,
                        int x, int y, int32_t h) {
   lat->h[drumca_col(lat, x, y)] = h;
-  f->hp[padded(f, x, y)] = h;
+  f->cells[padded(f, x, y)].h = (int16_t)h;
   if (periodic) {
     if (y == 0)
-      f->hp[padded(f, x, f->ny)] = h;
+      f->cells[padded(f, x, f->ny)].h = (int16_t)h;
     if (y == f->ny - 1)
-      f->hp[padded(f, x, -1)] = h;
+      f->cells[padded(f, x, -1)].h = (int16_t)h;
   }
 }
 
@@ -226,8 +237,8 @@ static void set_height(drumca_fast *f, drumca_lattice *lat, bool periodic,
  * when it is not empty. */
 static int rotation_shift(const drumca_fast *f, int x, int y) {
   if (x < f->nx / 2)
-    return f->hp[padded(f, f->nx - 1 - x, y)] > 0;
-  return -(f->hp[padded(f, x, y)] > 0);
+    return f->cells[padded(f, f->nx - 1 - x, y)].h > 0;
+  return -(f->cells[padded(f, x, y)].h > 0);
 }
 
 /* Whether the threshold of (x, y) survives the rotation, from the heights
@@ -238,7 +249,7 @@ static int rotation_shift(const drumca_fast *f, int x, int y) {
  * An empty stencil column stays empty unless fed, and reads as empty. */
 static bool threshold_survives(const drumca_fast *f, const drumca_rules *rules,
                                int x, int y) {
-  const int32_t h = f->hp[padded(f, x, y)];
+  const int32_t h = f->cells[padded(f, x, y)].h;
   const int shift = rotation_shift(f, x, y);
   if (h == 0 || (shift > 0 && h < 2) || (shift < 0 && h < 3))
     return false;
@@ -254,7 +265,7 @@ static bool threshold_survives(const drumca_fast *f, const drumca_rules *rules,
         yq = yq < 0 ? yq + f->ny : yq - f->ny;
       }
       const int sq = rotation_shift(f, xq, yq);
-      if (sq != shift && (sq != 0 || f->hp[padded(f, xq, yq)] != 0))
+      if (sq != shift && (sq != 0 || f->cells[padded(f, xq, yq)].h != 0))
         return false;
     }
   }
@@ -266,20 +277,12 @@ drumca_status drumca_fast_rotate(drumca_fast *f, drumca_sim *sim,
   const drumca_status st = drumca_rotate(sim->lat, err);
   if (st != DRUMCA_OK)
     return st;
-  /* hp still holds the heights before the rotation. */
+  /* The padded array still holds the heights before the rotation. */
   for (int x = 0; x < f->nx; x++)
     for (int y = 0; y < f->ny; y++)
       if (!threshold_survives(f, &sim->rules, x, y))
-        f->thr[padded(f, x, y)] = 0;
-  const drumca_lattice *lat = sim->lat;
-  for (int x = 0; x < f->nx; x++) {
-    memcpy(f->hp + padded(f, x, 0), lat->h + drumca_col(lat, x, 0),
-           (size_t)f->ny * sizeof *f->hp);
-    if (sim->rules.periodic_y) {
-      f->hp[padded(f, x, -1)] = lat->h[drumca_col(lat, x, f->ny - 1)];
-      f->hp[padded(f, x, f->ny)] = lat->h[drumca_col(lat, x, 0)];
-    }
-  }
+        f->cells[padded(f, x, y)].thr = 0;
+  copy_heights(f, sim);
   return DRUMCA_OK;
 }
 
@@ -321,48 +324,116 @@ __attribute__((noinline)) static uint16_t learn_threshold(drumca_fast *f,
                                                           const drumca_sim *sim,
                                                           size_t p, int x,
                                                           int y) {
-  return f->thr[p] = threshold(f, sim, x, y);
+  return f->cells[p].thr = threshold(f, sim, x, y);
 }
 
-void drumca_fast_slides(drumca_fast *f, drumca_sim *sim, uint64_t n) {
+/* Attempts are drawn a block at a time: the draws do not depend on the
+ * lattice, so the block's columns can be computed, and their heights
+ * prefetched, before the first of them is decided; the decisions are then
+ * made in draw order, exactly as one at a time. */
+enum { BLOCK = 32 };
+
+typedef struct fast_block {
+  size_t p[BLOCK];       /* padded index of the source */
+  int64_t target[BLOCK]; /* padded index of the target */
+} fast_block;
+
+static inline void draw_into(fast_block *b, int j, const drumca_fast *f,
+                             int x, int y, uint64_t d) {
+  const size_t p = padded(f, x, y);
+  b->p[j] = p;
+  b->target[j] = (int64_t)p + f->off[d];
+  __builtin_prefetch(&f->cells[p]);
+  __builtin_prefetch(&f->cells[b->target[j]]);
+}
+
+/* q / w for q < 2^64 given inverse = floor((2^64 - 1) / w): the high word
+ * of q * inverse is the quotient or one less, and one correction makes it
+ * exact. */
+static inline uint64_t divide(uint64_t q, uint64_t w, uint64_t inverse) {
   __extension__ typedef unsigned __int128 u128;
-  const uint64_t ny = (uint64_t)f->ny;
-  const uint64_t choices = 6 * (uint64_t)f->nx * ny;
-  const uint64_t inverse = f->ny_inverse;
-  const size_t row = f->stride;
-  const int32_t *hp = f->hp;
-  const uint16_t *thr = f->thr;
-  const int64_t *off = f->off;
+  uint64_t x = (uint64_t)(((u128)q * inverse) >> 64);
+  return x + ((x + 1) * w <= q);
+}
+
+/* The direction d whose target lies `offset` away in the padded array. */
+static uint64_t direction(const drumca_fast *f, int64_t offset) {
+  uint64_t d = 0;
+  while (f->off[d] != offset)
+    d++;
+  return d;
+}
+
+/* Decides the first m attempts of the block in order; returns how many
+ * moved. One test settles nearly every attempt without a branch the
+ * predictor misses: a known threshold t >= 1 rejects dh < t (and every
+ * dh <= 0, ghosts included); an unknown one (0) lets dh >= 0 through to
+ * learn it. */
+static inline uint64_t decide_block(drumca_fast *f, drumca_sim *sim,
+                                    const fast_block *b, int m) {
+  const fast_cell *cells = f->cells;
   uint64_t accepted = 0;
-  drumca_rng rng = sim->rng;
-  for (uint64_t i = 0; i < n; i++) {
-    const uint64_t u = drumca_rng_below(&rng, choices);
-    const uint64_t col = u / 6, d = u - 6 * (u / 6);
-    /* col / ny: the high word of col * floor((2^64 - 1) / ny) is the
-     * quotient or one less, so one correction makes it exact. */
-    uint64_t x = (uint64_t)(((u128)col * inverse) >> 64);
-    x += (x + 1) * ny <= col;
-    const size_t p = (size_t)(col + 2 * x + row + 1);
-    const int32_t dh = hp[p] - hp[(int64_t)p + off[d]];
-    /* One test decides nearly every attempt without a branch the predictor
-     * misses: a known threshold t >= 1 rejects dh < t (and every dh <= 0,
-     * ghosts included); an unknown one (0) lets dh >= 0 through to learn
-     * it. */
-    uint16_t t = thr[p];
+  for (int j = 0; j < m; j++) {
+    const size_t p = b->p[j];
+    const int32_t dh = cells[p].h - cells[b->target[j]].h;
+    uint16_t t = cells[p].thr;
     if (dh < (int32_t)t)
       continue;
-    const int y = (int)(col - x * ny);
+    /* Rare from here on: recover the coordinates from the indices. */
+    const uint64_t row = divide(p, f->stride, f->stride_inverse);
+    const int x = (int)row - 1, y = (int)(p - row * f->stride) - 1;
     if (t == 0) {
-      t = learn_threshold(f, sim, p, (int)x, y);
+      t = learn_threshold(f, sim, p, x, y);
       if (dh < (int32_t)t)
         continue;
     }
-    move(f, sim, col, (int)x, y, d);
+    move(f, sim, drumca_col(sim->lat, x, y), x, y, direction(f, b->target[j] - (int64_t)p));
     accepted++;
+  }
+  return accepted;
+}
+
+void drumca_fast_slides(drumca_fast *f, drumca_sim *sim, uint64_t n) {
+  const uint64_t ny = (uint64_t)f->ny;
+  const uint64_t choices = 6 * (uint64_t)f->nx * ny;
+  uint64_t accepted = 0;
+  drumca_rng rng = sim->rng;
+  fast_block b;
+  for (uint64_t i = 0; i < n; i += BLOCK) {
+    const int m = n - i < BLOCK ? (int)(n - i) : BLOCK;
+    for (int j = 0; j < m; j++) {
+      const uint64_t u = drumca_rng_below(&rng, choices);
+      const uint64_t col = u / 6;
+      const uint64_t x = divide(col, ny, f->ny_inverse);
+      draw_into(&b, j, f, (int)x, (int)(col - x * ny), u - 6 * col);
+    }
+    accepted += decide_block(f, sim, &b, m);
   }
   sim->rng = rng;
   sim->attempts += n;
   sim->accepted += accepted;
+}
+
+void drumca_fast_sector_slides(drumca_fast *f, drumca_sim *sim,
+                               drumca_sector *sec, uint64_t n) {
+  const uint64_t width = (uint64_t)sec->width;
+  const uint64_t choices = 6 * (uint64_t)f->nx * width;
+  uint64_t accepted = 0;
+  drumca_rng rng = sec->rng;
+  fast_block b;
+  for (uint64_t i = 0; i < n; i += BLOCK) {
+    const int m = n - i < BLOCK ? (int)(n - i) : BLOCK;
+    for (int j = 0; j < m; j++) {
+      const uint64_t u = drumca_rng_below(&rng, choices);
+      const uint64_t local = u / 6;
+      const uint64_t x = divide(local, width, sec->width_inverse);
+      draw_into(&b, j, f, (int)x, sec->y0 + (int)(local - x * width),
+                u - 6 * local);
+    }
+    accepted += decide_block(f, sim, &b, m);
+  }
+  sec->rng = rng;
+  sec->accepted += accepted;
 }
 
 /* ---------------------------------------------------------------- check -- */
@@ -374,19 +445,19 @@ drumca_status drumca_fast_check(const drumca_fast *f, const drumca_sim *sim,
     for (int y = 0; y < f->ny; y++) {
       const size_t p = padded(f, x, y);
       const int32_t h = lat->h[drumca_col(lat, x, y)];
-      if (f->hp[p] != h)
+      if (f->cells[p].h != h)
         return drumca_fail(err, DRUMCA_EFORMAT,
                            "fast engine: padded height of (%d, %d) is %d, "
                            "lattice says %d",
-                           x, y, (int)f->hp[p], (int)h);
-      if (f->thr[p] != 0 && f->thr[p] != threshold(f, sim, x, y))
+                           x, y, (int)f->cells[p].h, (int)h);
+      if (f->cells[p].thr != 0 && f->cells[p].thr != threshold(f, sim, x, y))
         return drumca_fail(err, DRUMCA_EFORMAT,
                            "fast engine: cached threshold of (%d, %d) is "
                            "stale (%u, now %u)",
-                           x, y, (unsigned)f->thr[p],
+                           x, y, (unsigned)f->cells[p].thr,
                            (unsigned)threshold(f, sim, x, y));
     }
-    const int32_t left = f->hp[padded(f, x, -1)], right = f->hp[padded(f, x, f->ny)];
+    const int32_t left = f->cells[padded(f, x, -1)].h, right = f->cells[padded(f, x, f->ny)].h;
     const int32_t want_left = sim->rules.periodic_y
                                   ? lat->h[drumca_col(lat, x, f->ny - 1)]
                                   : GHOST_HEIGHT;

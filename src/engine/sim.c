@@ -10,6 +10,7 @@
 
 #include "drumca/rotation.h"
 #include "fast.h"
+#include "sectors.h"
 
 drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
   if (drumca_params_validate(p, err) != DRUMCA_OK)
@@ -35,6 +36,7 @@ void drumca_sim_free(drumca_sim *sim) {
   if (sim == NULL)
     return;
   drumca_fast_free(sim->fast);
+  free(sim->sectors);
   drumca_lattice_free(sim->lat);
   free(sim->flux);
   free(sim);
@@ -88,37 +90,148 @@ uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim) {
   return r * (uint64_t)sim->params.nx * (uint64_t)sim->params.ny;
 }
 
+/* Rule 1 at (x, y) in direction d of the draw protocol, with the flux
+ * sums; returns 1 when the particle moved. */
+static uint64_t reference_attempt(drumca_sim *sim, int x, int y, uint64_t d) {
+  const int dx = (int)(d / 3), dy = (int)(d % 3) - 1;
+  drumca_slide_result res;
+  if (!drumca_slide(sim->lat, &sim->rules, x, y, dx, dy, &res))
+    return 0;
+  if (sim->flux != NULL) {
+    const size_t cols = (size_t)sim->lat->nx * (size_t)sim->lat->ny;
+    const size_t col = drumca_col(sim->lat, x, y);
+    int64_t *sums = sim->flux + 2 * (size_t)(res.species - 1) * cols;
+    sums[col] += dx;
+    sums[cols + col] += dy;
+  }
+  return 1;
+}
+
 void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
   if (sim->engine == DRUMCA_ENGINE_FAST) {
     drumca_fast_slides(sim->fast, sim, n);
     return;
   }
-  drumca_lattice *lat = sim->lat;
-  const uint64_t ny = (uint64_t)lat->ny;
-  const uint64_t choices = 6 * (uint64_t)lat->nx * ny;
-  const size_t cols = (size_t)choices / 6;
+  const uint64_t ny = (uint64_t)sim->lat->ny;
+  const uint64_t choices = 6 * (uint64_t)sim->lat->nx * ny;
   uint64_t accepted = 0;
   for (uint64_t i = 0; i < n; i++) {
     const uint64_t u = drumca_rng_below(&sim->rng, choices);
-    const uint64_t col = u / 6, d = u % 6;
-    const int dx = (int)(d / 3), dy = (int)(d % 3) - 1;
-    drumca_slide_result res;
-    if (!drumca_slide(lat, &sim->rules, (int)(col / ny), (int)(col % ny), dx,
-                      dy, &res))
-      continue;
-    accepted++;
-    if (sim->flux != NULL) {
-      int64_t *sums = sim->flux + 2 * (size_t)(res.species - 1) * cols;
-      sums[col] += dx;
-      sums[cols + col] += dy;
-    }
+    const uint64_t col = u / 6;
+    accepted += reference_attempt(sim, (int)(col / ny), (int)(col % ny), u % 6);
   }
   sim->attempts += n;
   sim->accepted += accepted;
 }
 
+/* ---------------------------------------------------------- sector mode -- */
+
+void drumca_reference_sector_slides(drumca_sim *sim, drumca_sector *sec,
+                                    uint64_t n) {
+  const uint64_t width = (uint64_t)sec->width;
+  const uint64_t choices = 6 * (uint64_t)sim->lat->nx * width;
+  uint64_t accepted = 0;
+  for (uint64_t i = 0; i < n; i++) {
+    const uint64_t u = drumca_rng_below(&sec->rng, choices);
+    const uint64_t local = u / 6;
+    accepted += reference_attempt(sim, (int)(local / width),
+                                  sec->y0 + (int)(local % width), u % 6);
+  }
+  sec->accepted += accepted;
+}
+
+drumca_status drumca_sectors_validate(const drumca_params *p, int k,
+                                      int threads, drumca_error *err) {
+  const int ny = p->ny;
+  if (k < 0)
+    return drumca_fail(err, DRUMCA_EINVAL, "sectors = %d is negative", k);
+  if (threads < 0)
+    return drumca_fail(err, DRUMCA_EINVAL, "threads = %d is negative",
+                       threads);
+  if (k > 0 && ny / k < DRUMCA_SECTOR_MIN_WIDTH)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "sectors = %d would cut ny = %d into slabs narrower than "
+                       "%d cells (a slide reaches 2 cells along y); use at "
+                       "most %d sectors",
+                       k, ny, DRUMCA_SECTOR_MIN_WIDTH,
+                       ny / DRUMCA_SECTOR_MIN_WIDTH);
+  if (k > 1 && k % 2 != 0 && p->end_wall == DRUMCA_WALL_PERIODIC)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "sectors = %d is odd: with periodic ends the last slab "
+                       "touches the first, so the number must be even",
+                       k);
+  if (k > 0 && p->slide_unit != DRUMCA_SLIDE_UNIT_SWEEP)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "sectors need slide-unit = sweep (a sweep is what the "
+                       "slabs share out)");
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
+                                     drumca_error *err) {
+  const int ny = sim->params.ny;
+  if (threads < 1)
+    return drumca_fail(err, DRUMCA_EINVAL, "threads = %d must be >= 1",
+                       threads);
+  const drumca_status st = drumca_sectors_validate(&sim->params, k, threads,
+                                                   err);
+  if (st != DRUMCA_OK)
+    return st;
+  drumca_sector *sectors = NULL;
+  if (k > 0) {
+    sectors = calloc((size_t)k, sizeof *sectors);
+    if (sectors == NULL)
+      return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for %d sectors", k);
+  }
+  for (int i = 0; i < k; i++) {
+    /* Near-equal widths: slab i is [i ny / k, (i + 1) ny / k). */
+    const int y0 = (int)((int64_t)i * ny / k);
+    const int y1 = (int)((int64_t)(i + 1) * ny / k);
+    sectors[i].y0 = y0;
+    sectors[i].width = y1 - y0;
+    sectors[i].width_inverse = UINT64_MAX / (uint64_t)(y1 - y0);
+    drumca_rng_seed(&sectors[i].rng, sim->params.seed, (uint64_t)i + 1);
+  }
+  free(sim->sectors);
+  sim->sectors = sectors;
+  sim->n_sectors = k;
+  sim->threads = threads;
+  return DRUMCA_OK;
+}
+
+/* The slides of one step in the sector mode: r sweeps, each the even slabs
+ * at once and then the odd ones. The implicit barrier of each `omp for`
+ * separates the colours. */
+static void sector_step_slides(drumca_sim *sim) {
+  const int k = sim->n_sectors;
+  const long sweeps = sim->params.r;
+  const uint64_t nx = (uint64_t)sim->params.nx;
+  drumca_sector *sectors = sim->sectors;
+  for (int i = 0; i < k; i++)
+    sectors[i].accepted = 0;
+#pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
+  for (long sweep = 0; sweep < sweeps; sweep++) {
+    for (int colour = 0; colour < 2; colour++) {
+#pragma omp for schedule(static)
+      for (int i = colour; i < k; i += 2) {
+        const uint64_t n = nx * (uint64_t)sectors[i].width;
+        if (sim->engine == DRUMCA_ENGINE_FAST)
+          drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
+        else
+          drumca_reference_sector_slides(sim, &sectors[i], n);
+      }
+    }
+  }
+  for (int i = 0; i < k; i++)
+    sim->accepted += sectors[i].accepted;
+  sim->attempts += drumca_sim_attempts_per_step(sim);
+}
+
 drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
-  drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
+  if (sim->n_sectors > 0)
+    sector_step_slides(sim);
+  else
+    drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
   const drumca_status st = sim->engine == DRUMCA_ENGINE_FAST
                                ? drumca_fast_rotate(sim->fast, sim, err)
                                : drumca_rotate(sim->lat, err);

@@ -237,6 +237,8 @@ SETTER(set_self_term) {
   return parse_bool("self-term", v, &c->model.self_term, e);
 }
 SETTER(set_engine) { return drumca_engine_parse(v, &c->engine, e); }
+SETTER(set_sectors) { return parse_int("sectors", v, 0, &c->sectors, e); }
+SETTER(set_threads) { return parse_int("threads", v, 0, &c->threads, e); }
 SETTER(set_sample_every) {
   return parse_long("sample-every", v, 1, LONG_MAX, &c->sample_every, e);
 }
@@ -295,6 +297,10 @@ static const setting settings[] = {
      set_self_term},
     {{"engine", "E", "fast (default) or reference: the same trajectory"},
      set_engine},
+    {{"sectors", "K", "update K slabs of the axis in parallel (0: serial)"},
+     set_sectors},
+    {{"threads", "N", "threads for --sectors (0: one per processor)"},
+     set_threads},
     {{"sample-every", "N", "steps between samples (default 10)"},
      set_sample_every},
     {{"snapshot-at", "T,...", "steps at which to write sigma_<t>.npy/.vti"},
@@ -413,7 +419,9 @@ drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
 
 drumca_status drumca_config_validate(const drumca_config *cfg,
                                      drumca_error *err) {
-  const drumca_status st = drumca_params_validate(&cfg->model, err);
+  drumca_status st = drumca_params_validate(&cfg->model, err);
+  if (st == DRUMCA_OK)
+    st = drumca_sectors_validate(&cfg->model, cfg->sectors, cfg->threads, err);
   if (st != DRUMCA_OK)
     return st;
   if (cfg->steps < 0)

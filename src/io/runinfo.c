@@ -58,6 +58,8 @@ static cJSON *parameters_json(const drumca_config *cfg) {
                           drumca_friction_side_name(p->friction_side));
   cJSON_AddStringToObject(o, "self-term", p->self_term ? "on" : "off");
   cJSON_AddStringToObject(o, "engine", drumca_engine_name(cfg->engine));
+  cJSON_AddNumberToObject(o, "sectors", cfg->sectors);
+  cJSON_AddNumberToObject(o, "threads", cfg->threads);
   cJSON_AddNumberToObject(o, "sample-every", (double)cfg->sample_every);
   cJSON *snaps = cJSON_AddArrayToObject(o, "snapshot-at");
   for (size_t i = 0; snaps != NULL && i < cfg->n_snapshots; i++)
