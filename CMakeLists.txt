@@ -61,7 +61,6 @@ target_link_libraries(drumca PUBLIC PkgConfig::FFTW3 PkgConfig::CJSON
                       PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
                       ${MATH_LIBRARY})
 
-# --- plot begin (figures through PLplot; owned by the plot module)
 # The figures live in their own library, drumca_plot, so that libdrumca does
 # not depend on PLplot; the drumca program links both.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
@@ -73,15 +72,12 @@ add_library(drumca_plot STATIC
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)
-# drumca_cli is defined just below; link it once this file has been read.
-cmake_language(DEFER CALL target_link_libraries drumca_cli PRIVATE drumca_plot)
-# --- plot end
 
-add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/progress.c
-               src/cli/cmd_plot.c)
+add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/cmd_plot.c
+               src/cli/cmd_bench.c src/cli/progress.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
-target_link_libraries(drumca_cli PRIVATE drumca)
+target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
 
 if(DRUMCA_TESTS)
   enable_testing()

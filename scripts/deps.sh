@@ -4,7 +4,7 @@
 # sudo). Nothing is fetched from anywhere but Debian's archive.
 set -euo pipefail
 build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
-  libfftw3-dev zlib1g-dev)
+  libfftw3-dev zlib1g-dev libplplot-dev plplot-driver-cairo)
 test_pkgs=(python3-numpy python3-vtk9)
 want=("${build_pkgs[@]}")
 [ "${1:-build}" = test ] && want+=("${test_pkgs[@]}")

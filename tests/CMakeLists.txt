@@ -44,3 +44,12 @@ set_tests_properties(readers npy_vti_readers PROPERTIES SKIP_RETURN_CODE 77)
 add_executable(write_fixtures write_fixtures.c)
 target_compile_options(write_fixtures PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(write_fixtures PRIVATE drumca)
+
+# drumca plot: the plot module's readers and derived values (cmocka), then
+# every figure of a small real run and the bad inputs (plot_test.sh).
+add_executable(test_plot test_plot.c)
+target_compile_options(test_plot PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(test_plot PRIVATE drumca_plot PkgConfig::CMOCKA)
+add_test(NAME test_plot COMMAND test_plot)
+add_test(NAME plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/plot_work)

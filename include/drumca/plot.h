@@ -52,10 +52,11 @@ void drumca_table_free(drumca_table *t);
 /* ------------------------------------------------------ derived values -- */
 
 /* The height of the B core of one packed column of height h, whose cells
- * from the floor up are column[0 .. h-1] (0 empty, 1 A, 2 B): the largest k
- * in 0..h for which more than half of the k bottom cells are B, so 0 when
- * the bottom cell is A and no taller B-majority base exists, and h for a
- * column that is B-majority as a whole. */
+ * from the floor up are column[0 .. h-1] (0 empty, 1 A, 2 B): the k in 0..h
+ * that maximises (B cells below k) - (A cells below k), the smallest such k
+ * on ties. It is the split that best matches "B below, A above": h for an
+ * all-B column, 0 when no bottom part holds more B than A, b for b B cells
+ * under A cells; more than half of the k bottom cells are always B. */
 int drumca_core_height(const uint8_t *column, int h);
 
 /* A plateau of the mean profile h(x): the columns x0..x1 (inclusive, at
@@ -85,11 +86,14 @@ int drumca_find_plateaus(const double *h, int nx, double tau,
  * that need them. */
 typedef struct drumca_plot_run drumca_plot_run;
 
-/* Reads the run in dir. NULL with err set on failure: DRUMCA_EINVAL when dir
- * is not a run directory (no run.json), DRUMCA_EFORMAT when a file is there
- * but malformed or its shape disagrees with run.json, DRUMCA_EIO when a file
- * cannot be read, DRUMCA_ENOMEM. */
-drumca_plot_run *drumca_plot_run_load(const char *dir, drumca_error *err);
+/* Reads the run in dir into *out (NULL on failure), and reads every snapshot
+ * and optional array present once to check it, so that a bad file stops
+ * `drumca plot` before it draws anything. DRUMCA_EINVAL when dir is
+ * missing or not a run directory (no run.json or timeseries.csv),
+ * DRUMCA_EFORMAT when a file is there but malformed or its shape disagrees
+ * with run.json, DRUMCA_EIO when a file cannot be read, DRUMCA_ENOMEM. */
+drumca_status drumca_plot_run_load(const char *dir, drumca_plot_run **out,
+                                   drumca_error *err);
 
 /* Frees a run. NULL-safe. */
 void drumca_plot_run_free(drumca_plot_run *run);

@@ -19,6 +19,8 @@ enum {
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 int cli_run(int argc, char **argv);
+int cli_plot(int argc, char **argv);
+int cli_bench(int argc, char **argv);
 
 /* ------------------------------------------------------------- progress -- */
 

@@ -27,6 +27,8 @@ static void usage(FILE *out) {
         "\n"
         "commands:\n"
         "  run        run a simulation and write its outputs (drumca run --help)\n"
+        "  plot       draw a run's figures as PNG files (drumca plot --help)\n"
+        "  bench      measure the engines' speed and memory (drumca bench --help)\n"
         "  help       show this help\n"
         "\n"
         "options:\n"
@@ -43,6 +45,10 @@ int main(int argc, char **argv) {
   const char *cmd = argv[1];
   if (strcmp(cmd, "run") == 0)
     return cli_run(argc - 1, argv + 1);
+  if (strcmp(cmd, "plot") == 0)
+    return cli_plot(argc - 1, argv + 1);
+  if (strcmp(cmd, "bench") == 0)
+    return cli_bench(argc - 1, argv + 1);
   if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 ||
       strcmp(cmd, "-h") == 0) {
     usage(stdout);

@@ -10,12 +10,15 @@
 #include <math.h>
 
 int drumca_core_height(const uint8_t *column, int h) {
-  /* More than half of the bottom k cells are B: 2 * B(k) > k. */
-  int best = 0, b = 0;
+  /* The surplus of B over A cells below k, maximised over k (the smallest
+   * k on ties; k = 0 has surplus 0). */
+  int best = 0, best_surplus = 0, surplus = 0;
   for (int k = 1; k <= h; k++) {
-    b += column[k - 1] == 2;
-    if (2 * b > k)
+    surplus += column[k - 1] == 2 ? 1 : -1;
+    if (surplus > best_surplus) {
+      best_surplus = surplus;
       best = k;
+    }
   }
   return best;
 }

@@ -1,0 +1,325 @@
+/*
+ * test_plot.c: the plot module's readers and derived quantities, without
+ * drawing: the CSV table keyed by column name (good files and every kind of
+ * bad one), the B-core height of a column, the plateaus of a profile, the
+ * --only parser, and run loading on a missing or foreign directory.
+ * (tests/plot_test.sh draws every figure of a real run.)
+ */
+#define _XOPEN_SOURCE 700
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <ftw.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "drumca/plot.h"
+
+typedef struct fixture {
+  char dir[64];
+  char path[128];
+} fixture;
+
+static int rm_entry(const char *p, const struct stat *sb, int flag,
+                    struct FTW *ftw) {
+  (void)sb;
+  (void)flag;
+  (void)ftw;
+  return remove(p);
+}
+
+static int setup(void **state) {
+  fixture *fx = calloc(1, sizeof *fx);
+  if (fx == NULL)
+    return -1;
+  strcpy(fx->dir, "/tmp/drumca_test_plot_XXXXXX");
+  if (mkdtemp(fx->dir) == NULL) {
+    free(fx);
+    return -1;
+  }
+  snprintf(fx->path, sizeof fx->path, "%s/t.csv", fx->dir);
+  *state = fx;
+  return 0;
+}
+
+static int teardown(void **state) {
+  fixture *fx = *state;
+  nftw(fx->dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+  free(fx);
+  return 0;
+}
+
+static void write_bytes(const char *path, const char *data, size_t n) {
+  FILE *f = fopen(path, "wb");
+  assert_non_null(f);
+  assert_int_equal(fwrite(data, 1, n, f), n);
+  assert_int_equal(fclose(f), 0);
+}
+
+static void write_text(const char *path, const char *text) {
+  write_bytes(path, text, strlen(text));
+}
+
+/* ---------------------------------------------------------------- table -- */
+
+static void test_table_by_name(void **state) {
+  fixture *fx = *state;
+  write_text(fx->path, "t,k_star, n_bands\r\n0,0.5,3\r\n\r\n10, nan ,4\r\n"
+                       "20,1e-3,5");
+  drumca_table t;
+  drumca_error err;
+  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err), DRUMCA_OK);
+  assert_int_equal(t.ncols, 3);
+  assert_int_equal(t.nrows, 3);
+  const double *tt = drumca_table_column(&t, "t");
+  const double *k = drumca_table_column(&t, "k_star");
+  const double *n = drumca_table_column(&t, "n_bands");
+  assert_non_null(tt);
+  assert_non_null(k);
+  assert_non_null(n);
+  assert_null(drumca_table_column(&t, "missing"));
+  assert_true(tt[0] == 0 && tt[1] == 10 && tt[2] == 20);
+  assert_true(k[0] == 0.5 && isnan(k[1]) && k[2] == 1e-3);
+  assert_true(n[0] == 3 && n[1] == 4 && n[2] == 5);
+  drumca_table_free(&t);
+  drumca_table_free(&t); /* idempotent */
+  drumca_table_free(NULL);
+}
+
+static void test_table_header_only(void **state) {
+  fixture *fx = *state;
+  write_text(fx->path, "x,h_mean\n");
+  drumca_table t;
+  drumca_error err;
+  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err), DRUMCA_OK);
+  assert_int_equal(t.nrows, 0);
+  assert_non_null(drumca_table_column(&t, "h_mean"));
+  drumca_table_free(&t);
+}
+
+static void expect_bad(fixture *fx, const char *text, const char *needle) {
+  write_text(fx->path, text);
+  drumca_table t;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err),
+                   DRUMCA_EFORMAT);
+  if (strstr(err.msg, needle) == NULL)
+    fail_msg("message '%s' lacks '%s'", err.msg, needle);
+  assert_null(t.data);
+  drumca_table_free(&t);
+}
+
+static void test_table_bad(void **state) {
+  fixture *fx = *state;
+  expect_bad(fx, "", "empty file");
+  expect_bad(fx, "\n\n", "empty file");
+  expect_bad(fx, "a,,b\n1,2,3\n", "no name");
+  expect_bad(fx, "a,b,a\n1,2,3\n", "twice");
+  expect_bad(fx, "a,b\n1,2\n3\n", ":3: 1 fields");
+  expect_bad(fx, "a,b\n1,2,3\n", "3 fields");
+  expect_bad(fx, "a,b\n1,two\n", "'two' is not a number");
+  expect_bad(fx, "a,b\n1,2x\n", "not a number");
+  expect_bad(fx, "a,b\n1,\n", "not a number");
+  static const char nul[] = "a,b\n1,2\0junk\n";
+  write_bytes(fx->path, nul, sizeof nul - 1);
+  drumca_table t;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "not a text file"));
+  drumca_table_free(&t);
+}
+
+static void test_table_missing(void **state) {
+  fixture *fx = *state;
+  char p[160];
+  snprintf(p, sizeof p, "%s/none.csv", fx->dir);
+  drumca_table t;
+  drumca_error err;
+  assert_int_equal(drumca_table_read_csv(p, &t, &err), DRUMCA_EIO);
+  assert_non_null(strstr(err.msg, "none.csv"));
+  drumca_table_free(&t);
+}
+
+/* ---------------------------------------------------------------- core -- */
+
+static int core_of(const char *s) {
+  uint8_t col[64] = {0};
+  int h = 0;
+  for (; s[h]; h++)
+    col[h] = s[h] == 'A' ? 1 : 2;
+  return drumca_core_height(col, h);
+}
+
+static void test_core_height(void **state) {
+  (void)state;
+  assert_int_equal(core_of(""), 0);
+  assert_int_equal(core_of("BBBB"), 4);
+  assert_int_equal(core_of("AAAA"), 0);
+  assert_int_equal(core_of("BBBAAA"), 3);      /* B under A: the B layer */
+  assert_int_equal(core_of("ABBBAA"), 4);      /* surplus 2 at k = 4 */
+  assert_int_equal(core_of("BABABA"), 1);      /* smallest k on ties */
+  assert_int_equal(core_of("ABAB"), 0);        /* never more B than A */
+  assert_int_equal(core_of("BBABBAAAAB"), 5);  /* 4 B, 1 A below 5 */
+  /* More than half of the cells below the core top are B. */
+  const char *cols[] = {"BBABBAAAAB", "ABBBAA", "BAABBBAB", "BBBBBBBBBB"};
+  for (size_t i = 0; i < sizeof cols / sizeof *cols; i++) {
+    const int k = core_of(cols[i]);
+    int b = 0;
+    for (int z = 0; z < k; z++)
+      b += cols[i][z] == 'B';
+    assert_true(k == 0 || 2 * b > k);
+  }
+}
+
+/* ------------------------------------------------------------ plateaus -- */
+
+static void test_plateaus(void **state) {
+  (void)state;
+  /* The paper's S shape: a wide upper plateau, a slope, a narrow lower. */
+  const double h[10] = {20, 20.2, 20.1, 19.9, 16, 11, 6, 3, 2.9, 3.0};
+  const double tau = drumca_plateau_threshold(h, 10);
+  assert_true(fabs(tau - (20.2 - 2.9) / 36.0) < 1e-12);
+  drumca_plateau up, lo;
+  assert_int_equal(drumca_find_plateaus(h, 10, tau, &up, &lo), 2);
+  assert_int_equal(up.x0, 0);
+  assert_int_equal(up.x1, 3);
+  assert_true(fabs(up.h_mean - 20.05) < 1e-12);
+  assert_int_equal(lo.x0, 7);
+  assert_int_equal(lo.x1, 9);
+
+  /* A straight line has none. */
+  const double line[5] = {8, 6, 4, 2, 0};
+  assert_int_equal(
+      drumca_find_plateaus(line, 5, drumca_plateau_threshold(line, 5), &up,
+                           &lo),
+      0);
+  assert_int_equal(up.x0, -1);
+  assert_int_equal(lo.x1, -1);
+
+  /* One plateau is both. */
+  const double one[5] = {8, 8, 8, 4, 0};
+  assert_int_equal(drumca_find_plateaus(one, 5, 0.5, &up, &lo), 1);
+  assert_int_equal(up.x0, 0);
+  assert_int_equal(up.x1, 2);
+  assert_int_equal(lo.x0, 0);
+
+  /* NaN breaks a run and gives no threshold. */
+  const double gap[5] = {8, 8, NAN, 8, 8};
+  assert_true(drumca_plateau_threshold(gap, 5) == 0.0);
+  assert_int_equal(drumca_find_plateaus(gap, 5, 0.5, &up, &lo), 2);
+  assert_int_equal(up.x1, 1);
+  assert_true(drumca_plateau_threshold(gap, 1) == 0.0);
+}
+
+/* -------------------------------------------------------------- select -- */
+
+static void test_select(void **state) {
+  (void)state;
+  bool sel[DRUMCA_FIG_COUNT];
+  drumca_error err;
+  assert_int_equal(drumca_figure_select("fig3_profile,bands.png", sel, &err),
+                   DRUMCA_OK);
+  for (int f = 0; f < DRUMCA_FIG_COUNT; f++)
+    assert_int_equal(sel[f], f == DRUMCA_FIG3_PROFILE || f == DRUMCA_FIG_BANDS);
+  assert_int_equal(drumca_figure_select("fig1,spacetime", sel, &err),
+                   DRUMCA_OK);
+  assert_true(sel[DRUMCA_FIG1_CORE] && sel[DRUMCA_FIG1_TOP] &&
+              sel[DRUMCA_FIG1_FRONT] && sel[DRUMCA_FIG_SPACETIME]);
+  assert_false(sel[DRUMCA_FIG3_PROFILE]);
+  assert_int_equal(drumca_figure_select("fig4", sel, &err), DRUMCA_OK);
+  assert_true(sel[DRUMCA_FIG4_GRAD] && sel[DRUMCA_FIG4_FLUX_A] &&
+              sel[DRUMCA_FIG4_FLUX_B] && !sel[DRUMCA_FIG5_RHO]);
+  assert_int_equal(drumca_figure_select("fig9", sel, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "fig9"));
+  assert_int_equal(drumca_figure_select("fig1_", sel, &err), DRUMCA_EINVAL);
+  assert_int_equal(drumca_figure_select("bands,", sel, &err), DRUMCA_EINVAL);
+  assert_int_equal(drumca_figure_select("", sel, &err), DRUMCA_EINVAL);
+  for (int f = 0; f < DRUMCA_FIG_COUNT; f++)
+    assert_non_null(drumca_figure_name((drumca_figure)f));
+}
+
+/* ----------------------------------------------------------------- run -- */
+
+static void test_run_missing(void **state) {
+  fixture *fx = *state;
+  drumca_plot_run *run = (drumca_plot_run *)1;
+  drumca_error err;
+  char p[160];
+  snprintf(p, sizeof p, "%s/absent", fx->dir);
+  assert_int_equal(drumca_plot_run_load(p, &run, &err), DRUMCA_EINVAL);
+  assert_null(run);
+  assert_non_null(strstr(err.msg, "not found"));
+  /* A directory without run.json. */
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "run.json"));
+  /* run.json with a bad size. */
+  snprintf(p, sizeof p, "%s/run.json", fx->dir);
+  write_text(p, "{\"parameters\": {\"nx\": 9, \"ny\": 10, \"nz\": 5, "
+                "\"steps\": 1}}");
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "odd"));
+  write_text(p, "{\"parameters\": {\"nx\": 10, \"ny\": -1, \"nz\": 5, "
+                "\"steps\": 1}}");
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "parameters.ny"));
+  /* A good run.json, no timeseries.csv. */
+  write_text(p, "{\"parameters\": {\"nx\": 4, \"ny\": 8, \"nz\": 5, "
+                "\"steps\": 1}}");
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "timeseries.csv"));
+  /* With a time series whose t goes back. */
+  snprintf(p, sizeof p, "%s/timeseries.csv", fx->dir);
+  write_text(p, "t,k_star\n0,0\n10,0\n5,0\n");
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "increasing"));
+  /* A consistent minimal run: loads; rho_y and the profile absent. */
+  write_text(p, "t,k_star\n0,0\n10,0\n");
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err), DRUMCA_OK);
+  assert_non_null(run);
+  assert_int_equal(drumca_plot_run_samples(run), 2);
+  assert_int_equal(drumca_plot_run_sample_t(run, 1), 10);
+  size_t n = 99;
+  drumca_plot_run_snapshots(run, &n);
+  assert_int_equal(n, 0);
+  size_t i1, i2;
+  const drumca_plot_opts opts = {-1, -1};
+  assert_int_equal(drumca_plot_pick_samples(run, &opts, &i1, &i2, &err),
+                   DRUMCA_OK);
+  assert_int_equal(i1, 0);
+  assert_int_equal(i2, 1);
+  const drumca_plot_opts late = {5, 11};
+  assert_int_equal(drumca_plot_pick_samples(run, &late, &i1, &i2, &err),
+                   DRUMCA_EINVAL);
+  const drumca_plot_opts mid = {5, 10};
+  assert_int_equal(drumca_plot_pick_samples(run, &mid, &i1, &i2, &err),
+                   DRUMCA_OK);
+  assert_int_equal(i1, 1);
+  assert_int_equal(i2, 1);
+  drumca_plot_run_free(run);
+  drumca_plot_run_free(NULL);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test_setup_teardown(test_table_by_name, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_table_header_only, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_table_bad, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_table_missing, setup, teardown),
+      cmocka_unit_test(test_core_height),
+      cmocka_unit_test(test_plateaus),
+      cmocka_unit_test(test_select),
+      cmocka_unit_test_setup_teardown(test_run_missing, setup, teardown),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
