@@ -12,11 +12,17 @@ endif()
 option(DRUMCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRUMCA_WERROR "Treat warnings as errors" ON)
 option(DRUMCA_TESTS "Build the test suite" ON)
+option(DRUMCA_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
 
 set(DRUMCA_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion
     -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef)
 if(DRUMCA_WERROR)
   list(APPEND DRUMCA_WARNINGS -Werror)
+endif()
+if(DRUMCA_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(DRUMCA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
@@ -52,6 +58,7 @@ add_library(drumca STATIC
   src/io/config.c
   src/io/runinfo.c
   src/io/timeseries.c
+  src/io/checkpoint.c
 )
 target_include_directories(drumca PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -69,12 +76,15 @@ add_library(drumca_plot STATIC
   src/plot/derive.c
   src/plot/rundata.c
   src/plot/figures.c
+  src/observe/criteria.c
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)
 
-add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/cmd_plot.c
-               src/cli/cmd_bench.c src/cli/progress.c)
+add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/run_args.c
+               src/cli/runner.c src/cli/cmd_resume.c src/cli/cmd_plot.c
+               src/cli/cmd_bench.c src/cli/progress.c
+               src/cli/cmd_criteria.c src/cli/cmd_reproduce.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
@@ -82,4 +92,20 @@ target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
 if(DRUMCA_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# libFuzzer targets for the hostile-input readers (tests/fuzz, scripts/fuzz.sh):
+# the INI config reader, the run flag parser and the checkpoint reader. Clang
+# only; the whole tree is instrumented (ASan + UBSan + fuzzer coverage).
+if(DRUMCA_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DRUMCA_FUZZ needs clang (CC=clang)")
+  endif()
+  foreach(t ini args checkpoint)
+    add_executable(fuzz_${t} tests/fuzz/fuzz_${t}.c)
+    target_compile_options(fuzz_${t} PRIVATE ${DRUMCA_WARNINGS})
+    target_link_libraries(fuzz_${t} PRIVATE drumca)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  target_sources(fuzz_args PRIVATE src/cli/run_args.c)
 endif()

@@ -5,7 +5,11 @@
 set -euo pipefail
 build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
   libfftw3-dev zlib1g-dev libplplot-dev plplot-driver-cairo)
-test_pkgs=(python3-numpy python3-vtk9)
+# Tests: numpy and VTK read the outputs back; valgrind runs the CLI tests
+# under memcheck; clang + libclang-rt-14-dev build the libFuzzer targets
+# (scripts/fuzz.sh); util-linux gives mount/unshare for the disk-fault cases.
+test_pkgs=(python3-numpy python3-vtk9 valgrind clang libclang-rt-14-dev
+  libomp-dev util-linux)
 want=("${build_pkgs[@]}")
 [ "${1:-build}" = test ] && want+=("${test_pkgs[@]}")
 

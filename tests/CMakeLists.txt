@@ -22,6 +22,7 @@ drumca_unit_test(test_timeseries)
 drumca_unit_test(test_config)
 drumca_unit_test(test_averages)
 drumca_unit_test(test_engines)
+drumca_unit_test(test_checkpoint)
 
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
 # PATH usually does not, so prefer /usr/bin.
@@ -53,3 +54,36 @@ target_link_libraries(test_plot PRIVATE drumca_plot PkgConfig::CMOCKA)
 add_test(NAME test_plot COMMAND test_plot)
 add_test(NAME plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/plot_work)
+
+# Runs that survive: checkpoints, resume, signals, kill -9, refused
+# checkpoints, memory refusal, and (as root) a full and a read-only disk.
+add_test(NAME reliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/reliability_work)
+if(DRUMCA_SANITIZE)
+  set(DRUMCA_SLOW_BUILD 1)
+else()
+  set(DRUMCA_SLOW_BUILD 0)
+endif()
+set_tests_properties(reliability PROPERTIES
+  ENVIRONMENT "PYTHON=${DRUMCA_PYTHON};DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
+
+# The CLI tests again with the program under valgrind memcheck (any error
+# or leak fails them); only where valgrind is installed, and not in the
+# sanitizer build (ASan and valgrind do not mix).
+find_program(DRUMCA_VALGRIND valgrind)
+if(DRUMCA_VALGRIND AND NOT DRUMCA_SANITIZE)
+  add_test(NAME cli_valgrind COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_cli.sh
+           ${DRUMCA_VALGRIND} $<TARGET_FILE:drumca_cli>
+           ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+           ${CMAKE_CURRENT_BINARY_DIR}/valgrind_work)
+endif()
+
+# The criteria of the paper's claims on hand-made states (cmocka), then
+# `drumca reproduce` in its smallest mode: every report file written and a
+# verdict line for every claim (reproduce_test.sh).
+add_executable(test_criteria test_criteria.c)
+target_compile_options(test_criteria PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(test_criteria PRIVATE drumca_plot PkgConfig::CMOCKA)
+add_test(NAME test_criteria COMMAND test_criteria)
+add_test(NAME reproduce COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/reproduce_work)

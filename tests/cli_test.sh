@@ -65,6 +65,8 @@ expect_usage_error "bad wall" "end-wall" run --end-wall wood
 expect_usage_error "bad switch value" "self-term" run --self-term maybe
 expect_usage_error "snapshot after end" "snapshot-at" run --steps 10 --snapshot-at 20
 expect_usage_error "unreadable config" "nope.ini" run --config nope.ini
+mkdir -p adir.ini
+expect_usage_error "directory as config" "Is a directory" run --config adir.ini
 printf 'nx = 10\nthis line is wrong\n' >broken.ini
 expect_usage_error "corrupt config" "broken.ini:2" run --config broken.ini
 printf 'nx = 11\n' >odd.ini
@@ -123,6 +125,12 @@ grep -q '"ny":[[:space:]]*24' rc/run.json && grep -q '"fbb":[[:space:]]*0.7' rc/
 "$BIN" run --ny 24 --config c.ini --nx 6 --nz 16 --h0 4 --r 1 --out rc2 >/dev/null 2>&1
 grep -q '"ny":[[:space:]]*24' rc2/run.json && ok "flag overrides config in any order" ||
   bad "flag before --config lost"
+
+# A preset goes before the single flags, wherever it stands.
+"$BIN" run --fill 0.35 --preset literal --nx 6 --ny 12 --nz 16 --steps 2 --out rpre >/dev/null 2>&1
+grep -q '"fill":[[:space:]]*0.35' rpre/run.json && grep -q '"friction-side":[[:space:]]*"uphill"' rpre/run.json &&
+  ok "--preset applies before the other flags" || bad "--preset order"
+expect_usage_error "unknown preset" "preset" run --preset paper
 
 # ----------------------------------------------------------- overflow ---
 "$BIN" run --nx 6 --ny 4 --nz 10 --h0 10 --steps 5 --out ro >out.txt 2>err.txt

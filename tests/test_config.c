@@ -143,6 +143,29 @@ static void test_ini(void **state) {
   drumca_config_free(&cfg);
 }
 
+/* A preset sets the reading's open choices and leaves the rest. */
+static void test_presets(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  assert_int_equal(drumca_config_set(&cfg, "fbb", "0.7", NULL), DRUMCA_OK);
+  assert_int_equal(drumca_config_set(&cfg, "friction-side", "downhill", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_config_set(&cfg, "preset", "literal", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.model.friction_side, DRUMCA_FRICTION_UPHILL);
+  assert_true(cfg.model.self_term);
+  assert_true(cfg.model.fill == DRUMCA_LITERAL_FILL && cfg.model.h0 < 0);
+  assert_true(cfg.model.fbb == 0.7);
+  assert_int_equal(drumca_config_set(&cfg, "preset", "default", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.model.friction_side, DRUMCA_DEFAULT_FRICTION_SIDE);
+  drumca_error err;
+  assert_int_equal(drumca_config_set(&cfg, "preset", "paper", &err),
+                   DRUMCA_EINVAL);
+  drumca_config_free(&cfg);
+}
+
 static void test_settings_table(void **state) {
   (void)state;
   size_t n = 0;
@@ -150,9 +173,9 @@ static void test_settings_table(void **state) {
     n++;
   /* The core contract's flags (issue: nx ny nz h0 fill faa fab fbb r lambda
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
-   * sample-every snapshot-at out) plus engine, sectors, threads, average-from, force,
-   * progress. */
-  assert_int_equal(n, 27);
+   * sample-every snapshot-at out) plus preset, engine, sectors, threads,
+   * average-from, force, progress, checkpoint-every. */
+  assert_int_equal(n, 29);
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
 }
@@ -164,6 +187,7 @@ int main(void) {
       cmocka_unit_test(test_h0_and_fill_exclusive),
       cmocka_unit_test(test_snapshots_sorted_unique),
       cmocka_unit_test(test_ini),
+      cmocka_unit_test(test_presets),
       cmocka_unit_test(test_settings_table),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -72,6 +72,9 @@ static void test_validation(void **state) {
   p.r = 0;
   expect_invalid(p, "r = 0");
   p = d;
+  p.r = 1L << 50; /* 2^50 * 10 * 200 attempts a step would wrap a count */
+  expect_invalid(p, "too large");
+  p = d;
   p.x_wall = DRUMCA_WALL_PERIODIC;
   expect_invalid(p, "x-wall");
   p = d;

@@ -11,6 +11,7 @@
 #define DRUMCA_AVERAGES_H
 
 #include <stdbool.h>
+#include <stdint.h>
 
 #include "drumca/lattice.h"
 #include "drumca/status.h"
@@ -40,5 +41,27 @@ long drumca_averages_samples(const drumca_averages *avg);
 void drumca_averages_h(const drumca_averages *avg, double *h_mean);
 void drumca_averages_rho(const drumca_averages *avg, double *rho_mean);
 void drumca_averages_grad(const drumca_averages *avg, double *grad);
+
+/* ------------------------------------------------------ saved state -- */
+
+/* The sums behind the means (what a checkpoint saves): samples added, and
+ * per column (nx * ny values each, index x * ny + y) the sum of h, of the
+ * x- and y-difference numerators, and of rho. The pointers are views into
+ * avg, valid until it is freed or the next drumca_averages_add. */
+typedef struct drumca_averages_state {
+  long samples;
+  const int64_t *h_sum, *gx_num, *gy_num;
+  const double *rho_sum;
+} drumca_averages_state;
+
+void drumca_averages_export(const drumca_averages *avg,
+                            drumca_averages_state *out);
+
+/* Replaces avg's sums with copies of in's (nx * ny values each, for the
+ * shape avg was made for); the means then are those of the run that
+ * exported them, bit for bit. EINVAL (nothing changed) when samples < 0. */
+drumca_status drumca_averages_import(drumca_averages *avg,
+                                     const drumca_averages_state *in,
+                                     drumca_error *err);
 
 #endif

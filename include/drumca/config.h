@@ -11,6 +11,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "drumca/params.h"
 #include "drumca/sim.h"
@@ -32,6 +33,8 @@ typedef struct drumca_config {
   long steps;
   long sample_every;
   long average_from; /* < 0: the second half of the run, steps / 2 */
+  long checkpoint_every; /* steps between checkpoints; 0: none (but on a
+                            signal and at the end, see docs/reliability.md) */
   long *snapshot_at; /* sorted, without duplicates; owned */
   size_t n_snapshots;
   char out_dir[DRUMCA_PATH_MAX];
@@ -63,6 +66,11 @@ bool drumca_config_is_switch(const char *name);
  * cannot be read, or DRUMCA_EINVAL naming the file, line and problem. */
 drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
                                      drumca_error *err);
+
+/* As drumca_config_load_ini on an open stream; `name` (the file's name)
+ * only labels the messages. The stream is read, not closed. */
+drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
+                                          const char *name, drumca_error *err);
 
 /* Checks the model's parameters and the run's settings together (steps >= 0,
  * sample-every >= 1, snapshots within [0, steps]). */

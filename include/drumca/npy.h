@@ -39,6 +39,21 @@ drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
 drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
                                        drumca_error *err);
 
+/* Reopens a stream this program wrote, to continue it after row `rows`
+ * (resuming a run): checks that the file is a '<f4' 2-D stream of ncols
+ * columns with our header length and at least `rows` rows, cuts what lies
+ * after them, and rewrites the header for `rows`; the stream into *out.
+ * On failure *out is NULL and err set: DRUMCA_EIO (cannot open or write),
+ * DRUMCA_EFORMAT (absent, not such a file, or too short: nothing changed). */
+drumca_status drumca_npy_stream_open_append(const char *path, size_t ncols,
+                                            size_t rows,
+                                            drumca_npy_stream **out,
+                                            drumca_error *err);
+
+/* Makes the rows so far durable: rewrites the header for them (so the file
+ * is a valid .npy as it stands), flushes and fsyncs. DRUMCA_EIO on failure. */
+drumca_status drumca_npy_stream_sync(drumca_npy_stream *s, drumca_error *err);
+
 /* Rows appended so far. */
 size_t drumca_npy_stream_rows(const drumca_npy_stream *s);
 

@@ -117,4 +117,18 @@ void drumca_observer_add_profile(drumca_observer *obs,
 const double *drumca_observer_profile(const drumca_observer *obs,
                                       long *n_samples);
 
+/* The profile sums behind drumca_observer_profile (what a checkpoint
+ * saves): the nx per-x sums of the mean height over y, one term a sample,
+ * and the number of samples. The array is owned by obs. */
+const double *drumca_observer_profile_sums(const drumca_observer *obs,
+                                           long *n_samples);
+
+/* Replaces the profile sums with a copy of h_sum (nx values) and n_samples,
+ * so the profile is bit for bit that of the run that saved them. EINVAL
+ * (nothing changed) when n_samples < 0. */
+drumca_status drumca_observer_import_profile(drumca_observer *obs,
+                                             const double *h_sum,
+                                             long n_samples,
+                                             drumca_error *err);
+
 #endif

@@ -32,9 +32,12 @@ typedef enum drumca_friction_side {
   DRUMCA_FRICTION_DOWNHILL = 1 /* ex in {0,+1} */
 } drumca_friction_side;
 
-/* The default fill (h0 = round(fill * nz)); docs/interpretation.md says how
- * it was chosen. */
+/* The fill of the literal reading and drumca's default reading, and the
+ * default's friction side (h0 = round(fill * nz)); docs/interpretation.md
+ * says how they were chosen. */
+#define DRUMCA_LITERAL_FILL 0.3
 #define DRUMCA_DEFAULT_FILL 0.3
+#define DRUMCA_DEFAULT_FRICTION_SIDE DRUMCA_FRICTION_UPHILL
 
 /* Largest accepted friction value; 12 of them in nano-units fit in int64. */
 #define DRUMCA_FRICTION_MAX 1.0e6
@@ -55,8 +58,17 @@ typedef struct drumca_params {
   bool self_term;
 } drumca_params;
 
-/* The paper's parameters (SPEC.md) with drumca's default fill. */
+/* The paper's parameters (SPEC.md) with drumca's default reading of its
+ * open choices (docs/interpretation.md). */
 drumca_params drumca_params_default(void);
+
+/* Sets the open choices of the reading called `name` (friction side, self
+ * term, fill, walls, floor, slide unit), leaving sizes, frictions, r, lambda
+ * and seed alone: "literal" is SPEC.md's most literal reading, "default" is
+ * drumca's default (docs/interpretation.md says why they differ).
+ * DRUMCA_EINVAL naming the valid presets for any other name. */
+drumca_status drumca_params_preset(drumca_params *p, const char *name,
+                                   drumca_error *err);
 
 /* The initial column height the parameters ask for (h0, or fill * nz). */
 int drumca_params_h0(const drumca_params *p);

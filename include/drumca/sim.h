@@ -74,6 +74,13 @@ typedef struct drumca_sim {
  * what it took. The caller frees the result with drumca_sim_free. */
 drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
 
+/* As drumca_sim_alloc, but draws nothing: the lattice is left empty and the
+ * serial stream freshly seeded. For restoring a saved state (checkpoint.h),
+ * which then overwrites the lattice, the streams and the counters; the
+ * caller must set the engine (drumca_sim_set_engine) only after the lattice
+ * holds its final content, since the fast engine reads the heights. */
+drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err);
+
 void drumca_sim_free(drumca_sim *sim);
 
 /* Selects the engine for the following attempts; the trajectory does not

@@ -6,21 +6,54 @@
 #define DRUMCA_CLI_H
 
 #include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
 
 /* Exit codes of the program, documented in README.md. */
 enum {
   CLI_EXIT_OK = 0,
   CLI_EXIT_FAILURE = 1,  /* I/O error, out of memory */
   CLI_EXIT_USAGE = 2,    /* a bad flag, value or file given by the user */
-  CLI_EXIT_OVERFLOW = 3  /* the model overflowed the box (SPEC.md Rule 2) */
+  CLI_EXIT_OVERFLOW = 3, /* the model overflowed the box (SPEC.md Rule 2) */
+  CLI_EXIT_STOPPED = 4   /* stopped by SIGINT/SIGTERM, checkpoint written */
 };
+/* A second SIGINT/SIGTERM exits at once with 128 + the signal's number. */
 
 /* Prints "drumca: error: <msg>" as one line on stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 int cli_run(int argc, char **argv);
+int cli_resume(int argc, char **argv);
 int cli_plot(int argc, char **argv);
 int cli_bench(int argc, char **argv);
+int cli_criteria(int argc, char **argv);
+int cli_reproduce(int argc, char **argv);
+
+/* ------------------------------------------------------------- criteria -- */
+
+struct drumca_criteria;
+
+/* The criteria of one run as a JSON text (the output of `drumca criteria
+ * --json`); malloc'd, the caller frees; NULL when out of memory. */
+char *cli_criteria_json(const char *dir, const struct drumca_criteria *c);
+
+/* ------------------------------------------------------- run arguments -- */
+
+struct drumca_config;
+
+/* drumca run --help. */
+void cli_run_usage(FILE *out);
+
+/* Splits argv[i], "--name=value" or "--name value", into name (size bytes)
+ * and *value (NULL for --help, "on" for a switch). Returns the index of the
+ * next argument, or -1 after printing an error. */
+int cli_next_flag(int argc, char **argv, int i, char *name, size_t size,
+                  const char **value);
+
+/* Fills cfg from the flags of `drumca run` (argv[0] is "run"). Returns -1
+ * to go on, or the exit code to stop with (0 after --help). Touches no file
+ * but --config's. */
+int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg);
 
 /* ------------------------------------------------------------- progress -- */
 

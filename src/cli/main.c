@@ -27,8 +27,12 @@ static void usage(FILE *out) {
         "\n"
         "commands:\n"
         "  run        run a simulation and write its outputs (drumca run --help)\n"
+        "  resume     continue a stopped run from its checkpoint (drumca resume --help)\n"
         "  plot       draw a run's figures as PNG files (drumca plot --help)\n"
         "  bench      measure the engines' speed and memory (drumca bench --help)\n"
+        "  criteria   measure the paper's claims on a run (drumca criteria --help)\n"
+        "  reproduce  run the paper's scenarios and write a report\n"
+        "             (drumca reproduce --help)\n"
         "  help       show this help\n"
         "\n"
         "options:\n"
@@ -45,10 +49,16 @@ int main(int argc, char **argv) {
   const char *cmd = argv[1];
   if (strcmp(cmd, "run") == 0)
     return cli_run(argc - 1, argv + 1);
+  if (strcmp(cmd, "resume") == 0)
+    return cli_resume(argc - 1, argv + 1);
   if (strcmp(cmd, "plot") == 0)
     return cli_plot(argc - 1, argv + 1);
   if (strcmp(cmd, "bench") == 0)
     return cli_bench(argc - 1, argv + 1);
+  if (strcmp(cmd, "criteria") == 0)
+    return cli_criteria(argc - 1, argv + 1);
+  if (strcmp(cmd, "reproduce") == 0)
+    return cli_reproduce(argc - 1, argv + 1);
   if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 ||
       strcmp(cmd, "-h") == 0) {
     usage(stdout);

@@ -12,7 +12,7 @@
 #include "fast.h"
 #include "sectors.h"
 
-drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
+drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err) {
   if (drumca_params_validate(p, err) != DRUMCA_OK)
     return NULL;
   drumca_sim *sim = calloc(1, sizeof *sim);
@@ -28,7 +28,14 @@ drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
   }
   drumca_rules_init(&sim->rules, p);
   drumca_rng_seed(&sim->rng, p->seed, 0);
-  drumca_lattice_init_mixed(sim->lat, drumca_params_h0(p), p->lambda, &sim->rng);
+  return sim;
+}
+
+drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
+  drumca_sim *sim = drumca_sim_alloc_blank(p, err);
+  if (sim != NULL)
+    drumca_lattice_init_mixed(sim->lat, drumca_params_h0(p), p->lambda,
+                              &sim->rng);
   return sim;
 }
 

@@ -236,6 +236,7 @@ SETTER(set_friction_side) {
 SETTER(set_self_term) {
   return parse_bool("self-term", v, &c->model.self_term, e);
 }
+SETTER(set_preset) { return drumca_params_preset(&c->model, v, e); }
 SETTER(set_engine) { return drumca_engine_parse(v, &c->engine, e); }
 SETTER(set_sectors) { return parse_int("sectors", v, 0, &c->sectors, e); }
 SETTER(set_threads) { return parse_int("threads", v, 0, &c->threads, e); }
@@ -245,6 +246,10 @@ SETTER(set_sample_every) {
 SETTER(set_snapshot_at) { return parse_snapshots(c, v, e); }
 SETTER(set_average_from) {
   return parse_long("average-from", v, 0, LONG_MAX, &c->average_from, e);
+}
+SETTER(set_checkpoint_every) {
+  return parse_long("checkpoint-every", v, 0, LONG_MAX, &c->checkpoint_every,
+                    e);
 }
 SETTER(set_out) {
   if (v[0] == '\0')
@@ -269,6 +274,9 @@ typedef struct setting {
 } setting;
 
 static const setting settings[] = {
+    {{"preset", "NAME", "the reading of the paper: default or literal "
+                        "(applied before the other flags)"},
+     set_preset},
     {{"nx", "N", "cells across the drum, even (default 10)"}, set_nx},
     {{"ny", "N", "cells along the axis (default 200)"}, set_ny},
     {{"nz", "N", "cells in height (default 40)"}, set_nz},
@@ -307,6 +315,9 @@ static const setting settings[] = {
      set_snapshot_at},
     {{"average-from", "T", "first step of the profile average (steps/2)"},
      set_average_from},
+    {{"checkpoint-every", "N", "write DIR/checkpoint.bin every N steps "
+                               "(0: only on a signal)"},
+     set_checkpoint_every},
     {{"out", "DIR", "output directory (default drumca-out)"}, set_out},
     {{"force", NULL, "write into a non-empty --out directory"}, set_force},
     {{"progress", NULL, "show the progress line even when not a terminal"},
@@ -393,16 +404,17 @@ static int on_ini_pair(void *user, const char *section, const char *name,
   return ctx->status == DRUMCA_OK;
 }
 
-drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
-                                     drumca_error *err) {
-  FILE *f = fopen(path, "r");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot read config file '%s': %s",
-                       path, strerror(errno));
+drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
+                                          const char *path, drumca_error *err) {
   drumca_error inner = {{0}};
   ini_ctx ctx = {cfg, &inner, DRUMCA_OK, f, 0, 0};
+  errno = 0;
   const int rc = ini_parse_stream(read_ini_line, &ctx, on_ini_pair, &ctx);
-  fclose(f);
+  /* A read error (a directory given as the file: EISDIR) ends the lines as
+   * EOF would; it must not pass for an empty file. */
+  if (ctx.status == DRUMCA_OK && ferror(f))
+    return drumca_fail(err, DRUMCA_EIO, "cannot read config file '%s': %s",
+                       path, strerror(errno != 0 ? errno : EIO));
   if (ctx.status != DRUMCA_OK)
     return drumca_fail(err, ctx.status, "%s:%d: %s", path, ctx.error_line,
                        inner.msg);
@@ -413,6 +425,17 @@ drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
                        "%s:%d: not a 'name = value' line or [section]", path,
                        rc);
   return DRUMCA_OK;
+}
+
+drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
+                                     drumca_error *err) {
+  FILE *f = fopen(path, "r");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot read config file '%s': %s",
+                       path, strerror(errno));
+  const drumca_status st = drumca_config_load_ini_file(cfg, f, path, err);
+  fclose(f);
+  return st;
 }
 
 /* ------------------------------------------------------------ validation -- */

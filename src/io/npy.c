@@ -249,6 +249,121 @@ drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
   return DRUMCA_OK;
 }
 
+/* Writes the header for the rows so far in place and returns to the end;
+ * the header's length never changes (see the file comment). */
+static int stream_write_header(drumca_npy_stream *s) {
+  char header[NPY_HEADER_CAP];
+  const size_t shape[2] = {s->rows, s->ncols};
+  const size_t hlen = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
+                                        shape, 2);
+  if (hlen != s->header_len) {
+    errno = EOVERFLOW;
+    return -1;
+  }
+  if (fflush(s->f) != 0 || fseek(s->f, 0, SEEK_SET) != 0 ||
+      fwrite(header, 1, hlen, s->f) != hlen || fflush(s->f) != 0 ||
+      fseek(s->f, 0, SEEK_END) != 0)
+    return -1;
+  return 0;
+}
+
+drumca_status drumca_npy_stream_sync(drumca_npy_stream *s, drumca_error *err) {
+  if (s == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy stream: sync of NULL");
+  if (stream_write_header(s) != 0 || fsync(fileno(s->f)) != 0)
+    return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", s->path,
+                       strerror(errno));
+  return DRUMCA_OK;
+}
+
+/* The fixed part of the header dict our streams write, up to the row
+ * count; the rest must be ", NCOLS), }" and padding. */
+static const char stream_dict_prefix[] =
+    "{'descr': '<f4', 'fortran_order': False, 'shape': (";
+
+drumca_status drumca_npy_stream_open_append(const char *path, size_t ncols,
+                                            size_t rows,
+                                            drumca_npy_stream **out,
+                                            drumca_error *err) {
+  *out = NULL;
+  if (path == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy stream: no path given");
+  drumca_npy_stream *s = calloc(1, sizeof *s);
+  const size_t n = strlen(path);
+  char *copy = malloc(n + 1);
+  if (s == NULL || copy == NULL) {
+    free(s);
+    free(copy);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory opening %s", path);
+  }
+  memcpy(copy, path, n + 1);
+  s->path = copy;
+  s->ncols = ncols;
+  s->rows = rows;
+  char want[NPY_HEADER_CAP], have[NPY_HEADER_CAP];
+  const size_t shape[2] = {0, ncols};
+  s->header_len = npy_format_header(want, sizeof want, DRUMCA_NPY_F32, shape,
+                                    2);
+  const size_t row_bytes = ncols * sizeof(float);
+  if (s->header_len == 0 || (ncols > 0 && rows > (SIZE_MAX - s->header_len) /
+                                                      row_bytes)) {
+    stream_free(s);
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "npy stream %s: %zu rows of %zu is too many", path,
+                       rows, ncols);
+  }
+  const size_t keep = s->header_len + rows * row_bytes;
+  s->f = fopen(path, "r+b");
+  if (s->f == NULL) {
+    const drumca_status st = drumca_fail(
+        err, errno == ENOENT ? DRUMCA_EFORMAT : DRUMCA_EIO,
+        "cannot open %s for appending: %s", path, strerror(errno));
+    stream_free(s);
+    return st;
+  }
+  struct stat sb;
+  const char *why = NULL;
+  if (fstat(fileno(s->f), &sb) != 0 ||
+      fread(have, 1, s->header_len, s->f) != s->header_len) {
+    why = "cannot read its header";
+  } else if (memcmp(have, want, NPY_PREFIX_LEN) != 0 ||
+             memcmp(have + NPY_PREFIX_LEN, stream_dict_prefix,
+                    sizeof stream_dict_prefix - 1) != 0) {
+    why = "not a float32 2-D stream of this program";
+  } else {
+    /* The row count, then exactly the column count we expect. */
+    const char *p = have + NPY_PREFIX_LEN + sizeof stream_dict_prefix - 1;
+    const char *end = have + s->header_len;
+    while (p < end && *p >= '0' && *p <= '9')
+      p++;
+    char tail[64];
+    snprintf(tail, sizeof tail, ", %zu), }", ncols);
+    const size_t tlen = strlen(tail);
+    if ((size_t)(end - p) < tlen || memcmp(p, tail, tlen) != 0)
+      why = "its column count differs from the run's";
+    else if (!S_ISREG(sb.st_mode) || (uintmax_t)sb.st_size < keep)
+      why = "it holds fewer rows than the checkpoint recorded";
+  }
+  if (why != NULL) {
+    fclose(s->f);
+    stream_free(s);
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "cannot append to %s at row %zu: %s", path, rows, why);
+  }
+  /* Cut the rows written after the checkpoint, then make the header say
+   * what the file holds, so it is a valid .npy again at once. */
+  if (fflush(s->f) != 0 || ftruncate(fileno(s->f), (off_t)keep) != 0 ||
+      stream_write_header(s) != 0 || fsync(fileno(s->f)) != 0) {
+    const drumca_status st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s",
+                                         path, strerror(errno));
+    fclose(s->f);
+    stream_free(s);
+    return st;
+  }
+  *out = s;
+  return DRUMCA_OK;
+}
+
 size_t drumca_npy_stream_rows(const drumca_npy_stream *s) {
   return s == NULL ? 0 : s->rows;
 }

@@ -96,7 +96,9 @@ drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
   const uLong bound = compressBound(VTI_BLOCK);
   const size_t head_bytes = (3 + nblocks) * 8;
 
-  unsigned char *head = malloc(head_bytes);
+  /* Zeroed: the placeholder written first must not be uninitialised bytes
+   * (valgrind memcheck flags them, rightly, though they are rewritten). */
+  unsigned char *head = calloc(1, head_bytes);
   unsigned char *raw = malloc(VTI_BLOCK);
   unsigned char *packed = malloc((size_t)bound);
   if (head == NULL || raw == NULL || packed == NULL) {

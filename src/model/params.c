@@ -12,26 +12,50 @@
  * question (lattice.h). */
 #define DRUMCA_AXIS_MAX (1 << 30)
 
+/* SPEC.md's literal reading of the open choices. */
+static void literal_reading(drumca_params *p) {
+  p->h0 = -1;
+  p->fill = DRUMCA_LITERAL_FILL;
+  p->end_wall = DRUMCA_WALL_B;
+  p->x_wall = DRUMCA_WALL_EMPTY;
+  p->floor = DRUMCA_WALL_EMPTY;
+  p->slide_unit = DRUMCA_SLIDE_UNIT_SWEEP;
+  p->friction_side = DRUMCA_FRICTION_UPHILL;
+  p->self_term = true;
+}
+
+/* drumca's default: the literal reading but for the study's choices. */
+static void default_reading(drumca_params *p) {
+  literal_reading(p);
+  p->fill = DRUMCA_DEFAULT_FILL;
+  p->friction_side = DRUMCA_DEFAULT_FRICTION_SIDE;
+}
+
+drumca_status drumca_params_preset(drumca_params *p, const char *name,
+                                   drumca_error *err) {
+  if (strcmp(name, "literal") == 0)
+    literal_reading(p);
+  else if (strcmp(name, "default") == 0)
+    default_reading(p);
+  else
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "preset: '%s' is not one of: default, literal", name);
+  return DRUMCA_OK;
+}
+
 drumca_params drumca_params_default(void) {
   drumca_params p;
   memset(&p, 0, sizeof p);
   p.nx = 10;
   p.ny = 200;
   p.nz = 40;
-  p.h0 = -1;
-  p.fill = DRUMCA_DEFAULT_FILL;
   p.faa = 0.4;
   p.fab = 0.44;
   p.fbb = 1.0;
   p.r = 30;
   p.lambda = 0.5;
   p.seed = 1;
-  p.end_wall = DRUMCA_WALL_B;
-  p.x_wall = DRUMCA_WALL_EMPTY;
-  p.floor = DRUMCA_WALL_EMPTY;
-  p.slide_unit = DRUMCA_SLIDE_UNIT_SWEEP;
-  p.friction_side = DRUMCA_FRICTION_UPHILL;
-  p.self_term = true;
+  default_reading(&p);
   return p;
 }
 
@@ -80,6 +104,13 @@ drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) 
   if (p->r < 1)
     return drumca_fail(err, DRUMCA_EINVAL, "r = %ld is out of range: r >= 1",
                        p->r);
+  /* The attempts of one step, r * nx * ny, are counted in 64 bits; keep
+   * them (and a run's total) far from wrapping. */
+  if ((double)p->r * (double)p->nx * (double)p->ny > 0x1p52)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "r = %ld is too large: r * nx * ny = %.3g slide "
+                       "attempts a step (at most 2^52)",
+                       p->r, (double)p->r * (double)p->nx * (double)p->ny);
   if (!isfinite(p->lambda) || p->lambda < 0.0 || p->lambda > 1.0)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "lambda = %g is out of range [0, 1]", p->lambda);

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 struct drumca_averages {
   int nx, ny;
@@ -144,4 +145,30 @@ void drumca_averages_grad(const drumca_averages *avg, double *grad) {
       grad[cols + c] = (double)avg->gy_num[c] / ((double)divisor * n);
     }
   }
+}
+
+/* ------------------------------------------------------ saved state -- */
+
+void drumca_averages_export(const drumca_averages *avg,
+                            drumca_averages_state *out) {
+  out->samples = avg->samples;
+  out->h_sum = avg->h_sum;
+  out->gx_num = avg->gx_num;
+  out->gy_num = avg->gy_num;
+  out->rho_sum = avg->rho_sum;
+}
+
+drumca_status drumca_averages_import(drumca_averages *avg,
+                                     const drumca_averages_state *in,
+                                     drumca_error *err) {
+  if (in->samples < 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "averages: %ld samples is negative", in->samples);
+  const size_t cols = (size_t)avg->nx * (size_t)avg->ny;
+  memcpy(avg->h_sum, in->h_sum, cols * sizeof *avg->h_sum);
+  memcpy(avg->gx_num, in->gx_num, cols * sizeof *avg->gx_num);
+  memcpy(avg->gy_num, in->gy_num, cols * sizeof *avg->gy_num);
+  memcpy(avg->rho_sum, in->rho_sum, cols * sizeof *avg->rho_sum);
+  avg->samples = in->samples;
+  return DRUMCA_OK;
 }

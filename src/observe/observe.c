@@ -378,3 +378,28 @@ const double *drumca_observer_profile(const drumca_observer *obs,
     *n_samples = obs->n_profile;
   return obs->h_mean;
 }
+
+const double *drumca_observer_profile_sums(const drumca_observer *obs,
+                                           long *n_samples) {
+  if (n_samples != NULL)
+    *n_samples = obs->n_profile;
+  return obs->h_sum;
+}
+
+/* h_mean is recomputed by drumca_observer_add_profile's own expression, so
+ * it is the same double the saving run held. */
+drumca_status drumca_observer_import_profile(drumca_observer *obs,
+                                             const double *h_sum,
+                                             long n_samples,
+                                             drumca_error *err) {
+  if (n_samples < 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "observer: %ld profile samples is negative", n_samples);
+  obs->n_profile = n_samples;
+  const double n = (double)n_samples;
+  for (int x = 0; x < obs->nx; x++) {
+    obs->h_sum[x] = h_sum[x];
+    obs->h_mean[x] = n_samples > 0 ? obs->h_sum[x] / n : NAN;
+  }
+  return DRUMCA_OK;
+}

@@ -1,0 +1,302 @@
+/*
+ * cmd_criteria.c: `drumca criteria RUN_DIR [--json]`: every single-run
+ * criterion of docs/criteria.md measured on a finished run, as a readable
+ * table or as one JSON object (criteria.h does the measuring).
+ *
+ * Invariant: a bad flag or a directory that is not a run ends in one
+ * "drumca: error:" line and exit code 2, an unreadable file in exit code 1;
+ * nothing is printed on stdout unless every file was read.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "drumca/criteria.h"
+
+static void criteria_usage(FILE *out) {
+  fputs("usage: drumca criteria RUN_DIR [--json] [--t-early T] [--t-late T] "
+        "[--t1 T]\n"
+        "\n"
+        "Measures the criteria of the paper's claims (docs/criteria.md) on\n"
+        "the run in RUN_DIR and prints them, as a table or as JSON.\n"
+        "\n"
+        "options:\n"
+        "  --json        one JSON object instead of the table\n"
+        "  --t-early T   C2's first time: the sample nearest T (default 1000)\n"
+        "  --t-late T    C2's second time (default 10000, or the run's end)\n"
+        "  --t1 T        C6's early time (default 2500)\n"
+        "  --help        show this help\n"
+        "\n"
+        "exit codes: 0 done, 1 I/O or memory failure, 2 bad usage or input\n",
+        out);
+}
+
+/* A number for JSON: NaN and infinities become null. */
+static void add_num(cJSON *o, const char *name, double v) {
+  if (isfinite(v))
+    cJSON_AddNumberToObject(o, name, v);
+  else
+    cJSON_AddNullToObject(o, name);
+}
+
+static cJSON *sandwich_json(const drumca_sandwich *s) {
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "x_mid", s->x_mid);
+  add_num(o, "phi_mid", s->phi_mid);
+  add_num(o, "phi_high", s->phi_high);
+  add_num(o, "phi_low", s->phi_low);
+  add_num(o, "margin", s->margin);
+  cJSON_AddBoolToObject(o, "holds", s->holds);
+  return o;
+}
+
+static cJSON *banding_json(const drumca_banding *b) {
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "t", (double)b->t);
+  add_num(o, "axial_index", b->axial_index);
+  add_num(o, "clean_fraction", b->clean_fraction);
+  cJSON_AddNumberToObject(o, "n_bands", b->n_bands);
+  cJSON_AddBoolToObject(o, "complete", b->complete);
+  cJSON_AddBoolToObject(o, "undulations", b->undulations);
+  return o;
+}
+
+char *cli_criteria_json(const char *dir, const drumca_criteria *c) {
+  cJSON *root = cJSON_CreateObject();
+  if (root == NULL)
+    return NULL;
+  cJSON_AddStringToObject(root, "run", dir);
+  cJSON *run = cJSON_AddObjectToObject(root, "parameters");
+  cJSON_AddNumberToObject(run, "nx", c->nx);
+  cJSON_AddNumberToObject(run, "ny", c->ny);
+  cJSON_AddNumberToObject(run, "nz", c->nz);
+  add_num(run, "faa", c->faa);
+  add_num(run, "fab", c->fab);
+  add_num(run, "fbb", c->fbb);
+  cJSON_AddNumberToObject(run, "r", (double)c->r);
+  add_num(run, "lambda", c->lambda);
+  cJSON_AddNumberToObject(run, "h0", (double)c->h0);
+  cJSON_AddStringToObject(root, "status", c->status);
+  cJSON_AddNumberToObject(root, "samples", (double)c->n_samples);
+  cJSON_AddNumberToObject(root, "t_end", (double)c->t_end);
+
+  cJSON *c1 = cJSON_AddObjectToObject(root, "C1_radial");
+  cJSON_AddNumberToObject(c1, "t", (double)c->c1_t);
+  add_num(c1, "radial_index", c->c1_radial_index);
+  cJSON_AddNumberToObject(c1, "snapshot", (double)c->c1_snapshot);
+  cJSON *phi = cJSON_AddArrayToObject(c1, "slab_phi");
+  for (int x = 0; x < c->nx && c->c1_snapshot >= 0; x++)
+    cJSON_AddItemToArray(phi, cJSON_CreateNumber(c->slab_phi[x]));
+  cJSON_AddItemToObject(c1, "sandwich", sandwich_json(&c->sandwich));
+  cJSON_AddNumberToObject(c1, "last_snapshot", (double)c->last_snapshot);
+  cJSON_AddItemToObject(c1, "sandwich_last", sandwich_json(&c->sandwich_last));
+  cJSON_AddStringToObject(c1, "verdict", drumca_verdict_name(c->c1));
+
+  cJSON *c2 = cJSON_AddObjectToObject(root, "C2_axial");
+  cJSON_AddItemToObject(c2, "early", banding_json(&c->early));
+  cJSON_AddItemToObject(c2, "late", banding_json(&c->late));
+  cJSON_AddStringToObject(c2, "verdict", drumca_verdict_name(c->c2));
+
+  cJSON *c3 = cJSON_AddObjectToObject(root, "C3_front");
+  cJSON_AddNumberToObject(c3, "snapshot", (double)c->last_snapshot);
+  add_num(c3, "front_band_fraction", c->front_band_fraction);
+
+  cJSON *c4 = cJSON_AddObjectToObject(root, "C4_profile");
+  cJSON_AddBoolToObject(c4, "measured", c->c4_measured);
+  if (c->c4_measured) {
+    const drumca_profile_shape *s = &c->shape;
+    cJSON_AddNumberToObject(c4, "n_plateaus", s->n_plateaus);
+    cJSON_AddNumberToObject(c4, "upper_x0", s->upper.x0);
+    cJSON_AddNumberToObject(c4, "upper_x1", s->upper.x1);
+    cJSON_AddNumberToObject(c4, "upper_width", s->upper_width);
+    cJSON_AddNumberToObject(c4, "lower_x0", s->lower.x0);
+    cJSON_AddNumberToObject(c4, "lower_x1", s->lower.x1);
+    cJSON_AddNumberToObject(c4, "lower_width", s->lower_width);
+    add_num(c4, "straightness", s->straightness);
+    cJSON_AddBoolToObject(c4, "s_shape", s->s_shape);
+  }
+
+  cJSON *c5 = cJSON_AddObjectToObject(root, "C5_fig4");
+  cJSON_AddBoolToObject(c5, "measured", c->c5_measured);
+  if (c->c5_measured) {
+    const drumca_fig4 *f = &c->fig4;
+    add_num(c5, "grad_high", f->grad_high);
+    add_num(c5, "grad_low", f->grad_low);
+    add_num(c5, "asymmetry", f->asymmetry);
+    add_num(c5, "corr_b", f->corr_b);
+    add_num(c5, "corr_a", f->corr_a);
+    cJSON_AddNumberToObject(c5, "columns", (double)f->n_columns);
+    cJSON_AddBoolToObject(c5, "asymmetric", f->asymmetric);
+    cJSON_AddBoolToObject(c5, "b_follows", f->b_follows);
+  }
+  cJSON_AddStringToObject(c5, "verdict", drumca_verdict_name(c->c5));
+
+  cJSON *c6 = cJSON_AddObjectToObject(root, "C6_coarsening");
+  const drumca_coarsening *k = &c->coarsening;
+  cJSON_AddNumberToObject(c6, "t1", (double)k->t1);
+  cJSON_AddNumberToObject(c6, "t_early_lo", (double)k->t_early_lo);
+  cJSON_AddNumberToObject(c6, "t_early_hi", (double)k->t_early_hi);
+  cJSON_AddNumberToObject(c6, "t_late_lo", (double)k->t_late_lo);
+  cJSON_AddNumberToObject(c6, "t_late_hi", (double)k->t_late_hi);
+  add_num(c6, "k_early", k->k_early);
+  add_num(c6, "k_late", k->k_late);
+  add_num(c6, "wavelength_early", k->wl_early);
+  add_num(c6, "wavelength_late", k->wl_late);
+  add_num(c6, "fall", k->fall);
+  cJSON_AddStringToObject(c6, "verdict", drumca_verdict_name(c->c6));
+
+  cJSON *end = cJSON_AddObjectToObject(root, "end");
+  add_num(end, "radial_index", c->radial_end);
+  add_num(end, "axial_index", c->axial_end);
+  add_num(end, "clean_fraction", c->clean_end);
+  cJSON_AddNumberToObject(end, "n_bands", c->n_bands_end);
+
+  char *text = cJSON_Print(root);
+  cJSON_Delete(root);
+  return text;
+}
+
+static const char *yes(bool b) { return b ? "yes" : "no"; }
+
+static void print_table(const char *dir, const drumca_criteria *c) {
+  printf("run %s: %d x %d x %d, faa %g fab %g fbb %g, r %ld, %s, %zu samples "
+         "to t = %ld\n",
+         dir, c->nx, c->ny, c->nz, c->faa, c->fab, c->fbb, c->r, c->status,
+         c->n_samples, c->t_end);
+  printf("C1 radial    radial_index(t=%ld) = %.4f (>= %.2f)\n", c->c1_t,
+         c->c1_radial_index, DRUMCA_CRIT_RADIAL_MIN);
+  if (c->c1_snapshot >= 0) {
+    printf("             phi(x) at t=%ld:", c->c1_snapshot);
+    for (int x = 0; x < c->nx; x++)
+      printf(" %.3f", c->slab_phi[x]);
+    printf("\n             sandwich: middle x=%d %.3f, high %.3f, low %.3f, "
+           "margin %.3f (>= %.2f): %s\n",
+           c->sandwich.x_mid, c->sandwich.phi_mid, c->sandwich.phi_high,
+           c->sandwich.phi_low, c->sandwich.margin, DRUMCA_CRIT_SANDWICH_MIN,
+           yes(c->sandwich.holds));
+    if (c->last_snapshot != c->c1_snapshot)
+      printf("             sandwich at the last snapshot t=%ld: margin %.3f: "
+             "%s\n",
+             c->last_snapshot, c->sandwich_last.margin,
+             yes(c->sandwich_last.holds));
+  } else {
+    printf("             no snapshot: sandwich not measured\n");
+  }
+  printf("             verdict: %s\n", drumca_verdict_name(c->c1));
+  const drumca_banding *b[2] = {&c->early, &c->late};
+  for (int i = 0; i < 2; i++)
+    printf("C2 axial     t=%ld: axial_index %.4f, clean %.3f, n_bands %d; "
+           "complete %s, undulations %s\n",
+           b[i]->t, b[i]->axial_index, b[i]->clean_fraction, b[i]->n_bands,
+           yes(b[i]->complete), yes(b[i]->undulations));
+  printf("             verdict: %s\n", drumca_verdict_name(c->c2));
+  printf("C3 front     front_band_fraction(t=%ld) = %.4f\n", c->last_snapshot,
+         c->front_band_fraction);
+  if (c->c4_measured)
+    printf(
+        "C4 profile   %d plateaus, upper x=%d..%d (%d), lower x=%d..%d (%d), "
+        "straightness %.4f, S-shape %s\n",
+        c->shape.n_plateaus, c->shape.upper.x0, c->shape.upper.x1,
+        c->shape.upper_width, c->shape.lower.x0, c->shape.lower.x1,
+        c->shape.lower_width, c->shape.straightness, yes(c->shape.s_shape));
+  else
+    printf("C4 profile   not measured (no profile_h.csv)\n");
+  if (c->c5_measured)
+    printf("C5 fig4      -dh/dx high %.4f, low %.4f, asymmetry %.3f; corr_B "
+           "%.3f, corr_A %.3f (%ld columns)\n"
+           "             verdict: %s\n",
+           c->fig4.grad_high, c->fig4.grad_low, c->fig4.asymmetry,
+           c->fig4.corr_b, c->fig4.corr_a, c->fig4.n_columns,
+           drumca_verdict_name(c->c5));
+  else
+    printf("C5 fig4      not measured (no averaged maps)\n");
+  const drumca_coarsening *k = &c->coarsening;
+  printf("C6 coarsen   k* t=%ld..%ld %.4f (wavelength %.1f), t=%ld..%ld %.4f "
+         "(%.1f); fall %.3f\n"
+         "             verdict: %s\n",
+         k->t_early_lo, k->t_early_hi, k->k_early, k->wl_early, k->t_late_lo,
+         k->t_late_hi, k->k_late, k->wl_late, k->fall,
+         drumca_verdict_name(c->c6));
+  printf("end          radial_index %.4f, axial_index %.4f, clean %.3f, "
+         "n_bands %d\n",
+         c->radial_end, c->axial_end, c->clean_end, c->n_bands_end);
+}
+
+static bool parse_time(const char *s, long *out) {
+  if (s == NULL || *s < '0' || *s > '9')
+    return false;
+  char *end = NULL;
+  errno = 0;
+  const long v = strtol(s, &end, 10);
+  if (errno != 0 || *end != '\0')
+    return false;
+  *out = v;
+  return true;
+}
+
+int cli_criteria(int argc, char **argv) {
+  const char *dir = NULL;
+  bool json = false;
+  drumca_criteria_opts opts = {-1, -1, -1};
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      criteria_usage(stdout);
+      return CLI_EXIT_OK;
+    }
+    if (strcmp(a, "--json") == 0) {
+      json = true;
+      continue;
+    }
+    long *target = strcmp(a, "--t-early") == 0  ? &opts.t_early
+                   : strcmp(a, "--t-late") == 0 ? &opts.t_late
+                   : strcmp(a, "--t1") == 0     ? &opts.t1
+                                                : NULL;
+    if (target != NULL) {
+      if (i + 1 >= argc || !parse_time(argv[i + 1], target)) {
+        cli_error("%s needs a step (a whole number >= 0)", a);
+        return CLI_EXIT_USAGE;
+      }
+      i++;
+      continue;
+    }
+    if (strncmp(a, "--", 2) == 0) {
+      cli_error("unknown option '%s' (see 'drumca criteria --help')", a);
+      return CLI_EXIT_USAGE;
+    }
+    if (dir != NULL) {
+      cli_error("criteria takes one RUN_DIR (got '%s' and '%s')", dir, a);
+      return CLI_EXIT_USAGE;
+    }
+    dir = a;
+  }
+  if (dir == NULL) {
+    cli_error("criteria needs a RUN_DIR (see 'drumca criteria --help')");
+    return CLI_EXIT_USAGE;
+  }
+  drumca_criteria c;
+  drumca_error err = {{0}};
+  const drumca_status st = drumca_criteria_load(dir, &opts, &c, &err);
+  if (st != DRUMCA_OK) {
+    cli_error("%s", err.msg);
+    return st == DRUMCA_EINVAL || st == DRUMCA_EFORMAT ? CLI_EXIT_USAGE
+                                                       : CLI_EXIT_FAILURE;
+  }
+  if (json) {
+    char *text = cli_criteria_json(dir, &c);
+    if (text == NULL) {
+      cli_error("out of memory formatting JSON");
+      return CLI_EXIT_FAILURE;
+    }
+    puts(text);
+    free(text);
+  } else {
+    print_table(dir, &c);
+  }
+  return CLI_EXIT_OK;
+}

@@ -1,0 +1,712 @@
+/*
+ * checkpoint.c: the checkpoint file of a run (see checkpoint.h; the layout
+ * is in docs/reliability.md).
+ *
+ * Invariant: the writer streams the file through atomic_file.h and a
+ * running CRC-32, never holding a second copy of the lattice; the file only
+ * takes the name checkpoint.bin once it is complete and fsynced, and the
+ * one it replaces survives as checkpoint.prev.bin. The reader checks the
+ * length the header implies against the bytes present before it allocates
+ * anything, the CRC before it parses, and every field before it is used;
+ * a refused file leaves nothing behind.
+ *
+ * Layout: little-endian host order throughout (like npy.c, little-endian
+ * hosts only; the byte-order mark refuses a file from any other). Every
+ * array starts at a multiple of 8 bytes, so the decoder reads them in place
+ * from an 8-aligned buffer.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "drumca/checkpoint.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "atomic_file.h"
+
+#if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
+#if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "checkpoint.c writes host-order data: little-endian hosts only"
+#endif
+#endif
+
+static const char ck_magic[8] = {'D', 'R', 'U', 'M', 'C', 'A', 'C', 'K'};
+#define CK_BOM 0x01020304u
+#define CK_BOM_SWAPPED 0x04030201u
+
+enum {
+  CK_PREFIX = 24, /* magic, version, byte-order mark, total length */
+  CK_HEAD = 272,  /* the fixed part, prefix included; a multiple of 8 */
+  CK_CRC = 4
+};
+
+/* The fixed part of the file, as its fields lie in order from CK_PREFIX. */
+typedef struct ck_head {
+  int32_t nx, ny, nz, h0;
+  double fill, faa, fab, fbb, lambda;
+  int64_t r;
+  uint64_t seed;
+  uint8_t end_wall, x_wall, floor, slide_unit, friction_side, self_term,
+      engine, has_flux;
+  int64_t steps, sample_every, average_from, checkpoint_every;
+  uint64_t n_snapshots;
+  int32_t n_sectors, reserved;
+  int64_t t;
+  uint64_t attempts, accepted;
+  uint64_t rng[4];
+  int64_t flux_steps, n_profile, avg_samples;
+  uint64_t marks[5];
+} ck_head;
+
+/* Every field of drumca_params is saved (head_of, config_of). A parameter
+ * added there must be added here too, with a new format version; this
+ * trips on x86-64 when the struct grows, as a reminder. */
+#if defined(__x86_64__)
+_Static_assert(sizeof(drumca_params) == 96,
+               "drumca_params changed: save the new field in the checkpoint "
+               "(ck_head) and raise DRUMCA_CHECKPOINT_VERSION");
+#endif
+
+/* ------------------------------------------------------------- sizes -- */
+
+/* a + b and a * b that stick at UINT64_MAX on overflow (never a real
+ * length: it is checked against a file's size). */
+static uint64_t add_sat(uint64_t a, uint64_t b) {
+  return a > UINT64_MAX - b ? UINT64_MAX : a + b;
+}
+static uint64_t mul_sat(uint64_t a, uint64_t b) {
+  return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
+}
+
+/* The length of a file of this fixed part, and of each variable region. */
+typedef struct ck_layout {
+  uint64_t snapshots, sectors, flux, profile, sums, heights, sigma, total;
+} ck_layout;
+
+static void ck_layout_of(const ck_head *h, ck_layout *l) {
+  const uint64_t cols = mul_sat((uint64_t)h->nx, (uint64_t)h->ny);
+  l->snapshots = mul_sat(h->n_snapshots, 8);
+  l->sectors = mul_sat((uint64_t)h->n_sectors, 32);
+  l->flux = h->has_flux ? mul_sat(cols, 32) : 0;
+  l->profile = mul_sat((uint64_t)h->nx, 8);
+  l->sums = mul_sat(cols, 32);
+  l->heights = mul_sat(cols, 4);
+  l->sigma = mul_sat(cols, (uint64_t)h->nz);
+  uint64_t t = CK_HEAD;
+  t = add_sat(t, l->snapshots);
+  t = add_sat(t, l->sectors);
+  t = add_sat(t, l->flux);
+  t = add_sat(t, l->profile);
+  t = add_sat(t, l->sums);
+  t = add_sat(t, l->heights);
+  t = add_sat(t, l->sigma);
+  l->total = add_sat(t, CK_CRC);
+  if (l->total == UINT64_MAX)
+    l->total = 0;
+}
+
+static void head_of(ck_head *h, const drumca_config *cfg, int has_flux) {
+  memset(h, 0, sizeof *h);
+  const drumca_params *p = &cfg->model;
+  h->nx = p->nx;
+  h->ny = p->ny;
+  h->nz = p->nz;
+  h->h0 = p->h0;
+  h->fill = p->fill;
+  h->faa = p->faa;
+  h->fab = p->fab;
+  h->fbb = p->fbb;
+  h->lambda = p->lambda;
+  h->r = p->r;
+  h->seed = p->seed;
+  h->end_wall = (uint8_t)p->end_wall;
+  h->x_wall = (uint8_t)p->x_wall;
+  h->floor = (uint8_t)p->floor;
+  h->slide_unit = (uint8_t)p->slide_unit;
+  h->friction_side = (uint8_t)p->friction_side;
+  h->self_term = p->self_term;
+  h->engine = (uint8_t)cfg->engine;
+  h->has_flux = has_flux != 0;
+  h->steps = cfg->steps;
+  h->sample_every = cfg->sample_every;
+  h->average_from = drumca_config_average_from(cfg);
+  h->checkpoint_every = cfg->checkpoint_every;
+  h->n_snapshots = cfg->n_snapshots;
+  h->n_sectors = cfg->sectors;
+}
+
+uint64_t drumca_checkpoint_bytes(const drumca_config *cfg, int has_flux) {
+  ck_head h;
+  head_of(&h, cfg, has_flux);
+  ck_layout l;
+  ck_layout_of(&h, &l);
+  return l.total;
+}
+
+/* ----------------------------------------------------- fixed part codec -- */
+
+/* The fixed part field by field into buf (CK_HEAD bytes), or out of it:
+ * one list of fields for both directions, so they cannot disagree. */
+#define CK_FIELDS(F)                                                           \
+  F(nx) F(ny) F(nz) F(h0) F(fill) F(faa) F(fab) F(fbb) F(lambda) F(r) F(seed)  \
+  F(end_wall) F(x_wall) F(floor) F(slide_unit) F(friction_side) F(self_term)   \
+  F(engine) F(has_flux) F(steps) F(sample_every) F(average_from)               \
+  F(checkpoint_every) F(n_snapshots) F(n_sectors) F(reserved) F(t)             \
+  F(attempts) F(accepted) F(rng) F(flux_steps) F(n_profile) F(avg_samples)     \
+  F(marks)
+
+static void head_encode(const ck_head *h, uint8_t *buf) {
+  size_t off = CK_PREFIX;
+#define PUT(field)                                                             \
+  memcpy(buf + off, &h->field, sizeof h->field);                               \
+  off += sizeof h->field;
+  CK_FIELDS(PUT)
+#undef PUT
+}
+
+static void head_decode(ck_head *h, const uint8_t *buf) {
+  size_t off = CK_PREFIX;
+#define GET(field)                                                             \
+  memcpy(&h->field, buf + off, sizeof h->field);                               \
+  off += sizeof h->field;
+  CK_FIELDS(GET)
+#undef GET
+}
+
+/* The fields fill CK_HEAD exactly (checked once, at compile time). */
+#define SIZE_OF(field) +sizeof(((ck_head *)0)->field)
+_Static_assert(CK_PREFIX CK_FIELDS(SIZE_OF) == CK_HEAD,
+               "the fixed part of a checkpoint is CK_HEAD bytes");
+#undef SIZE_OF
+
+/* ------------------------------------------------------------- writer -- */
+
+typedef struct ck_writer {
+  FILE *f;
+  uLong crc;
+  int failed;
+} ck_writer;
+
+static void put(ck_writer *w, const void *p, uint64_t n) {
+  if (w->failed || n == 0)
+    return;
+  w->crc = crc32_z(w->crc, p, (z_size_t)n);
+  if (fwrite(p, 1, (size_t)n, w->f) != (size_t)n)
+    w->failed = 1;
+}
+
+/* Makes room for the new checkpoint.bin: the current one (if any) becomes
+ * checkpoint.prev.bin. A hard link keeps checkpoint.bin in place at every
+ * moment; where links are not supported it is renamed (and for an instant
+ * only checkpoint.prev.bin exists). */
+static drumca_status rotate(const char *path, const char *prev,
+                            drumca_error *err) {
+  struct stat st;
+  if (stat(path, &st) != 0)
+    return DRUMCA_OK; /* the first checkpoint */
+  if (unlink(prev) != 0 && errno != ENOENT)
+    return drumca_fail(err, DRUMCA_EIO, "cannot remove %s: %s", prev,
+                       strerror(errno));
+  if (link(path, prev) == 0)
+    return DRUMCA_OK;
+  if (rename(path, prev) != 0)
+    return drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", path,
+                       prev, strerror(errno));
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
+                                      const drumca_sim *sim,
+                                      const drumca_observer *obs,
+                                      const drumca_averages *avg,
+                                      const drumca_checkpoint_marks *marks,
+                                      drumca_error *err) {
+  const size_t dlen = strlen(dir);
+  char *path = malloc(dlen + sizeof "/" DRUMCA_CHECKPOINT_PREV_FILE);
+  char *prev = malloc(dlen + sizeof "/" DRUMCA_CHECKPOINT_PREV_FILE);
+  if (path == NULL || prev == NULL) {
+    free(path);
+    free(prev);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing a "
+                                           "checkpoint");
+  }
+  const size_t cap = dlen + sizeof "/" DRUMCA_CHECKPOINT_PREV_FILE;
+  snprintf(path, cap, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
+  snprintf(prev, cap, "%s/%s", dir, DRUMCA_CHECKPOINT_PREV_FILE);
+
+  ck_head h;
+  head_of(&h, cfg, sim->flux != NULL);
+  h.t = sim->t;
+  h.attempts = sim->attempts;
+  h.accepted = sim->accepted;
+  memcpy(h.rng, sim->rng.s, sizeof h.rng);
+  h.flux_steps = sim->flux_steps;
+  const double *profile = drumca_observer_profile_sums(obs, &h.n_profile);
+  drumca_averages_state as;
+  drumca_averages_export(avg, &as);
+  h.avg_samples = as.samples;
+  h.marks[0] = marks->accepted_at_last_sample;
+  h.marks[1] = marks->next_snapshot;
+  h.marks[2] = marks->timeseries_rows;
+  h.marks[3] = marks->timeseries_bytes;
+  h.marks[4] = marks->rho_rows;
+  ck_layout l;
+  ck_layout_of(&h, &l);
+
+  uint8_t head[CK_HEAD];
+  memset(head, 0, sizeof head);
+  memcpy(head, ck_magic, sizeof ck_magic);
+  const uint32_t version = DRUMCA_CHECKPOINT_VERSION, bom = CK_BOM;
+  memcpy(head + 8, &version, 4);
+  memcpy(head + 12, &bom, 4);
+  memcpy(head + 16, &l.total, 8);
+  head_encode(&h, head);
+
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "wb", err);
+  if (st != DRUMCA_OK)
+    goto done;
+  ck_writer w = {af.f, crc32_z(0L, Z_NULL, 0), 0};
+  const uint64_t cols = (uint64_t)h.nx * (uint64_t)h.ny;
+  put(&w, head, sizeof head);
+  for (size_t i = 0; i < cfg->n_snapshots; i++) {
+    const int64_t s = cfg->snapshot_at[i];
+    put(&w, &s, 8);
+  }
+  for (int i = 0; i < sim->n_sectors; i++)
+    put(&w, sim->sectors[i].rng.s, 32);
+  if (sim->flux != NULL)
+    put(&w, sim->flux, 32 * cols);
+  put(&w, profile, l.profile);
+  put(&w, as.h_sum, 8 * cols);
+  put(&w, as.gx_num, 8 * cols);
+  put(&w, as.gy_num, 8 * cols);
+  put(&w, as.rho_sum, 8 * cols);
+  put(&w, sim->lat->h, 4 * cols);
+  put(&w, sim->lat->sigma, l.sigma);
+  const uint32_t crc = (uint32_t)w.crc;
+  if (!w.failed && fwrite(&crc, 1, 4, af.f) != 4)
+    w.failed = 1;
+  /* Everything on disk before the old checkpoint is touched: a full disk
+   * shows here, with checkpoint.bin still the last good one. */
+  if (w.failed || fflush(af.f) != 0 || fsync(fileno(af.f)) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO,
+                     "cannot write checkpoint %s: %s (the previous "
+                     "checkpoint is kept)",
+                     af.tmp, strerror(errno));
+    drumca_atomic_abort(&af);
+    goto done;
+  }
+  st = rotate(path, prev, err);
+  if (st != DRUMCA_OK) {
+    drumca_atomic_abort(&af);
+    goto done;
+  }
+  st = drumca_atomic_commit(&af, err);
+done:
+  free(path);
+  free(prev);
+  return st;
+}
+
+/* ------------------------------------------------------------- reader -- */
+
+void drumca_checkpoint_free(drumca_checkpoint *ck) {
+  if (ck == NULL)
+    return;
+  drumca_averages_free(ck->avg);
+  drumca_observer_free(ck->obs);
+  drumca_sim_free(ck->sim);
+  drumca_config_free(&ck->cfg);
+  ck->avg = NULL;
+  ck->obs = NULL;
+  ck->sim = NULL;
+}
+
+#define REFUSE(...) drumca_fail(err, DRUMCA_EFORMAT, __VA_ARGS__)
+
+/* The checks on the fixed part that need no allocation. */
+static drumca_status check_head(const ck_head *h, const char *name,
+                                drumca_error *err) {
+  if (h->end_wall > DRUMCA_WALL_PERIODIC || h->x_wall > DRUMCA_WALL_B ||
+      h->floor > DRUMCA_WALL_B || h->slide_unit > DRUMCA_SLIDE_UNIT_ATTEMPT ||
+      h->friction_side > DRUMCA_FRICTION_DOWNHILL || h->self_term > 1 ||
+      h->engine > DRUMCA_ENGINE_FAST || h->has_flux > 1 || h->reserved != 0)
+    return REFUSE("checkpoint %s: a setting holds an unknown code", name);
+  if (h->steps < 0 || h->sample_every < 1 || h->average_from < 0 ||
+      h->checkpoint_every < 0)
+    return REFUSE("checkpoint %s: steps, sample-every, average-from or "
+                  "checkpoint-every out of range",
+                  name);
+  if (h->t < 0 || h->t > h->steps)
+    return REFUSE("checkpoint %s: step %lld is outside [0, steps = %lld]",
+                  name, (long long)h->t, (long long)h->steps);
+  if (h->flux_steps < 0 || h->flux_steps > h->t ||
+      (!h->has_flux && h->flux_steps != 0))
+    return REFUSE("checkpoint %s: %lld flux steps at step %lld", name,
+                  (long long)h->flux_steps, (long long)h->t);
+  if (h->n_profile < 0 || h->avg_samples < 0 || h->n_profile != h->avg_samples)
+    return REFUSE("checkpoint %s: sample counts %lld and %lld disagree", name,
+                  (long long)h->n_profile, (long long)h->avg_samples);
+  if (h->accepted > h->attempts || h->marks[0] > h->accepted)
+    return REFUSE("checkpoint %s: more slides accepted than attempted", name);
+  if (h->marks[1] > h->n_snapshots || h->marks[2] != h->marks[4] ||
+      h->marks[2] > (uint64_t)h->t + 1 || h->n_profile > h->t + 1)
+    return REFUSE("checkpoint %s: output marks out of range", name);
+  if ((h->rng[0] | h->rng[1] | h->rng[2] | h->rng[3]) == 0)
+    return REFUSE("checkpoint %s: the random stream's state is zero", name);
+  return DRUMCA_OK;
+}
+
+/* The decoded settings as a config (out_dir and progress the defaults). */
+static drumca_status config_of(const ck_head *h, const uint8_t *snaps,
+                               int threads, drumca_config *cfg,
+                               const char *name, drumca_error *err) {
+  drumca_config_init(cfg);
+  drumca_params *p = &cfg->model;
+  p->nx = h->nx;
+  p->ny = h->ny;
+  p->nz = h->nz;
+  p->h0 = h->h0;
+  p->fill = h->fill;
+  p->faa = h->faa;
+  p->fab = h->fab;
+  p->fbb = h->fbb;
+  p->lambda = h->lambda;
+  p->r = (long)h->r;
+  p->seed = h->seed;
+  p->end_wall = (drumca_wall)h->end_wall;
+  p->x_wall = (drumca_wall)h->x_wall;
+  p->floor = (drumca_wall)h->floor;
+  p->slide_unit = (drumca_slide_unit)h->slide_unit;
+  p->friction_side = (drumca_friction_side)h->friction_side;
+  p->self_term = h->self_term != 0;
+  cfg->engine = (drumca_engine)h->engine;
+  cfg->sectors = h->n_sectors;
+  cfg->threads = threads;
+  cfg->steps = (long)h->steps;
+  cfg->sample_every = (long)h->sample_every;
+  cfg->average_from = (long)h->average_from;
+  cfg->checkpoint_every = (long)h->checkpoint_every;
+  if (h->n_snapshots > 0) {
+    cfg->snapshot_at = calloc((size_t)h->n_snapshots, sizeof *cfg->snapshot_at);
+    if (cfg->snapshot_at == NULL)
+      return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", name);
+    for (size_t i = 0; i < h->n_snapshots; i++) {
+      int64_t s;
+      memcpy(&s, snaps + 8 * i, 8);
+      if (s < 0 || s > h->steps || (i > 0 && s <= cfg->snapshot_at[i - 1]))
+        return REFUSE("checkpoint %s: snapshot list not sorted within [0, "
+                      "steps]",
+                      name);
+      cfg->snapshot_at[i] = (long)s;
+    }
+    cfg->n_snapshots = (size_t)h->n_snapshots;
+  }
+  drumca_error inner;
+  if (drumca_config_validate(cfg, &inner) != DRUMCA_OK)
+    return REFUSE("checkpoint %s: invalid settings: %s", name, inner.msg);
+  return DRUMCA_OK;
+}
+
+/* The lattice must be packed and hold the grains the parameters put in at
+ * step 0: h0 per column, round(lambda N) of them A. Slides and rotations
+ * conserve both, so any other count means the file does not belong to its
+ * parameters. */
+static drumca_status check_lattice(const drumca_sim *sim, const char *name,
+                                   drumca_error *err) {
+  drumca_error inner;
+  if (drumca_lattice_check(sim->lat, &inner) != DRUMCA_OK)
+    return REFUSE("checkpoint %s: lattice broken: %s", name, inner.msg);
+  const drumca_params *p = &sim->params;
+  uint64_t counts[3];
+  drumca_lattice_count(sim->lat, counts);
+  const uint64_t n = (uint64_t)p->nx * (uint64_t)p->ny *
+                     (uint64_t)drumca_params_h0(p);
+  const uint64_t n_a = (uint64_t)llround(p->lambda * (double)n);
+  if (counts[1] + counts[2] != n || counts[1] != n_a)
+    return REFUSE("checkpoint %s: the lattice holds %llu A and %llu B grains, "
+                  "its parameters %llu and %llu (wrong parameters?)",
+                  name, (unsigned long long)counts[1],
+                  (unsigned long long)counts[2], (unsigned long long)n_a,
+                  (unsigned long long)(n - n_a));
+  return DRUMCA_OK;
+}
+
+static drumca_status decode_aligned(const uint8_t *buf, size_t len,
+                                    const char *name, int threads,
+                                    drumca_checkpoint *out,
+                                    drumca_error *err) {
+  if (len < CK_PREFIX || memcmp(buf, ck_magic, sizeof ck_magic) != 0)
+    return REFUSE("%s is not a drumca checkpoint (no DRUMCACK magic)", name);
+  uint32_t version, bom;
+  uint64_t total;
+  memcpy(&version, buf + 8, 4);
+  memcpy(&bom, buf + 12, 4);
+  memcpy(&total, buf + 16, 8);
+  if (bom == CK_BOM_SWAPPED)
+    return REFUSE("checkpoint %s was written on a machine of the other byte "
+                  "order",
+                  name);
+  if (bom != CK_BOM)
+    return REFUSE("checkpoint %s: bad byte-order mark 0x%08x", name,
+                  (unsigned)bom);
+  if (version != DRUMCA_CHECKPOINT_VERSION)
+    return REFUSE("checkpoint %s has format version %u; this drumca reads "
+                  "version %u",
+                  name, (unsigned)version, DRUMCA_CHECKPOINT_VERSION);
+  if (total != len)
+    return REFUSE("checkpoint %s is truncated or extended: %zu bytes, its "
+                  "header says %llu",
+                  name, len, (unsigned long long)total);
+  if (len < CK_HEAD + CK_CRC)
+    return REFUSE("checkpoint %s is too short (%zu bytes)", name, len);
+  uint32_t crc;
+  memcpy(&crc, buf + len - CK_CRC, 4);
+  if ((uint32_t)crc32_z(0L, buf, len - CK_CRC) != crc)
+    return REFUSE("checkpoint %s is corrupted: checksum mismatch", name);
+
+  ck_head h;
+  head_decode(&h, buf);
+  if (h.nx < 1 || h.ny < 1 || h.nz < 1 || h.n_sectors < 0)
+    return REFUSE("checkpoint %s: lattice %d x %d x %d or %d sectors out of "
+                  "range",
+                  name, h.nx, h.ny, h.nz, h.n_sectors);
+  ck_layout l;
+  ck_layout_of(&h, &l);
+  if (l.total != len)
+    return REFUSE("checkpoint %s: its sizes need %llu bytes, the file has %zu",
+                  name, (unsigned long long)l.total, len);
+  drumca_status st = check_head(&h, name, err);
+  if (st != DRUMCA_OK)
+    return st;
+
+  memset(out, 0, sizeof *out);
+  const uint8_t *p = buf + CK_HEAD;
+  st = config_of(&h, p, threads, &out->cfg, name, err);
+  p += l.snapshots;
+  if (st != DRUMCA_OK)
+    goto fail;
+  const drumca_config *cfg = &out->cfg;
+  drumca_error inner;
+  out->sim = drumca_sim_alloc_blank(&cfg->model, &inner);
+  if (out->sim == NULL) {
+    st = drumca_fail(err, DRUMCA_ENOMEM, "checkpoint %s: %s", name, inner.msg);
+    goto fail;
+  }
+  drumca_sim *sim = out->sim;
+  const size_t cols = (size_t)h.nx * (size_t)h.ny;
+  sim->t = (long)h.t;
+  sim->attempts = h.attempts;
+  sim->accepted = h.accepted;
+  memcpy(sim->rng.s, h.rng, sizeof h.rng);
+  /* attempts_per_step is r nx ny: a product that wraps would make the
+   * counters below meaningless (and such a run never ends a step). */
+  if (h.r > 0 && mul_sat(mul_sat((uint64_t)h.r, (uint64_t)h.nx),
+                         (uint64_t)h.ny) >= (uint64_t)INT64_MAX) {
+    st = REFUSE("checkpoint %s: r = %lld sweeps of %d x %d attempts per step "
+                "overflows",
+                name, (long long)h.r, h.nx, h.ny);
+    goto fail;
+  }
+  if ((uint64_t)h.t != 0 &&
+      h.attempts / (uint64_t)h.t != drumca_sim_attempts_per_step(sim)) {
+    st = REFUSE("checkpoint %s: %llu attempts in %lld steps", name,
+                (unsigned long long)h.attempts, (long long)h.t);
+    goto fail;
+  }
+  if (h.t == 0 && h.attempts != 0) {
+    st = REFUSE("checkpoint %s: attempts before the first step", name);
+    goto fail;
+  }
+  const uint8_t *sector_rng = p;
+  p += l.sectors;
+  const uint8_t *flux = p;
+  p += l.flux;
+  const uint8_t *profile = p;
+  p += l.profile;
+  const uint8_t *sums = p;
+  p += l.sums;
+  memcpy(sim->lat->h, p, 4 * cols);
+  p += l.heights;
+  memcpy(sim->lat->sigma, p, (size_t)l.sigma);
+  st = check_lattice(sim, name, err);
+  if (st != DRUMCA_OK)
+    goto fail;
+  if (h.has_flux) {
+    st = drumca_sim_enable_flux(sim, err);
+    if (st != DRUMCA_OK)
+      goto fail;
+    memcpy(sim->flux, flux, 32 * cols);
+    /* A sum moves by one per accepted slide: anything beyond `accepted`
+     * is not a run's, and near INT64_MAX it would overflow later. */
+    for (size_t i = 0; i < 4 * cols; i++)
+      if ((uint64_t)(sim->flux[i] < 0 ? -(sim->flux[i] + 1) : sim->flux[i]) >=
+          h.accepted + 1) {
+        st = REFUSE("checkpoint %s: a flux sum exceeds the accepted slides",
+                    name);
+        goto fail;
+      }
+  }
+  sim->flux_steps = (long)h.flux_steps;
+  if (h.n_sectors > 0) {
+    st = drumca_sim_set_sectors(sim, h.n_sectors, threads, &inner);
+    if (st != DRUMCA_OK) {
+      st = drumca_fail(err, st, "checkpoint %s: %s", name, inner.msg);
+      goto fail;
+    }
+    for (int i = 0; i < h.n_sectors; i++) {
+      memcpy(sim->sectors[i].rng.s, sector_rng + 32 * (size_t)i, 32);
+      const uint64_t *s = sim->sectors[i].rng.s;
+      if ((s[0] | s[1] | s[2] | s[3]) == 0) {
+        st = REFUSE("checkpoint %s: sector %d's random state is zero", name, i);
+        goto fail;
+      }
+    }
+  }
+  st = drumca_sim_set_engine(sim, cfg->engine, &inner);
+  if (st != DRUMCA_OK) {
+    st = drumca_fail(err, st, "checkpoint %s: %s", name, inner.msg);
+    goto fail;
+  }
+  out->obs = drumca_observer_alloc(h.nx, h.ny, err);
+  out->avg = drumca_averages_alloc(h.nx, h.ny,
+                                   cfg->model.end_wall == DRUMCA_WALL_PERIODIC,
+                                   err);
+  if (out->obs == NULL || out->avg == NULL) {
+    st = DRUMCA_ENOMEM;
+    goto fail;
+  }
+  const double *prof = (const double *)(const void *)profile;
+  for (int x = 0; x < h.nx; x++)
+    if (!(prof[x] >= 0) || prof[x] > (double)h.nz * (double)h.n_profile) {
+      st = REFUSE("checkpoint %s: a profile sum is out of range", name);
+      goto fail;
+    }
+  st = drumca_observer_import_profile(out->obs, prof, (long)h.n_profile, err);
+  if (st != DRUMCA_OK)
+    goto fail;
+  const int64_t *s64 = (const int64_t *)(const void *)sums;
+  /* Bounds every sum of a real run keeps (h <= nz, a difference <= nz,
+   * 0 <= rho <= 1, per sample), so later additions cannot overflow. */
+  const int64_t hmax = (int64_t)h.nz * h.avg_samples;
+  if (h.avg_samples > INT64_MAX / ((int64_t)h.nz + 1)) {
+    st = REFUSE("checkpoint %s: too many samples", name);
+    goto fail;
+  }
+  const double *rho_sum = (const double *)(const void *)(s64 + 3 * cols);
+  for (size_t i = 0; i < cols; i++)
+    if (s64[i] < 0 || s64[i] > hmax || s64[cols + i] < -hmax ||
+        s64[cols + i] > hmax || s64[2 * cols + i] < -hmax ||
+        s64[2 * cols + i] > hmax || !(rho_sum[i] >= 0) ||
+        rho_sum[i] > (double)h.avg_samples) {
+      st = REFUSE("checkpoint %s: an average sum is out of range", name);
+      goto fail;
+    }
+  const drumca_averages_state as = {
+      (long)h.avg_samples, s64, s64 + cols, s64 + 2 * cols,
+      (const double *)(const void *)(s64 + 3 * cols)};
+  st = drumca_averages_import(out->avg, &as, err);
+  if (st != DRUMCA_OK)
+    goto fail;
+  out->marks.accepted_at_last_sample = h.marks[0];
+  out->marks.next_snapshot = h.marks[1];
+  out->marks.timeseries_rows = h.marks[2];
+  out->marks.timeseries_bytes = h.marks[3];
+  out->marks.rho_rows = h.marks[4];
+  return DRUMCA_OK;
+fail:
+  drumca_checkpoint_free(out);
+  return st;
+}
+
+drumca_status drumca_checkpoint_decode(const void *data, size_t len,
+                                       const char *name, int threads,
+                                       drumca_checkpoint *out,
+                                       drumca_error *err) {
+  memset(out, 0, sizeof *out);
+  if (threads < 1)
+    return drumca_fail(err, DRUMCA_EINVAL, "checkpoint: threads = %d must be "
+                                           ">= 1",
+                       threads);
+  /* The arrays are read in place, so they need an 8-aligned buffer. */
+  if ((uintptr_t)data % 8 == 0)
+    return decode_aligned(data, len, name, threads, out, err);
+  uint8_t *copy = malloc(len > 0 ? len : 1);
+  if (copy == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", name);
+  memcpy(copy, data, len);
+  const drumca_status st = decode_aligned(copy, len, name, threads, out, err);
+  free(copy);
+  return st;
+}
+
+drumca_status drumca_checkpoint_read(const char *path, int threads,
+                                     drumca_checkpoint *out,
+                                     drumca_error *err) {
+  memset(out, 0, sizeof *out);
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot open checkpoint %s: %s", path,
+                       strerror(errno));
+  struct stat sb;
+  drumca_status st = DRUMCA_OK;
+  uint8_t prefix[CK_PREFIX];
+  uint8_t *buf = NULL;
+  if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
+    st = drumca_fail(err, DRUMCA_EIO, "checkpoint %s is not a regular file",
+                     path);
+    goto done;
+  }
+  /* The header's length must be the file's before its size is trusted for
+   * an allocation; decode repeats every check on the whole buffer. */
+  const size_t n = fread(prefix, 1, sizeof prefix, f);
+  if (n < sizeof ck_magic || memcmp(prefix, ck_magic, sizeof ck_magic) != 0) {
+    st = REFUSE("%s is not a drumca checkpoint (no DRUMCACK magic)", path);
+    goto done;
+  }
+  if (n < sizeof prefix) {
+    st = REFUSE("checkpoint %s is truncated: %zu bytes", path, n);
+    goto done;
+  }
+  if (threads < 1) {
+    st = drumca_fail(err, DRUMCA_EINVAL, "checkpoint: threads = %d must be "
+                                         ">= 1",
+                     threads);
+    goto done;
+  }
+  uint64_t total;
+  memcpy(&total, prefix + 16, 8);
+  if ((uint64_t)sb.st_size != total) {
+    st = REFUSE("checkpoint %s is truncated or extended: %lld bytes, its "
+                "header says %llu",
+                path, (long long)sb.st_size, (unsigned long long)total);
+    goto done;
+  }
+  const size_t size = (size_t)sb.st_size;
+  buf = malloc(size);
+  if (buf == NULL) {
+    st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading checkpoint "
+                                         "%s (%zu bytes)",
+                     path, size);
+    goto done;
+  }
+  memcpy(buf, prefix, sizeof prefix);
+  if (fread(buf + sizeof prefix, 1, size - sizeof prefix, f) !=
+      size - sizeof prefix) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot read checkpoint %s: %s", path,
+                     ferror(f) ? strerror(errno) : "file shrank");
+    goto done;
+  }
+  st = decode_aligned(buf, size, path, threads, out, err);
+done:
+  free(buf);
+  fclose(f);
+  return st;
+}

@@ -1,0 +1,907 @@
+/*
+ * criteria.c: the paper's claims as measured criteria (criteria.h,
+ * docs/criteria.md): pure functions on arrays, and the reader that applies
+ * them to a finished run directory.
+ *
+ * Invariant: the pure functions allocate nothing and read only their
+ * arguments; drumca_criteria_load checks every array's shape against
+ * run.json before it reads a value, frees everything it allocated on every
+ * path, and marks what it could not measure (NaN, -1, NOT_MEASURED) instead
+ * of guessing.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "drumca/criteria.h"
+
+#include <cjson/cJSON.h>
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drumca/npy.h"
+#include "drumca/observe.h"
+
+#define CRIT_PATH_MAX 4096
+#define CRIT_TWO_PI 6.283185307179586476925286766559
+
+const char *drumca_verdict_name(drumca_verdict v) {
+  switch (v) {
+  case DRUMCA_VERDICT_REPRODUCED:
+    return "reproduced";
+  case DRUMCA_VERDICT_PARTLY:
+    return "partly";
+  case DRUMCA_VERDICT_NOT_REPRODUCED:
+    return "not reproduced";
+  case DRUMCA_VERDICT_NOT_MEASURED:
+  default:
+    return "not measured";
+  }
+}
+
+/* ------------------------------------------------------------------ C1 -- */
+
+void drumca_crit_slab_phi(const uint8_t *sigma, int nx, int ny, int nz,
+                          double *phi, long *count) {
+  const size_t per_slab = (size_t)ny * (size_t)nz;
+  for (int x = 0; x < nx; x++) {
+    const uint8_t *s = sigma + (size_t)x * per_slab;
+    long b = 0, n = 0;
+    for (size_t i = 0; i < per_slab; i++) {
+      n += s[i] != 0;
+      b += s[i] == 2;
+    }
+    phi[x] = n > 0 ? (double)b / (double)n : 0.0;
+    if (count != NULL)
+      count[x] = n;
+  }
+}
+
+/* Middle column test of docs/observables.md, in integers. */
+static bool is_middle(int x, int nx) {
+  const int d = 4 * x + 2 - 2 * nx;
+  return (d < 0 ? -d : d) < nx;
+}
+
+drumca_sandwich drumca_crit_sandwich(const double *phi, const long *count,
+                                     int nx, int ny) {
+  drumca_sandwich s = {-1, NAN, NAN, NAN, NAN, false};
+  double sum_high = 0.0, sum_low = 0.0;
+  int n_high = 0, n_low = 0;
+  for (int x = 0; x < nx; x++) {
+    if (count[x] < (long)ny || count[x] == 0)
+      continue;
+    if (is_middle(x, nx)) {
+      if (s.x_mid < 0 || phi[x] > s.phi_mid) {
+        s.x_mid = x;
+        s.phi_mid = phi[x];
+      }
+    } else if (2 * x < nx) {
+      sum_high += phi[x];
+      n_high++;
+    } else {
+      sum_low += phi[x];
+      n_low++;
+    }
+  }
+  if (n_high > 0)
+    s.phi_high = sum_high / n_high;
+  if (n_low > 0)
+    s.phi_low = sum_low / n_low;
+  if (s.x_mid >= 0 && n_high > 0 && n_low > 0) {
+    const double a = s.phi_mid - s.phi_high, b = s.phi_mid - s.phi_low;
+    s.margin = a < b ? a : b;
+    s.holds = s.margin >= DRUMCA_CRIT_SANDWICH_MIN;
+  }
+  return s;
+}
+
+/* ------------------------------------------------------------------ C2 -- */
+
+double drumca_crit_clean_fraction(const double *rho, int ny) {
+  if (ny < 1)
+    return 0.0;
+  int clean = 0;
+  for (int y = 0; y < ny; y++)
+    clean += rho[y] < DRUMCA_CRIT_CLEAN_LO || rho[y] > DRUMCA_CRIT_CLEAN_HI;
+  return (double)clean / ny;
+}
+
+static void banding_flags(drumca_banding *b) {
+  b->complete = b->clean_fraction >= DRUMCA_CRIT_COMPLETE_MIN;
+  b->undulations = b->axial_index >= DRUMCA_CRIT_UNDULATION_MIN;
+}
+
+drumca_banding drumca_crit_banding(const double *rho, int ny, double phi,
+                                   long t) {
+  drumca_banding b;
+  b.t = t;
+  b.axial_index = drumca_axial_index(rho, ny, phi);
+  b.clean_fraction = drumca_crit_clean_fraction(rho, ny);
+  b.n_bands = drumca_count_bands(rho, ny, phi, DRUMCA_BAND_DELTA);
+  banding_flags(&b);
+  return b;
+}
+
+/* ------------------------------------------------------------------ C3 -- */
+
+double drumca_crit_front_band_fraction(const uint8_t *sigma, int nx, int ny,
+                                       int nz) {
+  (void)nx;
+  if (ny < 1)
+    return 0.0;
+  int banded = 0;
+  for (int y = 0; y < ny; y++) {
+    const uint8_t *c = sigma + (size_t)y * (size_t)nz; /* x = 0 */
+    int b = 0, n = 0;
+    for (int z = 0; z < nz; z++) {
+      n += c[z] != 0;
+      b += c[z] == 2;
+    }
+    banded += n > 0 && (double)b > DRUMCA_CRIT_FRONT_B * n;
+  }
+  return (double)banded / ny;
+}
+
+drumca_verdict drumca_crit_front_verdict(double front_rough,
+                                         double front_smooth,
+                                         double axial_smooth) {
+  if (isnan(front_rough) || isnan(front_smooth) || isnan(axial_smooth))
+    return DRUMCA_VERDICT_NOT_MEASURED;
+  const int held = (front_rough >= DRUMCA_CRIT_FRONT_REACH) +
+                   (front_smooth < DRUMCA_CRIT_FRONT_NOREACH) +
+                   (axial_smooth >= DRUMCA_CRIT_UNDULATION_MIN);
+  return held == 3   ? DRUMCA_VERDICT_REPRODUCED
+         : held == 2 ? DRUMCA_VERDICT_PARTLY
+                     : DRUMCA_VERDICT_NOT_REPRODUCED;
+}
+
+/* ------------------------------------------------------------------ C4 -- */
+
+drumca_profile_shape drumca_crit_profile_shape(const double *h, int nx) {
+  drumca_profile_shape s;
+  memset(&s, 0, sizeof s);
+  s.straightness = NAN;
+  const double tau = drumca_plateau_threshold(h, nx);
+  s.n_plateaus = drumca_find_plateaus(h, nx, tau, &s.upper, &s.lower);
+  if (s.n_plateaus >= 1) {
+    s.upper_width = s.upper.x1 - s.upper.x0 + 1;
+    s.lower_width = s.lower.x1 - s.lower.x0 + 1;
+  }
+  s.s_shape = s.n_plateaus >= 2 && s.upper_width > s.lower_width;
+  if (nx >= 2 && !isnan(h[0]) && !isnan(h[nx - 1]) && h[0] != h[nx - 1]) {
+    double worst = 0.0;
+    bool ok = true;
+    for (int x = 0; x < nx; x++) {
+      if (isnan(h[x]))
+        ok = false;
+      const double chord =
+          h[0] + (h[nx - 1] - h[0]) * (double)x / (double)(nx - 1);
+      const double d = fabs(h[x] - chord);
+      worst = d > worst ? d : worst;
+    }
+    if (ok)
+      s.straightness = worst / (h[0] - h[nx - 1]);
+  }
+  return s;
+}
+
+drumca_verdict drumca_crit_shape_verdict(const drumca_profile_shape *fast,
+                                         const drumca_profile_shape *slow) {
+  if (fast == NULL || slow == NULL || isnan(fast->straightness) ||
+      isnan(slow->straightness))
+    return DRUMCA_VERDICT_NOT_MEASURED;
+  const int held = fast->s_shape + (slow->straightness < fast->straightness);
+  return held == 2   ? DRUMCA_VERDICT_REPRODUCED
+         : held == 1 ? DRUMCA_VERDICT_PARTLY
+                     : DRUMCA_VERDICT_NOT_REPRODUCED;
+}
+
+/* ------------------------------------------------------------------ C5 -- */
+
+double drumca_crit_pearson(const double *a, const double *b,
+                           const unsigned char *use, size_t n) {
+  double sa = 0.0, sb = 0.0;
+  size_t m = 0;
+  for (size_t i = 0; i < n; i++) {
+    if ((use != NULL && !use[i]) || !isfinite(a[i]) || !isfinite(b[i]))
+      continue;
+    sa += a[i];
+    sb += b[i];
+    m++;
+  }
+  if (m < 3)
+    return NAN;
+  const double ma = sa / (double)m, mb = sb / (double)m;
+  double saa = 0.0, sbb = 0.0, sab = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    if ((use != NULL && !use[i]) || !isfinite(a[i]) || !isfinite(b[i]))
+      continue;
+    const double da = a[i] - ma, db = b[i] - mb;
+    saa += da * da;
+    sbb += db * db;
+    sab += da * db;
+  }
+  if (saa <= 0.0 || sbb <= 0.0)
+    return NAN;
+  return sab / sqrt(saa * sbb);
+}
+
+drumca_fig4 drumca_crit_fig4(const double *grad, const double *flux_a,
+                             const double *flux_b, const double *h_xy, int nx,
+                             int ny) {
+  drumca_fig4 f;
+  memset(&f, 0, sizeof f);
+  const size_t cols = (size_t)nx * (size_t)ny;
+  double sh = 0.0, sl = 0.0;
+  long nh = 0, nl = 0;
+  for (int x = 0; x < nx; x++)
+    for (int y = 0; y < ny; y++) {
+      const double g = -grad[(size_t)x * (size_t)ny + (size_t)y];
+      if (2 * x < nx) {
+        sh += g;
+        nh++;
+      } else {
+        sl += g;
+        nl++;
+      }
+    }
+  f.grad_high = nh > 0 ? sh / (double)nh : NAN;
+  f.grad_low = nl > 0 ? sl / (double)nl : NAN;
+  f.asymmetry = f.grad_low != 0.0 ? f.grad_high / f.grad_low : NAN;
+  f.asymmetric = fabs(f.asymmetry - 1.0) >= DRUMCA_CRIT_ASYMMETRY_MIN;
+
+  /* -dh/dy against the axial flux components, over occupied columns. */
+  unsigned char *use = malloc(cols);
+  double *downhill = malloc(cols * sizeof *downhill);
+  if (use == NULL || downhill == NULL) {
+    free(use);
+    free(downhill);
+    f.corr_a = f.corr_b = NAN;
+    return f;
+  }
+  for (size_t i = 0; i < cols; i++) {
+    use[i] = h_xy[i] >= 1.0;
+    f.n_columns += use[i];
+    downhill[i] = -grad[cols + i];
+  }
+  f.corr_b = drumca_crit_pearson(flux_b + cols, downhill, use, cols);
+  f.corr_a = drumca_crit_pearson(flux_a + cols, downhill, use, cols);
+  free(use);
+  free(downhill);
+  f.b_follows = f.corr_b >= DRUMCA_CRIT_CORR_B_MIN &&
+                f.corr_b - f.corr_a >= DRUMCA_CRIT_CORR_GAP_MIN;
+  return f;
+}
+
+/* ------------------------------------------------------------------ C6 -- */
+
+drumca_coarsening drumca_crit_coarsening(const double *t, const double *k,
+                                         size_t n, long t1) {
+  drumca_coarsening c = {t1, -1, -1, -1, -1, NAN, NAN, NAN, NAN, NAN, false};
+  if (n == 0)
+    return c;
+  const size_t m =
+      n < DRUMCA_CRIT_KSTAR_SAMPLES ? n : DRUMCA_CRIT_KSTAR_SAMPLES;
+  /* The m samples nearest t1 form a contiguous window of the sorted times:
+   * grow it from the nearest sample towards the nearer neighbour (the
+   * earlier one on a tie). */
+  size_t near = 0;
+  for (size_t i = 1; i < n; i++)
+    if (fabs(t[i] - (double)t1) < fabs(t[near] - (double)t1))
+      near = i;
+  size_t lo = near, hi = near;
+  while (hi - lo + 1 < m) {
+    if (lo == 0)
+      hi++;
+    else if (hi == n - 1)
+      lo--;
+    else if (fabs(t[lo - 1] - (double)t1) <= fabs(t[hi + 1] - (double)t1))
+      lo--;
+    else
+      hi++;
+  }
+  double se = 0.0, sl = 0.0;
+  for (size_t i = lo; i <= hi; i++)
+    se += k[i];
+  for (size_t i = n - m; i < n; i++)
+    sl += k[i];
+  c.t_early_lo = (long)t[lo];
+  c.t_early_hi = (long)t[hi];
+  c.t_late_lo = (long)t[n - m];
+  c.t_late_hi = (long)t[n - 1];
+  c.k_early = se / (double)m;
+  c.k_late = sl / (double)m;
+  c.wl_early = c.k_early > 0.0 ? CRIT_TWO_PI / c.k_early : NAN;
+  c.wl_late = c.k_late > 0.0 ? CRIT_TWO_PI / c.k_late : NAN;
+  c.fall = c.k_early > 0.0 ? 1.0 - c.k_late / c.k_early : NAN;
+  c.coarsens = c.fall >= DRUMCA_CRIT_COARSEN_MIN;
+  return c;
+}
+
+/* ------------------------------------------------------------------ C7 -- */
+
+static drumca_verdict count_verdict(int n, int ok) {
+  if (n == 0)
+    return DRUMCA_VERDICT_NOT_MEASURED;
+  return ok == n  ? DRUMCA_VERDICT_REPRODUCED
+         : ok > 0 ? DRUMCA_VERDICT_PARTLY
+                  : DRUMCA_VERDICT_NOT_REPRODUCED;
+}
+
+drumca_regimes drumca_crit_regimes(const drumca_regime_point *fab_pts,
+                                   size_t n_fab,
+                                   const drumca_regime_point *fbb_pts,
+                                   size_t n_fbb) {
+  drumca_regimes g;
+  memset(&g, 0, sizeof g);
+  for (size_t i = 0; i < n_fab; i++) {
+    const drumca_regime_point *p = &fab_pts[i];
+    if (p->fab > p->fbb) {
+      g.n_none++;
+      g.n_none_ok += p->radial_end < DRUMCA_CRIT_NONE_RADIAL_MAX &&
+                     p->axial_end < DRUMCA_CRIT_NONE_AXIAL_MAX;
+    }
+    if (p->fab > 0.2 && p->fab < 0.8) {
+      g.n_complete++;
+      g.n_complete_ok += p->clean_end >= DRUMCA_CRIT_COMPLETE_MIN;
+    }
+  }
+  g.none = count_verdict(g.n_none, g.n_none_ok);
+  g.complete = count_verdict(g.n_complete, g.n_complete_ok);
+
+  /* The fbb trend: the points with 0.5 <= fbb <= 0.7 (a little slack for
+   * decimal input), sorted by fbb. */
+  drumca_regime_point pts[16];
+  size_t m = 0;
+  for (size_t i = 0; i < n_fbb && m < 16; i++)
+    if (fbb_pts[i].fbb >= 0.5 - 1e-9 && fbb_pts[i].fbb <= 0.7 + 1e-9)
+      pts[m++] = fbb_pts[i];
+  for (size_t i = 1; i < m; i++)
+    for (size_t j = i; j > 0 && pts[j].fbb < pts[j - 1].fbb; j--) {
+      const drumca_regime_point tmp = pts[j];
+      pts[j] = pts[j - 1];
+      pts[j - 1] = tmp;
+    }
+  g.n_fbb = (int)m;
+  if (m >= 2) {
+    g.slower_monotone = g.longer_monotone = true;
+    for (size_t i = 1; i < m; i++) {
+      g.slower_monotone &= pts[i].axial_end > pts[i - 1].axial_end;
+      /* NaN (no k*) compares false: not longer. */
+      g.longer_monotone &= pts[i].wavelength < pts[i - 1].wavelength;
+    }
+    g.slower_ends = pts[0].axial_end < pts[m - 1].axial_end;
+    g.longer_ends = pts[0].wavelength > pts[m - 1].wavelength;
+    g.fbb_trend =
+        g.slower_monotone && g.longer_monotone ? DRUMCA_VERDICT_REPRODUCED
+        : g.slower_ends || g.longer_ends       ? DRUMCA_VERDICT_PARTLY
+                                               : DRUMCA_VERDICT_NOT_REPRODUCED;
+  }
+  const drumca_verdict parts[3] = {g.none, g.complete, g.fbb_trend};
+  int measured = 0, full = 0, some = 0;
+  for (int i = 0; i < 3; i++) {
+    measured += parts[i] != DRUMCA_VERDICT_NOT_MEASURED;
+    full += parts[i] == DRUMCA_VERDICT_REPRODUCED;
+    some += parts[i] == DRUMCA_VERDICT_PARTLY;
+  }
+  g.overall = measured == 0      ? DRUMCA_VERDICT_NOT_MEASURED
+              : full == measured ? DRUMCA_VERDICT_REPRODUCED
+              : full + some > 0  ? DRUMCA_VERDICT_PARTLY
+                                 : DRUMCA_VERDICT_NOT_REPRODUCED;
+  return g;
+}
+
+/* ------------------------------------------------------------- readers -- */
+
+static drumca_status join(char *buf, const char *dir, const char *name,
+                          drumca_error *err) {
+  if (snprintf(buf, CRIT_PATH_MAX, "%s/%s", dir, name) >= CRIT_PATH_MAX)
+    return drumca_fail(err, DRUMCA_EINVAL, "path too long: %s/%s", dir, name);
+  return DRUMCA_OK;
+}
+
+static bool exists(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return false;
+  fclose(f);
+  return true;
+}
+
+/* Reads an .npy of exactly ndim dims of the given shape into doubles. */
+static drumca_status read_npy(const char *path, int ndim, const size_t *shape,
+                              double **out, drumca_error *err) {
+  *out = NULL;
+  drumca_npy_dtype dt;
+  size_t got[4] = {0, 0, 0, 0}, offset = 0;
+  int nd = 0;
+  drumca_status st = drumca_npy_read_header(path, &dt, got, &nd, &offset, err);
+  if (st != DRUMCA_OK)
+    return st;
+  size_t n = 1;
+  bool same = nd == ndim;
+  for (int i = 0; i < ndim && same; i++) {
+    same = got[i] == shape[i];
+    n *= shape[i];
+  }
+  if (!same)
+    return drumca_fail(err, DRUMCA_EFORMAT, "%s: shape does not match run.json",
+                       path);
+  const size_t width = dt == DRUMCA_NPY_U8 ? 1 : dt == DRUMCA_NPY_F32 ? 4 : 8;
+  unsigned char *raw = malloc(n * width + 1);
+  double *v = malloc(n * sizeof *v + 1);
+  if (raw == NULL || v == NULL) {
+    free(raw);
+    free(v);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
+  }
+  FILE *f = fopen(path, "rb");
+  size_t r = 0;
+  if (f != NULL) {
+    if (fseek(f, (long)offset, SEEK_SET) == 0)
+      r = fread(raw, width, n, f);
+    fclose(f);
+  }
+  if (f == NULL || r != n) {
+    free(raw);
+    free(v);
+    return drumca_fail(err, f == NULL ? DRUMCA_EIO : DRUMCA_EFORMAT, "%s: %s",
+                       path, f == NULL ? strerror(errno) : "truncated data");
+  }
+  for (size_t i = 0; i < n; i++) {
+    const unsigned char *p = raw + i * width;
+    if (dt == DRUMCA_NPY_U8) {
+      v[i] = p[0];
+    } else if (dt == DRUMCA_NPY_F32) {
+      uint32_t u = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+                   (uint32_t)p[3] << 24;
+      float fl;
+      memcpy(&fl, &u, sizeof fl);
+      v[i] = fl;
+    } else {
+      uint64_t u = 0;
+      for (int b = 7; b >= 0; b--)
+        u = u << 8 | p[b];
+      memcpy(&v[i], &u, sizeof v[i]);
+    }
+  }
+  free(raw);
+  *out = v;
+  return DRUMCA_OK;
+}
+
+/* Reads sigma_<t>.npy (nx, ny, nz) into bytes, checking the cell values. */
+static drumca_status read_sigma(const char *dir, long t, int nx, int ny, int nz,
+                                uint8_t **out, drumca_error *err) {
+  *out = NULL;
+  char name[64], path[CRIT_PATH_MAX];
+  snprintf(name, sizeof name, "sigma_%ld.npy", t);
+  drumca_status st = join(path, dir, name, err);
+  if (st != DRUMCA_OK)
+    return st;
+  const size_t shape[3] = {(size_t)nx, (size_t)ny, (size_t)nz};
+  double *v = NULL;
+  st = read_npy(path, 3, shape, &v, err);
+  if (st != DRUMCA_OK)
+    return st;
+  const size_t n = shape[0] * shape[1] * shape[2];
+  uint8_t *s = malloc(n);
+  if (s == NULL) {
+    free(v);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
+  }
+  for (size_t i = 0; i < n; i++) {
+    if (!(v[i] == 0.0 || v[i] == 1.0 || v[i] == 2.0)) {
+      free(v);
+      free(s);
+      return drumca_fail(err, DRUMCA_EFORMAT, "%s: a cell is not 0, 1 or 2",
+                         path);
+    }
+    s[i] = (uint8_t)v[i];
+  }
+  free(v);
+  *out = s;
+  return DRUMCA_OK;
+}
+
+static drumca_status read_text(const char *path, char **out,
+                               drumca_error *err) {
+  *out = NULL;
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
+                       strerror(errno));
+  size_t n = 0, cap = 4096;
+  char *text = malloc(cap);
+  while (text != NULL) {
+    n += fread(text + n, 1, cap - n - 1, f);
+    if (n < cap - 1 || cap > ((size_t)16 << 20))
+      break;
+    char *bigger = realloc(text, cap * 2);
+    if (bigger == NULL) {
+      free(text);
+      text = NULL;
+      break;
+    }
+    text = bigger;
+    cap *= 2;
+  }
+  const bool failed = ferror(f) != 0;
+  fclose(f);
+  if (text == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
+  if (failed) {
+    free(text);
+    return drumca_fail(err, DRUMCA_EIO, "cannot read %s", path);
+  }
+  text[n] = '\0';
+  *out = text;
+  return DRUMCA_OK;
+}
+
+static double jnum(const cJSON *o, const char *name) {
+  const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, name);
+  return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static drumca_status load_runjson(const char *dir, drumca_criteria *c,
+                                  drumca_error *err) {
+  char path[CRIT_PATH_MAX];
+  drumca_status st = join(path, dir, "run.json", err);
+  if (st != DRUMCA_OK)
+    return st;
+  if (!exists(path))
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "'%s' is not a drumca run directory (no run.json)", dir);
+  char *text = NULL;
+  st = read_text(path, &text, err);
+  if (st != DRUMCA_OK)
+    return st;
+  cJSON *root = cJSON_Parse(text);
+  free(text);
+  const cJSON *p = cJSON_GetObjectItemCaseSensitive(root, "parameters");
+  if (root == NULL || !cJSON_IsObject(p)) {
+    cJSON_Delete(root);
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "%s: not JSON with a \"parameters\" object", path);
+  }
+  const double nx = jnum(p, "nx"), ny = jnum(p, "ny"), nz = jnum(p, "nz");
+  if (!(nx >= 2 && nx <= DRUMCA_CRIT_MAX_NX) || !(ny >= 1 && ny <= 1 << 20) ||
+      !(nz >= 1 && nz <= 1 << 16)) {
+    cJSON_Delete(root);
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "%s: nx, ny, nz missing or out of range (nx <= %d)",
+                       path, DRUMCA_CRIT_MAX_NX);
+  }
+  c->nx = (int)nx;
+  c->ny = (int)ny;
+  c->nz = (int)nz;
+  c->faa = jnum(p, "faa");
+  c->fab = jnum(p, "fab");
+  c->fbb = jnum(p, "fbb");
+  c->lambda = jnum(p, "lambda");
+  c->fill = jnum(p, "fill");
+  const double r = jnum(p, "r"), h0 = jnum(p, "h0");
+  c->r = isnan(r) ? -1 : (long)r;
+  c->h0 = isnan(h0) ? -1 : (long)h0;
+  const double sd = jnum(root, "steps_done");
+  c->steps_done = isnan(sd) ? -1 : (long)sd;
+  const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "status");
+  snprintf(c->status, sizeof c->status, "%s",
+           cJSON_IsString(s) ? s->valuestring : "unknown");
+  cJSON_Delete(root);
+  return DRUMCA_OK;
+}
+
+static bool snapshot_step(const char *name, long *t) {
+  if (strncmp(name, "sigma_", 6) != 0)
+    return false;
+  const char *p = name + 6;
+  if (*p < '0' || *p > '9')
+    return false;
+  char *end = NULL;
+  const long v = strtol(p, &end, 10);
+  if (strcmp(end, ".npy") != 0)
+    return false;
+  *t = v;
+  return true;
+}
+
+/* The last snapshot step (-1: none) and whether one at exactly `want`
+ * exists. */
+static drumca_status find_snapshots(const char *dir, long want, long *last,
+                                    bool *has_want, drumca_error *err) {
+  *last = -1;
+  *has_want = false;
+  DIR *d = opendir(dir);
+  if (d == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot list %s: %s", dir,
+                       strerror(errno));
+  for (struct dirent *e; (e = readdir(d)) != NULL;) {
+    long t;
+    if (!snapshot_step(e->d_name, &t))
+      continue;
+    *last = t > *last ? t : *last;
+    *has_want |= t == want;
+  }
+  closedir(d);
+  return DRUMCA_OK;
+}
+
+/* The index of the sample nearest `want` (the earlier one on a tie). */
+static size_t nearest(const double *t, size_t n, long want) {
+  size_t best = 0;
+  for (size_t i = 1; i < n; i++)
+    if (fabs(t[i] - (double)want) < fabs(t[best] - (double)want))
+      best = i;
+  return best;
+}
+
+static drumca_banding banding_at(const drumca_criteria *c, const double *t,
+                                 const double *axial, const double *bands,
+                                 const double *rho, size_t i) {
+  drumca_banding b;
+  b.t = (long)t[i];
+  b.axial_index = axial[i];
+  b.n_bands = (int)bands[i];
+  b.clean_fraction =
+      rho != NULL ? drumca_crit_clean_fraction(rho + i * (size_t)c->ny, c->ny)
+                  : NAN;
+  banding_flags(&b);
+  return b;
+}
+
+static drumca_verdict verdict_c1(const drumca_criteria *c) {
+  if (isnan(c->c1_radial_index) || c->c1_snapshot < 0)
+    return DRUMCA_VERDICT_NOT_MEASURED;
+  const int held =
+      (c->c1_radial_index >= DRUMCA_CRIT_RADIAL_MIN) + c->sandwich.holds;
+  return held == 2   ? DRUMCA_VERDICT_REPRODUCED
+         : held == 1 ? DRUMCA_VERDICT_PARTLY
+                     : DRUMCA_VERDICT_NOT_REPRODUCED;
+}
+
+static drumca_verdict verdict_c2(const drumca_criteria *c) {
+  const drumca_banding *e = &c->early, *l = &c->late;
+  if (e->t < 0 || isnan(l->clean_fraction))
+    return DRUMCA_VERDICT_NOT_MEASURED;
+  if (e->undulations && l->complete && l->n_bands < e->n_bands)
+    return DRUMCA_VERDICT_REPRODUCED;
+  if (e->undulations || l->undulations)
+    return DRUMCA_VERDICT_PARTLY;
+  return DRUMCA_VERDICT_NOT_REPRODUCED;
+}
+
+static drumca_status load_series(const char *dir, drumca_criteria *c,
+                                 const drumca_criteria_opts *o,
+                                 drumca_error *err) {
+  char path[CRIT_PATH_MAX];
+  drumca_status st = join(path, dir, "timeseries.csv", err);
+  if (st != DRUMCA_OK)
+    return st;
+  if (!exists(path))
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "'%s' is not a drumca run directory (no "
+                       "timeseries.csv)",
+                       dir);
+  drumca_table ts = {0};
+  st = drumca_table_read_csv(path, &ts, err);
+  if (st != DRUMCA_OK) {
+    drumca_table_free(&ts);
+    return st;
+  }
+  const double *t = drumca_table_column(&ts, "t");
+  const double *radial = drumca_table_column(&ts, "radial_index");
+  const double *axial = drumca_table_column(&ts, "axial_index");
+  const double *kstar = drumca_table_column(&ts, "k_star");
+  const double *bands = drumca_table_column(&ts, "n_bands");
+  if (t == NULL || radial == NULL || axial == NULL || kstar == NULL ||
+      bands == NULL || ts.nrows == 0) {
+    drumca_table_free(&ts);
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "%s: no samples, or a column of t, radial_index, "
+                       "axial_index, k_star, n_bands is missing",
+                       path);
+  }
+  const size_t n = ts.nrows;
+  c->n_samples = n;
+  c->t_end = (long)t[n - 1];
+
+  /* rho_y.npy: optional (a killed run may lack it). */
+  double *rho = NULL;
+  st = join(path, dir, "rho_y.npy", err);
+  if (st == DRUMCA_OK && exists(path)) {
+    const size_t shape[2] = {n, (size_t)c->ny};
+    st = read_npy(path, 2, shape, &rho, err);
+  }
+  if (st != DRUMCA_OK) {
+    drumca_table_free(&ts);
+    return st;
+  }
+
+  /* C1: the first sample with t >= 100. */
+  c->c1_t = -1;
+  c->c1_radial_index = NAN;
+  for (size_t i = 0; i < n; i++)
+    if (t[i] >= DRUMCA_CRIT_RADIAL_T) {
+      c->c1_t = (long)t[i];
+      c->c1_radial_index = radial[i];
+      break;
+    }
+
+  /* C2 */
+  c->early = banding_at(c, t, axial, bands, rho, nearest(t, n, o->t_early));
+  c->late = banding_at(c, t, axial, bands, rho, nearest(t, n, o->t_late));
+
+  /* C6 */
+  c->coarsening = drumca_crit_coarsening(t, kstar, n, o->t1);
+  c->c6 = isnan(c->coarsening.fall) ? DRUMCA_VERDICT_NOT_MEASURED
+          : c->coarsening.coarsens  ? DRUMCA_VERDICT_REPRODUCED
+          : c->coarsening.fall > 0  ? DRUMCA_VERDICT_PARTLY
+                                    : DRUMCA_VERDICT_NOT_REPRODUCED;
+
+  /* The end state */
+  c->radial_end = radial[n - 1];
+  c->axial_end = axial[n - 1];
+  c->n_bands_end = (int)bands[n - 1];
+  c->clean_end =
+      rho != NULL
+          ? drumca_crit_clean_fraction(rho + (n - 1) * (size_t)c->ny, c->ny)
+          : NAN;
+  free(rho);
+  drumca_table_free(&ts);
+  return DRUMCA_OK;
+}
+
+static drumca_status load_snapshots(const char *dir, drumca_criteria *c,
+                                    drumca_error *err) {
+  bool has100 = false;
+  drumca_status st = find_snapshots(dir, DRUMCA_CRIT_RADIAL_T,
+                                    &c->last_snapshot, &has100, err);
+  c->c1_snapshot = has100 ? DRUMCA_CRIT_RADIAL_T : c->last_snapshot;
+  if (st != DRUMCA_OK || c->last_snapshot < 0)
+    return st;
+  long count[DRUMCA_CRIT_MAX_NX];
+  double phi[DRUMCA_CRIT_MAX_NX];
+  uint8_t *sigma = NULL;
+  st = read_sigma(dir, c->c1_snapshot, c->nx, c->ny, c->nz, &sigma, err);
+  if (st != DRUMCA_OK)
+    return st;
+  drumca_crit_slab_phi(sigma, c->nx, c->ny, c->nz, c->slab_phi, count);
+  c->sandwich = drumca_crit_sandwich(c->slab_phi, count, c->nx, c->ny);
+  if (c->c1_snapshot != c->last_snapshot) {
+    free(sigma);
+    st = read_sigma(dir, c->last_snapshot, c->nx, c->ny, c->nz, &sigma, err);
+    if (st != DRUMCA_OK)
+      return st;
+    drumca_crit_slab_phi(sigma, c->nx, c->ny, c->nz, phi, count);
+    c->sandwich_last = drumca_crit_sandwich(phi, count, c->nx, c->ny);
+  } else {
+    c->sandwich_last = c->sandwich;
+  }
+  c->front_band_fraction =
+      drumca_crit_front_band_fraction(sigma, c->nx, c->ny, c->nz);
+  free(sigma);
+  return DRUMCA_OK;
+}
+
+static drumca_status load_profile(const char *dir, drumca_criteria *c,
+                                  drumca_error *err) {
+  char path[CRIT_PATH_MAX];
+  drumca_status st = join(path, dir, "profile_h.csv", err);
+  if (st != DRUMCA_OK || !exists(path))
+    return st;
+  drumca_table tab = {0};
+  st = drumca_table_read_csv(path, &tab, err);
+  if (st == DRUMCA_OK) {
+    const double *h = drumca_table_column(&tab, "h_mean");
+    if (h == NULL || tab.nrows != (size_t)c->nx) {
+      st = drumca_fail(err, DRUMCA_EFORMAT,
+                       "%s: needs an h_mean column of nx = %d rows", path,
+                       c->nx);
+    } else {
+      bool nan = false;
+      for (int x = 0; x < c->nx; x++)
+        nan |= isnan(h[x]);
+      c->c4_measured = !nan;
+      if (!nan)
+        c->shape = drumca_crit_profile_shape(h, c->nx);
+    }
+  }
+  drumca_table_free(&tab);
+  return st;
+}
+
+static bool any_nan(const double *v, size_t n) {
+  for (size_t i = 0; i < n; i++)
+    if (isnan(v[i]))
+      return true;
+  return false;
+}
+
+static drumca_status load_fig4(const char *dir, drumca_criteria *c,
+                               drumca_error *err) {
+  static const char *const names[4] = {"grad_h.npy", "flux_a.npy", "flux_b.npy",
+                                       "h_xy.npy"};
+  double *arr[4] = {NULL, NULL, NULL, NULL};
+  const size_t cols = (size_t)c->nx * (size_t)c->ny;
+  const size_t field[3] = {2, (size_t)c->nx, (size_t)c->ny};
+  drumca_status st = DRUMCA_OK;
+  bool all = true;
+  for (int i = 0; i < 4 && st == DRUMCA_OK; i++) {
+    char path[CRIT_PATH_MAX];
+    st = join(path, dir, names[i], err);
+    if (st != DRUMCA_OK)
+      break;
+    if (!exists(path)) {
+      all = false;
+      break;
+    }
+    st = i < 3 ? read_npy(path, 3, field, &arr[i], err)
+               : read_npy(path, 2, field + 1, &arr[i], err);
+    if (st == DRUMCA_OK && any_nan(arr[i], i < 3 ? 2 * cols : cols))
+      all = false;
+  }
+  if (st == DRUMCA_OK && all) {
+    c->fig4 = drumca_crit_fig4(arr[0], arr[1], arr[2], arr[3], c->nx, c->ny);
+    c->c5_measured = true;
+  }
+  for (int i = 0; i < 4; i++)
+    free(arr[i]);
+  return st;
+}
+
+drumca_status drumca_criteria_load(const char *dir,
+                                   const drumca_criteria_opts *opts,
+                                   drumca_criteria *out, drumca_error *err) {
+  drumca_criteria_opts o = {1000, 10000, 2500};
+  if (opts != NULL) {
+    if (opts->t_early >= 0)
+      o.t_early = opts->t_early;
+    if (opts->t_late >= 0)
+      o.t_late = opts->t_late;
+    if (opts->t1 >= 0)
+      o.t1 = opts->t1;
+  }
+  drumca_criteria *c = out;
+  memset(c, 0, sizeof *c);
+  const drumca_sandwich none = {-1, NAN, NAN, NAN, NAN, false};
+  c->sandwich = c->sandwich_last = none;
+  c->front_band_fraction = NAN;
+  c->c1_snapshot = c->last_snapshot = -1;
+  c->early.t = c->late.t = -1;
+  drumca_status st = load_runjson(dir, c, err);
+  if (st == DRUMCA_OK)
+    st = load_series(dir, c, &o, err);
+  if (st == DRUMCA_OK)
+    st = load_snapshots(dir, c, err);
+  if (st == DRUMCA_OK)
+    st = load_profile(dir, c, err);
+  if (st == DRUMCA_OK)
+    st = load_fig4(dir, c, err);
+  if (st != DRUMCA_OK)
+    return st;
+  c->c1 = verdict_c1(c);
+  c->c2 = verdict_c2(c);
+  if (!c->c5_measured)
+    c->c5 = DRUMCA_VERDICT_NOT_MEASURED;
+  else
+    c->c5 = c->fig4.asymmetric && c->fig4.b_follows ? DRUMCA_VERDICT_REPRODUCED
+            : c->fig4.asymmetric || c->fig4.b_follows
+                ? DRUMCA_VERDICT_PARTLY
+                : DRUMCA_VERDICT_NOT_REPRODUCED;
+  return DRUMCA_OK;
+}
+
+drumca_regime_point drumca_criteria_regime_point(const drumca_criteria *c) {
+  drumca_regime_point p;
+  p.fab = c->fab;
+  p.fbb = c->fbb;
+  p.radial_end = c->radial_end;
+  p.axial_end = c->axial_end;
+  p.clean_end = c->clean_end;
+  p.wavelength = c->coarsening.wl_late;
+  return p;
+}

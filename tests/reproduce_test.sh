@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# reproduce_test.sh BIN WORKDIR: `drumca reproduce` in its smallest mode
+# (the hidden --tiny: ny = 64 for 300 steps, Fig. 5 at ny = 512 for 400
+# steps, some seconds): it exits 0, prints one progress line per scenario,
+# writes report.md and report.html with exactly one verdict line per claim
+# 1..7 (each one of the four verdicts of docs/criteria.md), every image the
+# HTML links exists as a PNG under WORKDIR, every scenario has its
+# criteria JSON (parsed by python3 when it is there); `drumca criteria`
+# prints a table and valid JSON for a run and refuses a non-run directory;
+# `drumca reproduce` refuses a bad flag and a non-empty --out without
+# --force. Nothing asserts that a claim is reproduced at these sizes: only
+# the measured values that the tiny runs are bound to show (docs/criteria.md
+# thresholds: the fab = 1.2 > fbb run is unsegregated, radial_index < 0.05
+# and axial_index < 0.02).
+set -u
+BIN=$1
+WORK=$2
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK" || exit 1
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok: $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
+
+# PLplot's fontconfig and libltdl leak at exit (see plot_test.sh).
+printf 'leak:libfontconfig.so\nleak:libltdl.so\n' >lsan.supp
+export LSAN_OPTIONS="suppressions=$WORK/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+
+OUT=$WORK/repro
+"$BIN" reproduce --tiny --out "$OUT" --threads 2 >stdout.txt 2>stderr.txt
+code=$?
+[ "$code" -eq 0 ] && ok "reproduce --tiny exits 0" || { bad "reproduce --tiny exit $code"; cat stderr.txt; }
+n=$(grep -c '^reproduce: \[' stdout.txt)
+[ "$n" -eq 13 ] && ok "13 progress lines" || bad "progress lines: $n"
+grep -q 'report in' stdout.txt && ok "report line" || bad "no report line"
+
+for f in report.md report.html; do
+  [ -s "$OUT/$f" ] && ok "$f written" || bad "$f missing"
+  for c in 1 2 3 4 5 6 7; do
+    k=$(grep -cE "Verdict \(claim $c\): (reproduced|partly|not reproduced|not measured)\." "$OUT/$f")
+    [ "$k" -eq 1 ] && ok "$f: one verdict for claim $c" || bad "$f: $k verdicts for claim $c"
+  done
+done
+grep -q '^</body></html>$' "$OUT/report.html" && ok "report.html complete" || bad "report.html not closed"
+# Every <img> link is relative and names a PNG that exists.
+imgs=$(grep -o '<img src="[^"]*"' "$OUT/report.html" | sed 's/<img src="//; s/"$//')
+nimg=0
+missing=0
+for i in $imgs; do
+  nimg=$((nimg + 1))
+  case $i in /*) missing=$((missing + 1)) ;; esac
+  head=$(od -An -tx1 -N8 "$OUT/$i" 2>/dev/null | tr -d ' \n')
+  [ "$head" = 89504e470d0a1a0a ] || missing=$((missing + 1))
+done
+[ "$nimg" -ge 18 ] && [ "$missing" -eq 0 ] && ok "$nimg images, all relative PNGs" ||
+  bad "images: $nimg linked, $missing missing or absolute"
+
+# The criteria files, parsed when python3 is at hand.
+ncrit=$(ls "$OUT"/criteria/*.json 2>/dev/null | wc -l)
+[ "$ncrit" -eq 13 ] && ok "13 criteria files" || bad "criteria files: $ncrit"
+PY=$(command -v /usr/bin/python3 || command -v python3 || true)
+if [ -n "$PY" ]; then
+  if "$PY" - "$OUT" <<'EOF'
+import json, sys, glob
+out = sys.argv[1]
+for f in glob.glob(out + "/criteria/*.json"):
+    d = json.load(open(f))
+    for k in ("C1_radial", "C2_axial", "C3_front", "C4_profile", "C5_fig4",
+              "C6_coarsening", "end"):
+        assert k in d, (f, k)
+# fab = 1.2 > fbb = 1.0: no radial and no axial segregation (the C7
+# thresholds of docs/criteria.md), which the tiny run shows too.
+e = json.load(open(out + "/criteria/sweep_fab_1.2.json"))["end"]
+assert e["radial_index"] < 0.05 and e["axial_index"] < 0.02, e
+EOF
+  then ok "criteria JSON parses; fab > fbb unsegregated"; else bad "criteria JSON"; fi
+fi
+
+# drumca criteria on one run: the table, and JSON.
+"$BIN" criteria "$OUT/fig1" >table.txt 2>&1 && grep -q '^C1 radial' table.txt &&
+  grep -q '^C6 coarsen' table.txt && ok "criteria table" || bad "criteria table"
+"$BIN" criteria "$OUT/fig1" --json >crit.json 2>&1 && ok "criteria --json exits 0" || bad "criteria --json"
+if [ -n "$PY" ]; then
+  "$PY" -c "import json,sys; d=json.load(open('crit.json')); assert d['C1_radial']['t'] == 100" &&
+    ok "criteria --json is JSON" || bad "criteria --json is not JSON"
+fi
+
+# Errors: one line, exit 2.
+expect_error() { # NAME CODE ARGS...
+  local name=$1 code=$2
+  shift 2
+  "$BIN" "$@" >err.out 2>err.txt
+  local got=$?
+  local lines
+  lines=$(wc -l <err.txt)
+  if [ "$got" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -q '^drumca: error:' err.txt; then
+    ok "$name"
+  else
+    bad "$name (exit $got, $lines lines)"
+    cat err.txt
+  fi
+}
+mkdir -p notrun
+expect_error "criteria on a non-run" 2 criteria notrun
+expect_error "criteria without RUN_DIR" 2 criteria
+expect_error "criteria bad flag" 2 criteria "$OUT/fig1" --nope
+expect_error "reproduce bad flag" 2 reproduce --nope
+expect_error "reproduce bad threads" 2 reproduce --threads 0 --out x
+expect_error "reproduce non-empty out" 2 reproduce --tiny --out "$OUT"
+
+echo "reproduce_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,236 @@
+/*
+ * test_checkpoint.c: the checkpoint module: a saved and restored run
+ * continues bit for bit as the uninterrupted one (both engines, serial and
+ * sector mode, restored on another thread count), and the reader refuses
+ * every truncation and every single-bit flip of a real checkpoint, and a
+ * wrong version, without leaking.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "drumca/checkpoint.h"
+
+typedef struct run {
+  drumca_config cfg;
+  drumca_sim *sim;
+  drumca_observer *obs;
+  drumca_averages *avg;
+} run;
+
+static void run_init(run *r, drumca_engine engine, int sectors) {
+  drumca_config_init(&r->cfg);
+  r->cfg.model.nx = 6;
+  r->cfg.model.ny = 16;
+  r->cfg.model.nz = 16;
+  r->cfg.model.h0 = 5;
+  r->cfg.model.r = 3;
+  r->cfg.model.seed = 42;
+  r->cfg.engine = engine;
+  r->cfg.sectors = sectors;
+  r->cfg.threads = 1;
+  r->cfg.steps = 30;
+  r->cfg.average_from = 5;
+  r->sim = drumca_sim_alloc(&r->cfg.model, NULL);
+  assert_non_null(r->sim);
+  assert_int_equal(drumca_sim_set_engine(r->sim, engine, NULL), DRUMCA_OK);
+  if (sectors > 0)
+    assert_int_equal(drumca_sim_set_sectors(r->sim, sectors, 1, NULL),
+                     DRUMCA_OK);
+  r->obs = drumca_observer_alloc(6, 16, NULL);
+  r->avg = drumca_averages_alloc(6, 16, false, NULL);
+}
+
+/* One step as the CLI makes it: flux from average-from on, a sample every
+ * step into the averages. */
+static void run_step(drumca_config *cfg, drumca_sim *sim, drumca_observer *obs,
+                     drumca_averages *avg) {
+  if (sim->t >= cfg->average_from)
+    assert_int_equal(drumca_sim_enable_flux(sim, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+  drumca_observer_add_profile(obs, sim->lat);
+  assert_int_equal(drumca_averages_add(avg, sim->lat, NULL), DRUMCA_OK);
+}
+
+static void run_free(run *r) {
+  drumca_averages_free(r->avg);
+  drumca_observer_free(r->obs);
+  drumca_sim_free(r->sim);
+  drumca_config_free(&r->cfg);
+}
+
+static char *read_all(const char *path, size_t *len) {
+  FILE *f = fopen(path, "rb");
+  assert_non_null(f);
+  struct stat sb;
+  assert_int_equal(fstat(fileno(f), &sb), 0);
+  *len = (size_t)sb.st_size;
+  char *buf = malloc(*len);
+  assert_non_null(buf);
+  assert_int_equal(fread(buf, 1, *len, f), *len);
+  fclose(f);
+  return buf;
+}
+
+static void assert_same_state(const run *a, const drumca_checkpoint *b) {
+  const drumca_lattice *la = a->sim->lat, *lb = b->sim->lat;
+  const size_t cols = 6 * 16;
+  assert_memory_equal(la->sigma, lb->sigma, cols * 16);
+  assert_memory_equal(la->h, lb->h, cols * sizeof *la->h);
+  assert_int_equal(a->sim->t, b->sim->t);
+  assert_int_equal(a->sim->attempts, b->sim->attempts);
+  assert_int_equal(a->sim->accepted, b->sim->accepted);
+  assert_memory_equal(a->sim->flux, b->sim->flux, 4 * cols * sizeof(int64_t));
+  long na, nb;
+  const double *pa = drumca_observer_profile(a->obs, &na);
+  const double *pb = drumca_observer_profile(b->obs, &nb);
+  assert_int_equal(na, nb);
+  assert_memory_equal(pa, pb, 6 * sizeof *pa);
+  double ga[2 * 6 * 16], gb[2 * 6 * 16];
+  drumca_averages_grad(a->avg, ga);
+  drumca_averages_grad(b->avg, gb);
+  assert_memory_equal(ga, gb, sizeof ga);
+  drumca_averages_rho(a->avg, ga);
+  drumca_averages_rho(b->avg, gb);
+  assert_memory_equal(ga, gb, 6 * 16 * sizeof(double));
+}
+
+/* Saves at step 12, restores (on 2 threads), runs both to 30. */
+static void check_resume(drumca_engine engine, int sectors) {
+  char dir[] = "/tmp/drumca_ckpt_XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  run a;
+  run_init(&a, engine, sectors);
+  for (int i = 0; i < 12; i++)
+    run_step(&a.cfg, a.sim, a.obs, a.avg);
+  const drumca_checkpoint_marks marks = {a.sim->accepted, 0, 13, 1234, 13};
+  drumca_error err;
+  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
+                                           &marks, &err),
+                   DRUMCA_OK);
+  char path[128];
+  snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
+  drumca_checkpoint ck;
+  assert_int_equal(drumca_checkpoint_read(path, 2, &ck, &err), DRUMCA_OK);
+  assert_int_equal(ck.marks.timeseries_bytes, 1234);
+  assert_int_equal(ck.cfg.sectors, sectors);
+  assert_int_equal(ck.cfg.engine, engine);
+  assert_int_equal(ck.sim->threads, sectors > 0 ? 2 : 0);
+  assert_same_state(&a, &ck);
+  for (int i = 12; i < 30; i++) {
+    run_step(&a.cfg, a.sim, a.obs, a.avg);
+    run_step(&ck.cfg, ck.sim, ck.obs, ck.avg);
+  }
+  assert_same_state(&a, &ck);
+  /* A second checkpoint keeps the first as checkpoint.prev.bin. */
+  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
+                                           &marks, &err),
+                   DRUMCA_OK);
+  char prev[128];
+  snprintf(prev, sizeof prev, "%s/%s", dir, DRUMCA_CHECKPOINT_PREV_FILE);
+  drumca_checkpoint old;
+  assert_int_equal(drumca_checkpoint_read(prev, 1, &old, &err), DRUMCA_OK);
+  assert_int_equal(old.sim->t, 12);
+  drumca_checkpoint_free(&old);
+  drumca_checkpoint_free(&ck);
+  run_free(&a);
+  unlink(path);
+  unlink(prev);
+  rmdir(dir);
+}
+
+static void test_resume_reference(void **state) {
+  (void)state;
+  check_resume(DRUMCA_ENGINE_REFERENCE, 0);
+}
+static void test_resume_fast(void **state) {
+  (void)state;
+  check_resume(DRUMCA_ENGINE_FAST, 0);
+}
+static void test_resume_sectors(void **state) {
+  (void)state;
+  check_resume(DRUMCA_ENGINE_FAST, 2);
+  check_resume(DRUMCA_ENGINE_REFERENCE, 4);
+}
+
+/* Every truncation and every single-bit flip of a real checkpoint is
+ * refused (EFORMAT, a message), never loaded. */
+static void test_refusals(void **state) {
+  (void)state;
+  char dir[] = "/tmp/drumca_ckpt_XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  run a;
+  drumca_config_init(&a.cfg);
+  a.cfg.model.nx = 2;
+  a.cfg.model.ny = 4;
+  a.cfg.model.nz = 4;
+  a.cfg.model.h0 = 2;
+  a.cfg.model.r = 1;
+  a.cfg.steps = 4;
+  a.cfg.average_from = 1;
+  a.sim = drumca_sim_alloc(&a.cfg.model, NULL);
+  a.obs = drumca_observer_alloc(2, 4, NULL);
+  a.avg = drumca_averages_alloc(2, 4, false, NULL);
+  for (int i = 0; i < 2; i++)
+    run_step(&a.cfg, a.sim, a.obs, a.avg);
+  const drumca_checkpoint_marks marks = {0, 0, 2, 100, 2};
+  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
+                                           &marks, NULL),
+                   DRUMCA_OK);
+  char path[128];
+  snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
+  size_t len;
+  char *buf = read_all(path, &len);
+  assert_int_equal(len, drumca_checkpoint_bytes(&a.cfg, 1));
+  drumca_checkpoint ck;
+  drumca_error err;
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_OK);
+  drumca_checkpoint_free(&ck);
+  for (size_t n = 0; n < len; n++) {
+    err.msg[0] = '\0';
+    assert_int_equal(drumca_checkpoint_decode(buf, n, "t", 1, &ck, &err),
+                     DRUMCA_EFORMAT);
+    assert_true(strlen(err.msg) > 0);
+  }
+  for (size_t bit = 0; bit < 8 * len; bit++) {
+    buf[bit / 8] = (char)(buf[bit / 8] ^ (1 << (bit % 8)));
+    assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                     DRUMCA_EFORMAT);
+    buf[bit / 8] = (char)(buf[bit / 8] ^ (1 << (bit % 8)));
+  }
+  buf[8] = 2; /* version 2 */
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "format version 2"));
+  /* Unaligned input is decoded from a copy. */
+  buf[8] = 1;
+  char *odd = malloc(len + 1);
+  memcpy(odd + 1, buf, len);
+  assert_int_equal(drumca_checkpoint_decode(odd + 1, len, "t", 1, &ck, &err),
+                   DRUMCA_OK);
+  drumca_checkpoint_free(&ck);
+  free(odd);
+  free(buf);
+  run_free(&a);
+  unlink(path);
+  rmdir(dir);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_resume_reference),
+      cmocka_unit_test(test_resume_fast),
+      cmocka_unit_test(test_resume_sectors),
+      cmocka_unit_test(test_refusals),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
