@@ -13,7 +13,9 @@
 # Environment: DRUMCA (the program; default build-sectors/drumca, else
 # build/drumca), SEEDS (default "1 2 3 4 5 6 7 8"), STEPS (default 3000),
 # EARLY_SEEDS (the 100-step part; default 101 .. 300, "" skips it), PYTHON
-# (default /usr/bin/python3, which must have numpy).
+# (default /usr/bin/python3, which must have numpy), OMP_WAIT_POLICY (default
+# passive: spinning OpenMP threads slow the sector mode many times over on a
+# busy machine; the results do not depend on it).
 set -eu
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -23,6 +25,7 @@ seeds=${SEEDS:-"1 2 3 4 5 6 7 8"}
 steps=${STEPS:-3000}
 early_seeds=${EARLY_SEEDS-$(seq 101 300)}
 python=${PYTHON:-/usr/bin/python3}
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 if [ -z "${DRUMCA:-}" ]; then
   if [ -x "$root/build-sectors/drumca" ]; then
     DRUMCA=$root/build-sectors/drumca

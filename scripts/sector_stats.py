@@ -91,13 +91,19 @@ def slab_colour(ny, k):
 def colour_contrast(run, k, t_from):
     """Odd slabs minus even slabs of the k-slab layout: of rho(y) averaged
     over the samples t >= t_from (rho_y.npy), of the column height averaged
-    over x and the same samples (h_xy.npy), and of h_xy at each x."""
+    over x and the same samples (h_xy.npy), and of h_xy at each x; then the
+    fraction of those samples whose spectral peak m* (k_star = 2 pi m* / ny)
+    is k / 2, the period 2 ny / k of the colours (NaN for an odd k)."""
     ts, h = run["ts"], run["h_xy"]
-    rho = run["rho_y"][ts["t"] >= t_from].mean(axis=0)
-    odd = slab_colour(h.shape[1], k) == 1
+    sel = ts["t"] >= t_from
+    rho = run["rho_y"][sel].mean(axis=0)
+    ny = h.shape[1]
+    odd = slab_colour(ny, k) == 1
     hy = h.mean(axis=0)
     out = [rho[odd].mean() - rho[~odd].mean(), hy[odd].mean() - hy[~odd].mean()]
     out += [h[x][odd].mean() - h[x][~odd].mean() for x in range(h.shape[0])]
+    m_star = np.rint(ts["k_star"][sel] * ny / (2 * np.pi))
+    out.append(np.mean(m_star == k // 2) if k % 2 == 0 else np.nan)
     return np.array(out)
 
 
@@ -166,6 +172,8 @@ def main():
         ("axial_index t=3000", "{:.4f}", lambda r: at(r, "axial_index", 3000)),
         (f"axial_index mean t>{half}", "{:.4f}",
          lambda r: window_mean(r, "axial_index", half, steps)),
+        (f"k_star mean t>{half}", "{:.4f}",
+         lambda r: window_mean(r, "k_star", half, steps)),
         ("n_bands t=1000", "{:.2f}", lambda r: at(r, "n_bands", 1000)),
         ("n_bands t=3000", "{:.2f}", lambda r: at(r, "n_bands", 3000)),
         (f"accepted/sample t={every}", "{:.0f}",
@@ -223,12 +231,13 @@ def main():
                 f"{'Delta':>10}{'z':>7}")
         print(head)
         print("-" * len(head))
-        names = ["rho(y)", "h, mean over x"] + [f"h_xy at x = {x}"
-                                                for x in range(nx)]
+        names = (["rho(y)", "h, mean over x"] +
+                 [f"h_xy at x = {x}" for x in range(nx)] +
+                 [f"fraction m* = {k // 2}"])
         for j, name in enumerate(names):
             a, b = c[ref][:, j], c[m][:, j]
-            if not np.any(a) and not np.any(b):
-                continue  # columns that are always empty
+            if np.all(np.isnan(b)) or (not np.any(a) and not np.any(b)):
+                continue  # an odd k; columns that are always empty
             d, z = z_score(a, b)
             sa = f"{np.mean(a):+.4f} +- {np.std(a, ddof=1):.4f}"
             sb = f"{np.mean(b):+.4f} +- {np.std(b, ddof=1):.4f}"

@@ -9,9 +9,8 @@
 # prints a table and valid JSON for a run and refuses a non-run directory;
 # `drumca reproduce` refuses a bad flag and a non-empty --out without
 # --force. Nothing asserts that a claim is reproduced at these sizes: only
-# the measured values that the tiny runs are bound to show (docs/criteria.md
-# thresholds: the fab = 1.2 > fbb run is unsegregated, radial_index < 0.05
-# and axial_index < 0.02).
+# that every value was measured (the physics of the fab > fbb run, which
+# depends on the reading, is pinned in tests/test_sim.c).
 set -u
 BIN=$1
 WORK=$2
@@ -69,12 +68,13 @@ for f in glob.glob(out + "/criteria/*.json"):
     for k in ("C1_radial", "C2_axial", "C3_front", "C4_profile", "C5_fig4",
               "C6_coarsening", "end"):
         assert k in d, (f, k)
-# fab = 1.2 > fbb = 1.0: no radial and no axial segregation (the C7
-# thresholds of docs/criteria.md), which the tiny run shows too.
+# The fab = 1.2 > fbb run was measured (finite indices). Whether it
+# segregates depends on the reading: not in the literal one, yes (radially)
+# in the default one; tests/test_sim.c pins both.
 e = json.load(open(out + "/criteria/sweep_fab_1.2.json"))["end"]
-assert e["radial_index"] < 0.05 and e["axial_index"] < 0.02, e
+assert e["radial_index"] == e["radial_index"] and e["axial_index"] >= 0, e
 EOF
-  then ok "criteria JSON parses; fab > fbb unsegregated"; else bad "criteria JSON"; fi
+  then ok "criteria JSON parses; fab > fbb measured"; else bad "criteria JSON"; fi
 fi
 
 # drumca criteria on one run: the table, and JSON.

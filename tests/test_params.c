@@ -10,11 +10,12 @@
 #include "drumca/params.h"
 
 /* The paper: fAA = 0.4, fAB = 0.44, fBB = 1.0, r = 30, lambda = 0.5,
- * Nx = 10, Ny = 200, Nz = 40 (Fig. 1); SPEC.md's literal defaults for the
- * open choices. */
+ * Nx = 10, Ny = 200, Nz = 40 (Fig. 1); the open choices are SPEC.md's literal
+ * ones but for the friction side and the fill, which the study of
+ * docs/interpretation.md chose. */
 static void test_defaults_are_the_papers(void **state) {
   (void)state;
-  const drumca_params p = drumca_params_default();
+  drumca_params p = drumca_params_default();
   assert_int_equal(p.nx, 10);
   assert_int_equal(p.ny, 200);
   assert_int_equal(p.nz, 40);
@@ -25,11 +26,15 @@ static void test_defaults_are_the_papers(void **state) {
   assert_int_equal(p.x_wall, DRUMCA_WALL_EMPTY);
   assert_int_equal(p.floor, DRUMCA_WALL_EMPTY);
   assert_int_equal(p.slide_unit, DRUMCA_SLIDE_UNIT_SWEEP);
-  assert_int_equal(p.friction_side, DRUMCA_FRICTION_UPHILL);
+  assert_int_equal(p.friction_side, DRUMCA_FRICTION_DOWNHILL);
   assert_true(p.self_term);
   assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
-  assert_int_equal(drumca_params_h0(&p),
-                   (int)lround(DRUMCA_DEFAULT_FILL * 40));
+  assert_int_equal(drumca_params_h0(&p), 16); /* fill 0.4 of nz = 40 */
+  /* The literal preset: every open choice as SPEC.md prints it. */
+  assert_int_equal(drumca_params_preset(&p, "literal", NULL), DRUMCA_OK);
+  assert_int_equal(p.friction_side, DRUMCA_FRICTION_UPHILL);
+  assert_int_equal(drumca_params_h0(&p), 12); /* fill 0.3 */
+  assert_true(p.faa == 0.4 && p.fbb == 1.0 && p.nx == 10);
 }
 
 static void expect_invalid(drumca_params p, const char *needle) {

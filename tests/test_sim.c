@@ -148,21 +148,32 @@ static double mean_radial_index(drumca_params p, int steps, int window) {
   return sum / window;
 }
 
-/* The paper's Fig. 1a claim at small size: 10 x 20 x 40, the default fill,
- * the paper's frictions. Measured with seeds 1..5 at 300 steps: the index
- * lies in 0.30..0.45 (a B core: middle columns far richer in B); a mixed
- * state gives 0 within 0.03. With fAB = 1.2 > fBB no core forms: measured
- * |index| < 0.05. The thresholds 0.15 and 0.08 leave wide margins. */
+/* The paper's Fig. 1a claim at small size: 10 x 20 x 40, the paper's
+ * frictions, the mean radial index over steps 251..300 (a mixed state gives
+ * 0 within 0.03). Measured with seeds 1..5: the literal reading (fill 0.3)
+ * gives 0.24..0.25, a B core in the middle columns, and with fAB = 1.2 > fBB
+ * none: -0.01..0.04, as the paper says. The default reading (downhill
+ * stencil, fill 0.4) gives a stronger core, 0.7..0.8, and, unlike the
+ * paper, one with fAB = 1.2 too: 0.40..0.44 with seeds 1..3
+ * (docs/interpretation.md).
+ * The thresholds leave wide margins. */
 static void test_radial_core_forms(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
+  assert_int_equal(drumca_params_preset(&p, "literal", NULL), DRUMCA_OK);
   p.ny = 20;
   p.seed = 3;
-  const double core = mean_radial_index(p, 300, 50);
-  assert_true(core > 0.15);
+  assert_true(mean_radial_index(p, 300, 50) > 0.15);
   p.fab = 1.2;
   const double none = mean_radial_index(p, 300, 50);
   assert_true(none < 0.08 && none > -0.08);
+
+  drumca_params d = drumca_params_default();
+  d.ny = 20;
+  d.seed = 3;
+  assert_true(mean_radial_index(d, 300, 50) > 0.5);
+  d.fab = 1.2;
+  assert_true(mean_radial_index(d, 300, 50) > 0.2);
 }
 
 /* Sum of the x and y coordinates of every particle of species s. */

@@ -21,11 +21,14 @@ typedef struct fixture {
   drumca_rules rules;
 } fixture;
 
-/* A 6 x 5 x 8 box (x, y, z), default parameters, all columns empty. */
+/* A 6 x 5 x 8 box (x, y, z), the paper's frictions in the literal reading
+ * (uphill stencil, self term, B end walls, empty x-wall and floor), all
+ * columns empty; each test changes what it tests. */
 static int setup(void **state) {
   fixture *fx = test_malloc(sizeof *fx);
   fx->lat = drumca_lattice_alloc(6, 5, 8, NULL);
   fx->p = drumca_params_default();
+  assert_int_equal(drumca_params_preset(&fx->p, "literal", NULL), DRUMCA_OK);
   fx->p.nx = 6;
   fx->p.ny = 5;
   fx->p.nz = 8;

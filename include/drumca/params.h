@@ -36,8 +36,8 @@ typedef enum drumca_friction_side {
  * default's friction side (h0 = round(fill * nz)); docs/interpretation.md
  * says how they were chosen. */
 #define DRUMCA_LITERAL_FILL 0.3
-#define DRUMCA_DEFAULT_FILL 0.3
-#define DRUMCA_DEFAULT_FRICTION_SIDE DRUMCA_FRICTION_UPHILL
+#define DRUMCA_DEFAULT_FILL 0.4
+#define DRUMCA_DEFAULT_FRICTION_SIDE DRUMCA_FRICTION_DOWNHILL
 
 /* Largest accepted friction value; 12 of them in nano-units fit in int64. */
 #define DRUMCA_FRICTION_MAX 1.0e6
