@@ -19,6 +19,7 @@ typedef struct drumca_runinfo {
   uint64_t accepted;
   double wall_seconds;
   long profile_samples; /* samples averaged into profile_h.csv */
+  long resumed_from;    /* the step the last resume started from; < 0: none */
   const char *status;   /* "running", "completed", "overflow", "error" */
   const char *message;  /* the error line, or NULL */
 } drumca_runinfo;

@@ -59,12 +59,12 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg);
 
 typedef struct cli_progress {
   bool enabled;
-  long total;
+  long first, total; /* the step counted from (a resumed run's start), the last */
   double start, last_print;
 } cli_progress;
 
 double cli_now(void);
-void cli_progress_start(cli_progress *p, bool enabled, long total);
+void cli_progress_start(cli_progress *p, bool enabled, long first, long total);
 void cli_progress_update(cli_progress *p, long done);
 void cli_progress_finish(cli_progress *p, long done);
 

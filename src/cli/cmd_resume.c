@@ -258,6 +258,7 @@ int cli_resume(int argc, char **argv) {
   rs.ts_rows = ck.marks.timeseries_rows;
   rs.last_checkpoint = t;
   rs.resumed = true;
+  rs.info.resumed_from = t;
   rs.started = cli_now();
   drumca_utc_now(rs.info.start_time, sizeof rs.info.start_time);
   rs.info.status = "running";

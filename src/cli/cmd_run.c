@@ -123,6 +123,7 @@ int cli_run(int argc, char **argv) {
   rs.started = cli_now();
   drumca_utc_now(rs.info.start_time, sizeof rs.info.start_time);
   rs.info.status = "running";
+  rs.info.resumed_from = -1;
   drumca_status st = DRUMCA_OK;
   rs.sim = drumca_sim_alloc(&cfg.model, &err);
   if (rs.sim == NULL)

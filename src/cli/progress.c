@@ -14,15 +14,18 @@ double cli_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-void cli_progress_start(cli_progress *p, bool enabled, long total) {
+void cli_progress_start(cli_progress *p, bool enabled, long first,
+                        long total) {
   p->enabled = enabled;
+  p->first = first;
   p->total = total;
   p->start = p->last_print = cli_now();
 }
 
 static void print_line(const cli_progress *p, long done, double now) {
   const double elapsed = now - p->start;
-  const double rate = elapsed > 0 ? (double)done / elapsed : 0.0;
+  /* The rate of this process's steps: a resumed run starts at `first`. */
+  const double rate = elapsed > 0 ? (double)(done - p->first) / elapsed : 0.0;
   const double eta = rate > 0 ? (double)(p->total - done) / rate : 0.0;
   fprintf(stderr, "\rstep %ld/%ld  %.1f steps/s  ETA %02ld:%02ld:%02ld ", done,
           p->total, rate, (long)eta / 3600, ((long)eta / 60) % 60,

@@ -233,7 +233,7 @@ drumca_status cli_runner_loop(run_state *rs, drumca_error *err) {
   cli_progress progress;
   const bool show = cfg->progress == DRUMCA_PROGRESS_ON ||
                     (cfg->progress == DRUMCA_PROGRESS_AUTO && isatty(2));
-  cli_progress_start(&progress, show, cfg->steps);
+  cli_progress_start(&progress, show, rs->sim->t, cfg->steps);
   drumca_status st = DRUMCA_OK;
   if (!rs->resumed)
     st = observe_step(rs, cfg->steps == 0, err);

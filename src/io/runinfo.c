@@ -64,6 +64,7 @@ static cJSON *parameters_json(const drumca_config *cfg) {
   cJSON *snaps = cJSON_AddArrayToObject(o, "snapshot-at");
   for (size_t i = 0; snaps != NULL && i < cfg->n_snapshots; i++)
     cJSON_AddItemToArray(snaps, cJSON_CreateNumber((double)cfg->snapshot_at[i]));
+  cJSON_AddNumberToObject(o, "checkpoint-every", (double)cfg->checkpoint_every);
   cJSON_AddNumberToObject(o, "average-from",
                           (double)drumca_config_average_from(cfg));
   cJSON_AddStringToObject(o, "out", cfg->out_dir);
@@ -99,6 +100,10 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
                               : 0.0);
   cJSON_AddNumberToObject(root, "profile_samples",
                           (double)info->profile_samples);
+  if (info->resumed_from >= 0)
+    cJSON_AddNumberToObject(root, "resumed_from", (double)info->resumed_from);
+  else
+    cJSON_AddNullToObject(root, "resumed_from");
   char *text = cJSON_Print(root);
   cJSON_Delete(root);
   if (text == NULL)
