@@ -183,10 +183,28 @@ static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
     return (uint16_t)(f->nz + 1);
   const uint8_t s = lat->sigma[c * (size_t)lat->nz + (size_t)z];
   int na = 0, nb = 0;
+  const int xq = x + rules->ex;
+  if (z >= 1 && xq >= 0 && xq < lat->nx && y >= 1 && y < lat->ny - 1) {
+    /* The common case, away from every wall and the floor: the six stencil
+     * columns are in the box, and each gives its cells z and z - 1 (A is
+     * code 1, B code 2: bit 0 counts A, bit 1 counts B). */
+    const size_t nz = (size_t)lat->nz;
+    const size_t cq = drumca_col(lat, xq, y);
+    const size_t cols[6] = {c - 1, c, c + 1, cq - 1, cq, cq + 1};
+    for (int k = 0; k < 6; k++) {
+      const int32_t hq = lat->h[cols[k]];
+      const uint8_t *cells = lat->sigma + cols[k] * nz + (size_t)z;
+      const unsigned top = z < hq ? cells[0] : 0u;
+      const unsigned below = z - 1 < hq ? cells[-1] : 0u;
+      const unsigned self = k == 1 && !rules->self_term ? 0u : top;
+      na += (int)((self & 1u) + (below & 1u));
+      nb += (int)((self >> 1) + (below >> 1));
+    }
+    return f->table[s - 1][na][nb];
+  }
   for (int i = 0; i < 2; i++) {
-    const int xq = x + i * rules->ex;
     for (int ey = -1; ey <= 1; ey++)
-      count_column(lat, rules, xq, y + ey, z,
+      count_column(lat, rules, x + i * rules->ex, y + ey, z,
                    !rules->self_term && i == 0 && ey == 0, &na, &nb);
   }
   return f->table[s - 1][na][nb];
