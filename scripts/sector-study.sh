@@ -35,7 +35,9 @@ if [ -z "${DRUMCA:-}" ]; then
 fi
 [ -x "$DRUMCA" ] || { echo "sector-study: no program at $DRUMCA (set DRUMCA)" >&2; exit 2; }
 
-common="--steps $steps --sample-every 50"
+# The reading studied: the literal one, as when docs/sectors.md was measured
+# (override with READING="--preset default").
+common="--steps $steps --sample-every 50 ${READING:---preset literal}"
 mkdir -p "$dir"
 
 run() { # run NAME SEED FLAGS...
@@ -50,7 +52,7 @@ run() { # run NAME SEED FLAGS...
 run_early() { # run_early NAME SEED FLAGS...
   name=$1 seed=$2
   shift 2
-  "$DRUMCA" run --steps 100 --sample-every 50 --seed "$seed" "$@" \
+  "$DRUMCA" run --steps 100 --sample-every 50 ${READING:---preset literal} --seed "$seed" "$@" \
     --out "$dir/early/$name/seed$seed" --force 2>>"$dir/log.txt" >/dev/null
 }
 

@@ -142,6 +142,20 @@ def main():
     half = int(p["average-from"])
     labels = {m: label_of(data[m]) for m in modes}
 
+    # Every run must be the same drum; only these may differ.
+    free = {"seed", "sectors", "threads", "out"}
+    same = {k: v for k, v in p.items() if k not in free}
+    for m in modes:
+        for r in data[m]:
+            q = r["info"]["parameters"]
+            if {k: v for k, v in q.items() if k not in free} != same:
+                sys.exit(f"sector_stats: the runs under {root} differ in "
+                         f"more than seed, sectors and threads")
+    print(f"drum: {p['nx']} x {p['ny']} x {p['nz']}, h0 {p['h0']} (fill "
+          f"{p['fill']}), faa {p['faa']} fab {p['fab']} fbb {p['fbb']}, "
+          f"r {p['r']}, lambda {p['lambda']}, friction-side "
+          f"{p['friction-side']}, self-term {p['self-term']}, end-wall "
+          f"{p['end-wall']}, engine {p['engine']}")
     print("seeds per mode: " +
           ", ".join(f"{labels[m]} {len(data[m])}" for m in modes))
     print(f"accepted/sample: accepted slides in the {every} steps before the "
