@@ -235,7 +235,9 @@ static void scaling_table(const bench_options *o) {
   for (int i = 0; i < n_ny + 4; i++) {
     const bool along_z = i >= n_ny;
     const int ny = along_z ? 1024 : nys[i];
-    const int nz = along_z ? 20 << (i - n_ny) : 40;
+    /* Nz from 40 up: at the default fill 0.4 the high side of a shallower
+     * box overflows within the warm-up. */
+    const int nz = along_z ? 40 << (i - n_ny) : 40;
     const drumca_params p = drum(ny, nz);
     one.runs = ny >= 100000 ? 1 : (o->runs < 3 ? o->runs : 3);
     int k = ny / 512;
