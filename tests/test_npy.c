@@ -11,7 +11,6 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
-#include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,40 +18,14 @@
 #include <unistd.h>
 
 #include "drumca/npy.h"
+#include "tempdir.h"
 
 /* ------------------------------------------------------------ helpers -- */
 
-typedef struct fixture {
-  char dir[64];
-} fixture;
+typedef tempdir_fixture fixture;
 
-static int rm_entry(const char *p, const struct stat *sb, int flag,
-                    struct FTW *ftw) {
-  (void)sb;
-  (void)flag;
-  (void)ftw;
-  return remove(p);
-}
-
-static int setup(void **state) {
-  fixture *fx = calloc(1, sizeof *fx);
-  if (fx == NULL)
-    return -1;
-  strcpy(fx->dir, "/tmp/drumca_test_npy_XXXXXX");
-  if (mkdtemp(fx->dir) == NULL) {
-    free(fx);
-    return -1;
-  }
-  *state = fx;
-  return 0;
-}
-
-static int teardown(void **state) {
-  fixture *fx = *state;
-  nftw(fx->dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
-  free(fx);
-  return 0;
-}
+static int setup(void **state) { return tempdir_setup(state, "npy"); }
+static int teardown(void **state) { return tempdir_teardown(state); }
 
 static void path_in(const fixture *fx, const char *name, char *out,
                     size_t cap) {

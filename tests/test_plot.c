@@ -13,7 +13,6 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
-#include <ftw.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,26 +20,18 @@
 #include <sys/stat.h>
 
 #include "drumca/plot.h"
+#include "tempdir.h"
 
 typedef struct fixture {
   char dir[64];
   char path[128];
 } fixture;
 
-static int rm_entry(const char *p, const struct stat *sb, int flag,
-                    struct FTW *ftw) {
-  (void)sb;
-  (void)flag;
-  (void)ftw;
-  return remove(p);
-}
-
 static int setup(void **state) {
   fixture *fx = calloc(1, sizeof *fx);
   if (fx == NULL)
     return -1;
-  strcpy(fx->dir, "/tmp/drumca_test_plot_XXXXXX");
-  if (mkdtemp(fx->dir) == NULL) {
+  if (tempdir_make(fx->dir, sizeof fx->dir, "plot") != 0) {
     free(fx);
     return -1;
   }
@@ -51,7 +42,7 @@ static int setup(void **state) {
 
 static int teardown(void **state) {
   fixture *fx = *state;
-  nftw(fx->dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+  tempdir_remove(fx->dir);
   free(fx);
   return 0;
 }

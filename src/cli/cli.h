@@ -22,6 +22,11 @@ enum {
 /* Prints "drumca: error: <msg>" as one line on stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* Creates the directory path and its missing parents (mkdir -p). Returns 0
+ * when path is then a directory, -1 with errno set otherwise (ENOTDIR when
+ * it exists as something else, ENAMETOOLONG for 4096 bytes or more). */
+int cli_make_dirs(const char *path);
+
 int cli_run(int argc, char **argv);
 int cli_resume(int argc, char **argv);
 int cli_plot(int argc, char **argv);

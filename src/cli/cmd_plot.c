@@ -135,32 +135,6 @@ static int exit_code(drumca_status st) {
                                                      : CLI_EXIT_FAILURE;
 }
 
-static int make_dirs(const char *path) {
-  char buf[PLOT_PATH_LEN];
-  if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
-    errno = ENAMETOOLONG;
-    return -1;
-  }
-  for (char *p = buf + 1; *p; p++) {
-    if (*p != '/')
-      continue;
-    *p = '\0';
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-      return -1;
-    *p = '/';
-  }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-    return -1;
-  struct stat st;
-  if (stat(buf, &st) != 0)
-    return -1;
-  if (!S_ISDIR(st.st_mode)) {
-    errno = ENOTDIR;
-    return -1;
-  }
-  return 0;
-}
-
 typedef struct report_state {
   int written;
 } report_state;
@@ -223,7 +197,7 @@ int cli_plot(int argc, char **argv) {
   size_t len = strlen(out);
   while (len > 1 && out[len - 1] == '/')
     out[--len] = '\0';
-  if (make_dirs(out) != 0) {
+  if (cli_make_dirs(out) != 0) {
     cli_error("cannot create --out '%s': %s", out, strerror(errno));
     drumca_plot_run_free(run);
     return CLI_EXIT_FAILURE;

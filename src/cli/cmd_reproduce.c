@@ -330,25 +330,6 @@ static int run_child(const char *log_path, char *const argv[]) {
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
 }
 
-static int make_dirs(const char *path) {
-  char buf[REPRO_PATH];
-  if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
-    errno = ENAMETOOLONG;
-    return -1;
-  }
-  for (char *p = buf + 1; *p; p++) {
-    if (*p != '/')
-      continue;
-    *p = '\0';
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-      return -1;
-    *p = '/';
-  }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-    return -1;
-  return 0;
-}
-
 static bool dir_empty(const char *path) {
   DIR *d = opendir(path);
   if (d == NULL)
@@ -1155,9 +1136,9 @@ static int reproduce(repro *R, int argc, char **argv) {
   }
   char sub[REPRO_PATH];
   snprintf(sub, sizeof sub, "%s/logs", R->out);
-  const int e1 = make_dirs(sub);
+  const int e1 = cli_make_dirs(sub);
   snprintf(sub, sizeof sub, "%s/criteria", R->out);
-  if (e1 != 0 || make_dirs(sub) != 0) {
+  if (e1 != 0 || cli_make_dirs(sub) != 0) {
     cli_error("cannot create --out '%s': %s", R->out, strerror(errno));
     return CLI_EXIT_FAILURE;
   }

@@ -30,22 +30,6 @@
 
 /* ------------------------------------------------------------ directory -- */
 
-static int make_dirs(const char *path) {
-  char buf[DRUMCA_PATH_MAX];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *p = buf + 1; *p; p++) {
-    if (*p != '/')
-      continue;
-    *p = '\0';
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-      return -1;
-    *p = '/';
-  }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-    return -1;
-  return 0;
-}
-
 /* Creates cfg->out_dir, refusing a non-empty one without --force. */
 static int prepare_out_dir(const drumca_config *cfg) {
   const char *dir = cfg->out_dir;
@@ -71,7 +55,7 @@ static int prepare_out_dir(const drumca_config *cfg) {
                 dir);
       return CLI_EXIT_USAGE;
     }
-  } else if (make_dirs(dir) != 0) {
+  } else if (cli_make_dirs(dir) != 0) {
     cli_error("cannot create --out '%s': %s", dir, strerror(errno));
     return CLI_EXIT_FAILURE;
   }
