@@ -1,29 +1,32 @@
 #!/bin/sh
 # sector-study.sh: does the sector mode (--sectors K) reproduce the statistics
 # of serial random-sequential updating? Runs the paper's drum (10 x 200 x 40,
-# the default fill and frictions) for 3000 steps, 8 seeds, serially and with
-# --sectors 8 and --sectors 20 (--threads 2), then prints mean +- standard
-# deviation over the seeds of each observable and the difference from serial
-# (scripts/sector_stats.py). A second part repeats the first 100 steps with
-# many more seeds (the early radial segregation, where 8 seeds resolve
-# least). See docs/sectors.md for the reading.
+# the paper's frictions, the fill of the reading) for 3000 steps, 8 seeds,
+# serially and with --sectors 8 and --sectors 20 (--threads 2), then prints
+# mean +- standard deviation over the seeds of each observable and the
+# difference from serial (scripts/sector_stats.py). A second part repeats the
+# first 100 steps with many more seeds (the early radial segregation, where 8
+# seeds resolve least). See docs/sectors.md for the reading.
 #
 #   scripts/sector-study.sh [DIR]      (default /tmp/sector-study)
 #
 # Environment: DRUMCA (the program; default build-sectors/drumca, else
-# build/drumca), SEEDS (default "1 2 3 4 5 6 7 8"), STEPS (default 3000),
-# EARLY_SEEDS (the 100-step part; default 101 .. 300, "" skips it), PYTHON
-# (default /usr/bin/python3, which must have numpy), OMP_WAIT_POLICY (default
-# passive: spinning OpenMP threads slow the sector mode many times over on a
-# busy machine; the results do not depend on it).
+# build/drumca), READING (the reading of the paper, flags added to every run;
+# default "--preset default", drumca's default reading; docs/sectors.md also
+# measures "--preset literal"), SEEDS (default "1 2 3 4 5 6 7 8"), STEPS
+# (default 3000; the tables read the samples t = 1000 and 3000), EARLY_SEEDS
+# (the 100-step part; default 101 .. 300, "" skips it), PYTHON (default
+# /usr/bin/python3, which must have numpy),
+# OMP_WAIT_POLICY (default passive: spinning OpenMP threads slow the sector
+# mode many times over on a busy machine; the results do not depend on it).
 set -eu
 
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 dir=${1:-/tmp/sector-study}
-seeds=${SEEDS:-"1 2 3 4 5 6 7 8"}
+seeds=$(echo ${SEEDS:-1 2 3 4 5 6 7 8})  # one line, whatever the separators
 steps=${STEPS:-3000}
-early_seeds=${EARLY_SEEDS-$(seq 101 300)}
+early_seeds=$(echo ${EARLY_SEEDS-$(seq 101 300)})
 python=${PYTHON:-/usr/bin/python3}
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 if [ -z "${DRUMCA:-}" ]; then
@@ -35,9 +38,10 @@ if [ -z "${DRUMCA:-}" ]; then
 fi
 [ -x "$DRUMCA" ] || { echo "sector-study: no program at $DRUMCA (set DRUMCA)" >&2; exit 2; }
 
-# The reading studied: the literal one, as when docs/sectors.md was measured
-# (override with READING="--preset default").
-common="--steps $steps --sample-every 50 ${READING:---preset literal}"
+# The reading studied: drumca's default unless READING says otherwise
+# (docs/sectors.md gives both).
+reading=${READING:---preset default}
+common="--steps $steps --sample-every 50 $reading"
 mkdir -p "$dir"
 
 run() { # run NAME SEED FLAGS...
@@ -52,7 +56,7 @@ run() { # run NAME SEED FLAGS...
 run_early() { # run_early NAME SEED FLAGS...
   name=$1 seed=$2
   shift 2
-  "$DRUMCA" run --steps 100 --sample-every 50 ${READING:---preset literal} --seed "$seed" "$@" \
+  "$DRUMCA" run --steps 100 --sample-every 50 $reading --seed "$seed" "$@" \
     --out "$dir/early/$name/seed$seed" --force 2>>"$dir/log.txt" >/dev/null
 }
 
@@ -81,7 +85,7 @@ for f in timeseries.csv profile_h.csv rho_y.npy h_xy.npy rho_xy.npy \
 done
 
 {
-  echo "command: scripts/sector-study.sh $dir   (program: $DRUMCA)"
+  echo "command: READING=\"$reading\" scripts/sector-study.sh $dir   (program: $DRUMCA)"
   echo "each run: drumca run $common --seed S [--sectors K --threads 2]"
   echo "seeds: $seeds"
   echo "sectors 8, seed $first: --threads 1 and --threads 2 byte-identical: $same"
@@ -89,7 +93,7 @@ done
   "$python" "$here/sector_stats.py" "$dir" serial k8 k20
   if [ -n "$early_seeds" ]; then
     echo
-    echo "early part: drumca run --steps 100 --sample-every 50 --seed S" \
+    echo "early part: drumca run --steps 100 --sample-every 50 $reading --seed S" \
       "[--sectors K --threads 2], seeds $(echo $early_seeds | cut -d' ' -f1)" \
       ".. $(echo $early_seeds | awk '{print $NF}')"
     "$python" "$here/sector_stats.py" --early "$dir/early" serial k8 k20
