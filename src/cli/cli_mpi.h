@@ -1,0 +1,29 @@
+/*
+ * cli_mpi.h: the CLI's view of the MPI job it runs in. A build without MPI
+ * (or a program started without mpirun) is one rank of one.
+ *
+ * Invariant: cli_mpi_start is called once, first thing in main, and
+ * cli_mpi_stop once before main returns; between them every other call is
+ * valid. Subcommands that do not use MPI run on rank 0 only when started
+ * under mpirun with more ranks (main refuses that, naming the command).
+ */
+#ifndef DRUMCA_CLI_MPI_H
+#define DRUMCA_CLI_MPI_H
+
+#include <stdbool.h>
+
+/* Initialises MPI when built with it (MPI_THREAD_FUNNELED). */
+void cli_mpi_start(int *argc, char ***argv);
+/* Finalises MPI. */
+void cli_mpi_stop(void);
+/* This process's rank and the number of ranks (0 and 1 without MPI). */
+int cli_mpi_rank(void);
+int cli_mpi_size(void);
+/* Whether the binary was built with MPI. */
+bool cli_mpi_built(void);
+/* Waits for every rank (nothing without MPI). */
+void cli_mpi_barrier(void);
+/* The largest of every rank's value (the value itself without MPI). */
+int cli_mpi_max_int(int value);
+
+#endif
