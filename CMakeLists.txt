@@ -84,7 +84,8 @@ target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)
 add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/runner.c src/cli/cmd_resume.c src/cli/cmd_plot.c
                src/cli/cmd_bench.c src/cli/progress.c
-               src/cli/cmd_criteria.c src/cli/cmd_reproduce.c)
+               src/cli/cmd_criteria.c src/cli/cmd_reproduce.c
+               src/cli/cli_mpi.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
