@@ -91,8 +91,9 @@ drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
 
 /* Switches to the sector mode (k >= 1 sectors) or back to serial updating
  * (k = 0). In the sector mode the axis is cut into k slabs of near-equal
- * width; each sweep of a step updates the even slabs, all at once, then the
- * odd ones, each slab making nx * width attempts with the serial draw
+ * width; each sweep of a step updates the slabs of one colour (even or odd
+ * index), all at once, then those of the other, the colours taking turns
+ * to go first from one sweep to the next, each slab making nx * width attempts with the serial draw
  * protocol restricted to itself (docs/sectors.md). Slabs of one colour are
  * at least DRUMCA_SECTOR_MIN_WIDTH apart, so the result depends on the seed
  * and k, never on `threads` (>= 1) nor on the order of the slabs. Each slab

@@ -9,6 +9,17 @@
 
 #include "drumca/sim.h"
 
+/* The colour of slabs (0 even, 1 odd) updated in pass 0 or 1 of sweep
+ * `sweep` of step t, r sweeps a step. The colours take turns going first,
+ * sweep after sweep across steps: a fixed order would let the slabs updated
+ * second always see their neighbours' moves of the same sweep, which
+ * leaves a measurable imprint of the slab period on rho(y)
+ * (docs/sectors.md). */
+static inline int drumca_sector_colour(long t, long r, long sweep, int pass) {
+  return (int)(((uint64_t)t * (uint64_t)r + (uint64_t)sweep + (uint64_t)pass) &
+               1u);
+}
+
 /* n attempts inside sector sec, drawn from its stream: u = below(6 * nx *
  * width), local column u / 6 (x = local / width, y = y0 + local % width),
  * direction u % 6 as in the serial protocol. Adds to sec->accepted and to

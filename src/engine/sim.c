@@ -206,9 +206,9 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
   return DRUMCA_OK;
 }
 
-/* The slides of one step in the sector mode: r sweeps, each the even slabs
- * at once and then the odd ones. The implicit barrier of each `omp for`
- * separates the colours. */
+/* The slides of one step in the sector mode: r sweeps, each one colour of
+ * slabs at once and then the other (drumca_sector_colour). The implicit
+ * barrier of each `omp for` separates the colours. */
 static void sector_step_slides(drumca_sim *sim) {
   const int k = sim->n_sectors;
   const long sweeps = sim->params.r;
@@ -218,7 +218,8 @@ static void sector_step_slides(drumca_sim *sim) {
     sectors[i].accepted = 0;
 #pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
   for (long sweep = 0; sweep < sweeps; sweep++) {
-    for (int colour = 0; colour < 2; colour++) {
+    for (int pass = 0; pass < 2; pass++) {
+      const int colour = drumca_sector_colour(sim->t, sweeps, sweep, pass);
 #pragma omp for schedule(static)
       for (int i = colour; i < k; i += 2) {
         const uint64_t n = nx * (uint64_t)sectors[i].width;
