@@ -20,6 +20,40 @@
  * rho(y) > phi + delta and an A band when rho(y) < phi - delta. */
 #define DRUMCA_BAND_DELTA 0.1
 
+/* ---------------------------------------------------------------- tally -- */
+
+/* The integer counts every scalar observable is a ratio of, over a range of
+ * slices: summed over disjoint ranges (in any order) they are the counts of
+ * the union, so the observables of a lattice split along y across MPI ranks
+ * are bit for bit those of the whole (dist.h). */
+typedef struct drumca_tally {
+  uint64_t b, n;               /* B particles, particles */
+  uint64_t top_b, full;        /* columns topped by B, non-empty columns */
+  uint64_t side_b[2], side_n[2]; /* B, particles: [0] outer, [1] middle x */
+  uint64_t h_side[2];          /* summed heights: [0] high side, [1] low */
+  uint64_t h_max;              /* the tallest column (combine by max) */
+} drumca_tally;
+
+/* The number of uint64 fields of a tally that combine by summing (all but
+ * h_max, the last). */
+#define DRUMCA_TALLY_SUMS 10
+
+/* Counts the slices y_lo <= y < y_hi of lat into *t; when h_x is not NULL
+ * it also gets, per x (nx values), the heights summed over those slices. */
+void drumca_tally_columns(const drumca_lattice *lat, int y_lo, int y_hi,
+                          drumca_tally *t, uint64_t *h_x);
+
+/* rho(y) of the slices y_lo <= y < y_hi into rho[0 .. y_hi - y_lo). */
+void drumca_slice_counts(const drumca_lattice *lat, int y_lo, int y_hi,
+                         double *rho);
+
+/* The observables below, from counts. */
+double drumca_tally_b_fraction(const drumca_tally *t);
+double drumca_tally_surface_b_fraction(const drumca_tally *t);
+double drumca_tally_radial_index(const drumca_tally *t);
+void drumca_tally_mean_heights(const drumca_tally *t, int nx, int ny,
+                               double *high, double *low);
+
 /* ------------------------------------------------------- pure observables */
 
 /* Overall B fraction: B particles / all particles (0 when empty). */
@@ -104,12 +138,26 @@ void drumca_observer_free(drumca_observer *obs);
 void drumca_observe(drumca_observer *obs, const drumca_lattice *lat,
                     drumca_sample *out);
 
+/* drumca_observe from counts made elsewhere: *t for the whole lattice, and
+ * rho(y) already in drumca_observer_rho_buffer (ny values). */
+void drumca_observe_tally(drumca_observer *obs, const drumca_tally *t,
+                          drumca_sample *out);
+
+/* The ny doubles drumca_observe_tally reads rho(y) from; owned by obs. */
+double *drumca_observer_rho_buffer(drumca_observer *obs);
+
 /* rho(y) of the last drumca_observe, ny float32 values; owned by obs. */
 const float *drumca_observer_rho_y(const drumca_observer *obs);
 
 /* Adds the lattice's mean height per x (over y) to the profile average. */
 void drumca_observer_add_profile(drumca_observer *obs,
                                  const drumca_lattice *lat);
+
+/* drumca_observer_add_profile from the heights of one sample summed over y
+ * per x (nx values, drumca_tally_columns); NULL poisons the profile with
+ * NaN (a lattice of the wrong shape). */
+void drumca_observer_add_profile_sums(drumca_observer *obs,
+                                      const uint64_t *h_x);
 
 /* The profile average so far: nx values (mean h per x over y and over the
  * samples added), and the number of samples added. Owned by obs. NaN per x

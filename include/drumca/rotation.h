@@ -7,6 +7,8 @@
 #ifndef DRUMCA_ROTATION_H
 #define DRUMCA_ROTATION_H
 
+#include <stdbool.h>
+
 #include "drumca/lattice.h"
 #include "drumca/status.h"
 
@@ -18,5 +20,16 @@
  * would be fed: then the lattice is left untouched and err names the first
  * such column (lowest y, then x) and suggests a remedy. */
 drumca_status drumca_rotate(drumca_lattice *lat, drumca_error *err);
+
+/* Whether the rotation would overflow a column of the slices y_lo <= y <
+ * y_hi; if so, the first such column in drumca_rotate's order is put in
+ * (*x, *y). Reads only those slices. */
+bool drumca_rotation_overflow(const drumca_lattice *lat, int y_lo, int y_hi,
+                              int *x, int *y);
+
+/* drumca_rotate's overflow error for column (x, y) of a drum nz tall:
+ * returns DRUMCA_EOVERFLOW with err set. */
+drumca_status drumca_rotation_overflow_error(drumca_error *err, int x, int y,
+                                             int nz);
 
 #endif

@@ -130,6 +130,21 @@ void drumca_fast_reload(drumca_fast *f, const drumca_sim *sim) {
   copy_heights(f, sim);
 }
 
+void drumca_fast_reload_columns(drumca_fast *f, const drumca_sim *sim,
+                                int y_lo, int y_hi) {
+  const drumca_lattice *lat = sim->lat;
+  /* A column's threshold reads its stencil, y - 1 .. y + 1. */
+  const int c_lo = y_lo > 0 ? y_lo - 1 : 0;
+  const int c_hi = y_hi < f->ny ? y_hi + 1 : f->ny;
+  for (int x = 0; x < f->nx; x++) {
+    fast_cell *row = f->cells + padded(f, x, 0);
+    for (int y = y_lo; y < y_hi; y++)
+      row[y].h = (int16_t)lat->h[drumca_col(lat, x, y)];
+    for (int y = c_lo; y < c_hi; y++)
+      row[y].thr = 0;
+  }
+}
+
 /* ------------------------------------------------------- the threshold -- */
 
 /* Adds material m to the A and B counts without a data-dependent branch:

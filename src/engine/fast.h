@@ -36,6 +36,13 @@ drumca_status drumca_fast_rotate(drumca_fast *fast, drumca_sim *sim,
  * lattice (the rotation). */
 void drumca_fast_reload(drumca_fast *fast, const drumca_sim *sim);
 
+/* As drumca_fast_reload for the slices y_lo <= y < y_hi only (after
+ * dist.c replaced them with a neighbour's copy): re-reads their heights and
+ * forgets the thresholds of every column whose stencil reads them. Not for
+ * periodic ends, whose ghosts mirror the seam. */
+void drumca_fast_reload_columns(drumca_fast *fast, const drumca_sim *sim,
+                                int y_lo, int y_hi);
+
 /* Compares every cached threshold and padded height with a recomputation
  * from the lattice. DRUMCA_OK, or DRUMCA_EFORMAT naming the first stale
  * entry (for tests). */

@@ -5,23 +5,41 @@
  */
 #include "drumca/rotation.h"
 
+#include <stdbool.h>
 #include <string.h>
+
+bool drumca_rotation_overflow(const drumca_lattice *lat, int y_lo, int y_hi,
+                              int *x_out, int *y_out) {
+  const int half = lat->nx / 2;
+  for (int y = y_lo; y < y_hi; y++) {
+    for (int xl = lat->nx - 1; xl >= half; xl--) {
+      const int xh = lat->nx - 1 - xl;
+      if (lat->h[drumca_col(lat, xl, y)] > 0 &&
+          lat->h[drumca_col(lat, xh, y)] >= lat->nz) {
+        *x_out = xh;
+        *y_out = y;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+drumca_status drumca_rotation_overflow_error(drumca_error *err, int x, int y,
+                                             int nz) {
+  return drumca_fail(
+      err, DRUMCA_EOVERFLOW,
+      "overflow: the rotation would push column (x = %d, y = %d) past "
+      "nz = %d; use a larger --nz or a smaller --fill/--h0",
+      x, y, nz);
+}
 
 drumca_status drumca_rotate(drumca_lattice *lat, drumca_error *err) {
   const int half = lat->nx / 2;
   const size_t nz = (size_t)lat->nz;
-  for (int y = 0; y < lat->ny; y++) {
-    for (int xl = lat->nx - 1; xl >= half; xl--) {
-      const int xh = lat->nx - 1 - xl;
-      if (lat->h[drumca_col(lat, xl, y)] > 0 &&
-          lat->h[drumca_col(lat, xh, y)] >= lat->nz)
-        return drumca_fail(
-            err, DRUMCA_EOVERFLOW,
-            "overflow: the rotation would push column (x = %d, y = %d) past "
-            "nz = %d; use a larger --nz or a smaller --fill/--h0",
-            xh, y, lat->nz);
-    }
-  }
+  int xo, yo;
+  if (drumca_rotation_overflow(lat, 0, lat->ny, &xo, &yo))
+    return drumca_rotation_overflow_error(err, xo, yo, lat->nz);
   for (int xl = half; xl < lat->nx; xl++) {
     const int xh = lat->nx - 1 - xl;
     for (int y = 0; y < lat->ny; y++) {

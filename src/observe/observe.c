@@ -15,8 +15,10 @@
 
 #include <fftw3.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdlib.h>
+#include <string.h>
 
 struct drumca_spectrum {
   int ny;
@@ -35,6 +37,7 @@ struct drumca_observer {
   double *h_mean; /* nx: h_sum / n_profile, kept current so the const
                      accessor need not compute; NaN while n_profile == 0 */
   long n_profile;
+  uint64_t *h_x;  /* nx: the heights of one sample summed over y */
 };
 
 static int32_t column_b(const drumca_lattice *lat, size_t col) {
@@ -59,26 +62,90 @@ static bool is_middle(int x, int nx) {
 
 /* ------------------------------------------------------- pure observables */
 
-double drumca_b_fraction(const drumca_lattice *lat) {
-  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
-  uint64_t nb = 0, n = 0;
-  for (size_t c = 0; c < cols; c++) {
-    nb += (uint64_t)column_b(lat, c);
-    n += (uint64_t)lat->h[c];
+/* ---------------------------------------------------------------- tally -- */
+
+void drumca_tally_columns(const drumca_lattice *lat, int y_lo, int y_hi,
+                          drumca_tally *t, uint64_t *h_x) {
+  memset(t, 0, sizeof *t);
+  const size_t nz = (size_t)lat->nz;
+  const int half = lat->nx / 2;
+  for (int x = 0; x < lat->nx; x++) {
+    const int middle = is_middle(x, lat->nx), low = x >= half;
+    uint64_t hx = 0;
+    for (int y = y_lo; y < y_hi; y++) {
+      const size_t c = drumca_col(lat, x, y);
+      const int32_t hc = lat->h[c];
+      const uint64_t nb = (uint64_t)column_b(lat, c);
+      t->b += nb;
+      t->n += (uint64_t)hc;
+      t->side_b[middle] += nb;
+      t->side_n[middle] += (uint64_t)hc;
+      t->h_side[low] += (uint64_t)hc;
+      hx += (uint64_t)hc;
+      if (hc > 0) {
+        t->full++;
+        t->top_b += lat->sigma[c * nz + (size_t)(hc - 1)] == DRUMCA_B;
+      }
+      if ((uint64_t)hc > t->h_max)
+        t->h_max = (uint64_t)hc;
+    }
+    if (h_x != NULL)
+      h_x[x] = hx;
   }
-  return n > 0 ? (double)nb / (double)n : 0.0;
 }
 
-void drumca_rho_y(const drumca_lattice *lat, double *rho) {
-  for (int y = 0; y < lat->ny; y++) {
+void drumca_slice_counts(const drumca_lattice *lat, int y_lo, int y_hi,
+                         double *rho) {
+  for (int y = y_lo; y < y_hi; y++) {
     uint64_t nb = 0, n = 0;
     for (int x = 0; x < lat->nx; x++) {
       const size_t c = drumca_col(lat, x, y);
       nb += (uint64_t)column_b(lat, c);
       n += (uint64_t)lat->h[c];
     }
-    rho[y] = n > 0 ? (double)nb / (double)n : 0.0;
+    rho[y - y_lo] = n > 0 ? (double)nb / (double)n : 0.0;
   }
+}
+
+double drumca_tally_b_fraction(const drumca_tally *t) {
+  return t->n > 0 ? (double)t->b / (double)t->n : 0.0;
+}
+
+double drumca_tally_surface_b_fraction(const drumca_tally *t) {
+  return t->full > 0 ? (double)t->top_b / (double)t->full : 0.0;
+}
+
+double drumca_tally_radial_index(const drumca_tally *t) {
+  if (t->side_n[0] == 0 || t->side_n[1] == 0)
+    return 0.0;
+  return (double)t->side_b[1] / (double)t->side_n[1] -
+         (double)t->side_b[0] / (double)t->side_n[0];
+}
+
+void drumca_tally_mean_heights(const drumca_tally *t, int nx, int ny,
+                               double *high, double *low) {
+  const int half = nx / 2;
+  const double cols_high = (double)half * (double)ny;
+  const double cols_low = (double)(nx - half) * (double)ny;
+  *high = cols_high > 0 ? (double)t->h_side[0] / cols_high : 0.0;
+  *low = cols_low > 0 ? (double)t->h_side[1] / cols_low : 0.0;
+}
+
+/* ------------------------------------------------------- pure observables */
+
+static drumca_tally whole(const drumca_lattice *lat) {
+  drumca_tally t;
+  drumca_tally_columns(lat, 0, lat->ny, &t, NULL);
+  return t;
+}
+
+double drumca_b_fraction(const drumca_lattice *lat) {
+  const drumca_tally t = whole(lat);
+  return drumca_tally_b_fraction(&t);
+}
+
+void drumca_rho_y(const drumca_lattice *lat, double *rho) {
+  drumca_slice_counts(lat, 0, lat->ny, rho);
 }
 
 void drumca_rho_xy(const drumca_lattice *lat, double *rho) {
@@ -90,35 +157,13 @@ void drumca_rho_xy(const drumca_lattice *lat, double *rho) {
 }
 
 double drumca_surface_b_fraction(const drumca_lattice *lat) {
-  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
-  const size_t nz = (size_t)lat->nz;
-  uint64_t top_b = 0, full = 0;
-  for (size_t c = 0; c < cols; c++) {
-    const int32_t hc = lat->h[c];
-    if (hc <= 0)
-      continue;
-    full++;
-    top_b += lat->sigma[c * nz + (size_t)(hc - 1)] == DRUMCA_B;
-  }
-  return full > 0 ? (double)top_b / (double)full : 0.0;
+  const drumca_tally t = whole(lat);
+  return drumca_tally_surface_b_fraction(&t);
 }
 
-/* The fractions are pooled (B over particles of the whole set), not a mean
- * of per-column fractions, so that a nearly empty column weighs as little as
- * the particles it holds. */
 double drumca_radial_index(const drumca_lattice *lat) {
-  uint64_t nb[2] = {0, 0}, n[2] = {0, 0}; /* [0] outer, [1] middle */
-  for (int x = 0; x < lat->nx; x++) {
-    const int side = is_middle(x, lat->nx);
-    for (int y = 0; y < lat->ny; y++) {
-      const size_t c = drumca_col(lat, x, y);
-      nb[side] += (uint64_t)column_b(lat, c);
-      n[side] += (uint64_t)lat->h[c];
-    }
-  }
-  if (n[0] == 0 || n[1] == 0)
-    return 0.0;
-  return (double)nb[1] / (double)n[1] - (double)nb[0] / (double)n[0];
+  const drumca_tally t = whole(lat);
+  return drumca_tally_radial_index(&t);
 }
 
 double drumca_axial_index(const double *rho, int ny, double phi) {
@@ -157,26 +202,12 @@ int drumca_count_bands(const double *rho, int ny, double phi, double delta) {
 
 void drumca_mean_heights(const drumca_lattice *lat, double *high,
                          double *low) {
-  const int half = lat->nx / 2;
-  int64_t sum[2] = {0, 0}; /* [0] high side x < nx/2, [1] low side */
-  for (int x = 0; x < lat->nx; x++) {
-    const int side = x >= half;
-    for (int y = 0; y < lat->ny; y++)
-      sum[side] += lat->h[drumca_col(lat, x, y)];
-  }
-  const double cols_high = (double)half * (double)lat->ny;
-  const double cols_low = (double)(lat->nx - half) * (double)lat->ny;
-  *high = cols_high > 0 ? (double)sum[0] / cols_high : 0.0;
-  *low = cols_low > 0 ? (double)sum[1] / cols_low : 0.0;
+  const drumca_tally t = whole(lat);
+  drumca_tally_mean_heights(&t, lat->nx, lat->ny, high, low);
 }
 
 int drumca_max_height(const drumca_lattice *lat) {
-  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
-  int32_t top = 0;
-  for (size_t c = 0; c < cols; c++)
-    if (lat->h[c] > top)
-      top = lat->h[c];
-  return (int)top;
+  return (int)whole(lat).h_max;
 }
 
 /* ------------------------------------------------------------- spectrum -- */
@@ -284,6 +315,7 @@ void drumca_observer_free(drumca_observer *obs) {
   free(obs->rho_f);
   free(obs->h_sum);
   free(obs->h_mean);
+  free(obs->h_x);
   free(obs);
 }
 
@@ -304,8 +336,9 @@ drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err) {
   obs->rho_f = calloc((size_t)ny, sizeof *obs->rho_f);
   obs->h_sum = calloc((size_t)nx, sizeof *obs->h_sum);
   obs->h_mean = calloc((size_t)nx, sizeof *obs->h_mean);
+  obs->h_x = calloc((size_t)nx, sizeof *obs->h_x);
   if (obs->rho == NULL || obs->rho_f == NULL || obs->h_sum == NULL ||
-      obs->h_mean == NULL) {
+      obs->h_mean == NULL || obs->h_x == NULL) {
     drumca_observer_free(obs);
     drumca_fail(err, DRUMCA_ENOMEM,
                 "out of memory allocating an observer for %d x %d columns", nx,
@@ -334,18 +367,28 @@ void drumca_observe(drumca_observer *obs, const drumca_lattice *lat,
     out->h_max = -1;
     return;
   }
-  const int ny = obs->ny;
+  drumca_tally t;
+  drumca_tally_columns(lat, 0, lat->ny, &t, NULL);
   drumca_rho_y(lat, obs->rho);
+  drumca_observe_tally(obs, &t, out);
+}
+
+double *drumca_observer_rho_buffer(drumca_observer *obs) { return obs->rho; }
+
+void drumca_observe_tally(drumca_observer *obs, const drumca_tally *t,
+                          drumca_sample *out) {
+  const int ny = obs->ny;
   for (int y = 0; y < ny; y++)
     obs->rho_f[y] = (float)obs->rho[y];
-  const double phi = drumca_b_fraction(lat);
-  out->surface_b_fraction = drumca_surface_b_fraction(lat);
-  out->radial_index = drumca_radial_index(lat);
+  const double phi = drumca_tally_b_fraction(t);
+  out->surface_b_fraction = drumca_tally_surface_b_fraction(t);
+  out->radial_index = drumca_tally_radial_index(t);
   out->axial_index = drumca_axial_index(obs->rho, ny, phi);
   out->k_star = drumca_spectrum_compute(obs->spec, obs->rho);
   out->n_bands = drumca_count_bands(obs->rho, ny, phi, DRUMCA_BAND_DELTA);
-  drumca_mean_heights(lat, &out->mean_h_high, &out->mean_h_low);
-  out->h_max = drumca_max_height(lat);
+  drumca_tally_mean_heights(t, obs->nx, ny, &out->mean_h_high,
+                            &out->mean_h_low);
+  out->h_max = (int)t->h_max;
 }
 
 const float *drumca_observer_rho_y(const drumca_observer *obs) {
@@ -356,18 +399,24 @@ const float *drumca_observer_rho_y(const drumca_observer *obs) {
  * for good, for the reason given at drumca_observe. */
 void drumca_observer_add_profile(drumca_observer *obs,
                                  const drumca_lattice *lat) {
-  const bool fits = lat->nx == obs->nx && lat->ny == obs->ny;
+  if (lat->nx != obs->nx || lat->ny != obs->ny) {
+    drumca_observer_add_profile_sums(obs, NULL);
+    return;
+  }
+  drumca_tally t;
+  drumca_tally_columns(lat, 0, lat->ny, &t, obs->h_x);
+  drumca_observer_add_profile_sums(obs, obs->h_x);
+}
+
+void drumca_observer_add_profile_sums(drumca_observer *obs,
+                                      const uint64_t *h_x) {
   obs->n_profile++;
   const double n = (double)obs->n_profile;
   for (int x = 0; x < obs->nx; x++) {
-    if (fits) {
-      int64_t sum = 0;
-      for (int y = 0; y < obs->ny; y++)
-        sum += lat->h[drumca_col(lat, x, y)];
-      obs->h_sum[x] += (double)sum / (double)obs->ny;
-    } else {
+    if (h_x != NULL)
+      obs->h_sum[x] += (double)h_x[x] / (double)obs->ny;
+    else
       obs->h_sum[x] = NAN;
-    }
     obs->h_mean[x] = obs->h_sum[x] / n;
   }
 }
@@ -403,3 +452,8 @@ drumca_status drumca_observer_import_profile(drumca_observer *obs,
   }
   return DRUMCA_OK;
 }
+
+/* dist.c reduces a tally as an array: the sums first, h_max last. */
+_Static_assert(sizeof(drumca_tally) == (DRUMCA_TALLY_SUMS + 1) * 8 &&
+                   offsetof(drumca_tally, h_max) == DRUMCA_TALLY_SUMS * 8,
+               "drumca_tally is DRUMCA_TALLY_SUMS sums then h_max");
