@@ -97,6 +97,40 @@ static void test_sizes(void **state) {
   assert_non_null(strstr(err.msg, "too large"));
 }
 
+/* The slices a rank of an MPI run draws (dist.c) are those of the whole
+ * lattice's shuffle, wrapping at the seam, and the stream ends where the
+ * whole's does. */
+static void test_init_slices_match_whole(void **state) {
+  (void)state;
+  const int nx = 6, ny = 20, nz = 9, h0 = 5;
+  drumca_error err;
+  drumca_lattice *whole = drumca_lattice_alloc(nx, ny, nz, &err);
+  drumca_rng r_whole;
+  drumca_rng_seed(&r_whole, 77, 0);
+  drumca_lattice_init_mixed(whole, h0, 0.37, &r_whole);
+  const int firsts[] = {0, 7, -2, 18};
+  const int widths[] = {20, 6, 9, 5};
+  for (int k = 0; k < 4; k++) {
+    drumca_lattice *part = drumca_lattice_alloc(nx, widths[k], nz, &err);
+    drumca_rng r_part;
+    drumca_rng_seed(&r_part, 77, 0);
+    assert_int_equal(drumca_lattice_init_mixed_slices(part, ny, firsts[k], h0,
+                                                      0.37, &r_part, &err),
+                     DRUMCA_OK);
+    assert_memory_equal(r_part.s, r_whole.s, sizeof r_part.s);
+    for (int x = 0; x < nx; x++)
+      for (int y = 0; y < widths[k]; y++) {
+        const int gy = (firsts[k] + y + ny) % ny;
+        assert_int_equal(part->h[drumca_col(part, x, y)],
+                         whole->h[drumca_col(whole, x, gy)]);
+        assert_memory_equal(drumca_column(part, x, y),
+                            drumca_column(whole, x, gy), (size_t)nz);
+      }
+    drumca_lattice_free(part);
+  }
+  drumca_lattice_free(whole);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_init_exact_counts),
@@ -104,6 +138,7 @@ int main(void) {
       cmocka_unit_test(test_init_edge_cases),
       cmocka_unit_test(test_check_detects_broken_states),
       cmocka_unit_test(test_sizes),
+      cmocka_unit_test(test_init_slices_match_whole),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

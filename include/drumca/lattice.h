@@ -56,6 +56,17 @@ void drumca_lattice_free(drumca_lattice *lat);
 void drumca_lattice_init_mixed(drumca_lattice *lat, int h0, double lambda,
                                drumca_rng *rng);
 
+/* The slices of drumca_lattice_init_mixed's state that lat holds when it
+ * is a part of an nx x ny_global lattice: its slice y is the whole's slice
+ * (y_first + y) mod ny_global. Draws what drumca_lattice_init_mixed draws,
+ * so rng ends where it would; needs one bit a particle of the whole while
+ * it runs. DRUMCA_OK, or DRUMCA_ENOMEM with err set (lat unchanged). */
+drumca_status drumca_lattice_init_mixed_slices(drumca_lattice *lat,
+                                              int ny_global, int y_first,
+                                              int h0, double lambda,
+                                              drumca_rng *rng,
+                                              drumca_error *err);
+
 /* Counts particles of each species: counts[1] A, counts[2] B. */
 void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]);
 

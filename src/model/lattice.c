@@ -87,6 +87,54 @@ void drumca_lattice_init_mixed(drumca_lattice *lat, int h0, double lambda,
   }
 }
 
+drumca_status drumca_lattice_init_mixed_slices(drumca_lattice *lat,
+                                              int ny_global, int y_first,
+                                              int h0, double lambda,
+                                              drumca_rng *rng,
+                                              drumca_error *err) {
+  const size_t per_col = (size_t)h0;
+  const size_t n = (size_t)lat->nx * (size_t)ny_global * per_col;
+  /* One bit a particle, set for A: the same shuffle as
+   * drumca_lattice_init_mixed on positions, an eighth of a lattice. */
+  uint64_t *is_a = calloc(n / 64 + 1, sizeof *is_a);
+  if (is_a == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory for the initial shuffle of %zu "
+                       "particles (%zu MB)",
+                       n, n / 8 / 1000000 + 1);
+  const size_t n_a = (size_t)llround(lambda * (double)n);
+  for (size_t i = 0; i < n_a; i++)
+    is_a[i / 64] |= UINT64_C(1) << (i % 64);
+  for (size_t i = n; i > 1; i--) {
+    const size_t j = (size_t)drumca_rng_below(rng, (uint64_t)i);
+    const size_t a = i - 1;
+    const uint64_t bit_a = (is_a[a / 64] >> (a % 64)) & 1u;
+    const uint64_t bit_j = (is_a[j / 64] >> (j % 64)) & 1u;
+    if (bit_a != bit_j) {
+      is_a[a / 64] ^= UINT64_C(1) << (a % 64);
+      is_a[j / 64] ^= UINT64_C(1) << (j % 64);
+    }
+  }
+  const size_t nz = (size_t)lat->nz;
+  memset(lat->sigma, DRUMCA_EMPTY, (size_t)lat->nx * (size_t)lat->ny * nz);
+  for (int x = 0; x < lat->nx; x++) {
+    for (int y = 0; y < lat->ny; y++) {
+      const int gy = ((y_first + y) % ny_global + ny_global) % ny_global;
+      const size_t c = drumca_col(lat, x, y);
+      const size_t first = ((size_t)x * (size_t)ny_global + (size_t)gy) *
+                           per_col;
+      lat->h[c] = (int32_t)h0;
+      for (size_t z = 0; z < per_col; z++) {
+        const size_t i = first + z;
+        lat->sigma[c * nz + z] =
+            (is_a[i / 64] >> (i % 64)) & 1u ? DRUMCA_A : DRUMCA_B;
+      }
+    }
+  }
+  free(is_a);
+  return DRUMCA_OK;
+}
+
 void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]) {
   counts[0] = counts[1] = counts[2] = 0;
   const size_t cells = (size_t)lat->nx * (size_t)lat->ny * (size_t)lat->nz;
