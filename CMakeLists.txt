@@ -13,6 +13,7 @@ option(DRUMCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DRUMCA_WERROR "Treat warnings as errors" ON)
 option(DRUMCA_TESTS "Build the test suite" ON)
 option(DRUMCA_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
+option(DRUMCA_MPI "Build the MPI parts (dist.h, mpirun drumca run/sweep) when Open MPI is found" ON)
 
 set(DRUMCA_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion
     -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef)
@@ -38,6 +39,17 @@ find_package(ZLIB REQUIRED)
 find_library(MATH_LIBRARY m)
 find_package(OpenMP REQUIRED COMPONENTS C)
 
+# MPI is optional: without it (or with -DDRUMCA_MPI=OFF) drumca is the
+# one-process program, and `mpirun` is refused with a message.
+set(DRUMCA_HAVE_MPI OFF)
+if(DRUMCA_MPI AND NOT DRUMCA_FUZZ)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(DRUMCA_HAVE_MPI ON)
+  endif()
+endif()
+message(STATUS "drumca: MPI parts ${DRUMCA_HAVE_MPI}")
+
 configure_file(include/drumca/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/drumca/version.h @ONLY)
 
@@ -60,6 +72,11 @@ add_library(drumca STATIC
   src/io/timeseries.c
   src/io/checkpoint.c
 )
+if(DRUMCA_HAVE_MPI)
+  target_sources(drumca PRIVATE src/engine/dist.c src/io/dist_checkpoint.c)
+  target_compile_definitions(drumca PUBLIC DRUMCA_HAVE_MPI=1)
+  target_link_libraries(drumca PUBLIC MPI::MPI_C)
+endif()
 target_include_directories(drumca PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/include)
@@ -85,8 +102,10 @@ add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/runner.c src/cli/cmd_resume.c src/cli/cmd_plot.c
                src/cli/cmd_bench.c src/cli/progress.c
                src/cli/cmd_criteria.c src/cli/cmd_reproduce.c
-               src/cli/cli_mpi.c)
+               src/cli/cli_mpi.c src/cli/run_dist.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
+target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
+               src/cli/sweep_summary.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
 

@@ -26,6 +26,16 @@ drumca_status drumca_npy_write(const char *path, drumca_npy_dtype dtype,
                                const void *data, const size_t *shape, int ndim,
                                drumca_error *err);
 
+/* The header drumca_npy_write puts before the data, into buf (cap bytes;
+ * DRUMCA_NPY_HEADER_MAX always suffices). Returns its length, or 0 for a
+ * bad dtype or ndim. For writers that place the data themselves (dist.h). */
+#define DRUMCA_NPY_HEADER_MAX 4096
+size_t drumca_npy_header(char *buf, size_t cap, drumca_npy_dtype dtype,
+                         const size_t *shape, int ndim);
+
+/* Bytes of one element of dtype. */
+size_t drumca_npy_itemsize(drumca_npy_dtype dtype);
+
 /* A 2-D float32 array (rows, ncols) written a row at a time, for data whose
  * row count is not known ahead (the samples of a run). The header reserves
  * room for any row count; drumca_npy_stream_close writes the true count. */

@@ -18,4 +18,23 @@
 drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
                                drumca_error *err);
 
+/* The slices y_lo <= y < y_hi of lat as a .vti of its own, its points at
+ * y = y_origin .. y_origin + (y_hi - y_lo) - 1: one piece of a snapshot
+ * that MPI ranks write in parallel, tied together by drumca_pvti_write.
+ * Fails as drumca_vti_write, and with DRUMCA_EINVAL for an empty or
+ * out-of-range slice range. */
+drumca_status drumca_vti_write_slices(const char *path,
+                                      const drumca_lattice *lat, int y_lo,
+                                      int y_hi, int y_origin,
+                                      drumca_error *err);
+
+/* A .pvti (VTK parallel ImageData) index of an nx x ny x nz sigma cut into
+ * n_pieces pieces along y: piece i holds y_first[i] .. + y_count[i] - 1 in
+ * the file sources[i] (relative to the index). Written atomically.
+ * DRUMCA_OK or DRUMCA_EIO naming the path. */
+drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
+                                int n_pieces, const int *y_first,
+                                const int *y_count, const char *const *sources,
+                                drumca_error *err);
+
 #endif

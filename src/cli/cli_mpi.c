@@ -6,33 +6,62 @@
 
 #ifdef DRUMCA_HAVE_MPI
 #include <mpi.h>
+#include <stdlib.h>
+
+/* MPI is started only under a launcher (mpirun, srun), which says so in the
+ * environment: a plain `drumca run` then never pays for (or depends on) a
+ * singleton MPI start. */
+static bool launched(void) {
+  return getenv("OMPI_COMM_WORLD_SIZE") != NULL ||
+         getenv("PMIX_RANK") != NULL || getenv("PMI_SIZE") != NULL;
+}
+
+static bool active(void) {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  return init && !done;
+}
 
 void cli_mpi_start(int *argc, char ***argv) {
+  if (!launched())
+    return;
   int provided = 0;
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
 }
 
-void cli_mpi_stop(void) { MPI_Finalize(); }
+void cli_mpi_stop(void) {
+  if (active())
+    MPI_Finalize();
+}
 
 int cli_mpi_rank(void) {
   int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  if (active())
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
   return r;
 }
 
 int cli_mpi_size(void) {
   int n = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  if (active())
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
   return n;
 }
 
 bool cli_mpi_built(void) { return true; }
 
-void cli_mpi_barrier(void) { MPI_Barrier(MPI_COMM_WORLD); }
+bool cli_mpi_active(void) { return active(); }
+
+void cli_mpi_barrier(void) {
+  if (active())
+    MPI_Barrier(MPI_COMM_WORLD);
+}
 
 int cli_mpi_max_int(int value) {
   int out = value;
-  MPI_Allreduce(&value, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (active())
+    MPI_Allreduce(&value, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return out;
 }
 
@@ -46,6 +75,7 @@ void cli_mpi_stop(void) {}
 int cli_mpi_rank(void) { return 0; }
 int cli_mpi_size(void) { return 1; }
 bool cli_mpi_built(void) { return false; }
+bool cli_mpi_active(void) { return false; }
 void cli_mpi_barrier(void) {}
 int cli_mpi_max_int(int value) { return value; }
 

@@ -4,23 +4,26 @@
  *
  * Invariant: cli_mpi_start is called once, first thing in main, and
  * cli_mpi_stop once before main returns; between them every other call is
- * valid. Subcommands that do not use MPI run on rank 0 only when started
- * under mpirun with more ranks (main refuses that, naming the command).
+ * valid. Subcommands that do not use MPI refuse to start on more than one
+ * rank (main), naming the command.
  */
 #ifndef DRUMCA_CLI_MPI_H
 #define DRUMCA_CLI_MPI_H
 
 #include <stdbool.h>
 
-/* Initialises MPI when built with it (MPI_THREAD_FUNNELED). */
+/* Initialises MPI (MPI_THREAD_FUNNELED) when built with it and started by
+ * an MPI launcher (mpirun sets OMPI_COMM_WORLD_SIZE; PMIx and PMI are
+ * recognised too); otherwise the program is one rank without MPI. */
 void cli_mpi_start(int *argc, char ***argv);
 /* Finalises MPI. */
 void cli_mpi_stop(void);
 /* This process's rank and the number of ranks (0 and 1 without MPI). */
 int cli_mpi_rank(void);
 int cli_mpi_size(void);
-/* Whether the binary was built with MPI. */
+/* Whether the binary was built with MPI, and whether MPI is running. */
 bool cli_mpi_built(void);
+bool cli_mpi_active(void);
 /* Waits for every rank (nothing without MPI). */
 void cli_mpi_barrier(void);
 /* The largest of every rank's value (the value itself without MPI). */

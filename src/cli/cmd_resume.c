@@ -22,6 +22,7 @@
 #include "cli.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
+#include "cli_mpi.h"
 #include "runner.h"
 
 static void resume_usage(FILE *out) {
@@ -202,9 +203,10 @@ int cli_resume(int argc, char **argv) {
               path, strerror(errno));
     return CLI_EXIT_USAGE;
   }
-  /* Reading holds the file and the state it decodes to at once. */
+  /* Reading holds the file and the state it decodes to at once (one MPI
+   * rank, only its share). */
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  if (pages > 0 && page > 0 && sb.st_size > 0 &&
+  if (!cli_mpi_active() && pages > 0 && page > 0 && sb.st_size > 0 &&
       (uint64_t)sb.st_size > (uint64_t)pages * (uint64_t)page / 2) {
     cli_error("resuming from %s needs %.1f GB, this machine has %.1f GB", path,
               2.0 * (double)sb.st_size / 1073741824.0,
@@ -212,18 +214,22 @@ int cli_resume(int argc, char **argv) {
     return CLI_EXIT_USAGE;
   }
   const int threads = a.threads > 0 ? a.threads : omp_get_num_procs();
-  drumca_checkpoint ck;
+  run_state rs;
+  memset(&rs, 0, sizeof rs);
+  drumca_config saved;
+  drumca_checkpoint_marks marks;
   drumca_error err = {{0}};
-  drumca_status st = drumca_checkpoint_read(path, threads, &ck, &err);
+  drumca_status st = run_part_restore(&rs, path, threads, &saved, &marks,
+                                      &err);
   if (st != DRUMCA_OK) {
     cli_error("%s", err.msg);
     return st == DRUMCA_EFORMAT || st == DRUMCA_EINVAL ? CLI_EXIT_USAGE
                                                        : CLI_EXIT_FAILURE;
   }
-  drumca_config *cfg = &ck.cfg;
+  drumca_config *cfg = &saved;
   snprintf(cfg->out_dir, sizeof cfg->out_dir, "%s", a.dir);
   cfg->progress = a.progress ? DRUMCA_PROGRESS_ON : DRUMCA_PROGRESS_AUTO;
-  const long t = ck.sim->t;
+  const long t = rs.sim->t;
   if (a.steps >= 0 && a.steps < cfg->steps) {
     cli_error("--steps %ld is below the run's %ld steps: resume can only "
               "extend a run",
@@ -240,22 +246,18 @@ int cli_resume(int argc, char **argv) {
   if (code < 0)
     code = cli_check_memory(cfg, 0);
   if (code >= 0) {
-    drumca_checkpoint_free(&ck);
+    drumca_averages_free(rs.avg);
+    drumca_observer_free(rs.obs);
+    run_part_free(&rs);
+    drumca_config_free(cfg);
     return code;
   }
 
-  run_state rs;
-  memset(&rs, 0, sizeof rs);
+  /* rs owns the restored state now; cli_runner_finish frees it. */
   rs.cfg = cfg;
-  rs.sim = ck.sim;
-  rs.obs = ck.obs;
-  rs.avg = ck.avg;
-  ck.sim = NULL; /* rs owns them now; cli_runner_finish frees them */
-  ck.obs = NULL;
-  ck.avg = NULL;
-  rs.accepted_at_last_sample = ck.marks.accepted_at_last_sample;
-  rs.next_snapshot = (size_t)ck.marks.next_snapshot;
-  rs.ts_rows = ck.marks.timeseries_rows;
+  rs.accepted_at_last_sample = marks.accepted_at_last_sample;
+  rs.next_snapshot = (size_t)marks.next_snapshot;
+  rs.ts_rows = marks.timeseries_rows;
   rs.last_checkpoint = t;
   rs.resumed = true;
   rs.info.resumed_from = t;
@@ -264,26 +266,28 @@ int cli_resume(int argc, char **argv) {
   rs.info.status = "running";
   /* A stream that does not match the checkpoint is refused before any
    * file is changed: nothing is written then, not even run.json. */
-  st = reopen_timeseries(&rs, &ck.marks, &err);
-  if (st == DRUMCA_OK)
+  if (rs.rank == 0)
+    st = reopen_timeseries(&rs, &marks, &err);
+  if (st == DRUMCA_OK && rs.rank == 0)
     st = drumca_npy_stream_open_append(cli_out_path(&rs, "rho_y.npy"),
                                        (size_t)cfg->model.ny,
-                                       (size_t)ck.marks.rho_rows, &rs.rho,
-                                       &err);
+                                       (size_t)marks.rho_rows, &rs.rho, &err);
+  st = run_part_agree(&rs, st, &err);
   if (st != DRUMCA_OK) {
     cli_error("%s", err.msg);
     drumca_error ignored;
     drumca_timeseries_close(&rs.ts, &ignored);
+    drumca_npy_stream_close(rs.rho, &ignored);
     drumca_averages_free(rs.avg);
     drumca_observer_free(rs.obs);
-    drumca_sim_free(rs.sim);
-    drumca_checkpoint_free(&ck);
+    run_part_free(&rs);
+    drumca_config_free(cfg);
     return st == DRUMCA_EFORMAT ? CLI_EXIT_USAGE : CLI_EXIT_FAILURE;
   }
   st = cli_write_runinfo(&rs, &err);
   if (st == DRUMCA_OK)
     st = cli_runner_loop(&rs, &err);
   code = cli_runner_finish(&rs, st, &err);
-  drumca_checkpoint_free(&ck);
+  drumca_config_free(cfg);
   return code;
 }

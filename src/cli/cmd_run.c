@@ -9,7 +9,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
-#include <omp.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,6 +25,7 @@
 #include "drumca/runinfo.h"
 #include "drumca/sim.h"
 #include "drumca/timeseries.h"
+#include "cli_mpi.h"
 #include "runner.h"
 
 /* ------------------------------------------------------------ directory -- */
@@ -89,11 +89,16 @@ int cli_run(int argc, char **argv) {
   drumca_config_init(&cfg);
   int code = cli_parse_run_args(argc, argv, &cfg);
   if (code < 0)
+    code = cli_check_mpi_layout(&cfg);
+  if (code < 0)
     code = cli_check_memory(&cfg, 0);
-  if (code < 0)
+  /* Rank 0 alone prepares the directory (others would see its files); the
+   * others learn its verdict and say nothing. */
+  if (code < 0 && cli_mpi_rank() == 0)
     code = prepare_out_dir(&cfg);
-  if (code < 0)
+  if (code < 0 && cli_mpi_rank() == 0)
     code = remove_stale_checkpoints(&cfg);
+  code = cli_mpi_max_int(code);
   if (code >= 0) {
     drumca_config_free(&cfg);
     return code;
@@ -108,31 +113,17 @@ int cli_run(int argc, char **argv) {
   drumca_utc_now(rs.info.start_time, sizeof rs.info.start_time);
   rs.info.status = "running";
   rs.info.resumed_from = -1;
-  drumca_status st = DRUMCA_OK;
-  rs.sim = drumca_sim_alloc(&cfg.model, &err);
-  if (rs.sim == NULL)
-    st = DRUMCA_ENOMEM;
-  if (st == DRUMCA_OK)
-    st = drumca_sim_set_engine(rs.sim, cfg.engine, &err);
-  if (cfg.threads == 0)
-    cfg.threads = omp_get_num_procs();
-  if (st == DRUMCA_OK && cfg.sectors > 0)
-    st = drumca_sim_set_sectors(rs.sim, cfg.sectors, cfg.threads, &err);
-  if (st == DRUMCA_OK &&
-      (rs.obs = drumca_observer_alloc(cfg.model.nx, cfg.model.ny, &err)) == NULL)
-    st = DRUMCA_ENOMEM;
-  if (st == DRUMCA_OK &&
-      (rs.avg = drumca_averages_alloc(
-           cfg.model.nx, cfg.model.ny,
-           cfg.model.end_wall == DRUMCA_WALL_PERIODIC, &err)) == NULL)
-    st = DRUMCA_ENOMEM;
-  if (st == DRUMCA_OK)
-    st = drumca_timeseries_open(&rs.ts, cli_out_path(&rs, "timeseries.csv"),
-                                &err);
-  if (st == DRUMCA_OK &&
+  drumca_status st = run_part_start(&rs, &err);
+  drumca_status streams = DRUMCA_OK;
+  if (st == DRUMCA_OK && rs.rank == 0)
+    streams = drumca_timeseries_open(
+        &rs.ts, cli_out_path(&rs, "timeseries.csv"), &err);
+  if (st == DRUMCA_OK && streams == DRUMCA_OK && rs.rank == 0 &&
       (rs.rho = drumca_npy_stream_open(cli_out_path(&rs, "rho_y.npy"),
                                        (size_t)cfg.model.ny, &err)) == NULL)
-    st = DRUMCA_EIO;
+    streams = DRUMCA_EIO;
+  if (st == DRUMCA_OK)
+    st = run_part_agree(&rs, streams, &err);
   if (st == DRUMCA_OK)
     st = cli_write_runinfo(&rs, &err);
   if (st == DRUMCA_OK)

@@ -11,9 +11,13 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "drumca/version.h"
 
+/* Under MPI every rank reaches the same errors; rank 0 speaks for all. */
 void cli_error(const char *fmt, ...) {
+  if (cli_mpi_rank() != 0)
+    return;
   va_list ap;
   va_start(ap, fmt);
   fputs("drumca: error: ", stderr);
@@ -63,6 +67,8 @@ static void usage(FILE *out) {
         "  criteria   measure the paper's claims on a run (drumca criteria --help)\n"
         "  reproduce  run the paper's scenarios and write a report\n"
         "             (drumca reproduce --help)\n"
+        "  sweep      run a grid of parameter sets, then a summary and a phase\n"
+        "             diagram (drumca sweep --help)\n"
         "  help       show this help\n"
         "\n"
         "options:\n"
@@ -71,12 +77,30 @@ static void usage(FILE *out) {
         out);
 }
 
+static int dispatch(int argc, char **argv);
+
+/* MPI spans the whole program when it runs under a launcher (cli_mpi.h). */
 int main(int argc, char **argv) {
+  cli_mpi_start(&argc, &argv);
+  const int code = dispatch(argc, argv);
+  cli_mpi_stop();
+  return code;
+}
+
+static int dispatch(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
     return CLI_EXIT_USAGE;
   }
   const char *cmd = argv[1];
+  if (cli_mpi_size() > 1 && strcmp(cmd, "run") != 0 &&
+      strcmp(cmd, "resume") != 0 && strcmp(cmd, "sweep") != 0) {
+    if (cli_mpi_rank() == 0)
+      cli_error("'%s' runs in one process; under mpirun only run, resume and "
+                "sweep use the ranks",
+                cmd);
+    return CLI_EXIT_USAGE;
+  }
   if (strcmp(cmd, "run") == 0)
     return cli_run(argc - 1, argv + 1);
   if (strcmp(cmd, "resume") == 0)
@@ -89,6 +113,8 @@ int main(int argc, char **argv) {
     return cli_criteria(argc - 1, argv + 1);
   if (strcmp(cmd, "reproduce") == 0)
     return cli_reproduce(argc - 1, argv + 1);
+  if (strcmp(cmd, "sweep") == 0)
+    return cli_sweep(argc - 1, argv + 1);
   if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 ||
       strcmp(cmd, "-h") == 0) {
     usage(stdout);

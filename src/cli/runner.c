@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "drumca/checkpoint.h"
 #include "drumca/vti.h"
 
@@ -76,7 +77,33 @@ static uint64_t run_bytes(const drumca_config *cfg) {
 
 static double gib(uint64_t bytes) { return (double)bytes / (1024.0 * 1024.0 * 1024.0); }
 
-int cli_check_memory(const drumca_config *cfg, uint64_t extra) {
+int cli_check_mpi_layout(const drumca_config *cfg) {
+  const int ranks = cli_mpi_size();
+  if (!cli_mpi_active() || (ranks == 1 && cfg->sectors == 0))
+    return -1;
+  if (cfg->sectors >= ranks)
+    return -1;
+  if (cli_mpi_rank() == 0) {
+    if (cfg->sectors == 0)
+      cli_error("a run on %d MPI ranks needs --sectors K with K >= %d: the "
+                "ranks share out the sectors",
+                ranks, ranks);
+    else
+      cli_error("--sectors %d is fewer than the %d MPI ranks: each rank needs "
+                "at least one sector",
+                cfg->sectors, ranks);
+  }
+  return CLI_EXIT_USAGE;
+}
+
+/* Under MPI each rank holds about ny / ranks slices (and two ghost slices
+ * at each inner edge), so the check is for one rank's share. */
+int cli_check_memory(const drumca_config *cfg_whole, uint64_t extra) {
+  drumca_config part = *cfg_whole;
+  const int ranks = cli_mpi_size();
+  if (ranks > 1 && part.sectors > 0)
+    part.model.ny = part.model.ny / ranks + 1 + 4;
+  const drumca_config *cfg = &part;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
   if (pages <= 0 || page <= 0)
     return -1; /* unknown: let the allocations decide */
@@ -103,37 +130,27 @@ const char *cli_out_path(run_state *rs, const char *name) {
   return rs->path;
 }
 
+/* The streams live on rank 0; the averages in every part. */
 static drumca_status take_sample(run_state *rs, drumca_error *err) {
   drumca_sample s;
-  drumca_observe(rs->obs, rs->sim->lat, &s);
+  run_part_observe(rs, &s);
+  uint64_t attempts, accepted;
+  run_part_counters(rs, &attempts, &accepted);
   s.t = rs->sim->t;
-  s.accepted = rs->sim->accepted - rs->accepted_at_last_sample;
-  rs->accepted_at_last_sample = rs->sim->accepted;
+  s.accepted = accepted - rs->accepted_at_last_sample;
+  rs->accepted_at_last_sample = accepted;
   drumca_status st = DRUMCA_OK;
   if (rs->sim->t >= drumca_config_average_from(rs->cfg)) {
-    drumca_observer_add_profile(rs->obs, rs->sim->lat);
+    run_part_add_profile(rs);
     st = drumca_averages_add(rs->avg, rs->sim->lat, err);
   }
-  if (st == DRUMCA_OK)
+  if (st == DRUMCA_OK && rs->rank == 0)
     st = drumca_timeseries_append(&rs->ts, &s, err);
   if (st == DRUMCA_OK)
     rs->ts_rows++;
-  if (st == DRUMCA_OK)
+  if (st == DRUMCA_OK && rs->rank == 0)
     st = drumca_npy_stream_append(rs->rho, drumca_observer_rho_y(rs->obs), err);
-  return st;
-}
-
-static drumca_status write_snapshot(run_state *rs, drumca_error *err) {
-  const drumca_lattice *lat = rs->sim->lat;
-  char name[64];
-  snprintf(name, sizeof name, "sigma_%ld.npy", rs->sim->t);
-  const size_t shape[3] = {(size_t)lat->nx, (size_t)lat->ny, (size_t)lat->nz};
-  drumca_status st = drumca_npy_write(cli_out_path(rs, name), DRUMCA_NPY_U8,
-                                      lat->sigma, shape, 3, err);
-  if (st != DRUMCA_OK)
-    return st;
-  snprintf(name, sizeof name, "sigma_%ld.vti", rs->sim->t);
-  return drumca_vti_write(cli_out_path(rs, name), lat, err);
+  return run_part_agree(rs, st, err);
 }
 
 /* Samples and snapshots due at the current step. */
@@ -145,7 +162,7 @@ static drumca_status observe_step(run_state *rs, bool last, drumca_error *err) {
   while (st == DRUMCA_OK && rs->next_snapshot < rs->cfg->n_snapshots &&
          rs->cfg->snapshot_at[rs->next_snapshot] <= t) {
     if (rs->cfg->snapshot_at[rs->next_snapshot] == t)
-      st = write_snapshot(rs, err);
+      st = run_part_snapshot(rs, err);
     rs->next_snapshot++;
   }
   return st;
@@ -153,12 +170,14 @@ static drumca_status observe_step(run_state *rs, bool last, drumca_error *err) {
 
 drumca_status cli_write_runinfo(run_state *rs, drumca_error *err) {
   rs->info.steps_done = rs->sim->t;
-  rs->info.attempts = rs->sim->attempts;
-  rs->info.accepted = rs->sim->accepted;
+  run_part_counters(rs, &rs->info.attempts, &rs->info.accepted);
   rs->info.wall_seconds = cli_now() - rs->started;
   drumca_observer_profile(rs->obs, &rs->info.profile_samples);
-  return drumca_runinfo_write(cli_out_path(rs, "run.json"), rs->cfg, &rs->info,
-                              err);
+  drumca_status st = DRUMCA_OK;
+  if (rs->rank == 0)
+    st = drumca_runinfo_write(cli_out_path(rs, "run.json"), rs->cfg,
+                              &rs->info, err);
+  return run_part_agree(rs, st, err);
 }
 
 /* Writes the time-averaged maps (rho_xy, h_xy, grad_h) and the mean slide
@@ -166,23 +185,29 @@ drumca_status cli_write_runinfo(run_state *rs, drumca_error *err) {
  * averaged. */
 static drumca_status write_averages(run_state *rs, drumca_error *err) {
   const size_t nx = (size_t)rs->cfg->model.nx, ny = (size_t)rs->cfg->model.ny;
-  const size_t cols = nx * ny;
+  /* This process's columns: the whole drum's, or an MPI part's with its
+   * ghosts (which run_part_write_npy leaves out). */
+  const size_t cols = nx * (size_t)rs->sim->lat->ny;
   double *buf = malloc(4 * cols * sizeof *buf);
+  drumca_status st = DRUMCA_OK;
   if (buf == NULL)
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing averages");
+    st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing averages");
+  st = run_part_agree(rs, st, err);
+  if (st != DRUMCA_OK) {
+    free(buf);
+    return st;
+  }
   const size_t map[2] = {nx, ny}, field[3] = {2, nx, ny};
   drumca_averages_rho(rs->avg, buf);
-  drumca_status st = drumca_npy_write(cli_out_path(rs, "rho_xy.npy"),
-                                      DRUMCA_NPY_F64, buf, map, 2, err);
+  st = run_part_write_npy(rs, "rho_xy.npy", DRUMCA_NPY_F64, buf, map, 2, err);
   if (st == DRUMCA_OK) {
     drumca_averages_h(rs->avg, buf);
-    st = drumca_npy_write(cli_out_path(rs, "h_xy.npy"), DRUMCA_NPY_F64, buf,
-                          map, 2, err);
+    st = run_part_write_npy(rs, "h_xy.npy", DRUMCA_NPY_F64, buf, map, 2, err);
   }
   if (st == DRUMCA_OK) {
     drumca_averages_grad(rs->avg, buf);
-    st = drumca_npy_write(cli_out_path(rs, "grad_h.npy"), DRUMCA_NPY_F64, buf,
-                          field, 3, err);
+    st = run_part_write_npy(rs, "grad_h.npy", DRUMCA_NPY_F64, buf, field, 3,
+                            err);
   }
   const drumca_sim *sim = rs->sim;
   for (size_t i = 0; i < 4 * cols; i++)
@@ -190,11 +215,11 @@ static drumca_status write_averages(run_state *rs, drumca_error *err) {
                  ? (double)sim->flux[i] / (double)sim->flux_steps
                  : NAN;
   if (st == DRUMCA_OK)
-    st = drumca_npy_write(cli_out_path(rs, "flux_a.npy"), DRUMCA_NPY_F64, buf,
-                          field, 3, err);
+    st = run_part_write_npy(rs, "flux_a.npy", DRUMCA_NPY_F64, buf, field, 3,
+                            err);
   if (st == DRUMCA_OK)
-    st = drumca_npy_write(cli_out_path(rs, "flux_b.npy"), DRUMCA_NPY_F64,
-                          buf + 2 * cols, field, 3, err);
+    st = run_part_write_npy(rs, "flux_b.npy", DRUMCA_NPY_F64, buf + 2 * cols,
+                            field, 3, err);
   free(buf);
   return st;
 }
@@ -203,7 +228,9 @@ static drumca_status write_averages(run_state *rs, drumca_error *err) {
 
 /* Makes the streams' rows durable, then saves the state with the marks
  * that say how many of them belong to it. */
-static drumca_status write_checkpoint(run_state *rs, drumca_error *err) {
+/* The streams are rank 0's; so are the marks the checkpoint keeps. */
+static drumca_status sync_streams(run_state *rs, drumca_checkpoint_marks *m,
+                                  drumca_error *err) {
   FILE *ts = rs->ts.f;
   if (fflush(ts) != 0 || fsync(fileno(ts)) != 0)
     return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", rs->ts.path,
@@ -212,14 +239,20 @@ static drumca_status write_checkpoint(run_state *rs, drumca_error *err) {
   if (bytes < 0)
     return drumca_fail(err, DRUMCA_EIO, "cannot tell %s: %s", rs->ts.path,
                        strerror(errno));
-  drumca_status st = drumca_npy_stream_sync(rs->rho, err);
-  if (st != DRUMCA_OK)
-    return st;
-  const drumca_checkpoint_marks marks = {
-      rs->accepted_at_last_sample, rs->next_snapshot, rs->ts_rows,
-      (uint64_t)bytes, drumca_npy_stream_rows(rs->rho)};
-  st = drumca_checkpoint_write(rs->cfg->out_dir, rs->cfg, rs->sim, rs->obs,
-                               rs->avg, &marks, err);
+  m->timeseries_bytes = (uint64_t)bytes;
+  m->rho_rows = drumca_npy_stream_rows(rs->rho);
+  return drumca_npy_stream_sync(rs->rho, err);
+}
+
+static drumca_status write_checkpoint(run_state *rs, drumca_error *err) {
+  drumca_checkpoint_marks marks = {rs->accepted_at_last_sample,
+                                   rs->next_snapshot, rs->ts_rows, 0, 0};
+  drumca_status st = DRUMCA_OK;
+  if (rs->rank == 0)
+    st = sync_streams(rs, &marks, err);
+  st = run_part_agree(rs, st, err);
+  if (st == DRUMCA_OK)
+    st = run_part_checkpoint(rs, &marks, err);
   if (st == DRUMCA_OK)
     rs->last_checkpoint = rs->sim->t;
   return st;
@@ -231,21 +264,22 @@ drumca_status cli_runner_loop(run_state *rs, drumca_error *err) {
   const drumca_config *cfg = rs->cfg;
   install_signals();
   cli_progress progress;
-  const bool show = cfg->progress == DRUMCA_PROGRESS_ON ||
-                    (cfg->progress == DRUMCA_PROGRESS_AUTO && isatty(2));
+  const bool show = rs->rank == 0 &&
+                    (cfg->progress == DRUMCA_PROGRESS_ON ||
+                     (cfg->progress == DRUMCA_PROGRESS_AUTO && isatty(2)));
   cli_progress_start(&progress, show, rs->sim->t, cfg->steps);
   drumca_status st = DRUMCA_OK;
   if (!rs->resumed)
     st = observe_step(rs, cfg->steps == 0, err);
   while (st == DRUMCA_OK && rs->sim->t < cfg->steps) {
-    if (stop_requested != 0)
+    if (run_part_stop(rs, (int)stop_requested) != 0)
       break;
     /* The fluxes average the steps after average-from, as the maps average
      * the samples from it on. */
     if (rs->sim->t >= drumca_config_average_from(cfg))
-      st = drumca_sim_enable_flux(rs->sim, err);
+      st = run_part_agree(rs, drumca_sim_enable_flux(rs->sim, err), err);
     if (st == DRUMCA_OK)
-      st = drumca_sim_step(rs->sim, err);
+      st = run_part_step(rs, err);
     if (st == DRUMCA_OK)
       st = observe_step(rs, rs->sim->t == cfg->steps, err);
     if (st == DRUMCA_OK && cfg->checkpoint_every > 0 &&
@@ -254,7 +288,7 @@ drumca_status cli_runner_loop(run_state *rs, drumca_error *err) {
     cli_progress_update(&progress, rs->sim->t);
   }
   cli_progress_finish(&progress, rs->sim->t);
-  rs->stop_signal = (int)stop_requested;
+  rs->stop_signal = run_part_stop(rs, (int)stop_requested);
   /* A stopped run always leaves a checkpoint to resume from, and a finished
    * one does when checkpoints were asked for, so that `resume --steps`
    * can extend it. */
@@ -289,9 +323,10 @@ int cli_runner_finish(run_state *rs, drumca_status run_status,
   if (rs->sim != NULL && rs->obs != NULL && rs->avg != NULL) {
     long n = 0;
     const double *profile = drumca_observer_profile(rs->obs, &n);
-    if (cs == DRUMCA_OK)
+    if (cs == DRUMCA_OK && rs->rank == 0)
       cs = drumca_profile_write(cli_out_path(rs, "profile_h.csv"), profile,
                                 cfg->model.nx, &close_err);
+    cs = run_part_agree(rs, cs, &close_err);
     if (cs == DRUMCA_OK)
       cs = write_averages(rs, &close_err);
     drumca_utc_now(rs->info.end_time, sizeof rs->info.end_time);
@@ -307,30 +342,34 @@ int cli_runner_finish(run_state *rs, drumca_status run_status,
       cs = ws;
   }
   int code;
+  const bool speak = rs->rank == 0;
   if (run_status != DRUMCA_OK) {
-    cli_error("%s", err->msg);
+    if (speak)
+      cli_error("%s", err->msg);
     code = run_status == DRUMCA_EOVERFLOW ? CLI_EXIT_OVERFLOW
            : run_status == DRUMCA_EFORMAT ? CLI_EXIT_USAGE
                                           : CLI_EXIT_FAILURE;
   } else if (cs != DRUMCA_OK) {
-    cli_error("%s", close_err.msg);
+    if (speak)
+      cli_error("%s", close_err.msg);
     code = CLI_EXIT_FAILURE;
   } else if (rs->stop_signal != 0) {
-    fprintf(stderr, "drumca: %s\n", stop_msg);
+    if (speak)
+      fprintf(stderr, "drumca: %s\n", stop_msg);
     code = CLI_EXIT_STOPPED;
   } else {
     const double secs = rs->info.wall_seconds;
-    printf("drumca: %ld steps of %d x %d x %d in %.2f s (%.3g attempts/s); "
-           "output in %s/\n",
-           rs->sim->t, cfg->model.nx, cfg->model.ny, cfg->model.nz, secs,
-           secs > 0 ? (double)rs->sim->attempts / secs : 0.0, cfg->out_dir);
+    if (speak)
+      printf("drumca: %ld steps of %d x %d x %d in %.2f s (%.3g attempts/s); "
+             "output in %s/\n",
+             rs->sim->t, cfg->model.nx, cfg->model.ny, cfg->model.nz, secs,
+             secs > 0 ? (double)rs->info.attempts / secs : 0.0, cfg->out_dir);
     code = CLI_EXIT_OK;
   }
   drumca_averages_free(rs->avg);
   drumca_observer_free(rs->obs);
-  drumca_sim_free(rs->sim);
+  run_part_free(rs);
   rs->avg = NULL;
   rs->obs = NULL;
-  rs->sim = NULL;
   return code;
 }

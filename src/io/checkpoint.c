@@ -29,6 +29,7 @@
 #include <zlib.h>
 
 #include "atomic_file.h"
+#include "checkpoint_format.h"
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
 #if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -36,82 +37,42 @@
 #endif
 #endif
 
-static const char ck_magic[8] = {'D', 'R', 'U', 'M', 'C', 'A', 'C', 'K'};
-#define CK_BOM 0x01020304u
-#define CK_BOM_SWAPPED 0x04030201u
-
-enum {
-  CK_PREFIX = 24, /* magic, version, byte-order mark, total length */
-  CK_HEAD = 272,  /* the fixed part, prefix included; a multiple of 8 */
-  CK_CRC = 4
-};
-
-/* The fixed part of the file, as its fields lie in order from CK_PREFIX. */
-typedef struct ck_head {
-  int32_t nx, ny, nz, h0;
-  double fill, faa, fab, fbb, lambda;
-  int64_t r;
-  uint64_t seed;
-  uint8_t end_wall, x_wall, floor, slide_unit, friction_side, self_term,
-      engine, has_flux;
-  int64_t steps, sample_every, average_from, checkpoint_every;
-  uint64_t n_snapshots;
-  int32_t n_sectors, reserved;
-  int64_t t;
-  uint64_t attempts, accepted;
-  uint64_t rng[4];
-  int64_t flux_steps, n_profile, avg_samples;
-  uint64_t marks[5];
-} ck_head;
-
-/* Every field of drumca_params is saved (head_of, config_of). A parameter
- * added there must be added here too, with a new format version; this
- * trips on x86-64 when the struct grows, as a reminder. */
-#if defined(__x86_64__)
-_Static_assert(sizeof(drumca_params) == 96,
-               "drumca_params changed: save the new field in the checkpoint "
-               "(ck_head) and raise DRUMCA_CHECKPOINT_VERSION");
-#endif
+const char drumca_ck_magic[8] = {'D', 'R', 'U', 'M', 'C', 'A', 'C', 'K'};
 
 /* ------------------------------------------------------------- sizes -- */
 
 /* a + b and a * b that stick at UINT64_MAX on overflow (never a real
  * length: it is checked against a file's size). */
-static uint64_t add_sat(uint64_t a, uint64_t b) {
+uint64_t drumca_ck_add_sat(uint64_t a, uint64_t b) {
   return a > UINT64_MAX - b ? UINT64_MAX : a + b;
 }
-static uint64_t mul_sat(uint64_t a, uint64_t b) {
+uint64_t drumca_ck_mul_sat(uint64_t a, uint64_t b) {
   return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
 }
 
-/* The length of a file of this fixed part, and of each variable region. */
-typedef struct ck_layout {
-  uint64_t snapshots, sectors, flux, profile, sums, heights, sigma, total;
-} ck_layout;
-
-static void ck_layout_of(const ck_head *h, ck_layout *l) {
-  const uint64_t cols = mul_sat((uint64_t)h->nx, (uint64_t)h->ny);
-  l->snapshots = mul_sat(h->n_snapshots, 8);
-  l->sectors = mul_sat((uint64_t)h->n_sectors, 32);
-  l->flux = h->has_flux ? mul_sat(cols, 32) : 0;
-  l->profile = mul_sat((uint64_t)h->nx, 8);
-  l->sums = mul_sat(cols, 32);
-  l->heights = mul_sat(cols, 4);
-  l->sigma = mul_sat(cols, (uint64_t)h->nz);
+void drumca_ck_layout(const ck_head *h, ck_layout *l) {
+  const uint64_t cols = drumca_ck_mul_sat((uint64_t)h->nx, (uint64_t)h->ny);
+  l->snapshots = drumca_ck_mul_sat(h->n_snapshots, 8);
+  l->sectors = drumca_ck_mul_sat((uint64_t)h->n_sectors, 32);
+  l->flux = h->has_flux ? drumca_ck_mul_sat(cols, 32) : 0;
+  l->profile = drumca_ck_mul_sat((uint64_t)h->nx, 8);
+  l->sums = drumca_ck_mul_sat(cols, 32);
+  l->heights = drumca_ck_mul_sat(cols, 4);
+  l->sigma = drumca_ck_mul_sat(cols, (uint64_t)h->nz);
   uint64_t t = CK_HEAD;
-  t = add_sat(t, l->snapshots);
-  t = add_sat(t, l->sectors);
-  t = add_sat(t, l->flux);
-  t = add_sat(t, l->profile);
-  t = add_sat(t, l->sums);
-  t = add_sat(t, l->heights);
-  t = add_sat(t, l->sigma);
-  l->total = add_sat(t, CK_CRC);
+  t = drumca_ck_add_sat(t, l->snapshots);
+  t = drumca_ck_add_sat(t, l->sectors);
+  t = drumca_ck_add_sat(t, l->flux);
+  t = drumca_ck_add_sat(t, l->profile);
+  t = drumca_ck_add_sat(t, l->sums);
+  t = drumca_ck_add_sat(t, l->heights);
+  t = drumca_ck_add_sat(t, l->sigma);
+  l->total = drumca_ck_add_sat(t, CK_CRC);
   if (l->total == UINT64_MAX)
     l->total = 0;
 }
 
-static void head_of(ck_head *h, const drumca_config *cfg, int has_flux) {
+void drumca_ck_head_of(ck_head *h, const drumca_config *cfg, int has_flux) {
   memset(h, 0, sizeof *h);
   const drumca_params *p = &cfg->model;
   h->nx = p->nx;
@@ -143,9 +104,9 @@ static void head_of(ck_head *h, const drumca_config *cfg, int has_flux) {
 
 uint64_t drumca_checkpoint_bytes(const drumca_config *cfg, int has_flux) {
   ck_head h;
-  head_of(&h, cfg, has_flux);
+  drumca_ck_head_of(&h, cfg, has_flux);
   ck_layout l;
-  ck_layout_of(&h, &l);
+  drumca_ck_layout(&h, &l);
   return l.total;
 }
 
@@ -161,7 +122,7 @@ uint64_t drumca_checkpoint_bytes(const drumca_config *cfg, int has_flux) {
   F(attempts) F(accepted) F(rng) F(flux_steps) F(n_profile) F(avg_samples)     \
   F(marks)
 
-static void head_encode(const ck_head *h, uint8_t *buf) {
+void drumca_ck_head_encode(const ck_head *h, uint8_t *buf) {
   size_t off = CK_PREFIX;
 #define PUT(field)                                                             \
   memcpy(buf + off, &h->field, sizeof h->field);                               \
@@ -170,7 +131,7 @@ static void head_encode(const ck_head *h, uint8_t *buf) {
 #undef PUT
 }
 
-static void head_decode(ck_head *h, const uint8_t *buf) {
+void drumca_ck_head_decode(ck_head *h, const uint8_t *buf) {
   size_t off = CK_PREFIX;
 #define GET(field)                                                             \
   memcpy(&h->field, buf + off, sizeof h->field);                               \
@@ -205,7 +166,7 @@ static void put(ck_writer *w, const void *p, uint64_t n) {
  * checkpoint.prev.bin. A hard link keeps checkpoint.bin in place at every
  * moment; where links are not supported it is renamed (and for an instant
  * only checkpoint.prev.bin exists). */
-static drumca_status rotate(const char *path, const char *prev,
+drumca_status drumca_ck_rotate(const char *path, const char *prev,
                             drumca_error *err) {
   struct stat st;
   if (stat(path, &st) != 0)
@@ -241,7 +202,7 @@ drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
   snprintf(prev, cap, "%s/%s", dir, DRUMCA_CHECKPOINT_PREV_FILE);
 
   ck_head h;
-  head_of(&h, cfg, sim->flux != NULL);
+  drumca_ck_head_of(&h, cfg, sim->flux != NULL);
   h.t = sim->t;
   h.attempts = sim->attempts;
   h.accepted = sim->accepted;
@@ -257,16 +218,16 @@ drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
   h.marks[3] = marks->timeseries_bytes;
   h.marks[4] = marks->rho_rows;
   ck_layout l;
-  ck_layout_of(&h, &l);
+  drumca_ck_layout(&h, &l);
 
   uint8_t head[CK_HEAD];
   memset(head, 0, sizeof head);
-  memcpy(head, ck_magic, sizeof ck_magic);
+  memcpy(head, drumca_ck_magic, sizeof drumca_ck_magic);
   const uint32_t version = DRUMCA_CHECKPOINT_VERSION, bom = CK_BOM;
   memcpy(head + 8, &version, 4);
   memcpy(head + 12, &bom, 4);
   memcpy(head + 16, &l.total, 8);
-  head_encode(&h, head);
+  drumca_ck_head_encode(&h, head);
 
   drumca_atomic_file af;
   drumca_status st = drumca_atomic_open(&af, path, "wb", err);
@@ -303,7 +264,7 @@ drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
     drumca_atomic_abort(&af);
     goto done;
   }
-  st = rotate(path, prev, err);
+  st = drumca_ck_rotate(path, prev, err);
   if (st != DRUMCA_OK) {
     drumca_atomic_abort(&af);
     goto done;
@@ -332,7 +293,7 @@ void drumca_checkpoint_free(drumca_checkpoint *ck) {
 #define REFUSE(...) drumca_fail(err, DRUMCA_EFORMAT, __VA_ARGS__)
 
 /* The checks on the fixed part that need no allocation. */
-static drumca_status check_head(const ck_head *h, const char *name,
+drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
                                 drumca_error *err) {
   if (h->end_wall > DRUMCA_WALL_PERIODIC || h->x_wall > DRUMCA_WALL_B ||
       h->floor > DRUMCA_WALL_B || h->slide_unit > DRUMCA_SLIDE_UNIT_ATTEMPT ||
@@ -365,7 +326,7 @@ static drumca_status check_head(const ck_head *h, const char *name,
 }
 
 /* The decoded settings as a config (out_dir and progress the defaults). */
-static drumca_status config_of(const ck_head *h, const uint8_t *snaps,
+drumca_status drumca_ck_config_of(const ck_head *h, const uint8_t *snaps,
                                int threads, drumca_config *cfg,
                                const char *name, drumca_error *err) {
   drumca_config_init(cfg);
@@ -443,7 +404,7 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
                                     const char *name, int threads,
                                     drumca_checkpoint *out,
                                     drumca_error *err) {
-  if (len < CK_PREFIX || memcmp(buf, ck_magic, sizeof ck_magic) != 0)
+  if (len < CK_PREFIX || memcmp(buf, drumca_ck_magic, sizeof drumca_ck_magic) != 0)
     return REFUSE("%s is not a drumca checkpoint (no DRUMCACK magic)", name);
   uint32_t version, bom;
   uint64_t total;
@@ -473,23 +434,23 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
     return REFUSE("checkpoint %s is corrupted: checksum mismatch", name);
 
   ck_head h;
-  head_decode(&h, buf);
+  drumca_ck_head_decode(&h, buf);
   if (h.nx < 1 || h.ny < 1 || h.nz < 1 || h.n_sectors < 0)
     return REFUSE("checkpoint %s: lattice %d x %d x %d or %d sectors out of "
                   "range",
                   name, h.nx, h.ny, h.nz, h.n_sectors);
   ck_layout l;
-  ck_layout_of(&h, &l);
+  drumca_ck_layout(&h, &l);
   if (l.total != len)
     return REFUSE("checkpoint %s: its sizes need %llu bytes, the file has %zu",
                   name, (unsigned long long)l.total, len);
-  drumca_status st = check_head(&h, name, err);
+  drumca_status st = drumca_ck_check_head(&h, name, err);
   if (st != DRUMCA_OK)
     return st;
 
   memset(out, 0, sizeof *out);
   const uint8_t *p = buf + CK_HEAD;
-  st = config_of(&h, p, threads, &out->cfg, name, err);
+  st = drumca_ck_config_of(&h, p, threads, &out->cfg, name, err);
   p += l.snapshots;
   if (st != DRUMCA_OK)
     goto fail;
@@ -508,7 +469,7 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
   memcpy(sim->rng.s, h.rng, sizeof h.rng);
   /* attempts_per_step is r nx ny: a product that wraps would make the
    * counters below meaningless (and such a run never ends a step). */
-  if (h.r > 0 && mul_sat(mul_sat((uint64_t)h.r, (uint64_t)h.nx),
+  if (h.r > 0 && drumca_ck_mul_sat(drumca_ck_mul_sat((uint64_t)h.r, (uint64_t)h.nx),
                          (uint64_t)h.ny) >= (uint64_t)INT64_MAX) {
     st = REFUSE("checkpoint %s: r = %lld sweeps of %d x %d attempts per step "
                 "overflows",
@@ -667,7 +628,7 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
   /* The header's length must be the file's before its size is trusted for
    * an allocation; decode repeats every check on the whole buffer. */
   const size_t n = fread(prefix, 1, sizeof prefix, f);
-  if (n < sizeof ck_magic || memcmp(prefix, ck_magic, sizeof ck_magic) != 0) {
+  if (n < sizeof drumca_ck_magic || memcmp(prefix, drumca_ck_magic, sizeof drumca_ck_magic) != 0) {
     st = REFUSE("%s is not a drumca checkpoint (no DRUMCACK magic)", path);
     goto done;
   }

@@ -128,6 +128,17 @@ static size_t npy_format_header(char *buf, size_t cap, drumca_npy_dtype dtype,
   return total;
 }
 
+size_t drumca_npy_header(char *buf, size_t cap, drumca_npy_dtype dtype,
+                         const size_t *shape, int ndim) {
+  if (npy_descr(dtype) == NULL || ndim < 1 || ndim > NPY_MAX_DIMS)
+    return 0;
+  return npy_format_header(buf, cap, dtype, shape, ndim);
+}
+
+size_t drumca_npy_itemsize(drumca_npy_dtype dtype) {
+  return npy_itemsize(dtype);
+}
+
 /* ------------------------------------------------------ whole arrays -- */
 
 drumca_status drumca_npy_write(const char *path, drumca_npy_dtype dtype,

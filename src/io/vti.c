@@ -35,18 +35,18 @@ static void put_u64le(unsigned char *p, uint64_t v) {
 
 /* ----------------------------------------------------------- writer -- */
 
-/* Fills out with the next n points in VTK order, starting at (*x, *y, *z)
- * and advancing it. */
-static void gather(const drumca_lattice *lat, unsigned char *out, size_t n,
-                   int *x, int *y, int *z) {
+/* Fills out with the next n points in VTK order of the slices y_lo <= y <
+ * y_hi, starting at (*x, *y, *z) and advancing it. */
+static void gather(const drumca_lattice *lat, int y_lo, int y_hi,
+                   unsigned char *out, size_t n, int *x, int *y, int *z) {
   const size_t ny = (size_t)lat->ny, nz = (size_t)lat->nz;
   int cx = *x, cy = *y, cz = *z;
   for (size_t i = 0; i < n; i++) {
     out[i] = lat->sigma[((size_t)cx * ny + (size_t)cy) * nz + (size_t)cz];
     if (++cx == lat->nx) {
       cx = 0;
-      if (++cy == lat->ny) {
-        cy = 0;
+      if (++cy == y_hi) {
+        cy = y_lo;
         cz++;
       }
     }
@@ -56,17 +56,18 @@ static void gather(const drumca_lattice *lat, unsigned char *out, size_t n,
   *z = cz;
 }
 
-static int write_xml_head(FILE *f, const drumca_lattice *lat) {
-  const int ex = lat->nx - 1, ey = lat->ny - 1, ez = lat->nz - 1;
+/* The XML before the appended data, for points y0 .. y1 along y. */
+static int write_xml_head(FILE *f, const drumca_lattice *lat, int y0, int y1) {
+  const int ex = lat->nx - 1, ez = lat->nz - 1;
   return fprintf(
              f,
              "<?xml version=\"1.0\"?>\n"
              "<VTKFile type=\"ImageData\" version=\"1.0\" "
              "byte_order=\"LittleEndian\" header_type=\"UInt64\" "
              "compressor=\"vtkZLibDataCompressor\">\n"
-             "  <ImageData WholeExtent=\"0 %d 0 %d 0 %d\" Origin=\"0 0 0\" "
+             "  <ImageData WholeExtent=\"0 %d %d %d 0 %d\" Origin=\"0 0 0\" "
              "Spacing=\"1 1 1\">\n"
-             "    <Piece Extent=\"0 %d 0 %d 0 %d\">\n"
+             "    <Piece Extent=\"0 %d %d %d 0 %d\">\n"
              "      <PointData Scalars=\"sigma\">\n"
              "        <DataArray type=\"UInt8\" Name=\"sigma\" "
              "format=\"appended\" offset=\"0\"/>\n"
@@ -77,20 +78,31 @@ static int write_xml_head(FILE *f, const drumca_lattice *lat) {
              "  </ImageData>\n"
              "  <AppendedData encoding=\"raw\">\n"
              "   _",
-             ex, ey, ez, ex, ey, ez) >= 0;
+             ex, y0, y1, ez, ex, y0, y1, ez) >= 0;
 }
 
 drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
                                drumca_error *err) {
+  if (lat == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write",
+                       path != NULL ? path : "");
+  return drumca_vti_write_slices(path, lat, 0, lat->ny, 0, err);
+}
+
+drumca_status drumca_vti_write_slices(const char *path,
+                                      const drumca_lattice *lat, int y_lo,
+                                      int y_hi, int y_origin,
+                                      drumca_error *err) {
   if (path == NULL)
     return drumca_fail(err, DRUMCA_EINVAL, "vti: no path given");
   if (lat == NULL || lat->sigma == NULL || lat->nx <= 0 || lat->ny <= 0 ||
-      lat->nz <= 0)
+      lat->nz <= 0 || y_lo < 0 || y_hi > lat->ny || y_lo >= y_hi)
     return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write",
                        path);
 
   /* The lattice was allocated, so its cell count fits size_t. */
-  const size_t total = (size_t)lat->nx * (size_t)lat->ny * (size_t)lat->nz;
+  const size_t total =
+      (size_t)lat->nx * (size_t)(y_hi - y_lo) * (size_t)lat->nz;
   const size_t nblocks = total / VTI_BLOCK + (total % VTI_BLOCK != 0);
   const size_t last = total % VTI_BLOCK;
   const uLong bound = compressBound(VTI_BLOCK);
@@ -118,7 +130,7 @@ drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
   FILE *const f = af.f;
 
   long head_pos = -1;
-  if (!write_xml_head(f, lat) || (head_pos = ftell(f)) < 0 ||
+  if (!write_xml_head(f, lat, y_origin, y_origin + (y_hi - y_lo) - 1) || (head_pos = ftell(f)) < 0 ||
       fwrite(head, 1, head_bytes, f) != head_bytes) {
     st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
                      strerror(errno));
@@ -127,10 +139,10 @@ drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
 
   /* The compressed sizes are known only after compressing, so the block
    * header written above is a placeholder, rewritten once all are known. */
-  int x = 0, y = 0, z = 0;
+  int x = 0, y = y_lo, z = 0;
   for (size_t b = 0; b < nblocks; b++) {
     const size_t n = (b + 1 < nblocks || last == 0) ? VTI_BLOCK : last;
-    gather(lat, raw, n, &x, &y, &z);
+    gather(lat, y_lo, y_hi, raw, n, &x, &y, &z);
     uLongf clen = bound;
     const int zr = compress2(packed, &clen, raw, (uLong)n,
                              Z_DEFAULT_COMPRESSION);
@@ -163,4 +175,39 @@ out:
   free(raw);
   free(packed);
   return st;
+}
+
+/* ------------------------------------------------------ parallel index -- */
+
+drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
+                                int n_pieces, const int *y_first,
+                                const int *y_count, const char *const *sources,
+                                drumca_error *err) {
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "wb", err);
+  if (st != DRUMCA_OK)
+    return st;
+  int ok = fprintf(af.f,
+                   "<?xml version=\"1.0\"?>\n"
+                   "<VTKFile type=\"PImageData\" version=\"1.0\" "
+                   "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+                   "  <PImageData WholeExtent=\"0 %d 0 %d 0 %d\" "
+                   "GhostLevel=\"0\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n"
+                   "    <PPointData Scalars=\"sigma\">\n"
+                   "      <PDataArray type=\"UInt8\" Name=\"sigma\"/>\n"
+                   "    </PPointData>\n",
+                   nx - 1, ny - 1, nz - 1) >= 0;
+  for (int i = 0; ok && i < n_pieces; i++)
+    ok = fprintf(af.f,
+                 "    <Piece Extent=\"0 %d %d %d 0 %d\" Source=\"%s\"/>\n",
+                 nx - 1, y_first[i], y_first[i] + y_count[i] - 1, nz - 1,
+                 sources[i]) >= 0;
+  ok = ok && fputs("  </PImageData>\n</VTKFile>\n", af.f) >= 0;
+  if (!ok) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
+                     strerror(errno));
+    drumca_atomic_abort(&af);
+    return st;
+  }
+  return drumca_atomic_commit(&af, err);
 }

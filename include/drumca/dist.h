@@ -1,0 +1,141 @@
+/*
+ * dist.h: the sector mode (sim.h) spread over MPI ranks by cutting the
+ * axis: each rank holds the slabs of a contiguous range and two ghost
+ * slices beyond each inner edge, copies of its neighbours' own.
+ *
+ * Invariant: after every colour pass of every sweep, each ghost slice
+ * equals the slice its owner holds, so the slabs of a pass read and write
+ * exactly the cells they would in one process. With the same sectors K the
+ * trajectory is therefore bit for bit that of `drumca_sim_set_sectors(sim,
+ * K, ...)` in one process, for any number of ranks (<= K) and threads; the
+ * tests check it on 1, 2 and 4 ranks (tests/mpi_test.sh).
+ *
+ * Why two ghost slices: a slab's attempts read and write one slice past its
+ * edge (DRUMCA_SECTOR_MIN_WIDTH); after a pass the rank whose edge slab was
+ * active sends the three slices around the edge it may have changed (its
+ * last two and the first ghost, or the mirror image), and the other rank,
+ * idle on that side, takes them. A second ghost slice keeps the local
+ * lattice's own end (with its wall rule) out of reach of every attempt.
+ *
+ * Every function here is collective over the communicator unless it says
+ * otherwise: every rank calls it, in the same order. Only built with MPI
+ * (DRUMCA_HAVE_MPI).
+ */
+#ifndef DRUMCA_DIST_H
+#define DRUMCA_DIST_H
+
+#include <mpi.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "drumca/averages.h"
+#include "drumca/npy.h"
+#include "drumca/observe.h"
+#include "drumca/sim.h"
+#include "drumca/status.h"
+
+/* Ghost slices beyond an inner edge of a rank's range. */
+#define DRUMCA_DIST_GHOST 2
+
+typedef struct drumca_dist {
+  MPI_Comm comm;
+  int rank, size;
+  drumca_params global;     /* the whole drum's parameters */
+  int k;                    /* sectors of the whole axis */
+  int slab_first, slab_count; /* this rank's slabs */
+  int y_first, y_count;     /* and its slices of the whole, y_first .. */
+  int ghost_lo, ghost_hi;   /* ghost slices below and above its own */
+  int neighbour[2];         /* ranks across the low and high edges, or
+                               MPI_PROC_NULL at an end wall */
+  int *all_first, *all_count; /* every rank's y_first and y_count */
+  drumca_sim *sim;          /* this rank's part: local slice ghost_lo + i is
+                               the whole's y_first + i */
+  uint8_t *buf[2];          /* the exchange across each edge, room for 4
+                               slices */
+  size_t buf_bytes;         /* one pass's message: 3 slices */
+  double *rho;              /* rho(y) of the own slices */
+  uint64_t *h_x, *h_x_sum;  /* per-x heights of the own slices, and summed */
+} drumca_dist;
+
+/* Cuts the whole drum of parameters p into the sector layout of k slabs
+ * over the ranks of comm (rank r gets slabs [r k / size, (r + 1) k / size))
+ * and allocates this rank's part, its sectors on `threads` threads and the
+ * engine. With `draw` the initial state is drawn (the slices of the
+ * one-process state, lattice.h) and the fast engine primed; without, the
+ * part is left empty for a checkpoint to fill (then call
+ * drumca_dist_prime). Returns NULL on every rank with err set on every rank
+ * when any rank fails: EINVAL (k < size, or the checks of
+ * drumca_sectors_validate), ENOMEM. Free with drumca_dist_free. */
+drumca_dist *drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
+                               int threads, drumca_engine engine, bool draw,
+                               drumca_error *err);
+
+/* The first of the slabs rank `rank` of `size` holds in a layout of k
+ * (not collective). */
+int drumca_dist_slab_first(int rank, int size, int k);
+
+/* drumca_dist_agree over a communicator, for before a layout exists. */
+drumca_status drumca_mpi_agree(MPI_Comm comm, drumca_status st,
+                               drumca_error *err);
+
+/* Sets every ghost slice from its owner (after the own slices were filled
+ * from a file). The fast engine is not told: call before
+ * drumca_dist_prime. */
+void drumca_dist_fill_ghosts(drumca_dist *d);
+
+/* Frees d (not collective); NULL is a no-op. */
+void drumca_dist_free(drumca_dist *d);
+
+/* Sets the engine once the part holds its final content (a restored
+ * checkpoint). ENOMEM/EINVAL as drumca_sim_set_engine, agreed. */
+drumca_status drumca_dist_prime(drumca_dist *d, drumca_engine engine,
+                                drumca_error *err);
+
+/* One time step of the whole drum: the r sweeps of the sector mode with
+ * the ghost exchange after each pass, then the rotation. DRUMCA_OK, or
+ * DRUMCA_EOVERFLOW on every rank with err naming the first overflowing
+ * column of the whole (as drumca_rotate would): then no rank rotated and t
+ * is unchanged. */
+drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err);
+
+/* Agrees on a status: returns DRUMCA_OK when st is DRUMCA_OK on every rank,
+ * else the status of the lowest failing rank, with its message copied into
+ * err on every rank. */
+drumca_status drumca_dist_agree(const drumca_dist *d, drumca_status st,
+                                drumca_error *err);
+
+/* The whole drum's attempts and accepted slides since step 0 (the parts'
+ * counters summed), on every rank. */
+void drumca_dist_counters(const drumca_dist *d, uint64_t *attempts,
+                          uint64_t *accepted);
+
+/* drumca_observe of the whole drum: on rank 0, obs (an nx x ny observer)
+ * and *out get what drumca_observe would give on the whole lattice, bit
+ * for bit; other ranks pass obs = NULL and out is left alone. Only rho(y)
+ * (ny values) travels to rank 0, never a lattice. */
+void drumca_dist_observe(drumca_dist *d, drumca_observer *obs,
+                         drumca_sample *out);
+
+/* drumca_observer_add_profile of the whole drum into rank 0's obs (NULL on
+ * the others). */
+void drumca_dist_add_profile(drumca_dist *d, drumca_observer *obs);
+
+/* Writes an .npy of the whole drum's array `shape` (ndim dims, shape[y_axis]
+ * the whole ny) from each rank's part `local`, laid out alike but with the
+ * part's ny (ghosts included) along y_axis: every rank writes its own
+ * slices straight into PATH.tmp with MPI-IO, then rank 0 renames it to
+ * PATH. The file is byte for byte what drumca_npy_write gives on the whole
+ * array. DRUMCA_OK or DRUMCA_EIO naming the path, agreed. */
+drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
+                                    drumca_npy_dtype dtype, const void *local,
+                                    const size_t *shape, int ndim, int y_axis,
+                                    drumca_error *err);
+
+/* A snapshot of sigma: DIR/sigma_<t>.npy (drumca_dist_write_npy) and the
+ * VTK view: one rank writes DIR/sigma_<t>.vti as drumca_vti_write does;
+ * several write a piece each, DIR/sigma_<t>_<rank>.vti, tied together by
+ * DIR/sigma_<t>.pvti from rank 0. DRUMCA_OK or the first failure, agreed. */
+drumca_status drumca_dist_write_snapshot(const drumca_dist *d, const char *dir,
+                                         drumca_error *err);
+
+#endif

@@ -1,0 +1,206 @@
+/*
+ * run_dist.c: the run as one process or as one MPI rank's part of the
+ * drum (runner.h, "one process or a part"). The one-process branch is what
+ * the runner always did; the MPI branch goes through dist.h, which keeps
+ * every output byte for byte that of one process with the same sectors.
+ *
+ * Invariant: under MPI every function here is entered by every rank in
+ * the same order, and returns the same status on every rank.
+ */
+#include <omp.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli_mpi.h"
+#include "drumca/checkpoint.h"
+#include "drumca/vti.h"
+#include "runner.h"
+
+#ifdef DRUMCA_HAVE_MPI
+#include "drumca/dist.h"
+#include "drumca/dist_checkpoint.h"
+#endif
+
+/* The part's observer and averages: the observer sees the whole drum (only
+ * rank 0's is fed), the averages this process's lattice. */
+static drumca_status alloc_observers(run_state *rs, bool periodic_avg,
+                                     drumca_error *err) {
+  const drumca_config *cfg = rs->cfg;
+  rs->obs = drumca_observer_alloc(cfg->model.nx, cfg->model.ny, err);
+  if (rs->obs == NULL)
+    return DRUMCA_ENOMEM;
+  rs->avg = drumca_averages_alloc(cfg->model.nx, rs->sim->lat->ny,
+                                  periodic_avg, err);
+  return rs->avg == NULL ? DRUMCA_ENOMEM : DRUMCA_OK;
+}
+
+drumca_status run_part_start(run_state *rs, drumca_error *err) {
+  drumca_config *cfg = rs->cfg;
+  if (cfg->threads == 0)
+    cfg->threads = omp_get_num_procs();
+  const bool periodic = cfg->model.end_wall == DRUMCA_WALL_PERIODIC;
+  rs->rank = cli_mpi_rank();
+#ifdef DRUMCA_HAVE_MPI
+  if (cli_mpi_active() && cfg->sectors > 0) {
+    rs->dist = drumca_dist_alloc(MPI_COMM_WORLD, &cfg->model, cfg->sectors,
+                                 cfg->threads, cfg->engine, true, err);
+    if (rs->dist == NULL)
+      return DRUMCA_EINVAL;
+    rs->sim = rs->dist->sim;
+    const drumca_status st =
+        alloc_observers(rs, periodic && rs->dist->size == 1, err);
+    return drumca_dist_agree(rs->dist, st, err);
+  }
+#endif
+  rs->sim = drumca_sim_alloc(&cfg->model, err);
+  if (rs->sim == NULL)
+    return DRUMCA_ENOMEM;
+  drumca_status st = drumca_sim_set_engine(rs->sim, cfg->engine, err);
+  if (st == DRUMCA_OK && cfg->sectors > 0)
+    st = drumca_sim_set_sectors(rs->sim, cfg->sectors, cfg->threads, err);
+  if (st == DRUMCA_OK)
+    st = alloc_observers(rs, periodic, err);
+  return st;
+}
+
+void run_part_free(run_state *rs) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL) {
+    drumca_dist_free(rs->dist);
+    rs->dist = NULL;
+    rs->sim = NULL;
+    return;
+  }
+#endif
+  drumca_sim_free(rs->sim);
+  rs->sim = NULL;
+}
+
+drumca_status run_part_step(run_state *rs, drumca_error *err) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL)
+    return drumca_dist_step(rs->dist, err);
+#endif
+  return drumca_sim_step(rs->sim, err);
+}
+
+void run_part_observe(run_state *rs, drumca_sample *s) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL) {
+    drumca_dist_observe(rs->dist, rs->rank == 0 ? rs->obs : NULL, s);
+    return;
+  }
+#endif
+  drumca_observe(rs->obs, rs->sim->lat, s);
+}
+
+void run_part_add_profile(run_state *rs) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL) {
+    drumca_dist_add_profile(rs->dist, rs->rank == 0 ? rs->obs : NULL);
+    return;
+  }
+#endif
+  drumca_observer_add_profile(rs->obs, rs->sim->lat);
+}
+
+void run_part_counters(run_state *rs, uint64_t *attempts, uint64_t *accepted) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL) {
+    drumca_dist_counters(rs->dist, attempts, accepted);
+    return;
+  }
+#endif
+  *attempts = rs->sim->attempts;
+  *accepted = rs->sim->accepted;
+}
+
+drumca_status run_part_agree(run_state *rs, drumca_status st,
+                             drumca_error *err) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL)
+    return drumca_dist_agree(rs->dist, st, err);
+#endif
+  (void)rs;
+  (void)err;
+  return st;
+}
+
+int run_part_stop(run_state *rs, int sig) {
+  return rs->dist != NULL ? cli_mpi_max_int(sig) : sig;
+}
+
+drumca_status run_part_snapshot(run_state *rs, drumca_error *err) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL)
+    return drumca_dist_write_snapshot(rs->dist, rs->cfg->out_dir, err);
+#endif
+  const drumca_lattice *lat = rs->sim->lat;
+  char name[64];
+  snprintf(name, sizeof name, "sigma_%ld.npy", rs->sim->t);
+  const size_t shape[3] = {(size_t)lat->nx, (size_t)lat->ny, (size_t)lat->nz};
+  drumca_status st = drumca_npy_write(cli_out_path(rs, name), DRUMCA_NPY_U8,
+                                      lat->sigma, shape, 3, err);
+  if (st != DRUMCA_OK)
+    return st;
+  snprintf(name, sizeof name, "sigma_%ld.vti", rs->sim->t);
+  return drumca_vti_write(cli_out_path(rs, name), lat, err);
+}
+
+drumca_status run_part_write_npy(run_state *rs, const char *name,
+                                 drumca_npy_dtype dtype, const void *data,
+                                 const size_t *shape, int ndim,
+                                 drumca_error *err) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL)
+    return drumca_dist_write_npy(rs->dist, cli_out_path(rs, name), dtype,
+                                 data, shape, ndim, ndim - 1, err);
+#endif
+  return drumca_npy_write(cli_out_path(rs, name), dtype, data, shape, ndim,
+                          err);
+}
+
+drumca_status run_part_checkpoint(run_state *rs,
+                                  const drumca_checkpoint_marks *marks,
+                                  drumca_error *err) {
+#ifdef DRUMCA_HAVE_MPI
+  if (rs->dist != NULL)
+    return drumca_dist_checkpoint_write(rs->dist, rs->cfg->out_dir, rs->cfg,
+                                        rs->obs, rs->avg, marks, err);
+#endif
+  return drumca_checkpoint_write(rs->cfg->out_dir, rs->cfg, rs->sim, rs->obs,
+                                 rs->avg, marks, err);
+}
+
+drumca_status run_part_restore(run_state *rs, const char *path, int threads,
+                               drumca_config *cfg,
+                               drumca_checkpoint_marks *marks,
+                               drumca_error *err) {
+  rs->rank = cli_mpi_rank();
+#ifdef DRUMCA_HAVE_MPI
+  if (cli_mpi_active()) {
+    drumca_dist_checkpoint ck;
+    const drumca_status st =
+        drumca_dist_checkpoint_read(MPI_COMM_WORLD, path, threads, &ck, err);
+    if (st != DRUMCA_OK)
+      return st;
+    rs->dist = ck.dist;
+    rs->sim = ck.dist->sim;
+    rs->obs = ck.obs;
+    rs->avg = ck.avg;
+    *cfg = ck.cfg;
+    *marks = ck.marks;
+    return DRUMCA_OK;
+  }
+#endif
+  drumca_checkpoint ck;
+  const drumca_status st = drumca_checkpoint_read(path, threads, &ck, err);
+  if (st != DRUMCA_OK)
+    return st;
+  rs->sim = ck.sim;
+  rs->obs = ck.obs;
+  rs->avg = ck.avg;
+  *cfg = ck.cfg;
+  *marks = ck.marks;
+  return DRUMCA_OK;
+}

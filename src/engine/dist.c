@@ -1,0 +1,543 @@
+/*
+ * dist.c: the sector mode over MPI ranks (see dist.h): the layout, the
+ * step with its ghost exchange, and the reductions and parallel writes
+ * that give the whole drum's outputs without any rank holding it.
+ *
+ * Invariant: between passes every ghost slice equals its owner's slice,
+ * and the fast engine's padded heights equal the part's lattice (received
+ * slices are reloaded with drumca_fast_reload_columns).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "drumca/dist.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "drumca/rotation.h"
+#include "drumca/vti.h"
+#include "fast.h"
+#include "sectors.h"
+
+/* ------------------------------------------------------------- layout -- */
+
+/* Slab i of k along ny: [i ny / k, (i + 1) ny / k), as drumca_sim_set_sectors. */
+static int slab_start(int ny, int k, int i) {
+  return (int)((int64_t)i * ny / k);
+}
+
+int drumca_dist_slab_first(int rank, int size, int k) {
+  return (int)((int64_t)rank * k / size);
+}
+
+static int slab_first_of(int rank, int size, int k) {
+  return drumca_dist_slab_first(rank, size, k);
+}
+
+drumca_status drumca_mpi_agree(MPI_Comm comm, drumca_status st,
+                               drumca_error *err) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const int mine = st != DRUMCA_OK ? rank : size;
+  int first = size;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+  if (first == size)
+    return DRUMCA_OK;
+  int code = (int)st;
+  MPI_Bcast(&code, 1, MPI_INT, first, comm);
+  char scratch[DRUMCA_ERROR_LEN];
+  MPI_Bcast(err != NULL ? err->msg : scratch, DRUMCA_ERROR_LEN, MPI_CHAR,
+            first, comm);
+  return (drumca_status)code;
+}
+
+drumca_status drumca_dist_agree(const drumca_dist *d, drumca_status st,
+                                drumca_error *err) {
+  return drumca_mpi_agree(d->comm, st, err);
+}
+
+void drumca_dist_free(drumca_dist *d) {
+  if (d == NULL)
+    return;
+  drumca_sim_free(d->sim);
+  free(d->buf[0]);
+  free(d->buf[1]);
+  free(d->all_first);
+  free(d->all_count);
+  free(d->rho);
+  free(d->h_x);
+  free(d->h_x_sum);
+  free(d);
+}
+
+/* The part's sectors: its slabs, at their local place, each with the
+ * stream of its index in the whole (1 + index). */
+static drumca_status set_local_sectors(drumca_dist *d, int threads,
+                                       drumca_error *err) {
+  drumca_sim *sim = d->sim;
+  sim->sectors = calloc((size_t)d->slab_count, sizeof *sim->sectors);
+  if (sim->sectors == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for %d sectors",
+                       d->slab_count);
+  const int ny = d->global.ny;
+  for (int i = 0; i < d->slab_count; i++) {
+    const int g = d->slab_first + i;
+    const int y0 = slab_start(ny, d->k, g), y1 = slab_start(ny, d->k, g + 1);
+    drumca_sector *s = &sim->sectors[i];
+    s->y0 = d->ghost_lo + (y0 - d->y_first);
+    s->width = y1 - y0;
+    s->width_inverse = UINT64_MAX / (uint64_t)s->width;
+    drumca_rng_seed(&s->rng, d->global.seed, (uint64_t)g + 1);
+  }
+  sim->n_sectors = d->slab_count;
+  sim->threads = threads;
+  return DRUMCA_OK;
+}
+
+static drumca_status alloc_part(drumca_dist *d, int threads,
+                                drumca_engine engine, bool draw,
+                                drumca_error *err) {
+  const drumca_params *p = &d->global;
+  const bool periodic = p->end_wall == DRUMCA_WALL_PERIODIC;
+  d->slab_first = slab_first_of(d->rank, d->size, d->k);
+  d->slab_count = slab_first_of(d->rank + 1, d->size, d->k) - d->slab_first;
+  for (int r = 0; r < d->size; r++) {
+    const int s0 = slab_first_of(r, d->size, d->k);
+    const int s1 = slab_first_of(r + 1, d->size, d->k);
+    d->all_first[r] = slab_start(p->ny, d->k, s0);
+    d->all_count[r] = slab_start(p->ny, d->k, s1) - d->all_first[r];
+  }
+  d->y_first = d->all_first[d->rank];
+  d->y_count = d->all_count[d->rank];
+  const bool alone = d->size == 1;
+  d->ghost_lo = !alone && (periodic || d->rank > 0) ? DRUMCA_DIST_GHOST : 0;
+  d->ghost_hi =
+      !alone && (periodic || d->rank < d->size - 1) ? DRUMCA_DIST_GHOST : 0;
+  d->neighbour[0] =
+      d->ghost_lo > 0 ? (d->rank + d->size - 1) % d->size : MPI_PROC_NULL;
+  d->neighbour[1] = d->ghost_hi > 0 ? (d->rank + 1) % d->size : MPI_PROC_NULL;
+
+  /* The part is a drum of its own whose ends are never reached when they
+   * are inner edges (see dist.h), so their wall rule does not matter; a
+   * periodic whole cut in pieces has only inner edges. */
+  drumca_params local = *p;
+  local.ny = d->ghost_lo + d->y_count + d->ghost_hi;
+  if (!alone && periodic)
+    local.end_wall = DRUMCA_WALL_EMPTY;
+  d->sim = drumca_sim_alloc_blank(&local, err);
+  if (d->sim == NULL)
+    return DRUMCA_ENOMEM;
+  drumca_status st = set_local_sectors(d, threads, err);
+  if (st != DRUMCA_OK)
+    return st;
+  const size_t nx = (size_t)p->nx;
+  /* A pass sends three slices; filling the ghosts sends two and takes two
+   * through the same buffer. */
+  d->buf_bytes = nx * 3 * ((size_t)p->nz + sizeof(int32_t));
+  d->buf[0] = malloc(d->buf_bytes / 3 * 4);
+  d->buf[1] = malloc(d->buf_bytes / 3 * 4);
+  d->rho = malloc((size_t)d->y_count * sizeof *d->rho);
+  d->h_x = malloc(nx * sizeof *d->h_x);
+  d->h_x_sum = malloc(nx * sizeof *d->h_x_sum);
+  if (d->buf[0] == NULL || d->buf[1] == NULL || d->rho == NULL ||
+      d->h_x == NULL || d->h_x_sum == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory for the exchange buffers");
+  if (!draw)
+    return DRUMCA_OK;
+  st = drumca_lattice_init_mixed_slices(d->sim->lat, p->ny,
+                                        d->y_first - d->ghost_lo,
+                                        drumca_params_h0(p), p->lambda,
+                                        &d->sim->rng, err);
+  if (st == DRUMCA_OK)
+    st = drumca_sim_set_engine(d->sim, engine, err);
+  return st;
+}
+
+drumca_dist *drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
+                               int threads, drumca_engine engine, bool draw,
+                               drumca_error *err) {
+  drumca_dist probe = {.comm = comm};
+  MPI_Comm_rank(comm, &probe.rank);
+  MPI_Comm_size(comm, &probe.size);
+  drumca_status st = drumca_params_validate(p, err);
+  if (st == DRUMCA_OK)
+    st = drumca_sectors_validate(p, k, threads, err);
+  if (st == DRUMCA_OK && k < probe.size)
+    st = drumca_fail(err, DRUMCA_EINVAL,
+                     "%d MPI ranks need at least as many sectors, not "
+                     "--sectors %d",
+                     probe.size, k);
+  if (st == DRUMCA_OK && threads < 1)
+    st = drumca_fail(err, DRUMCA_EINVAL, "threads = %d must be >= 1",
+                     threads);
+  drumca_dist *d = NULL;
+  if (st == DRUMCA_OK) {
+    d = calloc(1, sizeof *d);
+    if (d != NULL) {
+      *d = probe;
+      d->global = *p;
+      d->k = k;
+      d->all_first = calloc((size_t)probe.size, sizeof *d->all_first);
+      d->all_count = calloc((size_t)probe.size, sizeof *d->all_count);
+    }
+    if (d == NULL || d->all_first == NULL || d->all_count == NULL)
+      st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory for an MPI layout");
+    else
+      st = alloc_part(d, threads, engine, draw, err);
+  }
+  st = drumca_dist_agree(&probe, st, err);
+  if (st != DRUMCA_OK) {
+    drumca_dist_free(d);
+    return NULL;
+  }
+  return d;
+}
+
+drumca_status drumca_dist_prime(drumca_dist *d, drumca_engine engine,
+                                drumca_error *err) {
+  return drumca_dist_agree(d, drumca_sim_set_engine(d->sim, engine, err), err);
+}
+
+/* ----------------------------------------------------------- exchange -- */
+
+/* n (<= 3) slices from local slice y on, every x: cells, then heights. */
+static void pack(const drumca_lattice *lat, int y, int n, uint8_t *buf) {
+  const size_t nz = (size_t)lat->nz, m = (size_t)n;
+  for (int x = 0; x < lat->nx; x++) {
+    const size_t c = drumca_col(lat, x, y);
+    memcpy(buf, lat->sigma + c * nz, m * nz);
+    memcpy(buf + m * nz, lat->h + c, m * sizeof(int32_t));
+    buf += m * (nz + sizeof(int32_t));
+  }
+}
+
+static void unpack(drumca_lattice *lat, int y, int n, const uint8_t *buf) {
+  const size_t nz = (size_t)lat->nz, m = (size_t)n;
+  for (int x = 0; x < lat->nx; x++) {
+    const size_t c = drumca_col(lat, x, y);
+    memcpy(lat->sigma + c * nz, buf, m * nz);
+    memcpy(lat->h + c, buf + m * nz, m * sizeof(int32_t));
+    buf += m * (nz + sizeof(int32_t));
+  }
+}
+
+/* After a pass of `colour`: across each inner edge, the side whose edge
+ * slab was active sends the three slices around the edge it may have
+ * written, the idle side takes them. A message crossing my low edge lands
+ * at my neighbour's high edge, so its tag names the receiver's side. */
+static void exchange(drumca_dist *d, int colour) {
+  drumca_sim *sim = d->sim;
+  const int own_lo = d->ghost_lo, own_hi = d->ghost_lo + d->y_count;
+  MPI_Request req[2];
+  int at[2] = {-1, -1}; /* the first local slice received per side */
+  int n = 0;
+  for (int side = 0; side < 2; side++) {
+    const int peer = d->neighbour[side];
+    if (peer == MPI_PROC_NULL)
+      continue;
+    const int edge_slab =
+        side == 0 ? d->slab_first : d->slab_first + d->slab_count - 1;
+    const int count = (int)d->buf_bytes;
+    if (edge_slab % 2 == colour) {
+      pack(sim->lat, side == 0 ? own_lo - 1 : own_hi - 2, 3, d->buf[side]);
+      MPI_Isend(d->buf[side], count, MPI_BYTE, peer, 1 - side, d->comm,
+                &req[n++]);
+    } else {
+      at[side] = side == 0 ? own_lo - 2 : own_hi - 1;
+      MPI_Irecv(d->buf[side], count, MPI_BYTE, peer, side, d->comm,
+                &req[n++]);
+    }
+  }
+  MPI_Waitall(n, req, MPI_STATUSES_IGNORE);
+  for (int side = 0; side < 2; side++) {
+    if (at[side] < 0)
+      continue;
+    unpack(sim->lat, at[side], 3, d->buf[side]);
+    if (sim->engine == DRUMCA_ENGINE_FAST)
+      drumca_fast_reload_columns(sim->fast, sim, at[side], at[side] + 3);
+  }
+}
+
+void drumca_dist_fill_ghosts(drumca_dist *d) {
+  drumca_lattice *lat = d->sim->lat;
+  const int own_lo = d->ghost_lo, own_hi = d->ghost_lo + d->y_count;
+  const int g = DRUMCA_DIST_GHOST;
+  const int count = (int)((size_t)lat->nx * (size_t)g *
+                          ((size_t)lat->nz + sizeof(int32_t)));
+  uint8_t *out[2] = {d->buf[0], d->buf[1]};
+  uint8_t *in[2] = {d->buf[0] + count, d->buf[1] + count};
+  MPI_Request req[4];
+  int n = 0;
+  for (int side = 0; side < 2; side++) {
+    const int peer = d->neighbour[side];
+    if (peer == MPI_PROC_NULL)
+      continue;
+    pack(lat, side == 0 ? own_lo : own_hi - g, g, out[side]);
+    MPI_Isend(out[side], count, MPI_BYTE, peer, 1 - side, d->comm, &req[n++]);
+    MPI_Irecv(in[side], count, MPI_BYTE, peer, side, d->comm, &req[n++]);
+  }
+  MPI_Waitall(n, req, MPI_STATUSES_IGNORE);
+  for (int side = 0; side < 2; side++)
+    if (d->neighbour[side] != MPI_PROC_NULL)
+      unpack(lat, side == 0 ? own_lo - g : own_hi, g, in[side]);
+}
+
+/* --------------------------------------------------------------- step -- */
+
+drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
+  drumca_sim *sim = d->sim;
+  const long sweeps = sim->params.r;
+  const uint64_t nx = (uint64_t)sim->params.nx;
+  drumca_sector *sectors = sim->sectors;
+  const int k = sim->n_sectors;
+  for (int i = 0; i < k; i++)
+    sectors[i].accepted = 0;
+  /* MPI is called from the master thread only (MPI_THREAD_FUNNELED); the
+   * barrier after it lets no thread start the next pass before the ghosts
+   * are in. */
+#pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
+  for (long sweep = 0; sweep < sweeps; sweep++) {
+    for (int pass = 0; pass < 2; pass++) {
+      const int colour = drumca_sector_colour(sim->t, sweeps, sweep, pass);
+      const int first = (colour - d->slab_first % 2 + 2) % 2;
+#pragma omp for schedule(static)
+      for (int i = first; i < k; i += 2) {
+        const uint64_t n = nx * (uint64_t)sectors[i].width;
+        if (sim->engine == DRUMCA_ENGINE_FAST)
+          drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
+        else
+          drumca_reference_sector_slides(sim, &sectors[i], n);
+      }
+#pragma omp master
+      exchange(d, colour);
+#pragma omp barrier
+    }
+  }
+  for (int i = 0; i < k; i++)
+    sim->accepted += sectors[i].accepted;
+  sim->attempts += (uint64_t)sweeps * nx * (uint64_t)d->y_count;
+
+  /* The first overflowing column of the whole, in drumca_rotate's order
+   * (y, then x): the smallest key y * nx + x over the ranks. */
+  int xo = 0, yo = 0;
+  long long key = LLONG_MAX, first_key = LLONG_MAX;
+  if (drumca_rotation_overflow(sim->lat, d->ghost_lo,
+                               d->ghost_lo + d->y_count, &xo, &yo))
+    key = (long long)(d->y_first + yo - d->ghost_lo) * (long long)nx + xo;
+  MPI_Allreduce(&key, &first_key, 1, MPI_LONG_LONG, MPI_MIN, d->comm);
+  if (first_key != LLONG_MAX)
+    return drumca_rotation_overflow_error(err, (int)(first_key % (long long)nx),
+                                          (int)(first_key / (long long)nx),
+                                          sim->params.nz);
+  /* Ghosts are copies of owned slices, which cannot overflow now. */
+  const drumca_status st = sim->engine == DRUMCA_ENGINE_FAST
+                               ? drumca_fast_rotate(sim->fast, sim, err)
+                               : drumca_rotate(sim->lat, err);
+  if (st == DRUMCA_OK) {
+    sim->t++;
+    sim->flux_steps += sim->flux != NULL;
+  }
+  return st;
+}
+
+void drumca_dist_counters(const drumca_dist *d, uint64_t *attempts,
+                          uint64_t *accepted) {
+  const uint64_t mine[2] = {d->sim->attempts, d->sim->accepted};
+  uint64_t all[2] = {0, 0};
+  MPI_Allreduce(mine, all, 2, MPI_UINT64_T, MPI_SUM, d->comm);
+  *attempts = all[0];
+  *accepted = all[1];
+}
+
+/* ------------------------------------------------------------ observe -- */
+
+void drumca_dist_observe(drumca_dist *d, drumca_observer *obs,
+                         drumca_sample *out) {
+  const drumca_lattice *lat = d->sim->lat;
+  const int lo = d->ghost_lo, hi = d->ghost_lo + d->y_count;
+  drumca_tally mine, all;
+  drumca_tally_columns(lat, lo, hi, &mine, NULL);
+  drumca_slice_counts(lat, lo, hi, d->rho);
+  uint64_t *m = (uint64_t *)&mine, *a = (uint64_t *)&all;
+  MPI_Reduce(m, a, DRUMCA_TALLY_SUMS, MPI_UINT64_T, MPI_SUM, 0, d->comm);
+  MPI_Reduce(&mine.h_max, &all.h_max, 1, MPI_UINT64_T, MPI_MAX, 0, d->comm);
+  MPI_Gatherv(d->rho, d->y_count, MPI_DOUBLE,
+              d->rank == 0 ? drumca_observer_rho_buffer(obs) : NULL,
+              d->all_count, d->all_first, MPI_DOUBLE, 0, d->comm);
+  if (d->rank == 0)
+    drumca_observe_tally(obs, &all, out);
+}
+
+void drumca_dist_add_profile(drumca_dist *d, drumca_observer *obs) {
+  const drumca_lattice *lat = d->sim->lat;
+  drumca_tally mine;
+  drumca_tally_columns(lat, d->ghost_lo, d->ghost_lo + d->y_count, &mine,
+                       d->h_x);
+  MPI_Reduce(d->h_x, d->h_x_sum, lat->nx, MPI_UINT64_T, MPI_SUM, 0, d->comm);
+  if (d->rank == 0)
+    drumca_observer_add_profile_sums(obs, d->h_x_sum);
+}
+
+/* ------------------------------------------------------ parallel files -- */
+
+static drumca_status mpi_io_fail(drumca_error *err, int code, const char *what,
+                                 const char *path) {
+  char text[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  MPI_Error_string(code, text, &len);
+  return drumca_fail(err, DRUMCA_EIO, "cannot %s %s: %s", what, path, text);
+}
+
+/* Fsyncs the directory holding path, so a rename into it is durable. */
+static void sync_dir_of(const char *path) {
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s", path);
+  char *slash = strrchr(dir, '/');
+  if (slash == NULL)
+    snprintf(dir, sizeof dir, ".");
+  else
+    *slash = '\0';
+  const int fd = open(dir, O_RDONLY);
+  if (fd >= 0) {
+    fsync(fd);
+    close(fd);
+  }
+}
+
+drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
+                                    drumca_npy_dtype dtype, const void *local,
+                                    const size_t *shape, int ndim, int y_axis,
+                                    drumca_error *err) {
+  char header[DRUMCA_NPY_HEADER_MAX];
+  const size_t hlen = drumca_npy_header(header, sizeof header, dtype, shape,
+                                        ndim);
+  char tmp[4200];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  drumca_status st = DRUMCA_OK;
+  if (hlen == 0 || ndim > 4)
+    st = drumca_fail(err, DRUMCA_EINVAL, "npy %s: bad shape", path);
+  st = drumca_dist_agree(d, st, err);
+  if (st != DRUMCA_OK)
+    return st;
+  int file_sizes[4], mem_sizes[4], sub[4], file_start[4], mem_start[4];
+  for (int i = 0; i < ndim; i++) {
+    file_sizes[i] = mem_sizes[i] = sub[i] = (int)shape[i];
+    file_start[i] = mem_start[i] = 0;
+  }
+  file_sizes[y_axis] = d->global.ny;
+  mem_sizes[y_axis] = d->sim->lat->ny;
+  sub[y_axis] = d->y_count;
+  file_start[y_axis] = d->y_first;
+  mem_start[y_axis] = d->ghost_lo;
+  MPI_Datatype item, file_type, mem_type;
+  MPI_Type_contiguous((int)drumca_npy_itemsize(dtype), MPI_BYTE, &item);
+  MPI_Type_commit(&item);
+  MPI_Type_create_subarray(ndim, file_sizes, sub, file_start, MPI_ORDER_C,
+                           item, &file_type);
+  MPI_Type_create_subarray(ndim, mem_sizes, sub, mem_start, MPI_ORDER_C, item,
+                           &mem_type);
+  MPI_Type_commit(&file_type);
+  MPI_Type_commit(&mem_type);
+
+  MPI_File fh;
+  int rc = MPI_File_open(d->comm, tmp, MPI_MODE_CREATE | MPI_MODE_WRONLY,
+                         MPI_INFO_NULL, &fh);
+  if (rc != MPI_SUCCESS)
+    st = mpi_io_fail(err, rc, "create", tmp);
+  st = drumca_dist_agree(d, st, err);
+  if (st == DRUMCA_OK) {
+    size_t total = drumca_npy_itemsize(dtype);
+    for (int i = 0; i < ndim; i++)
+      total *= i == y_axis ? (size_t)d->global.ny : shape[i];
+    rc = MPI_File_set_size(fh, (MPI_Offset)(hlen + total));
+    if (rc == MPI_SUCCESS && d->rank == 0)
+      rc = MPI_File_write_at(fh, 0, header, (int)hlen, MPI_BYTE,
+                             MPI_STATUS_IGNORE);
+    if (rc == MPI_SUCCESS)
+      rc = MPI_File_set_view(fh, (MPI_Offset)hlen, item, file_type, "native",
+                             MPI_INFO_NULL);
+    if (rc == MPI_SUCCESS)
+      rc = MPI_File_write_all(fh, local, 1, mem_type, MPI_STATUS_IGNORE);
+    if (rc == MPI_SUCCESS)
+      rc = MPI_File_sync(fh);
+    const int rc_close = MPI_File_close(&fh);
+    if (rc == MPI_SUCCESS)
+      rc = rc_close;
+    if (rc != MPI_SUCCESS)
+      st = mpi_io_fail(err, rc, "write", tmp);
+    st = drumca_dist_agree(d, st, err);
+  }
+  if (d->rank == 0) {
+    if (st == DRUMCA_OK && rename(tmp, path) != 0)
+      st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp,
+                       path, strerror(errno));
+    if (st != DRUMCA_OK)
+      unlink(tmp);
+    else
+      sync_dir_of(path);
+  }
+  MPI_Type_free(&mem_type);
+  MPI_Type_free(&file_type);
+  MPI_Type_free(&item);
+  return drumca_dist_agree(d, st, err);
+}
+
+drumca_status drumca_dist_write_snapshot(const drumca_dist *d, const char *dir,
+                                         drumca_error *err) {
+  const drumca_lattice *lat = d->sim->lat;
+  const long t = d->sim->t;
+  char path[4200];
+  snprintf(path, sizeof path, "%s/sigma_%ld.npy", dir, t);
+  const size_t shape[3] = {(size_t)lat->nx, (size_t)d->global.ny,
+                           (size_t)lat->nz};
+  drumca_status st = drumca_dist_write_npy(d, path, DRUMCA_NPY_U8, lat->sigma,
+                                           shape, 3, 1, err);
+  if (st != DRUMCA_OK)
+    return st;
+  if (d->size == 1) {
+    snprintf(path, sizeof path, "%s/sigma_%ld.vti", dir, t);
+    return drumca_dist_agree(d, drumca_vti_write(path, lat, err), err);
+  }
+  /* VTK pieces share their boundary points (the cells between two pieces
+   * belong to both), so each but the last also holds the next one's first
+   * slice, its first ghost. */
+  const int overlap = d->rank < d->size - 1;
+  snprintf(path, sizeof path, "%s/sigma_%ld_%d.vti", dir, t, d->rank);
+  st = drumca_vti_write_slices(path, lat, d->ghost_lo,
+                               d->ghost_lo + d->y_count + overlap, d->y_first,
+                               err);
+  st = drumca_dist_agree(d, st, err);
+  if (st != DRUMCA_OK || d->rank != 0)
+    return drumca_dist_agree(d, st, err);
+  char **names = calloc((size_t)d->size, sizeof *names);
+  int *counts = malloc((size_t)d->size * sizeof *counts);
+  for (int r = 0; names != NULL && r < d->size; r++) {
+    names[r] = malloc(64);
+    if (names[r] == NULL)
+      break;
+    snprintf(names[r], 64, "sigma_%ld_%d.vti", t, r);
+  }
+  bool named = names != NULL && counts != NULL;
+  for (int r = 0; named && r < d->size; r++)
+    named = names[r] != NULL;
+  if (!named)
+    st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing a snapshot");
+  snprintf(path, sizeof path, "%s/sigma_%ld.pvti", dir, t);
+  for (int r = 0; st == DRUMCA_OK && r < d->size; r++)
+    counts[r] = d->all_count[r] + (r < d->size - 1);
+  if (st == DRUMCA_OK)
+    st = drumca_pvti_write(path, lat->nx, d->global.ny, lat->nz, d->size,
+                           d->all_first, counts, (const char *const *)names,
+                           err);
+  free(counts);
+  for (int r = 0; names != NULL && r < d->size; r++)
+    free(names[r]);
+  free(names);
+  return drumca_dist_agree(d, st, err);
+}
