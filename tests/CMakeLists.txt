@@ -87,3 +87,10 @@ target_link_libraries(test_criteria PRIVATE drumca_plot PkgConfig::CMOCKA)
 add_test(NAME test_criteria COMMAND test_criteria)
 add_test(NAME reproduce COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/reproduce_work)
+
+# drumca sweep: a small grid, its summary and phase diagram, a second
+# invocation that does nothing, an interrupted sweep resumed, bad specs.
+add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
+set_tests_properties(sweep PROPERTIES
+  ENVIRONMENT "DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")

@@ -1,6 +1,7 @@
 /*
- * plot.h: the figures of a finished run (`drumca plot`), drawn with PLplot's
- * cairo driver into PNG files, and the small readers and derived quantities
+ * plot.h: the figures of a finished run (`drumca plot`) and the phase
+ * diagram of a sweep (`drumca sweep`), drawn with PLplot's cairo driver
+ * into PNG files, and the small readers and derived quantities
  * they need (a CSV table keyed by column name, the B-core height of a
  * column, the plateaus of the mean profile). docs/figures.md describes every
  * figure and every definition used here.
@@ -167,6 +168,28 @@ drumca_status drumca_plot_figure(const drumca_plot_run *run, drumca_figure fig,
                                  const drumca_plot_opts *opts,
                                  drumca_plot_report report, void *ctx,
                                  drumca_error *err);
+
+/* -------------------------------------------------------- phase diagram -- */
+
+/* The phase diagram of a sweep (drumca sweep, docs/sweep.md): the mean
+ * radial and axial index of the runs at each (f_AB, f_BB) of a grid. */
+typedef struct drumca_phase_map {
+  int nfab, nfbb;               /* grid values along x (f_AB) and y (f_BB) */
+  const double *fab, *fbb;      /* the values, strictly increasing */
+  const double *radial, *axial; /* means, [i * nfbb + j] at fab[i], fbb[j];
+                                   NaN where no run finished */
+  double faa;         /* drawn as the line f_AB = f_AA; NaN: not drawn */
+  const char *title;  /* the page's title */
+  const char *subtitle; /* one line under it: sizes, steps, seeds */
+} drumca_phase_map;
+
+/* Draws the map as two shaded panels (radial index, axial index) with
+ * colour bars, each cell labelled with its value, the diagonal
+ * f_AB = f_BB dashed, into out_dir/name (via name.tmp). DRUMCA_EINVAL for
+ * an empty grid or values that do not increase, DRUMCA_EIO when the file
+ * cannot be written or PLplot fails. */
+drumca_status drumca_plot_phase(const drumca_phase_map *m, const char *out_dir,
+                                const char *name, drumca_error *err);
 
 /* Releases what PLplot keeps between figures (its loaded drivers). Call
  * once when done; drawing again afterwards reloads them. */

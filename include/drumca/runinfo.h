@@ -30,6 +30,12 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
                                    const drumca_runinfo *info,
                                    drumca_error *err);
 
+/* The "parameters" object run.json holds for cfg, as one line of JSON
+ * text, so that a caller can tell whether a run directory was made with
+ * these settings (drumca sweep). malloc'd, the caller frees; NULL when out
+ * of memory. */
+char *drumca_runinfo_parameters_text(const drumca_config *cfg);
+
 /* Fills buf (>= 32 bytes) with the current UTC time as ISO 8601. */
 void drumca_utc_now(char *buf, size_t size);
 

@@ -33,6 +33,7 @@ int cli_plot(int argc, char **argv);
 int cli_bench(int argc, char **argv);
 int cli_criteria(int argc, char **argv);
 int cli_reproduce(int argc, char **argv);
+int cli_sweep(int argc, char **argv);
 
 /* ------------------------------------------------------------- criteria -- */
 

@@ -71,6 +71,13 @@ static cJSON *parameters_json(const drumca_config *cfg) {
   return o;
 }
 
+char *drumca_runinfo_parameters_text(const drumca_config *cfg) {
+  cJSON *params = parameters_json(cfg);
+  char *text = params != NULL ? cJSON_PrintUnformatted(params) : NULL;
+  cJSON_Delete(params);
+  return text;
+}
+
 drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
                                    const drumca_runinfo *info,
                                    drumca_error *err) {

@@ -1,0 +1,727 @@
+/*
+ * cmd_sweep.c: `drumca sweep SPEC_FILE [--jobs N] [--out DIR]`: the jobs of
+ * a spec file (sweep_spec.c), each run into OUT/<job name>/ by a child
+ * `drumca run` (or `drumca resume`), --jobs of them at a time, the jobs
+ * shared among MPI ranks (job i on rank i % size); then rank 0 writes the
+ * summary and the phase diagram (sweep_summary.c). docs/sweep.md.
+ *
+ * Invariant: a job's directory is only ever written by this program's own
+ * `run` or `resume` subcommand, with exactly the job's settings on its
+ * command line, so it holds what `drumca run` with those flags writes; a
+ * job whose run.json says it finished with the same parameters is never
+ * run again, so a sweep run twice does no work the second time. Every
+ * mistake in the spec ends in one "drumca: error:" line and exit 2 before
+ * any job starts.
+ *
+ * Why child processes rather than threads: the runner (runner.c) is made
+ * for one run per process (one signal flag, its own handlers, its outcome
+ * printed on stdout and stderr) and FFTW's planner, used by every run's
+ * observer, is not thread-safe; a child per job gives each run its own
+ * signals, its own log and its own failure, and is by construction the
+ * `drumca run` the user would type. posix_spawn (vfork-like in glibc)
+ * rather than fork, because an MPI rank may hold pinned memory that a full
+ * fork would have to copy or would break.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <cjson/cJSON.h>
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <omp.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "cli_mpi.h"
+#include "drumca/checkpoint.h"
+#include "drumca/runinfo.h"
+#include "runner.h"
+#include "sweep.h"
+
+extern char **environ;
+
+/* The copy of the spec a sweep keeps in its directory; it also marks the
+ * directory as a sweep's, which may be written into again. */
+#define SWEEP_MARK "sweep.ini"
+
+static void sweep_usage(FILE *out) {
+  fputs(
+      "usage: drumca sweep SPEC_FILE [--jobs N] [--out DIR]\n"
+      "\n"
+      "Runs every parameter set of SPEC_FILE as its own 'drumca run' into\n"
+      "OUT/<job name>/, N at a time, skipping the jobs already finished and\n"
+      "resuming the interrupted ones, then writes OUT/summary.csv (one row per\n"
+      "job), OUT/summary_mean.csv (the mean over seeds) and, where fab and fbb\n"
+      "are both [grid] keys, the phase diagram OUT/phase.png (radial and\n"
+      "axial index over fab x fbb). Under mpirun, job i runs on rank\n"
+      "i %% ranks and rank 0 writes the summary.\n"
+      "\n"
+      "SPEC_FILE (docs/sweep.md):\n"
+      "  [sweep]          out = DIR, jobs = N, and any 'drumca run' setting\n"
+      "                   every job shares (steps = 2000, ny = 100, ...)\n"
+      "  [grid]           a setting per line with a comma-separated list of\n"
+      "                   values (fab = 0.2, 0.6, 1.0); the lists are crossed\n"
+      "  [run NAME]       an explicit parameter set (preset = literal); the\n"
+      "                   [run] sections are crossed with the grid\n"
+      "  A later section's value replaces [sweep]'s; comments start with ';'\n"
+      "  or '#' at the start of a line, or ' ;' after a value. A job is named\n"
+      "  after its run and grid values: NAME_fab=0.2_seed=1.\n"
+      "\n"
+      "options:\n"
+      "  --jobs N      jobs at once on this machine (default: the spec's jobs,\n"
+      "                else one per processor)\n"
+      "  --out DIR     the sweep's directory (default: the spec's out, else\n"
+      "                drumca-sweep)\n"
+      "  --help        show this help\n"
+      "\n"
+      "SIGINT or SIGTERM stops the running jobs after their current step,\n"
+      "each with a checkpoint; the same command later resumes them.\n"
+      "\n"
+      "exit codes: 0 every job finished (an overflow is a result, listed in\n"
+      "the summary), 1 a job failed or a file could not be written, 2 bad\n"
+      "usage or spec, 4 stopped by a signal (run the same command again)\n",
+      out);
+}
+
+/* ---------------------------------------------------------- arguments -- */
+
+typedef struct sweep_args {
+  const char *spec;
+  const char *out; /* NULL: the spec's */
+  int jobs;        /* 0: the spec's, else one per processor */
+} sweep_args;
+
+static int parse_sweep_args(int argc, char **argv, sweep_args *a) {
+  memset(a, 0, sizeof *a);
+  for (int i = 1; i < argc; i++) {
+    const char *arg = argv[i];
+    if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+      sweep_usage(stdout);
+      return CLI_EXIT_OK;
+    }
+    const bool is_jobs = strncmp(arg, "--jobs", 6) == 0 &&
+                         (arg[6] == '\0' || arg[6] == '=');
+    const bool is_out = strncmp(arg, "--out", 5) == 0 &&
+                        (arg[5] == '\0' || arg[5] == '=');
+    if (is_jobs || is_out) {
+      const char *eq = strchr(arg, '=');
+      const char *value = eq != NULL ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
+      if (value == NULL) {
+        cli_error("option '%s' needs a value", arg);
+        return CLI_EXIT_USAGE;
+      }
+      if (is_out) {
+        a->out = value;
+        continue;
+      }
+      char *end = NULL;
+      errno = 0;
+      const long v = strtol(value, &end, 10);
+      if (end == value || *end != '\0' || errno != 0 || v < 1 ||
+          v > SWEEP_MAX_CONCURRENT) {
+        cli_error("--jobs: '%s' is not a whole number in 1..%d", value,
+                  SWEEP_MAX_CONCURRENT);
+        return CLI_EXIT_USAGE;
+      }
+      a->jobs = (int)v;
+      continue;
+    }
+    if (strncmp(arg, "--", 2) == 0) {
+      cli_error("unknown option '%s' (see 'drumca sweep --help')", arg);
+      return CLI_EXIT_USAGE;
+    }
+    if (a->spec != NULL) {
+      cli_error("sweep takes one SPEC_FILE (got '%s' and '%s')", a->spec, arg);
+      return CLI_EXIT_USAGE;
+    }
+    a->spec = arg;
+  }
+  if (a->spec == NULL) {
+    cli_error("sweep needs a SPEC_FILE (see 'drumca sweep --help')");
+    return CLI_EXIT_USAGE;
+  }
+  return -1;
+}
+
+/* ---------------------------------------------------------- directory -- */
+
+static bool dir_empty(const char *path) {
+  DIR *d = opendir(path);
+  if (d == NULL)
+    return true;
+  bool empty = true;
+  for (struct dirent *e; (e = readdir(d)) != NULL;)
+    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+      empty = false;
+  closedir(d);
+  return empty;
+}
+
+/* Copies the spec into OUT/sweep.ini through a temporary file, so that the
+ * directory says which spec made it. */
+static int copy_spec(const char *spec, const char *out) {
+  char path[DRUMCA_PATH_MAX + 32], tmp[DRUMCA_PATH_MAX + 40];
+  snprintf(path, sizeof path, "%s/%s", out, SWEEP_MARK);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *in = fopen(spec, "rb");
+  FILE *o = in != NULL ? fopen(tmp, "wb") : NULL;
+  bool ok = in != NULL && o != NULL;
+  char buf[8192];
+  for (size_t n; ok && (n = fread(buf, 1, sizeof buf, in)) > 0;)
+    ok = fwrite(buf, 1, n, o) == n;
+  ok = ok && !ferror(in);
+  if (o != NULL && fclose(o) != 0)
+    ok = false;
+  if (in != NULL)
+    fclose(in);
+  if (!ok || rename(tmp, path) != 0) {
+    cli_error("cannot write %s: %s", path, strerror(errno));
+    remove(tmp);
+    return CLI_EXIT_FAILURE;
+  }
+  return -1;
+}
+
+/* Creates OUT and OUT/logs; a non-empty OUT must be a sweep's. */
+static int prepare_sweep_dir(const char *spec, const char *out) {
+  char path[DRUMCA_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/%s", out, SWEEP_MARK);
+  struct stat st;
+  if (stat(out, &st) == 0 && !S_ISDIR(st.st_mode)) {
+    cli_error("the sweep's out '%s' exists and is not a directory", out);
+    return CLI_EXIT_USAGE;
+  }
+  if (!dir_empty(out) && access(path, F_OK) != 0) {
+    cli_error("'%s' is not empty and holds no %s, so it is not a sweep's "
+              "directory; choose another out",
+              out, SWEEP_MARK);
+    return CLI_EXIT_USAGE;
+  }
+  snprintf(path, sizeof path, "%s/logs", out);
+  if (cli_make_dirs(path) != 0) {
+    cli_error("cannot create '%s': %s", path, strerror(errno));
+    return CLI_EXIT_FAILURE;
+  }
+  return copy_spec(spec, out);
+}
+
+/* Removes the files (not the folders) of a job directory before the job is
+ * started again, so that nothing of an older run stays beside the new
+ * one's outputs. */
+static int clear_job_dir(const char *dir) {
+  DIR *d = opendir(dir);
+  if (d == NULL)
+    return errno == ENOENT ? -1 : CLI_EXIT_FAILURE;
+  int code = -1;
+  char path[SWEEP_FILE_LEN];
+  for (struct dirent *e; (e = readdir(d)) != NULL;) {
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    struct stat st;
+    if (lstat(path, &st) == 0 && !S_ISDIR(st.st_mode) && unlink(path) != 0) {
+      cli_error("cannot remove %s: %s", path, strerror(errno));
+      code = CLI_EXIT_FAILURE;
+    }
+  }
+  closedir(d);
+  return code;
+}
+
+/* ------------------------------------------------------------ planning -- */
+
+typedef enum job_action { ACT_SKIP, ACT_RESUME, ACT_RUN } job_action;
+
+/* The parameters object of run.json without what does not change a run's
+ * result or belongs to where it lies: the thread count and the path. */
+static cJSON *comparable(cJSON *params) {
+  cJSON_DeleteItemFromObjectCaseSensitive(params, "threads");
+  cJSON_DeleteItemFromObjectCaseSensitive(params, "out");
+  return params;
+}
+
+/* What job j needs: nothing when its run.json says it finished with these
+ * parameters, a resume when it stopped with a checkpoint, else a (re)start;
+ * *why says why a directory that holds a run is started again. */
+static job_action plan_job(const char *dir, const drumca_config *cfg,
+                           const char **why) {
+  *why = NULL;
+  char path[SWEEP_FILE_LEN];
+  snprintf(path, sizeof path, "%s/run.json", dir);
+  cJSON *info = sweep_read_json(path);
+  if (info == NULL) {
+    if (access(path, F_OK) == 0)
+      *why = "its run.json cannot be read";
+    return ACT_RUN;
+  }
+  char *text = drumca_runinfo_parameters_text(cfg);
+  cJSON *want = text != NULL ? cJSON_Parse(text) : NULL;
+  free(text);
+  cJSON *have = cJSON_GetObjectItemCaseSensitive(info, "parameters");
+  const cJSON *status = cJSON_GetObjectItemCaseSensitive(info, "status");
+  job_action act = ACT_RUN;
+  if (want == NULL || !cJSON_IsObject(have) ||
+      !cJSON_Compare(comparable(want), comparable(have), true)) {
+    *why = "its run.json holds other parameters";
+  } else if (cJSON_IsString(status) &&
+             (strcmp(status->valuestring, "completed") == 0 ||
+              strcmp(status->valuestring, "overflow") == 0)) {
+    act = ACT_SKIP;
+  } else {
+    snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
+    if (access(path, F_OK) == 0)
+      act = ACT_RESUME;
+    else
+      *why = "it stopped without a checkpoint";
+  }
+  cJSON_Delete(want);
+  cJSON_Delete(info);
+  return act;
+}
+
+/* ------------------------------------------------------------ children -- */
+
+/* The signal count and the last signal, set by the handler and read by the
+ * scheduler between waits (SIGINT/SIGTERM are blocked outside sigsuspend,
+ * so nothing is missed between a check and the wait). */
+static volatile sig_atomic_t g_signals = 0, g_last_signal = 0;
+
+static void on_stop(int sig) {
+  g_last_signal = sig;
+  g_signals = g_signals + 1;
+}
+
+/* SIGCHLD only has to end sigsuspend. */
+static void on_child(int sig) { (void)sig; }
+
+/* The environment of a job: this one without the variables through which an
+ * MPI launcher tells a process its rank (a job is one process of its own,
+ * and an MPI build of drumca would otherwise join the launcher's job as a
+ * copy of this rank), and with passive OpenMP waiting unless the user chose
+ * (spinning threads of concurrent sector-mode jobs would steal each other's
+ * cores; see cmd_reproduce.c). */
+static char **job_environment(void) {
+  static const char *const drop[] = {"OMPI_", "PMIX_", "PMI_", "HYDRA_",
+                                     "MPI_LOCAL"};
+  size_t n = 0;
+  while (environ != NULL && environ[n] != NULL)
+    n++;
+  char **env = malloc((n + 2) * sizeof *env);
+  if (env == NULL)
+    return NULL;
+  size_t k = 0;
+  bool wait_policy = false;
+  for (size_t i = 0; i < n; i++) {
+    bool keep = true;
+    for (size_t d = 0; d < sizeof drop / sizeof drop[0]; d++)
+      keep = keep && strncmp(environ[i], drop[d], strlen(drop[d])) != 0;
+    wait_policy |= strncmp(environ[i], "OMP_WAIT_POLICY=", 16) == 0;
+    if (keep)
+      env[k++] = environ[i];
+  }
+  if (!wait_policy)
+    env[k++] = (char *)"OMP_WAIT_POLICY=passive";
+  env[k] = NULL;
+  return env;
+}
+
+typedef struct job_state {
+  job_action act;
+  double started;
+  pid_t pid; /* while running; 0 otherwise */
+  int exit_code;
+  bool done;   /* finished: completed or overflow */
+  bool failed; /* ended in an error */
+} job_state;
+
+typedef struct sweep_run_ctx {
+  const sweep_spec *s;
+  job_state *js;
+  char **env;
+  int rank, size;
+  size_t total, finished; /* jobs to do on this rank, and done so far */
+} sweep_run_ctx;
+
+static void add_arg(char ***argv, size_t *n, char *arg) {
+  (*argv)[(*n)++] = arg;
+  (*argv)[*n] = NULL;
+}
+
+/* A copy of text, or "--key=value" when value is non-NULL; malloc'd, NULL
+ * when out of memory. */
+static char *arg_text(const char *text, const char *value) {
+  const size_t len = strlen(text) + (value != NULL ? strlen(value) + 4 : 1);
+  char *s = malloc(len);
+  if (s != NULL && value != NULL)
+    snprintf(s, len, "--%s=%s", text, value);
+  else if (s != NULL)
+    snprintf(s, len, "%s", text);
+  return s;
+}
+
+/* The command line of job i's child; NULL when out of memory. */
+static char **job_argv(const sweep_spec *s, size_t i, job_action act,
+                       const char *dir) {
+  const sweep_job *j = &s->job[i];
+  const size_t most = sweep_max_settings(s);
+  const char **keys = malloc((most + 1) * sizeof *keys);
+  const char **values = malloc((most + 1) * sizeof *values);
+  char **argv = calloc(most + 8, sizeof *argv);
+  if (keys == NULL || values == NULL || argv == NULL) {
+    free(keys);
+    free(values);
+    free(argv);
+    return NULL;
+  }
+  size_t n = 0;
+  add_arg(&argv, &n, arg_text("drumca", NULL));
+  const size_t ns = sweep_job_settings(s, j, keys, values);
+  if (act == ACT_RUN) {
+    add_arg(&argv, &n, arg_text("run", NULL));
+    for (size_t k = 0; k < ns; k++)
+      add_arg(&argv, &n, arg_text(keys[k], values[k]));
+    add_arg(&argv, &n, arg_text("out", dir));
+    add_arg(&argv, &n, arg_text("--force", NULL));
+  } else {
+    add_arg(&argv, &n, arg_text("resume", NULL));
+    add_arg(&argv, &n, arg_text(dir, NULL));
+    /* Only what resume may be given anew: the threads. */
+    for (size_t k = 0; k < ns; k++)
+      if (strcmp(keys[k], "threads") == 0)
+        add_arg(&argv, &n, arg_text(keys[k], values[k]));
+  }
+  free(keys);
+  free(values);
+  for (size_t k = 0; k < n; k++)
+    if (argv[k] == NULL) {
+      for (size_t m = 0; m < n; m++)
+        free(argv[m]);
+      free(argv);
+      return NULL;
+    }
+  return argv;
+}
+
+static void free_argv(char **argv) {
+  for (size_t k = 0; argv != NULL && argv[k] != NULL; k++)
+    free(argv[k]);
+  free(argv);
+}
+
+static void job_dir(const sweep_spec *s, size_t i, char *buf, size_t size) {
+  snprintf(buf, size, "%s/%s", s->out, s->job[i].name);
+}
+
+/* Starts job i: its command appended to OUT/logs/<name>.log, its output
+ * into the same file, stdin from /dev/null, in a process group of its own
+ * (a terminal's ^C reaches the sweep alone, which passes one signal on to
+ * each job: a job given two would exit without its checkpoint), with the
+ * default actions for SIGINT/SIGTERM (a background shell's ignored ones
+ * would make it deaf to the stop) and nothing blocked. */
+static int start_job(sweep_run_ctx *R, size_t i) {
+  const sweep_spec *s = R->s;
+  job_state *js = &R->js[i];
+  char dir[SWEEP_DIR_LEN];
+  char log[SWEEP_FILE_LEN];
+  job_dir(s, i, dir, sizeof dir);
+  snprintf(log, sizeof log, "%s/logs/%s.log", s->out, s->job[i].name);
+  if (js->act == ACT_RUN && clear_job_dir(dir) >= 0)
+    return CLI_EXIT_FAILURE;
+  char **argv = job_argv(s, i, js->act, dir);
+  if (argv == NULL) {
+    cli_error("out of memory starting %s", s->job[i].name);
+    return CLI_EXIT_FAILURE;
+  }
+  FILE *lf = fopen(log, "a");
+  if (lf == NULL) {
+    cli_error("cannot write %s: %s", log, strerror(errno));
+    free_argv(argv);
+    return CLI_EXIT_FAILURE;
+  }
+  fputs("$", lf);
+  for (size_t k = 0; argv[k] != NULL; k++)
+    fprintf(lf, " %s", argv[k]);
+  fputc('\n', lf);
+  const bool logged = fclose(lf) == 0;
+  posix_spawn_file_actions_t fa;
+  posix_spawnattr_t attr;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawnattr_init(&attr);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_APPEND,
+                                   0666);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP |
+                                      POSIX_SPAWN_SETSIGMASK |
+                                      POSIX_SPAWN_SETSIGDEF);
+  fflush(stdout);
+  pid_t pid = 0;
+  const int rc = logged ? posix_spawn(&pid, "/proc/self/exe", &fa, &attr,
+                                      argv, R->env)
+                        : errno;
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  free_argv(argv);
+  if (rc != 0) {
+    cli_error("cannot start job %s: %s", s->job[i].name, strerror(rc));
+    return CLI_EXIT_FAILURE;
+  }
+  js->pid = pid;
+  js->started = cli_now();
+  return -1;
+}
+
+static void print_prefix(const sweep_run_ctx *R) {
+  if (R->size > 1)
+    printf("sweep[rank %d]: ", R->rank);
+  else
+    fputs("sweep: ", stdout);
+}
+
+/* Records how job i's child ended; a resume whose checkpoint was refused
+ * (exit 2) is started again from the beginning. Returns true when the job
+ * must be queued again. */
+static bool job_ended(sweep_run_ctx *R, size_t i, int status) {
+  job_state *js = &R->js[i];
+  const int code = WIFEXITED(status)   ? WEXITSTATUS(status)
+                   : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
+                                         : -1;
+  js->pid = 0;
+  js->exit_code = code;
+  const double secs = cli_now() - js->started;
+  const char *name = R->s->job[i].name;
+  if (js->act == ACT_RESUME && code == CLI_EXIT_USAGE && g_signals == 0) {
+    print_prefix(R);
+    printf("%s: its checkpoint cannot be resumed (see %s/logs/%s.log); "
+           "starting it again\n",
+           name, R->s->out, name);
+    js->act = ACT_RUN;
+    return true;
+  }
+  const bool stopped = code == CLI_EXIT_STOPPED ||
+                       (g_signals > 0 && code > 128);
+  js->done = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
+  js->failed = !js->done && !stopped;
+  if (js->done)
+    R->finished++;
+  print_prefix(R);
+  if (js->done)
+    printf("[%zu/%zu] %s: %s (%.1f s)\n", R->finished, R->total, name,
+           code == CLI_EXIT_OK ? "completed" : "overflow", secs);
+  else if (stopped)
+    printf("%s: stopped at a checkpoint (%.1f s)\n", name, secs);
+  else
+    printf("%s: failed with exit code %d (%.1f s); see %s/logs/%s.log\n",
+           name, code, secs, R->s->out, name);
+  fflush(stdout);
+  return false;
+}
+
+/* Runs the queued jobs, at most `jobs` at a time, until all ended or a
+ * signal stopped them. */
+static void run_queue(sweep_run_ctx *R, size_t *queue, size_t nqueue,
+                      int jobs) {
+  sigset_t block, old_mask, wait_mask;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGCHLD);
+  sigprocmask(SIG_BLOCK, &block, &old_mask);
+  wait_mask = old_mask;
+  sigdelset(&wait_mask, SIGINT);
+  sigdelset(&wait_mask, SIGTERM);
+  sigdelset(&wait_mask, SIGCHLD);
+  /* Each job can be queued twice (a refused resume starts it again). */
+  size_t *q = malloc((2 * nqueue + 1) * sizeof *q);
+  size_t head = 0, tail = 0;
+  if (q == NULL) {
+    cli_error("out of memory");
+    for (size_t k = 0; k < nqueue; k++)
+      R->js[queue[k]].failed = true;
+    sigprocmask(SIG_SETMASK, &old_mask, NULL);
+    return;
+  }
+  for (size_t k = 0; k < nqueue; k++)
+    q[tail++] = queue[k];
+  int running = 0, forwarded = 0;
+  for (;;) {
+    int status = 0;
+    pid_t pid;
+    while ((pid = waitpid(-1, &status, WNOHANG)) > 0)
+      for (size_t i = 0; i < R->s->njobs; i++)
+        if (R->js[i].pid == pid) {
+          running--;
+          if (job_ended(R, i, status))
+            q[tail++] = i;
+          break;
+        }
+    for (; forwarded < g_signals; forwarded++)
+      for (size_t i = 0; i < R->s->njobs; i++)
+        if (R->js[i].pid > 0)
+          kill(R->js[i].pid, g_last_signal);
+    while (g_signals == 0 && running < jobs && head < tail) {
+      const size_t i = q[head++];
+      if (start_job(R, i) < 0)
+        running++;
+      else
+        R->js[i].failed = true;
+    }
+    if (running == 0 && (g_signals > 0 || head == tail))
+      break;
+    sigsuspend(&wait_mask);
+  }
+  free(q);
+  sigprocmask(SIG_SETMASK, &old_mask, NULL);
+}
+
+/* ------------------------------------------------------------ the jobs -- */
+
+/* Plans this rank's jobs (job i is rank i % size's), runs those left to do
+ * and says how it went. Returns 0 when all finished, CLI_EXIT_FAILURE when
+ * one failed, CLI_EXIT_STOPPED (128 + the signal after a second one) when a
+ * signal stopped them. */
+static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
+                    const char *spec) {
+  job_state *js = calloc(s->njobs, sizeof *js);
+  size_t *queue = calloc(s->njobs, sizeof *queue);
+  sweep_run_ctx R = {s, js, job_environment(), rank, size, 0, 0};
+  if (js == NULL || queue == NULL || R.env == NULL) {
+    cli_error("out of memory");
+    free(js);
+    free(queue);
+    free(R.env);
+    return CLI_EXIT_FAILURE;
+  }
+  size_t nqueue = 0, ndone = 0, nresume = 0;
+  for (size_t i = (size_t)rank; i < s->njobs; i += (size_t)size) {
+    char dir[SWEEP_DIR_LEN];
+    job_dir(s, i, dir, sizeof dir);
+    const char *why = NULL;
+    drumca_config cfg;
+    drumca_error err;
+    sweep_job_config(s, &s->job[i], &cfg, &err); /* the spec validated it */
+    js[i].act = plan_job(dir, &cfg, &why);
+    drumca_config_free(&cfg);
+    if (js[i].act == ACT_SKIP) {
+      js[i].done = true;
+      ndone++;
+      continue;
+    }
+    nresume += js[i].act == ACT_RESUME;
+    queue[nqueue++] = i;
+    if (why != NULL) {
+      print_prefix(&R);
+      printf("%s: starting it again: %s\n", s->job[i].name, why);
+    }
+  }
+  R.total = nqueue;
+  print_prefix(&R);
+  printf("%zu jobs in %s: %zu done before, %zu to resume, %zu to start (%d "
+         "at a time)\n",
+         ndone + nqueue, s->out, ndone, nresume, nqueue - nresume, jobs);
+  fflush(stdout);
+
+  struct sigaction sa, old_int, old_term, old_chld;
+  memset(&sa, 0, sizeof sa);
+  sigemptyset(&sa.sa_mask);
+  sigaddset(&sa.sa_mask, SIGINT);
+  sigaddset(&sa.sa_mask, SIGTERM);
+  sa.sa_handler = on_stop;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  sa.sa_handler = on_child;
+  sa.sa_flags = SA_NOCLDSTOP;
+  sigaction(SIGCHLD, &sa, &old_chld);
+  run_queue(&R, queue, nqueue, jobs);
+  /* After the jobs a signal ends the sweep at once again: the summary is
+   * written whole through temporary files, and rewritten by the next
+   * invocation. */
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+  sigaction(SIGCHLD, &old_chld, NULL);
+
+  size_t left = 0, failed = 0;
+  for (size_t i = (size_t)rank; i < s->njobs; i += (size_t)size) {
+    left += !js[i].done && !js[i].failed;
+    failed += js[i].failed;
+  }
+  int code = CLI_EXIT_OK;
+  if (left > 0) {
+    print_prefix(&R);
+    printf("stopped by %s with %zu job(s) not finished; run 'drumca sweep "
+           "%s' again to resume\n",
+           g_last_signal == SIGTERM  ? "SIGTERM"
+           : g_last_signal == SIGINT ? "SIGINT"
+                                     : "a signal",
+           left, spec);
+    code = g_signals > 1 ? 128 + g_last_signal : CLI_EXIT_STOPPED;
+  } else if (failed > 0) {
+    print_prefix(&R);
+    printf("%zu job(s) failed; their logs are in %s/logs/\n", failed, s->out);
+    code = CLI_EXIT_FAILURE;
+  }
+  fflush(stdout);
+  free(R.env);
+  free(js);
+  free(queue);
+  return code;
+}
+
+/* --------------------------------------------------------- the command -- */
+
+int cli_sweep(int argc, char **argv) {
+  sweep_args a;
+  int code = parse_sweep_args(argc, argv, &a);
+  if (code >= 0)
+    return code;
+  sweep_spec s;
+  drumca_error err = {{0}};
+  drumca_status st = sweep_spec_load(a.spec, &s, &err);
+  if (st == DRUMCA_OK && a.out != NULL)
+    st = sweep_spec_set_out(&s, a.out, &err);
+  if (st != DRUMCA_OK) {
+    cli_error("%s", err.msg);
+    sweep_spec_free(&s);
+    return st == DRUMCA_ENOMEM ? CLI_EXIT_FAILURE : CLI_EXIT_USAGE;
+  }
+  const int jobs = a.jobs > 0   ? a.jobs
+                   : s.jobs > 0 ? s.jobs
+                                : omp_get_num_procs();
+  const int rank = cli_mpi_rank(), size = cli_mpi_size();
+  /* Before anything is written: every job fits this machine's memory. */
+  for (size_t i = 0; code < 0 && i < s.njobs; i++) {
+    drumca_config cfg;
+    sweep_job_config(&s, &s.job[i], &cfg, &err); /* the spec validated it */
+    code = cli_check_memory(&cfg, 0);
+    drumca_config_free(&cfg);
+  }
+  if (code < 0 && rank == 0)
+    code = prepare_sweep_dir(a.spec, s.out);
+  /* Every rank learns whether one refused, and waits for rank 0's
+   * directory. */
+  code = cli_mpi_max_int(code < 0 ? CLI_EXIT_OK : code);
+  if (code == CLI_EXIT_OK) {
+    code = run_jobs(&s, jobs, rank, size, a.spec);
+    /* Waits for every rank's jobs: the summary reads them all. */
+    code = cli_mpi_max_int(code);
+    if (rank == 0 && (code == CLI_EXIT_OK || code == CLI_EXIT_FAILURE)) {
+      const int sc = sweep_write_summary(&s);
+      if (sc >= 0)
+        code = sc;
+    }
+  }
+  sweep_spec_free(&s);
+  return code;
+}

@@ -1,0 +1,247 @@
+#!/usr/bin/env bash
+# sweep_test.sh BIN WORKDIR: `drumca sweep` (docs/sweep.md): a small fab x
+# fbb x seed grid runs into one directory per job, with summary.csv,
+# summary_mean.csv and phase.png; a second invocation does nothing and
+# rewrites the same summary bytes; a job's outputs are those of `drumca run`
+# with the same flags; a job left without a checkpoint is started again, an
+# interrupted sweep (SIGINT) resumes; [run NAME] sections without a grid
+# give no figure; and every bad spec ends in exit 2, one error line, nothing
+# written.
+set -u
+BIN=$(realpath "$1")
+WORK=$2
+# DRUMCA_SLOW_BUILD=1 (the sanitizer build, ~10x slower): shorter jobs for
+# the interrupted sweep.
+LONG_STEPS=6000
+[ "${DRUMCA_SLOW_BUILD:-0}" = 1 ] && LONG_STEPS=1000
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK" || exit 1
+# PLplot's font and driver loading (fontconfig, libltdl) keeps allocations
+# to the end; in the sanitizer build LeakSanitizer would report them as ours.
+printf 'leak:libfontconfig.so\nleak:libltdl.so\n' >lsan.supp
+export LSAN_OPTIONS="suppressions=$WORK/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok: $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
+
+# same_outputs A B: every output file but run.json and the checkpoints is
+# byte-identical, and both hold the same set of them.
+same_outputs() {
+  local a=$1 b=$2 f la lb
+  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*)$')
+  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*)$')
+  [ "$la" = "$lb" ] || { echo "  file sets differ: $(echo $la) | $(echo $lb)"; return 1; }
+  for f in $la; do
+    cmp -s "$a/$f" "$b/$f" || { echo "  $f differs"; return 1; }
+  done
+  return 0
+}
+
+status_of() { grep -o '"status":[[:space:]]*"[a-z]*"' "$1/run.json" 2>/dev/null | grep -o '"[a-z]*"$' | tr -d '"'; }
+
+# expect_spec_error NAME NEEDLE SPEC_TEXT: exit 2, exactly one stderr line,
+# an error containing NEEDLE, nothing on stdout, no bad_out directory.
+expect_spec_error() {
+  local name=$1 needle=$2
+  printf '%b' "$3" >bad.ini
+  "$BIN" sweep bad.ini >out.txt 2>err.txt
+  local rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <err.txt)" -eq 1 ] &&
+    grep -q '^drumca: error:' err.txt && grep -qF -- "$needle" err.txt &&
+    [ ! -s out.txt ] && [ ! -e bad_out ]; then
+    ok "$name"
+  else
+    bad "$name (rc=$rc, stderr: $(head -c 300 err.txt))"
+  fi
+}
+
+# ---------------------------------------------------------------- help --
+"$BIN" sweep --help >out.txt 2>&1 && grep -q '\[grid\]' out.txt &&
+  grep -q 'phase.png' out.txt && ok "sweep --help" || bad "sweep --help"
+"$BIN" --help | grep -q 'sweep' && ok "drumca --help lists sweep" ||
+  bad "drumca --help lists sweep"
+
+# ------------------------------------------------------- a small grid --
+cat >tiny.ini <<'EOF'
+; two frictions x two frictions x two seeds
+[sweep]
+out = s1
+jobs = 2
+nx = 10
+ny = 32
+nz = 40
+steps = 200
+sample-every = 50
+
+[grid]
+fab = 0.3, 0.8
+fbb = 0.5, 1.0   ; inline comments follow ' ;'
+seed = 1, 2
+EOF
+"$BIN" sweep tiny.ini >out1.txt 2>err.txt
+rc=$?
+n_ok=0
+for fab in 0.3 0.8; do
+  for fbb in 0.5 1.0; do
+    for seed in 1 2; do
+      d="s1/fab=${fab}_fbb=${fbb}_seed=$seed"
+      [ "$(status_of "$d")" = completed ] && [ -s "$d/timeseries.csv" ] &&
+        n_ok=$((n_ok + 1))
+    done
+  done
+done
+[ $rc -eq 0 ] && [ $n_ok -eq 8 ] && grep -q '8 to start' out1.txt &&
+  ok "8 jobs, each in its own completed run directory" ||
+  bad "small grid (rc=$rc, $n_ok/8 completed): $(cat err.txt)"
+[ "$(wc -l <s1/summary.csv)" -eq 9 ] &&
+  head -1 s1/summary.csv | grep -q '^job,fab,fbb,seed,status,t,radial_index,axial_index,n_bands,k_star,surface_b_fraction$' &&
+  [ "$(grep -c ',completed,200,' s1/summary.csv)" -eq 8 ] &&
+  ok "summary.csv: a header and one row per job" ||
+  bad "summary.csv: $(head -3 s1/summary.csv)"
+[ "$(wc -l <s1/summary_mean.csv)" -eq 5 ] &&
+  grep -q '^fab=0.3_fbb=1.0,0.3,1.0,2,2,' s1/summary_mean.csv &&
+  ok "summary_mean.csv: one row per fab x fbb, two seeds each" ||
+  bad "summary_mean.csv: $(cat s1/summary_mean.csv)"
+# The summary's radial index is the job's last sample, to 6 digits.
+want=$(tail -1 "s1/fab=0.8_fbb=0.5_seed=2/timeseries.csv" | awk -F, '{printf "%.6g", $4}')
+have=$(grep '^fab=0.8_fbb=0.5_seed=2,' s1/summary.csv | cut -d, -f7)
+[ -n "$want" ] && [ "$want" = "$have" ] && ok "summary.csv holds the last sample ($have)" ||
+  bad "summary radial index '$have', timeseries '$want'"
+[ "$(head -c 8 s1/phase.png | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] &&
+  [ "$(stat -c %s s1/phase.png)" -gt 10000 ] && grep -q 'wrote s1/phase.png' out1.txt &&
+  ok "phase.png is a PNG" || bad "phase.png: $(ls -l s1)"
+cmp -s tiny.ini s1/sweep.ini && ok "the spec is kept as sweep.ini" || bad "sweep.ini"
+
+# ------------------------------------------------ a second invocation --
+cp s1/summary.csv summary1.csv
+cp s1/summary_mean.csv mean1.csv
+cp "s1/fab=0.3_fbb=0.5_seed=1/run.json" run1.json
+"$BIN" sweep tiny.ini >out2.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && grep -q '8 jobs in s1: 8 done before, 0 to resume, 0 to start' out2.txt &&
+  ! grep -q '\[1/' out2.txt && cmp -s run1.json "s1/fab=0.3_fbb=0.5_seed=1/run.json" &&
+  ok "the second invocation runs nothing" || bad "second invocation (rc=$rc): $(cat out2.txt err.txt)"
+cmp -s summary1.csv s1/summary.csv && cmp -s mean1.csv s1/summary_mean.csv &&
+  ok "the same summary bytes" || bad "the summary changed"
+
+# ------------------------------------------ the outputs of drumca run --
+"$BIN" run --nx 10 --ny 32 --nz 40 --steps 200 --sample-every 50 --fab 0.8 \
+  --fbb 0.5 --seed 2 --out ref >/dev/null 2>&1
+same_outputs ref "s1/fab=0.8_fbb=0.5_seed=2" &&
+  ok "a job's outputs are drumca run's with the same flags" ||
+  bad "a job differs from drumca run"
+
+# A job that says it stopped but left no checkpoint is started again, its
+# old files removed first.
+j="s1/fab=0.8_fbb=0.5_seed=2"
+sed -i 's/"completed"/"interrupted"/' "$j/run.json"
+touch "$j/stale.npy"
+"$BIN" sweep tiny.ini >out3.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && grep -q 'fab=0.8_fbb=0.5_seed=2: starting it again: it stopped without a checkpoint' out3.txt &&
+  grep -q '1 to start' out3.txt && [ "$(status_of "$j")" = completed ] &&
+  [ ! -e "$j/stale.npy" ] && same_outputs ref "$j" &&
+  cmp -s summary1.csv s1/summary.csv &&
+  ok "a job without its checkpoint runs again, to the same bytes" ||
+  bad "restart (rc=$rc): $(cat out3.txt err.txt)"
+
+# ------------------------------------------ an interrupted sweep resumes --
+cat >long.ini <<EOF
+[sweep]
+out = s2
+jobs = 2
+nx = 10
+ny = 32
+nz = 40
+steps = $LONG_STEPS
+sample-every = 100
+[grid]
+seed = 1, 2, 3
+EOF
+"$BIN" sweep long.ini >out4.txt 2>err.txt &
+pid=$!
+for i in $(seq 1 400); do
+  [ -f s2/seed=1/timeseries.csv ] && [ "$(wc -l <s2/seed=1/timeseries.csv)" -gt 3 ] && break
+  sleep 0.05
+done
+kill -INT $pid
+wait $pid
+rc=$?
+if [ $rc -eq 4 ]; then
+  [ "$(status_of s2/seed=1)" = interrupted ] && [ -s s2/seed=1/checkpoint.bin ] &&
+    grep -q 'stopped by SIGINT' out4.txt && [ ! -e s2/summary.csv ] &&
+    ok "SIGINT: exit 4, the running jobs stopped at a checkpoint, no summary" ||
+    bad "SIGINT: $(cat out4.txt err.txt)"
+  "$BIN" sweep long.ini >out5.txt 2>err.txt
+  rc=$?
+  "$BIN" run --nx 10 --ny 32 --nz 40 --steps $LONG_STEPS --sample-every 100 \
+    --seed 1 --out ref_long >/dev/null 2>&1
+  [ $rc -eq 0 ] && grep -qE '[12] to resume' out5.txt &&
+    [ "$(status_of s2/seed=1)" = completed ] && [ "$(status_of s2/seed=3)" = completed ] &&
+    same_outputs ref_long s2/seed=1 && [ "$(wc -l <s2/summary.csv)" -eq 4 ] &&
+    grep -q 'no phase diagram' out5.txt && [ ! -e s2/phase.png ] &&
+    ok "the sweep resumes: the bytes of uninterrupted runs" ||
+    bad "resumed sweep (rc=$rc): $(cat out5.txt err.txt)"
+elif [ $rc -eq 0 ]; then
+  echo "skip: the sweep finished before SIGINT arrived"
+else
+  bad "SIGINT on a sweep: rc=$rc, $(cat out4.txt err.txt)"
+fi
+
+# ----------------------------------------- [run NAME] sections, flags --
+cat >runs.ini <<'EOF'
+[sweep]
+nx = 6
+ny = 12
+nz = 16
+h0 = 5
+r = 2
+steps = 20
+sample-every = 5
+[run default]
+[run literal reading]
+preset = literal
+EOF
+"$BIN" sweep runs.ini --out s3 --jobs 1 >out6.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && [ "$(status_of s3/default)" = completed ] &&
+  grep -q '"friction-side":[[:space:]]*"uphill"' s3/literal-reading/run.json &&
+  head -1 s3/summary.csv | grep -q '^job,run,seed,status,' &&
+  grep -q '(1 at a time)' out6.txt && grep -q 'no phase diagram' out6.txt &&
+  [ ! -e s3/phase.png ] && ok "[run NAME] sections, --out, --jobs" ||
+  bad "runs (rc=$rc): $(cat out6.txt err.txt)"
+mkdir -p notasweep && touch notasweep/precious
+"$BIN" sweep runs.ini --out notasweep >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 2 ] && grep -q 'not a sweep' err.txt && [ "$(ls notasweep)" = precious ] &&
+  ok "a non-empty directory that is not a sweep's is refused" ||
+  bad "foreign directory (rc=$rc): $(cat err.txt)"
+"$BIN" sweep runs.ini --jobs 0 >out.txt 2>err.txt
+[ $? -eq 2 ] && grep -q -- '--jobs' err.txt && ok "--jobs 0 is refused" || bad "--jobs 0"
+
+# ---------------------------------------------------------- bad specs --
+base='[sweep]\nout = bad_out\nnx = 10\n'
+expect_spec_error "unknown key, with file and line" "bad.ini:5: unknown setting 'colour'" \
+  "$base[grid]\ncolour = red\n"
+expect_spec_error "bad value, with file and line" "bad.ini:5: fab: 'abc' is not a finite number" \
+  "$base[grid]\nfab = 0.1, abc\n"
+expect_spec_error "empty grid" "nothing to sweep" "$base[grid]\n"
+expect_spec_error "empty list item" "bad.ini:4: fab: an empty value" "[sweep]\nout = bad_out\n[grid]\nfab = 0.1,,0.3\n"
+expect_spec_error "a value listed twice" "listed twice" "$base[grid]\nseed = 1, 1\n"
+expect_spec_error "a job that does not validate" "job 'h0=11': h0 = 11 is larger than nz = 10" \
+  "[sweep]\nout = bad_out\nnz = 10\n[grid]\nh0 = 5, 11\n"
+expect_spec_error "unknown section" "bad.ini:4: unknown section [bogus]" "$base[bogus]\nx = 1\n"
+expect_spec_error "out in a job's section" "bad.ini:5: out:" "$base[run a]\nout = elsewhere\n"
+expect_spec_error "not an INI line" "bad.ini:5: not a 'name = value' line" "$base[grid]\nthis is wrong\n"
+expect_spec_error "a key before any section" "bad.ini:1: 'nx' comes before any section" "nx = 10\n"
+"$BIN" sweep nope.ini >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "cannot read sweep spec 'nope.ini'" err.txt &&
+  ok "a missing spec file: exit 2" || bad "missing spec (rc=$rc): $(cat err.txt)"
+"$BIN" sweep >out.txt 2>err.txt
+[ $? -eq 2 ] && grep -q 'needs a SPEC_FILE' err.txt && ok "no spec file given" || bad "no spec"
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
