@@ -3,8 +3,11 @@
 # installed, installing the missing ones with apt-get (as root, or through
 # sudo). Nothing is fetched from anywhere but Debian's archive.
 set -euo pipefail
+# Open MPI (libopenmpi-dev, openmpi-bin) builds the MPI parts (mpirun
+# drumca run/resume/sweep); CMake leaves them out where it is missing.
 build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
-  libfftw3-dev zlib1g-dev libplplot-dev plplot-driver-cairo)
+  libfftw3-dev zlib1g-dev libplplot-dev plplot-driver-cairo libopenmpi-dev
+  openmpi-bin)
 # Tests: numpy and VTK read the outputs back; valgrind runs the CLI tests
 # under memcheck; clang + libclang-rt-14-dev build the libFuzzer targets
 # (scripts/fuzz.sh); util-linux gives mount/unshare for the disk-fault cases.

@@ -94,3 +94,14 @@ add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
 set_tests_properties(sweep PROPERTIES
   ENVIRONMENT "DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
+
+# The MPI parts on 1 to 4 ranks of mpirun --oversubscribe (docs/mpi.md):
+# bytes equal to one process, checkpoints, resume on other rank counts,
+# SIGUSR1, overflow, refusals.
+if(DRUMCA_HAVE_MPI)
+  find_program(DRUMCA_MPIRUN NAMES mpirun mpiexec)
+  if(DRUMCA_MPIRUN)
+    add_test(NAME mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh
+             $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)
+  endif()
+endif()

@@ -48,6 +48,10 @@ static void install_signals(void) {
   sa.sa_flags = SA_RESTART; /* writes in progress finish, not fail EINTR */
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  /* mpirun forwards SIGUSR1 to every rank as it is; SIGINT and SIGTERM it
+   * turns into a kill of the job, SIGKILL following within about a second
+   * (docs/mpi.md). */
+  sigaction(SIGUSR1, &sa, NULL);
 }
 
 /* ------------------------------------------------------------- memory -- */
@@ -303,7 +307,10 @@ drumca_status cli_runner_loop(run_state *rs, drumca_error *err) {
 }
 
 static const char *signal_name(int sig) {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+  return sig == SIGINT    ? "SIGINT"
+         : sig == SIGTERM ? "SIGTERM"
+         : sig == SIGUSR1 ? "SIGUSR1"
+                          : "a signal";
 }
 
 int cli_runner_finish(run_state *rs, drumca_status run_status,

@@ -1,0 +1,199 @@
+#!/usr/bin/env bash
+# mpi_test.sh BIN WORKDIR: the MPI parts (docs/mpi.md) under
+# `mpirun --oversubscribe` on this machine:
+# - with the same --sectors, 1, 2, 3 and 4 ranks give every output of the
+#   one-process sector run byte for byte (fast and reference engines, end
+#   walls and periodic ends, the literal reading, 2 threads a rank), and the
+#   .pvti snapshot reads back (VTK) as the one-process .vti;
+# - their checkpoints are byte for byte the one-process run's; a run
+#   resumes on another number of ranks (4 -> 1, 2, 3, and one process), and
+#   a one-process checkpoint resumes on 2 ranks, all to the same bytes;
+# - SIGUSR1 to mpirun (which forwards it to every rank) stops every rank
+#   with a checkpoint (exit 4), and the resumed run ends with the
+#   uninterrupted run's bytes;
+# - an overflow is reported as in one process (exit 3);
+# - refused: no --sectors, fewer sectors than ranks, a one-process command,
+#   a checkpoint without sectors, fewer sectors than ranks on resume, a
+#   corrupted checkpoint: exit 2 and one error line from drumca.
+set -u
+BIN=$(realpath "$1")
+WORK=$2
+PY=${PYTHON:-python3}
+[ -z "${PYTHON:-}" ] && [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
+MPIRUN=(mpirun --oversubscribe)
+[ "$(id -u)" -eq 0 ] && MPIRUN+=(--allow-run-as-root)
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK" || exit 1
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok: $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
+
+# mpi N ARGS...: drumca on N ranks; its stderr (drumca's lines only) in
+# mpi.err, the exit code returned.
+mpi() {
+  local n=$1
+  shift
+  timeout 300 "${MPIRUN[@]}" -n "$n" "$BIN" "$@" >mpi.out 2>mpi.all
+  local rc=$?
+  grep '^drumca' mpi.all >mpi.err
+  return $rc
+}
+
+# same_outputs A B: the same files (run.json, checkpoints and VTK files
+# aside), each byte-identical.
+same_outputs() {
+  local a=$1 b=$2 f
+  local la lb
+  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*|.*\.p?vti)$')
+  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*|.*\.p?vti)$')
+  [ "$la" = "$lb" ] || { echo "  files differ: $a: $la / $b: $lb"; return 1; }
+  for f in $la; do
+    cmp -s "$a/$f" "$b/$f" || { echo "  $f differs"; return 1; }
+  done
+}
+
+# ------------------------------------------------------- same bytes -- #
+base="--nx 10 --ny 64 --nz 40 --steps 60 --sample-every 10 --threads 1
+      --snapshot-at 30,60 --average-from 20"
+cases=("--sectors 8"
+       "--sectors 8 --engine reference --end-wall periodic"
+       "--sectors 6 --preset literal --end-wall B --threads 2")
+for i in "${!cases[@]}"; do
+  # shellcheck disable=SC2086
+  "$BIN" run $base ${cases[$i]} --out one$i >/dev/null || bad "one-process run ${cases[$i]}"
+  for n in 1 2 3 4; do
+    # shellcheck disable=SC2086
+    if mpi $n run $base ${cases[$i]} --out r$i.$n && same_outputs one$i r$i.$n; then
+      ok "$n ranks = one process (${cases[$i]})"
+    else
+      bad "$n ranks vs one process (${cases[$i]})"
+    fi
+  done
+done
+if "$PY" - one0/sigma_60.vti r0.4/sigma_60.pvti <<'EOF'
+import sys
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+def read(path, reader):
+    r = reader()
+    r.SetFileName(path)
+    r.Update()
+    o = r.GetOutput()
+    return o.GetDimensions(), vtk_to_numpy(o.GetPointData().GetArray("sigma"))
+d1, a1 = read(sys.argv[1], vtk.vtkXMLImageDataReader)
+d2, a2 = read(sys.argv[2], vtk.vtkXMLPImageDataReader)
+sys.exit(0 if d1 == d2 and np.array_equal(a1, a2) else 1)
+EOF
+then ok "the 4-rank .pvti reads back as the one-process .vti"
+else bad "the 4-rank .pvti"; fi
+
+# ------------------------------------------------------- checkpoints -- #
+ck="$base --sectors 8 --checkpoint-every 20"
+# shellcheck disable=SC2086
+"$BIN" run $ck --out ck1 >/dev/null
+# shellcheck disable=SC2086
+mpi 4 run $ck --out ck4
+if cmp -s ck1/checkpoint.bin ck4/checkpoint.bin &&
+   cmp -s ck1/checkpoint.prev.bin ck4/checkpoint.prev.bin; then
+  ok "4 ranks write the one-process checkpoints byte for byte"
+else
+  bad "4-rank checkpoints differ from the one-process ones"
+fi
+# checkpoint.prev.bin is step 40 of 60: resume from it elsewhere.
+for n in 1 2 3; do
+  rm -rf res$n && cp -r ck4 res$n
+  if mpi $n resume res$n --prev && same_outputs ck1 res$n; then
+    ok "a 4-rank run resumes on $n ranks to the same bytes"
+  else
+    bad "4 ranks resumed on $n"
+  fi
+done
+rm -rf res0 && cp -r ck4 res0
+if "$BIN" resume res0 --prev >/dev/null && same_outputs ck1 res0; then
+  ok "a 4-rank run resumes in one process"
+else bad "4 ranks resumed in one process"; fi
+rm -rf res5 && cp -r ck1 res5
+if mpi 2 resume res5 --prev && same_outputs ck1 res5; then
+  ok "a one-process run resumes on 2 ranks"
+else bad "one process resumed on 2 ranks"; fi
+
+# ------------------------------------------------------------ signal -- #
+long="--nx 10 --ny 4000 --nz 40 --steps 100000 --sample-every 50 --sectors 8
+      --threads 1 --average-from 0"
+# shellcheck disable=SC2086
+timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" run $long --out sig >sig.out 2>sig.err &
+pid=$!
+for _ in $(seq 100); do
+  [ -s sig/timeseries.csv ] && [ "$(wc -l <sig/timeseries.csv)" -ge 3 ] && break
+  sleep 0.2
+done
+kill -USR1 "$(pgrep -P $pid -x mpirun)"
+wait $pid
+rc=$?
+if [ $rc -eq 4 ] && [ -f sig/checkpoint.bin ] && grep -q 'stopped by SIGUSR1' sig.err; then
+  ok "SIGUSR1 to mpirun: exit 4 with a checkpoint"
+  t=$("$PY" -c "import json;print(json.load(open('sig/run.json'))['steps_done'])")
+  # shellcheck disable=SC2086
+  "$BIN" run ${long/--steps 100000/--steps $((t + 20))} --out sigref >/dev/null
+  if mpi 2 resume sig --steps $((t + 20)) && same_outputs sigref sig; then
+    ok "the stopped 2-rank run resumes to the uninterrupted bytes"
+  else bad "resume after SIGUSR1"; fi
+else
+  bad "SIGUSR1 to mpirun: rc $rc"
+  cat sig.err
+fi
+
+# ---------------------------------------------------------- overflow -- #
+of="--nx 10 --ny 64 --nz 24 --steps 100 --sectors 4 --threads 1"
+# shellcheck disable=SC2086
+"$BIN" run $of --out of1 >/dev/null 2>of1.err
+rc1=$?
+# shellcheck disable=SC2086
+mpi 2 run $of --out of2
+rc2=$?
+if [ $rc1 -eq 3 ] && [ $rc2 -eq 3 ] && cmp -s of1.err mpi.err &&
+   same_outputs of1 of2; then
+  ok "an overflow on 2 ranks: exit 3, the one-process message and outputs"
+else
+  bad "overflow: rc $rc1 / $rc2"
+  cat of1.err mpi.err
+fi
+
+# ----------------------------------------------------------- refusals -- #
+refused() { # refused WHAT PATTERN N ARGS...
+  local what=$1 pattern=$2
+  shift 2
+  mpi "$@"
+  local rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <mpi.err)" -eq 1 ] && grep -q "$pattern" mpi.err; then
+    ok "refused: $what"
+  else
+    bad "$what: rc $rc"
+    cat mpi.err
+  fi
+}
+refused "2 ranks without --sectors" "needs --sectors" 2 run --ny 64 --out x1
+refused "fewer sectors than ranks" "fewer than the 4 MPI ranks" 4 run --ny 64 --sectors 2 --out x2
+refused "a one-process command" "runs in one process" 2 plot one0
+"$BIN" run --ny 64 --steps 10 --checkpoint-every 10 --out serial >/dev/null
+refused "a checkpoint without sectors" "without sectors" 2 resume serial --steps 20
+"$BIN" run --ny 64 --steps 10 --sectors 2 --checkpoint-every 10 --out two >/dev/null
+refused "fewer sectors than ranks on resume" "has 2 sectors" 4 resume two --steps 20
+rm -rf flip && cp -r ck1 flip
+"$PY" - flip/checkpoint.bin <<'EOF'
+import sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read())
+b[len(b) // 2] ^= 0x10
+open(p, "wb").write(bytes(b))
+EOF
+before=$(md5sum flip/* | md5sum)
+refused "a bit-flipped checkpoint" "checksum mismatch" 2 resume flip --steps 80
+[ "$(md5sum flip/* | md5sum)" = "$before" ] && ok "nothing changed by the refusal" ||
+  bad "the refused resume changed files"
+
+echo "mpi tests: $pass passed, $fail failed"
+[ $fail -eq 0 ]
