@@ -105,3 +105,9 @@ if(DRUMCA_HAVE_MPI)
              $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)
   endif()
 endif()
+
+# An MPI build also runs the sweep on 2 ranks (sweep_test.sh).
+if(DRUMCA_HAVE_MPI AND DRUMCA_MPIRUN)
+  set_property(TEST sweep APPEND PROPERTY ENVIRONMENT
+               "DRUMCA_MPIRUN=${DRUMCA_MPIRUN}")
+endif()

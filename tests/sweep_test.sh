@@ -5,8 +5,9 @@
 # rewrites the same summary bytes; a job's outputs are those of `drumca run`
 # with the same flags; a job left without a checkpoint is started again, an
 # interrupted sweep (SIGINT) resumes; [run NAME] sections without a grid
-# give no figure; and every bad spec ends in exit 2, one error line, nothing
-# written.
+# give no figure; in an MPI build, 2 ranks give the same summary and
+# SIGUSR1 to mpirun stops a sweep to resume; and every bad spec ends in
+# exit 2, one error line, nothing written.
 set -u
 BIN=$(realpath "$1")
 WORK=$2
@@ -166,6 +167,11 @@ for i in $(seq 1 400); do
   [ -f s2/seed=1/timeseries.csv ] && [ "$(wc -l <s2/seed=1/timeseries.csv)" -gt 3 ] && break
   sleep 0.05
 done
+"$BIN" sweep long.ini >out.txt 2>err2.txt
+rc=$?
+[ $rc -eq 2 ] && grep -q 'another drumca sweep is running' err2.txt &&
+  ok "a second sweep on a running sweep's directory is refused" ||
+  bad "concurrent sweep (rc=$rc): $(cat err2.txt)"
 kill -INT $pid
 wait $pid
 rc=$?
@@ -220,6 +226,46 @@ rc=$?
   bad "foreign directory (rc=$rc): $(cat err.txt)"
 "$BIN" sweep runs.ini --jobs 0 >out.txt 2>err.txt
 [ $? -eq 2 ] && grep -q -- '--jobs' err.txt && ok "--jobs 0 is refused" || bad "--jobs 0"
+
+# ------------------------------------------------------------ MPI ranks --
+# In an MPI build (DRUMCA_MPIRUN set by CMake): the jobs shared out over 2
+# ranks give the one-process summary bytes, and SIGUSR1 to mpirun (which
+# passes it on to the ranks) stops the sweep to resume later.
+if [ -n "${DRUMCA_MPIRUN:-}" ]; then
+  MPIRUN=("$DRUMCA_MPIRUN" --oversubscribe)
+  [ "$(id -u)" -eq 0 ] && MPIRUN+=(--allow-run-as-root)
+  timeout 120 "${MPIRUN[@]}" -n 2 "$BIN" sweep tiny.ini --out s4 --jobs 1 >out7.txt 2>err.txt
+  rc=$?
+  [ $rc -eq 0 ] && grep -q 'sweep\[rank 1\]: 4 jobs in s4' out7.txt &&
+    cmp -s s1/summary.csv s4/summary.csv && cmp -s s1/summary_mean.csv s4/summary_mean.csv &&
+    same_outputs "s1/fab=0.3_fbb=1.0_seed=2" "s4/fab=0.3_fbb=1.0_seed=2" &&
+    [ -s s4/phase.png ] && ok "2 MPI ranks: the jobs shared out, the same summary" ||
+    bad "2 MPI ranks (rc=$rc): $(cat out7.txt err.txt | head -20)"
+  sed 's/^out = s2/out = s5/' long.ini >long5.ini
+  timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" sweep long5.ini --jobs 1 >out8.txt 2>err.txt &
+  pid=$!
+  for i in $(seq 1 400); do
+    [ -f s5/seed=2/timeseries.csv ] && [ "$(wc -l <s5/seed=2/timeseries.csv)" -gt 3 ] && break
+    sleep 0.05
+  done
+  kill -USR1 "$(pgrep -P $pid -x "$(basename "$DRUMCA_MPIRUN")" || echo $pid)"
+  wait $pid
+  rc=$?
+  if [ $rc -eq 4 ]; then
+    timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" sweep long5.ini --jobs 1 >out9.txt 2>err.txt
+    rc=$?
+    [ $rc -eq 0 ] && grep -q 'to resume' out9.txt && [ -e s2/summary.csv ] &&
+      same_outputs s2/seed=2 s5/seed=2 && cmp -s s2/summary.csv s5/summary.csv &&
+      ok "SIGUSR1 to mpirun stops the sweep; it resumes to the same bytes" ||
+      bad "MPI resume (rc=$rc): $(cat out9.txt err.txt | head -20)"
+  elif [ $rc -eq 0 ]; then
+    echo "skip: the MPI sweep finished before SIGUSR1 arrived"
+  else
+    bad "SIGUSR1 to mpirun: rc=$rc, $(cat out8.txt err.txt | head -20)"
+  fi
+else
+  echo "skip: not an MPI build (no DRUMCA_MPIRUN): the sweep over ranks is not tested"
+fi
 
 # ---------------------------------------------------------- bad specs --
 base='[sweep]\nout = bad_out\nnx = 10\n'

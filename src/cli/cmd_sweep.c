@@ -80,8 +80,9 @@ static void sweep_usage(FILE *out) {
       "                drumca-sweep)\n"
       "  --help        show this help\n"
       "\n"
-      "SIGINT or SIGTERM stops the running jobs after their current step,\n"
-      "each with a checkpoint; the same command later resumes them.\n"
+      "SIGINT, SIGTERM or SIGUSR1 (the one mpirun passes on to the ranks)\n"
+      "stops the running jobs after their current step, each with a\n"
+      "checkpoint; the same command later resumes them.\n"
       "\n"
       "exit codes: 0 every job finished (an overflow is a result, listed in\n"
       "the summary), 1 a job failed or a file could not be written, 2 bad\n"
@@ -188,8 +189,38 @@ static int copy_spec(const char *spec, const char *out) {
   return -1;
 }
 
-/* Creates OUT and OUT/logs; a non-empty OUT must be a sweep's. */
-static int prepare_sweep_dir(const char *spec, const char *out) {
+/* Takes OUT/sweep.lock (an fcntl lock, released when the process ends), so
+ * that a second sweep started on the same directory stops at once rather
+ * than running the same jobs into the same directories. *fd is the lock's. */
+static int lock_sweep_dir(const char *out, int *fd) {
+  char path[DRUMCA_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/sweep.lock", out);
+  *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (*fd < 0) {
+    cli_error("cannot create %s: %s", path, strerror(errno));
+    return CLI_EXIT_FAILURE;
+  }
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  if (fcntl(*fd, F_SETLK, &fl) != 0) {
+    const int e = errno;
+    if (e == EACCES || e == EAGAIN) {
+      cli_error("another drumca sweep is running in '%s'; wait for it or "
+                "stop it first",
+                out);
+      return CLI_EXIT_USAGE;
+    }
+    cli_error("cannot lock %s: %s", path, strerror(e));
+    return CLI_EXIT_FAILURE;
+  }
+  return -1;
+}
+
+/* Creates OUT and OUT/logs and takes the lock; a non-empty OUT must be a
+ * sweep's. */
+static int prepare_sweep_dir(const char *spec, const char *out, int *lock) {
   char path[DRUMCA_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/%s", out, SWEEP_MARK);
   struct stat st;
@@ -208,7 +239,8 @@ static int prepare_sweep_dir(const char *spec, const char *out) {
     cli_error("cannot create '%s': %s", path, strerror(errno));
     return CLI_EXIT_FAILURE;
   }
-  return copy_spec(spec, out);
+  const int code = lock_sweep_dir(out, lock);
+  return code >= 0 ? code : copy_spec(spec, out);
 }
 
 /* Removes the files (not the folders) of a job directory before the job is
@@ -286,8 +318,8 @@ static job_action plan_job(const char *dir, const drumca_config *cfg,
 /* ------------------------------------------------------------ children -- */
 
 /* The signal count and the last signal, set by the handler and read by the
- * scheduler between waits (SIGINT/SIGTERM are blocked outside sigsuspend,
- * so nothing is missed between a check and the wait). */
+ * scheduler between waits (the stop signals and SIGCHLD are blocked outside
+ * sigsuspend, so nothing is missed between a check and the wait). */
 static volatile sig_atomic_t g_signals = 0, g_last_signal = 0;
 
 static void on_stop(int sig) {
@@ -420,7 +452,7 @@ static void job_dir(const sweep_spec *s, size_t i, char *buf, size_t size) {
  * into the same file, stdin from /dev/null, in a process group of its own
  * (a terminal's ^C reaches the sweep alone, which passes one signal on to
  * each job: a job given two would exit without its checkpoint), with the
- * default actions for SIGINT/SIGTERM (a background shell's ignored ones
+ * default actions for the stop signals (a background shell's ignored ones
  * would make it deaf to the stop) and nothing blocked. */
 static int start_job(sweep_run_ctx *R, size_t i) {
   const sweep_spec *s = R->s;
@@ -460,6 +492,7 @@ static int start_job(sweep_run_ctx *R, size_t i) {
   sigemptyset(&defaults);
   sigaddset(&defaults, SIGINT);
   sigaddset(&defaults, SIGTERM);
+  sigaddset(&defaults, SIGUSR1);
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
   posix_spawnattr_setpgroup(&attr, 0);
@@ -537,11 +570,13 @@ static void run_queue(sweep_run_ctx *R, size_t *queue, size_t nqueue,
   sigemptyset(&block);
   sigaddset(&block, SIGINT);
   sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGUSR1);
   sigaddset(&block, SIGCHLD);
   sigprocmask(SIG_BLOCK, &block, &old_mask);
   wait_mask = old_mask;
   sigdelset(&wait_mask, SIGINT);
   sigdelset(&wait_mask, SIGTERM);
+  sigdelset(&wait_mask, SIGUSR1);
   sigdelset(&wait_mask, SIGCHLD);
   /* Each job can be queued twice (a refused resume starts it again). */
   size_t *q = malloc((2 * nqueue + 1) * sizeof *q);
@@ -633,14 +668,19 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
          ndone + nqueue, s->out, ndone, nresume, nqueue - nresume, jobs);
   fflush(stdout);
 
-  struct sigaction sa, old_int, old_term, old_chld;
+  /* The stop signals are the runner's: SIGINT, SIGTERM, and SIGUSR1, which
+   * mpirun passes on to every rank as it is (SIGINT and SIGTERM it turns
+   * into a kill of the whole job). */
+  struct sigaction sa, old_int, old_term, old_usr1, old_chld;
   memset(&sa, 0, sizeof sa);
   sigemptyset(&sa.sa_mask);
   sigaddset(&sa.sa_mask, SIGINT);
   sigaddset(&sa.sa_mask, SIGTERM);
+  sigaddset(&sa.sa_mask, SIGUSR1);
   sa.sa_handler = on_stop;
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
+  sigaction(SIGUSR1, &sa, &old_usr1);
   sa.sa_handler = on_child;
   sa.sa_flags = SA_NOCLDSTOP;
   sigaction(SIGCHLD, &sa, &old_chld);
@@ -650,6 +690,7 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
    * invocation. */
   sigaction(SIGINT, &old_int, NULL);
   sigaction(SIGTERM, &old_term, NULL);
+  sigaction(SIGUSR1, &old_usr1, NULL);
   sigaction(SIGCHLD, &old_chld, NULL);
 
   size_t left = 0, failed = 0;
@@ -662,8 +703,9 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
     print_prefix(&R);
     printf("stopped by %s with %zu job(s) not finished; run 'drumca sweep "
            "%s' again to resume\n",
-           g_last_signal == SIGTERM  ? "SIGTERM"
-           : g_last_signal == SIGINT ? "SIGINT"
+           g_last_signal == SIGTERM   ? "SIGTERM"
+           : g_last_signal == SIGINT  ? "SIGINT"
+           : g_last_signal == SIGUSR1 ? "SIGUSR1"
                                      : "a signal",
            left, spec);
     code = g_signals > 1 ? 128 + g_last_signal : CLI_EXIT_STOPPED;
@@ -707,8 +749,9 @@ int cli_sweep(int argc, char **argv) {
     code = cli_check_memory(&cfg, 0);
     drumca_config_free(&cfg);
   }
+  int lock = -1;
   if (code < 0 && rank == 0)
-    code = prepare_sweep_dir(a.spec, s.out);
+    code = prepare_sweep_dir(a.spec, s.out, &lock);
   /* Every rank learns whether one refused, and waits for rank 0's
    * directory. */
   code = cli_mpi_max_int(code < 0 ? CLI_EXIT_OK : code);
@@ -722,6 +765,8 @@ int cli_sweep(int argc, char **argv) {
         code = sc;
     }
   }
+  if (lock >= 0)
+    close(lock);
   sweep_spec_free(&s);
   return code;
 }

@@ -58,7 +58,7 @@ typedef struct sweep_job {
   char *figure; /* name without fab, fbb and seed: its phase diagram */
   long run;     /* index into runs, -1 when the spec has none */
   size_t *pick; /* pick[a]: the index of axis a's value */
-  double fab, fbb, faa; /* as the job's config has them */
+  double fab, fbb; /* as the job's config has them */
   uint64_t seed;
 } sweep_job;
 

@@ -643,7 +643,6 @@ drumca_status sweep_spec_load(const char *path, sweep_spec *s,
     st = sweep_job_config(s, &s->job[i], &cfg, err);
     s->job[i].fab = cfg.model.fab;
     s->job[i].fbb = cfg.model.fbb;
-    s->job[i].faa = cfg.model.faa;
     s->job[i].seed = cfg.model.seed;
     drumca_config_free(&cfg);
   }
