@@ -47,6 +47,18 @@ done
   bad "run --help (rc=$rc, missing:$missing)"
 
 # ------------------------------------------------------------ bad input --
+# A build without MPI started as one of several mpirun copies refuses,
+# rather than have every copy run the whole drum into the same directory.
+if ! ldd "$BIN" 2>/dev/null | grep -q libmpi; then
+  OMPI_COMM_WORLD_SIZE=2 "$BIN" run --ny 32 --steps 2 --out nompi >out.txt 2>err.txt
+  rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <err.txt)" -eq 1 ] &&
+     grep -q 'built without MPI' err.txt && [ ! -e nompi ]; then
+    ok "a build without MPI under mpirun"
+  else
+    bad "a build without MPI under mpirun (rc=$rc: $(head -c 300 err.txt))"
+  fi
+fi
 expect_usage_error "negative size" "nx" run --nx -4
 expect_usage_error "odd nx" "odd" run --nx 9
 expect_usage_error "zero ny" "ny" run --ny 0

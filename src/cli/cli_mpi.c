@@ -4,8 +4,6 @@
  */
 #include "cli_mpi.h"
 
-#ifdef DRUMCA_HAVE_MPI
-#include <mpi.h>
 #include <stdlib.h>
 
 /* MPI is started only under a launcher (mpirun, srun), which says so in the
@@ -15,6 +13,19 @@ static bool launched(void) {
   return getenv("OMPI_COMM_WORLD_SIZE") != NULL ||
          getenv("PMIX_RANK") != NULL || getenv("PMI_SIZE") != NULL;
 }
+
+int cli_mpi_launched_size(void) {
+  const char *names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"};
+  for (size_t i = 0; i < 2; i++) {
+    const char *v = getenv(names[i]);
+    if (v != NULL)
+      return atoi(v) > 0 ? atoi(v) : 1;
+  }
+  return launched() ? 2 : 1; /* PMIx alone does not say how many */
+}
+
+#ifdef DRUMCA_HAVE_MPI
+#include <mpi.h>
 
 static bool active(void) {
   int init = 0, done = 0;

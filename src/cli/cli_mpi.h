@@ -16,6 +16,9 @@
  * an MPI launcher (mpirun sets OMPI_COMM_WORLD_SIZE; PMIx and PMI are
  * recognised too); otherwise the program is one rank without MPI. */
 void cli_mpi_start(int *argc, char ***argv);
+/* How many processes the launcher started, from its environment (1 when
+ * none did): a build without MPI refuses to run as one of several. */
+int cli_mpi_launched_size(void);
 /* Finalises MPI. */
 void cli_mpi_stop(void);
 /* This process's rank and the number of ranks (0 and 1 without MPI). */

@@ -93,6 +93,13 @@ static int dispatch(int argc, char **argv) {
     return CLI_EXIT_USAGE;
   }
   const char *cmd = argv[1];
+  if (!cli_mpi_built() && cli_mpi_launched_size() > 1) {
+    cli_error("this drumca was built without MPI, so %d copies started by "
+              "mpirun would each run the whole drum; rebuild with Open MPI "
+              "(scripts/deps.sh installs libopenmpi-dev) or run one process",
+              cli_mpi_launched_size());
+    return CLI_EXIT_USAGE;
+  }
   if (cli_mpi_size() > 1 && strcmp(cmd, "run") != 0 &&
       strcmp(cmd, "resume") != 0 && strcmp(cmd, "sweep") != 0) {
     if (cli_mpi_rank() == 0)
