@@ -9,8 +9,8 @@
 # long enough for those to be small), as ns per attempt per rank and the
 # efficiency against the one-process sector run of the same slices a rank
 # (weak) or the same drum (strong). This machine has 2 cores: 4 ranks are
-# oversubscribed (two ranks a core), so that row measures the cost of
-# sharing a core, not of scale.
+# oversubscribed (two ranks a core, run with mpi_yield_when_idle=1), so
+# that row measures the cost of sharing a core, not of scale.
 set -euo pipefail
 BIN=build/drumca
 QUICK=0
@@ -40,6 +40,10 @@ wall() {
     rm -rf "$WORK/o"
     if [ "$n" = 0 ]; then
       "$BIN" "${args[@]}" --out "$WORK/o" >/dev/null
+    elif [ "$n" -gt "$(nproc)" ]; then
+      # Oversubscribed: a waiting rank must yield its core (docs/mpi.md).
+      OMPI_MCA_mpi_yield_when_idle=1 \
+        "${MPIRUN[@]}" -n "$n" "$BIN" "${args[@]}" --out "$WORK/o" >/dev/null
     else
       "${MPIRUN[@]}" -n "$n" "$BIN" "${args[@]}" --out "$WORK/o" >/dev/null
     fi

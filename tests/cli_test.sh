@@ -49,7 +49,7 @@ done
 # ------------------------------------------------------------ bad input --
 # A build without MPI started as one of several mpirun copies refuses,
 # rather than have every copy run the whole drum into the same directory.
-if ! ldd "$BIN" 2>/dev/null | grep -q libmpi; then
+if "$BIN" --version | grep -q '^mpi: off$'; then
   OMPI_COMM_WORLD_SIZE=2 "$BIN" run --ny 32 --steps 2 --out nompi >out.txt 2>err.txt
   rc=$?
   if [ $rc -eq 2 ] && [ "$(wc -l <err.txt)" -eq 1 ] &&

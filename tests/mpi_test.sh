@@ -22,6 +22,12 @@ PY=${PYTHON:-python3}
 [ -z "${PYTHON:-}" ] && [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
 MPIRUN=(mpirun --oversubscribe)
 [ "$(id -u)" -eq 0 ] && MPIRUN+=(--allow-run-as-root)
+# More ranks than cores (and ctest running other tests beside): a rank
+# waiting for a message must give its core up, not spin on it (about 40x
+# faster here with 4 ranks on 2 cores).
+export OMPI_MCA_mpi_yield_when_idle=1
+# The same for OpenMP threads, 2 a rank in some cases here.
+export OMP_WAIT_POLICY=passive
 rm -rf "$WORK"
 mkdir -p "$WORK"
 cd "$WORK" || exit 1
@@ -121,7 +127,7 @@ if mpi 2 resume res5 --prev && same_outputs ck1 res5; then
 else bad "one process resumed on 2 ranks"; fi
 
 # ------------------------------------------------------------ signal -- #
-long="--nx 10 --ny 4000 --nz 40 --steps 100000 --sample-every 50 --sectors 8
+long="--nx 10 --ny 1000 --nz 40 --steps 1000 --sample-every 50 --sectors 8
       --threads 1 --average-from 0"
 # shellcheck disable=SC2086
 timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" run $long --out sig >sig.out 2>sig.err &
@@ -135,10 +141,9 @@ wait $pid
 rc=$?
 if [ $rc -eq 4 ] && [ -f sig/checkpoint.bin ] && grep -q 'stopped by SIGUSR1' sig.err; then
   ok "SIGUSR1 to mpirun: exit 4 with a checkpoint"
-  t=$("$PY" -c "import json;print(json.load(open('sig/run.json'))['steps_done'])")
   # shellcheck disable=SC2086
-  "$BIN" run ${long/--steps 100000/--steps $((t + 20))} --out sigref >/dev/null
-  if mpi 2 resume sig --steps $((t + 20)) && same_outputs sigref sig; then
+  "$BIN" run $long --out sigref >/dev/null
+  if mpi 2 resume sig && same_outputs sigref sig; then
     ok "the stopped 2-rank run resumes to the uninterrupted bytes"
   else bad "resume after SIGUSR1"; fi
 else

@@ -128,7 +128,8 @@ static int dispatch(int argc, char **argv) {
     return CLI_EXIT_OK;
   }
   if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
-    printf("drumca %s\n", DRUMCA_VERSION);
+    printf("drumca %s\nmpi: %s\n", DRUMCA_VERSION,
+           cli_mpi_built() ? "on" : "off");
     return CLI_EXIT_OK;
   }
   cli_error("unknown command '%s' (try 'drumca --help')", cmd);
