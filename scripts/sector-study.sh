@@ -13,7 +13,8 @@
 # Environment: DRUMCA (the program; default build-sectors/drumca, else
 # build/drumca), READING (the reading of the paper, flags added to every run;
 # default "--preset default", drumca's default reading; docs/sectors.md also
-# measures "--preset literal"), SEEDS (default "1 2 3 4 5 6 7 8"), STEPS
+# measures "--preset literal"), SEEDS (default "1 2 3 4 5 6 7 8";
+# docs/sectors.md uses "$(seq 1 64)"), STEPS
 # (default 3000; the tables read the samples t = 1000 and 3000), EARLY_SEEDS
 # (the 100-step part; default 101 .. 300, "" skips it), PYTHON (default
 # /usr/bin/python3, which must have numpy),
@@ -37,12 +38,17 @@ if [ -z "${DRUMCA:-}" ]; then
   fi
 fi
 [ -x "$DRUMCA" ] || { echo "sector-study: no program at $DRUMCA (set DRUMCA)" >&2; exit 2; }
+program=$DRUMCA
 
 # The reading studied: drumca's default unless READING says otherwise
 # (docs/sectors.md gives both).
 reading=${READING:---preset default}
 common="--steps $steps --sample-every 50 $reading"
 mkdir -p "$dir"
+# Every run uses one copy of the program, so that a rebuild during the study
+# (minutes to an hour) neither stops it nor mixes two programs in it.
+cp "$program" "$dir/drumca"
+DRUMCA=$dir/drumca
 
 run() { # run NAME SEED FLAGS...
   name=$1 seed=$2
@@ -85,7 +91,7 @@ for f in timeseries.csv profile_h.csv rho_y.npy h_xy.npy rho_xy.npy \
 done
 
 {
-  echo "command: READING=\"$reading\" scripts/sector-study.sh $dir   (program: $DRUMCA)"
+  echo "command: READING=\"$reading\" scripts/sector-study.sh $dir   (program: $program)"
   echo "each run: drumca run $common --seed S [--sectors K --threads 2]"
   echo "seeds: $seeds"
   echo "sectors 8, seed $first: --threads 1 and --threads 2 byte-identical: $same"
