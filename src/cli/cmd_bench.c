@@ -7,6 +7,8 @@
  * fast serial engine (the same trajectory as the reference's), so every
  * engine is timed on the same, relaxed state; then it times `runs` runs of
  * a fixed number of steps and reports the median ns per slide attempt.
+ * The runs of the cases of one table are interleaved (measure_cases), one
+ * at a time, so that a slow spell of the machine hits all cases alike.
  */
 #define _DEFAULT_SOURCE /* wait4, for the peak memory of one child */
 #include <errno.h>
@@ -31,6 +33,8 @@ typedef struct bench_options {
   double attempts; /* attempt budget of one timed run of the fast engine */
   bool quick;
   bool scaling;
+  const char *preset; /* the reading of every drum (NULL: the default) */
+  int sectors;        /* K of the 10 x 1024 table (0: 8) */
 } bench_options;
 
 typedef struct bench_case {
@@ -43,18 +47,84 @@ typedef struct bench_result {
   double median_ns, min_ns, max_ns;
   long steps, warmup;
   long peak_kb;
+  double other;    /* CPUs used by other processes meanwhile (-1: unknown) */
+  double accepted; /* accepted slides / attempts in the timed runs */
   int ok;
 } bench_result;
+
+/* The busy time of all processors so far, in seconds, from /proc/stat
+ * (user nice system irq softirq steal); -1 where it cannot be read. */
+static double busy_seconds(void) {
+  FILE *f = fopen("/proc/stat", "r");
+  if (f == NULL)
+    return -1;
+  unsigned long long v[8] = {0};
+  const int n = fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0],
+                       &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7]);
+  fclose(f);
+  const long hz = sysconf(_SC_CLK_TCK);
+  if (n != 8 || hz <= 0)
+    return -1;
+  return (double)(v[0] + v[1] + v[2] + v[5] + v[6] + v[7]) / (double)hz;
+}
+
+static double seconds(struct timeval tv) {
+  return (double)tv.tv_sec + 1e-6 * (double)tv.tv_usec;
+}
 
 static int compare_double(const void *a, const void *b) {
   const double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
 }
 
-/* Runs the case in this process; fills times[] (ns per attempt). */
-static int run_case(const drumca_params *p, const bench_case *c,
-                    const bench_options *o, double *times, long *steps_out,
-                    long *warmup_out) {
+static int write_all(int fd, const void *buf, size_t n) {
+  const char *c = buf;
+  while (n > 0) {
+    const ssize_t k = write(fd, c, n);
+    if (k < 0 && errno == EINTR)
+      continue;
+    if (k <= 0)
+      return -1;
+    c += k;
+    n -= (size_t)k;
+  }
+  return 0;
+}
+
+static int read_all(int fd, void *buf, size_t n) {
+  char *c = buf;
+  while (n > 0) {
+    const ssize_t k = read(fd, c, n);
+    if (k < 0 && errno == EINTR)
+      continue;
+    if (k <= 0)
+      return -1;
+    c += k;
+    n -= (size_t)k;
+  }
+  return 0;
+}
+
+/* What a case's child sends back for one timed run. */
+typedef struct run_report {
+  double ns;       /* ns per attempt */
+  double cpu;      /* the child's own CPU seconds (all its threads) */
+  double accepted; /* accepted slides / attempts */
+} run_report;
+
+static double cpu_seconds(void) {
+  struct rusage u;
+  if (getrusage(RUSAGE_SELF, &u) != 0)
+    return 0;
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
+
+/* The child of one case: sets the case up (warm-up included), sends
+ * {steps, warmup} on `out`, then times one run of `steps` steps for every
+ * byte it reads on `in` and sends its run_report; returns at the end of
+ * `in`. */
+static int serve_case(const drumca_params *p, const bench_case *c,
+                      const bench_options *o, int in, int out) {
   drumca_error err;
   drumca_sim *sim = drumca_sim_alloc(p, &err);
   if (sim == NULL || drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err)) {
@@ -78,77 +148,145 @@ static int run_case(const drumca_params *p, const bench_case *c,
   long steps = (long)ceil(budget / per_step);
   if (steps < 1)
     steps = 1;
-  for (int r = 0; r < o->runs; r++) {
-    const uint64_t a0 = sim->attempts;
-    const double t0 = cli_now();
+  const long msg[2] = {steps, warmup};
+  if (write_all(out, msg, sizeof msg) != 0)
+    goto quiet;
+  char go;
+  while (read_all(in, &go, 1) == 0) {
+    const uint64_t a0 = sim->attempts, k0 = sim->accepted;
+    const double cpu0 = cpu_seconds(), t0 = cli_now();
     for (long t = 0; t < steps; t++)
       if (drumca_sim_step(sim, &err) != DRUMCA_OK)
         goto fail;
-    times[r] = (cli_now() - t0) * 1e9 / (double)(sim->attempts - a0);
+    const double t1 = cli_now();
+    const double n = (double)(sim->attempts - a0);
+    const run_report rep = {(t1 - t0) * 1e9 / n, cpu_seconds() - cpu0,
+                            (double)(sim->accepted - k0) / n};
+    if (write_all(out, &rep, sizeof rep) != 0)
+      goto quiet;
   }
-  *steps_out = steps;
-  *warmup_out = warmup;
   drumca_sim_free(sim);
   return 0;
 fail:
   fprintf(stderr, "drumca: error: %s\n", err.msg);
+quiet:
   drumca_sim_free(sim);
   return -1;
 }
 
-/* Runs the case in a child; its timings come back through a pipe. */
-static bench_result measure(const drumca_params *p, const bench_case *c,
-                            const bench_options *o) {
-  bench_result res;
-  memset(&res, 0, sizeof res);
-  int fds[2];
-  if (pipe(fds) != 0)
-    return res;
+enum { MAX_CASES = 4 };
+
+/* Measures n cases, each in a child of its own (its peak resident memory,
+ * wait4's ru_maxrss, is its own), with the timed runs interleaved: run 1 of
+ * every case, then run 2 of every case, and so on. A drift of the machine's
+ * speed (another process, the clock) then hits every case alike instead of
+ * the cases timed while it lasts, and the ratios printed compare runs made
+ * side by side. Only one case runs at a time; the children set up (and
+ * warm up) at once. */
+static void measure_cases(const drumca_params *p, const bench_case *cases,
+                          int n, const bench_options *o, bench_result *res) {
+  int go[MAX_CASES], back[MAX_CASES];
+  pid_t pid[MAX_CASES];
+  double times[MAX_CASES][MAX_RUNS];
+  double other[MAX_CASES], wall[MAX_CASES], accepted[MAX_CASES];
+  bool known[MAX_CASES]; /* whether /proc/stat gave every busy time */
+  memset(res, 0, sizeof *res * (size_t)n);
   fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    return res;
+  for (int i = 0; i < n; i++) {
+    go[i] = back[i] = -1;
+    pid[i] = -1;
+    other[i] = wall[i] = accepted[i] = 0;
+    known[i] = true;
+    int a[2], b[2];
+    if (pipe(a) != 0)
+      continue;
+    if (pipe(b) != 0) {
+      close(a[0]);
+      close(a[1]);
+      continue;
+    }
+    pid[i] = fork();
+    if (pid[i] == 0) {
+      /* The other children's pipes stay with the parent: a child holding
+       * one would keep that child from seeing the end of its input. */
+      for (int j = 0; j < i; j++) {
+        if (go[j] >= 0)
+          close(go[j]);
+        if (back[j] >= 0)
+          close(back[j]);
+      }
+      close(a[1]);
+      close(b[0]);
+      _exit(serve_case(p, &cases[i], o, a[0], b[1]) == 0 ? 0 : 1);
+    }
+    close(a[0]);
+    close(b[1]);
+    go[i] = a[1];
+    back[i] = b[0];
+    if (pid[i] < 0) {
+      close(go[i]);
+      close(back[i]);
+      go[i] = back[i] = -1;
+      continue;
+    }
+    long msg[2];
+    if (read_all(back[i], msg, sizeof msg) == 0) {
+      res[i].steps = msg[0];
+      res[i].warmup = msg[1];
+      res[i].ok = 1;
+    }
   }
-  if (pid == 0) {
-    close(fds[0]);
-    double times[MAX_RUNS];
-    long msg[2] = {0, 0};
-    const int rc = run_case(p, c, o, times, &msg[0], &msg[1]);
-    if (rc == 0 && write(fds[1], msg, sizeof msg) == (ssize_t)sizeof msg &&
-        write(fds[1], times, sizeof(double) * (size_t)o->runs) ==
-            (ssize_t)(sizeof(double) * (size_t)o->runs))
-      _exit(0);
-    _exit(1);
+  for (int r = 0; r < o->runs; r++) {
+    for (int i = 0; i < n; i++) {
+      if (!res[i].ok)
+        continue;
+      const double busy0 = busy_seconds(), wall0 = cli_now();
+      run_report rep;
+      const char byte = 1;
+      if (write_all(go[i], &byte, 1) != 0 ||
+          read_all(back[i], &rep, sizeof rep) != 0) {
+        res[i].ok = 0;
+        continue;
+      }
+      const double busy1 = busy_seconds(), wall1 = cli_now();
+      times[i][r] = rep.ns;
+      accepted[i] += rep.accepted / o->runs;
+      known[i] = known[i] && busy0 >= 0 && busy1 >= 0;
+      other[i] += busy1 - busy0 - rep.cpu;
+      wall[i] += wall1 - wall0;
+    }
   }
-  close(fds[1]);
-  long msg[2];
-  double times[MAX_RUNS];
-  FILE *in = fdopen(fds[0], "rb");
-  const bool got = in != NULL && fread(msg, sizeof msg, 1, in) == 1 &&
-                   fread(times, sizeof(double), (size_t)o->runs, in) ==
-                       (size_t)o->runs;
-  if (in != NULL)
-    fclose(in);
-  int status = 0;
-  struct rusage usage;
-  memset(&usage, 0, sizeof usage);
-  while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR)
-    ;
-  if (!got || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return res;
-  qsort(times, (size_t)o->runs, sizeof times[0], compare_double);
-  res.median_ns = o->runs % 2 ? times[o->runs / 2]
-                              : 0.5 * (times[o->runs / 2 - 1] +
-                                       times[o->runs / 2]);
-  res.min_ns = times[0];
-  res.max_ns = times[o->runs - 1];
-  res.steps = msg[0];
-  res.warmup = msg[1];
-  res.peak_kb = usage.ru_maxrss;
-  res.ok = 1;
-  return res;
+  for (int i = 0; i < n; i++) {
+    if (go[i] >= 0)
+      close(go[i]);
+    if (back[i] >= 0)
+      close(back[i]);
+    if (pid[i] <= 0) {
+      res[i].ok = 0;
+      continue;
+    }
+    int status = 0;
+    struct rusage usage;
+    memset(&usage, 0, sizeof usage);
+    while (wait4(pid[i], &status, 0, &usage) < 0 && errno == EINTR)
+      ;
+    if (!res[i].ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      res[i].ok = 0;
+      continue;
+    }
+    qsort(times[i], (size_t)o->runs, sizeof times[i][0], compare_double);
+    res[i].median_ns = o->runs % 2 ? times[i][o->runs / 2]
+                                   : 0.5 * (times[i][o->runs / 2 - 1] +
+                                            times[i][o->runs / 2]);
+    res[i].min_ns = times[i][0];
+    res[i].max_ns = times[i][o->runs - 1];
+    res[i].peak_kb = usage.ru_maxrss;
+    res[i].accepted = accepted[i];
+    /* What the machine did besides this case while it was timed, as
+     * processors busy on average: a shared machine's load shows in the
+     * timings, above all in the 2-thread rows (docs/engines.md). */
+    res[i].other = known[i] && wall[i] > 0 ? fmax(0.0, other[i] / wall[i]) : -1;
+  }
 }
 
 /* The peak resident memory of a child that allocates nothing: what every
@@ -170,8 +308,15 @@ static long baseline_kb(void) {
 
 static long base_kb;
 
+static const char *bench_preset;
+
 static drumca_params drum(int ny, int nz) {
   drumca_params p = drumca_params_default();
+  if (bench_preset != NULL) {
+    drumca_error err;
+    /* Validated in cli_bench before any drum is made. */
+    (void)drumca_params_preset(&p, bench_preset, &err);
+  }
   p.ny = ny;
   p.nz = nz;
   return p;
@@ -184,11 +329,15 @@ static void print_row(const drumca_params *p, const bench_case *c,
     return;
   }
   const double cells = (double)p->nx * (double)p->ny * (double)p->nz;
-  printf("  %-24s %7d  %9.2f  %9.2f-%-6.2f  %10.3g  %8.2f  %9.1f  %6.2f\n",
+  char other[16] = "-";
+  if (r->other >= 0)
+    snprintf(other, sizeof other, "%.2f", r->other);
+  printf("  %-24s %7d  %9.2f  %9.2f-%-6.2f  %10.3g  %8.2f  %9.1f  %6.2f  "
+         "%6s\n",
          c->label, c->threads, r->median_ns, r->min_ns, r->max_ns,
          1e9 / r->median_ns, reference_ns > 0 ? reference_ns / r->median_ns : 1.0,
          (double)r->peak_kb / 1024.0,
-         (double)(r->peak_kb - base_kb) * 1024.0 / cells);
+         (double)(r->peak_kb - base_kb) * 1024.0 / cells, other);
   fflush(stdout);
 }
 
@@ -203,17 +352,21 @@ static void size_table(int ny, int sectors, const bench_options *o) {
       {sec1, DRUMCA_ENGINE_FAST, sectors, 1},
       {sec2, DRUMCA_ENGINE_FAST, sectors, 2},
   };
-  printf("\n%d x %d x %d, r = %ld, h0 = %d, seed %llu: median of %d runs\n",
+  printf("\n%d x %d x %d, r = %ld, h0 = %d, seed %llu, %s reading: median of "
+         "%d runs\n",
          p.nx, p.ny, p.nz, p.r, drumca_params_h0(&p),
-         (unsigned long long)p.seed, o->runs);
-  printf("  %-24s %7s  %9s  %16s  %10s  %8s  %9s  %6s\n", "engine", "threads",
-         "ns/att", "min-max", "attempts/s", "vs ref", "peak MB", "B/cell*");
+         (unsigned long long)p.seed, o->preset != NULL ? o->preset : "default",
+         o->runs);
+  printf("  %-24s %7s  %9s  %16s  %10s  %8s  %9s  %6s  %6s\n", "engine",
+         "threads", "ns/att", "min-max", "attempts/s", "vs ref", "peak MB",
+         "B/cell*", "other**");
   bench_result r[4];
-  for (int i = 0; i < 4; i++) {
-    r[i] = measure(&p, &cases[i], o);
+  measure_cases(&p, cases, 4, o, r);
+  for (int i = 0; i < 4; i++)
     print_row(&p, &cases[i], &r[i], r[0].ok ? r[0].median_ns : 0.0);
-  }
-  printf("  * (peak - %.1f MB of program and libraries) / (nx * ny * nz)\n",
+  printf("  * (peak - %.1f MB of program and libraries) / (nx * ny * nz)\n"
+         "  ** processors kept busy by other processes meanwhile, on average "
+         "(/proc/stat less this case's own CPU time)\n",
          (double)base_kb / 1024.0);
   if (r[0].ok && r[1].ok)
     printf("  fast / reference: %.2fx single-threaded\n",
@@ -226,9 +379,13 @@ static void size_table(int ny, int sectors, const bench_options *o) {
 }
 
 static void scaling_table(const bench_options *o) {
-  printf("\nscaling, fast engine (serial, and 2 threads with slabs of 512):\n");
-  printf("  %-10s %5s  %12s  %9s  %12s  %9s  %9s\n", "nx*ny*nz", "", "ms/step",
-         "ns/att", "ms/step(2t)", "ns/att", "peak MB");
+  printf("\nscaling, fast engine (serial, and 2 threads with slabs of 512):\n"
+         "  acc %%: accepted / attempts in the serial timed runs; warm: the "
+         "warm-up steps\n  (at most 3e8 attempts: the longest drums are timed "
+         "before their surface flows)\n");
+  printf("  %-10s %5s  %12s  %9s  %12s  %9s  %9s  %6s  %5s  %6s\n", "nx*ny*nz",
+         "", "ms/step", "ns/att", "ms/step(2t)", "ns/att", "peak MB", "acc %",
+         "warm", "other");
   const int nys[] = {1000, 10000, 100000, 1000000};
   const int n_ny = o->quick ? 3 : 4;
   bench_options one = *o;
@@ -244,15 +401,22 @@ static void scaling_table(const bench_options *o) {
     k = k < 2 ? 2 : k + (k % 2);
     const bench_case serial = {"fast", DRUMCA_ENGINE_FAST, 0, 1};
     const bench_case threads = {"fast", DRUMCA_ENGINE_FAST, k, 2};
-    const bench_result a = measure(&p, &serial, &one);
-    const bench_result b = measure(&p, &threads, &one);
+    const bench_case both[2] = {serial, threads};
+    bench_result ab[2];
+    measure_cases(&p, both, 2, &one, ab);
+    const bench_result a = ab[0], b = ab[1];
     const double per_step = 30.0 * p.nx * (double)p.ny;
     char dims[40];
     snprintf(dims, sizeof dims, "%dx%dx%d", p.nx, p.ny, p.nz);
-    printf("  %-16s  %12.3f  %9.2f  %12.3f  %9.2f  %9.1f\n", dims,
-           a.ok ? a.median_ns * per_step * 1e-6 : NAN, a.ok ? a.median_ns : NAN,
+    char other[16] = "-";
+    if (a.ok && b.ok && a.other >= 0 && b.other >= 0)
+      snprintf(other, sizeof other, "%.2f", fmax(a.other, b.other));
+    printf("  %-16s  %12.3f  %9.2f  %12.3f  %9.2f  %9.1f  %6.2f  %5ld  %6s\n",
+           dims, a.ok ? a.median_ns * per_step * 1e-6 : NAN,
+           a.ok ? a.median_ns : NAN,
            b.ok ? b.median_ns * per_step * 1e-6 : NAN, b.ok ? b.median_ns : NAN,
-           (double)(a.peak_kb > b.peak_kb ? a.peak_kb : b.peak_kb) / 1024.0);
+           (double)(a.peak_kb > b.peak_kb ? a.peak_kb : b.peak_kb) / 1024.0,
+           a.ok ? 100 * a.accepted : NAN, a.warmup, other);
     fflush(stdout);
   }
 }
@@ -260,6 +424,7 @@ static void scaling_table(const bench_options *o) {
 static void bench_usage(FILE *out) {
   fputs("usage: drumca bench [--quick] [--runs N] [--attempts N] "
         "[--no-scaling]\n"
+        "                    [--preset NAME] [--sectors K]\n"
         "\n"
         "Measures ns per slide attempt of the reference engine, the fast\n"
         "engine and the fast engine's sector mode on 1 and 2 threads, on the\n"
@@ -270,12 +435,20 @@ static void bench_usage(FILE *out) {
         "  --attempts N    attempts per timed run of the fast engine\n"
         "                  (default 6e7; the reference does a sixth)\n"
         "  --quick         fewer runs and sizes (a smoke test)\n"
-        "  --no-scaling    skip the scaling rows\n",
+        "  --no-scaling    skip the scaling rows\n"
+        "  --preset NAME   the reading of every drum (default, literal;\n"
+        "                  default: drumca's default reading)\n"
+        "  --sectors K     sectors of the 10 x 1024 x 40 table (default 8;\n"
+        "                  the 10 x 16384 x 40 table uses 16)\n"
+        "\n"
+        "The header prints OMP_WAIT_POLICY and OMP_PROC_BIND, and the column\n"
+        "'other' how many processors other processes kept busy during each\n"
+        "case: the 2-thread rows depend on both (docs/engines.md).\n",
         out);
 }
 
 int cli_bench(int argc, char **argv) {
-  bench_options o = {5, 6e7, false, true};
+  bench_options o = {5, 6e7, false, true, NULL, 0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0) {
@@ -287,6 +460,28 @@ int cli_bench(int argc, char **argv) {
       o.attempts = 1e7;
     } else if (strcmp(a, "--no-scaling") == 0) {
       o.scaling = false;
+    } else if (strcmp(a, "--preset") == 0 && i + 1 < argc) {
+      drumca_params q = drumca_params_default();
+      drumca_error err;
+      if (drumca_params_preset(&q, argv[++i], &err) != DRUMCA_OK) {
+        cli_error("--preset: %s", err.msg);
+        return CLI_EXIT_USAGE;
+      }
+      o.preset = argv[i];
+    } else if (strcmp(a, "--sectors") == 0 && i + 1 < argc) {
+      char *end = NULL;
+      const long k = strtol(argv[++i], &end, 10);
+      drumca_params q = drumca_params_default();
+      drumca_error err;
+      q.ny = 1024;
+      if (end == argv[i] || *end != '\0' || k < 1 || k > 256 ||
+          drumca_sectors_validate(&q, (int)k, 2, &err) != DRUMCA_OK) {
+        cli_error("--sectors: '%s' is not a valid sector count for ny = "
+                  "1024 (1 .. 256)",
+                  argv[i]);
+        return CLI_EXIT_USAGE;
+      }
+      o.sectors = (int)k;
     } else if ((strcmp(a, "--runs") == 0 || strcmp(a, "--attempts") == 0) &&
                i + 1 < argc) {
       char *end = NULL;
@@ -307,10 +502,14 @@ int cli_bench(int argc, char **argv) {
       return CLI_EXIT_USAGE;
     }
   }
+  bench_preset = o.preset;
   base_kb = baseline_kb();
-  printf("drumca bench: %d processors, OpenMP max threads %d\n",
-         omp_get_num_procs(), omp_get_max_threads());
-  size_table(1024, 8, &o);
+  const char *wait = getenv("OMP_WAIT_POLICY"), *bind = getenv("OMP_PROC_BIND");
+  printf("drumca bench: %d processors, OpenMP max threads %d, "
+         "OMP_WAIT_POLICY %s, OMP_PROC_BIND %s\n",
+         omp_get_num_procs(), omp_get_max_threads(),
+         wait != NULL ? wait : "(unset)", bind != NULL ? bind : "(unset)");
+  size_table(1024, o.sectors > 0 ? o.sectors : 8, &o);
   if (!o.quick)
     size_table(16384, 16, &o);
   if (o.scaling)
