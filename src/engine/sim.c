@@ -207,28 +207,37 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
 }
 
 /* The slides of one step in the sector mode: r sweeps, each one colour of
- * slabs at once and then the other (drumca_sector_colour). The implicit
- * barrier of each `omp for` separates the colours. */
+ * slabs at once and then the other (drumca_sector_colour). Passes follow
+ * one another in runs of one colour (the colours take turns going first,
+ * so the second pass of a sweep and the first of the next share theirs);
+ * a run is one `omp for`, each slab making the run's attempts in one call:
+ * the same moves as pass by pass, since slabs of one colour never interact,
+ * with one barrier a run instead of one a pass (31 instead of 60 a step at
+ * r = 30, docs/engines.md). */
 static void sector_step_slides(drumca_sim *sim) {
   const int k = sim->n_sectors;
-  const long sweeps = sim->params.r;
+  const long sweeps = sim->params.r, passes = 2 * sweeps;
   const uint64_t nx = (uint64_t)sim->params.nx;
   drumca_sector *sectors = sim->sectors;
   for (int i = 0; i < k; i++)
     sectors[i].accepted = 0;
 #pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
-  for (long sweep = 0; sweep < sweeps; sweep++) {
-    for (int pass = 0; pass < 2; pass++) {
-      const int colour = drumca_sector_colour(sim->t, sweeps, sweep, pass);
+  for (long h = 0; h < passes;) {
+    const int colour = drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
+    long run = 1;
+    while (h + run < passes &&
+           drumca_sector_colour(sim->t, sweeps, (h + run) / 2,
+                                (int)((h + run) % 2)) == colour)
+      run++;
 #pragma omp for schedule(static)
-      for (int i = colour; i < k; i += 2) {
-        const uint64_t n = nx * (uint64_t)sectors[i].width;
-        if (sim->engine == DRUMCA_ENGINE_FAST)
-          drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
-        else
-          drumca_reference_sector_slides(sim, &sectors[i], n);
-      }
+    for (int i = colour; i < k; i += 2) {
+      const uint64_t n = (uint64_t)run * nx * (uint64_t)sectors[i].width;
+      if (sim->engine == DRUMCA_ENGINE_FAST)
+        drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
+      else
+        drumca_reference_sector_slides(sim, &sectors[i], n);
     }
+    h += run;
   }
   for (int i = 0; i < k; i++)
     sim->accepted += sectors[i].accepted;
