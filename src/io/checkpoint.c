@@ -400,11 +400,10 @@ static drumca_status check_lattice(const drumca_sim *sim, const char *name,
   return DRUMCA_OK;
 }
 
-static drumca_status decode_aligned(const uint8_t *buf, size_t len,
-                                    const char *name, int threads,
-                                    drumca_checkpoint *out,
-                                    drumca_error *err) {
-  if (len < CK_PREFIX || memcmp(buf, drumca_ck_magic, sizeof drumca_ck_magic) != 0)
+drumca_status drumca_ck_check_prefix(const uint8_t *buf, uint64_t len,
+                                    const char *name, drumca_error *err) {
+  if (len < CK_PREFIX ||
+      memcmp(buf, drumca_ck_magic, sizeof drumca_ck_magic) != 0)
     return REFUSE("%s is not a drumca checkpoint (no DRUMCACK magic)", name);
   uint32_t version, bom;
   uint64_t total;
@@ -423,11 +422,22 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
                   "version %u",
                   name, (unsigned)version, DRUMCA_CHECKPOINT_VERSION);
   if (total != len)
-    return REFUSE("checkpoint %s is truncated or extended: %zu bytes, its "
+    return REFUSE("checkpoint %s is truncated or extended: %llu bytes, its "
                   "header says %llu",
-                  name, len, (unsigned long long)total);
+                  name, (unsigned long long)len, (unsigned long long)total);
   if (len < CK_HEAD + CK_CRC)
-    return REFUSE("checkpoint %s is too short (%zu bytes)", name, len);
+    return REFUSE("checkpoint %s is too short (%llu bytes)", name,
+                  (unsigned long long)len);
+  return DRUMCA_OK;
+}
+
+static drumca_status decode_aligned(const uint8_t *buf, size_t len,
+                                    const char *name, int threads,
+                                    drumca_checkpoint *out,
+                                    drumca_error *err) {
+  const drumca_status pre = drumca_ck_check_prefix(buf, len, name, err);
+  if (pre != DRUMCA_OK)
+    return pre;
   uint32_t crc;
   memcpy(&crc, buf + len - CK_CRC, 4);
   if ((uint32_t)crc32_z(0L, buf, len - CK_CRC) != crc)

@@ -70,6 +70,12 @@ void drumca_ck_head_of(ck_head *h, const drumca_config *cfg, int has_flux);
 void drumca_ck_head_encode(const ck_head *h, uint8_t *buf);
 void drumca_ck_head_decode(ck_head *h, const uint8_t *buf);
 
+/* The checks on the file's first CK_PREFIX bytes (buf; the file is len
+ * bytes): the magic, byte order, version, the length the prefix states and
+ * room for the fixed part. DRUMCA_EFORMAT naming `name` and the check. */
+drumca_status drumca_ck_check_prefix(const uint8_t *buf, uint64_t len,
+                                     const char *name, drumca_error *err);
+
 /* The checks on a decoded fixed part that need no allocation
  * (DRUMCA_EFORMAT naming `name` and the check). */
 drumca_status drumca_ck_check_head(const ck_head *h, const char *name,

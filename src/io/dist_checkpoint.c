@@ -405,30 +405,7 @@ static drumca_status check_start(MPI_File fh, MPI_Offset size,
   if (size < CK_PREFIX)
     return REFUSE("checkpoint %s is truncated: %lld bytes", name,
                   (long long)size);
-  uint32_t version, bom;
-  uint64_t total;
-  memcpy(&version, head + 8, 4);
-  memcpy(&bom, head + 12, 4);
-  memcpy(&total, head + 16, 8);
-  if (bom == CK_BOM_SWAPPED)
-    return REFUSE("checkpoint %s was written on a machine of the other byte "
-                  "order",
-                  name);
-  if (bom != CK_BOM)
-    return REFUSE("checkpoint %s: bad byte-order mark 0x%08x", name,
-                  (unsigned)bom);
-  if (version != DRUMCA_CHECKPOINT_VERSION)
-    return REFUSE("checkpoint %s has format version %u; this drumca reads "
-                  "version %u",
-                  name, (unsigned)version, DRUMCA_CHECKPOINT_VERSION);
-  if (total != (uint64_t)size)
-    return REFUSE("checkpoint %s is truncated or extended: %lld bytes, its "
-                  "header says %llu",
-                  name, (long long)size, (unsigned long long)total);
-  if (size < CK_HEAD + CK_CRC)
-    return REFUSE("checkpoint %s is too short (%lld bytes)", name,
-                  (long long)size);
-  return DRUMCA_OK;
+  return drumca_ck_check_prefix(head, (uint64_t)size, name, err);
 }
 
 /* The checks on the decoded fixed part every rank makes alike. */
