@@ -11,10 +11,15 @@
  * process, or, on a virtual machine, the host's) then hits both thread
  * counts alike; with MODE lib, fixed, merged or dynamic.
  *
- * MODE lib:     drumca_sim_step, as drumca run does it.
- *      fixed:   the same schedule as sector_step_slides (sim.c), one
- *               `omp for` per half-sweep (2 r barriers a step), with each
- *               thread's busy time and each barrier timed.
+ * MODE lib:     drumca_sim_step, as drumca run does it: runs of one colour
+ *               merged (below) and the rotation shared out by slab
+ *               (drumca_sector_rotate), in one parallel region.
+ *      split:   lib's schedule, with each thread's busy time, each barrier
+ *               and the rotation in the region timed.
+ *      fixed:   drumca's schedule before the merged runs, one `omp for`
+ *               per half-sweep (2 r barriers a step) and the rotation on
+ *               one thread after the region (drumca_fast_rotate), with
+ *               each thread's busy time and each barrier timed.
  *      merged:  the same work with the barriers that separate two
  *               consecutive half-sweeps of the same colour left out (with
  *               drumca_sector_colour the colours go E,O | O,E | E,O ...,
@@ -97,7 +102,7 @@ static void slab(drumca_sim *sim, int i, uint64_t n) {
   slab_n[i] += 1;
 }
 
-/* One step: `mode` 0 fixed, 1 merged, 2 dynamic. */
+/* One step: `mode` 0 fixed, 1 merged, 2 dynamic, 3 split. */
 static int step(drumca_sim *sim, int mode, acc *a) {
   const int k = sim->n_sectors;
   const long r = sim->params.r;
@@ -106,7 +111,7 @@ static int step(drumca_sim *sim, int mode, acc *a) {
   int colour[MAX_PHASES], len[MAX_PHASES], nphase = 0;
   for (long h = 0; h < 2 * r; h++) {
     const int c = drumca_sector_colour(sim->t, r, h / 2, (int)(h % 2));
-    if (mode == 1 && nphase > 0 && colour[nphase - 1] == c)
+    if ((mode == 1 || mode == 3) && nphase > 0 && colour[nphase - 1] == c)
       len[nphase - 1]++;
     else {
       colour[nphase] = c;
@@ -116,6 +121,8 @@ static int step(drumca_sim *sim, int mode, acc *a) {
   for (int i = 0; i < k; i++)
     sim->sectors[i].accepted = 0;
   const int threads = sim->threads;
+  double in_region = 0; /* the rotation's time in the region (split) */
+  int overflowing = -1;
   const double t0 = now();
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
@@ -134,19 +141,30 @@ static int step(drumca_sim *sim, int mode, acc *a) {
       busy[ph][me] = now() - b0;
 #pragma omp barrier
     }
+    if (mode == 3) {
+      const double r0 = now();
+      const int first = drumca_sector_rotate(sim);
+#pragma omp barrier
+#pragma omp master
+      {
+        in_region = now() - r0;
+        overflowing = first;
+      }
+    }
   }
-  const double t1 = now();
+  const double t1 = now() - in_region;
   for (int i = 0; i < k; i++)
     sim->accepted += sim->sectors[i].accepted;
   sim->attempts += drumca_sim_attempts_per_step(sim);
   drumca_error err;
-  if (drumca_fast_rotate(sim->fast, sim, &err) != DRUMCA_OK) {
-    fprintf(stderr, "rotate: %s\n", err.msg);
+  if (mode == 3 ? overflowing >= 0
+                : drumca_fast_rotate(sim->fast, sim, &err) != DRUMCA_OK) {
+    fprintf(stderr, "rotate: overflow\n");
     return -1;
   }
   sim->t++;
   sim->flux_steps += sim->flux != NULL;
-  const double t2 = now();
+  const double t2 = mode == 3 ? t1 + in_region : now();
   for (int ph = 0; ph < nphase; ph++) {
     double mx = 0, sum = 0;
     for (int j = 0; j < threads; j++) {
@@ -209,7 +227,7 @@ static int cmp(const void *x, const void *y) {
 int main(int argc, char **argv) {
   if (argc != 7) {
     fprintf(stderr, "usage: sector_sched NY K THREADS STEPS RUNS "
-                    "lib|fixed|merged|dynamic|check\n");
+                    "lib|split|fixed|merged|dynamic|slabs|check\n");
     return 2;
   }
   const int ny = atoi(argv[1]), k = atoi(argv[2]);
@@ -220,12 +238,12 @@ int main(int argc, char **argv) {
   const char *mode = argv[6];
   drumca_error err;
   if (strcmp(mode, "check") == 0) {
-    const char *names[] = {"fixed", "merged", "dynamic"};
+    const char *names[] = {"fixed", "merged", "dynamic", "split"};
     drumca_sim *ref = make(ny, k, threads);
     for (long t = 0; t < steps; t++)
       drumca_sim_step(ref, &err);
     int bad = 0;
-    for (int m = 0; m < 3; m++) {
+    for (int m = 0; m < 4; m++) {
       drumca_sim *s = make(ny, k, threads);
       acc a = {0};
       for (long t = 0; t < steps; t++)
@@ -248,12 +266,10 @@ int main(int argc, char **argv) {
                 : strcmp(mode, "fixed") == 0    ? 0
                 : strcmp(mode, "merged") == 0 ? 1
                 : strcmp(mode, "dynamic") == 0 ? 2
+                : strcmp(mode, "split") == 0   ? 3
                                                 : -1;
   if (alternate) {
-    const int mm = strcmp(mode, "fixed") == 0    ? 0
-                   : strcmp(mode, "merged") == 0 ? 1
-                   : strcmp(mode, "dynamic") == 0 ? 2
-                                                   : -1;
+    const int mm = time_slabs ? -1 : m;
     drumca_sim *sim = make(ny, k, 2);
     double total[2] = {0, 0}, att[2] = {0, 0};
     double ratio[64];

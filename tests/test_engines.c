@@ -13,6 +13,8 @@
 #include <string.h>
 
 #include "../src/engine/fast.h"
+#include "../src/engine/sectors.h"
+#include "drumca/rotation.h"
 #include "drumca/sim.h"
 
 static void assert_same(const drumca_sim *a, const drumca_sim *b) {
@@ -198,6 +200,71 @@ static void test_sectors_bit_for_bit_and_thread_independent(void **state) {
   }
 }
 
+static uint64_t cols_of(const drumca_params *p) {
+  return (uint64_t)p->nx * (uint64_t)p->ny;
+}
+
+/* The sector mode's rotation, slab by slab on 1 and on 2 threads, is
+ * drumca_rotate of the whole lattice, for both engines (the fast engine's
+ * cache checked against a recomputation after it), and an overflow names
+ * drumca_rotate's column with nothing moved. States are random (slides and
+ * rotations of random drums, serially), so columns are full now and then. */
+static void test_sector_rotation_is_rule_2(void **state) {
+  (void)state;
+  drumca_rng pick;
+  drumca_rng_seed(&pick, 1618, 0);
+  int overflows = 0;
+  for (int run = 0; run < 300; run++) {
+    drumca_params p = random_params(&pick);
+    p.slide_unit = DRUMCA_SLIDE_UNIT_SWEEP;
+    p.ny = 4 + (int)drumca_rng_below(&pick, 40);
+    p.h0 = (int)drumca_rng_below(&pick, (uint64_t)p.nz + 1);
+    int k = 1 + (int)drumca_rng_below(&pick, (uint64_t)p.ny / DRUMCA_SECTOR_MIN_WIDTH);
+    if (p.end_wall == DRUMCA_WALL_PERIODIC && k > 1 && k % 2 != 0)
+      k--;
+    const int threads = 1 + run % 2;
+    const drumca_engine engine = (drumca_engine)(run / 2 % 2);
+    drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+    assert_non_null(sim);
+    assert_int_equal(drumca_sim_set_engine(sim, engine, NULL), DRUMCA_OK);
+    const int warm = (int)drumca_rng_below(&pick, 4);
+    for (int t = 0; t < warm; t++)
+      if (drumca_sim_step(sim, NULL) != DRUMCA_OK)
+        break;
+    /* slides after the last rotation: the fast engine learns thresholds */
+    drumca_sim_slides(sim, 20 * cols_of(&p));
+    drumca_lattice *whole = drumca_lattice_alloc(p.nx, p.ny, p.nz, NULL);
+    const size_t cols = (size_t)p.nx * (size_t)p.ny;
+    const size_t cells = cols * (size_t)p.nz;
+    memcpy(whole->sigma, sim->lat->sigma, cells);
+    memcpy(whole->h, sim->lat->h, cols * sizeof *whole->h);
+    drumca_error want, got;
+    const drumca_status st = drumca_rotate(whole, &want);
+    assert_int_equal(drumca_sim_set_sectors(sim, k, threads, NULL), DRUMCA_OK);
+    int first = -1;
+#pragma omp parallel num_threads(threads)
+    {
+      const int f = drumca_sector_rotate(sim);
+#pragma omp master
+      first = f;
+    }
+    assert_int_equal(first >= 0, st == DRUMCA_EOVERFLOW);
+    if (first >= 0) {
+      drumca_rotation_overflow_error(&got, sim->sectors[first].overflow_x,
+                                     sim->sectors[first].overflow_y, p.nz);
+      assert_string_equal(got.msg, want.msg);
+      overflows++;
+    }
+    assert_memory_equal(sim->lat->sigma, whole->sigma, cells);
+    assert_memory_equal(sim->lat->h, whole->h, cols * sizeof *whole->h);
+    if (engine == DRUMCA_ENGINE_FAST)
+      assert_int_equal(drumca_fast_check(sim->fast, sim, NULL), DRUMCA_OK);
+    drumca_lattice_free(whole);
+    drumca_sim_free(sim);
+  }
+  assert_true(overflows > 10);
+}
+
 /* The paper's drum in 8 sectors on 2 threads: same as on 1; different from
  * 4 sectors and from serial updating (other streams, other dynamics). */
 static void test_sectors_depend_on_k_not_threads(void **state) {
@@ -270,6 +337,7 @@ int main(void) {
       cmocka_unit_test(test_long_axis),
       cmocka_unit_test(test_sectors_bit_for_bit_and_thread_independent),
       cmocka_unit_test(test_sectors_depend_on_k_not_threads),
+      cmocka_unit_test(test_sector_rotation_is_rule_2),
       cmocka_unit_test(test_sector_validation),
       cmocka_unit_test(test_engine_names),
   };

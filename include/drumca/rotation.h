@@ -21,6 +21,12 @@
  * such column (lowest y, then x) and suggests a remedy. */
 drumca_status drumca_rotate(drumca_lattice *lat, drumca_error *err);
 
+/* drumca_rotate for the slices y_lo <= y < y_hi only, with no overflow
+ * check: the caller has made sure (drumca_rotation_overflow) that no column
+ * of them overflows. Slices are independent, so disjoint ranges may be
+ * rotated at once on different threads. */
+void drumca_rotate_slices(drumca_lattice *lat, int y_lo, int y_hi);
+
 /* Whether the rotation would overflow a column of the slices y_lo <= y <
  * y_hi; if so, the first such column in drumca_rotate's order is put in
  * (*x, *y). Reads only those slices. */

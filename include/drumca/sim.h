@@ -41,6 +41,8 @@ typedef struct drumca_sector {
   uint64_t width_inverse; /* floor((2^64 - 1) / width), for index / width */
   drumca_rng rng;
   uint64_t accepted;      /* accepted slides of the current step */
+  int overflow_x, overflow_y; /* the slab's first column the step's rotation
+                                 would overflow; overflow_x < 0 if none */
 } drumca_sector;
 
 /* The reach of one slide attempt along y, which sizes the sectors: it reads

@@ -108,17 +108,22 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
   return DRUMCA_OK;
 }
 
-/* Copies the heights from the lattice into the padded array and sets the
- * ghosts; the thresholds are left as they are. */
-static void copy_heights(drumca_fast *f, const drumca_sim *sim) {
+/* Copies the heights of the slices y_lo <= y < y_hi from the lattice into
+ * the padded array, and the periodic ghosts that mirror them; the
+ * thresholds are left as they are. The other ghosts never change. */
+static void copy_heights(drumca_fast *f, const drumca_sim *sim, int y_lo,
+                         int y_hi) {
   const drumca_lattice *lat = sim->lat;
+  const bool periodic = sim->rules.periodic_y;
   for (int x = 0; x < f->nx; x++) {
     fast_cell *row = f->cells + padded(f, x, 0);
     const int32_t *h = lat->h + drumca_col(lat, x, 0);
-    for (int y = 0; y < f->ny; y++)
+    for (int y = y_lo; y < y_hi; y++)
       row[y].h = (int16_t)h[y];
-    row[-1].h = sim->rules.periodic_y ? row[f->ny - 1].h : GHOST_HEIGHT;
-    row[f->ny].h = sim->rules.periodic_y ? row[0].h : GHOST_HEIGHT;
+    if (periodic && y_hi == f->ny)
+      row[-1].h = row[f->ny - 1].h;
+    if (periodic && y_lo == 0)
+      row[f->ny].h = row[0].h;
   }
 }
 
@@ -127,7 +132,7 @@ void drumca_fast_reload(drumca_fast *f, const drumca_sim *sim) {
   const size_t n = ((size_t)f->nx + 2) * f->stride;
   for (size_t i = 0; i < n; i++)
     f->cells[i] = (fast_cell){GHOST_HEIGHT, 0};
-  copy_heights(f, sim);
+  copy_heights(f, sim, 0, f->ny);
 }
 
 void drumca_fast_reload_columns(drumca_fast *f, const drumca_sim *sim,
@@ -186,34 +191,50 @@ static void count_column(const drumca_lattice *lat, const drumca_rules *rules,
   tally(z < 1 ? rules->floor : (z - 1 < hq ? below : DRUMCA_EMPTY), na, nb);
 }
 
-/* The acceptance threshold of the top particle of column (x, y); for an
- * empty column one that no dh reaches. */
+/* The cells z - 1 and z of a column, from the first of them, as the two
+ * bytes of one value (which byte is which does not matter: only their sum
+ * is used). */
+static inline unsigned cell_pair(const uint8_t *cells) {
+  uint16_t pair;
+  memcpy(&pair, cells, sizeof pair);
+  return pair;
+}
+
+/* The acceptance threshold of the top particle of column (x, y), whose
+ * height is h; for an empty column one that no dh reaches. */
 static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
-                          int y) {
+                          int y, int32_t h) {
   const drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const size_t c = drumca_col(lat, x, y);
-  const int z = lat->h[c] - 1;
+  const int z = h - 1;
   if (z < 0)
     return (uint16_t)(f->nz + 1);
-  const uint8_t s = lat->sigma[c * (size_t)lat->nz + (size_t)z];
+  const size_t nz = (size_t)lat->nz;
+  const uint8_t s = lat->sigma[c * nz + (size_t)z];
   int na = 0, nb = 0;
   const int xq = x + rules->ex;
   if (z >= 1 && xq >= 0 && xq < lat->nx && y >= 1 && y < lat->ny - 1) {
     /* The common case, away from every wall and the floor: the six stencil
-     * columns are in the box, and each gives its cells z and z - 1 (A is
-     * code 1, B code 2: bit 0 counts A, bit 1 counts B). */
-    const size_t nz = (size_t)lat->nz;
-    const size_t cq = drumca_col(lat, xq, y);
-    const size_t cols[6] = {c - 1, c, c + 1, cq - 1, cq, cq + 1};
-    for (int k = 0; k < 6; k++) {
-      const int32_t hq = lat->h[cols[k]];
-      const uint8_t *cells = lat->sigma + cols[k] * nz + (size_t)z;
-      const unsigned top = z < hq ? cells[0] : 0u;
-      const unsigned below = z - 1 < hq ? cells[-1] : 0u;
-      const unsigned self = k == 1 && !rules->self_term ? 0u : top;
-      na += (int)((self & 1u) + (below & 1u));
-      nb += (int)((self >> 1) + (below >> 1));
+     * columns are in the box. By the gravity invariant (lattice.h) a cell
+     * at or above its column's height is empty, code 0, so their cells
+     * z - 1 and z are counted as they lie, two bytes a column: A is code 1
+     * and B code 2, so bit 0 of a byte counts A and bit 1 counts B, at
+     * most 6 a byte over the six columns, with no carry between bytes. */
+    const uint8_t *near = lat->sigma + (c - 1) * nz + (size_t)(z - 1);
+    const uint8_t *far =
+        lat->sigma + (drumca_col(lat, xq, y) - 1) * nz + (size_t)(z - 1);
+    unsigned a_bits = 0, b_bits = 0;
+    for (size_t k = 0; k < 3; k++) {
+      const unsigned u = cell_pair(near + k * nz), v = cell_pair(far + k * nz);
+      a_bits += (u & 0x0101u) + (v & 0x0101u);
+      b_bits += ((u >> 1) & 0x0101u) + ((v >> 1) & 0x0101u);
+    }
+    na = (int)((a_bits & 0xffu) + (a_bits >> 8));
+    nb = (int)((b_bits & 0xffu) + (b_bits >> 8));
+    if (!rules->self_term) {
+      na -= s == DRUMCA_A;
+      nb -= s == DRUMCA_B;
     }
     return f->table[s - 1][na][nb];
   }
@@ -229,23 +250,26 @@ static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
  * left or arrived there). Forgets the threshold of (a, b), whose top
  * changed, and of every column whose stencil reads that cell: a column c
  * with (a, b) in its stencil reads the cells h(c) - 1 and h(c) - 2 of its
- * stencil columns, so only those with h(c) = level + 1 or level + 2. */
-static void invalidate_around(drumca_fast *f, const drumca_rules *rules, int a,
-                              int b, int32_t level) {
-  f->cells[padded(f, a, b)].thr = 0;
+ * stencil columns, so only those with h(c) = level + 1 or level + 2. Those
+ * columns are (a - ex, b + ey) and (a, b + ey): a column outside the box in
+ * x is a ghost row, whose height never matches; across a periodic seam the
+ * ghost mirrors the column to forget, which is found by wrapping y. */
+static inline void invalidate_around(drumca_fast *f,
+                                     const drumca_rules *rules, int a, int b,
+                                     int32_t level) {
+  fast_cell *cells = f->cells;
+  const int64_t p = (int64_t)padded(f, a, b);
+  cells[p].thr = 0;
+  const bool seam = rules->periodic_y && (b == 0 || b == f->ny - 1);
+  const int64_t ny = f->ny;
   for (int i = 0; i < 2; i++) {
-    const int x = a - i * rules->ex;
-    if (x < 0 || x >= f->nx)
-      continue;
+    const int64_t row = p - i * rules->ex * (int64_t)f->stride;
     for (int ey = -1; ey <= 1; ey++) {
-      int y = b + ey;
-      if (rules->periodic_y)
-        y = y < 0 ? y + f->ny : (y >= f->ny ? y - f->ny : y);
-      /* Out-of-range y lands on a ghost entry, which is never read. */
-      const size_t p = padded(f, x, y);
-      const int32_t above = f->cells[p].h - level;
-      if (above == 1 || above == 2)
-        f->cells[p].thr = 0;
+      int64_t q = row + ey;
+      if (seam)
+        q += b + ey < 0 ? ny : (b + ey >= ny ? -ny : 0);
+      const uint32_t above = (uint32_t)(cells[q].h - level - 1);
+      cells[q].thr = above < 2u ? 0 : cells[q].thr;
     }
   }
 }
@@ -305,17 +329,27 @@ static bool threshold_survives(const drumca_fast *f, const drumca_rules *rules,
   return true;
 }
 
-drumca_status drumca_fast_rotate(drumca_fast *f, drumca_sim *sim,
-                                 drumca_error *err) {
-  const drumca_status st = drumca_rotate(sim->lat, err);
-  if (st != DRUMCA_OK)
-    return st;
-  /* The padded array still holds the heights before the rotation. */
+void drumca_fast_rotate_forget(drumca_fast *f, const drumca_sim *sim,
+                               int y_lo, int y_hi) {
   for (int x = 0; x < f->nx; x++)
-    for (int y = 0; y < f->ny; y++)
+    for (int y = y_lo; y < y_hi; y++)
       if (!threshold_survives(f, &sim->rules, x, y))
         f->cells[padded(f, x, y)].thr = 0;
-  copy_heights(f, sim);
+}
+
+void drumca_fast_rotate_slices(drumca_fast *f, drumca_sim *sim, int y_lo,
+                               int y_hi) {
+  drumca_rotate_slices(sim->lat, y_lo, y_hi);
+  copy_heights(f, sim, y_lo, y_hi);
+}
+
+drumca_status drumca_fast_rotate(drumca_fast *f, drumca_sim *sim,
+                                 drumca_error *err) {
+  int xo, yo;
+  if (drumca_rotation_overflow(sim->lat, 0, f->ny, &xo, &yo))
+    return drumca_rotation_overflow_error(err, xo, yo, f->nz);
+  drumca_fast_rotate_forget(f, sim, 0, f->ny);
+  drumca_fast_rotate_slices(f, sim, 0, f->ny);
   return DRUMCA_OK;
 }
 
@@ -345,6 +379,13 @@ __attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
   set_height(f, lat, periodic, tx, ty, ht + 1);
   invalidate_around(f, rules, x, y, hs - 1);
   invalidate_around(f, rules, tx, ty, ht);
+  /* Both tops changed, and nearly every such threshold is asked for again
+   * before it changes once more (docs/engines.md): learn the two now, while
+   * their cells are in cache, rather than at the next attempt there. Their
+   * stencils reach y - 2 .. y + 2 of the source, within the reach sectors
+   * and ghost slices are sized for (sim.h). */
+  f->cells[padded(f, x, y)].thr = threshold(f, sim, x, y, hs - 1);
+  f->cells[padded(f, tx, ty)].thr = threshold(f, sim, tx, ty, ht + 1);
   if (sim->flux != NULL) {
     const size_t cols = (size_t)f->nx * (size_t)f->ny;
     int64_t *sums = sim->flux + 2 * (size_t)(s - 1) * cols;
@@ -357,7 +398,7 @@ __attribute__((noinline)) static uint16_t learn_threshold(drumca_fast *f,
                                                           const drumca_sim *sim,
                                                           size_t p, int x,
                                                           int y) {
-  return f->cells[p].thr = threshold(f, sim, x, y);
+  return f->cells[p].thr = threshold(f, sim, x, y, f->cells[p].h);
 }
 
 /* Attempts are drawn a block at a time: the draws do not depend on the
@@ -389,12 +430,12 @@ static inline uint64_t divide(uint64_t q, uint64_t w, uint64_t inverse) {
   return x + ((x + 1) * w <= q);
 }
 
-/* The direction d whose target lies `offset` away in the padded array. */
+/* The direction d whose target lies `offset` away in the padded array:
+ * offsets dy (dx = 0) and stride + dy (dx = 1), dy in -1 .. 1, and a
+ * stride >= 3, so dx = 1 exactly when the offset exceeds 1. */
 static uint64_t direction(const drumca_fast *f, int64_t offset) {
-  uint64_t d = 0;
-  while (f->off[d] != offset)
-    d++;
-  return d;
+  const int64_t dx = offset > 1;
+  return (uint64_t)(3 * dx + (offset - dx * (int64_t)f->stride) + 1);
 }
 
 /* Decides the first m attempts of the block in order; returns how many
@@ -483,12 +524,12 @@ drumca_status drumca_fast_check(const drumca_fast *f, const drumca_sim *sim,
                            "fast engine: padded height of (%d, %d) is %d, "
                            "lattice says %d",
                            x, y, (int)f->cells[p].h, (int)h);
-      if (f->cells[p].thr != 0 && f->cells[p].thr != threshold(f, sim, x, y))
+      if (f->cells[p].thr != 0 && f->cells[p].thr != threshold(f, sim, x, y, h))
         return drumca_fail(err, DRUMCA_EFORMAT,
                            "fast engine: cached threshold of (%d, %d) is "
                            "stale (%u, now %u)",
                            x, y, (unsigned)f->cells[p].thr,
-                           (unsigned)threshold(f, sim, x, y));
+                           (unsigned)threshold(f, sim, x, y, h));
     }
     const int32_t left = f->cells[padded(f, x, -1)].h, right = f->cells[padded(f, x, f->ny)].h;
     const int32_t want_left = sim->rules.periodic_y

@@ -31,6 +31,19 @@ void drumca_fast_slides(drumca_fast *fast, drumca_sim *sim, uint64_t n);
 drumca_status drumca_fast_rotate(drumca_fast *fast, drumca_sim *sim,
                                  drumca_error *err);
 
+/* drumca_fast_rotate in two phases over slices, for threads that rotate
+ * disjoint ranges of y at once (the sector mode): first every range calls
+ * drumca_fast_rotate_forget, which forgets the thresholds of the slices
+ * y_lo <= y < y_hi that the rotation changes (it reads the padded heights
+ * of y_lo - 1 .. y_hi, and writes only the thresholds of its range); then,
+ * after all have finished, every range calls drumca_fast_rotate_slices,
+ * which rotates those slices of the lattice (drumca_rotate_slices: the
+ * caller has ruled out an overflow) and copies their new heights. */
+void drumca_fast_rotate_forget(drumca_fast *fast, const drumca_sim *sim,
+                               int y_lo, int y_hi);
+void drumca_fast_rotate_slices(drumca_fast *fast, drumca_sim *sim, int y_lo,
+                               int y_hi);
+
 /* Re-reads every height from sim->lat and forgets every cached friction
  * threshold: to be called after anything but drumca_fast_slides changed the
  * lattice (the rotation). */

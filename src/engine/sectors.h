@@ -29,4 +29,17 @@ void drumca_reference_sector_slides(drumca_sim *sim, drumca_sector *sec,
 void drumca_fast_sector_slides(struct drumca_fast *fast, drumca_sim *sim,
                                drumca_sector *sec, uint64_t n);
 
+/* Rule 2 in the sector mode, shared out by slab: to be called by every
+ * thread of the enclosing parallel region (or outside one, serially). Its
+ * static schedule over slabs 0 .. k-1 gives each thread the contiguous run
+ * of slabs whose slides the slide loops' static schedule gave it, and so
+ * the part of the drum already in its cache. Every slab first looks for an
+ * overflow and forgets its stale thresholds (drumca_fast_rotate_forget);
+ * after a barrier, unless some slab overflows, every slab rotates its
+ * slices. The result is drumca_rotate's (the rotation moves material only
+ * within a slice y). Returns -1, or the first slab that would overflow
+ * (its overflow_x, overflow_y name the column drumca_rotate would name),
+ * with nothing moved. */
+int drumca_sector_rotate(drumca_sim *sim);
+
 #endif

@@ -206,52 +206,97 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
   return DRUMCA_OK;
 }
 
-/* The slides of one step in the sector mode: r sweeps, each one colour of
- * slabs at once and then the other (drumca_sector_colour). Passes follow
- * one another in runs of one colour (the colours take turns going first,
- * so the second pass of a sweep and the first of the next share theirs);
- * a run is one `omp for`, each slab making the run's attempts in one call:
- * the same moves as pass by pass, since slabs of one colour never interact,
- * with one barrier a run instead of one a pass (31 instead of 60 a step at
- * r = 30, docs/engines.md). */
-static void sector_step_slides(drumca_sim *sim) {
+int drumca_sector_rotate(drumca_sim *sim) {
+  const int k = sim->n_sectors;
+  const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
+  drumca_sector *sectors = sim->sectors;
+#pragma omp for schedule(static)
+  for (int i = 0; i < k; i++) {
+    drumca_sector *sec = &sectors[i];
+    sec->overflow_x = -1;
+    if (!drumca_rotation_overflow(sim->lat, sec->y0, sec->y0 + sec->width,
+                                  &sec->overflow_x, &sec->overflow_y) &&
+        fast)
+      drumca_fast_rotate_forget(sim->fast, sim, sec->y0, sec->y0 + sec->width);
+  }
+  /* After the loop's barrier every thread finds the same first slab. */
+  for (int i = 0; i < k; i++)
+    if (sectors[i].overflow_x >= 0)
+      return i;
+#pragma omp for schedule(static)
+  for (int i = 0; i < k; i++) {
+    const int y_lo = sectors[i].y0, y_hi = y_lo + sectors[i].width;
+    if (fast)
+      drumca_fast_rotate_slices(sim->fast, sim, y_lo, y_hi);
+    else
+      drumca_rotate_slices(sim->lat, y_lo, y_hi);
+  }
+  return -1;
+}
+
+/* One step in the sector mode: r sweeps of slides, each one colour of slabs
+ * at once and then the other (drumca_sector_colour), then the rotation
+ * (drumca_sector_rotate), all in one parallel region.
+ *
+ * Passes follow one another in runs of one colour (the colours take turns
+ * going first, so the second pass of a sweep and the first of the next
+ * share theirs); a run is one `omp for`, each slab making the run's
+ * attempts in one call: the same moves as pass by pass, since slabs of one
+ * colour never interact, with one barrier a run instead of one a pass (31
+ * instead of 60 a step at r = 30, docs/engines.md). */
+static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
   const int k = sim->n_sectors;
   const long sweeps = sim->params.r, passes = 2 * sweeps;
   const uint64_t nx = (uint64_t)sim->params.nx;
+  const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
   drumca_sector *sectors = sim->sectors;
+  int overflowing = -1;
   for (int i = 0; i < k; i++)
     sectors[i].accepted = 0;
 #pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
-  for (long h = 0; h < passes;) {
-    const int colour = drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
-    long run = 1;
-    while (h + run < passes &&
-           drumca_sector_colour(sim->t, sweeps, (h + run) / 2,
-                                (int)((h + run) % 2)) == colour)
-      run++;
+  {
+    for (long h = 0; h < passes;) {
+      const int colour =
+          drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
+      long run = 1;
+      while (h + run < passes &&
+             drumca_sector_colour(sim->t, sweeps, (h + run) / 2,
+                                  (int)((h + run) % 2)) == colour)
+        run++;
 #pragma omp for schedule(static)
-    for (int i = colour; i < k; i += 2) {
-      const uint64_t n = (uint64_t)run * nx * (uint64_t)sectors[i].width;
-      if (sim->engine == DRUMCA_ENGINE_FAST)
-        drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
-      else
-        drumca_reference_sector_slides(sim, &sectors[i], n);
+      for (int i = colour; i < k; i += 2) {
+        const uint64_t n = (uint64_t)run * nx * (uint64_t)sectors[i].width;
+        if (fast)
+          drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
+        else
+          drumca_reference_sector_slides(sim, &sectors[i], n);
+      }
+      h += run;
     }
-    h += run;
+    const int first = drumca_sector_rotate(sim);
+#pragma omp master
+    overflowing = first;
   }
   for (int i = 0; i < k; i++)
     sim->accepted += sectors[i].accepted;
   sim->attempts += drumca_sim_attempts_per_step(sim);
+  if (overflowing >= 0)
+    return drumca_rotation_overflow_error(err, sectors[overflowing].overflow_x,
+                                          sectors[overflowing].overflow_y,
+                                          sim->params.nz);
+  return DRUMCA_OK;
 }
 
 drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
-  if (sim->n_sectors > 0)
-    sector_step_slides(sim);
-  else
+  drumca_status st;
+  if (sim->n_sectors > 0) {
+    st = sector_step(sim, err);
+  } else {
     drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
-  const drumca_status st = sim->engine == DRUMCA_ENGINE_FAST
-                               ? drumca_fast_rotate(sim->fast, sim, err)
-                               : drumca_rotate(sim->lat, err);
+    st = sim->engine == DRUMCA_ENGINE_FAST
+             ? drumca_fast_rotate(sim->fast, sim, err)
+             : drumca_rotate(sim->lat, err);
+  }
   if (st == DRUMCA_OK) {
     sim->t++;
     sim->flux_steps += sim->flux != NULL;

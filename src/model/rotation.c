@@ -34,15 +34,12 @@ drumca_status drumca_rotation_overflow_error(drumca_error *err, int x, int y,
       x, y, nz);
 }
 
-drumca_status drumca_rotate(drumca_lattice *lat, drumca_error *err) {
+void drumca_rotate_slices(drumca_lattice *lat, int y_lo, int y_hi) {
   const int half = lat->nx / 2;
   const size_t nz = (size_t)lat->nz;
-  int xo, yo;
-  if (drumca_rotation_overflow(lat, 0, lat->ny, &xo, &yo))
-    return drumca_rotation_overflow_error(err, xo, yo, lat->nz);
   for (int xl = half; xl < lat->nx; xl++) {
     const int xh = lat->nx - 1 - xl;
-    for (int y = 0; y < lat->ny; y++) {
+    for (int y = y_lo; y < y_hi; y++) {
       const size_t cl = drumca_col(lat, xl, y), ch = drumca_col(lat, xh, y);
       const int32_t hl = lat->h[cl], hh = lat->h[ch];
       if (hl == 0)
@@ -57,5 +54,12 @@ drumca_status drumca_rotate(drumca_lattice *lat, drumca_error *err) {
       lat->h[ch] = hh + 1;
     }
   }
+}
+
+drumca_status drumca_rotate(drumca_lattice *lat, drumca_error *err) {
+  int xo, yo;
+  if (drumca_rotation_overflow(lat, 0, lat->ny, &xo, &yo))
+    return drumca_rotation_overflow_error(err, xo, yo, lat->nz);
+  drumca_rotate_slices(lat, 0, lat->ny);
   return DRUMCA_OK;
 }
