@@ -115,17 +115,19 @@ if(DRUMCA_TESTS)
 endif()
 
 # libFuzzer targets for the hostile-input readers (tests/fuzz, scripts/fuzz.sh):
-# the INI config reader, the run flag parser and the checkpoint reader. Clang
+# the INI config reader, the run flag parser, the checkpoint reader and the
+# sweep spec reader. Clang
 # only; the whole tree is instrumented (ASan + UBSan + fuzzer coverage).
 if(DRUMCA_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "DRUMCA_FUZZ needs clang (CC=clang)")
   endif()
-  foreach(t ini args checkpoint)
+  foreach(t ini args checkpoint sweep)
     add_executable(fuzz_${t} tests/fuzz/fuzz_${t}.c)
     target_compile_options(fuzz_${t} PRIVATE ${DRUMCA_WARNINGS})
     target_link_libraries(fuzz_${t} PRIVATE drumca)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   endforeach()
   target_sources(fuzz_args PRIVATE src/cli/run_args.c)
+  target_sources(fuzz_sweep PRIVATE src/cli/sweep_spec.c)
 endif()

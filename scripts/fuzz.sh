@@ -11,10 +11,10 @@ secs=${1:-25}
 command -v clang >/dev/null || { echo "fuzz.sh: clang not installed (scripts/deps.sh test)" >&2; exit 1; }
 CC=clang cmake -S . -B build-fuzz -DDRUMCA_FUZZ=ON -DDRUMCA_TESTS=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build build-fuzz -j"$(nproc)" --target fuzz_ini fuzz_args fuzz_checkpoint >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_ini fuzz_args fuzz_checkpoint fuzz_sweep >/dev/null
 mkdir -p build-fuzz/artifacts
 status=0
-for t in ini args checkpoint; do
+for t in ini args checkpoint sweep; do
   work=build-fuzz/corpus_$t
   mkdir -p "$work"
   echo "== fuzz $t: ${secs} s"
