@@ -3,9 +3,11 @@
  * axis: each rank holds the slabs of a contiguous range and two ghost
  * slices beyond each inner edge, copies of its neighbours' own.
  *
- * Invariant: after every colour pass of every sweep, each ghost slice
+ * Invariant: after every run of passes of one colour (sim.c: the second
+ * pass of a sweep and the first of the next share theirs), each ghost slice
  * equals the slice its owner holds, so the slabs of a pass read and write
- * exactly the cells they would in one process. With the same sectors K the
+ * exactly the cells they would in one process (within a run the idle side
+ * of an edge stays idle, so it needs no copy until the run ends). With the same sectors K the
  * trajectory is therefore bit for bit that of `drumca_sim_set_sectors(sim,
  * K, ...)` in one process, for any number of ranks (<= K) and threads; the
  * tests check it on 1, 2 and 4 ranks (tests/mpi_test.sh).
@@ -92,7 +94,8 @@ drumca_status drumca_dist_prime(drumca_dist *d, drumca_engine engine,
                                 drumca_error *err);
 
 /* One time step of the whole drum: the r sweeps of the sector mode with
- * the ghost exchange after each pass, then the rotation. DRUMCA_OK, or
+ * the ghost exchange after each run of passes of one colour (r + 1 a step
+ * for an even r), then the rotation. DRUMCA_OK, or
  * DRUMCA_EOVERFLOW on every rank with err naming the first overflowing
  * column of the whole (as drumca_rotate would): then no rank rotated and t
  * is unchanged. */

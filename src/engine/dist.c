@@ -302,22 +302,25 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
    * barrier after it lets no thread start the next pass before the ghosts
    * are in. */
 #pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
-  for (long sweep = 0; sweep < sweeps; sweep++) {
-    for (int pass = 0; pass < 2; pass++) {
-      const int colour = drumca_sector_colour(sim->t, sweeps, sweep, pass);
-      const int first = (colour - d->slab_first % 2 + 2) % 2;
+  for (long h = 0; h < 2 * sweeps;) {
+    /* A run of passes of one colour goes as one, as in sim.c, with one
+     * exchange after it: the idle side of an edge stays idle all run. */
+    const int colour =
+        drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
+    const long run = drumca_sector_run(sim->t, sweeps, h);
+    const int first = (colour - d->slab_first % 2 + 2) % 2;
 #pragma omp for schedule(static)
-      for (int i = first; i < k; i += 2) {
-        const uint64_t n = nx * (uint64_t)sectors[i].width;
-        if (sim->engine == DRUMCA_ENGINE_FAST)
-          drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
-        else
-          drumca_reference_sector_slides(sim, &sectors[i], n);
-      }
-#pragma omp master
-      exchange(d, colour);
-#pragma omp barrier
+    for (int i = first; i < k; i += 2) {
+      const uint64_t n = (uint64_t)run * nx * (uint64_t)sectors[i].width;
+      if (sim->engine == DRUMCA_ENGINE_FAST)
+        drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
+      else
+        drumca_reference_sector_slides(sim, &sectors[i], n);
     }
+#pragma omp master
+    exchange(d, colour);
+#pragma omp barrier
+    h += run;
   }
   for (int i = 0; i < k; i++)
     sim->accepted += sectors[i].accepted;

@@ -20,6 +20,19 @@ static inline int drumca_sector_colour(long t, long r, long sweep, int pass) {
                1u);
 }
 
+/* How many passes, from pass h of step t (h = 2 * sweep + pass, r sweeps a
+ * step), have the colour of pass h: a run of them can go as one, since
+ * slabs of one colour never interact (sim.c, dist.c). */
+static inline long drumca_sector_run(long t, long r, long h) {
+  const int colour = drumca_sector_colour(t, r, h / 2, (int)(h % 2));
+  long run = 1;
+  while (h + run < 2 * r &&
+         drumca_sector_colour(t, r, (h + run) / 2, (int)((h + run) % 2)) ==
+             colour)
+    run++;
+  return run;
+}
+
 /* n attempts inside sector sec, drawn from its stream: u = below(6 * nx *
  * width), local column u / 6 (x = local / width, y = y0 + local % width),
  * direction u % 6 as in the serial protocol. Adds to sec->accepted and to

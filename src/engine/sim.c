@@ -258,11 +258,7 @@ static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
     for (long h = 0; h < passes;) {
       const int colour =
           drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
-      long run = 1;
-      while (h + run < passes &&
-             drumca_sector_colour(sim->t, sweeps, (h + run) / 2,
-                                  (int)((h + run) % 2)) == colour)
-        run++;
+      const long run = drumca_sector_run(sim->t, sweeps, h);
 #pragma omp for schedule(static)
       for (int i = colour; i < k; i += 2) {
         const uint64_t n = (uint64_t)run * nx * (uint64_t)sectors[i].width;
