@@ -47,10 +47,11 @@ typedef struct drumca_sector {
 
 /* The reach of one slide attempt along y, which sizes the sectors: it reads
  * columns y-1..y+1 (the friction stencil, the target's height) and writes
- * y-1..y+1 (source and target), and the fast engine's cache upkeep writes
- * y-2..y+2. Two slabs of one colour have a slab of width W between them; the
- * writes of one (up to 2 past its edge) miss those of the other (from 2
- * before its edge) when W >= 4, and its reads (from 1 before) when W >= 3. */
+ * y-1..y+1 (source and target); the fast engine's cache upkeep writes
+ * y-2..y+2 and, relearning the target's threshold, reads y-2..y+2. Two slabs
+ * of one colour have a slab of width W between them; the writes of one (up
+ * to 2 past its edge) miss those of the other and its reads (from 2 before
+ * its edge) when W >= 4. */
 #define DRUMCA_SECTOR_MIN_WIDTH 4
 
 typedef struct drumca_sim {
