@@ -412,9 +412,9 @@ typedef struct fast_block {
   int64_t target[BLOCK]; /* padded index of the target */
 } fast_block;
 
+/* Puts the attempt at padded index p in direction d into slot j. */
 static inline void draw_into(fast_block *b, int j, const drumca_fast *f,
-                             int x, int y, uint64_t d) {
-  const size_t p = padded(f, x, y);
+                             size_t p, uint64_t d) {
   b->p[j] = p;
   b->target[j] = (int64_t)p + f->off[d];
   __builtin_prefetch(&f->cells[p]);
@@ -479,7 +479,8 @@ void drumca_fast_slides(drumca_fast *f, drumca_sim *sim, uint64_t n) {
       const uint64_t u = drumca_rng_below(&rng, choices);
       const uint64_t col = u / 6;
       const uint64_t x = divide(col, ny, f->ny_inverse);
-      draw_into(&b, j, f, (int)x, (int)(col - x * ny), u - 6 * col);
+      /* padded(x, y) = (x + 1) (ny + 2) + y + 1 = col + 2 x + ny + 3 */
+      draw_into(&b, j, f, (size_t)(col + 2 * x + ny + 3), u - 6 * col);
     }
     accepted += decide_block(f, sim, &b, m);
   }
@@ -491,6 +492,8 @@ void drumca_fast_slides(drumca_fast *f, drumca_sim *sim, uint64_t n) {
 void drumca_fast_sector_slides(drumca_fast *f, drumca_sim *sim,
                                drumca_sector *sec, uint64_t n) {
   const uint64_t width = (uint64_t)sec->width;
+  const uint64_t skip = f->stride - width;
+  const uint64_t base = f->stride + (uint64_t)sec->y0 + 1;
   const uint64_t choices = 6 * (uint64_t)f->nx * width;
   uint64_t accepted = 0;
   drumca_rng rng = sec->rng;
@@ -501,7 +504,9 @@ void drumca_fast_sector_slides(drumca_fast *f, drumca_sim *sim,
       const uint64_t u = drumca_rng_below(&rng, choices);
       const uint64_t local = u / 6;
       const uint64_t x = divide(local, width, sec->width_inverse);
-      draw_into(&b, j, f, (int)x, sec->y0 + (int)(local - x * width),
+      /* padded(x, y0 + local - x w) = local + x (stride - w) + stride +
+       * y0 + 1 */
+      draw_into(&b, j, f, (size_t)(local + x * skip + base),
                 u - 6 * local);
     }
     accepted += decide_block(f, sim, &b, m);
