@@ -31,6 +31,8 @@ if(DRUMCA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
@@ -62,6 +64,8 @@ add_library(drumca STATIC
   src/engine/rng.c
   src/engine/sim.c
   src/engine/fast.c
+  src/engine/barrier.c
+  src/engine/team.c
   src/observe/observe.c
   src/observe/averages.c
   src/io/atomic_file.c
@@ -78,12 +82,47 @@ if(DRUMCA_HAVE_MPI)
   target_link_libraries(drumca PUBLIC MPI::MPI_C)
 endif()
 target_include_directories(drumca PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_CURRENT_BINARY_DIR}/include)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_compile_options(drumca PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca PUBLIC PkgConfig::FFTW3 PkgConfig::CJSON
                       PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
+                      $<BUILD_INTERFACE:${MATH_LIBRARY}> $<INSTALL_INTERFACE:m>)
+
+# libdrumca is built once, position-independent, and linked twice: the
+# static libdrumca.a (the target `drumca`, which the program and the tests
+# link) and the shared libdrumca.so.0 (drumca_shared) from the same objects.
+# Both are installed (cmake/install.cmake); the CMake package exports them
+# as drumca::drumca (shared) and drumca::drumca_static.
+set_target_properties(drumca PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      EXPORT_NAME drumca_static)
+# -fPIC alone lets every global function be interposed, so the compiler
+# stops inlining them within their file; nothing of libdrumca is meant to
+# be interposed, and with this flag its code is that of the PIE build.
+include(CheckCCompilerFlag)
+check_c_compiler_flag(-fno-semantic-interposition DRUMCA_NO_SEM_INTERPOSITION)
+if(DRUMCA_NO_SEM_INTERPOSITION)
+  target_compile_options(drumca PRIVATE -fno-semantic-interposition)
+endif()
+add_library(drumca_shared SHARED $<TARGET_OBJECTS:drumca>)
+set_target_properties(drumca_shared PROPERTIES OUTPUT_NAME drumca
+  EXPORT_NAME drumca VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(drumca_shared PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+target_link_libraries(drumca_shared PRIVATE PkgConfig::FFTW3 PkgConfig::CJSON
+                      PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
                       ${MATH_LIBRARY})
+if(DRUMCA_HAVE_MPI)
+  # dist.h includes <mpi.h>: MPI is part of the shared library's interface.
+  target_compile_definitions(drumca_shared PUBLIC DRUMCA_HAVE_MPI=1)
+  target_link_libraries(drumca_shared PUBLIC MPI::MPI_C)
+endif()
+if(NOT DRUMCA_SANITIZE AND NOT DRUMCA_FUZZ)
+  # Every symbol resolved at link time: the list of dependencies is whole.
+  target_link_options(drumca_shared PRIVATE LINKER:--no-undefined)
+endif()
 
 # The figures live in their own library, drumca_plot, so that libdrumca does
 # not depend on PLplot; the drumca program links both.
@@ -105,9 +144,14 @@ add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/cli_mpi.c src/cli/run_dist.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
-               src/cli/sweep_summary.c)
+               src/cli/sweep_summary.c src/cli/parent_death.c
+               src/cli/run_files.c src/cli/run_lock.c src/cli/thread_check.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
+
+# cmake --install: the libraries, headers, drumca.pc, the CMake package,
+# the program and its man page (README, "Install and use as a library").
+include(cmake/install.cmake)
 
 if(DRUMCA_TESTS)
   enable_testing()

@@ -51,6 +51,7 @@
 #include <time.h>
 
 #include "drumca/sim.h"
+#include "barrier.h"
 #include "fast.h"
 #include "sectors.h"
 
@@ -124,8 +125,11 @@ static int step(drumca_sim *sim, int mode, acc *a) {
   double in_region = 0; /* the rotation's time in the region (split) */
   int overflowing = -1;
   const double t0 = now();
+  drumca_barrier team;
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
+#pragma omp single
+    drumca_barrier_init(&team, omp_get_num_threads());
     const int me = omp_get_thread_num();
     for (int ph = 0; ph < nphase; ph++) {
       const double b0 = now();
@@ -143,7 +147,7 @@ static int step(drumca_sim *sim, int mode, acc *a) {
     }
     if (mode == 3) {
       const double r0 = now();
-      const int first = drumca_sector_rotate(sim);
+      const int first = drumca_sector_rotate(sim, &team);
 #pragma omp barrier
 #pragma omp master
       {

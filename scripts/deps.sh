@@ -10,9 +10,10 @@ build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
   openmpi-bin)
 # Tests: numpy and VTK read the outputs back; valgrind runs the CLI tests
 # under memcheck; clang + libclang-rt-14-dev build the libFuzzer targets
-# (scripts/fuzz.sh); util-linux gives mount/unshare for the disk-fault cases.
+# (scripts/fuzz.sh); util-linux gives mount/unshare for the disk-fault cases;
+# strace injects a kill or ENOSPC at a chosen file (tests/safety_test.sh).
 test_pkgs=(python3-numpy python3-vtk9 valgrind clang libclang-rt-14-dev
-  libomp-dev util-linux)
+  libomp-dev util-linux strace)
 want=("${build_pkgs[@]}")
 [ "${1:-build}" = test ] && want+=("${test_pkgs[@]}")
 

@@ -22,6 +22,7 @@ drumca_unit_test(test_timeseries)
 drumca_unit_test(test_config)
 drumca_unit_test(test_averages)
 drumca_unit_test(test_engines)
+drumca_unit_test(test_barrier)
 drumca_unit_test(test_checkpoint)
 
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
@@ -67,6 +68,14 @@ endif()
 set_tests_properties(reliability PROPERTIES
   ENVIRONMENT "PYTHON=${DRUMCA_PYTHON};DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
 
+# Nothing lost, nothing touched outside the run directory: the run lock,
+# --force, refused resumes, the final outputs after a kill or ENOSPC
+# (injected with strace), FIFOs, SIGHUP/SIGPIPE/SIGXFSZ, full disks.
+add_test(NAME safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/safety_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/safety_work)
+set_tests_properties(safety PROPERTIES
+  ENVIRONMENT "DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
+
 # The CLI tests again with the program under valgrind memcheck (any error
 # or leak fails them); only where valgrind is installed, and not in the
 # sanitizer build (ASan and valgrind do not mix).
@@ -110,4 +119,16 @@ endif()
 if(DRUMCA_HAVE_MPI AND DRUMCA_MPIRUN)
   set_property(TEST sweep APPEND PROPERTY ENVIRONMENT
                "DRUMCA_MPIRUN=${DRUMCA_MPIRUN}")
+endif()
+
+# cmake --install into a fresh prefix, then examples/c-pkgconfig (pkg-config)
+# and examples/cmake (find_package) built against it alone, shared and
+# static, and run; bin/drumca, the man page, the SONAME (install_test.sh).
+# The sanitizer build's libdrumca.so needs its runtime in the examples too.
+add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
+         ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/install_work)
+if(DRUMCA_SANITIZE)
+  set_tests_properties(install PROPERTIES ENVIRONMENT
+    "DRUMCA_SAN_FLAGS=-fsanitize=address,undefined -fno-omit-frame-pointer")
 endif()

@@ -88,6 +88,135 @@ expect_usage_error "binary config" "binary.ini" run --config binary.ini
 [ ! -e drumca-out ] && ok "no output written on bad input" ||
   bad "bad input wrote drumca-out"
 
+# ------------------------------------------- parsing and messages (#11) --
+# An unknown option is called that wherever it stands, in every subcommand
+# (not "needs a value" when last, not "unexpected argument" for the next).
+expect_usage_error "unknown option last" "unknown option '--bogus'" run --out u1 --bogus
+expect_usage_error "unknown option first" "unknown option '--bogus'" run --bogus --out u1
+expect_usage_error "unknown option=value" "unknown option '--bogus'" run --bogus=3 --out u1
+expect_usage_error "resume: unknown option last" "unknown option '--bogus'" resume u1 --bogus
+expect_usage_error "resume: unknown option first" "unknown option '--bogus'" resume --bogus u1
+expect_usage_error "plot: unknown option" "unknown option '--bogus'" plot u1 --bogus
+expect_usage_error "criteria: unknown option" "unknown option '--bogus'" criteria u1 --bogus
+expect_usage_error "reproduce: unknown option" "unknown option '--bogus'" reproduce --bogus --out u1
+expect_usage_error "bench: unknown option" "unknown option '--bogus'" bench --bogus
+expect_usage_error "bench: missing value" "'--runs' needs a value" bench --runs
+expect_usage_error "sweep: unknown option" "unknown option '--bogus'" sweep u1.ini --bogus
+expect_usage_error "drumca: unknown option" "unknown option '--bogus'" --bogus run
+[ ! -e u1 ] && ok "unknown options wrote nothing" || bad "an unknown option wrote u1"
+
+# One rule for every number: decimal, an optional sign, nothing around it,
+# no hex, no inf or nan; an exponent only for a real.
+expect_usage_error "integer with a leading space" "nx" run --nx ' 6' --out u2
+expect_usage_error "integer with a trailing space" "steps" run --steps '5 ' --out u2
+expect_usage_error "seed with a leading space" "seed" run --seed ' 5' --out u2
+expect_usage_error "hex integer" "0x10" run --steps 0x10 --out u2
+expect_usage_error "hex real" "0x10" run --faa 0x10 --out u2
+expect_usage_error "hex seed" "0x10" run --seed 0x10 --out u2
+expect_usage_error "exponent for an integer" "1e3" run --steps 1e3 --out u2
+expect_usage_error "inf real" "inf" run --fbb inf --out u2
+expect_usage_error "nan real" "nan" run --lambda nan --out u2
+expect_usage_error "real with a trailing space" "fab" run --fab '0.4 ' --out u2
+expect_usage_error "snapshot time in hex" "0x5" run --snapshot-at 0,0x5 --out u2
+expect_usage_error "plot: step with a space" "--t1" plot u2 --t1 ' 5'
+expect_usage_error "criteria: hex step" "--t1" criteria u2 --t1 0x10
+expect_usage_error "reproduce: threads with a space" "--threads" reproduce --threads ' 2' --out u2
+expect_usage_error "bench: runs as an exponent" "--runs" bench --runs 1e1
+printf 'steps = 0x10\n' >hex.ini
+expect_usage_error "hex in a config file" "hex.ini:1: steps" run --config hex.ini --out u2
+printf 'fbb = inf\n' >inf.ini
+expect_usage_error "inf in a config file" "inf.ini:1: fbb" run --config inf.ini --out u2
+[ ! -e u2 ] && ok "bad numbers wrote nothing" || bad "a bad number wrote u2"
+"$BIN" run "${small[@]}" --faa 4e-1 --fab +0.44 --seed +7 --snapshot-at '0, 20' \
+  --out u3 >/dev/null 2>err.txt
+grep -q '"faa":[[:space:]]*0.4' u3/run.json 2>/dev/null && [ -s u3/sigma_20.npy ] &&
+  ok "exponents, a plus sign and blanks around a list's commas" ||
+  bad "numbers by the rule refused: $(head -c 300 err.txt)"
+
+# A flag given twice is refused (it silently kept the last); a flag still
+# overrides the --config file (tested below), and a file says each key once.
+expect_usage_error "flag given twice" "--snapshot-at is given twice" \
+  run "${small[@]}" --snapshot-at 5 --snapshot-at 6 --out u4
+expect_usage_error "flag=value given twice" "--nx is given twice" run --nx=6 --nx 8 --out u4
+expect_usage_error "switch given twice" "--force is given twice" run --force --out u4 --force
+expect_usage_error "config given twice" "--config is given twice" run --config c1.ini --config c1.ini --out u4
+expect_usage_error "resume: flag given twice" "--steps is given twice" resume u4 --steps 5 --steps 6
+expect_usage_error "plot: flag given twice" "--t1 is given twice" plot u4 --t1 5 --t1 6
+printf 'ny = 16\n[more]\nsteps = 4\nny = 24\n' >dup.ini
+expect_usage_error "key given twice in a file" "dup.ini:4: ny is given twice (first on line 1)" \
+  run --config dup.ini --out u4
+printf 'fill = 0.3\nh0 = 5\n' >h0fill.ini
+expect_usage_error "h0 and fill in one file" "h0fill.ini:2: give h0 or fill" run --config h0fill.ini --out u4
+printf 'snapshot-at = 0,5\n  10\n' >cont.ini
+expect_usage_error "an indented continuation line" "cont.ini:2: an indented line" \
+  run --config cont.ini --out u4
+[ ! -e u4 ] && ok "repeats wrote nothing" || bad "a repeat wrote u4"
+
+# Long lines: a comment may be of any length, and every line keeps its
+# number; a longer value line is refused naming its own line.
+long=$(printf 'x%.0s' $(seq 1 400))
+printf '# %s\n; %s\n  # %s\nsteps = 4\n' "$long" "$long" "$long" >longc.ini
+"$BIN" run --config longc.ini "${small[@]:0:10}" --out u5 >/dev/null 2>err.txt
+grep -q '"steps":[[:space:]]*4' u5/run.json 2>/dev/null && ok "comment lines of any length" ||
+  bad "a long comment: $(head -c 300 err.txt)"
+printf '# %s\nnx = 7x\n' "$long" >longn.ini
+expect_usage_error "line numbers after a long comment" "longn.ini:2: nx" run --config longn.ini --out u6
+printf 'steps = 4\nout = %s\nnx = 6\n' "$long" >longv.ini
+expect_usage_error "a long value line" "longv.ini:2: the line is longer than 199" \
+  run --config longv.ini --out u6
+printf 'steps = 4 ; %s\n' "$long" >longi.ini
+expect_usage_error "a long inline comment" "longi.ini:1: the line is longer" \
+  run --config longi.ini --out u6
+[ ! -e u6 ] && ! ls x* >/dev/null 2>&1 && ok "long lines wrote nothing" ||
+  bad "a long line wrote something"
+
+# Messages quoting input escape what would not print: a binary value, an
+# escape sequence, in a file and in a flag; the line stays one line.
+printf 'nx = 1\x01\xff\x1b[31m\n' >esc.ini
+expect_usage_error "bytes of a config file escaped" 'nx: '"'"'1\x01\xff\x1b[31m'"'" \
+  run --config esc.ini --out u7
+LC_ALL=C grep -q '[^[:print:]]' err.txt && bad "raw bytes in the message: $(od -c err.txt | head -3)" ||
+  ok "the config message is printable"
+expect_usage_error "bytes of a flag escaped" '\x1b[2J\x07' run --steps "$(printf '\x1b[2J\x07')" --out u7
+LC_ALL=C grep -q '[^[:print:]]' err.txt && bad "raw bytes in a flag's message" ||
+  ok "the flag message is printable"
+expect_usage_error "a newline in a flag stays one line" 'a\x0ab' run "--$(printf 'a\nb')" --out u7
+expect_usage_error "UTF-8 passes, a lone byte is escaped" "'é\xe9'" \
+  run --end-wall "$(printf '\xc3\xa9\xe9')" --out u7
+[ ! -e u7 ] && ok "escaped messages wrote nothing" || bad "wrote u7"
+
+# Thread creation failing is one error line before anything is written,
+# not libgomp's message and a half-written directory (exit 1: a limit of
+# the machine, not a mistake in the command). Root ignores RLIMIT_NPROC,
+# so as root the run is made as nobody.
+tdir=$(mktemp -d /tmp/drumca_threads.XXXXXX)
+chmod 1777 "$tdir"
+limited=""
+if [ "$(id -u)" -ne 0 ]; then
+  limited="bash -c"
+elif command -v setpriv >/dev/null 2>&1 &&
+  setpriv --reuid=nobody --regid=nogroup --clear-groups test -x "$BIN" 2>/dev/null; then
+  limited="setpriv --reuid=nobody --regid=nogroup --clear-groups bash -c"
+fi
+if [ -n "$limited" ]; then
+  # (LeakSanitizer's exit check needs a thread of its own, which the limit
+  # refuses: it is off for this one process of the sanitizer build.)
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+    $limited "ulimit -u 1 && exec \"\$0\" run --sectors 4 --threads 2 --ny 40 --steps 5 --out \"\$1\"" \
+    "$BIN" "$tdir/t" >out.txt 2>err.txt
+  rc=$?
+  if [ $rc -eq 1 ] && [ "$(wc -l <err.txt)" -eq 1 ] &&
+    grep -q '^drumca: error: cannot create the 2 threads of --threads 2: ' err.txt &&
+    [ ! -s out.txt ] && [ -z "$(ls -A "$tdir/t" 2>/dev/null)" ]; then
+    ok "thread creation refused before anything is written"
+  else
+    bad "thread creation (rc=$rc, $(ls -A "$tdir/t" 2>/dev/null | wc -l) files): $(head -c 300 err.txt)"
+  fi
+else
+  echo "skip: neither a non-root user nor setpriv to nobody; thread limit not tested"
+fi
+rm -rf "$tdir"
+
 # ----------------------------------------------------------- a real run --
 "$BIN" run "${small[@]}" --seed 5 --snapshot-at 0,20 --out r1 >out.txt 2>err.txt
 rc=$?

@@ -11,6 +11,8 @@
 # - SIGUSR1 to mpirun (which forwards it to every rank) stops every rank
 #   with a checkpoint (exit 4), and the resumed run ends with the
 #   uninterrupted run's bytes;
+# - kill -9 of mpirun ends the ranks at once (a parent-death signal), and
+#   the run resumes from its last checkpoint to the uninterrupted bytes;
 # - an overflow is reported as in one process (exit 3);
 # - refused: no --sectors, fewer sectors than ranks, a one-process command,
 #   a checkpoint without sectors, fewer sectors than ranks on resume, a
@@ -35,6 +37,8 @@ pass=0
 fail=0
 ok() { pass=$((pass + 1)); echo "ok: $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
+
+status_of_run() { grep -o '"status":[[:space:]]*"[a-z]*"' "$1/run.json" 2>/dev/null | grep -o '"[a-z]*"$' | tr -d '"'; }
 
 # mpi N ARGS...: drumca on N ranks; its stderr (drumca's lines only) in
 # mpi.err, the exit code returned.
@@ -61,10 +65,11 @@ same_outputs() {
 }
 
 # ------------------------------------------------------- same bytes -- #
-base="--nx 10 --ny 64 --nz 40 --steps 60 --sample-every 10 --threads 1
+base="--nx 10 --ny 64 --nz 40 --steps 60 --sample-every 10
       --snapshot-at 30,60 --average-from 20"
-cases=("--sectors 8"
-       "--sectors 8 --engine reference --end-wall periodic"
+# Each case names its threads: a flag may be given once.
+cases=("--sectors 8 --threads 1"
+       "--sectors 8 --engine reference --end-wall periodic --threads 1"
        "--sectors 6 --preset literal --end-wall B --threads 2")
 for i in "${!cases[@]}"; do
   # shellcheck disable=SC2086
@@ -149,6 +154,57 @@ if [ $rc -eq 4 ] && [ -f sig/checkpoint.bin ] && grep -q 'stopped by SIGUSR1' si
 else
   bad "SIGUSR1 to mpirun: rc $rc"
   cat sig.err
+fi
+
+# --------------------------------------------------- kill -9 mpirun -- #
+# The ranks die with mpirun (a parent-death SIGKILL, parent_death.h) at
+# once, not as orphans that run on: Open MPI alone ends them about 1.1 s
+# later here (exit 195, wherever they are then), with the signal they are
+# gone in under 0.1 s; they are given 0.5 s. The last --checkpoint-every
+# checkpoint then resumes to the uninterrupted bytes.
+k9="--nx 10 --ny 160 --nz 40 --steps 1000 --sample-every 20 --sectors 8
+    --threads 1 --average-from 0 --checkpoint-every 50"
+# shellcheck disable=SC2086
+timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" run $k9 --out k9 >k9.out 2>k9.err &
+pid=$!
+for _ in $(seq 200); do
+  [ -s k9/checkpoint.bin ] && [ "$(wc -l <k9/timeseries.csv)" -ge 10 ] && break
+  sleep 0.05
+done
+launcher=$(pgrep -P $pid -x mpirun)
+ranks=$(pgrep -P "$launcher" | tr '\n' ' ')
+# alive: whether a rank still runs (a zombie has ended), from /proc without
+# a fork, so that the time measured is the ranks' and not the test's.
+alive() {
+  local r st
+  for r in $ranks; do
+    st=
+    read -r st 2>/dev/null </proc/"$r"/stat
+    st=${st##*) }
+    [ -n "$st" ] && [ "${st:0:1}" != Z ] && return 0
+  done
+  return 1
+}
+# (stderr aside meanwhile: timeout dies as mpirun did, and bash would say
+# "Killed")
+exec 3>&2 2>/dev/null
+t0=${EPOCHREALTIME/./}
+kill -9 "$launcher"
+while alive && [ $((${EPOCHREALTIME/./} - t0)) -lt 5000000 ]; do sleep 0.01; done
+gone_ms=$(((${EPOCHREALTIME/./} - t0) / 1000))
+wait $pid
+exec 2>&3 3>&-
+if [ -z "$ranks" ] || [ "$(status_of_run k9)" = completed ]; then
+  echo "skip: the run ended before mpirun was killed"
+elif [ "$gone_ms" -ge 500 ]; then
+  bad "kill -9 of mpirun: the ranks ($ranks) ran on for $gone_ms ms"
+else
+  ok "kill -9 of mpirun: the ranks ($ranks) end at once ($gone_ms ms)"
+  # shellcheck disable=SC2086
+  "$BIN" run $k9 --out k9ref >/dev/null
+  if mpi 2 resume k9 && same_outputs k9ref k9; then
+    ok "the killed 2-rank run resumes to the uninterrupted bytes"
+  else bad "resume after kill -9 of mpirun: $(cat mpi.err)"; fi
 fi
 
 # ---------------------------------------------------------- overflow -- #

@@ -3,11 +3,16 @@
 # fbb x seed grid runs into one directory per job, with summary.csv,
 # summary_mean.csv and phase.png; a second invocation does nothing and
 # rewrites the same summary bytes; a job's outputs are those of `drumca run`
-# with the same flags; a job left without a checkpoint is started again, an
-# interrupted sweep (SIGINT) resumes; [run NAME] sections without a grid
-# give no figure; in an MPI build, 2 ranks give the same summary and
-# SIGUSR1 to mpirun stops a sweep to resume; and every bad spec ends in
-# exit 2, one error line, nothing written.
+# with the same flags; a job left without a checkpoint is started again,
+# only drumca's own files removed first; an interrupted sweep (SIGINT)
+# resumes; after kill -9 of the sweep its jobs end (no orphan runs on) and
+# the sweep resumes them to a clean sweep's bytes; a job directory in use
+# by another drumca process is waited for, then reported busy; [run NAME]
+# sections without a grid give no figure; in an MPI build, 2 ranks give the
+# same summary, SIGUSR1 to mpirun stops a sweep to resume, and after kill
+# -9 of mpirun the jobs end too; and every bad spec (a job name that is not
+# one safe path component, two spellings of one value) ends in exit 2, one
+# error line, nothing written.
 set -u
 BIN=$(realpath "$1")
 WORK=$2
@@ -61,8 +66,22 @@ expect_spec_error() {
 # ---------------------------------------------------------------- help --
 "$BIN" sweep --help >out.txt 2>&1 && grep -q '\[grid\]' out.txt &&
   grep -q 'phase.png' out.txt && ok "sweep --help" || bad "sweep --help"
+# The usage is printed with fputs: a printf escape would show as typed.
+grep -q 'i % ranks' out.txt && ! grep -q '%%' out.txt &&
+  ok "sweep --help prints no %%" || bad "sweep --help: $(grep '%' out.txt)"
 "$BIN" --help | grep -q 'sweep' && ok "drumca --help lists sweep" ||
   bad "drumca --help lists sweep"
+# --jobs and jobs follow the one number rule; a flag is given once.
+expect_spec_error "jobs in hex" "jobs: '0x2' is not an integer" \
+  '[sweep]\nout = bad_out\nny = 20\njobs = 0x2\n'
+printf '[sweep]\nout = bad_out\nny = 20\nsteps = 5\n' >ok.ini
+for args in "--jobs| 5" "--jobs|1|--jobs|2" "--out|a|--out|b"; do
+  IFS='|' read -r -a argv <<<"$args"
+  "$BIN" sweep ok.ini "${argv[@]}" >out.txt 2>err.txt
+  rc=$?
+  [ $rc -eq 2 ] && [ "$(wc -l <err.txt)" -eq 1 ] && [ ! -e bad_out ] && [ ! -e a ] &&
+    ok "sweep ${argv[*]} refused: $(cut -c16- err.txt)" || bad "sweep ${argv[*]} (rc=$rc): $(cat err.txt)"
+done
 
 # ------------------------------------------------------- a small grid --
 cat >tiny.ini <<'EOF'
@@ -134,19 +153,30 @@ same_outputs ref "s1/fab=0.8_fbb=0.5_seed=2" &&
   ok "a job's outputs are drumca run's with the same flags" ||
   bad "a job differs from drumca run"
 
-# A job that says it stopped but left no checkpoint is started again, its
-# old files removed first.
+# A job that says it stopped but left no checkpoint is started again, the
+# old run's files removed first (a snapshot this run does not write, a
+# leftover .tmp), and only those: drumca never deletes a file it did not
+# write (notes.txt, a name close to its own).
 j="s1/fab=0.8_fbb=0.5_seed=2"
 sed -i 's/"completed"/"interrupted"/' "$j/run.json"
-touch "$j/stale.npy"
+touch "$j/sigma_150.npy" "$j/sigma_150_1.vti" "$j/rho_y.npy.tmp"
+echo "my notes" >"$j/notes.txt"
+touch "$j/stale.npy" "$j/sigma_.npy" "$j/run.json.bak"
 "$BIN" sweep tiny.ini >out3.txt 2>err.txt
 rc=$?
 [ $rc -eq 0 ] && grep -q 'fab=0.8_fbb=0.5_seed=2: starting it again: it stopped without a checkpoint' out3.txt &&
   grep -q '1 to start' out3.txt && [ "$(status_of "$j")" = completed ] &&
-  [ ! -e "$j/stale.npy" ] && same_outputs ref "$j" &&
+  [ ! -e "$j/sigma_150.npy" ] && [ ! -e "$j/sigma_150_1.vti" ] && [ ! -e "$j/rho_y.npy.tmp" ] &&
   cmp -s summary1.csv s1/summary.csv &&
-  ok "a job without its checkpoint runs again, to the same bytes" ||
-  bad "restart (rc=$rc): $(cat out3.txt err.txt)"
+  ok "a job without its checkpoint runs again, its old files removed" ||
+  bad "restart (rc=$rc): $(cat out3.txt err.txt; ls "$j")"
+[ "$(cat "$j/notes.txt" 2>/dev/null)" = "my notes" ] && [ -e "$j/stale.npy" ] &&
+  [ -e "$j/sigma_.npy" ] && [ -e "$j/run.json.bak" ] &&
+  ok "a stray notes.txt (and names not drumca's) survive a re-run of the job" ||
+  bad "the re-run removed files drumca did not write: $(ls "$j")"
+rm -f "$j/notes.txt" "$j/stale.npy" "$j/sigma_.npy" "$j/run.json.bak"
+same_outputs ref "$j" && ok "the re-run job has the bytes of drumca run" ||
+  bad "the re-run job differs from drumca run"
 
 # ------------------------------------------ an interrupted sweep resumes --
 cat >long.ini <<EOF
@@ -194,6 +224,106 @@ elif [ $rc -eq 0 ]; then
   echo "skip: the sweep finished before SIGINT arrived"
 else
   bad "SIGINT on a sweep: rc=$rc, $(cat out4.txt err.txt)"
+fi
+
+# ------------------------------------------- kill -9 of the sweep itself --
+# Its jobs must not run on as orphans beside the next sweep: they get the
+# runner's SIGTERM when the sweep dies, and stop at once at a checkpoint
+# (status interrupted; an orphan would run on to "completed"), and the
+# sweep run again resumes them to the bytes of a sweep never interrupted.
+cat >kill.ini <<EOF
+[sweep]
+jobs = 2
+nx = 10
+ny = 32
+nz = 40
+steps = $LONG_STEPS
+sample-every = 100
+snapshot-at = $((LONG_STEPS / 2))
+[grid]
+seed = 1, 2
+EOF
+"$BIN" sweep kill.ini --out k_ref >/dev/null 2>&1 || bad "the clean sweep of kill.ini"
+"$BIN" sweep kill.ini --out k9 >out10.txt 2>&1 &
+pid=$!
+for i in $(seq 1 400); do
+  [ "$(cat k9/seed=1/timeseries.csv 2>/dev/null | wc -l)" -gt 3 ] &&
+    [ "$(cat k9/seed=2/timeseries.csv 2>/dev/null | wc -l)" -gt 3 ] && break
+  sleep 0.05
+done
+kids=$(pgrep -P $pid | tr '\n' ' ')
+exec 3>&2 2>/dev/null # bash would say "Killed"
+kill -9 $pid
+wait $pid
+exec 2>&3 3>&-
+# running: a job of the killed sweep still alive (a zombie has no command
+# line, so pgrep -f does not see one that has ended).
+running() { pgrep -f -- '--out=k9/seed=' >/dev/null || pgrep -f -- 'resume k9/seed=' >/dev/null; }
+for i in $(seq 1 100); do running || break; sleep 0.05; done
+if [ -z "$kids" ]; then
+  echo "skip: the sweep had no job running when it was killed"
+elif running; then
+  bad "kill -9 of the sweep: its jobs run on: $(pgrep -af -- 'k9/seed=')"
+  for k in $kids; do kill -9 "$k" 2>/dev/null; done
+elif [ "$(status_of k9/seed=1)" != interrupted ] || [ "$(status_of k9/seed=2)" != interrupted ]; then
+  bad "kill -9 of the sweep: its jobs did not stop with it ($(status_of k9/seed=1), $(status_of k9/seed=2))"
+else
+  ok "kill -9 of the sweep: its jobs ($kids) stop at once, at a checkpoint"
+fi
+"$BIN" sweep kill.ini --out k9 >out11.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && [ "$(status_of k9/seed=1)" = completed ] && [ "$(status_of k9/seed=2)" = completed ] &&
+  same_outputs k_ref/seed=1 k9/seed=1 && same_outputs k_ref/seed=2 k9/seed=2 &&
+  cmp -s k_ref/summary.csv k9/summary.csv &&
+  ok "the sweep after kill -9 resumes its jobs to the bytes of a clean sweep ($(grep -o '[0-9]* to resume' out11.txt))" ||
+  bad "the sweep after kill -9 (rc=$rc): $(cat out11.txt err.txt)"
+
+# A job directory another drumca process holds (run_lock.h) is waited for,
+# then, if it stays held, reported busy: not run, exit 1, nothing removed.
+cat >busy.ini <<'EOF'
+[sweep]
+nx = 6
+ny = 12
+nz = 16
+h0 = 5
+r = 2
+steps = 20
+sample-every = 5
+[grid]
+seed = 1, 2
+EOF
+"$BIN" sweep busy.ini --out kb >/dev/null 2>&1 || bad "the sweep of busy.ini"
+if ! command -v flock >/dev/null; then
+  echo "skip: no flock(1) (util-linux): busy job directories are not tested"
+else
+# hold SECONDS DIR: holds DIR's lock (as a run does) in the background.
+hold() {
+  rm -f held
+  flock -x "$2/.drumca.lock" -c "touch held; sleep $1" &
+  for i in $(seq 1 100); do [ -e held ] && break; sleep 0.02; done
+}
+rm kb/seed=1/run.json
+echo "my notes" >kb/seed=1/notes.txt
+hold 4 kb/seed=1
+holder=$!
+DRUMCA_SWEEP_LOCK_WAIT=0.5 "$BIN" sweep busy.ini --out kb >out12.txt 2>err.txt
+rc=$?
+kill $holder 2>/dev/null
+wait $holder 2>/dev/null
+[ $rc -eq 1 ] && grep -q 'seed=1: busy: kb/seed=1 is in use by another drumca process' out12.txt &&
+  grep -q '1 busy' out12.txt && grep -q '^seed=1,1,not-run,' kb/summary.csv &&
+  [ -s kb/seed=1/rho_y.npy ] && [ -s kb/seed=1/notes.txt ] &&
+  ok "a job whose directory stays in use is reported busy: not run, exit 1" ||
+  bad "busy job (rc=$rc): $(cat out12.txt err.txt; cat kb/summary.csv)"
+hold 1 kb/seed=1
+holder=$!
+"$BIN" sweep busy.ini --out kb >out13.txt 2>err.txt
+rc=$?
+wait $holder 2>/dev/null
+[ $rc -eq 0 ] && grep -q 'seed=1: kb/seed=1 is in use by another drumca process; waiting' out13.txt &&
+  [ "$(status_of kb/seed=1)" = completed ] && [ -s kb/seed=1/notes.txt ] &&
+  ok "a job whose directory is in use for a moment is waited for, then run" ||
+  bad "waiting for a busy job (rc=$rc): $(cat out13.txt err.txt)"
 fi
 
 # ----------------------------------------- [run NAME] sections, flags --
@@ -263,6 +393,39 @@ if [ -n "${DRUMCA_MPIRUN:-}" ]; then
   else
     bad "SIGUSR1 to mpirun: rc=$rc, $(cat out8.txt err.txt | head -20)"
   fi
+  # kill -9 of mpirun: the ranks die, and so must their jobs, at once and
+  # each with one SIGTERM (status interrupted: a checkpoint; an orphan would
+  # run on to "completed", and a second SIGTERM, which a rank's dying
+  # threads can send, would end it without one, "running"); the sweep run
+  # again resumes them to the bytes of the sweep never stopped (s2).
+  sed 's/^out = s2/out = s6/' long.ini >long6.ini
+  timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" sweep long6.ini --jobs 1 >out14.txt 2>err.txt &
+  pid=$!
+  for i in $(seq 1 400); do
+    [ "$(cat s6/seed=1/timeseries.csv 2>/dev/null | wc -l)" -gt 3 ] &&
+      [ "$(cat s6/seed=2/timeseries.csv 2>/dev/null | wc -l)" -gt 3 ] && break
+    sleep 0.05
+  done
+  exec 3>&2 2>/dev/null # bash would say "Killed"
+  kill -9 "$(pgrep -P $pid -x "$(basename "$DRUMCA_MPIRUN")" || echo $pid)"
+  wait $pid
+  exec 2>&3 3>&-
+  running6() { pgrep -f -- '--out=s6/seed=' >/dev/null || pgrep -f -- 'resume s6/seed=' >/dev/null; }
+  for i in $(seq 1 100); do running6 || break; sleep 0.05; done
+  if running6; then
+    bad "kill -9 of mpirun: the sweep's jobs run on: $(pgrep -af -- 's6/seed=')"
+    for k in $(pgrep -f -- 's6/seed='); do kill -9 "$k" 2>/dev/null; done
+  elif [ "$(status_of s6/seed=1)" != interrupted ] || [ "$(status_of s6/seed=2)" != interrupted ]; then
+    bad "kill -9 of mpirun: the jobs did not stop at once at a checkpoint ($(status_of s6/seed=1), $(status_of s6/seed=2))"
+  else
+    ok "kill -9 of mpirun: the sweep's jobs end, each at a checkpoint"
+  fi
+  timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" sweep long6.ini --jobs 1 >out15.txt 2>err.txt
+  rc=$?
+  [ $rc -eq 0 ] && same_outputs s2/seed=1 s6/seed=1 && same_outputs s2/seed=2 s6/seed=2 &&
+    same_outputs s2/seed=3 s6/seed=3 && cmp -s s2/summary.csv s6/summary.csv &&
+    ok "the MPI sweep after kill -9 of mpirun resumes to the same bytes" ||
+    bad "MPI sweep after kill -9 (rc=$rc): $(cat out15.txt err.txt | head -20)"
 else
   echo "skip: not an MPI build (no DRUMCA_MPIRUN): the sweep over ranks is not tested"
 fi
@@ -282,6 +445,24 @@ expect_spec_error "unknown section" "bad.ini:4: unknown section [bogus]" "$base[
 expect_spec_error "out in a job's section" "bad.ini:5: out:" "$base[run a]\nout = elsewhere\n"
 expect_spec_error "not an INI line" "bad.ini:5: not a 'name = value' line" "$base[grid]\nthis is wrong\n"
 expect_spec_error "a key before any section" "bad.ini:1: 'nx' comes before any section" "nx = 10\n"
+expect_spec_error "two spellings of one value" "bad.ini:5: fab: 0.1 and 0.10 are the same value" \
+  "$base[grid]\nfab = 0.1, 0.10\n"
+expect_spec_error "two spellings of one value, on a continued line" "bad.ini:6: seed: 7 and 007 are the same value" \
+  "$base[grid]\nseed = 7\n  007\n"
+expect_spec_error "a run named ." "bad.ini:4: [run .] cannot name a job directory" "$base[run .]\n"
+expect_spec_error "a run named like the sweep's own file" "bad.ini:4: [run sweep.lock] cannot name a job directory" \
+  "$base[run sweep.lock]\n"
+# [run ..] named the folder above the sweep's: its cleanup removed the
+# user's files there.
+mkdir -p up/d && echo precious >up/d/thesis.txt
+printf '[sweep]\nny=20\nsteps=20\n[run ..]\n' >up/d/spec.ini
+(cd up/d && "$BIN" sweep spec.ini --out sub >../out.txt 2>../err.txt)
+rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <up/err.txt)" -eq 1 ] &&
+  grep -q "^drumca: error: spec.ini:4: \[run ..\] cannot name a job directory" up/err.txt &&
+  [ "$(cat up/d/thesis.txt)" = precious ] && [ -s up/d/spec.ini ] && [ ! -e up/d/sub ] &&
+  ok "[run ..] is refused: exit 2, the file and line, nothing touched" ||
+  bad "[run ..] (rc=$rc): $(cat up/err.txt; ls up/d)"
 "$BIN" sweep nope.ini >out.txt 2>err.txt
 rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "cannot read sweep spec 'nope.ini'" err.txt &&

@@ -143,6 +143,191 @@ static void test_ini(void **state) {
   drumca_config_free(&cfg);
 }
 
+/* The one rule for numbers (config.h): the same for integers, reals and
+ * the seed, and for the functions the CLI's other flags use. */
+static void test_number_rule(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  static const char *const not_numbers[] = {
+      " 5", "5 ", "\t5", "5\n", "0x10", "0X10", "inf", "nan", "",
+      "+",  "-",  "1e3", "1.5", "5,", "1_000", "0b1", "\xef\xbc\x95"};
+  for (size_t i = 0; i < sizeof not_numbers / sizeof *not_numbers; i++) {
+    expect_error(&cfg, "steps", not_numbers[i], "not an integer");
+    expect_error(&cfg, "nx", not_numbers[i], "not an integer");
+    expect_error(&cfg, "seed", not_numbers[i], "not an integer");
+  }
+  static const char *const not_times[] = {"0x10", "inf", "1e3", "1.5", "5,",
+                                          "0,,5", "+", "5\n"};
+  for (size_t i = 0; i < sizeof not_times / sizeof *not_times; i++)
+    expect_error(&cfg, "snapshot-at", not_times[i], "not an integer");
+  static const char *const not_reals[] = {
+      " 0.5", "0.5 ", "0x1p-1", "0x10", "inf", "-inf", "nan", "infinity",
+      "NAN", ".", "e3", "1e", "1e+", "0.5f", "--1", "1..2", ""};
+  for (size_t i = 0; i < sizeof not_reals / sizeof *not_reals; i++) {
+    expect_error(&cfg, "lambda", not_reals[i], "not a finite number");
+    expect_error(&cfg, "fbb", not_reals[i], "not a finite number");
+  }
+  expect_error(&cfg, "fbb", "1e999", "out of range");
+  expect_error(&cfg, "seed", "-1", "out of range");
+  expect_error(&cfg, "seed", "18446744073709551616", "out of range");
+  expect_error(&cfg, "steps", "-9223372036854775809", "out of range");
+
+  assert_int_equal(drumca_config_set(&cfg, "steps", "+12", NULL), DRUMCA_OK);
+  assert_int_equal(cfg.steps, 12);
+  assert_int_equal(drumca_config_set(&cfg, "seed", "-0", NULL), DRUMCA_OK);
+  assert_true(cfg.model.seed == 0);
+  assert_int_equal(drumca_config_set(&cfg, "seed", "007", NULL), DRUMCA_OK);
+  assert_true(cfg.model.seed == 7);
+  static const char *const reals[] = {"1e-1", "+.25", "5.", "2.5E-1", "0",
+                                      "-0", "1e+0", "0.44"};
+  static const double values[] = {0.1, 0.25, 5.0, 0.25, 0, 0, 1, 0.44};
+  for (size_t i = 0; i < sizeof reals / sizeof *reals; i++) {
+    assert_int_equal(drumca_config_set(&cfg, "fbb", reals[i], NULL),
+                     DRUMCA_OK);
+    assert_true(cfg.model.fbb == values[i]);
+  }
+  /* Blanks around a list's commas are the list's, not the numbers'. */
+  assert_int_equal(drumca_config_set(&cfg, "snapshot-at", "0, 5 ,\t10", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.n_snapshots, 3);
+  assert_int_equal(cfg.snapshot_at[2], 10);
+
+  long n = 0;
+  double x = 0;
+  drumca_error err;
+  assert_int_equal(drumca_parse_integer("--t1", "0x10", 0, 100, &n, &err),
+                   DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "--t1"));
+  assert_int_equal(drumca_parse_integer("--t1", "101", 0, 100, &n, &err),
+                   DRUMCA_EINVAL);
+  assert_int_equal(drumca_parse_integer("--t1", "-0", 0, 100, &n, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_parse_real("--a", "6e7", 1, 1e15, &x, NULL),
+                   DRUMCA_OK);
+  assert_true(x == 6e7);
+  assert_int_equal(drumca_parse_real("--a", " 6e7", 1, 1e15, &x, &err),
+                   DRUMCA_EINVAL);
+  drumca_config_free(&cfg);
+}
+
+static drumca_status load_text(drumca_config *cfg, const char *text,
+                               drumca_error *err);
+
+/* Comment lines of any length; any other line within inih's 199
+ * characters, or refused naming its own line. */
+static void test_ini_long_lines(void **state) {
+  (void)state;
+  char longer[1200];
+  memset(longer, 'x', sizeof longer - 1);
+  longer[sizeof longer - 1] = '\0';
+  char text[4096];
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  drumca_error err;
+  snprintf(text, sizeof text, "# %s\n; %s\n   # %s\r\nsteps = 7\nny = 32\n",
+           longer, longer, longer);
+  assert_int_equal(load_text(&cfg, text, &err), DRUMCA_OK);
+  assert_int_equal(cfg.steps, 7);
+  assert_int_equal(cfg.model.ny, 32);
+
+  snprintf(text, sizeof text, "# %s\n# %s\nnx = 7x\n", longer, longer);
+  assert_int_equal(load_text(&cfg, text, &err), DRUMCA_EINVAL);
+  if (strstr(err.msg, ":3: nx") == NULL)
+    fail_msg("%s", err.msg);
+
+  snprintf(text, sizeof text, "steps = 4\n# %s\nout = %s\n", longer, longer);
+  assert_int_equal(load_text(&cfg, text, &err), DRUMCA_EINVAL);
+  if (strstr(err.msg, ":3: the line is longer than 199") == NULL)
+    fail_msg("%s", err.msg);
+
+  /* 199 characters fit, with or without a CRLF; 200 do not. */
+  char line[256];
+  snprintf(line, sizeof line, "out = %.193s", longer);
+  assert_int_equal(strlen(line), 199);
+  snprintf(text, sizeof text, "%s\r\n", line);
+  assert_int_equal(load_text(&cfg, text, &err), DRUMCA_OK);
+  assert_int_equal(strlen(cfg.out_dir), 193);
+  snprintf(text, sizeof text, "%s", line);
+  assert_int_equal(load_text(&cfg, text, &err), DRUMCA_OK);
+  snprintf(text, sizeof text, "%sx\n", line);
+  assert_int_equal(load_text(&cfg, text, &err), DRUMCA_EINVAL);
+  if (strstr(err.msg, ":1: the line is longer") == NULL)
+    fail_msg("%s", err.msg);
+  drumca_config_free(&cfg);
+}
+
+/* A setting once per file, in any section; h0 and fill are one. */
+static void test_ini_repeats(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  drumca_error err;
+  assert_int_equal(load_text(&cfg, "nx = 6\n[a]\nny = 8\n[b]\nnx = 8\n", &err),
+                   DRUMCA_EINVAL);
+  if (strstr(err.msg, ":5: nx is given twice (first on line 1)") == NULL)
+    fail_msg("%s", err.msg);
+  assert_int_equal(load_text(&cfg, "h0 = 4\nfill = 0.2\n", &err),
+                   DRUMCA_EINVAL);
+  if (strstr(err.msg, ":2: give h0 or fill, not both (h0 is on line 1)") ==
+      NULL)
+    fail_msg("%s", err.msg);
+  /* An indented line would be inih's continuation of the value above. */
+  assert_int_equal(load_text(&cfg, "snapshot-at = 1,2\n  3\n", &err),
+                   DRUMCA_EINVAL);
+  if (strstr(err.msg, ":2: an indented line") == NULL)
+    fail_msg("%s", err.msg);
+  /* ...but an indented first pair, or one after a [section], is a pair. */
+  assert_int_equal(load_text(&cfg, "  nx = 12\n[s]\n  ny = 14\n", &err),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.model.nx, 12);
+  assert_int_equal(cfg.model.ny, 14);
+  /* Each file is its own source: loading two is not a repeat. */
+  assert_int_equal(load_text(&cfg, "nx = 16\n", &err), DRUMCA_OK);
+  assert_int_equal(cfg.model.nx, 16);
+  drumca_config_free(&cfg);
+}
+
+/* What would not print is escaped in every message. */
+static void test_escaped_messages(void **state) {
+  (void)state;
+  char out[64];
+  assert_string_equal(drumca_escape(out, sizeof out, "a\x01\xff\x1b[31mb"),
+                      "a\\x01\\xff\\x1b[31mb");
+  /* Valid UTF-8 passes; C1 controls, overlongs, surrogates do not. */
+  assert_string_equal(drumca_escape(out, sizeof out, "\xc3\xa9\xe2\x82\xac"),
+                      "\xc3\xa9\xe2\x82\xac");
+  assert_string_equal(drumca_escape(out, sizeof out,
+                                   "\xc2\x9b\xc0\xaf\xed\xa0\x80"),
+                      "\\xc2\\x9b\\xc0\\xaf\\xed\\xa0\\x80");
+  /* Escaping again changes nothing; a cut never splits an escape. */
+  char twice[64];
+  assert_string_equal(drumca_escape(twice, sizeof twice, out), out);
+  assert_string_equal(drumca_escape(out, 6, "ab\x01"), "ab");
+  assert_string_equal(drumca_escape(out, 7, "ab\x01"), "ab\\x01");
+
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  drumca_error err;
+  assert_int_equal(load_text(&cfg, "nx = 1\x01\xff\x1b[31m\n", &err),
+                   DRUMCA_EINVAL);
+  if (strstr(err.msg, "'1\\x01\\xff\\x1b[31m'") == NULL)
+    fail_msg("%s", err.msg);
+  for (const char *c = err.msg; *c; c++)
+    assert_true(*c >= 0x20 && *c < 0x7f);
+  expect_error(&cfg, "x\ny", "1", "unknown setting 'x\\x0ay'");
+  drumca_config_free(&cfg);
+}
+
+static drumca_status load_text(drumca_config *cfg, const char *text,
+                               drumca_error *err) {
+  FILE *f = fmemopen((void *)(uintptr_t)text, strlen(text), "r");
+  assert_non_null(f);
+  const drumca_status st = drumca_config_load_ini_file(cfg, f, "t.ini", err);
+  fclose(f);
+  return st;
+}
+
 /* A preset sets the reading's open choices and leaves the rest. */
 static void test_presets(void **state) {
   (void)state;
@@ -187,6 +372,10 @@ int main(void) {
       cmocka_unit_test(test_h0_and_fill_exclusive),
       cmocka_unit_test(test_snapshots_sorted_unique),
       cmocka_unit_test(test_ini),
+      cmocka_unit_test(test_number_rule),
+      cmocka_unit_test(test_ini_long_lines),
+      cmocka_unit_test(test_ini_repeats),
+      cmocka_unit_test(test_escaped_messages),
       cmocka_unit_test(test_presets),
       cmocka_unit_test(test_settings_table),
   };

@@ -12,6 +12,9 @@
 #include <cmocka.h>
 #include <string.h>
 
+#include <omp.h>
+
+#include "../src/engine/barrier.h"
 #include "../src/engine/fast.h"
 #include "../src/engine/sectors.h"
 #include "drumca/rotation.h"
@@ -242,9 +245,12 @@ static void test_sector_rotation_is_rule_2(void **state) {
     const drumca_status st = drumca_rotate(whole, &want);
     assert_int_equal(drumca_sim_set_sectors(sim, k, threads, NULL), DRUMCA_OK);
     int first = -1;
+    drumca_barrier team;
 #pragma omp parallel num_threads(threads)
     {
-      const int f = drumca_sector_rotate(sim);
+#pragma omp single
+      drumca_barrier_init(&team, omp_get_num_threads());
+      const int f = drumca_sector_rotate(sim, &team);
 #pragma omp master
       first = f;
     }

@@ -11,7 +11,7 @@
 #include "testutil.h"
 
 /* 10 x 20 columns of height 7 = 1400 particles; lambda = 0.3 gives exactly
- * round(420) = 420 A and 980 B (SPEC.md "Initial state"). */
+ * round(420) = 420 A and 980 B (docs/model.md, "The initial state"). */
 static void test_init_exact_counts(void **state) {
   (void)state;
   drumca_lattice *lat = drumca_lattice_alloc(10, 20, 12, NULL);

@@ -1,4 +1,5 @@
-/* test_params.c: defaults (the paper's values, SPEC.md), validation, names. */
+/* test_params.c: defaults (the paper's values, docs/model.md), validation,
+ * names. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -10,9 +11,9 @@
 #include "drumca/params.h"
 
 /* The paper: fAA = 0.4, fAB = 0.44, fBB = 1.0, r = 30, lambda = 0.5,
- * Nx = 10, Ny = 200, Nz = 40 (Fig. 1); the open choices are SPEC.md's literal
- * ones but for the friction side and the fill, which the study of
- * docs/interpretation.md chose. */
+ * Nx = 10, Ny = 200, Nz = 40 (Fig. 1); the open choices are the literal
+ * ones of docs/model.md but for the friction side and the fill, which the
+ * study of docs/interpretation.md chose. */
 static void test_defaults_are_the_papers(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
@@ -30,7 +31,8 @@ static void test_defaults_are_the_papers(void **state) {
   assert_true(p.self_term);
   assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
   assert_int_equal(drumca_params_h0(&p), 16); /* fill 0.4 of nz = 40 */
-  /* The literal preset: every open choice as SPEC.md prints it. */
+  /* The literal preset: every open choice as the paper prints it
+   * (docs/model.md, "The open choices"). */
   assert_int_equal(drumca_params_preset(&p, "literal", NULL), DRUMCA_OK);
   assert_int_equal(p.friction_side, DRUMCA_FRICTION_UPHILL);
   assert_int_equal(drumca_params_h0(&p), 12); /* fill 0.3 */

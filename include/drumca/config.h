@@ -58,12 +58,28 @@ void drumca_config_free(drumca_config *cfg);
 drumca_status drumca_config_set(drumca_config *cfg, const char *name,
                                 const char *value, drumca_error *err);
 
+/* The one rule for every number a user gives (a flag, an INI value, a
+ * sweep's value): decimal digits with an optional sign (+ or -), nothing
+ * around them (no spaces), no hex, no inf or nan; a real may also have a
+ * decimal point and an exponent (0.44, .5, 1e-3), an integer not (1e3 is
+ * not an integer). drumca_config_set's numbers follow it, and so do these,
+ * for the CLI's other flags: they set *out to the value in [lo, hi], or
+ * return DRUMCA_EINVAL with a message starting "name". */
+drumca_status drumca_parse_integer(const char *name, const char *text, long lo,
+                                   long hi, long *out, drumca_error *err);
+drumca_status drumca_parse_real(const char *name, const char *text, double lo,
+                                double hi, double *out, drumca_error *err);
+
 /* True if `name` is a setting that needs no value on the command line. */
 bool drumca_config_is_switch(const char *name);
 
 /* Reads `name = value` lines from an INI file into cfg (sections ignored;
- * `#` and `;` start comments). Returns DRUMCA_OK, DRUMCA_EIO when the file
- * cannot be read, or DRUMCA_EINVAL naming the file, line and problem. */
+ * `#` and `;` start comments, `;` after a blank ends a value). A comment
+ * line may be of any length, any other line holds at most 199 characters;
+ * a setting may appear once per file (h0 and fill count as one), on one
+ * line (an indented line would continue the one before). Returns
+ * DRUMCA_OK, DRUMCA_EIO when the file cannot be read, or DRUMCA_EINVAL
+ * naming the file, line and problem. */
 drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
                                      drumca_error *err);
 

@@ -1,6 +1,6 @@
 /*
- * criteria.h: the paper's seven claims (SPEC.md, "The paper's claims, to be
- * reproduced") as measurable criteria with thresholds, computed from the
+ * criteria.h: the paper's seven claims (docs/model.md, "The paper's
+ * claims") as measurable criteria with thresholds, computed from the
  * files of a finished run directory (`drumca criteria`, `drumca reproduce`)
  * or, for the unit tests, from arrays in memory. docs/criteria.md defines
  * every quantity and threshold and says why each was chosen.

@@ -4,8 +4,8 @@
  * Layout: sigma is one byte a cell in C order (x, y, z), z fastest, so a
  * column is contiguous and a snapshot is the array as it lies in memory.
  *
- * Invariant (SPEC.md "State"): sigma(x,y,z) != 0 exactly when z < h(x,y);
- * every column is packed by gravity. Each function below keeps it.
+ * Invariant (docs/model.md, "Coordinates and state"): sigma(x,y,z) != 0
+ * exactly when z < h(x,y); every column is packed by gravity. Each function below keeps it.
  */
 #ifndef DRUMCA_LATTICE_H
 #define DRUMCA_LATTICE_H
@@ -50,7 +50,7 @@ drumca_lattice *drumca_lattice_alloc(int nx, int ny, int nz, drumca_error *err);
 /* Frees lat and its arrays; NULL is a no-op. */
 void drumca_lattice_free(drumca_lattice *lat);
 
-/* The initial state of SPEC.md: every column filled to h0, exactly
+/* The initial state of docs/model.md: every column filled to h0, exactly
  * round(lambda * N) of the N particles A, placed by a Fisher-Yates shuffle
  * drawn from rng (one drumca_rng_below per position, from the last down). */
 void drumca_lattice_init_mixed(drumca_lattice *lat, int h0, double lambda,

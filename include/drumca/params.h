@@ -1,5 +1,6 @@
 /*
- * params.h: the model's parameters, with SPEC.md's defaults and ranges.
+ * params.h: the model's parameters, with the defaults and ranges of
+ * docs/model.md ("Parameters").
  *
  * Invariant: a drumca_params that passed drumca_params_validate describes a
  * runnable model: even nx >= 2, ny >= 1, nz >= 1, a fill that fits, frictions
@@ -58,14 +59,15 @@ typedef struct drumca_params {
   bool self_term;
 } drumca_params;
 
-/* The paper's parameters (SPEC.md) with drumca's default reading of its
+/* The paper's parameters (docs/model.md) with drumca's default reading of its
  * open choices (docs/interpretation.md). */
 drumca_params drumca_params_default(void);
 
 /* Sets the open choices of the reading called `name` (friction side, self
  * term, fill, walls, floor, slide unit), leaving sizes, frictions, r, lambda
- * and seed alone: "literal" is SPEC.md's most literal reading, "default" is
- * drumca's default (docs/interpretation.md says why they differ).
+ * and seed alone: "literal" is the paper's most literal reading
+ * (docs/model.md), "default" is drumca's default (docs/interpretation.md
+ * says why they differ).
  * DRUMCA_EINVAL naming the valid presets for any other name. */
 drumca_status drumca_params_preset(drumca_params *p, const char *name,
                                    drumca_error *err);

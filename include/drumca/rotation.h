@@ -1,5 +1,5 @@
 /*
- * rotation.h: Rule 2 of SPEC.md, one turn of the container.
+ * rotation.h: Rule 2 of docs/model.md, one turn of the container.
  *
  * Reach: the rotation reads and writes the two columns (xl, y) and
  * (nx-1-xl, y) of each pair, for every y; no column of another y.

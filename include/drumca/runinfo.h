@@ -20,15 +20,25 @@ typedef struct drumca_runinfo {
   double wall_seconds;
   long profile_samples; /* samples averaged into profile_h.csv */
   long resumed_from;    /* the step the last resume started from; < 0: none */
-  const char *status;   /* "running", "completed", "overflow", "error" */
+  const char *status;   /* "running", "completed" (written last, once every
+                           output is in place), "interrupted", "overflow",
+                           "failed" */
   const char *message;  /* the error line, or NULL */
 } drumca_runinfo;
 
-/* Writes run.json at path (temp file, fsync, rename). DRUMCA_ENOMEM or
- * DRUMCA_EIO on failure. */
+/* Writes run.json at path (temp file, fsync, rename). When the disk is
+ * full (or a file-size limit is hit) and an older run.json's allocated
+ * space holds the new text, that file is rewritten in place instead, so a
+ * failed run can still say so. DRUMCA_ENOMEM or DRUMCA_EIO on failure. */
 drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
                                    const drumca_runinfo *info,
                                    drumca_error *err);
+
+/* Reads the "status" of the run.json at path into status (size bytes).
+ * DRUMCA_EIO when it cannot be read, DRUMCA_EFORMAT when it is not a JSON
+ * object with a string status that fits; status is then "". */
+drumca_status drumca_runinfo_read_status(const char *path, char *status,
+                                         size_t size, drumca_error *err);
 
 /* The "parameters" object run.json holds for cfg, as one line of JSON
  * text, so that a caller can tell whether a run directory was made with

@@ -1,7 +1,7 @@
 /*
- * sim.h: a running simulation, Rule 3 of SPEC.md: one time step is r sweeps
- * of slide attempts (or r single attempts with slide-unit = attempt), then
- * one rotation.
+ * sim.h: a running simulation, Rule 3 of docs/model.md: one time step is
+ * r sweeps of slide attempts (or r single attempts with slide-unit =
+ * attempt), then one rotation.
  *
  * Draw protocol of one attempt (the reproducibility contract every engine
  * keeps): one value u = drumca_rng_below(rng, 6 * nx * ny); the column is
@@ -21,8 +21,8 @@
 #include "drumca/status.h"
 
 /* How slide attempts are carried out. Both make the same moves from the same
- * draws: the reference follows SPEC.md line by line; fast caches friction
- * thresholds and pads the heights (src/engine/fast.c). */
+ * draws: the reference follows docs/model.md line by line; fast caches
+ * friction thresholds and pads the heights (src/engine/fast.c). */
 typedef enum drumca_engine {
   DRUMCA_ENGINE_REFERENCE = 0,
   DRUMCA_ENGINE_FAST = 1
@@ -68,7 +68,8 @@ typedef struct drumca_sim {
   struct drumca_fast *fast; /* the fast engine's workspace, or NULL */
   int n_sectors;            /* 0: serial random-sequential updating */
   drumca_sector *sectors;
-  int threads;              /* OpenMP threads of the sector mode */
+  int threads;              /* OpenMP threads of the sector mode, at most */
+  struct drumca_team *team; /* how many of them a step uses (engine/team.h) */
 } drumca_sim;
 
 /* Validates p, allocates the lattice and draws the initial state; the

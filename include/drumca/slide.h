@@ -1,5 +1,5 @@
 /*
- * slide.h: Rule 1 of SPEC.md, one slide attempt, in its reference form.
+ * slide.h: Rule 1 of docs/model.md, one slide attempt, in its reference form.
  *
  * Reach (what sizes sectors and ghost layers): an attempt at column (x, y)
  * reads columns x-1..x+1 and y-1..y+1 (the friction stencil and the
@@ -43,7 +43,8 @@ uint8_t drumca_rules_material(const drumca_lattice *lat,
                               const drumca_rules *rules, int x, int y, int z);
 
 /* The effective friction F, in units of 1e-9, on a particle of species s at
- * (x, y, z): the sum of f(s * material) over the stencil of SPEC.md Rule 1.6. */
+ * (x, y, z): the sum of f(s * material) over the stencil of docs/model.md,
+ * Rule 1.5. */
 int64_t drumca_friction(const drumca_lattice *lat, const drumca_rules *rules,
                         int x, int y, int z, uint8_t s);
 

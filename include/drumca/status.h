@@ -27,10 +27,22 @@ typedef struct drumca_error {
 } drumca_error;
 
 /* Formats a message into err (if err is non-NULL) and returns code, so that a
- * failing call can `return drumca_fail(err, DRUMCA_EINVAL, "...", ...)`. */
+ * failing call can `return drumca_fail(err, DRUMCA_EINVAL, "...", ...)`.
+ * The message passes through drumca_escape, so whatever user input it
+ * quotes, it is one printable line. */
 drumca_status drumca_fail(drumca_error *err, drumca_status code,
                           const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+
+/* Copies text into dst (size bytes, NUL-terminated) so that it prints as
+ * itself on one terminal line: a byte that is a control character (below
+ * 0x20, DEL, a C1 control) or not part of valid UTF-8 becomes \xNN (two
+ * hex digits); printable ASCII and valid UTF-8 pass. Quoted user input (a
+ * binary file's bytes, an escape sequence given as a flag) can then
+ * neither move the cursor nor break the "one line" of a message. The
+ * output is all printable, so escaping it again changes nothing. A text
+ * that does not fit is cut before a whole character or \xNN. Returns dst. */
+char *drumca_escape(char *dst, size_t size, const char *text);
 
 /* A short static name for a status code ("invalid input", "I/O error"...). */
 const char *drumca_status_name(drumca_status code);

@@ -14,7 +14,7 @@ enum {
   CLI_EXIT_OK = 0,
   CLI_EXIT_FAILURE = 1,  /* I/O error, out of memory */
   CLI_EXIT_USAGE = 2,    /* a bad flag, value or file given by the user */
-  CLI_EXIT_OVERFLOW = 3, /* the model overflowed the box (SPEC.md Rule 2) */
+  CLI_EXIT_OVERFLOW = 3, /* the box overflowed (docs/model.md, Rule 2) */
   CLI_EXIT_STOPPED = 4   /* stopped by SIGINT/SIGTERM, checkpoint written */
 };
 /* A second SIGINT/SIGTERM exits at once with 128 + the signal's number. */
@@ -26,6 +26,18 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * when path is then a directory, -1 with errno set otherwise (ENOTDIR when
  * it exists as something else, ENAMETOOLONG for 4096 bytes or more). */
 int cli_make_dirs(const char *path);
+
+/* The flags a subcommand's parser has seen, to refuse one given twice (a
+ * second value would silently win). Zero-initialise; a parser has fewer
+ * than 16 flags. */
+typedef struct cli_seen {
+  const char *flags[16];
+  int n;
+} cli_seen;
+
+/* Notes `flag` (such as "--out"; kept, not copied); false, after one error
+ * line, when it was noted before. */
+bool cli_once(cli_seen *seen, const char *flag);
 
 int cli_run(int argc, char **argv);
 int cli_resume(int argc, char **argv);
@@ -51,10 +63,12 @@ struct drumca_config;
 void cli_run_usage(FILE *out);
 
 /* Splits argv[i], "--name=value" or "--name value", into name (size bytes)
- * and *value (NULL for --help, "on" for a switch). Returns the index of the
- * next argument, or -1 after printing an error. */
-int cli_next_flag(int argc, char **argv, int i, char *name, size_t size,
-                  const char **value);
+ * and *value (NULL for --help, "on" for a switch). The name must be help,
+ * config or a setting of config.h: anything else is an unknown option,
+ * wherever it stands. Returns the index of the next argument, or -1 after
+ * printing an error; `cmd` (run, resume) names the help to see. */
+int cli_next_flag(int argc, char **argv, int i, const char *cmd, char *name,
+                  size_t size, const char **value);
 
 /* Fills cfg from the flags of `drumca run` (argv[0] is "run"). Returns -1
  * to go on, or the exit code to stop with (0 after --help). Touches no file

@@ -14,6 +14,7 @@
 #include <errno.h>
 #include <math.h>
 #include <omp.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +25,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "drumca/config.h"
 #include "drumca/sim.h"
 
 enum { MAX_RUNS = 15 };
@@ -421,6 +423,59 @@ static void scaling_table(const bench_options *o) {
   }
 }
 
+/* A process that keeps one processor busy until killed: the other work of
+ * a shared workstation or cluster node. */
+static pid_t start_busy_process(void) {
+  fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    volatile unsigned long spin = 0;
+    for (;;)
+      spin = spin + 1;
+  }
+  return pid;
+}
+
+/* The sector mode on 1 and 2 threads while other processes keep all but
+ * one processor busy: the 2 threads then share one processor, and must
+ * not be much slower than 1 thread (its barrier sleeps rather than spins:
+ * src/engine/barrier.h). */
+static void shared_machine_table(int sectors, const bench_options *o) {
+  const drumca_params p = drum(1024, 40);
+  const int busy = omp_get_num_procs() > 1 ? omp_get_num_procs() - 1 : 1;
+  char label[48];
+  snprintf(label, sizeof label, "fast --sectors %d", sectors);
+  const bench_case cases[] = {
+      {label, DRUMCA_ENGINE_FAST, sectors, 1},
+      {label, DRUMCA_ENGINE_FAST, sectors, 2},
+  };
+  printf("\n%d x %d x %d with %d other process%s keeping %s busy: median of "
+         "%d runs\n",
+         p.nx, p.ny, p.nz, busy, busy > 1 ? "es" : "",
+         busy > 1 ? "all processors but one" : "one processor", o->runs);
+  printf("  %-24s %7s  %9s  %16s  %10s  %8s  %9s  %6s  %6s\n", "engine",
+         "threads", "ns/att", "min-max", "attempts/s", "vs 1t", "peak MB",
+         "B/cell*", "other**");
+  pid_t hogs[256];
+  int n_hogs = 0;
+  for (int i = 0; i < busy && i < 256; i++)
+    if ((hogs[n_hogs] = start_busy_process()) > 0)
+      n_hogs++;
+  bench_result r[2];
+  measure_cases(&p, cases, 2, o, r);
+  for (int i = 0; i < n_hogs; i++) {
+    kill(hogs[i], SIGKILL);
+    while (waitpid(hogs[i], NULL, 0) < 0 && errno == EINTR)
+      ;
+  }
+  for (int i = 0; i < 2; i++)
+    print_row(&p, &cases[i], &r[i], r[0].ok ? r[0].median_ns : 0.0);
+  if (r[0].ok && r[1].ok)
+    printf("  2 threads take %.2fx the time of 1 on the shared machine "
+           "(target: at most 1.1x)\n",
+           r[1].median_ns / r[0].median_ns);
+}
+
 static void bench_usage(FILE *out) {
   fputs("usage: drumca bench [--quick] [--runs N] [--attempts N] "
         "[--no-scaling]\n"
@@ -429,7 +484,9 @@ static void bench_usage(FILE *out) {
         "Measures ns per slide attempt of the reference engine, the fast\n"
         "engine and the fast engine's sector mode on 1 and 2 threads, on the\n"
         "paper's drum (10 x 1024 x 40) and a long one (10 x 16384 x 40),\n"
-        "with peak memory; then the cost per step against ny and nz.\n"
+        "with peak memory; the sector mode on 1 and 2 threads while other\n"
+        "processes keep all processors but one busy; then the cost per step\n"
+        "against ny and nz.\n"
         "\n"
         "  --runs N        timed runs per case, median reported (default 5)\n"
         "  --attempts N    attempts per timed run of the fast engine\n"
@@ -449,8 +506,20 @@ static void bench_usage(FILE *out) {
 
 int cli_bench(int argc, char **argv) {
   bench_options o = {5, 6e7, false, true, NULL, 0};
+  cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
+    const bool takes_value =
+        strcmp(a, "--preset") == 0 || strcmp(a, "--sectors") == 0 ||
+        strcmp(a, "--runs") == 0 || strcmp(a, "--attempts") == 0;
+    if (takes_value && i + 1 >= argc) {
+      cli_error("option '%s' needs a value", a);
+      return CLI_EXIT_USAGE;
+    }
+    if ((takes_value || strcmp(a, "--quick") == 0 ||
+         strcmp(a, "--no-scaling") == 0) &&
+        !cli_once(&seen, a))
+      return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0) {
       bench_usage(stdout);
       return CLI_EXIT_OK;
@@ -469,12 +538,12 @@ int cli_bench(int argc, char **argv) {
       }
       o.preset = argv[i];
     } else if (strcmp(a, "--sectors") == 0 && i + 1 < argc) {
-      char *end = NULL;
-      const long k = strtol(argv[++i], &end, 10);
+      long k = 0;
       drumca_params q = drumca_params_default();
       drumca_error err;
       q.ny = 1024;
-      if (end == argv[i] || *end != '\0' || k < 1 || k > 256 ||
+      if (drumca_parse_integer("--sectors", argv[++i], 1, 256, &k, &err) !=
+              DRUMCA_OK ||
           drumca_sectors_validate(&q, (int)k, 2, &err) != DRUMCA_OK) {
         cli_error("--sectors: '%s' is not a valid sector count for ny = "
                   "1024 (1 .. 256)",
@@ -484,17 +553,18 @@ int cli_bench(int argc, char **argv) {
       o.sectors = (int)k;
     } else if ((strcmp(a, "--runs") == 0 || strcmp(a, "--attempts") == 0) &&
                i + 1 < argc) {
-      char *end = NULL;
-      const double v = strtod(argv[++i], &end);
       const bool runs = strcmp(a, "--runs") == 0;
-      if (end == argv[i] || *end != '\0' || !(v >= 1) ||
-          (runs && (v > MAX_RUNS || v != floor(v)))) {
-        cli_error("%s: '%s' is not %s", a, argv[i],
-                  runs ? "an integer in [1, 15]" : "a number >= 1");
+      long n = 0;
+      double v = 0;
+      drumca_error err;
+      if ((runs ? drumca_parse_integer(a, argv[++i], 1, MAX_RUNS, &n, &err)
+                : drumca_parse_real(a, argv[++i], 1, 1e15, &v, &err)) !=
+          DRUMCA_OK) {
+        cli_error("%s", err.msg);
         return CLI_EXIT_USAGE;
       }
       if (runs)
-        o.runs = (int)v;
+        o.runs = (int)n;
       else
         o.attempts = v;
     } else {
@@ -510,6 +580,7 @@ int cli_bench(int argc, char **argv) {
          omp_get_num_procs(), omp_get_max_threads(),
          wait != NULL ? wait : "(unset)", bind != NULL ? bind : "(unset)");
   size_table(1024, o.sectors > 0 ? o.sectors : 8, &o);
+  shared_machine_table(o.sectors > 0 ? o.sectors : 8, &o);
   if (!o.quick)
     size_table(16384, 16, &o);
   if (o.scaling)

@@ -10,12 +10,14 @@
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "drumca/config.h"
 #include "drumca/criteria.h"
 
 static void criteria_usage(FILE *out) {
@@ -227,22 +229,11 @@ static void print_table(const char *dir, const drumca_criteria *c) {
          c->radial_end, c->axial_end, c->clean_end, c->n_bands_end);
 }
 
-static bool parse_time(const char *s, long *out) {
-  if (s == NULL || *s < '0' || *s > '9')
-    return false;
-  char *end = NULL;
-  errno = 0;
-  const long v = strtol(s, &end, 10);
-  if (errno != 0 || *end != '\0')
-    return false;
-  *out = v;
-  return true;
-}
-
 int cli_criteria(int argc, char **argv) {
   const char *dir = NULL;
   bool json = false;
   drumca_criteria_opts opts = {-1, -1, -1};
+  cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -250,6 +241,8 @@ int cli_criteria(int argc, char **argv) {
       return CLI_EXIT_OK;
     }
     if (strcmp(a, "--json") == 0) {
+      if (!cli_once(&seen, "--json"))
+        return CLI_EXIT_USAGE;
       json = true;
       continue;
     }
@@ -258,8 +251,16 @@ int cli_criteria(int argc, char **argv) {
                    : strcmp(a, "--t1") == 0     ? &opts.t1
                                                 : NULL;
     if (target != NULL) {
-      if (i + 1 >= argc || !parse_time(argv[i + 1], target)) {
-        cli_error("%s needs a step (a whole number >= 0)", a);
+      if (!cli_once(&seen, a))
+        return CLI_EXIT_USAGE;
+      if (i + 1 >= argc) {
+        cli_error("option '%s' needs a value (a step)", a);
+        return CLI_EXIT_USAGE;
+      }
+      drumca_error err;
+      if (drumca_parse_integer(a, argv[i + 1], 0, LONG_MAX, target, &err) !=
+          DRUMCA_OK) {
+        cli_error("%s (a step)", err.msg);
         return CLI_EXIT_USAGE;
       }
       i++;

@@ -10,12 +10,14 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "drumca/config.h"
 #include "drumca/plot.h"
 
 enum { PLOT_PATH_LEN = 4096 };
@@ -51,23 +53,12 @@ typedef struct plot_args {
   drumca_plot_opts opts;
 } plot_args;
 
-static bool parse_time(const char *s, long *out) {
-  if (s == NULL || *s < '0' || *s > '9')
-    return false;
-  char *end = NULL;
-  errno = 0;
-  const long v = strtol(s, &end, 10);
-  if (errno != 0 || *end != '\0' || v < 0)
-    return false;
-  *out = v;
-  return true;
-}
-
 /* Returns -1 to go on, or the exit code to stop with. */
 static int parse_args(int argc, char **argv, plot_args *a) {
   memset(a, 0, sizeof *a);
   a->opts.t1 = -1;
   a->opts.t2 = -1;
+  cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *arg = argv[i];
     if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
@@ -98,6 +89,11 @@ static int parse_args(int argc, char **argv, plot_args *a) {
       cli_error("unknown option '--%s' (see 'drumca plot --help')", name);
       return CLI_EXIT_USAGE;
     }
+    if (!cli_once(&seen, strcmp(name, "out") == 0    ? "--out"
+                         : strcmp(name, "only") == 0 ? "--only"
+                         : strcmp(name, "t1") == 0   ? "--t1"
+                                                     : "--t2"))
+      return CLI_EXIT_USAGE;
     const char *value = eq ? eq + 1 : NULL;
     if (value == NULL) {
       if (i + 1 >= argc) {
@@ -115,10 +111,13 @@ static int parse_args(int argc, char **argv, plot_args *a) {
     } else if (strcmp(name, "only") == 0) {
       a->only = value;
     } else {
-      long *t = strcmp(name, "t1") == 0 ? &a->opts.t1 : &a->opts.t2;
-      if (!parse_time(value, t)) {
-        cli_error("--%s: '%s' is not a step (a whole number >= 0)", name,
-                  value);
+      const bool t1 = strcmp(name, "t1") == 0;
+      long *t = t1 ? &a->opts.t1 : &a->opts.t2;
+      const char *flag = t1 ? "--t1" : "--t2";
+      drumca_error err;
+      if (drumca_parse_integer(flag, value, 0, LONG_MAX, t, &err) !=
+          DRUMCA_OK) {
+        cli_error("%s (a step)", err.msg);
         return CLI_EXIT_USAGE;
       }
     }

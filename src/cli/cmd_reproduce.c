@@ -28,6 +28,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "parent_death.h"
+#include "drumca/config.h"
 #include "drumca/criteria.h"
 
 /* The output directory's path is kept shorter than the paths built from it,
@@ -318,6 +320,11 @@ static int run_child(const char *log_path, char *const argv[]) {
      * on a machine whose cores are busy; passive waiting costs nothing
      * when they are not. A user's own setting wins. */
     setenv("OMP_WAIT_POLICY", "passive", 0);
+    /* The scenario's run ends with this process, even on a kill -9
+     * (parent_death.h). */
+    char parent[32];
+    snprintf(parent, sizeof parent, "%ld", (long)getppid());
+    setenv(CLI_PARENT_PID_ENV, parent, 1);
     execv("/proc/self/exe", argv);
     _exit(127);
   }
@@ -987,7 +994,7 @@ static int write_report(repro *R, double seconds) {
         r.html);
   rep_para(&r,
            "Written by drumca reproduce in %s mode%s in %.0f s. Each claim of "
-           "SPEC.md (\"The paper's claims, to be reproduced\") is measured "
+           "the paper (docs/model.md, \"The paper's claims\") is measured "
            "by the criteria of docs/criteria.md, whose thresholds decide the "
            "verdict. drumca's x runs across the drum (downhill towards +x), "
            "y along the axis; the paper swaps the two names from its Fig. 3 "
@@ -1081,8 +1088,15 @@ static int reproduce(repro *R, int argc, char **argv) {
   R->threads = 2;
   snprintf(R->out, sizeof R->out, "drumca-reproduce");
   bool force = false;
+  cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
+    const bool known = strcmp(a, "--quick") == 0 || strcmp(a, "--tiny") == 0 ||
+                       strcmp(a, "--report-only") == 0 ||
+                       strcmp(a, "--force") == 0 || strcmp(a, "--out") == 0 ||
+                       strcmp(a, "--threads") == 0;
+    if (known && !cli_once(&seen, a))
+      return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       reproduce_usage(stdout);
       return CLI_EXIT_OK;
@@ -1106,17 +1120,18 @@ static int reproduce(repro *R, int argc, char **argv) {
           return CLI_EXIT_USAGE;
         }
       } else {
-        char *end = NULL;
-        errno = 0;
-        const long t = strtol(v, &end, 10);
-        if (errno != 0 || *end != '\0' || t < 1 || t > 1024) {
-          cli_error("--threads: '%s' is not a whole number in 1..1024", v);
+        long t = 0;
+        drumca_error err;
+        if (drumca_parse_integer("--threads", v, 1, 1024, &t, &err) !=
+            DRUMCA_OK) {
+          cli_error("%s", err.msg);
           return CLI_EXIT_USAGE;
         }
         R->threads = (int)t;
       }
     } else {
-      cli_error("unknown argument '%s' (see 'drumca reproduce --help')", a);
+      cli_error("unknown %s '%s' (see 'drumca reproduce --help')",
+                strncmp(a, "--", 2) == 0 ? "option" : "argument", a);
       return CLI_EXIT_USAGE;
     }
   }

@@ -23,7 +23,10 @@
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
 #include "cli_mpi.h"
+#include "drumca/runinfo.h"
+#include "run_lock.h"
 #include "runner.h"
+#include "thread_check.h"
 
 static void resume_usage(FILE *out) {
   fputs("usage: drumca resume DIR [--steps N] [--threads N] [--progress] "
@@ -74,6 +77,8 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
   a->prev = false;
   char name[64];
   const char *value;
+  /* Each flag once, as for `drumca run`: a second would silently win. */
+  bool steps_given = false, threads_given = false, progress_given = false;
   for (int i = 1; i < argc;) {
     if (strncmp(argv[i], "--", 2) != 0) {
       if (a->dir != NULL) {
@@ -84,11 +89,16 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
       continue;
     }
     if (strcmp(argv[i], "--prev") == 0) {
+      if (a->prev) {
+        cli_error("--prev is given twice; give each option once");
+        return CLI_EXIT_USAGE;
+      }
       a->prev = true;
       i++;
       continue;
     }
-    const int next = cli_next_flag(argc, argv, i, name, sizeof name, &value);
+    const int next = cli_next_flag(argc, argv, i, "resume", name, sizeof name,
+                                   &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     i = next;
@@ -96,6 +106,16 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
       resume_usage(stdout);
       return CLI_EXIT_OK;
     }
+    bool *given = strcmp(name, "steps") == 0     ? &steps_given
+                  : strcmp(name, "threads") == 0 ? &threads_given
+                  : strcmp(name, "progress") == 0 ? &progress_given
+                                                  : NULL;
+    if (given != NULL && *given) {
+      cli_error("--%s is given twice; give each option once", name);
+      return CLI_EXIT_USAGE;
+    }
+    if (given != NULL)
+      *given = true;
     /* The three settings resume takes go through the config's own parsers,
      * so their ranges and messages are those of `drumca run`. */
     drumca_config scratch;
@@ -140,12 +160,13 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
   return -1;
 }
 
-/* Cuts timeseries.csv back to the checkpoint's rows and opens it for
- * appending, after checking that its first `bytes` bytes are the header
- * line and exactly `rows` complete rows. */
-static drumca_status reopen_timeseries(run_state *rs,
-                                       const drumca_checkpoint_marks *m,
-                                       drumca_error *err) {
+/* Opens timeseries.csv for the resumed run into rs->ts after checking
+ * that its first `bytes` bytes are the header line and exactly `rows`
+ * complete rows; changes nothing in the file (cut_timeseries does, once
+ * every other check has passed). */
+static drumca_status open_timeseries(run_state *rs,
+                                     const drumca_checkpoint_marks *m,
+                                     drumca_error *err) {
   const char *path = cli_out_path(rs, "timeseries.csv");
   FILE *f = fopen(path, "r+");
   if (f == NULL)
@@ -156,7 +177,9 @@ static drumca_status reopen_timeseries(run_state *rs,
   const size_t hlen = strlen(drumca_timeseries_header);
   uint64_t lines = 0, i = 0;
   int c = EOF, last = EOF;
-  if (fstat(fileno(f), &sb) != 0 || (uint64_t)sb.st_size < m->timeseries_bytes)
+  if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode))
+    why = "it is not a regular file";
+  else if ((uint64_t)sb.st_size < m->timeseries_bytes)
     why = "it is shorter than the checkpoint recorded";
   for (; why == NULL && i < m->timeseries_bytes; i++) {
     if ((c = fgetc(f)) == EOF) {
@@ -175,18 +198,56 @@ static drumca_status reopen_timeseries(run_state *rs,
     return drumca_fail(err, DRUMCA_EFORMAT,
                        "cannot resume from %s: %s", path, why);
   }
-  if (fseek(f, 0, SEEK_SET) != 0 ||
-      ftruncate(fileno(f), (off_t)m->timeseries_bytes) != 0 ||
-      fseek(f, 0, SEEK_END) != 0) {
-    const drumca_status st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s",
-                                         path, strerror(errno));
-    fclose(f);
-    return st;
-  }
   rs->ts.f = f;
   snprintf(rs->ts.path, sizeof rs->ts.path, "%s", path);
   return DRUMCA_OK;
 }
+
+/* Cuts timeseries.csv back to the checkpoint's rows and leaves it open
+ * for appending. */
+static drumca_status cut_timeseries(run_state *rs,
+                                    const drumca_checkpoint_marks *m,
+                                    drumca_error *err) {
+  FILE *f = rs->ts.f;
+  if (fflush(f) != 0 || fseek(f, 0, SEEK_SET) != 0 ||
+      ftruncate(fileno(f), (off_t)m->timeseries_bytes) != 0 ||
+      fseek(f, 0, SEEK_END) != 0)
+    return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", rs->ts.path,
+                       strerror(errno));
+  return DRUMCA_OK;
+}
+
+/* Refuses (exit 2) a file in the run directory that is not a regular file
+ * before anything opens it: a FIFO would block the first read forever.
+ * A missing file is left to the reader that needs it. */
+static int check_regular(const char *dir, const char *name) {
+  char path[DRUMCA_PATH_MAX + 64];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  struct stat sb;
+  if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+    cli_error("cannot resume from %s: it is not a regular file", path);
+    return CLI_EXIT_USAGE;
+  }
+  return -1;
+}
+
+/* Whether the run's run.json says "completed" (rank 0 reads it; every
+ * rank learns the answer). An unreadable run.json says no. */
+static bool run_completed(const char *dir) {
+  int done = 0;
+  if (cli_mpi_rank() == 0) {
+    char path[DRUMCA_PATH_MAX + 64], status[32];
+    snprintf(path, sizeof path, "%s/run.json", dir);
+    drumca_error ignored;
+    done = drumca_runinfo_read_status(path, status, sizeof status,
+                                      &ignored) == DRUMCA_OK &&
+           strcmp(status, "completed") == 0;
+  }
+  return cli_mpi_max_int(done) != 0;
+}
+
+static int resume_locked(const resume_args *a, const char *path,
+                         const struct stat *sb);
 
 int cli_resume(int argc, char **argv) {
   resume_args a;
@@ -203,6 +264,33 @@ int cli_resume(int argc, char **argv) {
               path, strerror(errno));
     return CLI_EXIT_USAGE;
   }
+  code = check_regular(a.dir, a.prev ? DRUMCA_CHECKPOINT_PREV_FILE
+                                     : DRUMCA_CHECKPOINT_FILE);
+  if (code < 0)
+    code = check_regular(a.dir, "timeseries.csv");
+  if (code < 0)
+    code = check_regular(a.dir, "rho_y.npy");
+  if (code >= 0)
+    return code;
+  /* The lock comes before the checkpoint is read: another process may be
+   * writing it. Rank 0 holds it for all ranks. */
+  int lock_fd = -1;
+  if (cli_mpi_rank() == 0)
+    lock_fd = cli_lock_run_dir(a.dir, &code);
+  code = cli_mpi_max_int(code);
+  if (code < 0)
+    code = resume_locked(&a, path, &sb);
+  if (lock_fd >= 0)
+    close(lock_fd);
+  return code;
+}
+
+/* The resume proper, with the directory's lock held. */
+static int resume_locked(const resume_args *ap, const char *path,
+                         const struct stat *cksb) {
+  const resume_args a = *ap;
+  const struct stat sb = *cksb;
+  int code = -1;
   /* Reading holds the file and the state it decodes to at once (one MPI
    * rank, only its share). */
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
@@ -235,16 +323,22 @@ int cli_resume(int argc, char **argv) {
               "extend a run",
               a.steps, cfg->steps);
     code = CLI_EXIT_USAGE;
-  } else if (a.steps < 0 && t >= cfg->steps) {
+  } else if (a.steps < 0 && t >= cfg->steps && run_completed(a.dir)) {
     cli_error("the run in %s is complete (step %ld of %ld); give --steps N "
               "to extend it",
               a.dir, t, cfg->steps);
     code = CLI_EXIT_USAGE;
   }
+  /* A checkpoint at the last step of a run whose run.json does not say
+   * "completed" is a run that stopped while writing its final outputs
+   * (killed, or a write failed): the loop below does no step, and the
+   * finish rebuilds them from the checkpoint's state, byte for byte. */
   if (a.steps >= 0)
     cfg->steps = a.steps;
   if (code < 0)
     code = cli_check_memory(cfg, 0);
+  if (code < 0)
+    code = cli_check_threads(cfg->sectors, threads);
   if (code >= 0) {
     drumca_averages_free(rs.avg);
     drumca_observer_free(rs.obs);
@@ -267,11 +361,14 @@ int cli_resume(int argc, char **argv) {
   /* A stream that does not match the checkpoint is refused before any
    * file is changed: nothing is written then, not even run.json. */
   if (rs.rank == 0)
-    st = reopen_timeseries(&rs, &marks, &err);
+    st = open_timeseries(&rs, &marks, &err);
   if (st == DRUMCA_OK && rs.rank == 0)
     st = drumca_npy_stream_open_append(cli_out_path(&rs, "rho_y.npy"),
                                        (size_t)cfg->model.ny,
                                        (size_t)marks.rho_rows, &rs.rho, &err);
+  /* The first change to a file: both streams have checked out. */
+  if (st == DRUMCA_OK && rs.rank == 0)
+    st = cut_timeseries(&rs, &marks, &err);
   st = run_part_agree(&rs, st, &err);
   if (st != DRUMCA_OK) {
     cli_error("%s", err.msg);

@@ -4,7 +4,8 @@
  *
  * Invariant: every user mistake, a lattice too large for this machine
  * included, ends in one "drumca: error:" line and exit code 2 before any
- * file is written.
+ * file is written; the directory's lock (run_lock.h) is taken before the
+ * first write and held to the end, so no other process writes beside it.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -26,12 +27,40 @@
 #include "drumca/sim.h"
 #include "drumca/timeseries.h"
 #include "cli_mpi.h"
+#include "run_files.h"
+#include "run_lock.h"
 #include "runner.h"
+#include "thread_check.h"
 
 /* ------------------------------------------------------------ directory -- */
 
-/* Creates cfg->out_dir, refusing a non-empty one without --force. */
-static int prepare_out_dir(const drumca_config *cfg) {
+/* Whether dir holds anything but its lock file; -1 (errno set) when it
+ * cannot be listed. */
+static int dir_has_files(const char *dir) {
+  DIR *d = opendir(dir);
+  if (d == NULL)
+    return -1;
+  int found = 0;
+  for (struct dirent *e; (e = readdir(d)) != NULL;)
+    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0 &&
+        strcmp(e->d_name, CLI_RUN_LOCK_FILE) != 0)
+      found = 1;
+  closedir(d);
+  return found;
+}
+
+static int refuse_not_empty(const char *dir) {
+  cli_error("--out '%s' is not empty; choose another directory or add "
+            "--force to write into it",
+            dir);
+  return CLI_EXIT_USAGE;
+}
+
+/* Creates cfg->out_dir, refusing a non-empty one without --force, then
+ * takes its lock (*lock_fd, held until the process exits). The emptiness
+ * is checked again under the lock: a run that started in between and has
+ * written since would otherwise be overwritten. */
+static int prepare_out_dir(const drumca_config *cfg, int *lock_fd) {
   const char *dir = cfg->out_dir;
   struct stat st;
   if (stat(dir, &st) == 0) {
@@ -39,22 +68,13 @@ static int prepare_out_dir(const drumca_config *cfg) {
       cli_error("--out '%s' exists and is not a directory", dir);
       return CLI_EXIT_USAGE;
     }
-    DIR *d = opendir(dir);
-    if (d == NULL) {
+    const int full = dir_has_files(dir);
+    if (full < 0) {
       cli_error("cannot open --out '%s': %s", dir, strerror(errno));
       return CLI_EXIT_USAGE;
     }
-    bool empty = true;
-    for (struct dirent *e; (e = readdir(d)) != NULL;)
-      if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
-        empty = false;
-    closedir(d);
-    if (!empty && !cfg->force) {
-      cli_error("--out '%s' is not empty; choose another directory or add "
-                "--force to write into it",
-                dir);
-      return CLI_EXIT_USAGE;
-    }
+    if (full && !cfg->force)
+      return refuse_not_empty(dir);
   } else if (cli_make_dirs(dir) != 0) {
     cli_error("cannot create --out '%s': %s", dir, strerror(errno));
     return CLI_EXIT_FAILURE;
@@ -63,23 +83,42 @@ static int prepare_out_dir(const drumca_config *cfg) {
     cli_error("cannot write into --out '%s': %s", dir, strerror(errno));
     return CLI_EXIT_FAILURE;
   }
+  int code = -1;
+  *lock_fd = cli_lock_run_dir(dir, &code);
+  if (*lock_fd < 0)
+    return code;
+  if (!cfg->force && dir_has_files(dir) != 0)
+    return refuse_not_empty(dir);
   return -1;
 }
 
-/* A checkpoint left in a --force'd directory describes another run; resume
- * must never pair it with this run's outputs. */
-static int remove_stale_checkpoints(const drumca_config *cfg) {
-  static const char *const names[] = {DRUMCA_CHECKPOINT_FILE,
-                                      DRUMCA_CHECKPOINT_PREV_FILE};
-  char path[DRUMCA_PATH_MAX + 64];
-  for (size_t i = 0; i < 2; i++) {
-    snprintf(path, sizeof path, "%s/%s", cfg->out_dir, names[i]);
-    if (unlink(path) != 0 && errno != ENOENT) {
+/* With --force, the files of an earlier run in the directory go first: a
+ * checkpoint of another run must never be paired with this run's outputs,
+ * nor a snapshot of another run left beside them. Only names drumca itself
+ * writes are removed (run_files.h); anything else is the user's. */
+static int remove_old_run_files(const drumca_config *cfg) {
+  if (!cfg->force)
+    return -1;
+  DIR *d = opendir(cfg->out_dir);
+  if (d == NULL) {
+    cli_error("cannot open --out '%s': %s", cfg->out_dir, strerror(errno));
+    return CLI_EXIT_FAILURE;
+  }
+  int code = -1;
+  char path[DRUMCA_PATH_MAX + 300];
+  for (struct dirent *e; code < 0 && (e = readdir(d)) != NULL;) {
+    if (!cli_is_run_file(e->d_name))
+      continue;
+    snprintf(path, sizeof path, "%s/%s", cfg->out_dir, e->d_name);
+    struct stat st;
+    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && unlink(path) != 0 &&
+        errno != ENOENT) {
       cli_error("cannot remove the old %s: %s", path, strerror(errno));
-      return CLI_EXIT_FAILURE;
+      code = CLI_EXIT_FAILURE;
     }
   }
-  return -1;
+  closedir(d);
+  return code;
 }
 
 /* ------------------------------------------------------------ the run -- */
@@ -92,14 +131,19 @@ int cli_run(int argc, char **argv) {
     code = cli_check_mpi_layout(&cfg);
   if (code < 0)
     code = cli_check_memory(&cfg, 0);
+  if (code < 0)
+    code = cli_check_threads(cfg.sectors, cfg.threads);
   /* Rank 0 alone prepares the directory (others would see its files); the
    * others learn its verdict and say nothing. */
+  int lock_fd = -1;
   if (code < 0 && cli_mpi_rank() == 0)
-    code = prepare_out_dir(&cfg);
+    code = prepare_out_dir(&cfg, &lock_fd);
   if (code < 0 && cli_mpi_rank() == 0)
-    code = remove_stale_checkpoints(&cfg);
+    code = remove_old_run_files(&cfg);
   code = cli_mpi_max_int(code);
   if (code >= 0) {
+    if (lock_fd >= 0)
+      close(lock_fd);
     drumca_config_free(&cfg);
     return code;
   }
@@ -132,5 +176,7 @@ int cli_run(int argc, char **argv) {
    * overflow leaves every sample taken before it. */
   code = cli_runner_finish(&rs, st, &err);
   drumca_config_free(&cfg);
+  if (lock_fd >= 0)
+    close(lock_fd);
   return code;
 }

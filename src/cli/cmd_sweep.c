@@ -9,9 +9,12 @@
  * `run` or `resume` subcommand, with exactly the job's settings on its
  * command line, so it holds what `drumca run` with those flags writes; a
  * job whose run.json says it finished with the same parameters is never
- * run again, so a sweep run twice does no work the second time. Every
- * mistake in the spec ends in one "drumca: error:" line and exit 2 before
- * any job starts.
+ * run again, so a sweep run twice does no work the second time. The sweep
+ * itself removes from a job directory only the files drumca writes there
+ * (run_files.h), and only while it holds the directory's lock; a directory
+ * another drumca process holds is never read or started in. A job ends
+ * with the sweep, even a killed one (parent_death.h). Every mistake in the
+ * spec ends in one "drumca: error:" line and exit 2 before any job starts.
  *
  * Why child processes rather than threads: the runner (runner.c) is made
  * for one run per process (one signal flag, its own handlers, its outcome
@@ -35,12 +38,16 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "cli_mpi.h"
 #include "drumca/checkpoint.h"
 #include "drumca/runinfo.h"
+#include "parent_death.h"
+#include "run_files.h"
+#include "run_lock.h"
 #include "runner.h"
 #include "sweep.h"
 
@@ -60,7 +67,7 @@ static void sweep_usage(FILE *out) {
       "job), OUT/summary_mean.csv (the mean over seeds) and, where fab and fbb\n"
       "are both [grid] keys, the phase diagram OUT/phase.png (radial and\n"
       "axial index over fab x fbb). Under mpirun, job i runs on rank\n"
-      "i %% ranks and rank 0 writes the summary.\n"
+      "i % ranks and rank 0 writes the summary.\n"
       "\n"
       "SPEC_FILE (docs/sweep.md):\n"
       "  [sweep]          out = DIR, jobs = N, and any 'drumca run' setting\n"
@@ -100,6 +107,7 @@ typedef struct sweep_args {
 
 static int parse_sweep_args(int argc, char **argv, sweep_args *a) {
   memset(a, 0, sizeof *a);
+  cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *arg = argv[i];
     if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
@@ -117,17 +125,17 @@ static int parse_sweep_args(int argc, char **argv, sweep_args *a) {
         cli_error("option '%s' needs a value", arg);
         return CLI_EXIT_USAGE;
       }
+      if (!cli_once(&seen, is_out ? "--out" : "--jobs"))
+        return CLI_EXIT_USAGE;
       if (is_out) {
         a->out = value;
         continue;
       }
-      char *end = NULL;
-      errno = 0;
-      const long v = strtol(value, &end, 10);
-      if (end == value || *end != '\0' || errno != 0 || v < 1 ||
-          v > SWEEP_MAX_CONCURRENT) {
-        cli_error("--jobs: '%s' is not a whole number in 1..%d", value,
-                  SWEEP_MAX_CONCURRENT);
+      long v = 0;
+      drumca_error err;
+      if (drumca_parse_integer("--jobs", value, 1, SWEEP_MAX_CONCURRENT, &v,
+                               &err) != DRUMCA_OK) {
+        cli_error("%s", err.msg);
         return CLI_EXIT_USAGE;
       }
       a->jobs = (int)v;
@@ -243,19 +251,29 @@ static int prepare_sweep_dir(const char *spec, const char *out, int *lock) {
   return code >= 0 ? code : copy_spec(spec, out);
 }
 
-/* Removes the files (not the folders) of a job directory before the job is
- * started again, so that nothing of an older run stays beside the new
- * one's outputs. */
+/* Removes the files of an older run from a job directory before the job
+ * is started again, so that nothing of it stays beside the new one's
+ * outputs: only the names drumca writes there (run_files.h), as regular
+ * files; anything else in the directory (the user's notes, figures/ of
+ * drumca plot) is left alone, since drumca never deletes what it did not
+ * write. The caller holds the directory's lock. */
 static int clear_job_dir(const char *dir) {
   DIR *d = opendir(dir);
-  if (d == NULL)
-    return errno == ENOENT ? -1 : CLI_EXIT_FAILURE;
+  if (d == NULL) {
+    if (errno == ENOENT)
+      return -1;
+    cli_error("cannot open %s: %s", dir, strerror(errno));
+    return CLI_EXIT_FAILURE;
+  }
   int code = -1;
   char path[SWEEP_FILE_LEN];
   for (struct dirent *e; (e = readdir(d)) != NULL;) {
+    if (!cli_is_run_file(e->d_name))
+      continue;
     snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
     struct stat st;
-    if (lstat(path, &st) == 0 && !S_ISDIR(st.st_mode) && unlink(path) != 0) {
+    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && unlink(path) != 0 &&
+        errno != ENOENT) {
       cli_error("cannot remove %s: %s", path, strerror(errno));
       code = CLI_EXIT_FAILURE;
     }
@@ -335,14 +353,19 @@ static void on_child(int sig) { (void)sig; }
  * and an MPI build of drumca would otherwise join the launcher's job as a
  * copy of this rank), and with passive OpenMP waiting unless the user chose
  * (spinning threads of concurrent sector-mode jobs would steal each other's
- * cores; see cmd_reproduce.c). */
+ * cores; see cmd_reproduce.c), and with this sweep's pid in
+ * CLI_PARENT_PID_ENV, so that the job ends with the sweep even when the
+ * sweep is killed (parent_death.h). */
 static char **job_environment(void) {
-  static const char *const drop[] = {"OMPI_", "PMIX_", "PMI_", "HYDRA_",
-                                     "MPI_LOCAL"};
+  static const char *const drop[] = {"OMPI_",     "PMIX_", "PMI_", "HYDRA_",
+                                     "MPI_LOCAL", CLI_PARENT_PID_ENV "="};
+  static char parent[64];
+  snprintf(parent, sizeof parent, "%s=%ld", CLI_PARENT_PID_ENV,
+           (long)getpid());
   size_t n = 0;
   while (environ != NULL && environ[n] != NULL)
     n++;
-  char **env = malloc((n + 2) * sizeof *env);
+  char **env = malloc((n + 3) * sizeof *env);
   if (env == NULL)
     return NULL;
   size_t k = 0;
@@ -357,6 +380,7 @@ static char **job_environment(void) {
   }
   if (!wait_policy)
     env[k++] = (char *)"OMP_WAIT_POLICY=passive";
+  env[k++] = parent;
   env[k] = NULL;
   return env;
 }
@@ -367,7 +391,8 @@ typedef struct job_state {
   pid_t pid; /* while running; 0 otherwise */
   int exit_code;
   bool done;   /* finished: completed or overflow */
-  bool failed; /* ended in an error */
+  bool failed; /* ended in an error, or busy */
+  bool busy;   /* not run: another drumca process holds its directory */
 } job_state;
 
 typedef struct sweep_run_ctx {
@@ -448,6 +473,29 @@ static void job_dir(const sweep_spec *s, size_t i, char *buf, size_t size) {
   snprintf(buf, size, "%s/%s", s->out, s->job[i].name);
 }
 
+static void report_busy(sweep_run_ctx *R, size_t i);
+
+/* Clears job i's directory for a fresh start under the directory's lock
+ * (run_lock.h), so that nothing is removed while another drumca process
+ * (a job of an earlier sweep still stopping, a run the user started)
+ * writes there; such a job is reported busy. -1 when done. */
+static int clear_for_start(sweep_run_ctx *R, size_t i, const char *dir) {
+  struct stat st;
+  if (stat(dir, &st) != 0 && errno == ENOENT)
+    return -1;
+  if (cli_run_dir_busy(dir)) {
+    report_busy(R, i);
+    return CLI_EXIT_FAILURE;
+  }
+  int code = CLI_EXIT_FAILURE;
+  const int lock = cli_lock_run_dir(dir, &code);
+  if (lock < 0)
+    return code;
+  code = clear_job_dir(dir);
+  close(lock); /* the job's own process takes it next */
+  return code;
+}
+
 /* Starts job i: its command appended to OUT/logs/<name>.log, its output
  * into the same file, stdin from /dev/null, in a process group of its own
  * (a terminal's ^C reaches the sweep alone, which passes one signal on to
@@ -461,7 +509,7 @@ static int start_job(sweep_run_ctx *R, size_t i) {
   char log[SWEEP_FILE_LEN];
   job_dir(s, i, dir, sizeof dir);
   snprintf(log, sizeof log, "%s/logs/%s.log", s->out, s->job[i].name);
-  if (js->act == ACT_RUN && clear_job_dir(dir) >= 0)
+  if (js->act == ACT_RUN && clear_for_start(R, i, dir) >= 0)
     return CLI_EXIT_FAILURE;
   char **argv = job_argv(s, i, js->act, dir);
   if (argv == NULL) {
@@ -523,6 +571,15 @@ static void print_prefix(const sweep_run_ctx *R) {
     fputs("sweep: ", stdout);
 }
 
+/* Job i is not run: another drumca process holds its directory's lock. */
+static void report_busy(sweep_run_ctx *R, size_t i) {
+  R->js[i].busy = R->js[i].failed = true;
+  print_prefix(R);
+  printf("%s: busy: %s/%s is in use by another drumca process; not run\n",
+         R->s->job[i].name, R->s->out, R->s->job[i].name);
+  fflush(stdout);
+}
+
 /* Records how job i's child ended; a resume whose checkpoint was refused
  * (exit 2) is started again from the beginning. Returns true when the job
  * must be queued again. */
@@ -535,6 +592,14 @@ static bool job_ended(sweep_run_ctx *R, size_t i, int status) {
   js->exit_code = code;
   const double secs = cli_now() - js->started;
   const char *name = R->s->job[i].name;
+  char dir[SWEEP_DIR_LEN];
+  job_dir(R->s, i, dir, sizeof dir);
+  /* Refused because another process took the directory after the sweep
+   * looked (its log says by whom): busy, not a bad checkpoint. */
+  if (code == CLI_EXIT_USAGE && cli_run_dir_busy(dir)) {
+    report_busy(R, i);
+    return false;
+  }
   if (js->act == ACT_RESUME && code == CLI_EXIT_USAGE && g_signals == 0) {
     print_prefix(R);
     printf("%s: its checkpoint cannot be resumed (see %s/logs/%s.log); "
@@ -623,6 +688,42 @@ static void run_queue(sweep_run_ctx *R, size_t *queue, size_t nqueue,
 
 /* ------------------------------------------------------------ the jobs -- */
 
+/* How long the sweep waits, in all, for job directories that another
+ * drumca process holds (run_lock.h) before it gives those jobs up as busy:
+ * the jobs of a sweep killed a moment ago are still finishing their step
+ * and writing their checkpoint (parent_death.h), and the sweep run again
+ * must neither read their files half-written nor start beside them.
+ * DRUMCA_SWEEP_LOCK_WAIT (seconds, 0 to 3600) changes it. */
+static double lock_wait_seconds(void) {
+  const char *v = getenv("DRUMCA_SWEEP_LOCK_WAIT");
+  char *end = NULL;
+  const double w = v != NULL ? strtod(v, &end) : 30.0;
+  return v == NULL || end == v || *end != '\0' || !(w >= 0 && w <= 3600)
+             ? 30.0
+             : w;
+}
+
+/* Waits, polling, until no other process holds dir's lock or the deadline
+ * passes; true when it is free. */
+static bool wait_for_dir(const sweep_run_ctx *R, size_t i, const char *dir,
+                         double deadline) {
+  if (!cli_run_dir_busy(dir))
+    return true;
+  print_prefix(R);
+  printf("%s: %s is in use by another drumca process; waiting for it (up "
+         "to %.0f s)\n",
+         R->s->job[i].name, dir,
+         deadline > cli_now() ? deadline - cli_now() : 0.0);
+  fflush(stdout);
+  const struct timespec poll = {0, 100000000}; /* 0.1 s */
+  while (cli_run_dir_busy(dir)) {
+    if (cli_now() >= deadline)
+      return false;
+    nanosleep(&poll, NULL);
+  }
+  return true;
+}
+
 /* Plans this rank's jobs (job i is rank i % size's), runs those left to do
  * and says how it went. Returns 0 when all finished, CLI_EXIT_FAILURE when
  * one failed, CLI_EXIT_STOPPED (128 + the signal after a second one) when a
@@ -639,10 +740,18 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
     free(R.env);
     return CLI_EXIT_FAILURE;
   }
-  size_t nqueue = 0, ndone = 0, nresume = 0;
+  size_t nqueue = 0, ndone = 0, nresume = 0, nbusy = 0;
+  const double deadline = cli_now() + lock_wait_seconds();
   for (size_t i = (size_t)rank; i < s->njobs; i += (size_t)size) {
     char dir[SWEEP_DIR_LEN];
     job_dir(s, i, dir, sizeof dir);
+    /* A directory in use is looked at only once it is free: its run.json
+     * and checkpoint are those of a process still writing them. */
+    if (!wait_for_dir(&R, i, dir, deadline)) {
+      report_busy(&R, i);
+      nbusy++;
+      continue;
+    }
     const char *why = NULL;
     drumca_config cfg;
     drumca_error err;
@@ -662,10 +771,14 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
     }
   }
   R.total = nqueue;
+  char busy[64] = "";
+  if (nbusy > 0)
+    snprintf(busy, sizeof busy, ", %zu busy", nbusy);
   print_prefix(&R);
-  printf("%zu jobs in %s: %zu done before, %zu to resume, %zu to start (%d "
-         "at a time)\n",
-         ndone + nqueue, s->out, ndone, nresume, nqueue - nresume, jobs);
+  printf("%zu jobs in %s: %zu done before, %zu to resume, %zu to start%s "
+         "(%d at a time)\n",
+         ndone + nqueue + nbusy, s->out, ndone, nresume, nqueue - nresume,
+         busy, jobs);
   fflush(stdout);
 
   /* The stop signals are the runner's: SIGINT, SIGTERM, and SIGUSR1, which
@@ -694,9 +807,11 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
   sigaction(SIGCHLD, &old_chld, NULL);
 
   size_t left = 0, failed = 0;
+  nbusy = 0;
   for (size_t i = (size_t)rank; i < s->njobs; i += (size_t)size) {
     left += !js[i].done && !js[i].failed;
-    failed += js[i].failed;
+    failed += js[i].failed && !js[i].busy;
+    nbusy += js[i].busy;
   }
   int code = CLI_EXIT_OK;
   if (left > 0) {
@@ -709,9 +824,18 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
                                      : "a signal",
            left, spec);
     code = g_signals > 1 ? 128 + g_last_signal : CLI_EXIT_STOPPED;
-  } else if (failed > 0) {
-    print_prefix(&R);
-    printf("%zu job(s) failed; their logs are in %s/logs/\n", failed, s->out);
+  } else if (failed > 0 || nbusy > 0) {
+    if (failed > 0) {
+      print_prefix(&R);
+      printf("%zu job(s) failed; their logs are in %s/logs/\n", failed,
+             s->out);
+    }
+    if (nbusy > 0) {
+      print_prefix(&R);
+      printf("%zu job(s) busy, not run: another drumca process holds their "
+             "directories; run 'drumca sweep %s' again once it has ended\n",
+             nbusy, spec);
+    }
     code = CLI_EXIT_FAILURE;
   }
   fflush(stdout);

@@ -12,18 +12,22 @@
 
 #include "cli.h"
 #include "cli_mpi.h"
+#include "drumca/status.h"
 #include "drumca/version.h"
+#include "parent_death.h"
 
-/* Under MPI every rank reaches the same errors; rank 0 speaks for all. */
+/* Under MPI every rank reaches the same errors; rank 0 speaks for all. The
+ * line goes through the library's drumca_escape, as every library message
+ * does, so an argument or file quoted in it prints as text. */
 void cli_error(const char *fmt, ...) {
   if (cli_mpi_rank() != 0)
     return;
+  char raw[2048], line[2048];
   va_list ap;
   va_start(ap, fmt);
-  fputs("drumca: error: ", stderr);
-  vfprintf(stderr, fmt, ap);
-  fputc('\n', stderr);
+  vsnprintf(raw, sizeof raw, fmt, ap);
   va_end(ap);
+  fprintf(stderr, "drumca: error: %s\n", drumca_escape(line, sizeof line, raw));
 }
 
 int cli_make_dirs(const char *path) {
@@ -50,6 +54,17 @@ int cli_make_dirs(const char *path) {
     return -1;
   }
   return 0;
+}
+
+bool cli_once(cli_seen *seen, const char *flag) {
+  for (int i = 0; i < seen->n; i++)
+    if (strcmp(seen->flags[i], flag) == 0) {
+      cli_error("%s is given twice; give each option once", flag);
+      return false;
+    }
+  if (seen->n < (int)(sizeof seen->flags / sizeof seen->flags[0]))
+    seen->flags[seen->n++] = flag;
+  return true;
 }
 
 static void usage(FILE *out) {
@@ -79,8 +94,11 @@ static void usage(FILE *out) {
 
 static int dispatch(int argc, char **argv);
 
-/* MPI spans the whole program when it runs under a launcher (cli_mpi.h). */
+/* MPI spans the whole program when it runs under a launcher (cli_mpi.h).
+ * The parent-death signal comes first, so that a job or rank whose sweep
+ * or mpirun is killed ends rather than writing on as an orphan. */
 int main(int argc, char **argv) {
+  cli_parent_death_arm();
   cli_mpi_start(&argc, &argv);
   const int code = dispatch(argc, argv);
   cli_mpi_stop();
@@ -132,6 +150,7 @@ static int dispatch(int argc, char **argv) {
            cli_mpi_built() ? "on" : "off");
     return CLI_EXIT_OK;
   }
-  cli_error("unknown command '%s' (try 'drumca --help')", cmd);
+  cli_error("unknown %s '%s' (try 'drumca --help')",
+            cmd[0] == '-' ? "option" : "command", cmd);
   return CLI_EXIT_USAGE;
 }

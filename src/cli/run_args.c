@@ -4,11 +4,12 @@
  *
  * Invariant: parsing touches no file but the --config file it reads, so it
  * can be called (and fuzzed) without running anything; a flag overrides the
- * config file, whatever their order; every mistake ends in one "drumca:
- * error:" line and CLI_EXIT_USAGE.
+ * config file, whatever their order, and is given once; every mistake ends
+ * in one "drumca: error:" line and CLI_EXIT_USAGE.
  */
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -22,8 +23,11 @@ void cli_run_usage(FILE *out) {
         "Runs the automaton from a homogeneous mixture and writes run.json,\n"
         "timeseries.csv, rho_y.npy, profile_h.csv and snapshots into --out.\n"
         "Every option can also be a 'name = value' line of the --config file;\n"
-        "a flag overrides the file. With no options: a short demonstration\n"
-        "with the paper's parameters.\n"
+        "a flag overrides the file. Each option is given once (once per\n"
+        "file). Numbers are decimal: digits with an optional sign, no spaces,\n"
+        "no hex, no inf or nan; a real may have a point and an exponent\n"
+        "(0.44, 1e-3). With no options: a short demonstration with the\n"
+        "paper's parameters.\n"
         "\n"
         "options:\n"
         "  --config FILE        read settings from an INI file\n",
@@ -55,25 +59,42 @@ void cli_run_usage(FILE *out) {
         out);
 }
 
+/* The index of setting `name` in config.h's table, or -1. */
+static int setting_index(const char *name) {
+  const drumca_setting_info *s;
+  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++)
+    if (strcmp(s->name, name) == 0)
+      return (int)i;
+  return -1;
+}
+
 /* Splits "--name=value" or "--name value"; returns the index of the next
- * argument, or -1 after printing an error. */
-int cli_next_flag(int argc, char **argv, int i, char *name, size_t size,
-                     const char **value) {
+ * argument, or -1 after printing an error. The name is checked before a
+ * value is taken, so an unknown option is called that wherever it stands,
+ * rather than taking the next argument as its value (or, last, lacking
+ * one). */
+int cli_next_flag(int argc, char **argv, int i, const char *cmd, char *name,
+                  size_t size, const char **value) {
   const char *arg = argv[i];
   if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0') {
     cli_error("unexpected argument '%s' (options start with --; see "
-              "'drumca run --help')",
-              arg);
+              "'drumca %s --help')",
+              arg, cmd);
     return -1;
   }
   const char *eq = strchr(arg + 2, '=');
   const size_t len = eq ? (size_t)(eq - (arg + 2)) : strlen(arg + 2);
   if (len >= size) {
-    cli_error("unknown option '%.40s...'", arg);
+    cli_error("unknown option '%.40s...' (see 'drumca %s --help')", arg, cmd);
     return -1;
   }
   memcpy(name, arg + 2, len);
   name[len] = '\0';
+  const bool help = strcmp(name, "help") == 0;
+  if (!help && strcmp(name, "config") != 0 && setting_index(name) < 0) {
+    cli_error("unknown option '--%s' (see 'drumca %s --help')", name, cmd);
+    return -1;
+  }
   if (eq != NULL) {
     *value = eq + 1;
     return i + 1;
@@ -82,7 +103,7 @@ int cli_next_flag(int argc, char **argv, int i, char *name, size_t size,
     *value = "on";
     return i + 1;
   }
-  if (strcmp(name, "help") == 0) {
+  if (help) {
     *value = NULL;
     return i + 1;
   }
@@ -94,13 +115,57 @@ int cli_next_flag(int argc, char **argv, int i, char *name, size_t size,
   return i + 2;
 }
 
+/* Refuses a flag given twice: the second would silently win (a flag
+ * overrides the --config file, never another flag). Also walks every
+ * argument once, so that an unknown option or a missing value is reported
+ * before the config file is read. Returns -1 to go on, or the exit code. */
+static int refuse_repeats(int argc, char **argv) {
+  size_t n = 0;
+  while (drumca_config_setting(n) != NULL)
+    n++;
+  bool *seen = calloc(n + 1, sizeof *seen); /* [n]: --config */
+  if (seen == NULL) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAILURE;
+  }
+  char name[64];
+  const char *value = NULL;
+  int code = -1;
+  for (int i = 1; i < argc && code < 0;) {
+    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
+                                   &value);
+    if (next < 0) {
+      code = CLI_EXIT_USAGE;
+      break;
+    }
+    if (strcmp(name, "help") == 0)
+      break; /* the help, whatever else is given */
+    const int k = setting_index(name);
+    const size_t slot = k >= 0 ? (size_t)k : n;
+    if (seen[slot]) {
+      cli_error("--%s is given twice; give each option once (a flag "
+                "overrides only the --config file)",
+                name);
+      code = CLI_EXIT_USAGE;
+    }
+    seen[slot] = true;
+    i = next;
+  }
+  free(seen);
+  return code;
+}
+
 /* Fills cfg from argv. Returns -1 to go on, or the exit code to stop with. */
 int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg) {
   char name[64];
   const char *value = NULL;
+  const int code = refuse_repeats(argc, argv);
+  if (code >= 0)
+    return code;
   /* First pass: --help and --config, so that flags override the file. */
   for (int i = 1; i < argc;) {
-    const int next = cli_next_flag(argc, argv, i, name, sizeof name, &value);
+    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
+                                   &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     if (strcmp(name, "help") == 0) {
@@ -119,7 +184,8 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg) {
   /* Second pass: a --preset sets a whole reading, so it goes before the
    * single flags that may adjust it, wherever it stands. */
   for (int i = 1; i < argc;) {
-    const int next = cli_next_flag(argc, argv, i, name, sizeof name, &value);
+    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
+                                   &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     drumca_error err;
@@ -132,16 +198,14 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg) {
   }
   bool h0_flag = false, fill_flag = false;
   for (int i = 1; i < argc;) {
-    const int next = cli_next_flag(argc, argv, i, name, sizeof name, &value);
+    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
+                                   &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     if (strcmp(name, "config") != 0 && strcmp(name, "preset") != 0) {
       drumca_error err;
       if (drumca_config_set(cfg, name, value, &err) != DRUMCA_OK) {
-        if (strncmp(err.msg, "unknown setting", 15) == 0)
-          cli_error("unknown option '--%s' (see 'drumca run --help')", name);
-        else
-          cli_error("--%s", err.msg);
+        cli_error("--%s", err.msg); /* cli_next_flag knew the name */
         return CLI_EXIT_USAGE;
       }
       h0_flag |= strcmp(name, "h0") == 0;

@@ -48,10 +48,18 @@ static void install_signals(void) {
   sa.sa_flags = SA_RESTART; /* writes in progress finish, not fail EINTR */
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  /* A closed terminal stops the run as SIGTERM does, with a checkpoint. */
+  sigaction(SIGHUP, &sa, NULL);
   /* mpirun forwards SIGUSR1 to every rank as it is; SIGINT and SIGTERM it
    * turns into a kill of the job, SIGKILL following within about a second
    * (docs/mpi.md). */
   sigaction(SIGUSR1, &sa, NULL);
+  /* A closed pipe on stdout or stderr, or a file-size limit, must not kill
+   * the run between two files: ignored, they make the write fail (EPIPE,
+   * EFBIG), and a failed write is handled like any other I/O error. */
+  sa.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &sa, NULL);
+  sigaction(SIGXFSZ, &sa, NULL);
 }
 
 /* ------------------------------------------------------------- memory -- */
@@ -309,6 +317,7 @@ drumca_status cli_runner_loop(run_state *rs, drumca_error *err) {
 static const char *signal_name(int sig) {
   return sig == SIGINT    ? "SIGINT"
          : sig == SIGTERM ? "SIGTERM"
+         : sig == SIGHUP  ? "SIGHUP"
          : sig == SIGUSR1 ? "SIGUSR1"
                           : "a signal";
 }
@@ -331,17 +340,25 @@ int cli_runner_finish(run_state *rs, drumca_status run_status,
     long n = 0;
     const double *profile = drumca_observer_profile(rs->obs, &n);
     if (cs == DRUMCA_OK && rs->rank == 0)
+      /* No sample averaged (a run that failed before average-from): the
+       * header alone, and run.json's profile_samples says 0, rather than
+       * a table of NaN. */
       cs = drumca_profile_write(cli_out_path(rs, "profile_h.csv"), profile,
-                                cfg->model.nx, &close_err);
+                                n > 0 ? cfg->model.nx : 0, &close_err);
     cs = run_part_agree(rs, cs, &close_err);
     if (cs == DRUMCA_OK)
       cs = write_averages(rs, &close_err);
     drumca_utc_now(rs->info.end_time, sizeof rs->info.end_time);
-    rs->info.status = run_status == DRUMCA_OK
-                          ? (rs->stop_signal != 0 ? "interrupted" : "completed")
-                      : run_status == DRUMCA_EOVERFLOW ? "overflow"
-                                                       : "error";
+    /* Decided after every other output is written: "completed" only when
+     * all of them are in place, so a run whose last files failed is
+     * "failed" (and resume rebuilds them from its final checkpoint). */
+    rs->info.status = run_status == DRUMCA_EOVERFLOW ? "overflow"
+                      : run_status != DRUMCA_OK || cs != DRUMCA_OK
+                          ? "failed"
+                      : rs->stop_signal != 0 ? "interrupted"
+                                             : "completed";
     rs->info.message = run_status != DRUMCA_OK ? err->msg
+                       : cs != DRUMCA_OK       ? close_err.msg
                        : rs->stop_signal != 0  ? stop_msg
                                                : NULL;
     const drumca_status ws = cli_write_runinfo(rs, &close_err);

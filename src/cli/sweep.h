@@ -8,7 +8,10 @@
  * whose settings `drumca run` accepts (each was built and validated as the
  * run's own parser does), with distinct directory names; the job list and
  * every name derive from the file alone, so every rank of an MPI job and
- * every later invocation sees the same jobs in the same order.
+ * every later invocation sees the same jobs in the same order. A job name
+ * is one safe path component (sweep_unsafe_name), so a job's directory is
+ * always a folder of its own directly under the sweep's; no two values of
+ * a [grid] list are the same setting value.
  */
 #ifndef DRUMCA_CLI_SWEEP_H
 #define DRUMCA_CLI_SWEEP_H
@@ -40,9 +43,17 @@ typedef struct sweep_setting {
 typedef struct sweep_axis {
   char *key;
   char **values;
+  uint64_t *hash; /* of each value's setting as parsed (duplicates check) */
   size_t n;
   int line;
 } sweep_axis;
+
+/* Why name cannot be a job's directory under the sweep's, or NULL when it
+ * can: one path component of letters, digits and . _ = + -, not '.' or
+ * '..', not one of the sweep's own entries (logs, sweep.ini, sweep.lock,
+ * summary.csv, summary_mean.csv, phase.png). Every job name of a loaded
+ * spec passes. */
+const char *sweep_unsafe_name(const char *name);
 
 /* One [run NAME] section: an explicit parameter set. */
 typedef struct sweep_run {

@@ -19,6 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "drumca/runinfo.h"
+
 /* ------------------------------------------------------------ helpers -- */
 
 static char *dup_str(const char *s) {
@@ -64,6 +66,33 @@ static void sanitise(char *s) {
     if (!keep)
       *s = '-';
   }
+}
+
+/* The entries of the sweep's own directory: a job named so would write
+ * into one of them, or the sweep over a job (docs/sweep.md). */
+static const char *const sweep_entries[] = {
+    "logs",          "sweep.ini",          "sweep.ini.tmp",
+    "sweep.lock",    "summary.csv",        "summary.csv.tmp",
+    "summary_mean.csv", "summary_mean.csv.tmp", "phase.png",
+    "phase.png.tmp"};
+
+const char *sweep_unsafe_name(const char *name) {
+  if (name[0] == '\0')
+    return "it is empty";
+  if (strcmp(name, ".") == 0 || strcmp(name, "..") == 0)
+    return "'.' and '..' name a directory that is not the job's own";
+  for (const char *p = name; *p; p++) {
+    const char c = *p;
+    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                      (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+                      c == '=' || c == '+' || c == '-';
+    if (!safe)
+      return "it holds a character other than letters, digits and . _ = + -";
+  }
+  for (size_t i = 0; i < sizeof sweep_entries / sizeof sweep_entries[0]; i++)
+    if (strcmp(name, sweep_entries[i]) == 0)
+      return "it is the name of one of the sweep's own files or folders";
+  return NULL;
 }
 
 /* ------------------------------------------------------------ reading -- */
@@ -164,9 +193,13 @@ static void note_section(spec_ctx *c, const char *line) {
            clean, s->runs[i].line);
       return;
     }
-  if (strcmp(clean, "logs") == 0) {
-    fail(c, line_no, "'logs' is the sweep's own folder; name the run "
-                     "otherwise");
+  /* The name is a directory under the sweep's: never '..' (a sweep's
+   * cleanup would then reach the folder above) nor one of its own. */
+  const char *unsafe = sweep_unsafe_name(clean);
+  if (unsafe != NULL) {
+    fail(c, line_no, "[run %s] cannot name a job directory: %s; name the "
+                     "run otherwise",
+         clean, unsafe);
     return;
   }
   size_t nraw = s->nruns;
@@ -241,6 +274,54 @@ static const char *refused_key(const char *key) {
   return NULL;
 }
 
+/* The parameters of a default config with key set to value, as run.json
+ * records them: two spellings of one setting value (0.1 and 0.10, 7 and
+ * 07) give the same text, two different values different texts. NULL when
+ * out of memory. */
+static char *setting_text(const char *key, const char *value) {
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  drumca_error e;
+  char *text = drumca_config_set(&cfg, key, value, &e) == DRUMCA_OK
+                   ? drumca_runinfo_parameters_text(&cfg)
+                   : dup_str(value); /* checked already: not reached */
+  drumca_config_free(&cfg);
+  return text;
+}
+
+/* FNV-1a: the duplicate check compares texts only where these agree. */
+static uint64_t text_hash(const char *s) {
+  uint64_t h = 14695981039346656037u;
+  for (; *s; s++)
+    h = (h ^ (uint8_t)*s) * 1099511628211u;
+  return h;
+}
+
+/* Whether value is the setting of one of axis a's values already listed;
+ * *same is then that value's spelling. -1 when out of memory. */
+static int same_setting(const sweep_axis *a, const char *value,
+                        uint64_t *hash, const char **same) {
+  char *text = setting_text(a->key, value);
+  if (text == NULL)
+    return -1;
+  *hash = text_hash(text);
+  int found = 0;
+  for (size_t i = 0; i < a->n && found == 0; i++) {
+    if (a->hash[i] != *hash)
+      continue;
+    char *other = setting_text(a->key, a->values[i]);
+    if (other == NULL)
+      found = -1;
+    else if (strcmp(other, text) == 0) {
+      found = 1;
+      *same = a->values[i];
+    }
+    free(other);
+  }
+  free(text);
+  return found;
+}
+
 /* Checks one value with the run setting's own parser. */
 static int check_value(spec_ctx *c, int line, const char *key,
                        const char *value) {
@@ -289,13 +370,11 @@ static int on_sweep(spec_ctx *c, int line, const char *key,
     return 1;
   }
   if (strcmp(key, "jobs") == 0) {
-    char *end = NULL;
-    errno = 0;
-    const long v = strtol(value, &end, 10);
-    if (end == value || *end != '\0' || errno != 0 || v < 1 ||
-        v > SWEEP_MAX_CONCURRENT)
-      return fail(c, line, "jobs: '%s' is not a whole number in 1..%d", value,
-                  SWEEP_MAX_CONCURRENT);
+    long v = 0;
+    drumca_error e;
+    if (drumca_parse_integer("jobs", value, 1, SWEEP_MAX_CONCURRENT, &v, &e) !=
+        DRUMCA_OK)
+      return fail(c, line, "%s", e.msg);
     s->jobs = (int)v;
     return 1;
   }
@@ -356,7 +435,26 @@ static int on_grid(spec_ctx *c, int line, const char *key, const char *value) {
         ok = fail(c, line, "%s: the value %s is listed twice", key, item);
     if (ok)
       ok = check_value(c, line, key, item);
+    /* Two spellings of one value would be two jobs with the same
+     * parameters (and names that differ): one mistake, refused. */
+    uint64_t hash = 0;
+    const char *same = NULL;
+    const int dup = ok ? same_setting(a, item, &hash, &same) : 0;
+    if (dup < 0) {
+      ok = out_of_memory(c);
+      break;
+    }
+    if (dup > 0)
+      ok = fail(c, line, "%s: %s and %s are the same value, listed twice",
+                key, same, item);
     if (ok) {
+      uint64_t *h = realloc(a->hash, (a->n + 1) * sizeof *h);
+      if (h == NULL) {
+        ok = out_of_memory(c);
+        break;
+      }
+      a->hash = h;
+      h[a->n] = hash;
       char **v = realloc(a->values, (a->n + 1) * sizeof *v);
       if (v == NULL || (v[a->n] = dup_str(item)) == NULL) {
         if (v != NULL)
@@ -563,6 +661,17 @@ static drumca_status build_jobs(sweep_spec *s, drumca_error *err) {
                          "%s: the job name '%.60s...' is longer than %d "
                          "characters; use shorter values or run names",
                          s->path, buf, SWEEP_NAME_MAX);
+    /* Each part is safe already (sanitise, the run name's check); the
+     * whole name is checked again, as the one rule for a job directory. */
+    const char *unsafe = sweep_unsafe_name(buf);
+    if (unsafe != NULL)
+      return drumca_fail(err, DRUMCA_EINVAL,
+                         "%s:%d: the job name '%s' cannot name a job "
+                         "directory: %s",
+                         s->path,
+                         j->run >= 0 ? s->runs[j->run].line
+                                     : s->axes[0].line,
+                         buf, unsafe);
     if ((j->name = dup_str(buf)) == NULL)
       return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
     job_name(s, j, s->axis_seed, -1, -1, buf, sizeof buf);
@@ -665,6 +774,7 @@ void sweep_spec_free(sweep_spec *s) {
     for (size_t i = 0; i < s->axes[a].n; i++)
       free(s->axes[a].values[i]);
     free(s->axes[a].values);
+    free(s->axes[a].hash);
   }
   free(s->axes);
   for (size_t r = 0; r < s->nruns; r++) {

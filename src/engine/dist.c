@@ -13,11 +13,13 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "barrier.h"
 #include "drumca/rotation.h"
 #include "drumca/vti.h"
 #include "fast.h"
@@ -301,26 +303,37 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
   /* MPI is called from the master thread only (MPI_THREAD_FUNNELED); the
    * barrier after it lets no thread start the next pass before the ghosts
    * are in. */
+  drumca_barrier team;
 #pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
-  for (long h = 0; h < 2 * sweeps;) {
-    /* A run of passes of one colour goes as one, as in sim.c, with one
-     * exchange after it: the idle side of an edge stays idle all run. */
-    const int colour =
-        drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
-    const long run = drumca_sector_run(sim->t, sweeps, h);
-    const int first = (colour - d->slab_first % 2 + 2) % 2;
-#pragma omp for schedule(static)
-    for (int i = first; i < k; i += 2) {
-      const uint64_t n = (uint64_t)run * nx * (uint64_t)sectors[i].width;
-      if (sim->engine == DRUMCA_ENGINE_FAST)
-        drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
-      else
-        drumca_reference_sector_slides(sim, &sectors[i], n);
+  {
+    /* The team's own barrier, as in sim.c (barrier.h: it does not spin
+     * away a core another process needs). */
+#pragma omp single
+    drumca_barrier_init(&team, omp_get_num_threads());
+    const int me = omp_get_thread_num();
+    for (long h = 0; h < 2 * sweeps;) {
+      /* A run of passes of one colour goes as one, as in sim.c, with one
+       * exchange after it: the idle side of an edge stays idle all run. */
+      const int colour =
+          drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
+      const long run = drumca_sector_run(sim->t, sweeps, h);
+      const int first = (colour - d->slab_first % 2 + 2) % 2;
+      int lo, hi;
+      drumca_team_share((k - first + 1) / 2, me, team.n, &lo, &hi);
+      for (int j = lo; j < hi; j++) {
+        drumca_sector *sec = &sectors[first + 2 * j];
+        const uint64_t n = (uint64_t)run * nx * (uint64_t)sec->width;
+        if (sim->engine == DRUMCA_ENGINE_FAST)
+          drumca_fast_sector_slides(sim->fast, sim, sec, n);
+        else
+          drumca_reference_sector_slides(sim, sec, n);
+      }
+      drumca_barrier_wait(&team);
+      if (me == 0)
+        exchange(d, colour);
+      drumca_barrier_wait(&team);
+      h += run;
     }
-#pragma omp master
-    exchange(d, colour);
-#pragma omp barrier
-    h += run;
   }
   for (int i = 0; i < k; i++)
     sim->accepted += sectors[i].accepted;

@@ -9,6 +9,8 @@
 
 #include "drumca/sim.h"
 
+struct drumca_barrier;
+
 /* The colour of slabs (0 even, 1 odd) updated in pass 0 or 1 of sweep
  * `sweep` of step t, r sweeps a step. The colours take turns going first,
  * sweep after sweep across steps: a fixed order would let the slabs updated
@@ -42,17 +44,19 @@ void drumca_reference_sector_slides(drumca_sim *sim, drumca_sector *sec,
 void drumca_fast_sector_slides(struct drumca_fast *fast, drumca_sim *sim,
                                drumca_sector *sec, uint64_t n);
 
-/* Rule 2 in the sector mode, shared out by slab: to be called by every
- * thread of the enclosing parallel region (or outside one, serially). Its
- * static schedule over slabs 0 .. k-1 gives each thread the contiguous run
- * of slabs whose slides the slide loops' static schedule gave it, and so
- * the part of the drum already in its cache. Every slab first looks for an
- * overflow and forgets its stale thresholds (drumca_fast_rotate_forget);
- * after a barrier, unless some slab overflows, every slab rotates its
- * slices. The result is drumca_rotate's (the rotation moves material only
- * within a slice y). Returns -1, or the first slab that would overflow
- * (its overflow_x, overflow_y name the column drumca_rotate would name),
- * with nothing moved. */
-int drumca_sector_rotate(drumca_sim *sim);
+/* Rule 2 in the sector mode, shared out by slab: called by every thread of
+ * the enclosing parallel region with its team's barrier, or outside one
+ * with team NULL (serially, every slab). The static share over slabs
+ * 0 .. k-1 (drumca_team_share) gives each thread the contiguous run of
+ * slabs whose slides it made, and so the part of the drum already in its
+ * cache. Every slab first looks for an overflow and forgets its stale
+ * thresholds (drumca_fast_rotate_forget); after a barrier, unless some slab
+ * overflows, every slab rotates its slices; the end of the caller's
+ * parallel region (or a barrier) must come before the lattice is read. The
+ * result is drumca_rotate's (the rotation moves material only within a
+ * slice y). Returns -1, or the first slab that would overflow (its
+ * overflow_x, overflow_y name the column drumca_rotate would name), with
+ * nothing moved. */
+int drumca_sector_rotate(drumca_sim *sim, struct drumca_barrier *team);
 
 #endif

@@ -4,11 +4,13 @@
  */
 #include "drumca/sim.h"
 
+#include <omp.h>
 #include <stdlib.h>
-
 #include <string.h>
 
+#include "barrier.h"
 #include "drumca/rotation.h"
+#include "team.h"
 #include "fast.h"
 #include "sectors.h"
 
@@ -44,6 +46,7 @@ void drumca_sim_free(drumca_sim *sim) {
     return;
   drumca_fast_free(sim->fast);
   free(sim->sectors);
+  free(sim->team);
   drumca_lattice_free(sim->lat);
   free(sim->flux);
   free(sim);
@@ -199,19 +202,30 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
     sectors[i].width_inverse = UINT64_MAX / (uint64_t)(y1 - y0);
     drumca_rng_seed(&sectors[i].rng, sim->params.seed, (uint64_t)i + 1);
   }
+  drumca_team *team = NULL;
+  if (k > 0 && (team = malloc(sizeof *team)) == NULL) {
+    free(sectors);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for %d sectors", k);
+  }
+  if (team != NULL)
+    drumca_team_init(team, threads, 1);
   free(sim->sectors);
+  free(sim->team);
   sim->sectors = sectors;
+  sim->team = team;
   sim->n_sectors = k;
   sim->threads = threads;
   return DRUMCA_OK;
 }
 
-int drumca_sector_rotate(drumca_sim *sim) {
+int drumca_sector_rotate(drumca_sim *sim, drumca_barrier *team) {
   const int k = sim->n_sectors;
   const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
   drumca_sector *sectors = sim->sectors;
-#pragma omp for schedule(static)
-  for (int i = 0; i < k; i++) {
+  int lo = 0, hi = k;
+  if (team != NULL)
+    drumca_team_share(k, omp_get_thread_num(), team->n, &lo, &hi);
+  for (int i = lo; i < hi; i++) {
     drumca_sector *sec = &sectors[i];
     sec->overflow_x = -1;
     if (!drumca_rotation_overflow(sim->lat, sec->y0, sec->y0 + sec->width,
@@ -219,12 +233,13 @@ int drumca_sector_rotate(drumca_sim *sim) {
         fast)
       drumca_fast_rotate_forget(sim->fast, sim, sec->y0, sec->y0 + sec->width);
   }
-  /* After the loop's barrier every thread finds the same first slab. */
+  if (team != NULL)
+    drumca_barrier_wait(team);
+  /* After the barrier every thread finds the same first slab. */
   for (int i = 0; i < k; i++)
     if (sectors[i].overflow_x >= 0)
       return i;
-#pragma omp for schedule(static)
-  for (int i = 0; i < k; i++) {
+  for (int i = lo; i < hi; i++) {
     const int y_lo = sectors[i].y0, y_hi = y_lo + sectors[i].width;
     if (fast)
       drumca_fast_rotate_slices(sim->fast, sim, y_lo, y_hi);
@@ -236,14 +251,16 @@ int drumca_sector_rotate(drumca_sim *sim) {
 
 /* One step in the sector mode: r sweeps of slides, each one colour of slabs
  * at once and then the other (drumca_sector_colour), then the rotation
- * (drumca_sector_rotate), all in one parallel region.
+ * (drumca_sector_rotate), all in one parallel region whose threads meet at
+ * the team's own barrier (barrier.h).
  *
  * Passes follow one another in runs of one colour (the colours take turns
  * going first, so the second pass of a sweep and the first of the next
- * share theirs); a run is one `omp for`, each slab making the run's
- * attempts in one call: the same moves as pass by pass, since slabs of one
- * colour never interact, with one barrier a run instead of one a pass (31
- * instead of 60 a step at r = 30, docs/engines.md). */
+ * share theirs); in a run each slab makes the run's attempts in one call:
+ * the same moves as pass by pass, since slabs of one colour never
+ * interact, with one barrier a run instead of one a pass (31 instead of 60
+ * a step at r = 30, docs/engines.md). Which thread takes which slab never
+ * changes a result. */
 static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
   const int k = sim->n_sectors;
   const long sweeps = sim->params.r, passes = 2 * sweeps;
@@ -251,28 +268,40 @@ static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
   const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
   drumca_sector *sectors = sim->sectors;
   int overflowing = -1;
+  drumca_barrier team;
   for (int i = 0; i < k; i++)
     sectors[i].accepted = 0;
-#pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
+  /* The team's size follows the machine (team.h); the result does not. */
+  const int threads = drumca_team_size(sim->team);
+  const double started = omp_get_wtime();
+#pragma omp parallel num_threads(threads) if (threads > 1)
   {
+    /* The team may be smaller than asked for; its size is the barrier's. */
+#pragma omp single
+    drumca_barrier_init(&team, omp_get_num_threads());
+    const int me = omp_get_thread_num();
     for (long h = 0; h < passes;) {
       const int colour =
           drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));
       const long run = drumca_sector_run(sim->t, sweeps, h);
-#pragma omp for schedule(static)
-      for (int i = colour; i < k; i += 2) {
-        const uint64_t n = (uint64_t)run * nx * (uint64_t)sectors[i].width;
+      int lo, hi;
+      drumca_team_share((k - colour + 1) / 2, me, team.n, &lo, &hi);
+      for (int j = lo; j < hi; j++) {
+        drumca_sector *sec = &sectors[colour + 2 * j];
+        const uint64_t n = (uint64_t)run * nx * (uint64_t)sec->width;
         if (fast)
-          drumca_fast_sector_slides(sim->fast, sim, &sectors[i], n);
+          drumca_fast_sector_slides(sim->fast, sim, sec, n);
         else
-          drumca_reference_sector_slides(sim, &sectors[i], n);
+          drumca_reference_sector_slides(sim, sec, n);
       }
+      drumca_barrier_wait(&team);
       h += run;
     }
-    const int first = drumca_sector_rotate(sim);
+    const int first = drumca_sector_rotate(sim, &team);
 #pragma omp master
     overflowing = first;
   }
+  drumca_team_record(sim->team, omp_get_wtime() - started);
   for (int i = 0; i < k; i++)
     sim->accepted += sectors[i].accepted;
   sim->attempts += drumca_sim_attempts_per_step(sim);

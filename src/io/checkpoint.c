@@ -20,6 +20,7 @@
 #include "drumca/checkpoint.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -622,19 +623,30 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
                                      drumca_checkpoint *out,
                                      drumca_error *err) {
   memset(out, 0, sizeof *out);
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
+  /* Opened without blocking and checked before the first read: a FIFO in
+   * the checkpoint's place would otherwise wait forever for a writer. */
+  const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
     return drumca_fail(err, DRUMCA_EIO, "cannot open checkpoint %s: %s", path,
                        strerror(errno));
   struct stat sb;
+  if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+    close(fd);
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "checkpoint %s is not a regular file", path);
+  }
+  FILE *f = NULL;
+  if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 ||
+      (f = fdopen(fd, "rb")) == NULL) {
+    const drumca_status failed = drumca_fail(
+        err, DRUMCA_EIO, "cannot open checkpoint %s: %s", path,
+        strerror(errno));
+    close(fd);
+    return failed;
+  }
   drumca_status st = DRUMCA_OK;
   uint8_t prefix[CK_PREFIX];
   uint8_t *buf = NULL;
-  if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
-    st = drumca_fail(err, DRUMCA_EIO, "checkpoint %s is not a regular file",
-                     path);
-    goto done;
-  }
   /* The header's length must be the file's before its size is trusted for
    * an allocation; decode repeats every check on the whole buffer. */
   const size_t n = fread(prefix, 1, sizeof prefix, f);

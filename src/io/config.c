@@ -9,6 +9,7 @@
 
 #include <errno.h>
 #include <ini.h>
+#include <inttypes.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -38,15 +39,75 @@ long drumca_config_average_from(const drumca_config *cfg) {
 
 /* --------------------------------------------------------- value parsers -- */
 
+/* The one rule for numbers, flags and files alike (README, "Running"):
+ * decimal digits with an optional sign and nothing else around them; a
+ * real may also have a decimal point and an exponent. strtol and strtod
+ * alone would also take leading spaces, hex (0x10) and, for reals, inf,
+ * nan and hex floats, so a text is checked against the rule first. */
+
+static bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+/* An optional sign, then decimal digits, all of text: *negative and the
+ * magnitude, *big when it passes UINT64_MAX. False for anything else. */
+static bool scan_integer(const char *text, bool *negative, uint64_t *mag,
+                         bool *big) {
+  const char *p = text;
+  *negative = *p == '-';
+  if (*p == '-' || *p == '+')
+    p++;
+  if (!is_digit(*p))
+    return false;
+  *mag = 0;
+  *big = false;
+  for (; is_digit(*p); p++) {
+    const uint64_t d = (uint64_t)(*p - '0');
+    if (*mag > (UINT64_MAX - d) / 10)
+      *big = true;
+    else
+      *mag = *mag * 10 + d;
+  }
+  return *p == '\0';
+}
+
+/* [+-] digits [. digits] [e|E [+-] digits], at least one digit before the
+ * exponent ("5.", ".5" and "1e3" are numbers; "e3", "." and "1e" not). */
+static bool is_decimal_real(const char *text) {
+  const char *p = text;
+  if (*p == '-' || *p == '+')
+    p++;
+  size_t digits = 0;
+  for (; is_digit(*p); p++)
+    digits++;
+  if (*p == '.')
+    for (p++; is_digit(*p); p++)
+      digits++;
+  if (digits == 0)
+    return false;
+  if (*p == 'e' || *p == 'E') {
+    p++;
+    if (*p == '-' || *p == '+')
+      p++;
+    if (!is_digit(*p))
+      return false;
+    while (is_digit(*p))
+      p++;
+  }
+  return *p == '\0';
+}
+
 static drumca_status parse_long(const char *name, const char *text, long lo,
                                 long hi, long *out, drumca_error *err) {
-  char *end = NULL;
-  errno = 0;
-  const long v = strtol(text, &end, 10);
-  if (end == text || *end != '\0')
-    return drumca_fail(err, DRUMCA_EINVAL, "%s: '%s' is not an integer", name,
-                       text);
-  if (errno == ERANGE || v < lo || v > hi)
+  bool negative = false, big = false;
+  uint64_t mag = 0;
+  if (!scan_integer(text, &negative, &mag, &big))
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s: '%s' is not an integer (decimal digits, no spaces)",
+                       name, text);
+  const uint64_t most = negative ? (uint64_t)LONG_MAX + 1 : (uint64_t)LONG_MAX;
+  long v = 0;
+  if (!big && mag <= most)
+    v = negative ? (mag == most ? LONG_MIN : -(long)mag) : (long)mag;
+  if (big || mag > most || v < lo || v > hi)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "%s = %s is out of range [%ld, %ld]", name, text, lo, hi);
   *out = v;
@@ -62,33 +123,48 @@ static drumca_status parse_int(const char *name, const char *text, int lo,
   return st;
 }
 
-static drumca_status parse_double(const char *name, const char *text, double lo,
-                                  double hi, double *out, drumca_error *err) {
-  char *end = NULL;
-  errno = 0;
-  const double v = strtod(text, &end);
-  if (end == text || *end != '\0' || !isfinite(v))
-    return drumca_fail(err, DRUMCA_EINVAL, "%s: '%s' is not a finite number",
+static drumca_status parse_double(const char *name, const char *text,
+                                  double lo, double hi, double *out,
+                                  drumca_error *err) {
+  if (!is_decimal_real(text))
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s: '%s' is not a finite number (decimal, such as "
+                       "0.44 or 1e-3; no spaces)",
                        name, text);
-  if (v < lo || v > hi)
+  /* The text is a decimal number, so strtod reads all of it; only its
+   * size can fail (1e999). */
+  const double v = strtod(text, NULL);
+  if (!isfinite(v) || v < lo || v > hi)
     return drumca_fail(err, DRUMCA_EINVAL, "%s = %s is out of range [%g, %g]",
                        name, text, lo, hi);
   *out = v;
   return DRUMCA_OK;
 }
 
+drumca_status drumca_parse_integer(const char *name, const char *text, long lo,
+                                   long hi, long *out, drumca_error *err) {
+  return parse_long(name, text, lo, hi, out, err);
+}
+
+drumca_status drumca_parse_real(const char *name, const char *text, double lo,
+                                double hi, double *out, drumca_error *err) {
+  return parse_double(name, text, lo, hi, out, err);
+}
+
 static drumca_status parse_seed(const char *text, uint64_t *out,
                                 drumca_error *err) {
-  char *end = NULL;
-  errno = 0;
-  if (text[0] == '-' || text[0] == '+' || text[0] == ' ' || text[0] == '\0')
+  bool negative = false, big = false;
+  uint64_t mag = 0;
+  if (!scan_integer(text, &negative, &mag, &big))
     return drumca_fail(err, DRUMCA_EINVAL,
-                       "seed: '%s' is not an integer in [0, 2^64)", text);
-  const unsigned long long v = strtoull(text, &end, 10);
-  if (*end != '\0' || errno == ERANGE)
+                       "seed: '%s' is not an integer (decimal digits, no "
+                       "spaces)",
+                       text);
+  if (big || (negative && mag != 0))
     return drumca_fail(err, DRUMCA_EINVAL,
-                       "seed: '%s' is not an integer in [0, 2^64)", text);
-  *out = (uint64_t)v;
+                       "seed = %s is out of range [0, %" PRIu64 "]", text,
+                       UINT64_MAX);
+  *out = mag;
   return DRUMCA_OK;
 }
 
@@ -137,6 +213,12 @@ static drumca_status parse_snapshots(drumca_config *cfg, const char *text,
       char *comma = strchr(item, ',');
       if (comma != NULL)
         *comma = '\0';
+      /* Blanks around a comma belong to the list, as in a sweep's [grid]
+       * ("0, 100"); each item itself is a number by the one rule. */
+      item += strspn(item, " \t");
+      for (size_t len = strlen(item);
+           len > 0 && (item[len - 1] == ' ' || item[len - 1] == '\t');)
+        item[--len] = '\0';
       st = parse_long("snapshot-at", item, 0, LONG_MAX, &times[n], err);
       if (st != DRUMCA_OK)
         break;
@@ -281,7 +363,8 @@ static const setting settings[] = {
     {{"ny", "N", "cells along the axis (default 200)"}, set_ny},
     {{"nz", "N", "cells in height (default 40)"}, set_nz},
     {{"h0", "N", "initial column height in cells (instead of --fill)"}, set_h0},
-    {{"fill", "F", "initial height as a fraction of nz, h0 = round(F*nz)"},
+    {{"fill", "F", "initial height as a fraction of nz, h0 = round(F*nz) "
+                   "(0.4)"},
      set_fill},
     {{"faa", "F", "friction between two A grains (default 0.4)"}, set_faa},
     {{"fab", "F", "friction between an A and a B grain (default 0.44)"},
@@ -299,7 +382,7 @@ static const setting settings[] = {
     {{"slide-unit", "U", "r counts: sweep (Nx*Ny attempts) or attempt (sweep)"},
      set_slide_unit},
     {{"friction-side", "S", "stencil side: uphill (ex in 0,-1) or downhill "
-                            "(uphill)"},
+                            "(0,+1) (downhill)"},
      set_friction_side},
     {{"self-term", "on|off", "the particle's own cell in the friction (on)"},
      set_self_term},
@@ -361,30 +444,78 @@ typedef struct ini_ctx {
   FILE *f;
   int lines_read;
   int error_line;
+  bool had_pair;     /* inih holds a name since the last [section] */
+  bool continuation; /* the line read continues that name's value */
+  int first_line[N_SETTINGS]; /* where each setting was given; 0: not yet */
 } ini_ctx;
 
-/* fgets would end a line silently at a NUL byte; a file holding one is not
- * a text file, and is refused rather than half-read. */
+/* inih's isspace, in the C locale. */
+static bool is_ini_blank(int c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+
+/* Hands inih one whole line per call. inih gives a buffer of num bytes
+ * (INI_MAX_LINE, 200) and would take the rest of a longer line for the
+ * next line, misreading it and misnumbering every line after: so a comment
+ * line of any length is passed cut short (inih ignores it anyway), and any
+ * other line that does not fit is refused, naming its number. fgets would
+ * also end a line silently at a NUL byte; a file holding one is not a text
+ * file, and is refused rather than half-read. */
 static char *read_ini_line(char *str, int num, void *stream) {
+  static const unsigned char bom[] = {0xef, 0xbb, 0xbf};
   ini_ctx *ctx = stream;
-  int n = 0, c = EOF;
-  while (n < num - 1 && (c = fgetc(ctx->f)) != EOF) {
+  if (ctx->status != DRUMCA_OK || num < 2)
+    return NULL;
+  const int line = ctx->lines_read + 1;
+  const size_t room = (size_t)num - 1;
+  size_t n = 0, pos = 0, bom_run = 0;
+  int first = 0; /* the first character after blanks (and a BOM), or 0 */
+  bool any = false, cut = false;
+  for (int c; (c = fgetc(ctx->f)) != EOF; pos++) {
+    any = true;
     if (c == '\0') {
-      if (ctx->status == DRUMCA_OK) {
-        ctx->error_line = ctx->lines_read + 1;
-        ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
-                                  "holds a NUL byte: not a text file");
-      }
+      ctx->error_line = line;
+      ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
+                                "holds a NUL byte: not a text file");
       return NULL;
     }
-    str[n++] = (char)c;
     if (c == '\n')
       break;
+    if (c == '\r') { /* a CRLF line end: not part of the line */
+      const int next = fgetc(ctx->f);
+      if (next == '\n' || next == EOF)
+        break;
+      ungetc(next, ctx->f);
+    }
+    const bool in_bom = line == 1 && pos < 3 && pos == bom_run &&
+                        (unsigned char)c == bom[pos];
+    bom_run += in_bom;
+    if (first == 0 && !in_bom && !is_ini_blank(c))
+      first = c;
+    if (n < room)
+      str[n++] = (char)c;
+    else
+      cut = true;
   }
-  if (n == 0)
+  if (!any)
     return NULL;
   str[n] = '\0';
-  ctx->lines_read++;
+  ctx->lines_read = line;
+  const bool comment = first == 0 || first == ';' || first == '#';
+  if (cut && !comment) {
+    ctx->error_line = line;
+    ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
+                              "the line is longer than %d characters (only "
+                              "a comment line may be longer)",
+                              num - 1);
+    return NULL;
+  }
+  /* inih's order: a comment, then an indented line after a name (a
+   * continuation of its value), then a [section], then name = value. */
+  ctx->continuation = !comment && ctx->had_pair && is_ini_blank(str[0]);
+  if (!comment && !ctx->continuation)
+    ctx->had_pair = first != '[';
   return str;
 }
 
@@ -394,11 +525,43 @@ static int on_ini_pair(void *user, const char *section, const char *name,
   ini_ctx *ctx = user;
   if (ctx->status != DRUMCA_OK)
     return 0;
-  ctx->error_line = ctx->lines_read;
+  const int line = ctx->lines_read;
+  ctx->error_line = line;
+  if (ctx->continuation) {
+    ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
+                              "an indented line would continue the value of "
+                              "'%s' above; give each setting on one line, "
+                              "not indented",
+                              name);
+    return 0;
+  }
   if (strcmp(name, "config") == 0) {
     ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
                               "a config file cannot name another config file");
     return 0;
+  }
+  /* The file says one thing per setting: a second value would silently
+   * win, so a repeat is a mistake to show (h0 and fill are one choice). */
+  const setting *s = find_setting(name);
+  if (s != NULL) {
+    const size_t i = (size_t)(s - settings);
+    const setting *other = strcmp(name, "h0") == 0     ? find_setting("fill")
+                           : strcmp(name, "fill") == 0 ? find_setting("h0")
+                                                       : NULL;
+    const size_t j = other != NULL ? (size_t)(other - settings) : i;
+    if (ctx->first_line[i] != 0) {
+      ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
+                                "%s is given twice (first on line %d)", name,
+                                ctx->first_line[i]);
+      return 0;
+    }
+    if (ctx->first_line[j] != 0) {
+      ctx->status = drumca_fail(ctx->err, DRUMCA_EINVAL,
+                                "give h0 or fill, not both (%s is on line %d)",
+                                settings[j].info.name, ctx->first_line[j]);
+      return 0;
+    }
+    ctx->first_line[i] = line;
   }
   ctx->status = drumca_config_set(ctx->cfg, name, value, ctx->err);
   return ctx->status == DRUMCA_OK;
@@ -407,7 +570,12 @@ static int on_ini_pair(void *user, const char *section, const char *name,
 drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
                                           const char *path, drumca_error *err) {
   drumca_error inner = {{0}};
-  ini_ctx ctx = {cfg, &inner, DRUMCA_OK, f, 0, 0};
+  ini_ctx ctx;
+  memset(&ctx, 0, sizeof ctx);
+  ctx.cfg = cfg;
+  ctx.err = &inner;
+  ctx.status = DRUMCA_OK;
+  ctx.f = f;
   errno = 0;
   const int rc = ini_parse_stream(read_ini_line, &ctx, on_ini_pair, &ctx);
   /* A read error (a directory given as the file: EISDIR) ends the lines as
@@ -458,5 +626,10 @@ drumca_status drumca_config_validate(const drumca_config *cfg,
       return drumca_fail(err, DRUMCA_EINVAL,
                          "snapshot-at %ld is after the last step (steps = %ld)",
                          cfg->snapshot_at[i], cfg->steps);
+  /* Nothing would be averaged: every map and the profile would be empty. */
+  if (cfg->average_from > cfg->steps)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "average-from %ld is after the last step (steps = %ld)",
+                       cfg->average_from, cfg->steps);
   return DRUMCA_OK;
 }

@@ -334,8 +334,9 @@ drumca_status drumca_npy_stream_open_append(const char *path, size_t ncols,
   }
   struct stat sb;
   const char *why = NULL;
-  if (fstat(fileno(s->f), &sb) != 0 ||
-      fread(have, 1, s->header_len, s->f) != s->header_len) {
+  if (fstat(fileno(s->f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
+    why = "it is not a regular file"; /* a FIFO's read would block */
+  } else if (fread(have, 1, s->header_len, s->f) != s->header_len) {
     why = "cannot read its header";
   } else if (memcmp(have, want, NPY_PREFIX_LEN) != 0 ||
              memcmp(have + NPY_PREFIX_LEN, stream_dict_prefix,
@@ -352,7 +353,7 @@ drumca_status drumca_npy_stream_open_append(const char *path, size_t ncols,
     const size_t tlen = strlen(tail);
     if ((size_t)(end - p) < tlen || memcmp(p, tail, tlen) != 0)
       why = "its column count differs from the run's";
-    else if (!S_ISREG(sb.st_mode) || (uintmax_t)sb.st_size < keep)
+    else if ((uintmax_t)sb.st_size < keep)
       why = "it holds fewer rows than the checkpoint recorded";
   }
   if (why != NULL) {

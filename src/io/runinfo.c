@@ -10,10 +10,15 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "drumca/version.h"
 
@@ -25,6 +30,8 @@ void drumca_utc_now(char *buf, size_t size) {
   gmtime_r(&now, &tm);
   strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
+
+static int rewrite_in_place(const char *path, const char *text, size_t n);
 
 static cJSON *parameters_json(const drumca_config *cfg) {
   const drumca_params *p = &cfg->model;
@@ -116,17 +123,88 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
   if (text == NULL)
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory printing run.json");
   drumca_atomic_file af;
+  const size_t n = strlen(text);
+  int full = 0;
   drumca_status st = drumca_atomic_open(&af, path, "w", err);
-  if (st == DRUMCA_OK) {
-    const size_t n = strlen(text);
-    if (fwrite(text, 1, n, af.f) != n || fputc('\n', af.f) == EOF) {
-      st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
-                       strerror(errno));
-      drumca_atomic_abort(&af);
-    } else {
-      st = drumca_atomic_commit(&af, err);
-    }
+  if (st != DRUMCA_OK) {
+    full = errno == ENOSPC || errno == EDQUOT || errno == EFBIG;
+  } else if (fwrite(text, 1, n, af.f) != n || fputc('\n', af.f) == EOF ||
+             fflush(af.f) != 0) {
+    full = errno == ENOSPC || errno == EDQUOT || errno == EFBIG;
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
+                     strerror(errno));
+    drumca_atomic_abort(&af);
+  } else {
+    st = drumca_atomic_commit(&af, err);
+    full = st != DRUMCA_OK &&
+           (errno == ENOSPC || errno == EDQUOT || errno == EFBIG);
   }
+  if (st != DRUMCA_OK && full && rewrite_in_place(path, text, n) == 0)
+    st = DRUMCA_OK;
   cJSON_free(text);
+  return st;
+}
+
+/* The fallback of a full disk: rewrites the existing file at path with
+ * text and a newline when its allocated blocks already hold them, so no
+ * block is needed. Not atomic, but only ever used when the atomic way
+ * cannot work, to record how a run ended. 0 on success. */
+static int rewrite_in_place(const char *path, const char *text, size_t n) {
+  const int fd = open(path, O_WRONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0)
+    return -1;
+  struct stat sb;
+  int rc = -1;
+  if (fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) &&
+      (uint64_t)sb.st_blocks * 512u >= (uint64_t)n + 1 &&
+      pwrite(fd, text, n, 0) == (ssize_t)n && pwrite(fd, "\n", 1, (off_t)n) == 1 &&
+      ftruncate(fd, (off_t)n + 1) == 0 && fsync(fd) == 0)
+    rc = 0;
+  close(fd);
+  return rc;
+}
+
+drumca_status drumca_runinfo_read_status(const char *path, char *status,
+                                         size_t size, drumca_error *err) {
+  if (size > 0)
+    status[0] = '\0';
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
+                       strerror(errno));
+  size_t len = 0, cap = 0;
+  char *buf = NULL;
+  drumca_status st = DRUMCA_OK;
+  for (;;) {
+    if (len + 4096 + 1 > cap) {
+      cap = cap == 0 ? 8192 : 2 * cap;
+      char *grown = realloc(buf, cap);
+      if (grown == NULL) {
+        st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
+        break;
+      }
+      buf = grown;
+    }
+    const size_t got = fread(buf + len, 1, 4096, f);
+    len += got;
+    if (got < 4096)
+      break;
+  }
+  if (st == DRUMCA_OK && ferror(f))
+    st = drumca_fail(err, DRUMCA_EIO, "cannot read %s: %s", path,
+                     strerror(errno));
+  fclose(f);
+  if (st != DRUMCA_OK) {
+    free(buf);
+    return st;
+  }
+  cJSON *root = cJSON_ParseWithLength(buf, len);
+  free(buf);
+  const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "status");
+  if (!cJSON_IsString(s) || strlen(s->valuestring) >= size)
+    st = drumca_fail(err, DRUMCA_EFORMAT, "%s holds no run status", path);
+  else
+    memcpy(status, s->valuestring, strlen(s->valuestring) + 1);
+  cJSON_Delete(root);
   return st;
 }

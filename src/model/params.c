@@ -1,6 +1,6 @@
 /*
  * params.c: defaults, validation and option names of the model parameters
- * (see params.h and SPEC.md).
+ * (see params.h and docs/model.md, "Parameters").
  */
 #include "drumca/params.h"
 
@@ -12,7 +12,8 @@
  * question (lattice.h). */
 #define DRUMCA_AXIS_MAX (1 << 30)
 
-/* SPEC.md's literal reading of the open choices. */
+/* The literal reading of the open choices (docs/model.md, "The open
+ * choices"). */
 static void literal_reading(drumca_params *p) {
   p->h0 = -1;
   p->fill = DRUMCA_LITERAL_FILL;

@@ -1,5 +1,5 @@
 /*
- * rotation.c: Rule 2 of SPEC.md (see rotation.h). All-or-nothing: every
+ * rotation.c: Rule 2 of docs/model.md (see rotation.h). All-or-nothing: every
  * pair is checked for overflow before any column moves, so a failed
  * rotation leaves a valid state behind.
  */

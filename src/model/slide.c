@@ -1,7 +1,7 @@
 /*
- * slide.c: Rule 1 of SPEC.md, one slide attempt (see slide.h). This is the
- * reference: it follows the rule line by line, with no shortcuts; faster
- * engines are tested against it.
+ * slide.c: Rule 1 of docs/model.md, one slide attempt (see slide.h). This
+ * is the reference: it follows the rule line by line, with no shortcuts;
+ * faster engines are tested against it.
  */
 #include "drumca/slide.h"
 

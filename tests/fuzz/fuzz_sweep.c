@@ -4,7 +4,8 @@
  * job. The reader takes a path, so each input goes through one file of
  * this process's own in the temporary directory.
  * Invariant: any bytes end in DRUMCA_OK or an error message, never a crash,
- * a leak or undefined behaviour.
+ * a leak or undefined behaviour; a spec that loads names every job by one
+ * safe path component (sweep.h), or the target aborts.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stddef.h>
@@ -30,8 +31,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     return 0;
   sweep_spec spec;
   drumca_error err;
-  if (sweep_spec_load(path, &spec, &err) == DRUMCA_OK)
+  if (sweep_spec_load(path, &spec, &err) == DRUMCA_OK) {
+    for (size_t i = 0; i < spec.njobs; i++)
+      if (sweep_unsafe_name(spec.job[i].name) != NULL)
+        abort(); /* a job directory outside its own folder */
     (void)sweep_spec_set_out(&spec, "fuzz-out", &err);
+  }
   sweep_spec_free(&spec);
   unlink(path);
   return 0;

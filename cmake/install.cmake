@@ -1,0 +1,92 @@
+# Install rules (included from the top-level CMakeLists.txt):
+#   lib/       libdrumca.so.X.Y.Z, libdrumca.so.0 (SONAME), libdrumca.so,
+#              libdrumca.a
+#   include/drumca/  the public headers and the generated version.h
+#   lib/pkgconfig/drumca.pc, lib/cmake/drumca/ (find_package(drumca))
+#   bin/drumca, share/man/man1/drumca.1, share/doc/drumca/
+# drumca_plot (PLplot figures, plot.h, criteria.h) is the program's own
+# static library and is not installed. Paths follow GNUInstallDirs.
+include(CMakePackageConfigHelpers)
+
+set(DRUMCA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/drumca)
+
+install(TARGETS drumca_shared drumca EXPORT drumcaTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS drumca_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The public headers: every include/drumca/*.h but drumca_plot's, and the
+# MPI ones only in a build with the MPI parts.
+file(GLOB DRUMCA_PUBLIC_HEADERS CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/*.h)
+list(REMOVE_ITEM DRUMCA_PUBLIC_HEADERS
+     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/plot.h
+     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/criteria.h)
+if(NOT DRUMCA_HAVE_MPI)
+  list(REMOVE_ITEM DRUMCA_PUBLIC_HEADERS
+       ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/dist.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/dist_checkpoint.h)
+endif()
+install(FILES ${DRUMCA_PUBLIC_HEADERS}
+              ${CMAKE_CURRENT_BINARY_DIR}/include/drumca/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/drumca)
+
+# drumca.pc, relocatable: its prefix is found from the file's own place
+# (${pcfiledir}), so `cmake --install --prefix P` needs no reconfigure.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR
+   IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(DRUMCA_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(DRUMCA_PC_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(DRUMCA_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+else()
+  file(RELATIVE_PATH _drumca_up "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+  string(REGEX REPLACE "/$" "" _drumca_up "${_drumca_up}")
+  set(DRUMCA_PC_PREFIX "\${pcfiledir}/${_drumca_up}")
+  set(DRUMCA_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+  set(DRUMCA_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+set(DRUMCA_PC_REQUIRES "")
+set(DRUMCA_PC_CFLAGS "")
+set(DRUMCA_PC_LIBS "")
+if(DRUMCA_HAVE_MPI)
+  # dist.h includes <mpi.h>, so MPI is a public requirement.
+  set(DRUMCA_PC_CFLAGS " -DDRUMCA_HAVE_MPI=1")
+  pkg_search_module(DRUMCA_MPI_PC QUIET ompi-c mpich mpi-c)
+  if(DRUMCA_MPI_PC_FOUND)
+    set(DRUMCA_PC_REQUIRES "${DRUMCA_MPI_PC_MODULE_NAME}")
+  else()
+    foreach(dir IN LISTS MPI_C_INCLUDE_DIRS)
+      string(APPEND DRUMCA_PC_CFLAGS " -I${dir}")
+    endforeach()
+    foreach(lib IN LISTS MPI_C_LIBRARIES)
+      string(APPEND DRUMCA_PC_LIBS " ${lib}")
+    endforeach()
+  endif()
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/drumca.pc.in
+               ${CMAKE_CURRENT_BINARY_DIR}/drumca.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/drumca.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The CMake package: drumca::drumca (shared) and drumca::drumca_static.
+install(EXPORT drumcaTargets NAMESPACE drumca:: DESTINATION ${DRUMCA_CMAKE_DIR})
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/drumcaConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/drumcaConfig.cmake
+  INSTALL_DESTINATION ${DRUMCA_CMAKE_DIR})
+# The SONAME stays libdrumca.so.0 through the 0.x series, so any 0.x asks
+# for the same major version.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/drumcaConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/drumcaConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/drumcaConfigVersion.cmake
+        DESTINATION ${DRUMCA_CMAKE_DIR})
+
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/docs/drumca.1
+        DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/README.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE
+          DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()

@@ -1,0 +1,102 @@
+/*
+ * team.c: the sector mode's self-sizing team (team.h).
+ *
+ * Invariant: every recorded step updates the mean of the level it ran at;
+ * the current level changes only to a level whose mean is below the
+ * current one's by the margin, so noise of a few per cent between steps
+ * does not make the team flap between sizes.
+ */
+#include "team.h"
+
+/* Steps between two probes of a level at first, and at most: a probe step
+ * at a worse size costs up to one step's time, so a losing level is probed
+ * less and less often (doubling), which keeps the cost on an idle machine
+ * well under 1 %. */
+enum { FIRST_PROBE = 16, PROBE_MIN = 64, PROBE_MAX = 2048 };
+
+/* A level must be this much faster (its mean below this fraction of the
+ * current level's) to be taken. */
+static const double MARGIN = 0.92;
+
+/* Weight of the newest step in a level's running mean. */
+static const double WEIGHT = 0.3;
+
+/* The current level's mean this far above its lowest: the machine has
+ * changed (another process took a core, or gave one back), and the
+ * neighbours are probed again at once. */
+static const double RISE = 1.3;
+
+static void probe_soon(drumca_team *t) {
+  for (int i = 0; i < t->levels; i++)
+    t->backoff[i] = PROBE_MIN;
+  t->next_probe = t->steps;
+}
+
+void drumca_team_init(drumca_team *t, int max, int adaptive) {
+  t->levels = 0;
+  for (int n = max < 1 ? 1 : max; t->levels < DRUMCA_TEAM_LEVELS; n /= 2) {
+    t->size[t->levels] = n;
+    t->cost[t->levels] = 0;
+    t->backoff[t->levels] = PROBE_MIN;
+    t->levels++;
+    if (n == 1)
+      break;
+  }
+  t->current = t->running = 0;
+  t->low = 0;
+  t->steps = 0;
+  t->next_probe = FIRST_PROBE;
+  t->probe_up = 0;
+  t->adaptive = adaptive && t->levels > 1;
+}
+
+int drumca_team_size(drumca_team *t) {
+  t->running = t->current;
+  if (t->adaptive && t->steps >= t->next_probe) {
+    /* Alternate between the smaller and the larger neighbour, where both
+     * exist. */
+    const int down = t->current + 1, up = t->current - 1;
+    int probe = t->probe_up ? up : down;
+    if (probe < 0 || probe >= t->levels)
+      probe = t->probe_up ? down : up;
+    t->probe_up = !t->probe_up;
+    if (probe >= 0 && probe < t->levels)
+      t->running = probe;
+  }
+  return t->size[t->running];
+}
+
+void drumca_team_record(drumca_team *t, double seconds) {
+  const int l = t->running;
+  t->cost[l] = t->cost[l] > 0 ? (1 - WEIGHT) * t->cost[l] + WEIGHT * seconds
+                              : seconds;
+  t->steps++;
+  if (!t->adaptive)
+    return;
+  if (l == t->current) {
+    if (t->low <= 0 || t->cost[l] < t->low)
+      t->low = t->cost[l];
+    else if (t->cost[l] > RISE * t->low) {
+      t->low = t->cost[l];
+      probe_soon(t);
+    }
+    return;
+  }
+  /* A probe: take its level if it is clearly cheaper; else probe it less
+   * often from now on. */
+  if (t->cost[l] < MARGIN * t->cost[t->current]) {
+    t->current = l;
+    t->low = t->cost[l];
+    for (int i = 0; i < t->levels; i++)
+      t->backoff[i] = PROBE_MIN;
+  } else if (t->backoff[l] < PROBE_MAX) {
+    t->backoff[l] *= 2;
+  }
+  const int down = t->current + 1, up = t->current - 1;
+  long wait = PROBE_MAX;
+  if (down < t->levels && t->backoff[down] < wait)
+    wait = t->backoff[down];
+  if (up >= 0 && t->backoff[up] < wait)
+    wait = t->backoff[up];
+  t->next_probe = t->steps + wait;
+}

@@ -1,0 +1,176 @@
+#!/bin/sh
+# drumca as a library others build on: `cmake --install` of the build into
+# a fresh prefix, then the two examples built against that prefix alone
+# (pkg-config, find_package), shared and static, and run; the program, the
+# man page and the shared library's SONAME.
+#
+# usage: install_test.sh CMAKE BUILD_DIR SOURCE_DIR WORK_DIR
+# Environment: DRUMCA_SAN_FLAGS, compiler flags every example is built
+# with (the sanitizer build's -fsanitize=..., as its libdrumca.so needs).
+set -eu
+
+CMAKE=$1
+BUILD=$2
+SRC=$3
+WORK=$4
+SAN=${DRUMCA_SAN_FLAGS:-}
+
+fail() {
+  echo "install_test: FAIL: $*" >&2
+  exit 1
+}
+note() { echo "install_test: $*"; }
+
+rm -rf "$WORK"
+mkdir -p "$WORK"
+P=$WORK/prefix
+
+# ------------------------------------------------------------ the install --
+"$CMAKE" --install "$BUILD" --prefix "$P" >"$WORK/install.log" 2>&1 ||
+  { cat "$WORK/install.log" >&2; fail "cmake --install exited $?"; }
+
+# The library directory (GNUInstallDirs' lib, or lib/<multiarch>).
+SO0=$(find "$P" -name libdrumca.so.0 | head -n 1)
+[ -n "$SO0" ] || fail "no libdrumca.so.0 under $P"
+LIBDIR=$(dirname "$SO0")
+note "library directory ${LIBDIR#"$P"/}"
+
+# shellcheck disable=SC2012
+REAL=$(ls "$LIBDIR"/libdrumca.so.0.* 2>/dev/null | head -n 1)
+if [ ! -f "$REAL" ] || [ -L "$REAL" ]; then
+  fail "no versioned libdrumca.so.0.* file in $LIBDIR"
+fi
+[ -L "$LIBDIR/libdrumca.so.0" ] || fail "libdrumca.so.0 is not a symlink"
+[ -L "$LIBDIR/libdrumca.so" ] || fail "libdrumca.so is not a symlink"
+[ -f "$LIBDIR/libdrumca.a" ] || fail "no libdrumca.a in $LIBDIR"
+for f in sim.h observe.h params.h lattice.h status.h version.h; do
+  [ -f "$P/include/drumca/$f" ] || fail "no include/drumca/$f"
+done
+for f in plot.h criteria.h; do
+  [ ! -e "$P/include/drumca/$f" ] ||
+    fail "include/drumca/$f installed (drumca_plot is internal)"
+done
+[ -z "$(find "$P" -name 'libdrumca_plot*')" ] ||
+  fail "libdrumca_plot installed (it is internal to the program)"
+# Every installed header compiles on its own (nothing it needs is left out).
+for h in "$P"/include/drumca/*.h; do
+  case $h in */dist.h | */dist_checkpoint.h) continue ;; esac
+  printf '#include "drumca/%s"\n' "$(basename "$h")" >"$WORK/hdr.c"
+  cc -std=c11 -fsyntax-only -I"$P/include" "$WORK/hdr.c" ||
+    fail "include/drumca/$(basename "$h") does not compile alone"
+done
+PC=$LIBDIR/pkgconfig/drumca.pc
+[ -f "$PC" ] || fail "no $PC"
+CMDIR=$LIBDIR/cmake/drumca
+for f in drumcaConfig.cmake drumcaConfigVersion.cmake drumcaTargets.cmake; do
+  [ -f "$CMDIR/$f" ] || fail "no ${CMDIR#"$P"/}/$f"
+done
+[ -x "$P/bin/drumca" ] || fail "no bin/drumca"
+MAN=$P/share/man/man1/drumca.1
+[ -f "$MAN" ] || fail "no share/man/man1/drumca.1"
+if [ -f "$SRC/LICENSE" ]; then
+  [ -f "$P/share/doc/drumca/LICENSE" ] || fail "LICENSE not installed"
+fi
+
+# ------------------------------------------------- SONAME and the program --
+command -v readelf >/dev/null || fail "readelf not found"
+readelf -d "$REAL" | grep -q 'SONAME.*\[libdrumca\.so\.0\]' ||
+  fail "the SONAME of $(basename "$REAL") is not libdrumca.so.0"
+
+VERSION=$(sed -n 's/^#define DRUMCA_VERSION "\(.*\)"$/\1/p' \
+  "$P/include/drumca/version.h")
+[ -n "$VERSION" ] || fail "no DRUMCA_VERSION in the installed version.h"
+"$P/bin/drumca" --version >"$WORK/version.txt" ||
+  fail "bin/drumca --version exited $?"
+head -n 1 "$WORK/version.txt" | grep -qx "drumca $VERSION" ||
+  fail "bin/drumca --version: '$(head -n 1 "$WORK/version.txt")', not 'drumca $VERSION'"
+case $REAL in *".so.$VERSION") ;; *) fail "$(basename "$REAL") is not libdrumca.so.$VERSION" ;; esac
+
+# ----------------------------------------------------------- the man page --
+if command -v groff >/dev/null; then
+  groff -man -Tutf8 -wall -z "$MAN" 2>"$WORK/man.err" || fail "groff exited $?"
+  [ ! -s "$WORK/man.err" ] || { cat "$WORK/man.err" >&2; fail "groff warnings on drumca.1"; }
+  for s in run resume plot criteria reproduce sweep bench 'EXIT STATUS' FILES EXAMPLES; do
+    groff -man -Tutf8 "$MAN" 2>/dev/null | sed 's/.\x08//g' | grep -q "$s" ||
+      fail "drumca.1 does not mention '$s'"
+  done
+  if command -v man >/dev/null; then
+    man -l "$MAN" >/dev/null 2>"$WORK/man.err" || fail "man -l exited $?"
+    [ ! -s "$WORK/man.err" ] || { cat "$WORK/man.err" >&2; fail "man -l warnings"; }
+  fi
+else
+  note "SKIP the man page check: groff not installed"
+fi
+
+# The examples may use nothing of the source or build tree.
+leaks() { grep -I -l -r -e "$SRC/include" -e "$BUILD/include" "$@" 2>/dev/null || true; }
+
+# -------------------------------------------------- pkg-config, C example --
+command -v pkg-config >/dev/null || fail "pkg-config not found"
+export PKG_CONFIG_PATH="$LIBDIR/pkgconfig"
+[ "$(pkg-config --modversion drumca)" = "$VERSION" ] ||
+  fail "pkg-config --modversion drumca is not $VERSION"
+FLAGS=$(pkg-config --cflags --libs drumca) || fail "pkg-config --cflags --libs drumca"
+case "$FLAGS" in *"$SRC/include"* | *"$BUILD/include"* | *"-L$BUILD "*)
+  fail "pkg-config flags name the source or build tree: $FLAGS" ;;
+esac
+note "pkg-config --cflags --libs drumca: $FLAGS"
+# An MPI build's dist.h and dist_checkpoint.h compile with drumca.pc's
+# flags alone (they include <mpi.h>).
+for h in dist.h dist_checkpoint.h; do
+  [ -f "$P/include/drumca/$h" ] || continue
+  printf '#include "drumca/%s"\n' "$h" >"$WORK/hdr.c"
+  # shellcheck disable=SC2046
+  cc -std=c11 -fsyntax-only $(pkg-config --cflags drumca) "$WORK/hdr.c" ||
+    fail "include/drumca/$h does not compile with pkg-config --cflags drumca"
+done
+
+cp -R "$SRC/examples/c-pkgconfig" "$WORK/c"
+# shellcheck disable=SC2086
+make -s -C "$WORK/c" CC=cc CFLAGS="-std=c11 -O2 -Wall -Wextra -Werror $SAN" \
+  >"$WORK/c.log" 2>&1 || { cat "$WORK/c.log" >&2; fail "make in examples/c-pkgconfig"; }
+# shellcheck disable=SC2086
+cc -std=c11 -O2 -Wall -Wextra -Werror $SAN -o "$WORK/c/by_hand" \
+  "$WORK/c/drumca_step.c" $FLAGS || fail "cc ... \$(pkg-config --cflags --libs drumca)"
+
+number() { grep -Eqx -- '-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?' "$1"; }
+
+for exe in drumca_step by_hand; do
+  readelf -d "$WORK/c/$exe" | grep -q 'NEEDED.*\[libdrumca\.so\.0\]' ||
+    fail "$exe does not link libdrumca.so.0"
+  LD_LIBRARY_PATH="$LIBDIR" "$WORK/c/$exe" >"$WORK/c/$exe.out" ||
+    fail "$exe (shared, LD_LIBRARY_PATH=$LIBDIR) exited $?"
+  number "$WORK/c/$exe.out" || fail "$exe printed '$(cat "$WORK/c/$exe.out")', not a number"
+done
+readelf -d "$WORK/c/drumca_step_static" | grep -q 'NEEDED.*libdrumca' &&
+  fail "drumca_step_static needs libdrumca.so"
+"$WORK/c/drumca_step_static" >"$WORK/c/static.out" || fail "drumca_step_static exited $?"
+cmp -s "$WORK/c/static.out" "$WORK/c/drumca_step.out" ||
+  fail "static and shared builds print different numbers"
+note "C example (pkg-config): radial index $(cat "$WORK/c/drumca_step.out"), shared and static"
+
+# ------------------------------------------------ find_package, CMake example --
+CM=$WORK/cmake
+"$CMAKE" -S "$SRC/examples/cmake" -B "$CM" -DCMAKE_PREFIX_PATH="$P" \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS="-Wall -Wextra -Werror $SAN" \
+  -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON \
+  >"$WORK/cmake.log" 2>&1 || { cat "$WORK/cmake.log" >&2; fail "configuring examples/cmake"; }
+DIR=$(sed -n 's/^drumca_DIR:PATH=//p' "$CM/CMakeCache.txt")
+[ "$DIR" = "$CMDIR" ] || fail "find_package(drumca) found '$DIR', not $CMDIR"
+"$CMAKE" --build "$CM" >>"$WORK/cmake.log" 2>&1 ||
+  { cat "$WORK/cmake.log" >&2; fail "building examples/cmake"; }
+[ -z "$(leaks "$CM")" ] || fail "the CMake example's build names the source tree: $(leaks "$CM")"
+readelf -d "$CM/drumca_step" | grep -q 'NEEDED.*\[libdrumca\.so\.0\]' ||
+  fail "drumca::drumca did not link libdrumca.so.0"
+LD_LIBRARY_PATH="$LIBDIR" "$CM/drumca_step" >"$CM/shared.out" ||
+  fail "the CMake example (drumca::drumca) exited $?"
+"$CM/drumca_step_static" >"$CM/static.out" ||
+  fail "the CMake example (drumca::drumca_static) exited $?"
+number "$CM/shared.out" || fail "the CMake example printed '$(cat "$CM/shared.out")'"
+if ! cmp -s "$CM/shared.out" "$WORK/c/drumca_step.out" ||
+  ! cmp -s "$CM/static.out" "$WORK/c/drumca_step.out"; then
+  fail "the CMake example prints another number than the pkg-config one"
+fi
+note "CMake example (find_package): the same number, shared and static"
+
+note "PASS"
