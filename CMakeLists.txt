@@ -137,7 +137,7 @@ add_library(drumca_plot STATIC
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)
 
-add_executable(drumca_cli src/cli/main.c src/cli/cmd_run.c src/cli/run_args.c
+add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/runner.c src/cli/cmd_resume.c src/cli/cmd_plot.c
                src/cli/cmd_bench.c src/cli/progress.c
                src/cli/cmd_criteria.c src/cli/cmd_reproduce.c
@@ -156,6 +156,27 @@ include(cmake/install.cmake)
 if(DRUMCA_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python module (python/README.md): on when CPython's headers and
+# numpy's are found, silently off otherwise. Debian's /usr/bin/python3 has
+# numpy; a pyenv python3 on PATH usually does not, so it is the default.
+# (Not named DRUMCA_PYTHON: tests/CMakeLists.txt caches the interpreter's
+# path under that name.) Not in the sanitizer builds: the ASan runtime
+# would have to be loaded before the interpreter.
+option(DRUMCA_PYTHON_MODULE "Build the Python module drumca (python/)" ON)
+if(DRUMCA_PYTHON_MODULE AND NOT DRUMCA_FUZZ AND NOT DRUMCA_SANITIZE)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_Interpreter_FOUND AND Python3_Development.Module_FOUND AND
+     Python3_NumPy_FOUND)
+    add_subdirectory(python)
+    message(STATUS "drumca: Python module ON (${Python3_EXECUTABLE})")
+  else()
+    message(STATUS "drumca: Python module OFF (no Python 3 or numpy headers)")
+  endif()
 endif()
 
 # libFuzzer targets for the hostile-input readers (tests/fuzz, scripts/fuzz.sh):

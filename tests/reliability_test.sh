@@ -10,6 +10,7 @@
 # run here prints "skip: <reason>" and passes.
 set -u
 BIN=$(realpath "$1")
+HERE=$(dirname "$(realpath "$0")")
 WORK=$2
 PY=${PYTHON:-python3}
 [ -z "${PYTHON:-}" ] && [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
@@ -20,35 +21,14 @@ LONG_NY=20000
 rm -rf "$WORK"
 mkdir -p "$WORK"
 cd "$WORK" || exit 1
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok: $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
+# shellcheck source=tests/lib.sh
+. "$HERE/lib.sh"
 
 MOUNTS=()
 cleanup() {
   for m in "${MOUNTS[@]}"; do umount "$m" 2>/dev/null; done
 }
 trap cleanup EXIT
-
-# same_outputs A B: every output file but run.json and the checkpoints is
-# byte-identical, and both hold the same set of them.
-same_outputs() {
-  local a=$1 b=$2 f
-  local la lb
-  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*)$')
-  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*)$')
-  [ "$la" = "$lb" ] || { echo "  file sets differ: $(echo $la) | $(echo $lb)"; return 1; }
-  for f in $la; do
-    cmp -s "$a/$f" "$b/$f" || { echo "  $f differs"; return 1; }
-  done
-  return 0
-}
-
-# one_error_line FILE NEEDLE: exactly one stderr line, an error with NEEDLE.
-one_error_line() {
-  [ "$(wc -l <"$1")" -eq 1 ] && grep -q '^drumca: error:' "$1" && grep -qF -- "$2" "$1"
-}
 
 small=(--nx 6 --ny 24 --nz 16 --h0 5 --r 3 --steps 60 --sample-every 7
   --snapshot-at 0,33,60 --average-from 20)

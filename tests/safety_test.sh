@@ -12,29 +12,11 @@
 set -u
 BIN=$(realpath "$1")
 WORK=$2
+# shellcheck source=tests/lib.sh
+. "$(dirname "$(realpath "$0")")/lib.sh"
 rm -rf "$WORK"
 mkdir -p "$WORK"
 cd "$WORK" || exit 1
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok: $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
-
-# same_outputs A B: every output but run.json and the checkpoints is
-# byte-identical, and both hold the same set of them.
-same_outputs() {
-  local a=$1 b=$2 f la lb
-  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*)$')
-  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*)$')
-  [ "$la" = "$lb" ] || { echo "  file sets differ: $(echo $la) | $(echo $lb)"; return 1; }
-  for f in $la; do
-    cmp -s "$a/$f" "$b/$f" || { echo "  $f differs"; return 1; }
-  done
-}
-one_error_line() {
-  [ "$(wc -l <"$1")" -eq 1 ] && grep -q '^drumca: error:' "$1" && grep -qF -- "$2" "$1"
-}
-status_of() { sed -n 's/.*"status":[[:space:]]*"\([a-z]*\)".*/\1/p' "$1/run.json"; }
 # Every file's checksum but the lock's (whose pid each locker rewrites).
 tree_sum() { (cd "$1" && find . -type f ! -name .drumca.lock -print0 | sort -z | xargs -0 md5sum); }
 

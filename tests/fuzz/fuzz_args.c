@@ -15,7 +15,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-/* run_args.c reports through cli_error (main.c in the program). */
+/* run_args.c reports through cli_error (cli_util.c in the program). */
 void cli_error(const char *fmt, ...) { (void)fmt; }
 
 enum { MAX_ARGS = 64 };

@@ -1,0 +1,396 @@
+"""Tests of the Python module drumca (python/README.md).
+
+Run by ctest as the test `python`, which sets PYTHONPATH to the module's
+build directory, DRUMCA_BIN to the drumca program of the same build and
+DRUMCA_PY_WORK to a scratch directory. The module's results are compared
+with `drumca run` of the same parameters: the lattice byte for byte, the
+observables exactly (timeseries.csv prints doubles with %.17g).
+"""
+import csv
+import gc
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import _thread
+
+import numpy as np
+import pytest
+
+import drumca
+
+DRUMCA_BIN = os.environ.get("DRUMCA_BIN")
+WORK = os.environ.get("DRUMCA_PY_WORK")
+
+COLUMNS = ["t", "accepted", "surface_b_fraction", "radial_index",
+           "axial_index", "k_star", "n_bands", "mean_h_high", "mean_h_low",
+           "h_max"]
+INT_COLUMNS = {"t", "accepted", "n_bands", "h_max"}
+
+
+@pytest.fixture(scope="module")
+def workdir():
+    if WORK:
+        shutil.rmtree(WORK, ignore_errors=True)
+        os.makedirs(WORK)
+        yield WORK
+    else:
+        d = tempfile.mkdtemp(prefix="drumca_py_")
+        yield d
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def cli_run(workdir, name, steps, flags):
+    """`drumca run` with flags {setting: text}; returns its output dir."""
+    if not DRUMCA_BIN:
+        pytest.skip("DRUMCA_BIN is not set (run through ctest)")
+    out = os.path.join(workdir, name)
+    argv = [DRUMCA_BIN, "run", "--steps", str(steps), "--snapshot-at",
+            str(steps), "--sample-every", str(steps), "--out", out, "--force"]
+    for k, v in flags.items():
+        argv += ["--" + k, v]
+    r = subprocess.run(argv, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def last_row(out):
+    with open(os.path.join(out, "timeseries.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0].keys()) == COLUMNS
+    row = rows[-1]
+    return {k: int(row[k]) if k in INT_COLUMNS else float(row[k])
+            for k in COLUMNS}
+
+
+# (name, Sim keywords, run flags): the same run both ways.
+CASES = [
+    ("default", dict(nx=10, ny=40, nz=40, seed=7),
+     {"nx": "10", "ny": "40", "nz": "40", "seed": "7"}),
+    ("literal", dict(nx=10, ny=40, seed=11, preset="literal"),
+     {"nx": "10", "ny": "40", "seed": "11", "preset": "literal"}),
+    ("sectors", dict(nx=10, ny=40, seed=5, sectors=4, threads=2),
+     {"nx": "10", "ny": "40", "seed": "5", "sectors": "4", "threads": "2"}),
+    ("mixed", dict(nx=6, ny=24, nz=30, fill=0.35, faa=0.3, fab=0.5, fbb=0.9,
+                   r=5, lambda_=0.4, seed=2**64 - 1, end_wall="periodic",
+                   x_wall="A", floor="B", friction_side="uphill",
+                   self_term=False, engine="reference"),
+     {"nx": "6", "ny": "24", "nz": "30", "fill": "0.35", "faa": "0.3",
+      "fab": "0.5", "fbb": "0.9", "r": "5", "lambda": "0.4",
+      "seed": str(2**64 - 1), "end-wall": "periodic", "x-wall": "A",
+      "floor": "B", "friction-side": "uphill", "self-term": "off",
+      "engine": "reference"}),
+]
+STEPS = 12
+
+
+@pytest.mark.parametrize("name,kwargs,flags", CASES, ids=[c[0] for c in CASES])
+def test_matches_cli(workdir, name, kwargs, flags):
+    out = cli_run(workdir, name, STEPS, flags)
+    sim = drumca.Sim(**kwargs)
+    sim.step(STEPS - 5)
+    sim.step(n=5)
+    assert sim.t == STEPS
+    snap = np.load(os.path.join(out, "sigma_%d.npy" % STEPS))
+    assert snap.dtype == np.uint8
+    assert sim.sigma.shape == snap.shape
+    assert sim.sigma.tobytes() == snap.tobytes()
+    assert np.array_equal(sim.sigma, snap)
+    # The heights agree with sigma: a packed column of h non-empty cells.
+    assert np.array_equal(sim.heights, (snap != 0).sum(axis=2))
+    # observe(): the last row of timeseries.csv (samples at 0 and STEPS,
+    # so its `accepted` is every slide since step 0, as observe() counts).
+    obs = sim.observe()
+    assert list(obs.keys()) == COLUMNS
+    assert obs == last_row(out)
+    rho = np.load(os.path.join(out, "rho_y.npy"))
+    r = sim.rho_y()
+    assert r.dtype == np.float32 and r.shape == (snap.shape[1],)
+    assert r.tobytes() == rho[-1].tobytes()
+
+
+def test_observe_accepted_since_previous():
+    sim = drumca.Sim(nx=10, ny=16, seed=3)
+    assert sim.observe()["accepted"] == 0
+    sim.step(3)
+    a = sim.observe()["accepted"]
+    assert a == sim.accepted > 0
+    sim.step(2)
+    assert sim.observe()["accepted"] == sim.accepted - a
+    assert sim.observe()["accepted"] == 0
+
+
+@pytest.mark.parametrize("kwargs,word", [
+    (dict(nx=7), "nx"),
+    (dict(fbb=-1), "fbb"),
+    (dict(engine="bogus"), "engine"),
+    (dict(lambda_=1.5), "lambda"),
+    (dict(end_wall="nowhere"), "end-wall"),
+    (dict(nx=10.0), "nx"),
+    (dict(preset="bogus"), "preset"),
+    (dict(ny=8, sectors=3), "sector"),
+])
+def test_bad_values(kwargs, word):
+    with pytest.raises(ValueError) as e:
+        drumca.Sim(**kwargs)
+    assert word in str(e.value)
+    assert "\n" not in str(e.value)
+
+
+def test_bad_keywords_and_types():
+    with pytest.raises(TypeError, match="bogus"):
+        drumca.Sim(bogus=1)
+    with pytest.raises(TypeError, match="lambda_"):
+        drumca.Sim(**{"lambda": 0.5})
+    with pytest.raises(TypeError):
+        drumca.Sim(10)
+    with pytest.raises(TypeError):
+        drumca.Sim(nx=[10])
+    with pytest.raises(ValueError, match="h0 or fill"):
+        drumca.Sim(h0=10, fill=0.3)
+    with pytest.raises(ValueError):
+        drumca.Sim(ny=8).step(-1)
+
+
+def test_none_is_default_and_numpy_ints():
+    a = drumca.Sim(nx=10, ny=8, h0=None, fill=None, preset=None)
+    b = drumca.Sim(nx=np.int64(10), ny=np.int32(8), seed=np.uint64(1))
+    assert np.array_equal(a.sigma, b.sigma)
+    c = drumca.Sim(ny=8, h0=16)
+    assert (c.heights == 16).all()
+
+
+def test_sigma_read_only_view_keeps_sim_alive():
+    sim = drumca.Sim(nx=10, ny=8)
+    s = sim.sigma
+    assert not s.flags.writeable
+    with pytest.raises(ValueError):
+        s[0, 0, 0] = 2
+    with pytest.raises(ValueError):
+        s.setflags(write=True)
+    with pytest.raises(ValueError):
+        sim.heights[0, 0] = 1
+    # A view, not a copy: it sees later steps.
+    before = s.copy()
+    sim.step(3)
+    assert np.array_equal(s, sim.sigma)
+    assert not np.array_equal(s, before)
+    assert s.base is sim
+    del sim
+    s = drumca.Sim(nx=10, ny=8, seed=9).sigma
+    h = drumca.Sim(nx=10, ny=8).heights
+    gc.collect()
+    assert s.sum() > 0
+    assert (h == 16).all()
+
+
+def test_init_once_and_uninitialised():
+    sim = drumca.Sim(nx=10, ny=8)
+    s = sim.sigma
+    with pytest.raises(RuntimeError, match="already"):
+        sim.__init__(nx=10, ny=16)
+    assert s.shape == (10, 8, 40) and s.sum() > 0
+    bare = drumca.Sim.__new__(drumca.Sim)
+    with pytest.raises(RuntimeError, match="not initialised"):
+        bare.step()
+    with pytest.raises(RuntimeError, match="not initialised"):
+        bare.sigma
+    del bare
+
+
+def test_overflow():
+    sim = drumca.Sim(nx=10, ny=8, nz=10, fill=0.7, r=1)
+    assert issubclass(drumca.OverflowError, RuntimeError)
+    with pytest.raises(drumca.OverflowError, match="overflow"):
+        sim.step(100)
+    assert sim.t < 100
+
+
+def test_keyboard_interrupt_between_steps():
+    sim = drumca.Sim(nx=10, ny=40, seed=4)
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()  # runs only because step() releases the GIL
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.step(10**7)
+    finally:
+        timer.cancel()
+    t = sim.t
+    assert 0 < t < 10**7
+    sim.step(1)
+    assert sim.t == t + 1
+
+
+def test_no_leak():
+    def churn(n):
+        for i in range(n):
+            s = drumca.Sim(nx=10, ny=8, seed=i + 1)
+            s.step(1)
+            s.observe()
+            s.rho_y()
+            v = s.sigma
+            del s, v
+    churn(100)
+    gc.collect()
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    churn(1000)
+    gc.collect()
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    # A Sim that leaked its lattice would grow it by about 5 MB here.
+    assert after - before < 2048, (before, after)  # KiB
+
+
+def test_import_from_build_dir():
+    r = subprocess.run(
+        [sys.executable, "-c", "import drumca; print(drumca.__file__); drumca.Sim(ny=8)"],
+        capture_output=True, text=True, env=dict(os.environ))
+    assert r.returncode == 0, r.stderr
+    assert "drumca" in r.stdout
+
+
+# drumca.load / drumca.load_snapshot (issue 13 item 5): the outputs of a
+# `drumca run` directory, compared with numpy.load and the csv module.
+LOAD_NPY = ["rho_xy", "h_xy", "grad_h", "flux_a", "flux_b"]
+
+
+def load_run(workdir, name, snapshot_at="0,10,20"):
+    if not DRUMCA_BIN:
+        pytest.skip("DRUMCA_BIN is not set (run through ctest)")
+    out = os.path.join(workdir, name)
+    argv = [DRUMCA_BIN, "run", "--steps", "20", "--snapshot-at", snapshot_at,
+            "--sample-every", "5", "--nx", "10", "--ny", "16", "--seed", "3",
+            "--out", out, "--force"]
+    r = subprocess.run(argv, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def read_csv_columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return {name: np.array([float(r[i]) for r in rows[1:]])
+            for i, name in enumerate(rows[0])}
+
+
+def test_load(workdir):
+    import json
+    out = load_run(workdir, "load")
+    d = drumca.load(out)
+    with open(os.path.join(out, "run.json")) as f:
+        assert d["run"] == json.load(f)
+    assert d["run"]["parameters"]["ny"] == 16
+    ts = read_csv_columns(os.path.join(out, "timeseries.csv"))
+    assert list(d["timeseries"].keys()) == COLUMNS == list(ts.keys())
+    for k in COLUMNS:
+        a = d["timeseries"][k]
+        assert a.dtype == np.float64 and a.shape == (5,)
+        assert np.array_equal(a, ts[k]), k
+    rho = d["rho_y"]
+    assert rho.dtype == np.float32 and rho.shape == (5, 16)
+    assert np.array_equal(rho, np.load(os.path.join(out, "rho_y.npy")))
+    ph = read_csv_columns(os.path.join(out, "profile_h.csv"))
+    assert list(d["profile_h"].keys()) == ["x", "h_mean"]
+    for k in ("x", "h_mean"):
+        assert d["profile_h"][k].dtype == np.float64
+        assert d["profile_h"][k].shape == (10,)
+        assert np.array_equal(d["profile_h"][k], ph[k])
+    for k in LOAD_NPY:
+        ref = np.load(os.path.join(out, k + ".npy"))
+        assert d[k].dtype == ref.dtype and np.array_equal(d[k], ref), k
+    assert list(d["snapshots"].keys()) == [0, 10, 20]
+    for t, p in d["snapshots"].items():
+        assert isinstance(p, str)
+        assert os.path.samefile(p, os.path.join(out, "sigma_%d.npy" % t))
+        s = drumca.load_snapshot(out, t)
+        assert s.dtype == np.uint8 and s.shape == (10, 16, 40)
+        assert np.array_equal(s, np.load(p))
+    # The last snapshot is the state of a Sim stepped as far.
+    sim = drumca.Sim(nx=10, ny=16, seed=3)
+    sim.step(20)
+    assert np.array_equal(drumca.load_snapshot(out, 20), sim.sigma)
+    # A pathlib path and a bytes path work as well.
+    import pathlib
+    assert list(drumca.load(pathlib.Path(out))["snapshots"]) == [0, 10, 20]
+    assert drumca.load(os.fsencode(out))["run"] == d["run"]
+
+
+def test_load_optional_and_header_only(workdir):
+    out = load_run(workdir, "load_opt", "5")
+    for k in LOAD_NPY:
+        os.remove(os.path.join(out, k + ".npy"))
+    with open(os.path.join(out, "profile_h.csv"), "w") as f:
+        f.write("x,h_mean\n")
+    # Names that are not snapshots are not listed.
+    for name in ("sigma_x.npy", "sigma_.npy", "sigma_05.npy", "sigma_7.vti"):
+        open(os.path.join(out, name), "w").close()
+    d = drumca.load(out)
+    for k in LOAD_NPY:
+        assert k not in d
+    assert sorted(d["profile_h"]) == ["h_mean", "x"]
+    for a in d["profile_h"].values():
+        assert a.dtype == np.float64 and a.shape == (0,)
+    assert d["snapshots"] == {5: os.path.join(out, "sigma_5.npy")}
+
+
+def one_line_error(exc_type, fn, *args, naming):
+    with pytest.raises(exc_type) as e:
+        fn(*args)
+    msg = str(e.value)
+    assert naming in msg, msg
+    assert "\n" not in msg, msg
+    return e.value
+
+
+def test_load_errors(workdir):
+    missing = os.path.join(workdir, "no_such_run")
+    one_line_error(OSError, drumca.load, missing, naming=missing)
+    one_line_error(OSError, drumca.load_snapshot, missing, 0, naming=missing)
+    out = load_run(workdir, "load_err")
+    one_line_error(OSError, drumca.load,
+                   os.path.join(out, "run.json"), naming="run.json")
+    one_line_error(OSError, drumca.load_snapshot, out, 7,
+                   naming=os.path.join(out, "sigma_7.npy"))
+    with pytest.raises(ValueError):
+        drumca.load_snapshot(out, -1)
+    with pytest.raises(TypeError):
+        drumca.load_snapshot(out, 1.0)
+    with pytest.raises(TypeError):
+        drumca.load(None)
+
+    def broken(name, content, exc_type=ValueError, copy_of=None):
+        bad = os.path.join(workdir, "load_bad")
+        shutil.rmtree(bad, ignore_errors=True)
+        shutil.copytree(out, bad)
+        path = os.path.join(bad, name)
+        if content is None:
+            os.remove(path)
+        else:
+            with open(path, "wb") as f:
+                f.write(content)
+        return one_line_error(exc_type, drumca.load, bad, naming=path)
+
+    broken("run.json", None, OSError)
+    broken("timeseries.csv", None, OSError)
+    broken("rho_y.npy", None, OSError)
+    broken("run.json", b'{"parameters": ')
+    broken("run.json", b"[1, 2]")
+    broken("run.json", b"\xff\xfe")
+    broken("timeseries.csv", b"")
+    broken("timeseries.csv", b"t,accepted\n0,1\n5\n")
+    broken("timeseries.csv", b"t,accepted\n0,1,2\n")
+    broken("timeseries.csv", b"t,accepted\n0,abc\n")
+    broken("timeseries.csv", b"t,t\n0,1\n")
+    broken("profile_h.csv", b"x,h_mean\n0,\n")
+    broken("rho_y.npy", b"not a numpy file")
+    broken("rho_y.npy", b"")
+    with open(os.path.join(out, "rho_y.npy"), "rb") as f:
+        broken("rho_y.npy", f.read()[:-7])
+    broken("grad_h.npy", b"\x93NUMPY garbage")
+    bad = os.path.join(workdir, "load_bad")
+    with open(os.path.join(bad, "sigma_10.npy"), "wb") as f:
+        f.write(b"junk")
+    one_line_error(ValueError, drumca.load_snapshot, bad, 10,
+                   naming="sigma_10.npy")
