@@ -15,6 +15,7 @@
 # error line, nothing written.
 set -u
 BIN=$(realpath "$1")
+HERE=$(dirname "$(realpath "$0")")
 WORK=$2
 # DRUMCA_SLOW_BUILD=1 (the sanitizer build, ~10x slower): shorter jobs for
 # the interrupted sweep.
@@ -27,25 +28,8 @@ cd "$WORK" || exit 1
 # to the end; in the sanitizer build LeakSanitizer would report them as ours.
 printf 'leak:libfontconfig.so\nleak:libltdl.so\n' >lsan.supp
 export LSAN_OPTIONS="suppressions=$WORK/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok: $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
-
-# same_outputs A B: every output file but run.json and the checkpoints is
-# byte-identical, and both hold the same set of them.
-same_outputs() {
-  local a=$1 b=$2 f la lb
-  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*)$')
-  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*)$')
-  [ "$la" = "$lb" ] || { echo "  file sets differ: $(echo $la) | $(echo $lb)"; return 1; }
-  for f in $la; do
-    cmp -s "$a/$f" "$b/$f" || { echo "  $f differs"; return 1; }
-  done
-  return 0
-}
-
-status_of() { grep -o '"status":[[:space:]]*"[a-z]*"' "$1/run.json" 2>/dev/null | grep -o '"[a-z]*"$' | tr -d '"'; }
+# shellcheck source=tests/lib.sh
+. "$HERE/lib.sh"
 
 # expect_spec_error NAME NEEDLE SPEC_TEXT: exit 2, exactly one stderr line,
 # an error containing NEEDLE, nothing on stdout, no bad_out directory.

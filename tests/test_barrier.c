@@ -124,18 +124,30 @@ static int settle(drumca_team *t, double (*cost)(int), long steps,
   }
   return t->size[t->current];
 }
-static double idle_machine(int n) { return 1.0 / n; }
-static double one_free_core(int n) { return n == 1 ? 1.0 : 1.5; }
-static double four_free_of_eight(int n) { return n <= 4 ? 1.0 / n : 0.6; }
+/* The step after a change of size costs half a step more (the caches). */
+static int last_size = 0;
+static double with_transition(double cost, int n) {
+  const double extra = last_size != 0 && n != last_size ? 0.5 : 0.0;
+  last_size = n;
+  return cost + extra;
+}
+static double idle_machine(int n) { return with_transition(1.0 / n, n); }
+static double one_free_core(int n) {
+  return with_transition(n == 1 ? 1.0 : 1.5, n);
+}
+static double four_free_of_eight(int n) {
+  return with_transition(n <= 4 ? 1.0 / n : 0.6, n);
+}
 
-/* The team goes where steps are cheapest, and probes rarely once there. */
+/* The team goes where steps are cheapest, and probes rarely once there,
+ * although the first step at a new size always costs more. */
 static void test_team_follows_the_machine(void **state) {
   (void)state;
   drumca_team t;
   long probes;
   drumca_team_init(&t, 2, 1);
   assert_int_equal(settle(&t, idle_machine, 4000, &probes), 2);
-  assert_true(probes < 4000 / 100); /* under 1 % of the steps */
+  assert_true(probes < 4000 / 50); /* under 2 % of the first 4000 steps */
   assert_int_equal(settle(&t, one_free_core, 200, &probes), 1);
   /* Back on an idle machine within the longest probe interval. */
   assert_int_equal(settle(&t, idle_machine, 2 * 2048 + 16, &probes), 2);

@@ -141,7 +141,8 @@ static void test_sandwich_needs_both_sides(void **state) {
 /* ------------------------------------------------------------------ C3 -- */
 
 /* Face x = 0: y = 0 all B (fraction 1 > 0.5), y = 1 alternating (0.5, not
- * above 0.5), y = 2 all A, y = 3 empty (not banded): 1 of 4 = 0.25. */
+ * above 0.5), y = 2 all A, y = 3 empty (not banded): 1 of 4 = 0.25. A face
+ * outside 0..nx-1 counts nothing. */
 static void test_front_band_fraction(void **state) {
   (void)state;
   uint8_t sigma[NX * NY * NZ];
@@ -150,9 +151,15 @@ static void test_front_band_fraction(void **state) {
   fill_column(sigma, 0, 1, 6, 3);
   fill_column(sigma, 0, 2, 6, 1);
   fill_column(sigma, 0, 3, 0, 1);
-  fill_column(sigma, 1, 3, 6, 2); /* x = 1 is not the face */
-  assert_true(fabs(drumca_crit_front_band_fraction(sigma, NX, NY, NZ) - 0.25) <
-              1e-12);
+  fill_column(sigma, 1, 3, 6, 2); /* x = 1 is not the face x = 0 */
+  assert_true(fabs(drumca_crit_face_band_fraction(sigma, NX, NY, NZ, 0) -
+                   0.25) < 1e-12);
+  /* The other face, x = NX - 1: only y = 2 all B, 1 of 4. */
+  fill_column(sigma, NX - 1, 2, 6, 2);
+  fill_column(sigma, NX - 1, 0, 6, 1);
+  assert_true(fabs(drumca_crit_face_band_fraction(sigma, NX, NY, NZ, NX - 1) -
+                   0.25) < 1e-12);
+  assert_true(drumca_crit_face_band_fraction(sigma, NX, NY, NZ, NX) == 0.0);
   /* The two-run verdict: 0.25 >= 0.1, 0.01 < 0.05, 0.03 >= 0.02: all three
    * hold; with undulations missing (0.01) two do. */
   assert_int_equal(drumca_crit_front_verdict(0.25, 0.01, 0.03),
@@ -169,8 +176,12 @@ static void test_front_band_fraction(void **state) {
 
 /* h = 20 20 20 20 15 10 5 2 2 2: tau = (20 - 2) / (4 * 9) = 0.5, so the
  * flat runs x = 0..3 (upper, width 4) and 7..9 (lower, width 3) are the
- * plateaus: S-shaped, upper wider. The chord from 20 to 2 is 20 - 2x; the
- * largest gap is at x = 3: 20 - 14 = 6, straightness 6 / 18 = 1/3. */
+ * plateaus. The steps are 0 0 0 5 5 5 3 0 0: the steepest is i = 3
+ * (interior), the end steps are flat, so bend = +inf: S-shaped. The
+ * centroid is (3.5 * 5 + 4.5 * 5 + 5.5 * 5 + 6.5 * 3) / 18 = 87 / 18, 1/3
+ * of a cell past the middle 4.5: the upper plateau is wider. The chord
+ * from 20 to 2 is 20 - 2x; the largest gap is at x = 3: 20 - 14 = 6,
+ * straightness 6 / 18 = 1/3. */
 static void test_s_profile_upper_wider(void **state) {
   (void)state;
   const double h[10] = {20, 20, 20, 20, 15, 10, 5, 2, 2, 2};
@@ -181,17 +192,27 @@ static void test_s_profile_upper_wider(void **state) {
   assert_int_equal(s.upper_width, 4);
   assert_int_equal(s.lower.x0, 7);
   assert_int_equal(s.lower_width, 3);
+  assert_int_equal(s.steepest, 3);
+  assert_true(isinf(s.bend));
+  assert_true(fabs(s.slope_offset - (87.0 / 18.0 - 4.5)) < 1e-12);
   assert_true(s.s_shape);
+  assert_true(s.upper_wider);
   assert_true(fabs(s.straightness - 1.0 / 3.0) < 1e-12);
 
-  /* A straight line h = 20 - 2x: every step is 2 > tau = 0.5, no plateau,
-   * straightness 0; so "slower straightens" holds against the S above. */
+  /* A straight line h = 20 - 2x, the null of the S: every step is 2, so
+   * bend = 1, the steepest is the first (an end), the centroid the middle
+   * (offset 0): neither S-shaped nor upper wider; straightness 0. So "the
+   * slower run straightens" holds against the S above. */
   double line[10];
   for (int x = 0; x < 10; x++)
     line[x] = 20 - 2 * x;
   const drumca_profile_shape l = drumca_crit_profile_shape(line, 10);
   assert_int_equal(l.n_plateaus, 0);
+  assert_true(fabs(l.bend - 1.0) < 1e-12);
+  assert_int_equal(l.steepest, 0);
+  assert_true(fabs(l.slope_offset) < 1e-12);
   assert_false(l.s_shape);
+  assert_false(l.upper_wider);
   assert_true(fabs(l.straightness) < 1e-12);
   assert_int_equal(drumca_crit_shape_verdict(&s, &l),
                    DRUMCA_VERDICT_REPRODUCED);
@@ -199,15 +220,51 @@ static void test_s_profile_upper_wider(void **state) {
                    DRUMCA_VERDICT_NOT_REPRODUCED);
 }
 
-/* The mirror image 2 2 2 5 10 15 20 20 20 20 reversed in x, i.e. the lower
- * plateau wider: not an S with the upper wider. */
+/* The mirror image (20 20 20 15 10 5 2 2 2 2, the lower plateau wider):
+ * still S-shaped (steps 0 0 5 5 5 3 0 0 0, steepest i = 2), but the
+ * centroid 69 / 18 lies 2/3 of a cell before the middle: not upper wider. */
 static void test_lower_wider_is_no_s(void **state) {
   (void)state;
   const double h[10] = {20, 20, 20, 15, 10, 5, 2, 2, 2, 2};
   const drumca_profile_shape s = drumca_crit_profile_shape(h, 10);
   assert_int_equal(s.upper_width, 3);
   assert_int_equal(s.lower_width, 4);
-  assert_false(s.s_shape);
+  assert_true(s.s_shape);
+  assert_true(fabs(s.slope_offset - (69.0 / 18.0 - 4.5)) < 1e-12);
+  assert_false(s.upper_wider);
+}
+
+/* The default run's profile as the issue's review measured it (steps
+ * 1.6 1.9 3.2 4.5 7.0 4.0 3.1 2.0 1.2 from h(0) = 30): a clear sigmoid,
+ * bend 7.0 / ((1.6 + 1.2) / 2) = 5, steepest i = 4; centroid
+ * 126.25 / 28.5 = 4.4298, 0.07 of a cell before the middle: S-shaped but
+ * the upper plateau not wider. Against a slower run whose bend is smaller
+ * the verdict is "partly" (two of three). */
+static void test_review_profile(void **state) {
+  (void)state;
+  const double steps[9] = {1.6, 1.9, 3.2, 4.5, 7.0, 4.0, 3.1, 2.0, 1.2};
+  double h[10] = {30};
+  for (int i = 0; i < 9; i++)
+    h[i + 1] = h[i] - steps[i];
+  const drumca_profile_shape s = drumca_crit_profile_shape(h, 10);
+  assert_int_equal(s.steepest, 4);
+  assert_true(fabs(s.bend - 5.0) < 1e-9);
+  assert_true(fabs(s.slope_offset - (126.25 / 28.5 - 4.5)) < 1e-9);
+  assert_true(s.s_shape);
+  assert_false(s.upper_wider);
+  double flatter[10] = {30};
+  for (int i = 0; i < 9; i++)
+    flatter[i + 1] = flatter[i] - (0.5 * steps[i] + 0.5 * 3.17);
+  const drumca_profile_shape f = drumca_crit_profile_shape(flatter, 10);
+  assert_true(f.bend < s.bend);
+  assert_int_equal(drumca_crit_shape_verdict(&s, &f), DRUMCA_VERDICT_PARTLY);
+  /* Too short or rising: not measurable. */
+  const drumca_profile_shape t = drumca_crit_profile_shape(h, 2);
+  assert_true(isnan(t.bend));
+  const double up[4] = {1, 2, 3, 4};
+  assert_true(isnan(drumca_crit_profile_shape(up, 4).bend));
+  assert_int_equal(drumca_crit_shape_verdict(&s, &t),
+                   DRUMCA_VERDICT_NOT_MEASURED);
 }
 
 /* ------------------------------------------------------------------ C5 -- */
@@ -342,6 +399,25 @@ static void test_regimes(void **state) {
   const drumca_regimes h = drumca_crit_regimes(bad, 4, fbb, 4);
   assert_int_equal(h.none, DRUMCA_VERDICT_NOT_REPRODUCED);
   assert_int_equal(h.overall, DRUMCA_VERDICT_PARTLY);
+  assert_true(g.fbb_banded);
+
+  /* The issue's review: axial 0.00634, 0.00637, 0.00638 at fbb = 0.5, 0.6,
+   * 0.7, all at a random mixture's floor 1 / (nx h0) (below the 0.02 of
+   * undulations): "slower as fbb falls" would pass on noise, so no trend
+   * is read and that part is not reproduced. */
+  drumca_regime_point floor_pts[3] = {{0.44, 0.5, 0.1, 0.00634, 0.0, 9.0},
+                                      {0.44, 0.6, 0.1, 0.00637, 0.0, 8.0},
+                                      {0.44, 0.7, 0.1, 0.00638, 0.0, 7.0}};
+  const drumca_regimes f = drumca_crit_regimes(fab, 4, floor_pts, 3);
+  assert_false(f.fbb_banded);
+  assert_false(f.slower_monotone || f.slower_ends || f.longer_monotone ||
+               f.longer_ends);
+  assert_int_equal(f.fbb_trend, DRUMCA_VERDICT_NOT_REPRODUCED);
+  assert_int_equal(f.overall, DRUMCA_VERDICT_PARTLY);
+  /* One point at the floor is enough to stop the comparison. */
+  floor_pts[1].axial_end = 0.01;
+  floor_pts[0].axial_end = floor_pts[2].axial_end = 0.2;
+  assert_false(drumca_crit_regimes(fab, 4, floor_pts, 3).fbb_banded);
 }
 
 /* ------------------------------------------------------------- loading -- */
@@ -367,6 +443,7 @@ int main(void) {
       cmocka_unit_test(test_front_band_fraction),
       cmocka_unit_test(test_s_profile_upper_wider),
       cmocka_unit_test(test_lower_wider_is_no_s),
+      cmocka_unit_test(test_review_profile),
       cmocka_unit_test(test_pearson),
       cmocka_unit_test(test_fig4_b_follows_a_does_not),
       cmocka_unit_test(test_falling_kstar_coarsens),

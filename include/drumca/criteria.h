@@ -36,6 +36,9 @@
 #define DRUMCA_CRIT_FRONT_B 0.5          /* C3: B fraction of a face column */
 #define DRUMCA_CRIT_FRONT_REACH 0.1      /* C3: band fraction, bands reach */
 #define DRUMCA_CRIT_FRONT_NOREACH 0.05   /* C3: band fraction, do not reach */
+#define DRUMCA_CRIT_BEND_MIN 2.0         /* C4: steepest step / end steps */
+#define DRUMCA_CRIT_OFFSET_MIN 0.25      /* C4: slope centroid past the middle */
+#define DRUMCA_CRIT_STRAIGHTEN_MIN 0.1   /* C4: relative fall of the bend */
 #define DRUMCA_CRIT_ASYMMETRY_MIN 0.2    /* C5: |asymmetry - 1| */
 #define DRUMCA_CRIT_CORR_B_MIN 0.3       /* C5: corr(flux_B, -dh/dy) */
 #define DRUMCA_CRIT_CORR_GAP_MIN 0.2     /* C5: corr_B - corr_A */
@@ -102,24 +105,37 @@ drumca_banding drumca_crit_banding(const double *rho, int ny, double phi,
 
 /* --------------------------------------------------- C3: the front wall -- */
 
-/* The fraction of y whose face column sigma(0, y, z < h(0, y)) holds more
- * than DRUMCA_CRIT_FRONT_B B particles per particle; a y whose face column
- * is empty does not count as banded. 0 when ny < 1. */
-double drumca_crit_front_band_fraction(const uint8_t *sigma, int nx, int ny,
-                                       int nz);
+/* The fraction of y whose face column sigma(x, y, z < h(x, y)) holds more
+ * than DRUMCA_CRIT_FRONT_B B particles per particle, for the face x = 0 or
+ * x = nx - 1 (any 0 <= x < nx); a y whose face column is empty does not
+ * count as banded. 0 when ny < 1. */
+double drumca_crit_face_band_fraction(const uint8_t *sigma, int nx, int ny,
+                                      int nz, int x);
 
 /* ----------------------------------------------------- C4: the S-shape -- */
 
+/* The shape of the mean profile h(x), read from its steps down the slope,
+ * s_i = h(i) - h(i+1) at x = i + 1/2 (docs/criteria.md, C4). */
 typedef struct drumca_profile_shape {
-  int n_plateaus; /* drumca_find_plateaus' count */
+  int n_plateaus; /* drumca_find_plateaus' count (for the figures) */
   drumca_plateau upper, lower;
   int upper_width, lower_width; /* x1 - x0 + 1, 0 when absent */
   double straightness; /* max |h - chord| / (h(0) - h(nx-1)); NaN if flat */
-  bool s_shape;        /* two plateaus, upper wider than lower */
+  int steepest;        /* i of the largest step (the first of equals); -1 */
+  double bend;         /* the largest step over the mean of the two end
+                          steps: 1 for a straight slope, +inf when the ends
+                          are flat; NaN when not measurable */
+  double slope_offset; /* the steps' centroid sum (i + 1/2) s_i / sum s_i
+                          less the middle (nx - 1) / 2, in cells: > 0 when
+                          the steep part lies towards the low side, i.e.
+                          the upper plateau is wider; NaN if not measurable */
+  bool s_shape;        /* an interior steepest step and bend >= BEND_MIN */
+  bool upper_wider;    /* slope_offset >= DRUMCA_CRIT_OFFSET_MIN */
 } drumca_profile_shape;
 
-/* The plateaus (drumca_find_plateaus with drumca_plateau_threshold) and the
- * straightness of the mean profile h[0..nx-1]. */
+/* The shape of the mean profile h[0..nx-1] (nx >= 3, falling from x = 0 to
+ * nx - 1; else bend and slope_offset are NaN), its plateaus
+ * (drumca_find_plateaus with drumca_plateau_threshold) and straightness. */
 drumca_profile_shape drumca_crit_profile_shape(const double *h, int nx);
 
 /* ------------------------------------------- C5: gradient and the fluxes -- */
@@ -184,6 +200,10 @@ typedef struct drumca_regimes {
   bool slower_ends;     /* axial_end(min fbb) < axial_end(max fbb) */
   bool longer_monotone; /* wavelength strictly falls as fbb rises */
   bool longer_ends;     /* wavelength(min fbb) > wavelength(max fbb) */
+  bool fbb_banded;      /* every point has undulations (axial_end >=
+                           DRUMCA_CRIT_UNDULATION_MIN): only then is there
+                           a wavelength or a speed to compare; the four
+                           trend flags are false otherwise */
   drumca_verdict none, complete, fbb_trend, overall;
 } drumca_regimes;
 
@@ -233,7 +253,9 @@ typedef struct drumca_criteria {
   drumca_verdict c2;
 
   /* C3 (single run: the measurement; the claim compares two runs) */
-  double front_band_fraction; /* of the last snapshot; NaN if none */
+  double front_band_fraction; /* face x = 0, of the last snapshot; NaN if
+                                 none */
+  double low_face_band_fraction; /* the same on the face x = nx - 1 */
 
   /* C4 */
   bool c4_measured;
@@ -277,9 +299,11 @@ drumca_verdict drumca_crit_front_verdict(double front_rough,
                                          double front_smooth,
                                          double axial_smooth);
 
-/* C4: the r = 30 profile is S-shaped (two plateaus, upper wider) and the
- * slower run's profile is straighter (smaller straightness). Reproduced when
- * both hold, partly when one does. */
+/* C4: the r = 30 profile is S-shaped, its upper plateau is wider, and the
+ * slower run's profile is straighter (its bend at least
+ * DRUMCA_CRIT_STRAIGHTEN_MIN smaller, relatively). Reproduced when all
+ * three hold, partly when one or two do; not measured when either bend is
+ * NaN. */
 drumca_verdict drumca_crit_shape_verdict(const drumca_profile_shape *fast,
                                          const drumca_profile_shape *slow);
 

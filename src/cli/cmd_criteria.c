@@ -107,6 +107,7 @@ char *cli_criteria_json(const char *dir, const drumca_criteria *c) {
   cJSON *c3 = cJSON_AddObjectToObject(root, "C3_front");
   cJSON_AddNumberToObject(c3, "snapshot", (double)c->last_snapshot);
   add_num(c3, "front_band_fraction", c->front_band_fraction);
+  add_num(c3, "low_face_band_fraction", c->low_face_band_fraction);
 
   cJSON *c4 = cJSON_AddObjectToObject(root, "C4_profile");
   cJSON_AddBoolToObject(c4, "measured", c->c4_measured);
@@ -120,7 +121,11 @@ char *cli_criteria_json(const char *dir, const drumca_criteria *c) {
     cJSON_AddNumberToObject(c4, "lower_x1", s->lower.x1);
     cJSON_AddNumberToObject(c4, "lower_width", s->lower_width);
     add_num(c4, "straightness", s->straightness);
+    cJSON_AddNumberToObject(c4, "steepest_step_x", s->steepest + 0.5);
+    add_num(c4, "bend", s->bend);
+    add_num(c4, "slope_offset", s->slope_offset);
     cJSON_AddBoolToObject(c4, "s_shape", s->s_shape);
+    cJSON_AddBoolToObject(c4, "upper_wider", s->upper_wider);
   }
 
   cJSON *c5 = cJSON_AddObjectToObject(root, "C5_fig4");
@@ -197,15 +202,17 @@ static void print_table(const char *dir, const drumca_criteria *c) {
            b[i]->t, b[i]->axial_index, b[i]->clean_fraction, b[i]->n_bands,
            yes(b[i]->complete), yes(b[i]->undulations));
   printf("             verdict: %s\n", drumca_verdict_name(c->c2));
-  printf("C3 front     front_band_fraction(t=%ld) = %.4f\n", c->last_snapshot,
-         c->front_band_fraction);
+  printf("C3 front     front_band_fraction(t=%ld) = %.4f (x = 0), %.4f "
+         "(x = nx-1)\n",
+         c->last_snapshot, c->front_band_fraction, c->low_face_band_fraction);
   if (c->c4_measured)
     printf(
-        "C4 profile   %d plateaus, upper x=%d..%d (%d), lower x=%d..%d (%d), "
-        "straightness %.4f, S-shape %s\n",
-        c->shape.n_plateaus, c->shape.upper.x0, c->shape.upper.x1,
-        c->shape.upper_width, c->shape.lower.x0, c->shape.lower.x1,
-        c->shape.lower_width, c->shape.straightness, yes(c->shape.s_shape));
+        "C4 profile   steepest step at x=%.1f, bend %.3f, S-shape %s; slope "
+        "centroid %+.3f cells from the middle, upper plateau wider %s; "
+        "straightness %.4f\n",
+        c->shape.steepest + 0.5, c->shape.bend, yes(c->shape.s_shape),
+        c->shape.slope_offset, yes(c->shape.upper_wider),
+        c->shape.straightness);
   else
     printf("C4 profile   not measured (no profile_h.csv)\n");
   if (c->c5_measured)

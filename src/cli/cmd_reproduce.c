@@ -724,18 +724,28 @@ static void claim3(report *r, repro *R) {
                 "The fig1 or fig1d run failed.");
     return;
   }
-  const char *head[] = {"run", "front_band_fraction (last snapshot)",
-                        "axial_index (end)", "criterion"};
-  rep_table_start(r, head, 4);
-  rep_row(r, "fbb = 1.0 (fig1), t = %ld|%.3f|%.4f|front >= %.2f",
-          c1->last_snapshot, c1->front_band_fraction, c1->axial_end,
-          DRUMCA_CRIT_FRONT_REACH);
+  const char *head[] = {"run", "band fraction, face x = 0",
+                        "band fraction, face x = nx-1", "axial_index (end)",
+                        "criterion"};
+  rep_table_start(r, head, 5);
+  rep_row(r, "fbb = 1.0 (fig1), t = %ld|%.3f|%.3f|%.4f|front >= %.2f",
+          c1->last_snapshot, c1->front_band_fraction,
+          c1->low_face_band_fraction, c1->axial_end, DRUMCA_CRIT_FRONT_REACH);
   rep_row(r,
-          "fbb = 0.7 (fig1d), t = %ld|%.3f|%.4f|front < %.2f and axial "
+          "fbb = 0.7 (fig1d), t = %ld|%.3f|%.3f|%.4f|front < %.2f and axial "
           ">= %.2f",
-          cd->last_snapshot, cd->front_band_fraction, cd->axial_end,
+          cd->last_snapshot, cd->front_band_fraction,
+          cd->low_face_band_fraction, cd->axial_end,
           DRUMCA_CRIT_FRONT_NOREACH, DRUMCA_CRIT_UNDULATION_MIN);
   rep_table_end(r);
+  /* Which face is the paper's "front wall x = 0" is open (docs/model.md):
+   * the same criterion on the other face, beside the verdict. */
+  rep_para(r,
+           "On the face x = nx-1 (the paper's x = 0 if its downhill is -x) "
+           "the same criterion gives: %s.",
+           drumca_verdict_name(drumca_crit_front_verdict(
+               c1->low_face_band_fraction, cd->low_face_band_fraction,
+               cd->axial_end)));
   rep_verdict(r, 3,
               drumca_crit_front_verdict(c1->front_band_fraction,
                                         cd->front_band_fraction, cd->axial_end),
@@ -766,30 +776,32 @@ static void claim4(report *r, repro *R) {
     return;
   }
   const char *head[] = {"run",
-                        "plateaus",
-                        "upper x0..x1 (width)",
-                        "lower x0..x1 (width)",
-                        "S-shape (upper wider)",
+                        "steepest step at x",
+                        "bend (steepest / ends)",
+                        "S-shape",
+                        "slope centroid - middle (cells)",
+                        "upper plateau wider",
                         "straightness"};
-  rep_table_start(r, head, 6);
+  rep_table_start(r, head, 7);
   const drumca_criteria *cc[2] = {c1, cs};
   for (int i = 0; i < 2; i++) {
     const drumca_profile_shape *p = &cc[i]->shape;
-    rep_row(r, "r = %ld|%d|%d..%d (%d)|%d..%d (%d)|%s|%.3f", cc[i]->r,
-            p->n_plateaus, p->upper.x0, p->upper.x1, p->upper_width,
-            p->lower.x0, p->lower.x1, p->lower_width, yn(p->s_shape),
-            p->straightness);
+    rep_row(r, "r = %ld|%.1f|%.2f|%s|%+.3f|%s|%.3f", cc[i]->r,
+            p->steepest + 0.5, p->bend, yn(p->s_shape), p->slope_offset,
+            yn(p->upper_wider), p->straightness);
   }
   rep_table_end(r);
-  char why[384];
+  char why[512];
   snprintf(why, sizeof why,
-           "Reproduced when the r = 30 profile has two plateaus with the "
-           "upper wider and the slower run's straightness is smaller; partly "
-           "when one holds. Upper wider: %s; straightness %.3f at r = %ld "
-           "against %.3f at r = %ld (%+.1f%%).",
-           yn(c1->shape.s_shape), cs->shape.straightness, cs->r,
-           c1->shape.straightness, c1->r,
-           100 * (cs->shape.straightness / c1->shape.straightness - 1));
+           "Reproduced when the r = 30 profile is S-shaped (its steepest "
+           "step inside, at least %.0fx the mean of the end steps), its "
+           "upper plateau wider (the steps' centroid at least %.2f cells "
+           "past the middle) and the slower run's bend at least %.0f%% "
+           "smaller; partly when one or two hold. Bend %.2f at r = %ld "
+           "against %.2f at r = %ld (%+.1f%%).",
+           DRUMCA_CRIT_BEND_MIN, DRUMCA_CRIT_OFFSET_MIN,
+           100 * DRUMCA_CRIT_STRAIGHTEN_MIN, cs->shape.bend, cs->r,
+           c1->shape.bend, c1->r, 100 * (cs->shape.bend / c1->shape.bend - 1));
   rep_verdict(r, 4, drumca_crit_shape_verdict(&c1->shape, &cs->shape), why);
 }
 
@@ -922,9 +934,11 @@ static void claim7(report *r, repro *R) {
           g.n_complete_ok, g.n_complete, DRUMCA_CRIT_COMPLETE_MIN,
           drumca_verdict_name(g.complete));
   rep_row(r,
-          "slower as fbb falls in 0.5..0.7 (%d runs)|monotone %s, ends "
-          "%s|axial_index rises with fbb|%s (with the next row)",
-          g.n_fbb, yn(g.slower_monotone), yn(g.slower_ends),
+          "slower as fbb falls in 0.5..0.7 (%d runs)|every run with "
+          "undulations %s; monotone %s, ends %s|axial_index >= %.2f at "
+          "every fbb, rising with fbb|%s (with the next row)",
+          g.n_fbb, yn(g.fbb_banded), yn(g.slower_monotone),
+          yn(g.slower_ends), DRUMCA_CRIT_UNDULATION_MIN,
           drumca_verdict_name(g.fbb_trend));
   rep_row(r,
           "longer wavelength as fbb falls|monotone %s, ends %s|wavelength "
@@ -934,7 +948,9 @@ static void claim7(report *r, repro *R) {
   rep_table_end(r);
   rep_verdict(r, 7, g.overall,
               "Reproduced when every part is; partly when some part is "
-              "reproduced or partly.");
+              "reproduced or partly. The fbb trend is read only where every "
+              "run has undulations: below that, the axial index is a random "
+              "mixture's and there is no wavelength to compare.");
 }
 
 static void rep_runs(report *r, const repro *R) {

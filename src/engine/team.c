@@ -8,11 +8,17 @@
  */
 #include "team.h"
 
-/* Steps between two probes of a level at first, and at most: a probe step
- * at a worse size costs up to one step's time, so a losing level is probed
- * less and less often (doubling), which keeps the cost on an idle machine
- * well under 1 %. */
+#include <stdbool.h>
+
+/* Steps between two probes of a level at first, and at most: a probe at a
+ * worse size costs up to its steps' time, so a losing level is probed less
+ * and less often (doubling), which keeps the cost on an idle machine under
+ * 1 % once it has settled. */
 enum { FIRST_PROBE = 16, PROBE_MIN = 64, PROBE_MAX = 2048 };
+
+/* Steps a probe lasts: the first settles the new size in, the others are
+ * measured. */
+enum { PROBE_STEPS = 3 };
 
 /* A level must be this much faster (its mean below this fraction of the
  * current level's) to be taken. */
@@ -42,7 +48,8 @@ void drumca_team_init(drumca_team *t, int max, int adaptive) {
     if (n == 1)
       break;
   }
-  t->current = t->running = 0;
+  t->current = t->running = t->previous = 0;
+  t->probe_left = 0;
   t->low = 0;
   t->steps = 0;
   t->next_probe = FIRST_PROBE;
@@ -51,6 +58,8 @@ void drumca_team_init(drumca_team *t, int max, int adaptive) {
 }
 
 int drumca_team_size(drumca_team *t) {
+  if (t->probe_left > 0)
+    return t->size[t->running];
   t->running = t->current;
   if (t->adaptive && t->steps >= t->next_probe) {
     /* Alternate between the smaller and the larger neighbour, where both
@@ -60,20 +69,29 @@ int drumca_team_size(drumca_team *t) {
     if (probe < 0 || probe >= t->levels)
       probe = t->probe_up ? down : up;
     t->probe_up = !t->probe_up;
-    if (probe >= 0 && probe < t->levels)
+    if (probe >= 0 && probe < t->levels) {
       t->running = probe;
+      t->probe_left = PROBE_STEPS;
+    }
   }
   return t->size[t->running];
 }
 
 void drumca_team_record(drumca_team *t, double seconds) {
   const int l = t->running;
-  t->cost[l] = t->cost[l] > 0 ? (1 - WEIGHT) * t->cost[l] + WEIGHT * seconds
-                              : seconds;
+  /* The first step at a new size pays for moving the drum's slabs into
+   * other caches (and starting threads): it says nothing of the size. */
+  const bool settled = l == t->previous;
+  t->previous = l;
+  if (settled)
+    t->cost[l] = t->cost[l] > 0 ? (1 - WEIGHT) * t->cost[l] + WEIGHT * seconds
+                                : seconds;
   t->steps++;
   if (!t->adaptive)
     return;
-  if (l == t->current) {
+  if (t->probe_left == 0) {
+    if (!settled)
+      return;
     if (t->low <= 0 || t->cost[l] < t->low)
       t->low = t->cost[l];
     else if (t->cost[l] > RISE * t->low) {
@@ -82,9 +100,11 @@ void drumca_team_record(drumca_team *t, double seconds) {
     }
     return;
   }
-  /* A probe: take its level if it is clearly cheaper; else probe it less
-   * often from now on. */
-  if (t->cost[l] < MARGIN * t->cost[t->current]) {
+  if (--t->probe_left > 0)
+    return;
+  /* The end of a probe: take its level if it is clearly cheaper; else
+   * probe it less often from now on. */
+  if (t->cost[l] > 0 && t->cost[l] < MARGIN * t->cost[t->current]) {
     t->current = l;
     t->low = t->cost[l];
     for (int i = 0; i < t->levels; i++)

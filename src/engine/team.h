@@ -8,8 +8,10 @@
  * every barrier for whichever of them is descheduled, and 2 threads sharing
  * one free core measured 1.4-1.7x the time of 1 thread (docs/sectors.md).
  * The team keeps a running mean of a step's wall time for each size it
- * may take (the size asked for, then halved down to 1), and now and then
- * runs one step at a neighbouring size to learn its cost again (soon after
+ * may take (the size asked for, then halved down to 1; the first step after
+ * a change of size is not counted: it pays for moving the drum into other
+ * caches), and now and then runs a few steps at a neighbouring size to
+ * learn its cost again (soon after
  * the current size's own mean rises well above its lowest: the machine has
  * changed); it moves to a size whose mean is clearly lower.
  *
@@ -31,6 +33,8 @@ typedef struct drumca_team {
   long backoff[DRUMCA_TEAM_LEVELS];    /* steps between probes of a level */
   int current;                         /* the level of ordinary steps */
   int running;                         /* the level of the step in progress */
+  int previous;                        /* the level of the step before */
+  int probe_left;                      /* steps left of the probe running */
   long steps;                          /* steps recorded */
   long next_probe;                     /* the step that probes next */
   int probe_up;                        /* which neighbour is probed next */

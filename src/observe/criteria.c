@@ -126,14 +126,14 @@ drumca_banding drumca_crit_banding(const double *rho, int ny, double phi,
 
 /* ------------------------------------------------------------------ C3 -- */
 
-double drumca_crit_front_band_fraction(const uint8_t *sigma, int nx, int ny,
-                                       int nz) {
-  (void)nx;
-  if (ny < 1)
+double drumca_crit_face_band_fraction(const uint8_t *sigma, int nx, int ny,
+                                      int nz, int x) {
+  if (ny < 1 || x < 0 || x >= nx)
     return 0.0;
   int banded = 0;
   for (int y = 0; y < ny; y++) {
-    const uint8_t *c = sigma + (size_t)y * (size_t)nz; /* x = 0 */
+    const uint8_t *c =
+        sigma + ((size_t)x * (size_t)ny + (size_t)y) * (size_t)nz;
     int b = 0, n = 0;
     for (int z = 0; z < nz; z++) {
       n += c[z] != 0;
@@ -163,38 +163,57 @@ drumca_profile_shape drumca_crit_profile_shape(const double *h, int nx) {
   drumca_profile_shape s;
   memset(&s, 0, sizeof s);
   s.straightness = NAN;
+  s.bend = NAN;
+  s.slope_offset = NAN;
+  s.steepest = -1;
   const double tau = drumca_plateau_threshold(h, nx);
   s.n_plateaus = drumca_find_plateaus(h, nx, tau, &s.upper, &s.lower);
   if (s.n_plateaus >= 1) {
     s.upper_width = s.upper.x1 - s.upper.x0 + 1;
     s.lower_width = s.lower.x1 - s.lower.x0 + 1;
   }
-  s.s_shape = s.n_plateaus >= 2 && s.upper_width > s.lower_width;
-  if (nx >= 2 && !isnan(h[0]) && !isnan(h[nx - 1]) && h[0] != h[nx - 1]) {
-    double worst = 0.0;
-    bool ok = true;
-    for (int x = 0; x < nx; x++) {
-      if (isnan(h[x]))
-        ok = false;
-      const double chord =
-          h[0] + (h[nx - 1] - h[0]) * (double)x / (double)(nx - 1);
-      const double d = fabs(h[x] - chord);
-      worst = d > worst ? d : worst;
+  bool finite = nx >= 3;
+  for (int x = 0; finite && x < nx; x++)
+    finite = !isnan(h[x]);
+  if (!finite || h[0] <= h[nx - 1])
+    return s;
+  /* The steps down the slope, s_i = h(i) - h(i+1) between columns i and
+   * i+1, at x = i + 1/2. */
+  double total = 0, moment = 0, steepest = -INFINITY;
+  for (int i = 0; i + 1 < nx; i++) {
+    const double step = h[i] - h[i + 1];
+    total += step;
+    moment += (i + 0.5) * step;
+    if (step > steepest) {
+      steepest = step;
+      s.steepest = i;
     }
-    if (ok)
-      s.straightness = worst / (h[0] - h[nx - 1]);
   }
+  const double ends = 0.5 * ((h[0] - h[1]) + (h[nx - 2] - h[nx - 1]));
+  s.bend = ends > 0 ? steepest / ends : INFINITY;
+  s.slope_offset = moment / total - 0.5 * (nx - 1);
+  s.s_shape = s.steepest > 0 && s.steepest < nx - 2 &&
+              s.bend >= DRUMCA_CRIT_BEND_MIN;
+  s.upper_wider = s.slope_offset >= DRUMCA_CRIT_OFFSET_MIN;
+  double worst = 0.0;
+  for (int x = 0; x < nx; x++) {
+    const double chord =
+        h[0] + (h[nx - 1] - h[0]) * (double)x / (double)(nx - 1);
+    const double d = fabs(h[x] - chord);
+    worst = d > worst ? d : worst;
+  }
+  s.straightness = worst / (h[0] - h[nx - 1]);
   return s;
 }
 
 drumca_verdict drumca_crit_shape_verdict(const drumca_profile_shape *fast,
                                          const drumca_profile_shape *slow) {
-  if (fast == NULL || slow == NULL || isnan(fast->straightness) ||
-      isnan(slow->straightness))
+  if (fast == NULL || slow == NULL || isnan(fast->bend) || isnan(slow->bend))
     return DRUMCA_VERDICT_NOT_MEASURED;
-  const int held = fast->s_shape + (slow->straightness < fast->straightness);
-  return held == 2   ? DRUMCA_VERDICT_REPRODUCED
-         : held == 1 ? DRUMCA_VERDICT_PARTLY
+  const int held = fast->s_shape + fast->upper_wider +
+                   (slow->bend < (1 - DRUMCA_CRIT_STRAIGHTEN_MIN) * fast->bend);
+  return held == 3   ? DRUMCA_VERDICT_REPRODUCED
+         : held >= 1 ? DRUMCA_VERDICT_PARTLY
                      : DRUMCA_VERDICT_NOT_REPRODUCED;
 }
 
@@ -365,7 +384,14 @@ drumca_regimes drumca_crit_regimes(const drumca_regime_point *fab_pts,
       pts[j - 1] = tmp;
     }
   g.n_fbb = (int)m;
-  if (m >= 2) {
+  g.fbb_banded = m >= 2;
+  for (size_t i = 0; i < m; i++)
+    g.fbb_banded &= pts[i].axial_end >= DRUMCA_CRIT_UNDULATION_MIN;
+  /* A point without undulations has no wavelength, and its axial index is
+   * the random mixture's floor: comparing such points compares noise. */
+  if (m >= 2 && !g.fbb_banded) {
+    g.fbb_trend = DRUMCA_VERDICT_NOT_REPRODUCED;
+  } else if (m >= 2) {
     g.slower_monotone = g.longer_monotone = true;
     for (size_t i = 1; i < m; i++) {
       g.slower_monotone &= pts[i].axial_end > pts[i - 1].axial_end;
@@ -782,7 +808,9 @@ static drumca_status load_snapshots(const char *dir, drumca_criteria *c,
     c->sandwich_last = c->sandwich;
   }
   c->front_band_fraction =
-      drumca_crit_front_band_fraction(sigma, c->nx, c->ny, c->nz);
+      drumca_crit_face_band_fraction(sigma, c->nx, c->ny, c->nz, 0);
+  c->low_face_band_fraction =
+      drumca_crit_face_band_fraction(sigma, c->nx, c->ny, c->nz, c->nx - 1);
   free(sigma);
   return DRUMCA_OK;
 }
@@ -870,6 +898,7 @@ drumca_status drumca_criteria_load(const char *dir,
   const drumca_sandwich none = {-1, NAN, NAN, NAN, NAN, false};
   c->sandwich = c->sandwich_last = none;
   c->front_band_fraction = NAN;
+  c->low_face_band_fraction = NAN;
   c->c1_snapshot = c->last_snapshot = -1;
   c->early.t = c->late.t = -1;
   drumca_status st = load_runjson(dir, c, err);
