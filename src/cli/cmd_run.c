@@ -92,35 +92,6 @@ static int prepare_out_dir(const drumca_config *cfg, int *lock_fd) {
   return -1;
 }
 
-/* With --force, the files of an earlier run in the directory go first: a
- * checkpoint of another run must never be paired with this run's outputs,
- * nor a snapshot of another run left beside them. Only names drumca itself
- * writes are removed (run_files.h); anything else is the user's. */
-static int remove_old_run_files(const drumca_config *cfg) {
-  if (!cfg->force)
-    return -1;
-  DIR *d = opendir(cfg->out_dir);
-  if (d == NULL) {
-    cli_error("cannot open --out '%s': %s", cfg->out_dir, strerror(errno));
-    return CLI_EXIT_FAILURE;
-  }
-  int code = -1;
-  char path[DRUMCA_PATH_MAX + 300];
-  for (struct dirent *e; code < 0 && (e = readdir(d)) != NULL;) {
-    if (!cli_is_run_file(e->d_name))
-      continue;
-    snprintf(path, sizeof path, "%s/%s", cfg->out_dir, e->d_name);
-    struct stat st;
-    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && unlink(path) != 0 &&
-        errno != ENOENT) {
-      cli_error("cannot remove the old %s: %s", path, strerror(errno));
-      code = CLI_EXIT_FAILURE;
-    }
-  }
-  closedir(d);
-  return code;
-}
-
 /* ------------------------------------------------------------ the run -- */
 
 int cli_run(int argc, char **argv) {
@@ -138,8 +109,11 @@ int cli_run(int argc, char **argv) {
   int lock_fd = -1;
   if (code < 0 && cli_mpi_rank() == 0)
     code = prepare_out_dir(&cfg, &lock_fd);
-  if (code < 0 && cli_mpi_rank() == 0)
-    code = remove_old_run_files(&cfg);
+  /* With --force, the files of an earlier run go first: a checkpoint of
+   * another run must never be paired with this run's outputs, nor its
+   * snapshots left beside them. */
+  if (code < 0 && cli_mpi_rank() == 0 && cfg.force)
+    code = cli_remove_run_files(cfg.out_dir);
   code = cli_mpi_max_int(code);
   if (code >= 0) {
     if (lock_fd >= 0)

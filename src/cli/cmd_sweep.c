@@ -251,37 +251,6 @@ static int prepare_sweep_dir(const char *spec, const char *out, int *lock) {
   return code >= 0 ? code : copy_spec(spec, out);
 }
 
-/* Removes the files of an older run from a job directory before the job
- * is started again, so that nothing of it stays beside the new one's
- * outputs: only the names drumca writes there (run_files.h), as regular
- * files; anything else in the directory (the user's notes, figures/ of
- * drumca plot) is left alone, since drumca never deletes what it did not
- * write. The caller holds the directory's lock. */
-static int clear_job_dir(const char *dir) {
-  DIR *d = opendir(dir);
-  if (d == NULL) {
-    if (errno == ENOENT)
-      return -1;
-    cli_error("cannot open %s: %s", dir, strerror(errno));
-    return CLI_EXIT_FAILURE;
-  }
-  int code = -1;
-  char path[SWEEP_FILE_LEN];
-  for (struct dirent *e; (e = readdir(d)) != NULL;) {
-    if (!cli_is_run_file(e->d_name))
-      continue;
-    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-    struct stat st;
-    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && unlink(path) != 0 &&
-        errno != ENOENT) {
-      cli_error("cannot remove %s: %s", path, strerror(errno));
-      code = CLI_EXIT_FAILURE;
-    }
-  }
-  closedir(d);
-  return code;
-}
-
 /* ------------------------------------------------------------ planning -- */
 
 typedef enum job_action { ACT_SKIP, ACT_RESUME, ACT_RUN } job_action;
@@ -491,7 +460,9 @@ static int clear_for_start(sweep_run_ctx *R, size_t i, const char *dir) {
   const int lock = cli_lock_run_dir(dir, &code);
   if (lock < 0)
     return code;
-  code = clear_job_dir(dir);
+  /* Nothing of an older run stays beside the new one's outputs; the user's
+   * files (notes, figures/ of drumca plot) stay. */
+  code = cli_remove_run_files(dir);
   close(lock); /* the job's own process takes it next */
   return code;
 }

@@ -6,9 +6,17 @@
  * per-rank pieces); a name drumca does not write is never matched, however
  * close (sigma_.npy, sigma_1x.vti, run.json.bak).
  */
+#define _POSIX_C_SOURCE 200809L
 #include "run_files.h"
 
+#include <dirent.h>
+#include <errno.h>
+#include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
 
 #include "drumca/checkpoint.h"
 
@@ -59,4 +67,29 @@ bool cli_is_run_file(const char *name) {
   if (len > 4 && strcmp(name + len - 4, ".tmp") == 0)
     len -= 4;
   return is_output(name, len);
+}
+
+int cli_remove_run_files(const char *dir) {
+  DIR *d = opendir(dir);
+  if (d == NULL) {
+    if (errno == ENOENT)
+      return -1;
+    cli_error("cannot open %s: %s", dir, strerror(errno));
+    return CLI_EXIT_FAILURE;
+  }
+  int code = -1;
+  char path[4096 + 512];
+  for (struct dirent *e; code < 0 && (e = readdir(d)) != NULL;) {
+    if (!cli_is_run_file(e->d_name))
+      continue;
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    struct stat st;
+    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && unlink(path) != 0 &&
+        errno != ENOENT) {
+      cli_error("cannot remove %s: %s", path, strerror(errno));
+      code = CLI_EXIT_FAILURE;
+    }
+  }
+  closedir(d);
+  return code;
 }

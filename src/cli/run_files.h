@@ -22,4 +22,11 @@
  * in decimal digits), or one of these followed by ".tmp". */
 bool cli_is_run_file(const char *name);
 
+/* Removes from run directory dir every regular file whose name
+ * cli_is_run_file accepts, and nothing else (a symbolic link or a folder
+ * of such a name stays). The caller holds the directory's lock. Returns -1
+ * when done (a missing dir included), or CLI_EXIT_FAILURE after one error
+ * line. */
+int cli_remove_run_files(const char *dir);
+
 #endif

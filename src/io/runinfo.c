@@ -23,6 +23,7 @@
 #include "drumca/version.h"
 
 #include "atomic_file.h"
+#include "text_file.h"
 
 void drumca_utc_now(char *buf, size_t size) {
   const time_t now = time(NULL);
@@ -168,36 +169,11 @@ drumca_status drumca_runinfo_read_status(const char *path, char *status,
                                          size_t size, drumca_error *err) {
   if (size > 0)
     status[0] = '\0';
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
-  size_t len = 0, cap = 0;
   char *buf = NULL;
-  drumca_status st = DRUMCA_OK;
-  for (;;) {
-    if (len + 4096 + 1 > cap) {
-      cap = cap == 0 ? 8192 : 2 * cap;
-      char *grown = realloc(buf, cap);
-      if (grown == NULL) {
-        st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
-        break;
-      }
-      buf = grown;
-    }
-    const size_t got = fread(buf + len, 1, 4096, f);
-    len += got;
-    if (got < 4096)
-      break;
-  }
-  if (st == DRUMCA_OK && ferror(f))
-    st = drumca_fail(err, DRUMCA_EIO, "cannot read %s: %s", path,
-                     strerror(errno));
-  fclose(f);
-  if (st != DRUMCA_OK) {
-    free(buf);
+  size_t len = 0;
+  drumca_status st = drumca_read_text_file(path, &buf, &len, err);
+  if (st != DRUMCA_OK)
     return st;
-  }
   cJSON *root = cJSON_ParseWithLength(buf, len);
   free(buf);
   const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "status");

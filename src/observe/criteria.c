@@ -23,6 +23,8 @@
 #include "drumca/npy.h"
 #include "drumca/observe.h"
 
+#include "../io/text_file.h"
+
 #define CRIT_PATH_MAX 4096
 #define CRIT_TWO_PI 6.283185307179586476925286766559
 
@@ -532,41 +534,6 @@ static drumca_status read_sigma(const char *dir, long t, int nx, int ny, int nz,
   return DRUMCA_OK;
 }
 
-static drumca_status read_text(const char *path, char **out,
-                               drumca_error *err) {
-  *out = NULL;
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
-  size_t n = 0, cap = 4096;
-  char *text = malloc(cap);
-  while (text != NULL) {
-    n += fread(text + n, 1, cap - n - 1, f);
-    if (n < cap - 1 || cap > ((size_t)16 << 20))
-      break;
-    char *bigger = realloc(text, cap * 2);
-    if (bigger == NULL) {
-      free(text);
-      text = NULL;
-      break;
-    }
-    text = bigger;
-    cap *= 2;
-  }
-  const bool failed = ferror(f) != 0;
-  fclose(f);
-  if (text == NULL)
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
-  if (failed) {
-    free(text);
-    return drumca_fail(err, DRUMCA_EIO, "cannot read %s", path);
-  }
-  text[n] = '\0';
-  *out = text;
-  return DRUMCA_OK;
-}
-
 static double jnum(const cJSON *o, const char *name) {
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, name);
   return cJSON_IsNumber(v) ? v->valuedouble : NAN;
@@ -582,7 +549,7 @@ static drumca_status load_runjson(const char *dir, drumca_criteria *c,
     return drumca_fail(err, DRUMCA_EINVAL,
                        "'%s' is not a drumca run directory (no run.json)", dir);
   char *text = NULL;
-  st = read_text(path, &text, err);
+  st = drumca_read_text_file(path, &text, NULL, err);
   if (st != DRUMCA_OK)
     return st;
   cJSON *root = cJSON_Parse(text);

@@ -15,52 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The whole file in a NUL-terminated buffer. */
-static drumca_status slurp(const char *path, char **out, size_t *len,
-                           drumca_error *err) {
-  *out = NULL;
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
-  size_t cap = 4096, n = 0;
-  char *buf = malloc(cap);
-  drumca_status st = DRUMCA_OK;
-  while (buf != NULL) {
-    if (cap - n < 2) {
-      char *grown = cap > SIZE_MAX / 2 ? NULL : realloc(buf, cap * 2);
-      if (grown == NULL) {
-        free(buf);
-        buf = NULL;
-        break;
-      }
-      buf = grown;
-      cap *= 2;
-    }
-    const size_t got = fread(buf + n, 1, cap - n - 1, f);
-    n += got;
-    if (got == 0)
-      break;
-  }
-  if (buf == NULL)
-    st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
-  else if (ferror(f))
-    st = drumca_fail(err, DRUMCA_EIO, "cannot read %s: %s", path,
-                     strerror(errno));
-  fclose(f);
-  if (st != DRUMCA_OK) {
-    free(buf);
-    return st;
-  }
-  buf[n] = '\0';
-  if (memchr(buf, '\0', n) != NULL) {
-    free(buf);
-    return drumca_fail(err, DRUMCA_EFORMAT, "%s: not a text file", path);
-  }
-  *out = buf;
-  *len = n;
-  return DRUMCA_OK;
-}
+#include "../io/text_file.h"
 
 /* Cuts the next line out of *cursor (in place), dropping a final '\r'.
  * NULL at the end of the text. */
@@ -117,7 +72,7 @@ drumca_status drumca_table_read_csv(const char *path, drumca_table *t,
   memset(t, 0, sizeof *t);
   char *text = NULL;
   size_t len = 0;
-  drumca_status st = slurp(path, &text, &len, err);
+  drumca_status st = drumca_read_text_file(path, &text, &len, err);
   if (st != DRUMCA_OK)
     return st;
 

@@ -1,0 +1,61 @@
+/*
+ * text_file.c: the one whole-file reader (text_file.h).
+ *
+ * Invariant: on success the buffer holds every byte of the file and one
+ * NUL after them, and no NUL before; on failure nothing is left allocated.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "text_file.h"
+
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+drumca_status drumca_read_text_file(const char *path, char **out, size_t *len,
+                                    drumca_error *err) {
+  *out = NULL;
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
+                       strerror(errno));
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  drumca_status st = DRUMCA_OK;
+  while (buf != NULL) {
+    if (cap - n < 2) {
+      char *grown = cap > SIZE_MAX / 2 ? NULL : realloc(buf, cap * 2);
+      if (grown == NULL) {
+        free(buf);
+        buf = NULL;
+        break;
+      }
+      buf = grown;
+      cap *= 2;
+    }
+    const size_t got = fread(buf + n, 1, cap - n - 1, f);
+    n += got;
+    if (got == 0)
+      break;
+  }
+  if (buf == NULL)
+    st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
+  else if (ferror(f))
+    st = drumca_fail(err, DRUMCA_EIO, "cannot read %s: %s", path,
+                     strerror(errno));
+  fclose(f);
+  if (st != DRUMCA_OK) {
+    free(buf);
+    return st;
+  }
+  buf[n] = '\0';
+  if (memchr(buf, '\0', n) != NULL) {
+    free(buf);
+    return drumca_fail(err, DRUMCA_EFORMAT, "%s: not a text file", path);
+  }
+  *out = buf;
+  if (len != NULL)
+    *len = n;
+  return DRUMCA_OK;
+}
