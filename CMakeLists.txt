@@ -76,6 +76,12 @@ add_library(drumca STATIC
   src/io/runinfo.c
   src/io/timeseries.c
   src/io/checkpoint.c
+  src/mpi/world.c
+  src/run/rundir.c
+  src/run/threads.c
+  src/run/run_part.c
+  src/run/run.c
+  src/run/run_open.c
 )
 if(DRUMCA_HAVE_MPI)
   target_sources(drumca PRIVATE src/engine/dist.c src/io/dist_checkpoint.c)
@@ -139,14 +145,13 @@ target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)
 
 add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
-               src/cli/runner.c src/cli/cmd_resume.c src/cli/cmd_plot.c
+               src/cli/drive.c src/cli/cmd_resume.c src/cli/cmd_plot.c
                src/cli/cmd_bench.c src/cli/progress.c
                src/cli/cmd_criteria.c src/cli/cmd_reproduce.c
-               src/cli/cli_mpi.c src/cli/run_dist.c)
+               src/cli/cli_mpi.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
-               src/cli/sweep_summary.c src/cli/parent_death.c
-               src/cli/run_files.c src/cli/run_lock.c src/cli/thread_check.c)
+               src/cli/sweep_summary.c src/cli/parent_death.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
 

@@ -3,7 +3,7 @@
  * layer over libdrumca's C API (sim.h, config.h, observe.h).
  *
  * A Sim is set up exactly as `drumca run` sets up one process
- * (src/cli/run_args.c, src/cli/run_dist.c run_part_start): every keyword is
+ * (src/cli/run_args.c, src/run/run_part.c run_part_start): every keyword is
  * given to drumca_config_set as text ("preset" first, then the others),
  * then drumca_config_validate, drumca_sim_alloc, drumca_sim_set_engine and
  * drumca_sim_set_sectors, so every value passes the library's own checks

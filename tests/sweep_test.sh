@@ -262,7 +262,7 @@ rc=$?
   ok "the sweep after kill -9 resumes its jobs to the bytes of a clean sweep ($(grep -o '[0-9]* to resume' out11.txt))" ||
   bad "the sweep after kill -9 (rc=$rc): $(cat out11.txt err.txt)"
 
-# A job directory another drumca process holds (run_lock.h) is waited for,
+# A job directory another drumca process holds (drumca_rundir_lock) is waited for,
 # then, if it stays held, reported busy: not run, exit 1, nothing removed.
 cat >busy.ini <<'EOF'
 [sweep]

@@ -27,13 +27,6 @@ int cli_mpi_launched_size(void) {
 #ifdef DRUMCA_HAVE_MPI
 #include <mpi.h>
 
-static bool active(void) {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  return init && !done;
-}
-
 void cli_mpi_start(int *argc, char ***argv) {
   if (!launched())
     return;
@@ -42,39 +35,11 @@ void cli_mpi_start(int *argc, char ***argv) {
 }
 
 void cli_mpi_stop(void) {
-  if (active())
+  if (drumca_world_active())
     MPI_Finalize();
 }
 
-int cli_mpi_rank(void) {
-  int r = 0;
-  if (active())
-    MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
-
-int cli_mpi_size(void) {
-  int n = 1;
-  if (active())
-    MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
-
 bool cli_mpi_built(void) { return true; }
-
-bool cli_mpi_active(void) { return active(); }
-
-void cli_mpi_barrier(void) {
-  if (active())
-    MPI_Barrier(MPI_COMM_WORLD);
-}
-
-int cli_mpi_max_int(int value) {
-  int out = value;
-  if (active())
-    MPI_Allreduce(&value, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  return out;
-}
 
 #else
 
@@ -83,11 +48,6 @@ void cli_mpi_start(int *argc, char ***argv) {
   (void)argv;
 }
 void cli_mpi_stop(void) {}
-int cli_mpi_rank(void) { return 0; }
-int cli_mpi_size(void) { return 1; }
 bool cli_mpi_built(void) { return false; }
-bool cli_mpi_active(void) { return false; }
-void cli_mpi_barrier(void) {}
-int cli_mpi_max_int(int value) { return value; }
 
 #endif

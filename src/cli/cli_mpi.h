@@ -12,6 +12,8 @@
 
 #include <stdbool.h>
 
+#include "drumca/world.h"
+
 /* Initialises MPI (MPI_THREAD_FUNNELED) when built with it and started by
  * an MPI launcher (mpirun sets OMPI_COMM_WORLD_SIZE; PMIx and PMI are
  * recognised too); otherwise the program is one rank without MPI. */
@@ -21,15 +23,8 @@ void cli_mpi_start(int *argc, char ***argv);
 int cli_mpi_launched_size(void);
 /* Finalises MPI. */
 void cli_mpi_stop(void);
-/* This process's rank and the number of ranks (0 and 1 without MPI). */
-int cli_mpi_rank(void);
-int cli_mpi_size(void);
-/* Whether the binary was built with MPI, and whether MPI is running. */
+/* Whether the binary was built with MPI. The rank, the size and the
+ * collectives of the running job are the library's (drumca/world.h). */
 bool cli_mpi_built(void);
-bool cli_mpi_active(void);
-/* Waits for every rank (nothing without MPI). */
-void cli_mpi_barrier(void);
-/* The largest of every rank's value (the value itself without MPI). */
-int cli_mpi_max_int(int value);
 
 #endif

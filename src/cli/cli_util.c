@@ -13,13 +13,14 @@
 
 #include "cli.h"
 #include "cli_mpi.h"
+#include "drumca/run.h"
 #include "drumca/status.h"
 
 /* Under MPI every rank reaches the same errors; rank 0 speaks for all. The
  * line goes through the library's drumca_escape, as every library message
  * does, so an argument or file quoted in it prints as text. */
 void cli_error(const char *fmt, ...) {
-  if (cli_mpi_rank() != 0)
+  if (drumca_world_rank() != 0)
     return;
   char raw[2048], line[2048];
   va_list ap;
@@ -30,29 +31,8 @@ void cli_error(const char *fmt, ...) {
 }
 
 int cli_make_dirs(const char *path) {
-  char buf[4096];
-  if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
-    errno = ENAMETOOLONG;
-    return -1;
-  }
-  for (char *p = buf + 1; *p; p++) {
-    if (*p != '/')
-      continue;
-    *p = '\0';
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-      return -1;
-    *p = '/';
-  }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-    return -1;
-  struct stat st;
-  if (stat(buf, &st) != 0)
-    return -1;
-  if (!S_ISDIR(st.st_mode)) {
-    errno = ENOTDIR;
-    return -1;
-  }
-  return 0;
+  drumca_error ignored;
+  return drumca_make_dirs(path, &ignored) == DRUMCA_OK ? 0 : -1;
 }
 
 bool cli_once(cli_seen *seen, const char *flag) {

@@ -11,15 +11,15 @@
  * job whose run.json says it finished with the same parameters is never
  * run again, so a sweep run twice does no work the second time. The sweep
  * itself removes from a job directory only the files drumca writes there
- * (run_files.h), and only while it holds the directory's lock; a directory
+ * (drumca_rundir_clear), and only while it holds the directory's lock; a directory
  * another drumca process holds is never read or started in. A job ends
  * with the sweep, even a killed one (parent_death.h). Every mistake in the
  * spec ends in one "drumca: error:" line and exit 2 before any job starts.
  *
- * Why child processes rather than threads: the runner (runner.c) is made
- * for one run per process (one signal flag, its own handlers, its outcome
- * printed on stdout and stderr) and FFTW's planner, used by every run's
- * observer, is not thread-safe; a child per job gives each run its own
+ * Why child processes rather than threads: the CLI drives one run per
+ * process (one signal flag, its own handlers, its outcome printed on
+ * stdout and stderr) and FFTW's planner, used by every run's observer, is
+ * not thread-safe; a child per job gives each run its own
  * signals, its own log and its own failure, and is by construction the
  * `drumca run` the user would type. posix_spawn (vfork-like in glibc)
  * rather than fork, because an MPI rank may hold pinned memory that a full
@@ -46,9 +46,8 @@
 #include "drumca/checkpoint.h"
 #include "drumca/runinfo.h"
 #include "parent_death.h"
-#include "run_files.h"
-#include "run_lock.h"
-#include "runner.h"
+#include "drive.h"
+#include "drumca/run.h"
 #include "sweep.h"
 
 extern char **environ;
@@ -445,26 +444,30 @@ static void job_dir(const sweep_spec *s, size_t i, char *buf, size_t size) {
 static void report_busy(sweep_run_ctx *R, size_t i);
 
 /* Clears job i's directory for a fresh start under the directory's lock
- * (run_lock.h), so that nothing is removed while another drumca process
+ * (drumca_rundir_lock), so that nothing is removed while another drumca process
  * (a job of an earlier sweep still stopping, a run the user started)
  * writes there; such a job is reported busy. -1 when done. */
 static int clear_for_start(sweep_run_ctx *R, size_t i, const char *dir) {
-  struct stat st;
-  if (stat(dir, &st) != 0 && errno == ENOENT)
+  struct stat sb;
+  if (stat(dir, &sb) != 0 && errno == ENOENT)
     return -1;
-  if (cli_run_dir_busy(dir)) {
+  if (drumca_rundir_busy(dir)) {
     report_busy(R, i);
     return CLI_EXIT_FAILURE;
   }
-  int code = CLI_EXIT_FAILURE;
-  const int lock = cli_lock_run_dir(dir, &code);
-  if (lock < 0)
-    return code;
+  drumca_error err;
+  int lock = -1;
+  drumca_status st = drumca_rundir_lock(dir, &lock, &err);
   /* Nothing of an older run stays beside the new one's outputs; the user's
    * files (notes, figures/ of drumca plot) stay. */
-  code = cli_remove_run_files(dir);
-  close(lock); /* the job's own process takes it next */
-  return code;
+  if (st == DRUMCA_OK) {
+    st = drumca_rundir_clear(dir, &err);
+    close(lock); /* the job's own process takes it next */
+  }
+  if (st == DRUMCA_OK)
+    return -1;
+  cli_error("%s", err.msg);
+  return cli_exit_code(st);
 }
 
 /* Starts job i: its command appended to OUT/logs/<name>.log, its output
@@ -567,7 +570,7 @@ static bool job_ended(sweep_run_ctx *R, size_t i, int status) {
   job_dir(R->s, i, dir, sizeof dir);
   /* Refused because another process took the directory after the sweep
    * looked (its log says by whom): busy, not a bad checkpoint. */
-  if (code == CLI_EXIT_USAGE && cli_run_dir_busy(dir)) {
+  if (code == CLI_EXIT_USAGE && drumca_rundir_busy(dir)) {
     report_busy(R, i);
     return false;
   }
@@ -660,7 +663,7 @@ static void run_queue(sweep_run_ctx *R, size_t *queue, size_t nqueue,
 /* ------------------------------------------------------------ the jobs -- */
 
 /* How long the sweep waits, in all, for job directories that another
- * drumca process holds (run_lock.h) before it gives those jobs up as busy:
+ * drumca process holds (drumca_rundir_lock) before it gives those jobs up as busy:
  * the jobs of a sweep killed a moment ago are still finishing their step
  * and writing their checkpoint (parent_death.h), and the sweep run again
  * must neither read their files half-written nor start beside them.
@@ -678,7 +681,7 @@ static double lock_wait_seconds(void) {
  * passes; true when it is free. */
 static bool wait_for_dir(const sweep_run_ctx *R, size_t i, const char *dir,
                          double deadline) {
-  if (!cli_run_dir_busy(dir))
+  if (!drumca_rundir_busy(dir))
     return true;
   print_prefix(R);
   printf("%s: %s is in use by another drumca process; waiting for it (up "
@@ -687,7 +690,7 @@ static bool wait_for_dir(const sweep_run_ctx *R, size_t i, const char *dir,
          deadline > cli_now() ? deadline - cli_now() : 0.0);
   fflush(stdout);
   const struct timespec poll = {0, 100000000}; /* 0.1 s */
-  while (cli_run_dir_busy(dir)) {
+  while (drumca_rundir_busy(dir)) {
     if (cli_now() >= deadline)
       return false;
     nanosleep(&poll, NULL);
@@ -836,12 +839,15 @@ int cli_sweep(int argc, char **argv) {
   const int jobs = a.jobs > 0   ? a.jobs
                    : s.jobs > 0 ? s.jobs
                                 : omp_get_num_procs();
-  const int rank = cli_mpi_rank(), size = cli_mpi_size();
+  const int rank = drumca_world_rank(), size = drumca_world_size();
   /* Before anything is written: every job fits this machine's memory. */
   for (size_t i = 0; code < 0 && i < s.njobs; i++) {
     drumca_config cfg;
     sweep_job_config(&s, &s.job[i], &cfg, &err); /* the spec validated it */
-    code = cli_check_memory(&cfg, 0);
+    if (drumca_run_check_memory(&cfg, 0, &err) != DRUMCA_OK) {
+      cli_error("%s", err.msg);
+      code = CLI_EXIT_USAGE;
+    }
     drumca_config_free(&cfg);
   }
   int lock = -1;
@@ -849,11 +855,11 @@ int cli_sweep(int argc, char **argv) {
     code = prepare_sweep_dir(a.spec, s.out, &lock);
   /* Every rank learns whether one refused, and waits for rank 0's
    * directory. */
-  code = cli_mpi_max_int(code < 0 ? CLI_EXIT_OK : code);
+  code = drumca_world_max_int(code < 0 ? CLI_EXIT_OK : code);
   if (code == CLI_EXIT_OK) {
     code = run_jobs(&s, jobs, rank, size, a.spec);
     /* Waits for every rank's jobs: the summary reads them all. */
-    code = cli_mpi_max_int(code);
+    code = drumca_world_max_int(code);
     if (rank == 0 && (code == CLI_EXIT_OK || code == CLI_EXIT_FAILURE)) {
       const int sc = sweep_write_summary(&s);
       if (sc >= 0)

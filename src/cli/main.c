@@ -63,9 +63,9 @@ static int dispatch(int argc, char **argv) {
               cli_mpi_launched_size());
     return CLI_EXIT_USAGE;
   }
-  if (cli_mpi_size() > 1 && strcmp(cmd, "run") != 0 &&
+  if (drumca_world_size() > 1 && strcmp(cmd, "run") != 0 &&
       strcmp(cmd, "resume") != 0 && strcmp(cmd, "sweep") != 0) {
-    if (cli_mpi_rank() == 0)
+    if (drumca_world_rank() == 0)
       cli_error("'%s' runs in one process; under mpirun only run, resume and "
                 "sweep use the ranks",
                 cmd);

@@ -1,8 +1,8 @@
 /*
- * run_dist.c: the run as one process or as one MPI rank's part of the
- * drum (runner.h, "one process or a part"). The one-process branch is what
- * the runner always did; the MPI branch goes through dist.h, which keeps
- * every output byte for byte that of one process with the same sectors.
+ * run_part.c: the run as one process or as one MPI rank's part of the
+ * drum (run_internal.h, "one process or a part"). The MPI branch goes
+ * through dist.h, which keeps every output byte for byte that of one
+ * process with the same sectors.
  *
  * Invariant: under MPI every function here is entered by every rank in
  * the same order, and returns the same status on every rank.
@@ -11,10 +11,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli_mpi.h"
 #include "drumca/checkpoint.h"
 #include "drumca/vti.h"
-#include "runner.h"
+#include "drumca/world.h"
+#include "run_internal.h"
 
 #ifdef DRUMCA_HAVE_MPI
 #include "drumca/dist.h"
@@ -23,7 +23,7 @@
 
 /* The part's observer and averages: the observer sees the whole drum (only
  * rank 0's is fed), the averages this process's lattice. */
-static drumca_status alloc_observers(run_state *rs, bool periodic_avg,
+static drumca_status alloc_observers(drumca_run *rs, bool periodic_avg,
                                      drumca_error *err) {
   const drumca_config *cfg = rs->cfg;
   rs->obs = drumca_observer_alloc(cfg->model.nx, cfg->model.ny, err);
@@ -34,14 +34,14 @@ static drumca_status alloc_observers(run_state *rs, bool periodic_avg,
   return rs->avg == NULL ? DRUMCA_ENOMEM : DRUMCA_OK;
 }
 
-drumca_status run_part_start(run_state *rs, drumca_error *err) {
+drumca_status run_part_start(drumca_run *rs, drumca_error *err) {
   drumca_config *cfg = rs->cfg;
   if (cfg->threads == 0)
     cfg->threads = omp_get_num_procs();
   const bool periodic = cfg->model.end_wall == DRUMCA_WALL_PERIODIC;
-  rs->rank = cli_mpi_rank();
+  rs->rank = drumca_world_rank();
 #ifdef DRUMCA_HAVE_MPI
-  if (cli_mpi_active() && cfg->sectors > 0) {
+  if (drumca_world_active() && cfg->sectors > 0) {
     rs->dist = drumca_dist_alloc(MPI_COMM_WORLD, &cfg->model, cfg->sectors,
                                  cfg->threads, cfg->engine, true, err);
     if (rs->dist == NULL)
@@ -63,7 +63,11 @@ drumca_status run_part_start(run_state *rs, drumca_error *err) {
   return st;
 }
 
-void run_part_free(run_state *rs) {
+void run_part_free(drumca_run *rs) {
+  drumca_averages_free(rs->avg);
+  drumca_observer_free(rs->obs);
+  rs->avg = NULL;
+  rs->obs = NULL;
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
     drumca_dist_free(rs->dist);
@@ -76,7 +80,7 @@ void run_part_free(run_state *rs) {
   rs->sim = NULL;
 }
 
-drumca_status run_part_step(run_state *rs, drumca_error *err) {
+drumca_status run_part_step(drumca_run *rs, drumca_error *err) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
     return drumca_dist_step(rs->dist, err);
@@ -84,7 +88,7 @@ drumca_status run_part_step(run_state *rs, drumca_error *err) {
   return drumca_sim_step(rs->sim, err);
 }
 
-void run_part_observe(run_state *rs, drumca_sample *s) {
+void run_part_observe(drumca_run *rs, drumca_sample *s) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
     drumca_dist_observe(rs->dist, rs->rank == 0 ? rs->obs : NULL, s);
@@ -94,7 +98,7 @@ void run_part_observe(run_state *rs, drumca_sample *s) {
   drumca_observe(rs->obs, rs->sim->lat, s);
 }
 
-void run_part_add_profile(run_state *rs) {
+void run_part_add_profile(drumca_run *rs) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
     drumca_dist_add_profile(rs->dist, rs->rank == 0 ? rs->obs : NULL);
@@ -104,7 +108,7 @@ void run_part_add_profile(run_state *rs) {
   drumca_observer_add_profile(rs->obs, rs->sim->lat);
 }
 
-void run_part_counters(run_state *rs, uint64_t *attempts, uint64_t *accepted) {
+void run_part_counters(drumca_run *rs, uint64_t *attempts, uint64_t *accepted) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
     drumca_dist_counters(rs->dist, attempts, accepted);
@@ -115,7 +119,7 @@ void run_part_counters(run_state *rs, uint64_t *attempts, uint64_t *accepted) {
   *accepted = rs->sim->accepted;
 }
 
-drumca_status run_part_agree(run_state *rs, drumca_status st,
+drumca_status run_part_agree(drumca_run *rs, drumca_status st,
                              drumca_error *err) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
@@ -126,11 +130,11 @@ drumca_status run_part_agree(run_state *rs, drumca_status st,
   return st;
 }
 
-int run_part_stop(run_state *rs, int sig) {
-  return rs->dist != NULL ? cli_mpi_max_int(sig) : sig;
+int run_part_stop(drumca_run *rs, int sig) {
+  return rs->dist != NULL ? drumca_world_max_int(sig) : sig;
 }
 
-drumca_status run_part_snapshot(run_state *rs, drumca_error *err) {
+drumca_status run_part_snapshot(drumca_run *rs, drumca_error *err) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
     return drumca_dist_write_snapshot(rs->dist, rs->cfg->out_dir, err);
@@ -139,28 +143,28 @@ drumca_status run_part_snapshot(run_state *rs, drumca_error *err) {
   char name[64];
   snprintf(name, sizeof name, "sigma_%ld.npy", rs->sim->t);
   const size_t shape[3] = {(size_t)lat->nx, (size_t)lat->ny, (size_t)lat->nz};
-  drumca_status st = drumca_npy_write(cli_out_path(rs, name), DRUMCA_NPY_U8,
+  drumca_status st = drumca_npy_write(run_path(rs, name), DRUMCA_NPY_U8,
                                       lat->sigma, shape, 3, err);
   if (st != DRUMCA_OK)
     return st;
   snprintf(name, sizeof name, "sigma_%ld.vti", rs->sim->t);
-  return drumca_vti_write(cli_out_path(rs, name), lat, err);
+  return drumca_vti_write(run_path(rs, name), lat, err);
 }
 
-drumca_status run_part_write_npy(run_state *rs, const char *name,
+drumca_status run_part_write_npy(drumca_run *rs, const char *name,
                                  drumca_npy_dtype dtype, const void *data,
                                  const size_t *shape, int ndim,
                                  drumca_error *err) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
-    return drumca_dist_write_npy(rs->dist, cli_out_path(rs, name), dtype,
+    return drumca_dist_write_npy(rs->dist, run_path(rs, name), dtype,
                                  data, shape, ndim, ndim - 1, err);
 #endif
-  return drumca_npy_write(cli_out_path(rs, name), dtype, data, shape, ndim,
+  return drumca_npy_write(run_path(rs, name), dtype, data, shape, ndim,
                           err);
 }
 
-drumca_status run_part_checkpoint(run_state *rs,
+drumca_status run_part_checkpoint(drumca_run *rs,
                                   const drumca_checkpoint_marks *marks,
                                   drumca_error *err) {
 #ifdef DRUMCA_HAVE_MPI
@@ -172,13 +176,13 @@ drumca_status run_part_checkpoint(run_state *rs,
                                  rs->avg, marks, err);
 }
 
-drumca_status run_part_restore(run_state *rs, const char *path, int threads,
+drumca_status run_part_restore(drumca_run *rs, const char *path, int threads,
                                drumca_config *cfg,
                                drumca_checkpoint_marks *marks,
                                drumca_error *err) {
-  rs->rank = cli_mpi_rank();
+  rs->rank = drumca_world_rank();
 #ifdef DRUMCA_HAVE_MPI
-  if (cli_mpi_active()) {
+  if (drumca_world_active()) {
     drumca_dist_checkpoint ck;
     const drumca_status st =
         drumca_dist_checkpoint_read(MPI_COMM_WORLD, path, threads, &ck, err);

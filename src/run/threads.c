@@ -1,14 +1,18 @@
 /*
- * thread_check.c: the sector mode's threads, created once up front
- * (thread_check.h says why).
+ * threads.c: drumca_threads_check (run.h), the sector mode's threads
+ * created once up front. libgomp, when it cannot create a thread (a limit
+ * on processes, RLIMIT_NPROC, or no memory for the stacks), prints
+ * "libgomp: Thread creation failed" and exits the whole process from inside
+ * the first parallel region: a run would stop half-written, and a program
+ * embedding the library would die. So the same threads are created here
+ * first, where a failure can be returned, and then libgomp creates its
+ * pool, which later regions of the same size reuse.
  *
  * Invariant: the probe threads exist all at once, as libgomp's team will,
  * and with libgomp's stack size, so a limit that would stop the team stops
  * the probe; every probe thread is joined before the check returns.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "thread_check.h"
-
 #include <ctype.h>
 #include <errno.h>
 #include <omp.h>
@@ -17,7 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
+#include "drumca/run.h"
 
 /* libgomp's reading of OMP_STACKSIZE (its env.c, parse_stacksize): a size
  * in KiB, or with a suffix B, K, M, G; blanks around. False when unset or
@@ -94,16 +98,16 @@ static int probe(int extra, const pthread_attr_t *attr) {
   return rc;
 }
 
-int cli_check_threads(int sectors, int threads) {
+drumca_status drumca_threads_check(int sectors, int threads,
+                                   drumca_error *err) {
   const int n = threads > 0 ? threads : omp_get_num_procs();
   /* The run's one parallel region has `if (threads > 1)`. */
   if (sectors <= 0 || n <= 1)
-    return -1;
+    return DRUMCA_OK;
   pthread_attr_t attr;
-  if (pthread_attr_init(&attr) != 0) {
-    cli_error("cannot set up the %d threads of the sector mode", n);
-    return CLI_EXIT_FAILURE;
-  }
+  if (pthread_attr_init(&attr) != 0)
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "cannot set up the %d threads of the sector mode", n);
   /* As libgomp: a stack size it cannot set leaves the default. */
   size_t stack = 0;
   if (gomp_stacksize("OMP_STACKSIZE", &stack) ||
@@ -111,18 +115,18 @@ int cli_check_threads(int sectors, int threads) {
     (void)pthread_attr_setstacksize(&attr, stack);
   const int rc = probe(n - 1, &attr);
   pthread_attr_destroy(&attr);
-  if (rc != 0) {
-    cli_error("cannot create the %d threads of --threads %d%s: %s (a limit "
-              "on processes, ulimit -u, or on memory); give fewer --threads",
-              n, threads, threads > 0 ? "" : " (one per processor)",
-              strerror(rc));
-    return CLI_EXIT_FAILURE;
-  }
+  if (rc != 0)
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "cannot create the %d threads of --threads %d%s: %s (a "
+                       "limit on processes, ulimit -u, or on memory); give "
+                       "fewer --threads",
+                       n, threads, threads > 0 ? "" : " (one per processor)",
+                       strerror(rc));
   /* libgomp keeps a region's threads for the next one of the same size:
    * created here, the run's regions start none. */
 #pragma omp parallel num_threads(n)
   {
     (void)omp_get_thread_num();
   }
-  return -1;
+  return DRUMCA_OK;
 }

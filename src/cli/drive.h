@@ -1,0 +1,32 @@
+/*
+ * drive.h: what `drumca run` and `drumca resume` do around the library's
+ * run (drumca/run.h): the signals that ask it to stop, the progress line,
+ * the messages and the exit code.
+ *
+ * Invariant: whatever ends the run (the last step, an overflow, an I/O
+ * error, a signal), cli_drive finishes it once, prints one line on rank 0
+ * and returns the exit code that says which it was.
+ */
+#ifndef DRUMCA_CLI_DRIVE_H
+#define DRUMCA_CLI_DRIVE_H
+
+#include <stdbool.h>
+
+#include "drumca/run.h"
+#include "drumca/status.h"
+
+/* The exit code of a library failure: 2 for what the user can change
+ * (DRUMCA_EINVAL, DRUMCA_EFORMAT), 3 for an overflow, 1 otherwise. */
+int cli_exit_code(drumca_status st);
+
+/* Installs the handlers of SIGINT, SIGTERM, SIGHUP and SIGUSR1 (the first
+ * asks the run to stop after its step, a second exits at once) and ignores
+ * SIGPIPE and SIGXFSZ, so that a failed write is an error like another. */
+void cli_install_stop_signals(void);
+
+/* Runs `run` to its last step (or a stop signal), with the progress line
+ * when `progress` is true, finishes it, prints the outcome, frees the run
+ * and returns the exit code. */
+int cli_drive(drumca_run *run, bool progress);
+
+#endif
