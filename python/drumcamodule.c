@@ -26,6 +26,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <omp.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,6 +35,7 @@
 
 #include "drumca/config.h"
 #include "drumca/observe.h"
+#include "drumca/run.h"
 #include "drumca/sim.h"
 #include "drumca/status.h"
 
@@ -64,6 +66,29 @@ static const char *const sim_keywords[][2] = {
 };
 #define N_SIM_KEYWORDS (sizeof sim_keywords / sizeof sim_keywords[0])
 
+/* The further keywords of run(): what to run and write. */
+static const char *const run_keywords[][2] = {
+    {"steps", "steps"},
+    {"sample_every", "sample-every"},
+    {"snapshot_at", "snapshot-at"},
+    {"average_from", "average-from"},
+    {"checkpoint_every", "checkpoint-every"},
+    {"force", "force"},
+};
+#define N_RUN_KEYWORDS (sizeof run_keywords / sizeof run_keywords[0])
+
+/* The setting of keyword k, from Sim()'s table and, for run(), from
+ * run()'s too; NULL when it is neither. */
+static const char *setting_of(const char *k, bool run) {
+  for (size_t i = 0; i < N_SIM_KEYWORDS; i++)
+    if (strcmp(k, sim_keywords[i][0]) == 0)
+      return sim_keywords[i][1];
+  for (size_t i = 0; run && i < N_RUN_KEYWORDS; i++)
+    if (strcmp(k, run_keywords[i][0]) == 0)
+      return run_keywords[i][1];
+  return NULL;
+}
+
 /* Raises the Python exception of a library failure. */
 static void raise_status(drumca_status st, const drumca_error *err) {
   const char *msg = err->msg[0] != '\0' ? err->msg : drumca_status_name(st);
@@ -86,8 +111,36 @@ static void raise_status(drumca_status st, const drumca_error *err) {
 /* The text drumca_config_set gets for a keyword's value: bools as on/off,
  * integers (anything with __index__) and floats as Python prints them
  * (repr: the shortest text that reads back to the same double), str as
- * itself. A new reference to a str, or NULL with TypeError set. */
-static PyObject *value_text(const char *keyword, PyObject *v) {
+ * itself, and when list_ok a list or tuple of these as their texts
+ * joined by commas. A new reference to a str, or NULL with TypeError set. */
+static PyObject *value_text(const char *fn, const char *keyword,
+                            PyObject *v, bool list_ok) {
+  /* A list or tuple (snapshot_at's steps): its items' texts joined by
+   * commas, the flag's own form. */
+  if (list_ok && (PyList_Check(v) || PyTuple_Check(v))) {
+    PyObject *seq = PySequence_Fast(v, "");
+    if (seq == NULL)
+      return NULL;
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(seq);
+    PyObject *texts = PyList_New(n);
+    for (Py_ssize_t i = 0; texts != NULL && i < n; i++) {
+      PyObject *item = PySequence_Fast_GET_ITEM(seq, i);
+      PyObject *t = value_text(fn, keyword, item, false);
+      if (t == NULL) {
+        Py_CLEAR(texts);
+        break;
+      }
+      PyList_SET_ITEM(texts, i, t);
+    }
+    Py_DECREF(seq);
+    if (texts == NULL)
+      return NULL;
+    PyObject *comma = PyUnicode_FromString(",");
+    PyObject *joined = comma != NULL ? PyUnicode_Join(comma, texts) : NULL;
+    Py_XDECREF(comma);
+    Py_DECREF(texts);
+    return joined;
+  }
   if (PyBool_Check(v))
     return PyUnicode_FromString(v == Py_True ? "on" : "off");
   if (PyUnicode_Check(v)) {
@@ -105,15 +158,16 @@ static PyObject *value_text(const char *keyword, PyObject *v) {
     return s;
   }
   PyErr_Format(PyExc_TypeError,
-               "Sim() argument '%s' must be str, int, float or bool, not %.100s",
-               keyword, Py_TYPE(v)->tp_name);
+               "%s() argument '%s' must be str, int, float or bool, not %.100s",
+               fn, keyword, Py_TYPE(v)->tp_name);
   return NULL;
 }
 
 /* drumca_config_set(cfg, setting, text of v); -1 with an exception set. */
-static int set_one(drumca_config *cfg, const char *keyword,
+static int set_one(drumca_config *cfg, const char *fn, const char *keyword,
                    const char *setting, PyObject *v) {
-  PyObject *text = value_text(keyword, v);
+  PyObject *text =
+      value_text(fn, keyword, v, strcmp(setting, "snapshot-at") == 0);
   if (text == NULL)
     return -1;
   Py_ssize_t len;
@@ -138,8 +192,10 @@ static int set_one(drumca_config *cfg, const char *keyword,
   return 0;
 }
 
-/* Fills cfg from the keywords (None: not given); -1 with an exception. */
-static int config_from_kwargs(drumca_config *cfg, PyObject *kwargs) {
+/* Fills cfg from the keywords of fn() (None: not given), run()'s too when
+ * `run`; -1 with an exception. */
+static int config_from_kwargs(drumca_config *cfg, PyObject *kwargs,
+                              const char *fn, bool run) {
   if (kwargs == NULL)
     return 0;
   /* Unknown keywords first, whatever their values. */
@@ -149,15 +205,12 @@ static int config_from_kwargs(drumca_config *cfg, PyObject *kwargs) {
     const char *k = PyUnicode_Check(key) ? PyUnicode_AsUTF8(key) : NULL;
     if (k == NULL) {
       PyErr_Clear();
-      PyErr_SetString(PyExc_TypeError, "Sim() keywords must be strings");
+      PyErr_Format(PyExc_TypeError, "%s() keywords must be strings", fn);
       return -1;
     }
-    size_t i = 0;
-    while (i < N_SIM_KEYWORDS && strcmp(k, sim_keywords[i][0]) != 0)
-      i++;
-    if (i == N_SIM_KEYWORDS) {
+    if (setting_of(k, run) == NULL) {
       PyErr_Format(PyExc_TypeError,
-                   "Sim() got an unexpected keyword argument '%s'%s", k,
+                   "%s() got an unexpected keyword argument '%s'%s", fn, k,
                    strcmp(k, "lambda") == 0 ? " (use lambda_)" : "");
       return -1;
     }
@@ -170,11 +223,13 @@ static int config_from_kwargs(drumca_config *cfg, PyObject *kwargs) {
   }
   /* In table order: the preset first, as `drumca run` does, so that the
    * single settings adjust the reading it sets. */
-  for (size_t i = 0; i < N_SIM_KEYWORDS; i++) {
-    PyObject *v = PyDict_GetItemString(kwargs, sim_keywords[i][0]);
+  for (size_t i = 0; i < N_SIM_KEYWORDS + (run ? N_RUN_KEYWORDS : 0); i++) {
+    const char *const *kw =
+        i < N_SIM_KEYWORDS ? sim_keywords[i] : run_keywords[i - N_SIM_KEYWORDS];
+    PyObject *v = PyDict_GetItemString(kwargs, kw[0]);
     if (v == NULL || v == Py_None)
       continue;
-    if (set_one(cfg, sim_keywords[i][0], sim_keywords[i][1], v) < 0)
+    if (set_one(cfg, fn, kw[0], kw[1], v) < 0)
       return -1;
   }
   return 0;
@@ -200,7 +255,7 @@ static int Sim_init(SimObject *self, PyObject *args, PyObject *kwargs) {
   drumca_config cfg;
   drumca_config_init(&cfg);
   cfg.threads = 1; /* the module's default; 0 = one per processor */
-  int rc = config_from_kwargs(&cfg, kwargs);
+  int rc = config_from_kwargs(&cfg, kwargs, "Sim", false);
   drumca_error err = {{0}};
   drumca_status st = DRUMCA_OK;
   if (rc == 0) {
@@ -1000,7 +1055,80 @@ static PyObject *drumca_load_snapshot(PyObject *Py_UNUSED(mod),
   return a;
 }
 
+/* ---------------------------------------------------------------- run -- */
+
+/* The run's stop hook, called between steps without the GIL: takes it to
+ * let Python's signal handlers run; a KeyboardInterrupt (or any exception
+ * they raise) stays set and stops the run as SIGINT does `drumca run`. */
+static int run_stop(void *ctx) {
+  (void)ctx;
+  PyGILState_STATE g = PyGILState_Ensure();
+  const int stop = PyErr_Occurred() != NULL || PyErr_CheckSignals() < 0;
+  PyGILState_Release(g);
+  return stop ? SIGINT : 0;
+}
+
+static PyObject *drumca_run_py(PyObject *Py_UNUSED(mod), PyObject *args,
+                               PyObject *kwargs) {
+  PyObject *out_bytes = NULL;
+  if (!PyArg_ParseTuple(args, "O&:run", PyUnicode_FSConverter, &out_bytes))
+    return NULL;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  int rc = config_from_kwargs(&cfg, kwargs, "run", true);
+  const char *out = PyBytes_AS_STRING(out_bytes);
+  if (rc == 0 && (strlen(out) == 0 || strlen(out) >= sizeof cfg.out_dir)) {
+    PyErr_SetString(PyExc_ValueError, "run: out must be a directory's path");
+    rc = -1;
+  }
+  if (rc == 0)
+    snprintf(cfg.out_dir, sizeof cfg.out_dir, "%s", out);
+  Py_DECREF(out_bytes);
+  drumca_error err = {{0}};
+  drumca_run *run = NULL;
+  drumca_status st = DRUMCA_OK;
+  if (rc == 0) {
+    st = drumca_config_validate(&cfg, &err);
+    if (st == DRUMCA_OK)
+      st = drumca_run_open(&cfg, &run, &err);
+  }
+  drumca_config_free(&cfg);
+  if (rc < 0)
+    return NULL;
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return NULL;
+  }
+  const drumca_run_hooks hooks = {run_stop, NULL, NULL};
+  Py_BEGIN_ALLOW_THREADS
+  st = drumca_run_step(run, drumca_run_steps(run), &hooks, &err);
+  drumca_error fin_err = {{0}};
+  st = drumca_run_finish(run, st, &err, &fin_err);
+  err = fin_err;
+  Py_END_ALLOW_THREADS
+  const drumca_run_outcome outcome = drumca_run_outcome_of(run);
+  drumca_run_free(run);
+  if (PyErr_Occurred())
+    return NULL; /* the KeyboardInterrupt that stopped it, checkpoint written */
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return NULL;
+  }
+  return PyUnicode_FromString(outcome == DRUMCA_RUN_COMPLETED ? "completed"
+                                                              : "interrupted");
+}
+
 static PyMethodDef drumca_functions[] = {
+    {"run", (PyCFunction)(void (*)(void))drumca_run_py,
+     METH_VARARGS | METH_KEYWORDS,
+     "run(out, **params)\n--\n\nRuns as `drumca run --out out` with the "
+     "same settings (keywords as for Sim, plus steps, sample_every, "
+     "snapshot_at (a list of steps), average_from, checkpoint_every, force) "
+     "and writes the same files, byte for byte. Returns 'completed', or "
+     "raises: ValueError for a bad setting or a directory that is not "
+     "empty or in use, OSError for a file that cannot be written, "
+     "drumca.OverflowError; KeyboardInterrupt after the current step, with "
+     "a checkpoint written (`drumca resume out` continues)."},
     {"load", (PyCFunction)drumca_load, METH_O,
      "load(run_dir)\n--\n\nThe outputs of a `drumca run` directory as a dict: "
      "'run' (run.json as a dict), 'timeseries' (column -> float64 array), "

@@ -394,3 +394,94 @@ def test_load_errors(workdir):
         f.write(b"junk")
     one_line_error(ValueError, drumca.load_snapshot, bad, 10,
                    naming="sigma_10.npy")
+
+
+# drumca.run (issue 13 item 3): the library's run driver, the files and
+# bytes of `drumca run`.
+def run_files(d):
+    return sorted(f for f in os.listdir(d) if not f.startswith("."))
+
+
+def assert_same_run(a, b):
+    assert run_files(a) == run_files(b)
+    for f in run_files(a):
+        if f == "run.json":
+            continue
+        with open(os.path.join(a, f), "rb") as fa, \
+                open(os.path.join(b, f), "rb") as fb:
+            assert fa.read() == fb.read(), f
+    ja, jb = drumca.load(a)["run"], drumca.load(b)["run"]
+    for j in (ja, jb):
+        for k in ("start_time", "end_time", "wall_seconds",
+                  "attempts_per_second"):
+            j.pop(k, None)
+        j["parameters"].pop("out")
+    assert ja == jb
+
+
+def test_run_matches_cli(workdir):
+    if not DRUMCA_BIN:
+        pytest.skip("DRUMCA_BIN is not set (run through ctest)")
+    py = os.path.join(workdir, "run_py")
+    assert drumca.run(py, ny=40, fbb=0.8, steps=300, sample_every=20,
+                      snapshot_at=[100, 300], checkpoint_every=100,
+                      seed=3) == "completed"
+    cli = os.path.join(workdir, "run_cli")
+    r = subprocess.run([DRUMCA_BIN, "run", "--ny", "40", "--fbb", "0.8",
+                        "--steps", "300", "--sample-every", "20",
+                        "--snapshot-at", "100,300", "--checkpoint-every",
+                        "100", "--seed", "3", "--out", cli],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert_same_run(py, cli)
+    assert drumca.load(py)["run"]["status"] == "completed"
+
+
+def test_run_refusals(workdir):
+    py = os.path.join(workdir, "run_refused")
+    drumca.run(py, ny=8, steps=2)
+    before = {f: open(os.path.join(py, f), "rb").read() for f in run_files(py)}
+    with pytest.raises(ValueError, match="not empty"):
+        drumca.run(py, ny=8, steps=2)
+    with pytest.raises(ValueError, match="nx"):
+        drumca.run(os.path.join(workdir, "run_odd"), nx=9, steps=2)
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        drumca.run(py, bogus=1)
+    assert not os.path.exists(os.path.join(workdir, "run_odd"))
+    after = {f: open(os.path.join(py, f), "rb").read() for f in run_files(py)}
+    assert before == after
+    assert drumca.run(py, ny=8, steps=3, force=True) == "completed"
+
+
+def test_run_keyboard_interrupt_then_resume(workdir):
+    if not DRUMCA_BIN:
+        pytest.skip("DRUMCA_BIN is not set (run through ctest)")
+    py = os.path.join(workdir, "run_stopped")
+    flags = dict(ny=40, steps=20000, sample_every=50, seed=5)
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()  # runs only because run() releases the GIL
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            drumca.run(py, **flags)
+    finally:
+        timer.cancel()
+    info = drumca.load(py)["run"]
+    assert info["status"] == "interrupted"
+    assert "stopped by SIGINT" in info["message"]
+    assert 0 < info["steps_done"] < flags["steps"]
+    r = subprocess.run([DRUMCA_BIN, "resume", py], capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+    whole = os.path.join(workdir, "run_whole")
+    drumca.run(whole, **flags)
+    for d in (py, whole):
+        for f in ("checkpoint.bin", "checkpoint.prev.bin"):
+            if os.path.exists(os.path.join(d, f)):
+                os.remove(os.path.join(d, f))
+    j = drumca.load(py)["run"]
+    assert j["status"] == "completed" and j["resumed_from"] > 0
+    for f in run_files(whole):
+        if f != "run.json":
+            with open(os.path.join(py, f), "rb") as a, \
+                    open(os.path.join(whole, f), "rb") as b:
+                assert a.read() == b.read(), f
