@@ -24,6 +24,7 @@ drumca_unit_test(test_averages)
 drumca_unit_test(test_engines)
 drumca_unit_test(test_barrier)
 drumca_unit_test(test_checkpoint)
+drumca_unit_test(test_run)
 
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
 # PATH usually does not, so prefer /usr/bin.

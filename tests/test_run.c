@@ -1,0 +1,277 @@
+/*
+ * test_run.c: the run driver (run.h): the files of a run do not depend on
+ * how its steps are cut into drumca_run_step calls, a stop hook ends the
+ * run at a checkpoint that drumca_run_resume continues to the same bytes,
+ * and every refusal (a directory not empty or locked, bad settings, a
+ * resume with nothing to resume) writes nothing.
+ */
+#define _XOPEN_SOURCE 700
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <dirent.h>
+#include <ftw.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "drumca/run.h"
+
+/* The scratch directory of this process's tests, removed at the end. */
+static char base[64];
+
+/* A fresh scratch directory's path (the directory itself not created). */
+static void scratch(char *buf, size_t size, const char *name) {
+  if (base[0] == '\0') {
+    snprintf(base, sizeof base, "/tmp/drumca_test_run_XXXXXX");
+    assert_non_null(mkdtemp(base));
+  }
+  snprintf(buf, size, "%s/%s", base, name);
+}
+
+static void small_config(drumca_config *cfg, const char *out) {
+  drumca_config_init(cfg);
+  cfg->model.nx = 6;
+  cfg->model.ny = 16;
+  cfg->model.nz = 16;
+  cfg->model.h0 = 5;
+  cfg->model.r = 3;
+  cfg->model.seed = 7;
+  cfg->engine = DRUMCA_ENGINE_FAST;
+  cfg->threads = 1;
+  cfg->steps = 60;
+  cfg->sample_every = 5;
+  cfg->checkpoint_every = 20;
+  cfg->snapshot_at = malloc(2 * sizeof *cfg->snapshot_at);
+  cfg->snapshot_at[0] = 10;
+  cfg->snapshot_at[1] = 60;
+  cfg->n_snapshots = 2;
+  snprintf(cfg->out_dir, sizeof cfg->out_dir, "%s", out);
+}
+
+/* The whole content of dir/name; NULL when missing. */
+static char *slurp(const char *dir, const char *name, size_t *len) {
+  char path[8192];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return NULL;
+  fseek(f, 0, SEEK_END);
+  *len = (size_t)ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *buf = malloc(*len + 1);
+  assert_int_equal(fread(buf, 1, *len, f), *len);
+  fclose(f);
+  return buf;
+}
+
+/* Every file of a but run.json (its times differ) is in b, byte for byte,
+ * and b has no other. */
+static void assert_same_files(const char *a, const char *b) {
+  int n_a = 0, n_b = 0;
+  DIR *d = opendir(a);
+  assert_non_null(d);
+  for (struct dirent *e; (e = readdir(d)) != NULL;) {
+    if (e->d_name[0] == '.' || strcmp(e->d_name, "run.json") == 0)
+      continue;
+    n_a++;
+    size_t la = 0, lb = 0;
+    char *x = slurp(a, e->d_name, &la), *y = slurp(b, e->d_name, &lb);
+    assert_non_null(x);
+    if (y == NULL)
+      fail_msg("%s is missing from %s", e->d_name, b);
+    if (la != lb || memcmp(x, y, la) != 0)
+      fail_msg("%s differs between %s and %s", e->d_name, a, b);
+    free(x);
+    free(y);
+  }
+  closedir(d);
+  d = opendir(b);
+  for (struct dirent *e; (e = readdir(d)) != NULL;)
+    n_b += e->d_name[0] != '.' && strcmp(e->d_name, "run.json") != 0;
+  closedir(d);
+  assert_int_equal(n_a, n_b);
+}
+
+static int count_files(const char *dir) {
+  DIR *d = opendir(dir);
+  if (d == NULL)
+    return -1;
+  int n = 0;
+  for (struct dirent *e; (e = readdir(d)) != NULL;)
+    n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+  closedir(d);
+  return n;
+}
+
+/* Opens cfg's run, makes its steps in calls of `chunk`, finishes it. */
+static void run_in_chunks(const drumca_config *cfg, long chunk) {
+  drumca_run *run = NULL;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_run_open(cfg, &run, &err), DRUMCA_OK);
+  drumca_status st = DRUMCA_OK;
+  while (st == DRUMCA_OK && drumca_run_t(run) < drumca_run_steps(run))
+    st = drumca_run_step(run, chunk, NULL, &err);
+  assert_int_equal(st, DRUMCA_OK);
+  assert_int_equal(drumca_run_finish(run, st, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_COMPLETED);
+  assert_int_equal(drumca_run_t(run), cfg->steps);
+  drumca_run_free(run);
+}
+
+static void test_chunks_give_the_same_bytes(void **state) {
+  (void)state;
+  char one[256], many[256];
+  scratch(one, sizeof one, "one");
+  scratch(many, sizeof many, "many");
+  drumca_config cfg;
+  small_config(&cfg, one);
+  run_in_chunks(&cfg, 60);
+  snprintf(cfg.out_dir, sizeof cfg.out_dir, "%s", many);
+  run_in_chunks(&cfg, 7); /* crosses samples, snapshots and checkpoints */
+  drumca_config_free(&cfg);
+  assert_same_files(one, many);
+}
+
+/* Stops before step 25 (the hook is polled before every step). */
+static int stop_at_25(void *ctx) {
+  const drumca_run *run = ctx;
+  return drumca_run_t(run) >= 25 ? 15 /* SIGTERM */ : 0;
+}
+
+static void test_stop_then_resume(void **state) {
+  (void)state;
+  char whole[256], stopped[256];
+  scratch(whole, sizeof whole, "whole");
+  scratch(stopped, sizeof stopped, "stopped");
+  drumca_config cfg;
+  small_config(&cfg, whole);
+  run_in_chunks(&cfg, 1000);
+  snprintf(cfg.out_dir, sizeof cfg.out_dir, "%s", stopped);
+  drumca_run *run = NULL;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_run_open(&cfg, &run, &err), DRUMCA_OK);
+  const drumca_run_hooks hooks = {stop_at_25, NULL, run};
+  assert_int_equal(drumca_run_step(run, 1000, &hooks, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_t(run), 25);
+  assert_int_equal(drumca_run_stop_reason(run), 15);
+  assert_int_equal(drumca_run_finish(run, DRUMCA_OK, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_STOPPED);
+  assert_non_null(strstr(drumca_run_stop_message(run),
+                         "stopped by SIGTERM at step 25"));
+  drumca_run_free(run);
+
+  /* While a run holds the directory, a resume is refused. */
+  drumca_run *holder = NULL, *second = NULL;
+  assert_int_equal(drumca_run_resume(stopped, NULL, &holder, &err),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_run_resume(stopped, NULL, &second, &err),
+                   DRUMCA_EINVAL);
+  assert_null(second);
+  assert_non_null(strstr(err.msg, "in use by another drumca process"));
+  assert_int_equal(drumca_run_t(holder), 25);
+  assert_int_equal(drumca_run_step(holder, 1000, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_finish(holder, DRUMCA_OK, NULL, &err),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_run_outcome_of(holder), DRUMCA_RUN_COMPLETED);
+  drumca_run_free(holder);
+  drumca_config_free(&cfg);
+  assert_same_files(whole, stopped);
+
+  /* A completed run is not resumed again; --steps below the run's is
+   * refused; both change nothing. */
+  size_t before_len = 0, after_len = 0;
+  char *before = slurp(stopped, "timeseries.csv", &before_len);
+  assert_int_equal(drumca_run_resume(stopped, NULL, &second, &err),
+                   DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "is complete"));
+  const drumca_resume_opts shorter = {30, 0, false};
+  assert_int_equal(drumca_run_resume(stopped, &shorter, &second, &err),
+                   DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "below the run's"));
+  char *after = slurp(stopped, "timeseries.csv", &after_len);
+  assert_int_equal(before_len, after_len);
+  assert_memory_equal(before, after, before_len);
+  free(before);
+  free(after);
+}
+
+static void test_refusals_write_nothing(void **state) {
+  (void)state;
+  char dir[256];
+  scratch(dir, sizeof dir, "refused");
+  drumca_config cfg;
+  small_config(&cfg, dir);
+  drumca_run *run = NULL;
+  drumca_error err = {{0}};
+
+  cfg.model.nx = 7; /* odd */
+  assert_int_equal(drumca_run_open(&cfg, &run, &err), DRUMCA_EINVAL);
+  assert_null(run);
+  assert_int_equal(count_files(dir), -1); /* not even created */
+  cfg.model.nx = 6;
+
+  assert_int_equal(drumca_run_resume(dir, NULL, &run, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "no checkpoint"));
+  assert_int_equal(count_files(dir), -1);
+
+  /* A directory holding a file of the user's is refused, and kept. */
+  assert_int_equal(drumca_make_dirs(dir, &err), DRUMCA_OK);
+  char path[512];
+  snprintf(path, sizeof path, "%s/notes.txt", dir);
+  FILE *f = fopen(path, "w");
+  fputs("mine\n", f);
+  fclose(f);
+  assert_int_equal(drumca_run_open(&cfg, &run, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "is not empty"));
+  assert_int_equal(count_files(dir), 1);
+
+  /* With force the run goes ahead beside it; while it is open another
+   * run on the directory is refused. */
+  cfg.force = true;
+  assert_int_equal(drumca_run_open(&cfg, &run, &err), DRUMCA_OK);
+  drumca_run *second = NULL;
+  assert_int_equal(drumca_run_open(&cfg, &second, &err), DRUMCA_EINVAL);
+  assert_null(second);
+  assert_non_null(strstr(err.msg, "in use by another drumca process"));
+  drumca_run_free(run); /* unfinished: run.json stays "running" */
+  assert_true(access(path, F_OK) == 0);
+  drumca_config_free(&cfg);
+}
+
+static void test_run_files(void **state) {
+  (void)state;
+  const char *yes[] = {"run.json", "sigma_10.npy", "sigma_3_1.vti",
+                       "sigma_0.pvti", "checkpoint.prev.bin", "flux_a.npy.tmp"};
+  const char *no[] = {"notes.txt", "sigma_.npy", "sigma_1a.npy", "run.json~",
+                      ".drumca.lock", "sigma_1_.vti", "figures"};
+  for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++)
+    assert_true(drumca_rundir_is_run_file(yes[i]));
+  for (size_t i = 0; i < sizeof no / sizeof no[0]; i++)
+    assert_false(drumca_rundir_is_run_file(no[i]));
+}
+
+static int remove_one(const char *path, const struct stat *sb, int flag,
+                      struct FTW *ftw) {
+  (void)sb;
+  (void)flag;
+  (void)ftw;
+  return remove(path);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_chunks_give_the_same_bytes),
+      cmocka_unit_test(test_stop_then_resume),
+      cmocka_unit_test(test_refusals_write_nothing),
+      cmocka_unit_test(test_run_files),
+  };
+  const int failed = cmocka_run_group_tests(tests, NULL, NULL);
+  if (failed == 0 && base[0] != '\0')
+    nftw(base, remove_one, 16, FTW_DEPTH | FTW_PHYS);
+  return failed;
+}
