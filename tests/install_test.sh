@@ -149,6 +149,19 @@ cmp -s "$WORK/c/static.out" "$WORK/c/drumca_step.out" ||
   fail "static and shared builds print different numbers"
 note "C example (pkg-config): radial index $(cat "$WORK/c/drumca_step.out"), shared and static"
 
+# The run driver from outside: the files of the installed drumca run.
+LD_LIBRARY_PATH="$LIBDIR" "$WORK/c/drumca_run" "$WORK/c/run_lib" >/dev/null ||
+  fail "drumca_run (the run driver, shared) exited $?"
+LD_LIBRARY_PATH="$LIBDIR" "$P/bin/drumca" run --ny 40 --steps 200 \
+  --snapshot-at 200 --out "$WORK/c/run_cli" >/dev/null || fail "bin/drumca run exited $?"
+for f in "$WORK"/c/run_cli/*; do
+  name=$(basename "$f")
+  [ "$name" = run.json ] && continue
+  cmp -s "$f" "$WORK/c/run_lib/$name" ||
+    fail "drumca_run's $name differs from that of the installed drumca run"
+done
+note "C example (run.h): a whole run, the files of the installed drumca run"
+
 # ------------------------------------------------ find_package, CMake example --
 CM=$WORK/cmake
 "$CMAKE" -S "$SRC/examples/cmake" -B "$CM" -DCMAKE_PREFIX_PATH="$P" \

@@ -1,4 +1,5 @@
-# Builds drumca_step against an installed drumca found by pkg-config:
+# Builds drumca_step and drumca_run against an installed drumca found by
+# pkg-config:
 #   make PKG_CONFIG_PATH=PREFIX/lib/pkgconfig
 # drumca_step links libdrumca.so (run it with LD_LIBRARY_PATH=PREFIX/lib
 # when PREFIX/lib is not a system library directory); drumca_step_static
@@ -8,9 +9,12 @@ CFLAGS ?= -std=c11 -O2 -Wall -Wextra
 PKG_CONFIG ?= pkg-config
 DRUMCA_LIBDIR = $(shell $(PKG_CONFIG) --variable=libdir drumca)
 
-all: drumca_step drumca_step_static
+all: drumca_step drumca_step_static drumca_run
 
 drumca_step: drumca_step.c
+	$(CC) $(CFLAGS) -o $@ $< $$($(PKG_CONFIG) --cflags --libs drumca)
+
+drumca_run: drumca_run.c
 	$(CC) $(CFLAGS) -o $@ $< $$($(PKG_CONFIG) --cflags --libs drumca)
 
 drumca_step_static: drumca_step.c
@@ -19,6 +23,6 @@ drumca_step_static: drumca_step.c
 	  $$($(PKG_CONFIG) --static --libs drumca | sed 's/ -ldrumca / /')
 
 clean:
-	rm -f drumca_step drumca_step_static
+	rm -f drumca_step drumca_step_static drumca_run
 
 .PHONY: all clean
