@@ -103,7 +103,34 @@ expect_usage_error "bench: unknown option" "unknown option '--bogus'" bench --bo
 expect_usage_error "bench: missing value" "'--runs' needs a value" bench --runs
 expect_usage_error "sweep: unknown option" "unknown option '--bogus'" sweep u1.ini --bogus
 expect_usage_error "drumca: unknown option" "unknown option '--bogus'" --bogus run
-[ ! -e u1 ] && ok "unknown options wrote nothing" || bad "an unknown option wrote u1"
+# An option where a value should be is not taken for the value.
+expect_usage_error "an unknown option as a value" "unknown option '--bogus'" run --out --bogus
+expect_usage_error "a known option as a value" "'--out' needs a value before '--steps'" run --out --steps 5
+[ ! -e u1 ] && [ ! -e ./--bogus ] && [ ! -e ./--steps ] &&
+  ok "unknown options wrote nothing" || bad "an unknown option wrote u1 or --bogus"
+
+# -h and `drumca help CMD` are --help; --quiet prints nothing but errors.
+for cmd in run resume plot criteria reproduce sweep bench; do
+  "$BIN" "$cmd" -h >h1.txt 2>&1
+  rc1=$?
+  "$BIN" help "$cmd" >h2.txt 2>&1
+  rc2=$?
+  "$BIN" "$cmd" --help >h3.txt 2>&1
+  if [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && cmp -s h1.txt h3.txt && cmp -s h2.txt h3.txt &&
+    grep -q "^usage: drumca $cmd" h3.txt; then
+    ok "$cmd -h, help $cmd"
+  else
+    bad "$cmd -h ($rc1), help $cmd ($rc2): $(head -c 200 h1.txt)"
+  fi
+done
+"$BIN" run "${small[@]}" --quiet --checkpoint-every 10 --out quiet1 >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && [ ! -s out.txt ] && [ ! -s err.txt ] && [ -s quiet1/run.json ] &&
+  ok "run --quiet" || bad "run --quiet (rc=$rc: $(head -c 200 out.txt err.txt))"
+"$BIN" resume quiet1 --steps 30 --quiet >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && [ ! -s out.txt ] && [ ! -s err.txt ] &&
+  ok "resume --quiet" || bad "resume --quiet (rc=$rc: $(head -c 200 out.txt err.txt))"
 
 # One rule for every number: decimal, an optional sign, nothing around it,
 # no hex, no inf or nan; an exponent only for a real.

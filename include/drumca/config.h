@@ -40,6 +40,7 @@ typedef struct drumca_config {
   char out_dir[DRUMCA_PATH_MAX];
   bool force;
   drumca_progress_mode progress;
+  bool quiet; /* the CLI prints nothing but errors */
 } drumca_config;
 
 /* The defaults: drumca_params_default() and a 1000-step demonstration run

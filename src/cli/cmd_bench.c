@@ -520,7 +520,7 @@ int cli_bench(int argc, char **argv) {
          strcmp(a, "--no-scaling") == 0) &&
         !cli_once(&seen, a))
       return CLI_EXIT_USAGE;
-    if (strcmp(a, "--help") == 0) {
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       bench_usage(stdout);
       return CLI_EXIT_OK;
     } else if (strcmp(a, "--quick") == 0) {

@@ -6,7 +6,8 @@
  * had it never stopped: timeseries.csv and rho_y.npy are cut back to the
  * rows the checkpoint counts and continued; snapshots and the whole-run
  * files are rewritten as the run reaches them. Only what does not change
- * the trajectory may be given anew (--threads, --progress), and --steps
+ * the trajectory may be given anew (--threads, --progress, --quiet), and
+ * --steps
  * only to extend the run. A checkpoint or stream that does not check out
  * is refused (exit 2) before any file is changed (drumca_run_resume).
  */
@@ -24,6 +25,7 @@
 
 static void resume_usage(FILE *out) {
   fputs("usage: drumca resume DIR [--steps N] [--threads N] [--progress] "
+        "[--quiet] "
         "[--prev]\n"
         "\n"
         "Continues the run in DIR from DIR/checkpoint.bin (written by 'drumca\n"
@@ -36,6 +38,7 @@ static void resume_usage(FILE *out) {
         "  --steps N            run to step N instead (only to extend the run)\n"
         "  --threads N          threads for the sector mode (0: one per "
         "processor)\n"
+        "  --quiet              print nothing but errors and a stop\n"
         "  --progress           show the progress line even when not a "
         "terminal\n"
         "  --prev               resume from DIR/checkpoint.prev.bin, the one "
@@ -59,6 +62,7 @@ typedef struct resume_args {
   long steps; /* -1: as saved */
   int threads;
   bool progress;
+  bool quiet;
   bool prev;
 } resume_args;
 
@@ -68,13 +72,15 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
   a->steps = -1;
   a->threads = 0;
   a->progress = false;
+  a->quiet = false;
   a->prev = false;
   char name[64];
   const char *value;
   /* Each flag once, as for `drumca run`: a second would silently win. */
-  bool steps_given = false, threads_given = false, progress_given = false;
+  bool steps_given = false, threads_given = false, progress_given = false,
+       quiet_given = false;
   for (int i = 1; i < argc;) {
-    if (strncmp(argv[i], "--", 2) != 0) {
+    if (strncmp(argv[i], "--", 2) != 0 && strcmp(argv[i], "-h") != 0) {
       if (a->dir != NULL) {
         cli_error("resume takes one directory, not '%s' too", argv[i]);
         return CLI_EXIT_USAGE;
@@ -103,6 +109,7 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
     bool *given = strcmp(name, "steps") == 0     ? &steps_given
                   : strcmp(name, "threads") == 0 ? &threads_given
                   : strcmp(name, "progress") == 0 ? &progress_given
+                  : strcmp(name, "quiet") == 0    ? &quiet_given
                                                   : NULL;
     if (given != NULL && *given) {
       cli_error("--%s is given twice; give each option once", name);
@@ -117,7 +124,7 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
     drumca_error err;
     drumca_status st = DRUMCA_OK;
     if (strcmp(name, "steps") == 0 || strcmp(name, "threads") == 0 ||
-        strcmp(name, "progress") == 0) {
+        strcmp(name, "progress") == 0 || strcmp(name, "quiet") == 0) {
       st = drumca_config_set(&scratch, name, value, &err);
     } else if (is_setting(name) || strcmp(name, "config") == 0) {
       st = DRUMCA_EFORMAT; /* a real setting, but not one resume may change */
@@ -128,7 +135,8 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
     }
     if (st == DRUMCA_EFORMAT) {
       cli_error("--%s cannot be given to resume: the run's parameters come "
-                "from its checkpoint (only --steps, --threads, --progress)",
+                "from its checkpoint (only --steps, --threads, --progress, "
+                "--quiet)",
                 name);
     } else if (st != DRUMCA_OK) {
       cli_error("--%s", err.msg);
@@ -137,7 +145,8 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
     } else if (strcmp(name, "threads") == 0) {
       a->threads = scratch.threads;
     } else {
-      a->progress = scratch.progress == DRUMCA_PROGRESS_ON;
+      a->progress = a->progress || scratch.progress == DRUMCA_PROGRESS_ON;
+      a->quiet = a->quiet || scratch.quiet;
     }
     drumca_config_free(&scratch);
     if (st != DRUMCA_OK)
@@ -164,5 +173,5 @@ int cli_resume(int argc, char **argv) {
       cli_error("%s", err.msg);
     return cli_exit_code(st);
   }
-  return cli_drive(run, a.progress || isatty(2));
+  return cli_drive(run, a.progress || isatty(2), a.quiet);
 }

@@ -69,7 +69,7 @@ static void show_progress(void *ctx, long t, long steps) {
 
 /* The one line that says how the run ended. */
 static void report(const drumca_run *run, drumca_status st,
-                   const drumca_error *err) {
+                   const drumca_error *err, bool quiet) {
   if (st != DRUMCA_OK) {
     cli_error("%s", err->msg);
     return;
@@ -78,6 +78,8 @@ static void report(const drumca_run *run, drumca_status st,
     fprintf(stderr, "drumca: %s\n", drumca_run_stop_message(run));
     return;
   }
+  if (quiet)
+    return;
   const drumca_config *cfg = drumca_run_config(run);
   const double secs = drumca_run_seconds(run);
   printf("drumca: %ld steps of %d x %d x %d in %.2f s (%.3g attempts/s); "
@@ -87,11 +89,11 @@ static void report(const drumca_run *run, drumca_status st,
          cfg->out_dir);
 }
 
-int cli_drive(drumca_run *run, bool progress) {
+int cli_drive(drumca_run *run, bool progress, bool quiet) {
   cli_install_stop_signals();
   cli_progress line;
   const bool rank0 = drumca_run_rank(run) == 0;
-  cli_progress_start(&line, progress && rank0, drumca_run_t(run),
+  cli_progress_start(&line, progress && !quiet && rank0, drumca_run_t(run),
                      drumca_run_steps(run));
   const drumca_run_hooks hooks = {poll_stop, show_progress, &line};
   drumca_error err = {{0}};
@@ -102,7 +104,7 @@ int cli_drive(drumca_run *run, bool progress) {
   drumca_error fin_err = {{0}};
   st = drumca_run_finish(run, st, &err, &fin_err);
   if (rank0)
-    report(run, st, &fin_err);
+    report(run, st, &fin_err, quiet);
   const int code = st != DRUMCA_OK ? cli_exit_code(st)
                    : drumca_run_outcome_of(run) == DRUMCA_RUN_STOPPED
                        ? CLI_EXIT_STOPPED

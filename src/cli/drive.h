@@ -25,8 +25,8 @@ int cli_exit_code(drumca_status st);
 void cli_install_stop_signals(void);
 
 /* Runs `run` to its last step (or a stop signal), with the progress line
- * when `progress` is true, finishes it, prints the outcome, frees the run
- * and returns the exit code. */
-int cli_drive(drumca_run *run, bool progress);
+ * when `progress` is true, finishes it, prints the outcome (with `quiet`,
+ * only an error or the stop), frees the run and returns the exit code. */
+int cli_drive(drumca_run *run, bool progress, bool quiet);
 
 #endif

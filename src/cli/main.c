@@ -29,7 +29,7 @@ static void usage(FILE *out) {
         "             (drumca reproduce --help)\n"
         "  sweep      run a grid of parameter sets, then a summary and a phase\n"
         "             diagram (drumca sweep --help)\n"
-        "  help       show this help\n"
+        "  help       show this help; 'drumca help CMD' that of CMD\n"
         "\n"
         "options:\n"
         "  --help     show this help\n"
@@ -85,6 +85,12 @@ static int dispatch(int argc, char **argv) {
     return cli_reproduce(argc - 1, argv + 1);
   if (strcmp(cmd, "sweep") == 0)
     return cli_sweep(argc - 1, argv + 1);
+  /* `drumca help CMD` is `drumca CMD --help`. */
+  if (strcmp(cmd, "help") == 0 && argc == 3 && strcmp(argv[2], "help") != 0) {
+    char help_flag[] = "--help";
+    char *help_argv[] = {argv[0], argv[2], help_flag, NULL};
+    return dispatch(3, help_argv);
+  }
   if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 ||
       strcmp(cmd, "-h") == 0) {
     usage(stdout);

@@ -75,7 +75,7 @@ static int setting_index(const char *name) {
  * one). */
 int cli_next_flag(int argc, char **argv, int i, const char *cmd, char *name,
                   size_t size, const char **value) {
-  const char *arg = argv[i];
+  const char *arg = strcmp(argv[i], "-h") == 0 ? "--help" : argv[i];
   if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0') {
     cli_error("unexpected argument '%s' (options start with --; see "
               "'drumca %s --help')",
@@ -111,7 +111,25 @@ int cli_next_flag(int argc, char **argv, int i, const char *cmd, char *name,
     cli_error("option '--%s' needs a value", name);
     return -1;
   }
-  *value = argv[i + 1];
+  /* "--out --bogus": the next word is an option, not a value (a value
+   * that starts with "--" is given as --name=--value). */
+  const char *next = argv[i + 1];
+  if (strncmp(next, "--", 2) == 0 && next[2] != '\0') {
+    const size_t len2 = strcspn(next + 2, "=");
+    char other[64];
+    snprintf(other, sizeof other, "%.*s", (int)(len2 < 63 ? len2 : 63),
+             next + 2);
+    if (len2 >= sizeof other ||
+        (strcmp(other, "help") != 0 && strcmp(other, "config") != 0 &&
+         setting_index(other) < 0))
+      cli_error("unknown option '%.60s' (see 'drumca %s --help')", next, cmd);
+    else
+      cli_error("option '--%s' needs a value before '%.60s' (a value that "
+                "starts with -- is given as --%s=VALUE)",
+                name, next, name);
+    return -1;
+  }
+  *value = next;
   return i + 2;
 }
 

@@ -342,6 +342,7 @@ SETTER(set_out) {
   return DRUMCA_OK;
 }
 SETTER(set_force) { return parse_bool("force", v, &c->force, e); }
+SETTER(set_quiet) { return parse_bool("quiet", v, &c->quiet, e); }
 SETTER(set_progress) {
   bool on = false;
   const drumca_status st = parse_bool("progress", v, &on, e);
@@ -405,6 +406,8 @@ static const setting settings[] = {
     {{"force", NULL, "write into a non-empty --out directory"}, set_force},
     {{"progress", NULL, "show the progress line even when not a terminal"},
      set_progress},
+    {{"quiet", NULL, "print nothing but errors (no progress, no summary)"},
+     set_quiet},
 };
 
 #define N_SETTINGS (sizeof settings / sizeof settings[0])
