@@ -58,7 +58,7 @@ static const char *const sim_keywords[][2] = {
     {"lambda_", "lambda"},      {"seed", "seed"},
     {"end_wall", "end-wall"},   {"x_wall", "x-wall"},
     {"floor", "floor"},         {"slide_unit", "slide-unit"},
-    {"friction_side", "friction-side"},
+    {"relax_cap", "relax-cap"}, {"friction_side", "friction-side"},
     {"self_term", "self-term"}, {"engine", "engine"},
     {"sectors", "sectors"},     {"threads", "threads"},
 };
@@ -428,7 +428,7 @@ static PyTypeObject SimType = {
     .tp_doc = "Sim(*, nx=10, ny=200, nz=40, h0=None, fill=None, faa=0.4, "
               "fab=0.44, fbb=1.0, r=30, lambda_=0.5, seed=1, end_wall='B', "
               "x_wall='empty', floor='empty', slide_unit='sweep', "
-              "friction_side=..., self_term=True, engine='fast', sectors=0, "
+              "relax_cap=1000, friction_side=..., self_term=True, engine='fast', sectors=0, "
               "threads=1, preset=None)\n--\n\n"
               "A rotating-drum simulation set up as `drumca run` sets it up. "
               "Keywords are the run flags with '_' for '-' (lambda_ for "

@@ -3,7 +3,8 @@
  * continues bit for bit as the uninterrupted one (both engines, serial and
  * sector mode, restored on another thread count), and the reader refuses
  * every truncation and every single-bit flip of a real checkpoint, and a
- * wrong version, without leaking.
+ * wrong version, without leaking; slide-unit relax and its cap round-trip,
+ * and a version 1 file (before relax) is still read.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdarg.h>
@@ -16,6 +17,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "drumca/checkpoint.h"
 
@@ -26,8 +28,11 @@ typedef struct run {
   drumca_averages *avg;
 } run;
 
-static void run_init(run *r, drumca_engine engine, int sectors) {
+static void run_init_unit(run *r, drumca_engine engine, int sectors,
+                          drumca_slide_unit unit, int relax_cap) {
   drumca_config_init(&r->cfg);
+  r->cfg.model.slide_unit = unit;
+  r->cfg.model.relax_cap = relax_cap;
   r->cfg.model.nx = 6;
   r->cfg.model.ny = 16;
   r->cfg.model.nz = 16;
@@ -48,6 +53,7 @@ static void run_init(run *r, drumca_engine engine, int sectors) {
   r->obs = drumca_observer_alloc(6, 16, NULL);
   r->avg = drumca_averages_alloc(6, 16, false, NULL);
 }
+
 
 /* One step as the CLI makes it: flux from average-from on, a sample every
  * step into the averages. */
@@ -104,11 +110,12 @@ static void assert_same_state(const run *a, const drumca_checkpoint *b) {
 }
 
 /* Saves at step 12, restores (on 2 threads), runs both to 30. */
-static void check_resume(drumca_engine engine, int sectors) {
+static void check_resume_unit(drumca_engine engine, int sectors,
+                              drumca_slide_unit unit, int relax_cap) {
   char dir[] = "/tmp/drumca_ckpt_XXXXXX";
   assert_non_null(mkdtemp(dir));
   run a;
-  run_init(&a, engine, sectors);
+  run_init_unit(&a, engine, sectors, unit, relax_cap);
   for (int i = 0; i < 12; i++)
     run_step(&a.cfg, a.sim, a.obs, a.avg);
   const drumca_checkpoint_marks marks = {a.sim->accepted, 0, 13, 1234, 13};
@@ -124,6 +131,8 @@ static void check_resume(drumca_engine engine, int sectors) {
   assert_int_equal(ck.cfg.sectors, sectors);
   assert_int_equal(ck.cfg.engine, engine);
   assert_int_equal(ck.sim->threads, sectors > 0 ? 2 : 0);
+  assert_int_equal(ck.cfg.model.slide_unit, unit);
+  assert_int_equal(ck.cfg.model.relax_cap, relax_cap);
   assert_same_state(&a, &ck);
   for (int i = 12; i < 30; i++) {
     run_step(&a.cfg, a.sim, a.obs, a.avg);
@@ -147,6 +156,10 @@ static void check_resume(drumca_engine engine, int sectors) {
   rmdir(dir);
 }
 
+static void check_resume(drumca_engine engine, int sectors) {
+  check_resume_unit(engine, sectors, DRUMCA_SLIDE_UNIT_SWEEP, 1000);
+}
+
 static void test_resume_reference(void **state) {
   (void)state;
   check_resume(DRUMCA_ENGINE_REFERENCE, 0);
@@ -159,6 +172,73 @@ static void test_resume_sectors(void **state) {
   (void)state;
   check_resume(DRUMCA_ENGINE_FAST, 2);
   check_resume(DRUMCA_ENGINE_REFERENCE, 4);
+}
+
+/* slide-unit = relax (code 2) and its cap survive the round trip, and the
+ * restored run continues bit for bit, with a small cap and the default;
+ * the cap is saved whatever the slide unit. */
+static void test_resume_relax(void **state) {
+  (void)state;
+  check_resume_unit(DRUMCA_ENGINE_FAST, 0, DRUMCA_SLIDE_UNIT_RELAX, 3);
+  check_resume_unit(DRUMCA_ENGINE_REFERENCE, 0, DRUMCA_SLIDE_UNIT_RELAX, 1000);
+  check_resume_unit(DRUMCA_ENGINE_FAST, 0, DRUMCA_SLIDE_UNIT_SWEEP, 77);
+}
+
+/* Puts a valid CRC on buf (after an edit). */
+static void reseal(char *buf, size_t len) {
+  const uint32_t crc = (uint32_t)crc32_z(0L, (const Bytef *)buf, len - 4);
+  memcpy(buf + len - 4, &crc, 4);
+}
+
+/* Version 1, before relax: the same layout with 0 for relax-cap, which is
+ * read as the default; a version 1 file claiming relax is refused, as is
+ * a version 2 one with relax-cap 0. */
+static void test_version_1_read(void **state) {
+  (void)state;
+  char dir[] = "/tmp/drumca_ckpt_XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  run a;
+  run_init_unit(&a, DRUMCA_ENGINE_FAST, 0, DRUMCA_SLIDE_UNIT_SWEEP, 77);
+  for (int i = 0; i < 3; i++)
+    run_step(&a.cfg, a.sim, a.obs, a.avg);
+  const drumca_checkpoint_marks marks = {a.sim->accepted, 0, 4, 100, 4};
+  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
+                                           &marks, NULL),
+                   DRUMCA_OK);
+  char path[128];
+  snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
+  size_t len;
+  char *buf = read_all(path, &len);
+  uint32_t version;
+  int32_t cap;
+  memcpy(&version, buf + 8, 4);
+  memcpy(&cap, buf + 148, 4);
+  assert_int_equal(version, 2);
+  assert_int_equal(cap, 77);
+  drumca_checkpoint ck;
+  drumca_error err;
+  const int32_t zero = 0;
+  memcpy(buf + 148, &zero, 4);
+  reseal(buf, len);
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "relax-cap = 0"));
+  buf[8] = 1;
+  reseal(buf, len);
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_OK);
+  assert_int_equal(ck.cfg.model.relax_cap, DRUMCA_DEFAULT_RELAX_CAP);
+  assert_int_equal(ck.sim->t, 3);
+  drumca_checkpoint_free(&ck);
+  buf[99] = DRUMCA_SLIDE_UNIT_RELAX; /* the slide-unit byte */
+  reseal(buf, len);
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "version 1"));
+  free(buf);
+  run_free(&a);
+  unlink(path);
+  rmdir(dir);
 }
 
 /* Every truncation and every single-bit flip of a real checkpoint is
@@ -207,12 +287,16 @@ static void test_refusals(void **state) {
                      DRUMCA_EFORMAT);
     buf[bit / 8] = (char)(buf[bit / 8] ^ (1 << (bit % 8)));
   }
-  buf[8] = 2; /* version 2 */
+  buf[8] = 3; /* version 3 */
   assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
                    DRUMCA_EFORMAT);
-  assert_non_null(strstr(err.msg, "format version 2"));
+  assert_non_null(strstr(err.msg, "format version 3"));
+  buf[8] = 0;
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "format version 0"));
   /* Unaligned input is decoded from a copy. */
-  buf[8] = 1;
+  buf[8] = 2;
   char *odd = malloc(len + 1);
   memcpy(odd + 1, buf, len);
   assert_int_equal(drumca_checkpoint_decode(odd + 1, len, "t", 1, &ck, &err),
@@ -230,6 +314,8 @@ int main(void) {
       cmocka_unit_test(test_resume_reference),
       cmocka_unit_test(test_resume_fast),
       cmocka_unit_test(test_resume_sectors),
+      cmocka_unit_test(test_resume_relax),
+      cmocka_unit_test(test_version_1_read),
       cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -39,6 +39,17 @@ static void test_set_by_name(void **state) {
   assert_int_equal(cfg.model.end_wall, DRUMCA_WALL_PERIODIC);
   assert_false(cfg.model.self_term);
   assert_true(cfg.model.seed == UINT64_MAX);
+  assert_int_equal(drumca_config_set(&cfg, "slide-unit", "relax", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_config_set(&cfg, "relax-cap", "250", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.model.slide_unit, DRUMCA_SLIDE_UNIT_RELAX);
+  assert_int_equal(cfg.model.relax_cap, 250);
+  /* Relax is a whole-drum test: the sector mode refuses it. */
+  cfg.sectors = 2;
+  drumca_error err;
+  assert_int_equal(drumca_config_validate(&cfg, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "relax"));
   drumca_config_free(&cfg);
 }
 
@@ -56,6 +67,9 @@ static void test_bad_values(void **state) {
   expect_error(&cfg, "end-wall", "wood", "end-wall");
   expect_error(&cfg, "x-wall", "periodic", "x-wall");
   expect_error(&cfg, "slide-unit", "rotation", "slide-unit");
+  expect_error(&cfg, "slide-unit", "rotation", "relax");
+  expect_error(&cfg, "relax-cap", "0", "relax-cap = 0 is out of range");
+  expect_error(&cfg, "relax-cap", "1e3", "relax-cap: '1e3' is not an integer");
   expect_error(&cfg, "snapshot-at", "10,x", "snapshot-at");
   expect_error(&cfg, "colour", "red", "unknown setting 'colour'");
   expect_error(&cfg, "sample-every", "0", "sample-every");
@@ -359,8 +373,8 @@ static void test_settings_table(void **state) {
   /* The core contract's flags (issue: nx ny nz h0 fill faa fab fbb r lambda
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
    * sample-every snapshot-at out) plus preset, engine, sectors, threads,
-   * average-from, force, progress, checkpoint-every. */
-  assert_int_equal(n, 29);
+   * average-from, force, progress, checkpoint-every, relax-cap. */
+  assert_int_equal(n, 30);
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
 }

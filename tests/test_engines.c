@@ -3,7 +3,8 @@
  * parameter sets (every option, tiny and odd sizes included) and seeds, the
  * two make the same moves from the same draws, so lattice, heights, random
  * state, counters and flux sums agree bit for bit after every step; the
- * fast engine's caches are checked against a recomputation as well.
+ * fast engine's caches are checked against a recomputation as well. The
+ * same holds for the relax step (slide-unit = relax), stop test included.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -29,6 +30,7 @@ static void assert_same(const drumca_sim *a, const drumca_sim *b) {
   assert_int_equal(a->t, b->t);
   assert_int_equal(a->attempts, b->attempts);
   assert_int_equal(a->accepted, b->accepted);
+  assert_int_equal(a->step_attempts, b->step_attempts);
   assert_int_equal(a->flux_steps, b->flux_steps);
   assert_true((a->flux == NULL) == (b->flux == NULL));
   if (a->flux != NULL)
@@ -126,6 +128,71 @@ static void test_paper_drum(void **state) {
   assert_int_equal(drumca_sim_step(ref, NULL), DRUMCA_OK);
   assert_int_equal(drumca_sim_step(fast, NULL), DRUMCA_OK);
   assert_same(ref, fast);
+  drumca_sim_free(ref);
+  drumca_sim_free(fast);
+}
+
+/* Relax steps over random parameters (every option, caps small enough
+ * that some steps reach them): the two engines stop after the same sweep
+ * of every step, so everything agrees bit for bit after every step. */
+static void test_relax_bit_for_bit(void **state) {
+  (void)state;
+  drumca_rng pick;
+  drumca_rng_seed(&pick, 1999, 0);
+  int capped = 0, rested = 0;
+  for (int run = 0; run < 200; run++) {
+    drumca_params p = random_params(&pick);
+    p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+    p.relax_cap = 1 + (int)drumca_rng_below(&pick, 30);
+    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+    drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+    assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
+                     DRUMCA_OK);
+    assert_int_equal(drumca_sim_enable_flux(ref, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_enable_flux(fast, NULL), DRUMCA_OK);
+    const uint64_t cap = (uint64_t)p.relax_cap * (uint64_t)p.nx *
+                         (uint64_t)p.ny;
+    for (int t = 0; t < 30; t++) {
+      const drumca_status a = drumca_sim_step(ref, NULL);
+      const drumca_status b = drumca_sim_step(fast, NULL);
+      assert_int_equal(a, b);
+      assert_same(ref, fast);
+      capped += ref->step_attempts == cap;
+      rested += ref->step_attempts < cap;
+      drumca_error err;
+      if (drumca_fast_check(fast->fast, fast, &err) != DRUMCA_OK)
+        fail_msg("run %d step %d: %s", run, t, err.msg);
+      if (a != DRUMCA_OK)
+        break;
+    }
+    drumca_sim_free(ref);
+    drumca_sim_free(fast);
+  }
+  /* Both ways of ending a step were exercised. */
+  assert_true(capped > 100 && rested > 100);
+}
+
+/* The paper's drum, 10 x 64 x 40, for 60 relax steps both ways, and the
+ * stop test itself on both engines at the end of each step's slides. */
+static void test_relax_paper_drum(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 64;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+  drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
+  for (int t = 0; t < 60; t++) {
+    const int a = drumca_sim_relax(ref), b = drumca_sim_relax(fast);
+    assert_int_equal(a, b);
+    assert_true(drumca_sim_can_slide(ref) == drumca_sim_can_slide(fast));
+    assert_same(ref, fast);
+    assert_int_equal(drumca_rotate(ref->lat, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_rotate(fast->lat, NULL), DRUMCA_OK);
+    drumca_fast_reload(fast->fast, fast);
+  }
+  assert_true(ref->accepted > 0);
   drumca_sim_free(ref);
   drumca_sim_free(fast);
 }
@@ -341,6 +408,8 @@ int main(void) {
       cmocka_unit_test(test_caches_exact_between_attempts),
       cmocka_unit_test(test_paper_drum),
       cmocka_unit_test(test_long_axis),
+      cmocka_unit_test(test_relax_bit_for_bit),
+      cmocka_unit_test(test_relax_paper_drum),
       cmocka_unit_test(test_sectors_bit_for_bit_and_thread_independent),
       cmocka_unit_test(test_sectors_depend_on_k_not_threads),
       cmocka_unit_test(test_sector_rotation_is_rule_2),

@@ -27,6 +27,7 @@ static void test_defaults_are_the_papers(void **state) {
   assert_int_equal(p.x_wall, DRUMCA_WALL_EMPTY);
   assert_int_equal(p.floor, DRUMCA_WALL_EMPTY);
   assert_int_equal(p.slide_unit, DRUMCA_SLIDE_UNIT_SWEEP);
+  assert_int_equal(p.relax_cap, 1000);
   assert_int_equal(p.friction_side, DRUMCA_FRICTION_DOWNHILL);
   assert_true(p.self_term);
   assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
@@ -102,6 +103,12 @@ static void test_names(void **state) {
   drumca_slide_unit u;
   assert_int_equal(drumca_slide_unit_parse("attempt", &u, NULL), DRUMCA_OK);
   assert_int_equal(u, DRUMCA_SLIDE_UNIT_ATTEMPT);
+  assert_int_equal(drumca_slide_unit_parse("relax", &u, NULL), DRUMCA_OK);
+  assert_int_equal(u, DRUMCA_SLIDE_UNIT_RELAX);
+  assert_string_equal(drumca_slide_unit_name(DRUMCA_SLIDE_UNIT_RELAX), "relax");
+  drumca_error err;
+  assert_int_equal(drumca_slide_unit_parse("rest", &u, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "sweep, attempt, relax"));
   drumca_friction_side s;
   assert_int_equal(drumca_friction_side_parse("downhill", &s, NULL), DRUMCA_OK);
   assert_int_equal(s, DRUMCA_FRICTION_DOWNHILL);
@@ -111,11 +118,35 @@ static void test_names(void **state) {
                       "uphill");
 }
 
+/* relax-cap: at least 1, and with slide-unit = relax at most 2^52
+ * attempts a step; r stays checked (and unused) under relax. */
+static void test_relax_cap_validation(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  drumca_error err;
+  p.relax_cap = 0;
+  assert_int_equal(drumca_params_validate(&p, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "relax-cap = 0"));
+  p.relax_cap = 1;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
+  p.relax_cap = 2147483647;
+  p.ny = 1 << 30;
+  assert_int_equal(drumca_params_validate(&p, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "relax-cap"));
+  p.slide_unit = DRUMCA_SLIDE_UNIT_SWEEP; /* the cap is then not used */
+  p.r = 1;
+  assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
+  p.slide_unit = (drumca_slide_unit)3;
+  assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_EINVAL);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_are_the_papers),
       cmocka_unit_test(test_validation),
       cmocka_unit_test(test_names),
+      cmocka_unit_test(test_relax_cap_validation),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,7 +2,8 @@
  * test_sim.c: the reference engine as a whole: invariants after many random
  * steps on random parameters, determinism, the step's attempt count, and
  * the physics the paper reports at small sizes (a radial B core that forms
- * within a few hundred steps, and does not with fAB > fBB).
+ * within a few hundred steps, and does not with fAB > fBB), and the relax
+ * step (slide-unit = relax) by known answers on lattices built by hand.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,6 +15,7 @@
 #include "drumca/observe.h"
 #include "drumca/rotation.h"
 #include "drumca/sim.h"
+#include "testutil.h"
 
 static drumca_params small_params(void) {
   drumca_params p = drumca_params_default();
@@ -227,6 +229,201 @@ static void test_flux_sums_are_displacements(void **state) {
   drumca_sim_free(sim);
 }
 
+/* A sim of nx x ny x nz with slide-unit = relax, empty (h0 = 0) for the
+ * test to fill by hand, on the given engine (set after the filling by
+ * finish_relax_sim, since the fast engine reads the heights). */
+static drumca_sim *relax_sim(int nx, int ny, int nz, double f, int cap) {
+  drumca_params p = drumca_params_default();
+  p.nx = nx;
+  p.ny = ny;
+  p.nz = nz;
+  p.h0 = 0;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  p.relax_cap = cap;
+  if (f >= 0)
+    p.faa = p.fab = p.fbb = f;
+  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  assert_non_null(sim);
+  return sim;
+}
+
+static void finish_relax_sim(drumca_sim *sim, drumca_engine engine) {
+  assert_int_equal(drumca_sim_set_engine(sim, engine, NULL), DRUMCA_OK);
+}
+
+/* Known answer without friction: on a 2 x 1 drum a column of 6 next to an
+ * empty one can only slide towards +x, and does while dh >= 1, so the
+ * relax ends at heights 3 | 3 with the top three grains moved over in
+ * order (the top one lands first), and the rotation then moves the low
+ * column's bottom grain under the high one: 4 | 2. */
+static void check_relax_frictionless(drumca_engine engine) {
+  drumca_sim *sim = relax_sim(2, 1, 8, 0.0, 1000);
+  set_col(sim->lat, 0, 0, "AABBAB");
+  finish_relax_sim(sim, engine);
+  assert_true(drumca_sim_can_slide(sim));
+  const int sweeps = drumca_sim_relax(sim);
+  assert_true(sweeps >= 1 && sweeps < 1000);
+  assert_false(drumca_sim_can_slide(sim));
+  assert_int_equal(sim->attempts, 2 * (uint64_t)sweeps);
+  assert_int_equal(sim->accepted, 3);
+  char buf[16];
+  assert_string_equal(col_str(sim->lat, 0, 0, buf), "AAB");
+  assert_string_equal(col_str(sim->lat, 1, 0, buf), "BAB");
+  /* A relax at rest draws nothing. */
+  const drumca_rng before = sim->rng;
+  assert_int_equal(drumca_sim_relax(sim), 0);
+  assert_memory_equal(&before, &sim->rng, sizeof before);
+  assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+  assert_int_equal(sim->step_attempts, 0);
+  assert_string_equal(col_str(sim->lat, 0, 0, buf), "BAAB");
+  assert_string_equal(col_str(sim->lat, 1, 0, buf), "AB");
+  drumca_sim_free(sim);
+}
+
+static void test_relax_frictionless_known_answer(void **state) {
+  (void)state;
+  check_relax_frictionless(DRUMCA_ENGINE_REFERENCE);
+  check_relax_frictionless(DRUMCA_ENGINE_FAST);
+}
+
+/* Known answer with the paper's frictions: a column of 6 A grains beside
+ * an empty one on a 2 x 1 drum between B end walls. Its top feels
+ * F = 2 fAA (own cell and the one below) + 8 fAB (the walls beside both
+ * stencil columns, at two heights) = 4.32, so it slides at dh = 6 and the
+ * next one, at dh = 4, does not: one slide, 5 | 1; the rotation then
+ * returns the grain, 6 | 0, and every step repeats it. */
+static void check_relax_one_slide_a_step(drumca_engine engine) {
+  drumca_sim *sim = relax_sim(2, 1, 8, -1.0, 1000);
+  set_col(sim->lat, 0, 0, "AAAAAA");
+  finish_relax_sim(sim, engine);
+  for (int t = 1; t <= 20; t++) {
+    assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+    assert_int_equal(sim->accepted, (uint64_t)t);
+    assert_int_equal(sim->lat->h[0], 6);
+    assert_int_equal(sim->lat->h[1], 0);
+    /* Whole sweeps of 2, at least one (the slide was possible). */
+    assert_true(sim->step_attempts >= 2 && sim->step_attempts % 2 == 0);
+  }
+  /* The relax alone stops before the rotation, at 5 | 1 and at rest. */
+  assert_true(drumca_sim_relax(sim) >= 1);
+  assert_int_equal(sim->lat->h[0], 5);
+  assert_int_equal(sim->lat->h[1], 1);
+  assert_false(drumca_sim_can_slide(sim));
+  drumca_sim_free(sim);
+}
+
+static void test_relax_one_slide_a_step(void **state) {
+  (void)state;
+  check_relax_one_slide_a_step(DRUMCA_ENGINE_REFERENCE);
+  check_relax_one_slide_a_step(DRUMCA_ENGINE_FAST);
+}
+
+/* The cap: without friction a lone grain on a 2 x 3 floor slides along y
+ * back and forth for ever (dh = 1 > F = 0), so every relax makes exactly
+ * relax-cap sweeps, in drumca_sim_relax and in a step, and the grain can
+ * still move when it stops. */
+static void check_relax_cap(drumca_engine engine) {
+  drumca_sim *sim = relax_sim(2, 3, 4, 0.0, 7);
+  set_col(sim->lat, 1, 1, "A");
+  finish_relax_sim(sim, engine);
+  assert_int_equal(drumca_sim_relax(sim), 7);
+  assert_int_equal(sim->attempts, 7 * 6);
+  assert_true(drumca_sim_can_slide(sim));
+  for (int t = 0; t < 5; t++) {
+    assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+    assert_int_equal(sim->step_attempts, 7 * 6);
+  }
+  assert_int_equal(sim->attempts, 6 * 7 * 6);
+  assert_int_equal(drumca_sim_attempts_per_step(sim), 7 * 6);
+  drumca_sim_free(sim);
+}
+
+static void test_relax_cap_honoured(void **state) {
+  (void)state;
+  check_relax_cap(DRUMCA_ENGINE_REFERENCE);
+  check_relax_cap(DRUMCA_ENGINE_FAST);
+}
+
+/* On random parameters (every option) relax steps end at rest unless
+ * they made relax-cap sweeps, keep the invariants, and give the same
+ * trajectory for the same seed. */
+static void test_relax_rest_on_random_parameters(void **state) {
+  (void)state;
+  drumca_rng pick;
+  drumca_rng_seed(&pick, 4711, 0);
+  for (int run = 0; run < 40; run++) {
+    drumca_params p = drumca_params_default();
+    p.nx = 2 * (1 + (int)drumca_rng_below(&pick, 4));
+    p.ny = 1 + (int)drumca_rng_below(&pick, 9);
+    p.nz = 8 + (int)drumca_rng_below(&pick, 20);
+    p.h0 = (int)drumca_rng_below(&pick, (uint64_t)p.nz / 3 + 1);
+    p.faa = 0.1 * (double)drumca_rng_below(&pick, 15);
+    p.fab = 0.1 * (double)drumca_rng_below(&pick, 15);
+    p.fbb = 0.1 * (double)drumca_rng_below(&pick, 15);
+    p.seed = drumca_rng_next(&pick);
+    p.end_wall = (drumca_wall)drumca_rng_below(&pick, 4);
+    p.friction_side = (drumca_friction_side)drumca_rng_below(&pick, 2);
+    p.self_term = drumca_rng_below(&pick, 2) == 1;
+    p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+    p.relax_cap = 1 + (int)drumca_rng_below(&pick, 40);
+    drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+    drumca_sim *twin = drumca_sim_alloc(&p, NULL);
+    assert_non_null(sim);
+    uint64_t start[3], now[3];
+    drumca_lattice_count(sim->lat, start);
+    for (int t = 0; t < 30; t++) {
+      const int sweeps = drumca_sim_relax(sim);
+      assert_true(sweeps >= 0 && sweeps <= p.relax_cap);
+      if (sweeps < p.relax_cap)
+        assert_false(drumca_sim_can_slide(sim));
+      const drumca_status st = drumca_rotate(sim->lat, NULL);
+      const drumca_status st2 = drumca_sim_step(twin, NULL);
+      assert_int_equal(st2, st);
+      assert_int_equal(twin->step_attempts,
+                       (uint64_t)sweeps * (uint64_t)p.nx * (uint64_t)p.ny);
+      assert_memory_equal(sim->lat->sigma, twin->lat->sigma,
+                          (size_t)p.nx * (size_t)p.ny * (size_t)p.nz);
+      assert_int_equal(drumca_lattice_check(sim->lat, NULL), DRUMCA_OK);
+      drumca_lattice_count(sim->lat, now);
+      assert_memory_equal(start, now, sizeof start);
+      if (st != DRUMCA_OK)
+        break;
+    }
+    drumca_sim_free(sim);
+    drumca_sim_free(twin);
+  }
+}
+
+/* A relax step that overflows does as the other units do: its slides are
+ * made, the rotation is not, t stays. */
+static void test_relax_overflow(void **state) {
+  (void)state;
+  drumca_params p = small_params();
+  p.h0 = p.nz;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_error err;
+  assert_int_equal(drumca_sim_step(sim, &err), DRUMCA_EOVERFLOW);
+  assert_int_equal(sim->t, 0);
+  assert_non_null(strstr(err.msg, "overflow"));
+  drumca_sim_free(sim);
+}
+
+/* Sectors (and so MPI runs) refuse relax, naming it. */
+static void test_relax_refuses_sectors(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  drumca_error err;
+  assert_int_equal(drumca_sectors_validate(&p, 2, 1, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "relax"));
+  assert_int_equal(drumca_sectors_validate(&p, 0, 1, &err), DRUMCA_OK);
+  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  assert_int_equal(drumca_sim_set_sectors(sim, 2, 1, &err), DRUMCA_EINVAL);
+  assert_int_equal(sim->n_sectors, 0);
+  drumca_sim_free(sim);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_invariants_on_random_parameters),
@@ -236,6 +433,12 @@ int main(void) {
       cmocka_unit_test(test_overflow_reported),
       cmocka_unit_test(test_radial_core_forms),
       cmocka_unit_test(test_flux_sums_are_displacements),
+      cmocka_unit_test(test_relax_frictionless_known_answer),
+      cmocka_unit_test(test_relax_one_slide_a_step),
+      cmocka_unit_test(test_relax_cap_honoured),
+      cmocka_unit_test(test_relax_rest_on_random_parameters),
+      cmocka_unit_test(test_relax_overflow),
+      cmocka_unit_test(test_relax_refuses_sectors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -34,7 +34,11 @@
 #include "drumca/sim.h"
 #include "drumca/status.h"
 
-#define DRUMCA_CHECKPOINT_VERSION 1u
+/* The format written. Version 2 holds relax-cap where version 1 held a
+ * zero; a version 1 file is still read, with the default relax-cap (it
+ * cannot be of a relax run: version 1 knew no such slide unit). */
+#define DRUMCA_CHECKPOINT_VERSION 2u
+#define DRUMCA_CHECKPOINT_OLDEST_VERSION 1u
 #define DRUMCA_CHECKPOINT_FILE "checkpoint.bin"
 #define DRUMCA_CHECKPOINT_PREV_FILE "checkpoint.prev.bin"
 

@@ -4,7 +4,8 @@
  *
  * Invariant: a drumca_params that passed drumca_params_validate describes a
  * runnable model: even nx >= 2, ny >= 1, nz >= 1, a fill that fits, frictions
- * that are finite and non-negative, 0 <= lambda <= 1, r >= 1.
+ * that are finite and non-negative, 0 <= lambda <= 1, r >= 1,
+ * relax-cap >= 1.
  */
 #ifndef DRUMCA_PARAMS_H
 #define DRUMCA_PARAMS_H
@@ -24,8 +25,10 @@ typedef enum drumca_wall {
 } drumca_wall;
 
 typedef enum drumca_slide_unit {
-  DRUMCA_SLIDE_UNIT_SWEEP = 0,  /* r sweeps of Nx*Ny attempts per step */
-  DRUMCA_SLIDE_UNIT_ATTEMPT = 1 /* r single attempts per step (literal) */
+  DRUMCA_SLIDE_UNIT_SWEEP = 0,   /* r sweeps of Nx*Ny attempts per step */
+  DRUMCA_SLIDE_UNIT_ATTEMPT = 1, /* r single attempts per step (literal) */
+  DRUMCA_SLIDE_UNIT_RELAX = 2    /* sweeps until no slide is possible, at
+                                    most relax_cap of them; r unused */
 } drumca_slide_unit;
 
 typedef enum drumca_friction_side {
@@ -39,6 +42,12 @@ typedef enum drumca_friction_side {
 #define DRUMCA_LITERAL_FILL 0.3
 #define DRUMCA_DEFAULT_FILL 0.4
 #define DRUMCA_DEFAULT_FRICTION_SIDE DRUMCA_FRICTION_DOWNHILL
+
+/* The default and the largest relax-cap: the most sweeps one step of
+ * slide-unit = relax makes before it rotates anyway (docs/model.md, Rule 3,
+ * says why 1000). */
+#define DRUMCA_DEFAULT_RELAX_CAP 1000
+#define DRUMCA_RELAX_CAP_MAX 2147483647
 
 /* Largest accepted friction value; 12 of them in nano-units fit in int64. */
 #define DRUMCA_FRICTION_MAX 1.0e6
@@ -57,15 +66,17 @@ typedef struct drumca_params {
   drumca_slide_unit slide_unit;
   drumca_friction_side friction_side;
   bool self_term;
+  int relax_cap; /* most sweeps of a step with slide_unit = relax */
 } drumca_params;
 
 /* The paper's parameters (docs/model.md) with drumca's default reading of its
- * open choices (docs/interpretation.md). */
+ * open choices (docs/interpretation.md); relax_cap is
+ * DRUMCA_DEFAULT_RELAX_CAP. */
 drumca_params drumca_params_default(void);
 
 /* Sets the open choices of the reading called `name` (friction side, self
- * term, fill, walls, floor, slide unit), leaving sizes, frictions, r, lambda
- * and seed alone: "literal" is the paper's most literal reading
+ * term, fill, walls, floor, slide unit), leaving sizes, frictions, r,
+ * relax-cap, lambda and seed alone: "literal" is the paper's most literal reading
  * (docs/model.md), "default" is drumca's default (docs/interpretation.md
  * says why they differ).
  * DRUMCA_EINVAL naming the valid presets for any other name. */
@@ -80,7 +91,7 @@ int drumca_params_h0(const drumca_params *p);
 drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err);
 
 /* Names of enum values as used in flags and files ("B", "periodic",
- * "sweep", "uphill", "on"...). The parse functions return DRUMCA_EINVAL with
+ * "sweep", "relax", "uphill", "on"...). The parse functions return DRUMCA_EINVAL with
  * a message listing the valid names when `name` is not one of them. */
 const char *drumca_wall_name(drumca_wall w);
 const char *drumca_slide_unit_name(drumca_slide_unit u);

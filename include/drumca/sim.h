@@ -1,13 +1,24 @@
 /*
  * sim.h: a running simulation, Rule 3 of docs/model.md: one time step is
  * r sweeps of slide attempts (or r single attempts with slide-unit =
- * attempt), then one rotation.
+ * attempt, or the sweeps of a relax cycle with slide-unit = relax), then
+ * one rotation.
  *
  * Draw protocol of one attempt (the reproducibility contract every engine
  * keeps): one value u = drumca_rng_below(rng, 6 * nx * ny); the column is
  * u / 6 (x = column / ny, y = column % ny) and the direction d = u % 6 gives
  * dx = d / 3 and dy = d % 3 - 1. The initial state is drawn first, from the
  * same stream 0 of the seed (lattice.h).
+ *
+ * Relax protocol (slide-unit = relax; r is not used): the step's attempts
+ * come in sweeps of nx * ny attempts, each drawn as above. Before each
+ * sweep the step asks whether any column and direction would slide now
+ * (drumca_sim_can_slide, which draws nothing); it stops when none would,
+ * or when it has made relax_cap sweeps, and then rotates. So a step makes
+ * 0 .. relax_cap sweeps, and its rotation finds the lattice at rest unless
+ * the step made relax_cap sweeps. Stopping only between sweeps changes
+ * the count of attempts, not the lattice: once nothing can slide, the rest
+ * of a sweep is rejections.
  */
 #ifndef DRUMCA_SIM_H
 #define DRUMCA_SIM_H
@@ -62,6 +73,9 @@ typedef struct drumca_sim {
   long t;            /* completed steps */
   uint64_t attempts; /* slide attempts made since step 0 */
   uint64_t accepted; /* slides accepted since step 0 */
+  uint64_t step_attempts; /* slide attempts of the last step made (also one
+                             that overflowed); 0 before the first step of
+                             this process: not saved in a checkpoint */
   int64_t *flux;     /* NULL, or the slide-flux sums (drumca_sim_enable_flux) */
   long flux_steps;   /* steps completed while the flux sums were on */
   drumca_engine engine;
@@ -105,8 +119,8 @@ drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
  *
  * DRUMCA_EINVAL with err set (nothing changed) when a slab would be
  * narrower than DRUMCA_SECTOR_MIN_WIDTH, when k is odd and > 1 with periodic
- * ends (the last slab would touch the first), when slide-unit is attempt,
- * or threads < 1; DRUMCA_ENOMEM on allocation failure. */
+ * ends (the last slab would touch the first), when slide-unit is attempt
+ * or relax, or threads < 1; DRUMCA_ENOMEM on allocation failure. */
 drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
                                      drumca_error *err);
 
@@ -124,11 +138,24 @@ drumca_status drumca_sectors_validate(const drumca_params *p, int k,
  * again keeps the sums. DRUMCA_ENOMEM with err set on failure. */
 drumca_status drumca_sim_enable_flux(drumca_sim *sim, drumca_error *err);
 
-/* Slide attempts in one step: r * nx * ny, or r with slide-unit = attempt. */
+/* Slide attempts in one step: r * nx * ny, or r with slide-unit = attempt;
+ * with slide-unit = relax, the most a step can make: relax_cap * nx * ny. */
 uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim);
 
 /* Makes `n` slide attempts by the draw protocol. */
 void drumca_sim_slides(drumca_sim *sim, uint64_t n);
+
+/* Whether some column and direction would slide if drawn now (Rule 1,
+ * drumca_slide_possible): the relax protocol's stop test. Draws nothing
+ * and changes no state but the fast engine's caches; both engines give
+ * the same answer. */
+bool drumca_sim_can_slide(drumca_sim *sim);
+
+/* The slides of one relax step (the relax protocol above, whatever
+ * slide-unit says), without the rotation; returns the sweeps made, 0 ..
+ * relax_cap. When it returns less than relax_cap, drumca_sim_can_slide is
+ * false. */
+int drumca_sim_relax(drumca_sim *sim);
 
 /* One time step. Returns DRUMCA_OK and advances t, or DRUMCA_EOVERFLOW
  * (err set) when the rotation would overflow: then the step's slides have

@@ -69,4 +69,10 @@ typedef struct drumca_slide_result {
 bool drumca_slide(drumca_lattice *lat, const drumca_rules *rules, int x, int y,
                   int dx, int dy, drumca_slide_result *res);
 
+/* Whether drumca_slide at column (x, y) would move its top particle in at
+ * least one of the six directions now; changes nothing. The stop test of
+ * slide-unit = relax (sim.h). */
+bool drumca_slide_possible(const drumca_lattice *lat, const drumca_rules *rules,
+                           int x, int y);
+
 #endif

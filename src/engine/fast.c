@@ -401,6 +401,32 @@ __attribute__((noinline)) static uint16_t learn_threshold(drumca_fast *f,
   return f->cells[p].thr = threshold(f, sim, x, y, f->cells[p].h);
 }
 
+bool drumca_fast_can_slide(drumca_fast *f, const drumca_sim *sim) {
+  fast_cell *cells = f->cells;
+  for (int x = 0; x < f->nx; x++) {
+    const size_t row = padded(f, x, 0);
+    for (int y = 0; y < f->ny; y++) {
+      const size_t p = row + (size_t)y;
+      /* The steepest drop over the six targets; a ghost (outside the box)
+       * gives dh < 0 and a periodic one mirrors its column, as in
+       * decide_block. An empty column has no dh > 0. */
+      const int32_t h = cells[p].h;
+      int32_t dh = 0;
+      for (int d = 0; d < 6; d++) {
+        const int32_t v = h - cells[(int64_t)p + f->off[d]].h;
+        dh = v > dh ? v : dh;
+      }
+      if (dh <= 0)
+        continue;
+      const uint16_t t =
+          cells[p].thr != 0 ? cells[p].thr : learn_threshold(f, sim, p, x, y);
+      if (dh >= (int32_t)t)
+        return true;
+    }
+  }
+  return false;
+}
+
 /* Attempts are drawn a block at a time: the draws do not depend on the
  * lattice, so the block's columns can be computed, and their heights
  * prefetched, before the first of them is decided; the decisions are then

@@ -6,6 +6,7 @@
 #ifndef DRUMCA_ENGINE_FAST_H
 #define DRUMCA_ENGINE_FAST_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "drumca/sim.h"
@@ -23,6 +24,10 @@ void drumca_fast_free(drumca_fast *fast);
 /* Makes n slide attempts on sim by the draw protocol of sim.h, exactly as
  * drumca_sim_slides does with the reference rules. */
 void drumca_fast_slides(drumca_fast *fast, drumca_sim *sim, uint64_t n);
+
+/* drumca_sim_can_slide with the fast engine's heights and thresholds
+ * (learning those it needs): the same answer as the reference's scan. */
+bool drumca_fast_can_slide(drumca_fast *fast, const drumca_sim *sim);
 
 /* Rule 2 on sim's lattice (drumca_rotate) with the cache kept: a column
  * keeps its threshold when the rotation shifts it and every column of its

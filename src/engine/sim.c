@@ -95,9 +95,12 @@ drumca_status drumca_sim_enable_flux(drumca_sim *sim, drumca_error *err) {
 
 uint64_t drumca_sim_attempts_per_step(const drumca_sim *sim) {
   const uint64_t r = (uint64_t)sim->params.r;
+  const uint64_t sweep = (uint64_t)sim->params.nx * (uint64_t)sim->params.ny;
   if (sim->params.slide_unit == DRUMCA_SLIDE_UNIT_ATTEMPT)
     return r;
-  return r * (uint64_t)sim->params.nx * (uint64_t)sim->params.ny;
+  if (sim->params.slide_unit == DRUMCA_SLIDE_UNIT_RELAX)
+    return (uint64_t)sim->params.relax_cap * sweep;
+  return r * sweep;
 }
 
 /* Rule 1 at (x, y) in direction d of the draw protocol, with the flux
@@ -132,6 +135,26 @@ void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
   }
   sim->attempts += n;
   sim->accepted += accepted;
+}
+
+bool drumca_sim_can_slide(drumca_sim *sim) {
+  if (sim->engine == DRUMCA_ENGINE_FAST)
+    return drumca_fast_can_slide(sim->fast, sim);
+  for (int x = 0; x < sim->lat->nx; x++)
+    for (int y = 0; y < sim->lat->ny; y++)
+      if (drumca_slide_possible(sim->lat, &sim->rules, x, y))
+        return true;
+  return false;
+}
+
+/* The test comes before each sweep, so a step that finds the lattice at
+ * rest draws nothing. */
+int drumca_sim_relax(drumca_sim *sim) {
+  const uint64_t sweep = (uint64_t)sim->lat->nx * (uint64_t)sim->lat->ny;
+  int k = 0;
+  for (; k < sim->params.relax_cap && drumca_sim_can_slide(sim); k++)
+    drumca_sim_slides(sim, sweep);
+  return k;
 }
 
 /* ---------------------------------------------------------- sector mode -- */
@@ -170,6 +193,11 @@ drumca_status drumca_sectors_validate(const drumca_params *p, int k,
                        "sectors = %d is odd: with periodic ends the last slab "
                        "touches the first, so the number must be even",
                        k);
+  if (k > 0 && p->slide_unit == DRUMCA_SLIDE_UNIT_RELAX)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "sectors need slide-unit = sweep, not relax (relax "
+                       "stops when no slide is possible anywhere in the "
+                       "drum, a test the slabs cannot share out)");
   if (k > 0 && p->slide_unit != DRUMCA_SLIDE_UNIT_SWEEP)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "sectors need slide-unit = sweep (a sweep is what the "
@@ -314,14 +342,19 @@ static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
 
 drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
   drumca_status st;
+  const uint64_t attempts_before = sim->attempts;
   if (sim->n_sectors > 0) {
     st = sector_step(sim, err);
   } else {
-    drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
+    if (sim->params.slide_unit == DRUMCA_SLIDE_UNIT_RELAX)
+      (void)drumca_sim_relax(sim);
+    else
+      drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
     st = sim->engine == DRUMCA_ENGINE_FAST
              ? drumca_fast_rotate(sim->fast, sim, err)
              : drumca_rotate(sim->lat, err);
   }
+  sim->step_attempts = sim->attempts - attempts_before;
   if (st == DRUMCA_OK) {
     sim->t++;
     sim->flux_steps += sim->flux != NULL;

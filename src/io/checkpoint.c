@@ -101,6 +101,8 @@ void drumca_ck_head_of(ck_head *h, const drumca_config *cfg, int has_flux) {
   h->checkpoint_every = cfg->checkpoint_every;
   h->n_snapshots = cfg->n_snapshots;
   h->n_sectors = cfg->sectors;
+  h->relax_cap = p->relax_cap;
+  h->version = DRUMCA_CHECKPOINT_VERSION;
 }
 
 uint64_t drumca_checkpoint_bytes(const drumca_config *cfg, int has_flux) {
@@ -119,7 +121,7 @@ uint64_t drumca_checkpoint_bytes(const drumca_config *cfg, int has_flux) {
   F(nx) F(ny) F(nz) F(h0) F(fill) F(faa) F(fab) F(fbb) F(lambda) F(r) F(seed)  \
   F(end_wall) F(x_wall) F(floor) F(slide_unit) F(friction_side) F(self_term)   \
   F(engine) F(has_flux) F(steps) F(sample_every) F(average_from)               \
-  F(checkpoint_every) F(n_snapshots) F(n_sectors) F(reserved) F(t)             \
+  F(checkpoint_every) F(n_snapshots) F(n_sectors) F(relax_cap) F(t)            \
   F(attempts) F(accepted) F(rng) F(flux_steps) F(n_profile) F(avg_samples)     \
   F(marks)
 
@@ -133,6 +135,7 @@ void drumca_ck_head_encode(const ck_head *h, uint8_t *buf) {
 }
 
 void drumca_ck_head_decode(ck_head *h, const uint8_t *buf) {
+  memcpy(&h->version, buf + 8, sizeof h->version);
   size_t off = CK_PREFIX;
 #define GET(field)                                                             \
   memcpy(&h->field, buf + off, sizeof h->field);                               \
@@ -297,10 +300,18 @@ void drumca_checkpoint_free(drumca_checkpoint *ck) {
 drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
                                 drumca_error *err) {
   if (h->end_wall > DRUMCA_WALL_PERIODIC || h->x_wall > DRUMCA_WALL_B ||
-      h->floor > DRUMCA_WALL_B || h->slide_unit > DRUMCA_SLIDE_UNIT_ATTEMPT ||
+      h->floor > DRUMCA_WALL_B || h->slide_unit > DRUMCA_SLIDE_UNIT_RELAX ||
       h->friction_side > DRUMCA_FRICTION_DOWNHILL || h->self_term > 1 ||
-      h->engine > DRUMCA_ENGINE_FAST || h->has_flux > 1 || h->reserved != 0)
+      h->engine > DRUMCA_ENGINE_FAST || h->has_flux > 1)
     return REFUSE("checkpoint %s: a setting holds an unknown code", name);
+  /* Version 1 had neither the relax unit nor its cap (a zero there). */
+  if (h->version < 2 &&
+      (h->relax_cap != 0 || h->slide_unit == DRUMCA_SLIDE_UNIT_RELAX))
+    return REFUSE("checkpoint %s: version %u with a relax setting", name,
+                  (unsigned)h->version);
+  if (h->version >= 2 && h->relax_cap < 1)
+    return REFUSE("checkpoint %s: relax-cap = %d is out of range", name,
+                  (int)h->relax_cap);
   if (h->steps < 0 || h->sample_every < 1 || h->average_from < 0 ||
       h->checkpoint_every < 0)
     return REFUSE("checkpoint %s: steps, sample-every, average-from or "
@@ -349,6 +360,7 @@ drumca_status drumca_ck_config_of(const ck_head *h, const uint8_t *snaps,
   p->slide_unit = (drumca_slide_unit)h->slide_unit;
   p->friction_side = (drumca_friction_side)h->friction_side;
   p->self_term = h->self_term != 0;
+  p->relax_cap = h->version < 2 ? DRUMCA_DEFAULT_RELAX_CAP : h->relax_cap;
   cfg->engine = (drumca_engine)h->engine;
   cfg->sectors = h->n_sectors;
   cfg->threads = threads;
@@ -418,10 +430,12 @@ drumca_status drumca_ck_check_prefix(const uint8_t *buf, uint64_t len,
   if (bom != CK_BOM)
     return REFUSE("checkpoint %s: bad byte-order mark 0x%08x", name,
                   (unsigned)bom);
-  if (version != DRUMCA_CHECKPOINT_VERSION)
+  if (version < DRUMCA_CHECKPOINT_OLDEST_VERSION ||
+      version > DRUMCA_CHECKPOINT_VERSION)
     return REFUSE("checkpoint %s has format version %u; this drumca reads "
-                  "version %u",
-                  name, (unsigned)version, DRUMCA_CHECKPOINT_VERSION);
+                  "versions %u to %u",
+                  name, (unsigned)version, DRUMCA_CHECKPOINT_OLDEST_VERSION,
+                  DRUMCA_CHECKPOINT_VERSION);
   if (total != len)
     return REFUSE("checkpoint %s is truncated or extended: %llu bytes, its "
                   "header says %llu",
@@ -487,8 +501,19 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
                 name, (long long)h.r, h.nx, h.ny);
     goto fail;
   }
-  if ((uint64_t)h.t != 0 &&
-      h.attempts / (uint64_t)h.t != drumca_sim_attempts_per_step(sim)) {
+  const uint64_t sweep = (uint64_t)h.nx * (uint64_t)h.ny;
+  if (cfg->model.slide_unit == DRUMCA_SLIDE_UNIT_RELAX) {
+    /* A relax step makes 0 .. relax-cap whole sweeps (sim.h). */
+    if (h.attempts % sweep != 0 ||
+        h.attempts / sweep >
+            drumca_ck_mul_sat((uint64_t)h.t, (uint64_t)h.relax_cap)) {
+      st = REFUSE("checkpoint %s: %llu attempts in %lld relax steps are not "
+                  "whole sweeps within the cap",
+                  name, (unsigned long long)h.attempts, (long long)h.t);
+      goto fail;
+    }
+  } else if ((uint64_t)h.t != 0 &&
+             h.attempts / (uint64_t)h.t != drumca_sim_attempts_per_step(sim)) {
     st = REFUSE("checkpoint %s: %llu attempts in %lld steps", name,
                 (unsigned long long)h.attempts, (long long)h.t);
     goto fail;

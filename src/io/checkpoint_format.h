@@ -23,8 +23,11 @@ enum {
   CK_CRC = 4
 };
 
-/* The fixed part of the file, as its fields lie in order from CK_PREFIX. */
+/* The fixed part of the file, as its fields lie in order from CK_PREFIX,
+ * and the format version from the prefix (decode fills it; the writers put
+ * DRUMCA_CHECKPOINT_VERSION in the prefix). */
 typedef struct ck_head {
+  uint32_t version;
   int32_t nx, ny, nz, h0;
   double fill, faa, fab, fbb, lambda;
   int64_t r;
@@ -33,7 +36,7 @@ typedef struct ck_head {
       engine, has_flux;
   int64_t steps, sample_every, average_from, checkpoint_every;
   uint64_t n_snapshots;
-  int32_t n_sectors, reserved;
+  int32_t n_sectors, relax_cap; /* relax_cap: 0 in version 1 */
   int64_t t;
   uint64_t attempts, accepted;
   uint64_t rng[4];
@@ -45,7 +48,7 @@ typedef struct ck_head {
  * added there must be added here too, with a new format version; this
  * trips on x86-64 when the struct grows, as a reminder. */
 #if defined(__x86_64__)
-_Static_assert(sizeof(drumca_params) == 96,
+_Static_assert(sizeof(drumca_params) == 104,
                "drumca_params changed: save the new field in the checkpoint "
                "(ck_head) and raise DRUMCA_CHECKPOINT_VERSION");
 #endif

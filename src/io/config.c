@@ -305,7 +305,12 @@ SETTER(set_slide_unit) {
   return drumca_slide_unit_parse(v, &c->model.slide_unit, e) == DRUMCA_OK
              ? DRUMCA_OK
              : drumca_fail(e, DRUMCA_EINVAL,
-                           "slide-unit: '%s' is not one of: sweep, attempt", v);
+                           "slide-unit: '%s' is not one of: sweep, attempt, "
+                           "relax",
+                           v);
+}
+SETTER(set_relax_cap) {
+  return parse_int("relax-cap", v, 1, &c->model.relax_cap, e);
 }
 SETTER(set_friction_side) {
   return drumca_friction_side_parse(v, &c->model.friction_side, e) == DRUMCA_OK
@@ -370,7 +375,9 @@ static const setting settings[] = {
     {{"fab", "F", "friction between an A and a B grain (default 0.44)"},
      set_fab},
     {{"fbb", "F", "friction between two B grains (default 1.0)"}, set_fbb},
-    {{"r", "N", "slide sweeps per rotation, omega = 1/r (default 30)"}, set_r},
+    {{"r", "N", "slide sweeps per rotation, omega = 1/r (30; unused by "
+                "relax)"},
+     set_r},
     {{"lambda", "F", "fraction of A grains (default 0.5)"}, set_lambda},
     {{"steps", "N", "time steps (rotations) to run (default 1000)"}, set_steps},
     {{"seed", "N", "random seed, 0 .. 2^64-1 (default 1)"}, set_seed},
@@ -379,8 +386,11 @@ static const setting settings[] = {
     {{"x-wall", "W", "cells at x outside the box: empty, A, B (empty)"},
      set_x_wall},
     {{"floor", "W", "cells below z=0: empty, A, B (empty)"}, set_floor},
-    {{"slide-unit", "U", "r counts: sweep (Nx*Ny attempts) or attempt (sweep)"},
+    {{"slide-unit", "U", "sweep (r x Nx*Ny attempts), attempt (r), relax "
+                         "(sweeps to rest) (sweep)"},
      set_slide_unit},
+    {{"relax-cap", "N", "most sweeps of one relax step (1000)"},
+     set_relax_cap},
     {{"friction-side", "S", "stencil side: uphill (ex in 0,-1) or downhill "
                             "(0,+1) (downhill)"},
      set_friction_side},

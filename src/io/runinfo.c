@@ -62,6 +62,7 @@ static cJSON *parameters_json(const drumca_config *cfg) {
   cJSON_AddStringToObject(o, "floor", drumca_wall_name(p->floor));
   cJSON_AddStringToObject(o, "slide-unit",
                           drumca_slide_unit_name(p->slide_unit));
+  cJSON_AddNumberToObject(o, "relax-cap", p->relax_cap);
   cJSON_AddStringToObject(o, "friction-side",
                           drumca_friction_side_name(p->friction_side));
   cJSON_AddStringToObject(o, "self-term", p->self_term ? "on" : "off");
@@ -108,6 +109,14 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
   cJSON_AddNumberToObject(root, "steps_done", (double)info->steps_done);
   cJSON_AddNumberToObject(root, "attempts", (double)info->attempts);
   cJSON_AddNumberToObject(root, "accepted", (double)info->accepted);
+  /* The mean over the steps done: what a step costs, which with
+   * slide-unit = relax varies from step to step (docs/model.md, Rule 3). */
+  if (info->steps_done > 0)
+    cJSON_AddNumberToObject(root, "attempts_per_step",
+                            (double)info->attempts /
+                                (double)info->steps_done);
+  else
+    cJSON_AddNullToObject(root, "attempts_per_step");
   cJSON_AddNumberToObject(root, "wall_seconds", info->wall_seconds);
   cJSON_AddNumberToObject(root, "attempts_per_second",
                           info->wall_seconds > 0

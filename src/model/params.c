@@ -56,6 +56,7 @@ drumca_params drumca_params_default(void) {
   p.r = 30;
   p.lambda = 0.5;
   p.seed = 1;
+  p.relax_cap = DRUMCA_DEFAULT_RELAX_CAP;
   default_reading(&p);
   return p;
 }
@@ -112,6 +113,19 @@ drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) 
                        "r = %ld is too large: r * nx * ny = %.3g slide "
                        "attempts a step (at most 2^52)",
                        p->r, (double)p->r * (double)p->nx * (double)p->ny);
+  if (p->relax_cap < 1)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "relax-cap = %d is out of range: relax-cap >= 1",
+                       p->relax_cap);
+  /* With slide-unit = relax a step makes up to relax-cap sweeps: the same
+   * bound as r * nx * ny above. */
+  if (p->slide_unit == DRUMCA_SLIDE_UNIT_RELAX &&
+      (double)p->relax_cap * (double)p->nx * (double)p->ny > 0x1p52)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "relax-cap = %d is too large: relax-cap * nx * ny = "
+                       "%.3g slide attempts a step at most (at most 2^52)",
+                       p->relax_cap,
+                       (double)p->relax_cap * (double)p->nx * (double)p->ny);
   if (!isfinite(p->lambda) || p->lambda < 0.0 || p->lambda > 1.0)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "lambda = %g is out of range [0, 1]", p->lambda);
@@ -120,7 +134,7 @@ drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) 
   if (p->x_wall > DRUMCA_WALL_B || p->floor > DRUMCA_WALL_B)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "x-wall and floor must be empty, A or B");
-  if (p->slide_unit > DRUMCA_SLIDE_UNIT_ATTEMPT ||
+  if (p->slide_unit > DRUMCA_SLIDE_UNIT_RELAX ||
       p->friction_side > DRUMCA_FRICTION_DOWNHILL)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "slide-unit or friction-side has an unknown value");
@@ -130,7 +144,7 @@ drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) 
 /* ---------------------------------------------------------------- names -- */
 
 static const char *const wall_names[] = {"empty", "A", "B", "periodic"};
-static const char *const slide_unit_names[] = {"sweep", "attempt"};
+static const char *const slide_unit_names[] = {"sweep", "attempt", "relax"};
 static const char *const friction_side_names[] = {"uphill", "downhill"};
 
 const char *drumca_wall_name(drumca_wall w) {
@@ -138,7 +152,7 @@ const char *drumca_wall_name(drumca_wall w) {
 }
 
 const char *drumca_slide_unit_name(drumca_slide_unit u) {
-  return (unsigned)u < 2 ? slide_unit_names[u] : "?";
+  return (unsigned)u < 3 ? slide_unit_names[u] : "?";
 }
 
 const char *drumca_friction_side_name(drumca_friction_side s) {
@@ -171,14 +185,14 @@ drumca_status drumca_wall_parse(const char *name, bool allow_periodic,
 
 drumca_status drumca_slide_unit_parse(const char *name, drumca_slide_unit *out,
                                       drumca_error *err) {
-  for (unsigned i = 0; i < 2; i++) {
+  for (unsigned i = 0; i < 3; i++) {
     if (strcmp(name, slide_unit_names[i]) == 0) {
       *out = (drumca_slide_unit)i;
       return DRUMCA_OK;
     }
   }
-  return drumca_fail(err, DRUMCA_EINVAL, "'%s' is not one of: sweep, attempt",
-                     name);
+  return drumca_fail(err, DRUMCA_EINVAL,
+                     "'%s' is not one of: sweep, attempt, relax", name);
 }
 
 drumca_status drumca_friction_side_parse(const char *name,

@@ -87,3 +87,29 @@ bool drumca_slide(drumca_lattice *lat, const drumca_rules *rules, int x, int y,
     *res = r;
   return r.outcome == DRUMCA_SLIDE_ACCEPTED;
 }
+
+bool drumca_slide_possible(const drumca_lattice *lat, const drumca_rules *rules,
+                           int x, int y) {
+  const int32_t hs = lat->h[drumca_col(lat, x, y)];
+  if (hs == 0)
+    return false;
+  /* F does not depend on the direction, so the steepest drop decides:
+   * drumca_slide's targets and dh, direction by direction. */
+  int dh_max = 0;
+  for (int dx = 0; dx <= 1; dx++)
+    for (int dy = -1; dy <= 1; dy++) {
+      const int tx = x + dx;
+      int ty = y + dy;
+      if (rules->periodic_y)
+        ty = ((ty % lat->ny) + lat->ny) % lat->ny;
+      if (tx >= lat->nx || ty < 0 || ty >= lat->ny)
+        continue;
+      const int dh = (int)(hs - lat->h[drumca_col(lat, tx, ty)]);
+      dh_max = dh > dh_max ? dh : dh_max;
+    }
+  if (dh_max <= 0)
+    return false;
+  const uint8_t s = drumca_cell(lat, x, y, hs - 1);
+  return (int64_t)dh_max * DRUMCA_FRICTION_SCALE >
+         drumca_friction(lat, rules, x, y, hs - 1, s);
+}
