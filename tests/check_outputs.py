@@ -53,7 +53,7 @@ check(info["steps_done"] == STEPS, "run.json steps_done")
 check(info["attempts"] == STEPS * 3 * NX * NY, "run.json attempts = steps*r*nx*ny")
 check(0 < info["accepted"] <= info["attempts"], "run.json accepted in range")
 for key in ["nx", "ny", "nz", "h0", "fill", "faa", "fab", "fbb", "r", "lambda",
-            "steps", "seed", "end-wall", "x-wall", "floor", "slide-unit",
+            "steps", "seed", "end-wall", "x-wall", "floor", "slide-unit", "relax-cap",
             "friction-side", "self-term", "sample-every", "snapshot-at",
             "average-from", "out"]:
     check(key in params, f"run.json has parameter {key}")

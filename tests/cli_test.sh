@@ -40,7 +40,7 @@ small=(--nx 6 --ny 12 --nz 16 --h0 5 --r 2 --steps 20 --sample-every 5)
 rc=$?
 missing=""
 for f in nx ny nz h0 fill faa fab fbb r lambda steps seed end-wall x-wall floor \
-  slide-unit friction-side self-term sample-every snapshot-at out config; do
+  slide-unit relax-cap friction-side self-term sample-every snapshot-at out config; do
   grep -q -- "--$f" out.txt || missing="$missing $f"
 done
 [ $rc -eq 0 ] && [ -z "$missing" ] && ok "run --help lists every flag" ||
@@ -77,6 +77,13 @@ expect_usage_error "bad wall" "end-wall" run --end-wall wood
 expect_usage_error "bad switch value" "self-term" run --self-term maybe
 expect_usage_error "snapshot after end" "snapshot-at" run --steps 10 --snapshot-at 20
 expect_usage_error "unreadable config" "nope.ini" run --config nope.ini
+expect_usage_error "bad slide unit" "slide-unit: 'rest' is not one of: sweep, attempt, relax" run --slide-unit rest
+expect_usage_error "zero relax cap" "relax-cap = 0 is out of range" run --slide-unit relax --relax-cap 0
+expect_usage_error "relax cap not an integer" "relax-cap: 'many'" run --relax-cap many
+expect_usage_error "relax cap too large" "relax-cap = 2147483648 is out of range" run --relax-cap 2147483648
+expect_usage_error "relax with sectors" "not relax" run --slide-unit relax --sectors 2
+printf 'slide-unit = relax\nrelax-cap = -3\n' >cap.ini
+expect_usage_error "relax cap in a config file" "cap.ini:2: relax-cap" run --config cap.ini
 mkdir -p adir.ini
 expect_usage_error "directory as config" "Is a directory" run --config adir.ini
 printf 'nx = 10\nthis line is wrong\n' >broken.ini
@@ -245,6 +252,33 @@ strip_times() { grep -vE '"(start_time|end_time|wall_seconds|attempts_per_second
 "$BIN" run "${small[@]}" --seed 6 --snapshot-at 20 --out r3 >/dev/null 2>&1
 cmp -s r1/sigma_20.npy r3/sigma_20.npy && bad "different seed, same state" ||
   ok "different seed, different trajectory"
+
+# Relax steps: the same bytes for the same seed, the cap and the mean
+# attempts a step in run.json, whole sweeps of 6 x 12 attempts.
+relax=(--nx 6 --ny 12 --nz 16 --h0 5 --steps 20 --sample-every 5 --slide-unit relax --relax-cap 50)
+"$BIN" run "${relax[@]}" --seed 5 --out rx1 >/dev/null 2>&1
+"$BIN" run "${relax[@]}" --seed 5 --engine reference --out rx2 >/dev/null 2>&1
+same=1
+for f in rx1/*; do
+  f=${f#rx1/}
+  [ "$f" = run.json ] || cmp -s "rx1/$f" "rx2/$f" || same=0
+done
+attempts=$(sed -n 's/^[[:space:]]*"attempts":[[:space:]]*\([0-9]*\),/\1/p' rx1/run.json)
+per_step=$(sed -n 's/^[[:space:]]*"attempts_per_step":[[:space:]]*\([0-9.e+]*\),/\1/p' rx1/run.json)
+if [ $same -eq 1 ] && grep -q '"slide-unit":[[:space:]]*"relax"' rx1/run.json &&
+   grep -q '"relax-cap":[[:space:]]*50' rx1/run.json && [ -n "$attempts" ] &&
+   [ $((attempts % 72)) -eq 0 ] && [ "$attempts" -gt 0 ] &&
+   [ "$attempts" -le $((20 * 50 * 72)) ] &&
+   awk -v a="$attempts" -v p="$per_step" 'BEGIN { exit !(a / 20 == p) }'; then
+  ok "relax: both engines the same bytes, cap and attempts in run.json"
+else
+  bad "relax run (same=$same attempts=$attempts per_step=$per_step)"
+fi
+"$BIN" run --nx 6 --ny 4 --nz 10 --h0 10 --steps 5 --slide-unit relax --out rxo >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 3 ] && grep -q overflow err.txt &&
+  grep -q '"status":[[:space:]]*"overflow"' rxo/run.json && ok "relax overflow: exit 3" ||
+  bad "relax overflow (rc=$rc): $(cat err.txt)"
 
 # ------------------------------------------------------- --out refusal --
 sum_before=$(cat r1/* | md5sum)

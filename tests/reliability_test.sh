@@ -55,6 +55,20 @@ for engine in reference fast; do
 done
 cmp -s e_reference/timeseries.csv e_fast/timeseries.csv || bad "engines differ"
 
+# Relax steps (slide-unit = relax, a cap some steps reach): resume gives
+# the bytes of the whole run, on both engines.
+relax=(--nx 6 --ny 24 --nz 16 --h0 5 --steps 40 --sample-every 3 --slide-unit relax --relax-cap 40)
+for engine in reference fast; do
+  "$BIN" run "${relax[@]}" --engine $engine --out "x_$engine" >/dev/null 2>&1
+  "$BIN" run "${relax[@]}" --engine $engine --checkpoint-every 13 --out "xc_$engine" >/dev/null 2>&1
+  "$BIN" resume "xc_$engine" --prev >/dev/null 2>err.txt
+  rc=$?
+  [ $rc -eq 0 ] && same_outputs "x_$engine" "xc_$engine" && ok "relax: resume, $engine engine" ||
+    bad "relax: resume, $engine engine (rc=$rc): $(cat err.txt)"
+done
+cmp -s x_reference/timeseries.csv x_fast/timeseries.csv && ok "relax: the engines agree" ||
+  bad "relax: engines differ"
+
 sect=(--nx 6 --ny 32 --nz 16 --h0 5 --r 3 --steps 40 --sample-every 3 --sectors 4)
 "$BIN" run "${sect[@]}" --threads 2 --out sfull >/dev/null 2>&1
 "$BIN" run "${sect[@]}" --threads 1 --checkpoint-every 15 --out sck >/dev/null 2>&1
@@ -122,7 +136,7 @@ for off in 100 $((size / 2)) $((size - 50)) $((size - 2)); do
   mk_victim && flip v/checkpoint.bin $off 3
   expect_bad_ckpt "bit flip at byte $off" "checksum mismatch"
 done
-mk_victim && flip v/checkpoint.bin 8 1
+mk_victim && flip v/checkpoint.bin 8 0
 expect_bad_ckpt "wrong format version" "format version 3"
 mk_victim && $PY - v/checkpoint.bin <<'EOF'
 import sys
@@ -145,6 +159,16 @@ mk_victim && patch_param v/checkpoint.bin 72 d 0.7
 expect_bad_ckpt "wrong parameter (lambda) with a valid checksum" "wrong parameters"
 mk_victim && patch_param v/checkpoint.bin 24 i 7
 expect_bad_ckpt "wrong parameter (nx) with a valid checksum" "checkpoint"
+# A version 1 checkpoint (before relax: 0 where version 2 holds relax-cap,
+# at offset 148) still resumes, to the bytes of the whole run.
+mk_victim && patch_param v/checkpoint.bin 148 i 0 && patch_param v/checkpoint.bin 8 I 1
+"$BIN" resume v >/dev/null 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && same_outputs full v && ok "a version 1 checkpoint resumes" ||
+  bad "version 1 checkpoint (rc=$rc): $(cat err.txt)"
+mk_victim && patch_param v/checkpoint.bin 99 B 2 && patch_param v/checkpoint.bin 148 i 0 &&
+  patch_param v/checkpoint.bin 8 I 1
+expect_bad_ckpt "a version 1 checkpoint claiming relax" "version 1 with a relax setting"
 head -c 4096 /dev/urandom >v/checkpoint.bin
 expect_bad_ckpt "random bytes" "not a drumca checkpoint"
 # A checkpoint from another run beside these outputs.
