@@ -13,7 +13,7 @@ option(DRUMCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DRUMCA_WERROR "Treat warnings as errors" ON)
 option(DRUMCA_TESTS "Build the test suite" ON)
 option(DRUMCA_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
-option(DRUMCA_MPI "Build the MPI parts (dist.h, mpirun drumca run/sweep) when Open MPI is found" ON)
+option(DRUMCA_MPI "Build the MPI parts (src/engine/dist.c, mpirun drumca run/sweep) when Open MPI is found" ON)
 
 set(DRUMCA_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion
     -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef)
@@ -91,6 +91,9 @@ endif()
 target_include_directories(drumca PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+# The library's modules reach each other's internal headers from src/
+# (engine/sim_internal.h); only include/ is public.
+target_include_directories(drumca PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(drumca PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca PUBLIC PkgConfig::FFTW3 PkgConfig::CJSON
                       PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
@@ -122,7 +125,8 @@ target_link_libraries(drumca_shared PRIVATE PkgConfig::FFTW3 PkgConfig::CJSON
                       PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
                       ${MATH_LIBRARY})
 if(DRUMCA_HAVE_MPI)
-  # dist.h includes <mpi.h>: MPI is part of the shared library's interface.
+  # The run driver spreads a run over the ranks of a program that started
+  # MPI: the program links MPI too, and shares the library's MPI.
   target_compile_definitions(drumca_shared PUBLIC DRUMCA_HAVE_MPI=1)
   target_link_libraries(drumca_shared PUBLIC MPI::MPI_C)
 endif()
@@ -197,6 +201,7 @@ if(DRUMCA_FUZZ)
     add_executable(fuzz_${t} tests/fuzz/fuzz_${t}.c)
     target_compile_options(fuzz_${t} PRIVATE ${DRUMCA_WARNINGS})
     target_link_libraries(fuzz_${t} PRIVATE drumca)
+    target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   endforeach()
   target_sources(fuzz_args PRIVATE src/cli/run_args.c)

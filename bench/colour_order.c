@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "engine/sim_internal.h"
 #include "drumca/observe.h"
 #include "drumca/sim.h"
 #include "fast.h"

@@ -7,7 +7,7 @@ set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-speed}
 out=$build/sector_sched
-cc -O3 -std=c11 -fopenmp -I"$root/include" -I"$root/src/engine" \
+cc -O3 -std=c11 -fopenmp -I"$root/include" -I"$root/src" -I"$root/src/engine" \
   "$root/bench/sector_sched.c" "$build/libdrumca.a" \
   $(pkg-config --libs fftw3 libcjson inih zlib) -lm -o "$out"
 echo "$out"

@@ -50,6 +50,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "engine/sim_internal.h"
 #include "drumca/sim.h"
 #include "barrier.h"
 #include "fast.h"

@@ -16,18 +16,14 @@ install(TARGETS drumca_shared drumca EXPORT drumcaTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS drumca_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The public headers: every include/drumca/*.h but drumca_plot's, and the
-# MPI ones only in a build with the MPI parts.
+# The public headers: every include/drumca/*.h but drumca_plot's (the MPI
+# parts' headers are internal, in src/: a program runs over MPI through
+# run.h).
 file(GLOB DRUMCA_PUBLIC_HEADERS CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/*.h)
 list(REMOVE_ITEM DRUMCA_PUBLIC_HEADERS
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/plot.h
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/criteria.h)
-if(NOT DRUMCA_HAVE_MPI)
-  list(REMOVE_ITEM DRUMCA_PUBLIC_HEADERS
-       ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/dist.h
-       ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/dist_checkpoint.h)
-endif()
 install(FILES ${DRUMCA_PUBLIC_HEADERS}
               ${CMAKE_CURRENT_BINARY_DIR}/include/drumca/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/drumca)
@@ -50,7 +46,8 @@ set(DRUMCA_PC_REQUIRES "")
 set(DRUMCA_PC_CFLAGS "")
 set(DRUMCA_PC_LIBS "")
 if(DRUMCA_HAVE_MPI)
-  # dist.h includes <mpi.h>, so MPI is a public requirement.
+  # The library links MPI (its run driver spreads a run over the ranks of a
+  # program that initialised MPI): a requirement of the static library.
   set(DRUMCA_PC_CFLAGS " -DDRUMCA_HAVE_MPI=1")
   pkg_search_module(DRUMCA_MPI_PC QUIET ompi-c mpich mpi-c)
   if(DRUMCA_MPI_PC_FOUND)

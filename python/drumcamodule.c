@@ -357,10 +357,10 @@ static PyObject *Sim_observe(SimObject *self, PyObject *Py_UNUSED(ignored)) {
   if (sim == NULL)
     return NULL;
   drumca_sample s;
-  drumca_observe(self->obs, sim->lat, &s);
-  s.t = sim->t;
-  s.accepted = sim->accepted - self->accepted_at_last_observe;
-  self->accepted_at_last_observe = sim->accepted;
+  drumca_observe(self->obs, drumca_sim_lattice(sim), &s);
+  s.t = drumca_sim_t(sim);
+  s.accepted = drumca_sim_accepted(sim) - self->accepted_at_last_observe;
+  self->accepted_at_last_observe = drumca_sim_accepted(sim);
   return Py_BuildValue(
       "{s:l,s:K,s:d,s:d,s:d,s:d,s:i,s:d,s:d,s:i}", "t", s.t, "accepted",
       (unsigned long long)s.accepted, "surface_b_fraction",
@@ -373,13 +373,13 @@ static PyObject *Sim_rho_y(SimObject *self, PyObject *Py_UNUSED(ignored)) {
   drumca_sim *sim = usable(self);
   if (sim == NULL)
     return NULL;
-  const int ny = sim->lat->ny;
+  const int ny = drumca_sim_lattice(sim)->ny;
   npy_intp dims[1] = {ny};
   PyObject *arr = PyArray_SimpleNew(1, dims, NPY_FLOAT32);
   if (arr == NULL)
     return NULL;
   double *rho = drumca_observer_rho_buffer(self->obs);
-  drumca_rho_y(sim->lat, rho);
+  drumca_rho_y(drumca_sim_lattice(sim), rho);
   float *out = PyArray_DATA((PyArrayObject *)arr);
   for (int y = 0; y < ny; y++)
     out[y] = (float)rho[y];
@@ -407,7 +407,7 @@ static PyObject *Sim_get_sigma(SimObject *self, void *Py_UNUSED(closure)) {
     PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
     return NULL;
   }
-  const drumca_lattice *lat = self->sim->lat;
+  const drumca_lattice *lat = drumca_sim_lattice(self->sim);
   npy_intp dims[3] = {lat->nx, lat->ny, lat->nz};
   return lattice_view(self, 3, dims, NPY_UINT8, lat->sigma);
 }
@@ -417,7 +417,7 @@ static PyObject *Sim_get_heights(SimObject *self, void *Py_UNUSED(closure)) {
     PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
     return NULL;
   }
-  const drumca_lattice *lat = self->sim->lat;
+  const drumca_lattice *lat = drumca_sim_lattice(self->sim);
   npy_intp dims[2] = {lat->nx, lat->ny};
   return lattice_view(self, 2, dims, NPY_INT32, lat->h);
 }
@@ -427,7 +427,7 @@ static PyObject *Sim_get_t(SimObject *self, void *Py_UNUSED(closure)) {
     PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
     return NULL;
   }
-  return PyLong_FromLong(self->sim->t);
+  return PyLong_FromLong(drumca_sim_t(self->sim));
 }
 
 static PyObject *Sim_get_accepted(SimObject *self, void *Py_UNUSED(closure)) {
@@ -435,7 +435,7 @@ static PyObject *Sim_get_accepted(SimObject *self, void *Py_UNUSED(closure)) {
     PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
     return NULL;
   }
-  return PyLong_FromUnsignedLongLong(self->sim->accepted);
+  return PyLong_FromUnsignedLongLong(drumca_sim_accepted(self->sim));
 }
 
 static PyObject *Sim_get_attempts(SimObject *self, void *Py_UNUSED(closure)) {
@@ -443,7 +443,7 @@ static PyObject *Sim_get_attempts(SimObject *self, void *Py_UNUSED(closure)) {
     PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
     return NULL;
   }
-  return PyLong_FromUnsignedLongLong(self->sim->attempts);
+  return PyLong_FromUnsignedLongLong(drumca_sim_attempts(self->sim));
 }
 
 static PyMethodDef Sim_methods[] = {

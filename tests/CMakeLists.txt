@@ -6,6 +6,8 @@ function(drumca_unit_test name)
   add_executable(${name} ${name}.c ${ARGN})
   target_compile_options(${name} PRIVATE ${DRUMCA_WARNINGS})
   target_link_libraries(${name} PRIVATE drumca PkgConfig::CMOCKA)
+  # White-box tests reach the internal headers (engine/sim_internal.h).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 

@@ -54,7 +54,6 @@ done
   fail "libdrumca_plot installed (it is internal to the program)"
 # Every installed header compiles on its own (nothing it needs is left out).
 for h in "$P"/include/drumca/*.h; do
-  case $h in */dist.h | */dist_checkpoint.h) continue ;; esac
   printf '#include "drumca/%s"\n' "$(basename "$h")" >"$WORK/hdr.c"
   cc -std=c11 -fsyntax-only -I"$P/include" "$WORK/hdr.c" ||
     fail "include/drumca/$(basename "$h") does not compile alone"
@@ -115,14 +114,10 @@ case "$FLAGS" in *"$SRC/include"* | *"$BUILD/include"* | *"-L$BUILD "*)
   fail "pkg-config flags name the source or build tree: $FLAGS" ;;
 esac
 note "pkg-config --cflags --libs drumca: $FLAGS"
-# An MPI build's dist.h and dist_checkpoint.h compile with drumca.pc's
-# flags alone (they include <mpi.h>).
+# The MPI parts' headers are internal (a program runs over MPI through
+# run.h).
 for h in dist.h dist_checkpoint.h; do
-  [ -f "$P/include/drumca/$h" ] || continue
-  printf '#include "drumca/%s"\n' "$h" >"$WORK/hdr.c"
-  # shellcheck disable=SC2046
-  cc -std=c11 -fsyntax-only $(pkg-config --cflags drumca) "$WORK/hdr.c" ||
-    fail "include/drumca/$h does not compile with pkg-config --cflags drumca"
+  [ ! -e "$P/include/drumca/$h" ] || fail "include/drumca/$h installed (it is internal)"
 done
 
 cp -R "$SRC/examples/c-pkgconfig" "$WORK/c"

@@ -16,8 +16,9 @@
 #include <stdatomic.h>
 #include <time.h>
 
-#include "../src/engine/barrier.h"
-#include "../src/engine/team.h"
+#include "engine/barrier.h"
+#include "engine/sim_internal.h"
+#include "engine/team.h"
 #include "drumca/sim.h"
 
 /* Each thread adds to the round's counter, meets the others, then checks

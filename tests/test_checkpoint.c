@@ -19,6 +19,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "engine/sim_internal.h"
 #include "drumca/checkpoint.h"
 
 typedef struct run {

@@ -15,9 +15,10 @@
 
 #include <omp.h>
 
-#include "../src/engine/barrier.h"
-#include "../src/engine/fast.h"
-#include "../src/engine/sectors.h"
+#include "engine/barrier.h"
+#include "engine/fast.h"
+#include "engine/sectors.h"
+#include "engine/sim_internal.h"
 #include "drumca/rotation.h"
 #include "drumca/sim.h"
 

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 #include <string.h>
 
+#include "engine/sim_internal.h"
 #include "drumca/observe.h"
 #include "drumca/rotation.h"
 #include "drumca/sim.h"

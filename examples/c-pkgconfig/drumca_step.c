@@ -29,7 +29,7 @@ int main(void) {
   if (obs == NULL)
     goto done;
   drumca_sample s;
-  drumca_observe(obs, sim->lat, &s);
+  drumca_observe(obs, drumca_sim_lattice(sim), &s);
   printf("%.6f\n", s.radial_index);
   rc = 0;
 done:

@@ -43,19 +43,6 @@ const char *drumca_engine_name(drumca_engine e);
 drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
                                   drumca_error *err);
 
-struct drumca_fast;
-
-/* One sector of the sector mode: the slab y0 <= y < y0 + width of the axis,
- * with its own random stream (stream 1 + its index). */
-typedef struct drumca_sector {
-  int y0, width;
-  uint64_t width_inverse; /* floor((2^64 - 1) / width), for index / width */
-  drumca_rng rng;
-  uint64_t accepted;      /* accepted slides of the current step */
-  int overflow_x, overflow_y; /* the slab's first column the step's rotation
-                                 would overflow; overflow_x < 0 if none */
-} drumca_sector;
-
 /* The reach of one slide attempt along y, which sizes the sectors: it reads
  * columns y-1..y+1 (the friction stencil, the target's height) and writes
  * y-1..y+1 (source and target); the fast engine's cache upkeep writes
@@ -65,26 +52,9 @@ typedef struct drumca_sector {
  * its edge) when W >= 4. */
 #define DRUMCA_SECTOR_MIN_WIDTH 4
 
-typedef struct drumca_sim {
-  drumca_params params;
-  drumca_rules rules;
-  drumca_lattice *lat;
-  drumca_rng rng;
-  long t;            /* completed steps */
-  uint64_t attempts; /* slide attempts made since step 0 */
-  uint64_t accepted; /* slides accepted since step 0 */
-  uint64_t step_attempts; /* slide attempts of the last step made (also one
-                             that overflowed); 0 before the first step of
-                             this process: not saved in a checkpoint */
-  int64_t *flux;     /* NULL, or the slide-flux sums (drumca_sim_enable_flux) */
-  long flux_steps;   /* steps completed while the flux sums were on */
-  drumca_engine engine;
-  struct drumca_fast *fast; /* the fast engine's workspace, or NULL */
-  int n_sectors;            /* 0: serial random-sequential updating */
-  drumca_sector *sectors;
-  int threads;              /* OpenMP threads of the sector mode, at most */
-  struct drumca_team *team; /* how many of them a step uses (engine/team.h) */
-} drumca_sim;
+/* A running simulation: its parameters, lattice, random streams, counters
+ * and the engine's workspaces (opaque; the queries below read it). */
+typedef struct drumca_sim drumca_sim;
 
 /* Validates p, allocates the lattice and draws the initial state; the
  * engine is the reference until drumca_sim_set_engine says otherwise.
@@ -161,5 +131,22 @@ int drumca_sim_relax(drumca_sim *sim);
  * (err set) when the rotation would overflow: then the step's slides have
  * been made, the rotation has not, and t is unchanged. */
 drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err);
+
+/* ------------------------------------------------------------ queries -- */
+
+/* The lattice, owned by the simulation (valid until drumca_sim_free). */
+const drumca_lattice *drumca_sim_lattice(const drumca_sim *sim);
+/* The parameters it runs, validated. */
+const drumca_params *drumca_sim_params(const drumca_sim *sim);
+/* Completed steps; slide attempts and accepted slides since step 0. */
+long drumca_sim_t(const drumca_sim *sim);
+uint64_t drumca_sim_attempts(const drumca_sim *sim);
+uint64_t drumca_sim_accepted(const drumca_sim *sim);
+/* The slide-flux sums (drumca_sim_enable_flux's layout) and in *steps the
+ * steps they hold; NULL (and 0) while the sums are off. */
+const int64_t *drumca_sim_flux(const drumca_sim *sim, long *steps);
+/* The engine, and the sectors of the sector mode (0: serial). */
+drumca_engine drumca_sim_engine(const drumca_sim *sim);
+int drumca_sim_sectors(const drumca_sim *sim);
 
 #endif

@@ -155,15 +155,15 @@ static int serve_case(const drumca_params *p, const bench_case *c,
     goto quiet;
   char go;
   while (read_all(in, &go, 1) == 0) {
-    const uint64_t a0 = sim->attempts, k0 = sim->accepted;
+    const uint64_t a0 = drumca_sim_attempts(sim), k0 = drumca_sim_accepted(sim);
     const double cpu0 = cpu_seconds(), t0 = cli_now();
     for (long t = 0; t < steps; t++)
       if (drumca_sim_step(sim, &err) != DRUMCA_OK)
         goto fail;
     const double t1 = cli_now();
-    const double n = (double)(sim->attempts - a0);
+    const double n = (double)(drumca_sim_attempts(sim) - a0);
     const run_report rep = {(t1 - t0) * 1e9 / n, cpu_seconds() - cpu0,
-                            (double)(sim->accepted - k0) / n};
+                            (double)(drumca_sim_accepted(sim) - k0) / n};
     if (write_all(out, &rep, sizeof rep) != 0)
       goto quiet;
   }

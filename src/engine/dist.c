@@ -8,7 +8,7 @@
  * slices are reloaded with drumca_fast_reload_columns).
  */
 #define _POSIX_C_SOURCE 200809L
-#include "drumca/dist.h"
+#include "engine/dist.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "barrier.h"
+#include "sim_internal.h"
 #include "drumca/rotation.h"
 #include "drumca/vti.h"
 #include "fast.h"

@@ -24,6 +24,7 @@
  */
 #include "fast.h"
 #include "sectors.h"
+#include "sim_internal.h"
 
 #include "drumca/rotation.h"
 

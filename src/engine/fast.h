@@ -11,6 +11,7 @@
 
 #include "drumca/sim.h"
 #include "drumca/status.h"
+#include "sim_internal.h"
 
 typedef struct drumca_fast drumca_fast;
 

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "drumca/sim.h"
+#include "sim_internal.h"
 
 struct drumca_barrier;
 

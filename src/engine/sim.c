@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "barrier.h"
+#include "sim_internal.h"
 #include "drumca/rotation.h"
 #include "team.h"
 #include "fast.h"
@@ -361,3 +362,21 @@ drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
   }
   return st;
 }
+
+/* ------------------------------------------------------------ queries -- */
+
+const drumca_lattice *drumca_sim_lattice(const drumca_sim *sim) {
+  return sim->lat;
+}
+const drumca_params *drumca_sim_params(const drumca_sim *sim) {
+  return &sim->params;
+}
+long drumca_sim_t(const drumca_sim *sim) { return sim->t; }
+uint64_t drumca_sim_attempts(const drumca_sim *sim) { return sim->attempts; }
+uint64_t drumca_sim_accepted(const drumca_sim *sim) { return sim->accepted; }
+const int64_t *drumca_sim_flux(const drumca_sim *sim, long *steps) {
+  *steps = sim->flux != NULL ? sim->flux_steps : 0;
+  return sim->flux;
+}
+drumca_engine drumca_sim_engine(const drumca_sim *sim) { return sim->engine; }
+int drumca_sim_sectors(const drumca_sim *sim) { return sim->n_sectors; }

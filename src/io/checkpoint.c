@@ -17,6 +17,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 
+#include "engine/sim_internal.h"
 #include "drumca/checkpoint.h"
 
 #include <errno.h>

@@ -11,7 +11,8 @@
  * order with crc32_combine into the CRC of the whole file.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "drumca/dist_checkpoint.h"
+#include "engine/sim_internal.h"
+#include "io/dist_checkpoint.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -13,6 +13,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "engine/sim_internal.h"
 #include "drumca/averages.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"

@@ -17,8 +17,8 @@
 #include "run_internal.h"
 
 #ifdef DRUMCA_HAVE_MPI
-#include "drumca/dist.h"
-#include "drumca/dist_checkpoint.h"
+#include "engine/dist.h"
+#include "io/dist_checkpoint.h"
 #endif
 
 /* The part's observer and averages: the observer sees the whole drum (only

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <zlib.h>
 
+#include "engine/sim_internal.h"
 #include "drumca/checkpoint.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
