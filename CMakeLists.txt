@@ -134,6 +134,8 @@ add_library(drumca_plot STATIC
   src/plot/rundata.c
   src/plot/figures.c
   src/observe/criteria.c
+  src/analysis/growth_fit.c
+  src/analysis/ensemble.c
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)

@@ -3,8 +3,9 @@
  * docs/criteria.md) on hand-made states whose expected values are worked
  * out by hand in the comments: banded and mixed axial profiles, a sandwich
  * lattice and mixed ones, the front face, an S-shaped and a straight
- * profile, correlated and uncorrelated fluxes, falling and flat k* series,
- * the regime sweeps, and the loader on a directory that is not a run.
+ * profile, correlated and uncorrelated fluxes, falling and flat k* series
+ * and a run too short for C6, the regime sweeps (with and without error
+ * bars), and the loader on a directory that is not a run.
  */
 /* clang-format off: cmocka needs these first, in this order */
 #include <stdarg.h>
@@ -340,6 +341,13 @@ static void test_falling_kstar_coarsens(void **state) {
   assert_true(fabs(c.wl_early - 2 * 3.14159265358979323846) < 1e-9);
   assert_true(fabs(c.wl_late - 4 * 3.14159265358979323846) < 1e-9);
   assert_true(c.coarsens);
+  assert_true(c.measurable);
+
+  /* t1 = 2500 past the end: the 5 samples nearest it are the last 5, the
+   * late window itself, and the claim is not measurable on this run. */
+  const drumca_coarsening late = drumca_crit_coarsening(t, k, 21, 2500);
+  assert_int_equal(late.t_early_lo, 1600);
+  assert_false(late.measurable);
 
   /* Flat k*: no fall, no coarsening. */
   for (int i = 0; i < 21; i++)
@@ -418,6 +426,25 @@ static void test_regimes(void **state) {
   floor_pts[1].axial_end = 0.01;
   floor_pts[0].axial_end = floor_pts[2].axial_end = 0.2;
   assert_false(drumca_crit_regimes(fab, 4, floor_pts, 3).fbb_banded);
+
+  /* Seed means with error bars: the steps of axial_end are 0.1 (0.1, 0.2,
+   * 0.3) and of the wavelength 10. With standard errors 0.08 and 5 the
+   * combined errors are 0.113 and 7.07: the axial steps are within them, so
+   * the trend is only partly; with 0.05 (0.071) it is resolved. */
+  drumca_regime_point se[4] = {{0, 0, 0, 0.08, 0, 5.0},
+                               {0, 0, 0, 0.08, 0, 5.0},
+                               {0, 0, 0, 0.08, 0, 5.0},
+                               {0, 0, 0, 0.08, 0, 5.0}};
+  const drumca_regimes u = drumca_crit_regimes_se(fab, 4, fbb, se, 4);
+  assert_true(u.slower_monotone && !u.slower_resolved && u.longer_resolved);
+  assert_int_equal(u.fbb_trend, DRUMCA_VERDICT_PARTLY);
+  for (int i = 0; i < 4; i++)
+    se[i].axial_end = 0.05;
+  const drumca_regimes r = drumca_crit_regimes_se(fab, 4, fbb, se, 4);
+  assert_true(r.slower_resolved && r.longer_resolved);
+  assert_int_equal(r.fbb_trend, DRUMCA_VERDICT_REPRODUCED);
+  /* Without error bars every strict step is resolved (a single run). */
+  assert_true(g.slower_resolved && g.longer_resolved);
 }
 
 /* ------------------------------------------------------------- loading -- */

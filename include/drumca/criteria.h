@@ -21,6 +21,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "drumca/growth_fit.h"
 #include "drumca/plot.h"
 #include "drumca/status.h"
 
@@ -52,10 +53,14 @@ typedef enum drumca_verdict {
   DRUMCA_VERDICT_NOT_MEASURED = 0, /* an input was missing */
   DRUMCA_VERDICT_NOT_REPRODUCED,
   DRUMCA_VERDICT_PARTLY,
-  DRUMCA_VERDICT_REPRODUCED
+  DRUMCA_VERDICT_REPRODUCED,
+  /* the inputs are there, but the run is too short for the criterion (C6:
+   * its early and late windows overlap) */
+  DRUMCA_VERDICT_NOT_MEASURABLE
 } drumca_verdict;
 
-/* "reproduced", "partly", "not reproduced", "not measured". */
+/* "reproduced", "partly", "not reproduced", "not measured", "not
+ * measurable". */
 const char *drumca_verdict_name(drumca_verdict v);
 
 /* ------------------------------------------------- C1: radial sandwich -- */
@@ -173,12 +178,17 @@ typedef struct drumca_coarsening {
   double wl_early, wl_late;    /* 2 pi / mean k* (cells); NaN when k* = 0 */
   double fall;                 /* 1 - k_late / k_early */
   bool coarsens;               /* fall >= DRUMCA_CRIT_COARSEN_MIN */
+  bool measurable; /* the early window ends before the late one begins:
+                      else the run is too short for the claim (a run of
+                      2000 steps with t1 = 2500 compares its last samples
+                      with themselves) */
 } drumca_coarsening;
 
 /* Mean k* over the DRUMCA_CRIT_KSTAR_SAMPLES samples nearest t1 (the earlier
  * one on a tie) and over the last ones, from n samples t[i], k[i] in
- * increasing t. With fewer than 2 * DRUMCA_CRIT_KSTAR_SAMPLES samples the
- * two sets may overlap (they are still reported). */
+ * increasing t. With fewer than 2 * DRUMCA_CRIT_KSTAR_SAMPLES samples, or
+ * t1 near the end, the two sets may overlap: they are still reported, and
+ * measurable is false. */
 drumca_coarsening drumca_crit_coarsening(const double *t, const double *k,
                                          size_t n, long t1);
 
@@ -202,17 +212,33 @@ typedef struct drumca_regimes {
   bool longer_ends;     /* wavelength(min fbb) > wavelength(max fbb) */
   bool fbb_banded;      /* every point has undulations (axial_end >=
                            DRUMCA_CRIT_UNDULATION_MIN): only then is there
-                           a wavelength or a speed to compare; the four
+                           a wavelength or a speed to compare; the six
                            trend flags are false otherwise */
+  bool slower_resolved; /* slower_monotone, and every step of axial_end
+                           exceeds the two points' combined standard error
+                           sqrt(se_1^2 + se_2^2) */
+  bool longer_resolved; /* the same for the wavelength */
   drumca_verdict none, complete, fbb_trend, overall;
 } drumca_regimes;
 
 /* Scores the fab sweep (points at faa = 0.4, fbb = 1.0: fab_pts) and the fbb
- * sweep (fbb_pts, any order; only 0.5 <= fbb <= 0.7 enter the trend). */
+ * sweep (fbb_pts, any order; only 0.5 <= fbb <= 0.7 enter the trend). The
+ * trend is reproduced when both orderings are strictly monotone and
+ * resolved, partly when the ends of either are ordered. */
 drumca_regimes drumca_crit_regimes(const drumca_regime_point *fab_pts,
                                    size_t n_fab,
                                    const drumca_regime_point *fbb_pts,
                                    size_t n_fbb);
+
+/* The same on the seed means of a sweep: fbb_se[i] holds the standard
+ * errors of fbb_pts[i]'s axial_end and wavelength (NaN, one seed: 0).
+ * drumca_crit_regimes is this with no standard errors, where every
+ * strictly monotone step is resolved. */
+drumca_regimes drumca_crit_regimes_se(const drumca_regime_point *fab_pts,
+                                      size_t n_fab,
+                                      const drumca_regime_point *fbb_pts,
+                                      const drumca_regime_point *fbb_se,
+                                      size_t n_fbb);
 
 /* --------------------------------------------------------- one run dir -- */
 
@@ -220,7 +246,8 @@ drumca_regimes drumca_crit_regimes(const drumca_regime_point *fab_pts,
 typedef struct drumca_criteria_opts {
   long t_early; /* C2's first time (default 1000) */
   long t_late;  /* C2's second time (default 10^4, or the run's end) */
-  long t1;      /* C6's early time (default 2500) */
+  long t1;      /* C6's early time, and where its wavelength fit starts
+                   (default 2500) */
 } drumca_criteria_opts;
 
 /* The widest drum whose slab fractions drumca_criteria keeps (wider drums
@@ -269,6 +296,12 @@ typedef struct drumca_criteria {
   /* C6 */
   drumca_coarsening coarsening;
   drumca_verdict c6;
+  /* The wavelength 2 pi / <k> against t from t1 to the end (growth_fit.h):
+   * the thinned samples fitted, and the fits (growth.n = 0: no fit, or no
+   * rho_y.npy). */
+  size_t growth_n;
+  double growth_t[DRUMCA_FIT_MAX_POINTS], growth_L[DRUMCA_FIT_MAX_POINTS];
+  drumca_growth_fit growth;
 
   /* the end state, for C7 */
   double radial_end, axial_end, clean_end;

@@ -31,7 +31,8 @@ static void criteria_usage(FILE *out) {
         "  --json        one JSON object instead of the table\n"
         "  --t-early T   C2's first time: the sample nearest T (default 1000)\n"
         "  --t-late T    C2's second time (default 10000, or the run's end)\n"
-        "  --t1 T        C6's early time (default 2500)\n"
+        "  --t1 T        C6's early time, and the start of its wavelength\n"
+        "                fit (default 2500)\n"
         "  --help        show this help\n"
         "\n"
         "exit codes: 0 done, 1 I/O or memory failure, 2 bad usage or input\n",
@@ -155,7 +156,22 @@ char *cli_criteria_json(const char *dir, const drumca_criteria *c) {
   add_num(c6, "wavelength_early", k->wl_early);
   add_num(c6, "wavelength_late", k->wl_late);
   add_num(c6, "fall", k->fall);
+  cJSON_AddBoolToObject(c6, "measurable", k->measurable);
   cJSON_AddStringToObject(c6, "verdict", drumca_verdict_name(c->c6));
+  const drumca_growth_fit *g = &c->growth;
+  cJSON *fit = cJSON_AddObjectToObject(c6, "wavelength_fit");
+  cJSON_AddNumberToObject(fit, "samples", (double)g->n);
+  add_num(fit, "t_lo", g->t_lo);
+  add_num(fit, "t_hi", g->t_hi);
+  add_num(fit, "log_a", g->log_a);
+  add_num(fit, "log_b", g->log_b);
+  add_num(fit, "log_r2", g->log_r2);
+  add_num(fit, "log_aic", g->log_aic);
+  add_num(fit, "power_c", g->pow_c);
+  add_num(fit, "power_alpha", g->pow_alpha);
+  add_num(fit, "power_r2", g->pow_r2);
+  add_num(fit, "power_aic", g->pow_aic);
+  cJSON_AddStringToObject(fit, "better", drumca_fit_better(g));
 
   cJSON *end = cJSON_AddObjectToObject(root, "end");
   add_num(end, "radial_index", c->radial_end);
@@ -214,7 +230,8 @@ static void print_table(const char *dir, const drumca_criteria *c) {
         c->shape.slope_offset, yes(c->shape.upper_wider),
         c->shape.straightness);
   else
-    printf("C4 profile   not measured (no profile_h.csv)\n");
+    printf(
+        "C4 profile   not measured (no profile_h.csv, or no sample in it)\n");
   if (c->c5_measured)
     printf("C5 fig4      -dh/dx high %.4f, low %.4f, asymmetry %.3f; corr_B "
            "%.3f, corr_A %.3f (%ld columns)\n"
@@ -231,6 +248,17 @@ static void print_table(const char *dir, const drumca_criteria *c) {
          k->t_early_lo, k->t_early_hi, k->k_early, k->wl_early, k->t_late_lo,
          k->t_late_hi, k->k_late, k->wl_late, k->fall,
          drumca_verdict_name(c->c6));
+  const drumca_growth_fit *g = &c->growth;
+  if (g->n > 0)
+    printf("             wavelength 2 pi/<k>, t=%.0f..%.0f (%zu samples): "
+           "log L = %.2f + %.3f ln t (R^2 %.4f, AIC %.1f); power L = %.3f "
+           "t^%.4f (R^2 %.4f, AIC %.1f); better: %s\n",
+           g->t_lo, g->t_hi, g->n, g->log_a, g->log_b, g->log_r2, g->log_aic,
+           g->pow_c, g->pow_alpha, g->pow_r2, g->pow_aic, drumca_fit_better(g));
+  else
+    printf("             wavelength fit: not measurable (%zu samples from "
+           "t1 = %ld on, fewer than %d, or no rho_y.npy)\n",
+           c->growth_n, k->t1, DRUMCA_FIT_MIN_POINTS);
   printf("end          radial_index %.4f, axial_index %.4f, clean %.3f, "
          "n_bands %d\n",
          c->radial_end, c->axial_end, c->clean_end, c->n_bands_end);

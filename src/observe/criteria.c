@@ -36,6 +36,8 @@ const char *drumca_verdict_name(drumca_verdict v) {
     return "partly";
   case DRUMCA_VERDICT_NOT_REPRODUCED:
     return "not reproduced";
+  case DRUMCA_VERDICT_NOT_MEASURABLE:
+    return "not measurable";
   case DRUMCA_VERDICT_NOT_MEASURED:
   default:
     return "not measured";
@@ -300,7 +302,8 @@ drumca_fig4 drumca_crit_fig4(const double *grad, const double *flux_a,
 
 drumca_coarsening drumca_crit_coarsening(const double *t, const double *k,
                                          size_t n, long t1) {
-  drumca_coarsening c = {t1, -1, -1, -1, -1, NAN, NAN, NAN, NAN, NAN, false};
+  drumca_coarsening c = {t1,  -1,  -1,  -1,  -1,    NAN,
+                         NAN, NAN, NAN, NAN, false, false};
   if (n == 0)
     return c;
   const size_t m =
@@ -338,6 +341,7 @@ drumca_coarsening drumca_crit_coarsening(const double *t, const double *k,
   c.wl_late = c.k_late > 0.0 ? CRIT_TWO_PI / c.k_late : NAN;
   c.fall = c.k_early > 0.0 ? 1.0 - c.k_late / c.k_early : NAN;
   c.coarsens = c.fall >= DRUMCA_CRIT_COARSEN_MIN;
+  c.measurable = hi < n - m;
   return c;
 }
 
@@ -351,10 +355,27 @@ static drumca_verdict count_verdict(int n, int ok) {
                   : DRUMCA_VERDICT_NOT_REPRODUCED;
 }
 
+/* Whether every step from a to b (b - a > 0 when rising) exceeds the
+ * combined standard error; a NaN error (one seed) counts as 0. */
+static bool step_resolved(double a, double se_a, double b, double se_b,
+                          bool rising) {
+  const double ea = isnan(se_a) ? 0.0 : se_a, eb = isnan(se_b) ? 0.0 : se_b;
+  const double d = rising ? b - a : a - b;
+  return d > sqrt(ea * ea + eb * eb);
+}
+
 drumca_regimes drumca_crit_regimes(const drumca_regime_point *fab_pts,
                                    size_t n_fab,
                                    const drumca_regime_point *fbb_pts,
                                    size_t n_fbb) {
+  return drumca_crit_regimes_se(fab_pts, n_fab, fbb_pts, NULL, n_fbb);
+}
+
+drumca_regimes drumca_crit_regimes_se(const drumca_regime_point *fab_pts,
+                                      size_t n_fab,
+                                      const drumca_regime_point *fbb_pts,
+                                      const drumca_regime_point *fbb_se,
+                                      size_t n_fbb) {
   drumca_regimes g;
   memset(&g, 0, sizeof g);
   for (size_t i = 0; i < n_fab; i++) {
@@ -374,16 +395,21 @@ drumca_regimes drumca_crit_regimes(const drumca_regime_point *fab_pts,
 
   /* The fbb trend: the points with 0.5 <= fbb <= 0.7 (a little slack for
    * decimal input), sorted by fbb. */
-  drumca_regime_point pts[16];
+  drumca_regime_point pts[16], se[16];
+  const drumca_regime_point zero = {0, 0, 0, 0, 0, 0};
   size_t m = 0;
   for (size_t i = 0; i < n_fbb && m < 16; i++)
-    if (fbb_pts[i].fbb >= 0.5 - 1e-9 && fbb_pts[i].fbb <= 0.7 + 1e-9)
+    if (fbb_pts[i].fbb >= 0.5 - 1e-9 && fbb_pts[i].fbb <= 0.7 + 1e-9) {
+      se[m] = fbb_se != NULL ? fbb_se[i] : zero;
       pts[m++] = fbb_pts[i];
+    }
   for (size_t i = 1; i < m; i++)
     for (size_t j = i; j > 0 && pts[j].fbb < pts[j - 1].fbb; j--) {
-      const drumca_regime_point tmp = pts[j];
+      const drumca_regime_point tmp = pts[j], tse = se[j];
       pts[j] = pts[j - 1];
       pts[j - 1] = tmp;
+      se[j] = se[j - 1];
+      se[j - 1] = tse;
     }
   g.n_fbb = (int)m;
   g.fbb_banded = m >= 2;
@@ -395,15 +421,24 @@ drumca_regimes drumca_crit_regimes(const drumca_regime_point *fab_pts,
     g.fbb_trend = DRUMCA_VERDICT_NOT_REPRODUCED;
   } else if (m >= 2) {
     g.slower_monotone = g.longer_monotone = true;
+    g.slower_resolved = g.longer_resolved = true;
     for (size_t i = 1; i < m; i++) {
       g.slower_monotone &= pts[i].axial_end > pts[i - 1].axial_end;
       /* NaN (no k*) compares false: not longer. */
       g.longer_monotone &= pts[i].wavelength < pts[i - 1].wavelength;
+      g.slower_resolved &=
+          step_resolved(pts[i - 1].axial_end, se[i - 1].axial_end,
+                        pts[i].axial_end, se[i].axial_end, true);
+      g.longer_resolved &=
+          step_resolved(pts[i - 1].wavelength, se[i - 1].wavelength,
+                        pts[i].wavelength, se[i].wavelength, false);
     }
     g.slower_ends = pts[0].axial_end < pts[m - 1].axial_end;
     g.longer_ends = pts[0].wavelength > pts[m - 1].wavelength;
+    /* A difference within the error bars is an ordering the next ensemble
+     * may reverse: monotone alone is only partly. */
     g.fbb_trend =
-        g.slower_monotone && g.longer_monotone ? DRUMCA_VERDICT_REPRODUCED
+        g.slower_resolved && g.longer_resolved ? DRUMCA_VERDICT_REPRODUCED
         : g.slower_ends || g.longer_ends       ? DRUMCA_VERDICT_PARTLY
                                                : DRUMCA_VERDICT_NOT_REPRODUCED;
   }
@@ -667,6 +702,29 @@ static drumca_verdict verdict_c2(const drumca_criteria *c) {
   return DRUMCA_VERDICT_NOT_REPRODUCED;
 }
 
+/* C6's wavelength fit: L(t) of every sample, the samples from t1 on that
+ * the fit uses, and the fit. */
+static drumca_status load_growth(drumca_criteria *c, const double *t,
+                                 const double *rho, size_t n, long t1,
+                                 drumca_error *err) {
+  double *L = malloc(n * sizeof *L);
+  if (L == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
+  drumca_status st = drumca_wavelengths(rho, n, c->ny, L, err);
+  if (st == DRUMCA_OK) {
+    size_t idx[DRUMCA_FIT_MAX_POINTS];
+    c->growth_n = drumca_fit_select(t, L, n, (double)t1, INFINITY, idx,
+                                    DRUMCA_FIT_MAX_POINTS);
+    for (size_t i = 0; i < c->growth_n; i++) {
+      c->growth_t[i] = t[idx[i]];
+      c->growth_L[i] = L[idx[i]];
+    }
+    c->growth = drumca_fit_growth(c->growth_t, c->growth_L, c->growth_n);
+  }
+  free(L);
+  return st;
+}
+
 static drumca_status load_series(const char *dir, drumca_criteria *c,
                                  const drumca_criteria_opts *o,
                                  drumca_error *err) {
@@ -730,10 +788,13 @@ static drumca_status load_series(const char *dir, drumca_criteria *c,
 
   /* C6 */
   c->coarsening = drumca_crit_coarsening(t, kstar, n, o->t1);
-  c->c6 = isnan(c->coarsening.fall) ? DRUMCA_VERDICT_NOT_MEASURED
-          : c->coarsening.coarsens  ? DRUMCA_VERDICT_REPRODUCED
-          : c->coarsening.fall > 0  ? DRUMCA_VERDICT_PARTLY
-                                    : DRUMCA_VERDICT_NOT_REPRODUCED;
+  c->c6 = isnan(c->coarsening.fall)   ? DRUMCA_VERDICT_NOT_MEASURED
+          : !c->coarsening.measurable ? DRUMCA_VERDICT_NOT_MEASURABLE
+          : c->coarsening.coarsens    ? DRUMCA_VERDICT_REPRODUCED
+          : c->coarsening.fall > 0    ? DRUMCA_VERDICT_PARTLY
+                                      : DRUMCA_VERDICT_NOT_REPRODUCED;
+  if (rho != NULL)
+    st = load_growth(c, t, rho, n, o->t1, err);
 
   /* The end state */
   c->radial_end = radial[n - 1];
@@ -745,7 +806,7 @@ static drumca_status load_series(const char *dir, drumca_criteria *c,
           : NAN;
   free(rho);
   drumca_table_free(&ts);
-  return DRUMCA_OK;
+  return st;
 }
 
 static drumca_status load_snapshots(const char *dir, drumca_criteria *c,
@@ -792,7 +853,11 @@ static drumca_status load_profile(const char *dir, drumca_criteria *c,
   st = drumca_table_read_csv(path, &tab, err);
   if (st == DRUMCA_OK) {
     const double *h = drumca_table_column(&tab, "h_mean");
-    if (h == NULL || tab.nrows != (size_t)c->nx) {
+    /* A header without rows is a run that ended (overflowed) before its
+     * first profile sample: no profile, as when the file is absent. */
+    if (h != NULL && tab.nrows == 0) {
+      c->c4_measured = false;
+    } else if (h == NULL || tab.nrows != (size_t)c->nx) {
       st = drumca_fail(err, DRUMCA_EFORMAT,
                        "%s: needs an h_mean column of nx = %d rows", path,
                        c->nx);
@@ -868,6 +933,7 @@ drumca_status drumca_criteria_load(const char *dir,
   c->low_face_band_fraction = NAN;
   c->c1_snapshot = c->last_snapshot = -1;
   c->early.t = c->late.t = -1;
+  c->growth = drumca_fit_growth(NULL, NULL, 0);
   drumca_status st = load_runjson(dir, c, err);
   if (st == DRUMCA_OK)
     st = load_series(dir, c, &o, err);
