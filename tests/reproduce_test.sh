@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # reproduce_test.sh BIN WORKDIR: `drumca reproduce` in its smallest mode
 # (the hidden --tiny: ny = 64 for 300 steps, Fig. 5 at ny = 512 for 400
-# steps, some seconds): it exits 0, prints one progress line per scenario,
-# writes report.md and report.html with exactly one verdict line per claim
-# 1..7 (each one of the four verdicts of docs/criteria.md), every image the
-# HTML links exists as a PNG under WORKDIR, every scenario has its
-# criteria JSON (parsed by python3 when it is there); `drumca criteria`
-# prints a table and valid JSON for a run and refuses a non-run directory;
-# `drumca reproduce` refuses a bad flag and a non-empty --out without
+# steps) with 2 seeds, 2 runs at a time (some tens of seconds on 2 cores):
+# it exits 0, prints one progress line per run, lays the runs out as
+# <scenario>/s<seed>/, writes report.md and report.html with exactly one
+# verdict line per claim 1..7 (each one of the five verdicts of
+# docs/criteria.md, with "k of 2 seeds"), values as "mean ± s.e." and the
+# claim 6 wavelength fits, every image the HTML links exists as a PNG
+# under WORKDIR, every run has its criteria JSON (parsed by python3 when it
+# is there); --report-only measures the same directory again to the same
+# verdicts; `drumca criteria` prints a table and valid JSON for a run, says
+# "not measurable" for C6 on a run too short for it, and refuses a non-run
+# directory; `drumca reproduce` refuses a bad flag, bad --seeds and
+# --jobs x --threads beyond the processors, and a non-empty --out without
 # --force. Nothing asserts that a claim is reproduced at these sizes: only
 # that every value was measured (the physics of the fab > fbb run, which
 # depends on the reading, is pinned in tests/test_sim.c).
@@ -27,20 +32,36 @@ printf 'leak:libfontconfig.so\nleak:libltdl.so\n' >lsan.supp
 export LSAN_OPTIONS="suppressions=$WORK/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 
 OUT=$WORK/repro
-"$BIN" reproduce --tiny --out "$OUT" --threads 2 >stdout.txt 2>stderr.txt
+"$BIN" reproduce --tiny --seeds 2 --jobs 2 --out "$OUT" >stdout.txt 2>stderr.txt
 code=$?
 [ "$code" -eq 0 ] && ok "reproduce --tiny exits 0" || { bad "reproduce --tiny exit $code"; cat stderr.txt; }
 n=$(grep -c '^reproduce: \[' stdout.txt)
-[ "$n" -eq 13 ] && ok "13 progress lines" || bad "progress lines: $n"
+[ "$n" -eq 26 ] && ok "26 progress lines (13 scenarios x 2 seeds)" || bad "progress lines: $n"
 grep -q 'report in' stdout.txt && ok "report line" || bad "no report line"
+[ -f "$OUT/fig1/s1/run.json" ] && [ -f "$OUT/fig1/s2/run.json" ] && [ -f "$OUT/logs/fig5_s2.log" ] &&
+  grep -q -- '--seed=2 ' "$OUT/logs/fig5_s2.log" && ok "run layout <scenario>/s<seed>/, logs/<scenario>_s<seed>.log" ||
+  bad "run layout"
 
+VERDICTS='(reproduced|partly|not reproduced|not measured|not measurable)'
 for f in report.md report.html; do
   [ -s "$OUT/$f" ] && ok "$f written" || bad "$f missing"
   for c in 1 2 3 4 5 6 7; do
-    k=$(grep -cE "Verdict \(claim $c\): (reproduced|partly|not reproduced|not measured)\." "$OUT/$f")
-    [ "$k" -eq 1 ] && ok "$f: one verdict for claim $c" || bad "$f: $k verdicts for claim $c"
+    k=$(grep -cE "Verdict \(claim $c\): $VERDICTS: [0-9] of 2 seeds\." "$OUT/$f")
+    [ "$k" -eq 1 ] && ok "$f: one verdict for claim $c, with its seeds" || bad "$f: $k verdicts for claim $c"
   done
+  k=$(grep -c 'Per seed: [0-9] reproduced, [0-9] partly, [0-9] not reproduced' "$OUT/$f")
+  [ "$k" -eq 7 ] && ok "$f: the seeds' votes on every claim" || bad "$f: $k vote lines"
+  k=$(grep -cE '[0-9]\.[0-9]+ ± [0-9]\.[0-9]+' "$OUT/$f")
+  [ "$k" -ge 20 ] && ok "$f: $k values as mean ± s.e." || bad "$f: $k mean ± s.e. values"
+  k=$(grep -cE '(\||<td>)[0-9] of 2(\||</td>)' "$OUT/$f")
+  [ "$k" -ge 5 ] && ok "$f: seeds meeting thresholds, k of 2" || bad "$f: $k lines of 'k of 2' counts"
+  grep -q 'seed-mean L(t)' "$OUT/$f" && grep -q ' ln t' "$OUT/$f" && grep -q ' t^' "$OUT/$f" &&
+    ok "$f: claim 6 wavelength fits" || bad "$f: no wavelength fits"
 done
+grep '^\*\*Verdict' "$OUT/report.md" >verdicts.txt
+"$BIN" reproduce --tiny --seeds 2 --out "$OUT" --report-only >ro.txt 2>&1 &&
+  grep '^\*\*Verdict' "$OUT/report.md" | cmp -s - verdicts.txt &&
+  ok "--report-only measures the ensemble again to the same verdicts" || bad "--report-only"
 grep -q '^</body></html>$' "$OUT/report.html" && ok "report.html complete" || bad "report.html not closed"
 # Every <img> link is relative and names a PNG that exists.
 imgs=$(grep -o '<img src="[^"]*"' "$OUT/report.html" | sed 's/<img src="//; s/"$//')
@@ -52,12 +73,12 @@ for i in $imgs; do
   head=$(od -An -tx1 -N8 "$OUT/$i" 2>/dev/null | tr -d ' \n')
   [ "$head" = 89504e470d0a1a0a ] || missing=$((missing + 1))
 done
-[ "$nimg" -ge 18 ] && [ "$missing" -eq 0 ] && ok "$nimg images, all relative PNGs" ||
+[ "$nimg" -ge 18 ] && [ "$missing" -eq 0 ] && ! echo "$imgs" | grep -qv '/s1/figures/'  && ok "$nimg images, all relative PNGs" ||
   bad "images: $nimg linked, $missing missing or absolute"
 
 # The criteria files, parsed when python3 is at hand.
 ncrit=$(ls "$OUT"/criteria/*.json 2>/dev/null | wc -l)
-[ "$ncrit" -eq 13 ] && ok "13 criteria files" || bad "criteria files: $ncrit"
+[ "$ncrit" -eq 26 ] && ok "26 criteria files" || bad "criteria files: $ncrit"
 PY=$(command -v /usr/bin/python3 || command -v python3 || true)
 if [ -n "$PY" ]; then
   if "$PY" - "$OUT" <<'EOF'
@@ -71,18 +92,24 @@ for f in glob.glob(out + "/criteria/*.json"):
 # The fab = 1.2 > fbb run was measured (finite indices). Whether it
 # segregates depends on the reading: not in the literal one, yes (radially)
 # in the default one; tests/test_sim.c pins both.
-e = json.load(open(out + "/criteria/sweep_fab_1.2.json"))["end"]
+e = json.load(open(out + "/criteria/sweep_fab_1.2_s1.json"))["end"]
 assert e["radial_index"] == e["radial_index"] and e["axial_index"] >= 0, e
 EOF
   then ok "criteria JSON parses; fab > fbb measured"; else bad "criteria JSON"; fi
 fi
 
 # drumca criteria on one run: the table, and JSON.
-"$BIN" criteria "$OUT/fig1" >table.txt 2>&1 && grep -q '^C1 radial' table.txt &&
+"$BIN" criteria "$OUT/fig1/s1" >table.txt 2>&1 && grep -q '^C1 radial' table.txt &&
   grep -q '^C6 coarsen' table.txt && ok "criteria table" || bad "criteria table"
-"$BIN" criteria "$OUT/fig1" --json >crit.json 2>&1 && ok "criteria --json exits 0" || bad "criteria --json"
+# fig1 runs 300 steps, so C6's default t1 = 2500 leaves both of its windows
+# on the last samples.
+grep -A1 '^C6 coarsen' table.txt | grep -q 'verdict: not measurable' &&
+  ok "criteria: C6 not measurable on a run too short for it" || bad "criteria: C6 on a short run"
+"$BIN" criteria "$OUT/fig5/s1" --t1 100 >table5.txt 2>&1 && grep -q 'wavelength 2 pi/<k>, t=100\.\.400' table5.txt &&
+  ok "criteria: the wavelength fit" || bad "criteria: the wavelength fit"
+"$BIN" criteria "$OUT/fig1/s1" --json >crit.json 2>&1 && ok "criteria --json exits 0" || bad "criteria --json"
 if [ -n "$PY" ]; then
-  "$PY" -c "import json,sys; d=json.load(open('crit.json')); assert d['C1_radial']['t'] == 100" &&
+  "$PY" -c "import json,sys; d=json.load(open('crit.json')); assert d['C1_radial']['t'] == 100; assert d['C6_coarsening']['verdict'] == 'not measurable'" &&
     ok "criteria --json is JSON" || bad "criteria --json is not JSON"
 fi
 
@@ -104,9 +131,12 @@ expect_error() { # NAME CODE ARGS...
 mkdir -p notrun
 expect_error "criteria on a non-run" 2 criteria notrun
 expect_error "criteria without RUN_DIR" 2 criteria
-expect_error "criteria bad flag" 2 criteria "$OUT/fig1" --nope
+expect_error "criteria bad flag" 2 criteria "$OUT/fig1/s1" --nope
 expect_error "reproduce bad flag" 2 reproduce --nope
 expect_error "reproduce bad threads" 2 reproduce --threads 0 --out x
+expect_error "reproduce bad seeds" 2 reproduce --seeds 0 --out x
+expect_error "reproduce too many seeds" 2 reproduce --seeds 65 --out x
+expect_error "reproduce jobs x threads beyond the processors" 2 reproduce --jobs 2 --threads 1024 --out x
 expect_error "reproduce non-empty out" 2 reproduce --tiny --out "$OUT"
 
 echo "reproduce_test: $pass passed, $fail failed"

@@ -1,17 +1,24 @@
 /*
- * cmd_reproduce.c: `drumca reproduce [--quick] [--out DIR] [--threads N]`:
- * runs the scenarios of the paper's Figs. 1a-d, 3, 4, 5 and its regime
- * sweeps, each as a child `drumca run` into DIR/<scenario>/ followed by a
- * child `drumca plot`, measures the criteria of docs/criteria.md on each,
- * and writes DIR/report.md and DIR/report.html: claim by claim the paper's
- * sentence, the figures, the measured values and a verdict.
+ * cmd_reproduce.c: `drumca reproduce [--quick] [--seeds N] [--jobs J]
+ * [--threads T] [--out DIR]`: runs the scenarios of the paper's Figs. 1a-d,
+ * 3, 4, 5 and its regime sweeps, each for the seeds 1..N, as child `drumca
+ * run` processes into DIR/<scenario>/s<seed>/ (J at a time), draws the
+ * figures of seed 1 with a child `drumca plot`, measures the criteria of
+ * docs/criteria.md on every run, and writes DIR/report.md and
+ * DIR/report.html: claim by claim the paper's sentence, the figures, every
+ * measured value as mean ± standard error over the seeds with the count of
+ * seeds that meet its threshold, and a verdict from the seeds' verdicts
+ * (ensemble.h).
  *
  * Invariant: every run is made by this same program's `run` subcommand
- * (through /proc/self/exe), with only the scenario's own parameters on its
- * command line, so each run directory is exactly what `drumca run` writes
- * with drumca's current defaults; the criteria are computed by the same
- * library calls `drumca criteria` uses. The report always has one verdict
- * line per claim, "not measured" when a run failed.
+ * (through /proc/self/exe), with only the scenario's own parameters and its
+ * seed on its command line, so each run directory is exactly what `drumca
+ * run` writes with drumca's current defaults; the criteria are computed by
+ * the same library calls `drumca criteria` uses. At most J children run at
+ * once and each sector-mode run has T threads, with J x T at most the
+ * processors whenever T > 1. The report always has one verdict line per
+ * claim, with the count of seeds behind it; a failed run is a seed "not
+ * measured", which can only weaken a verdict.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
@@ -19,6 +26,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <omp.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,43 +36,62 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "parent_death.h"
 #include "drumca/config.h"
 #include "drumca/criteria.h"
+#include "drumca/ensemble.h"
+#include "parent_death.h"
 
 /* The output directory's path is kept shorter than the paths built from it,
- * so that every "DIR/<scenario>/<file>" fits. */
+ * so that every "DIR/<scenario>/s<seed>/<file>" fits. */
 enum {
   REPRO_OUT = 3072,
   REPRO_PATH = 4096,
   REPRO_ARGS = 48,
-  REPRO_ARGBUF = 2048
+  REPRO_ARGBUF = 2048,
+  REPRO_MAX_SEEDS = 64
 };
 
 static void reproduce_usage(FILE *out) {
-  fputs("usage: drumca reproduce [--quick] [--out DIR] [--threads N] "
-        "[--force]\n"
-        "\n"
-        "Runs the scenarios of the paper's figures (Fig. 1a-d, 3, 4, 5) and\n"
-        "its regime sweeps with drumca's current defaults, draws their\n"
-        "figures, measures the criteria of docs/criteria.md and writes\n"
-        "DIR/report.md and DIR/report.html, one verdict per claim.\n"
-        "\n"
-        "options:\n"
-        "  --quick       reduced sizes and times (a few minutes on 2 cores)\n"
-        "                instead of the paper's (ny = 200 for 10^4 steps,\n"
-        "                Fig. 5 at ny = 1024 for 10^5 steps)\n"
-        "  --out DIR     where to write (default drumca-reproduce; created)\n"
-        "  --threads N   threads of the sector mode of the long drums\n"
-        "                (default 2)\n"
-        "  --force       write into a non-empty DIR\n"
-        "  --report-only run nothing: measure the runs already in DIR (made\n"
-        "                by the same mode) and write the report again\n"
-        "  --help        show this help\n"
-        "\n"
-        "exit codes: 0 done (every run ran; the verdicts are in the report),\n"
-        "1 a run, a plot or the report failed, 2 bad usage\n",
-        out);
+  fputs(
+      "usage: drumca reproduce [--quick] [--seeds N] [--jobs J] "
+      "[--threads T]\n"
+      "                        [--out DIR] [--force] [--report-only]\n"
+      "\n"
+      "Runs the scenarios of the paper's figures (Fig. 1a-d, 3, 4, 5) and\n"
+      "its regime sweeps with drumca's current defaults, each for the seeds\n"
+      "1..N, into DIR/<scenario>/s<seed>/; draws the figures of seed 1,\n"
+      "measures the criteria of docs/criteria.md on every run and writes\n"
+      "DIR/report.md and DIR/report.html: each value as mean +- standard\n"
+      "error over the seeds and the count of seeds meeting its threshold,\n"
+      "one verdict per claim from the seeds' verdicts (reproduced when at\n"
+      "least 3/4 of the seeds reproduce it, partly when at least 1/4 do at\n"
+      "least partly; docs/criteria.md, \"Seed ensembles\").\n"
+      "\n"
+      "options:\n"
+      "  --quick       reduced sizes and times (ny = 200 for 3000 steps,\n"
+      "                Fig. 5 at ny = 512 for 10^4 steps) instead of the\n"
+      "                paper's (ny = 200 for 10^4 steps, Fig. 5 at\n"
+      "                ny = 1024 for 10^5 steps)\n"
+      "  --seeds N     seeds per scenario, 1..64 (default 8; 3 with --quick)\n"
+      "  --jobs J      runs at once (default: one per processor)\n"
+      "  --threads T   threads of each sector-mode run (the long Fig. 5\n"
+      "                drum; every other run is serial). Default: the\n"
+      "                processors / J, at least 1. The Fig. 5 seeds start\n"
+      "                first and may all run together, so J x T may not\n"
+      "                exceed the processors when T > 1\n"
+      "  --out DIR     where to write (default drumca-reproduce; created)\n"
+      "  --force       write into a non-empty DIR\n"
+      "  --report-only run nothing: measure the runs already in DIR (made\n"
+      "                by the same mode, with at least N seeds) and write\n"
+      "                the report again\n"
+      "  --help        show this help\n"
+      "\n"
+      "Each run's log is DIR/logs/<scenario>_s<seed>.log, its criteria\n"
+      "DIR/criteria/<scenario>_s<seed>.json.\n"
+      "\n"
+      "exit codes: 0 done (every run ran; the verdicts are in the report),\n"
+      "1 a run, a plot or the report failed, 2 bad usage\n",
+      out);
 }
 
 /* ---------------------------------------------------------------- modes -- */
@@ -80,18 +107,21 @@ typedef struct repro_mode {
   long steps_slow;
   int ny5; /* Fig. 5 */
   long steps5, t1_5, sample5;
+  int seeds; /* the default ensemble */
 } repro_mode;
 
 /* The sampling intervals keep each space-time diagram near 100 to 400 rows:
  * the PNG of a noisy rho(y, t) grows with its rows, and the report's
- * pictures should stay a few MB in all. */
+ * pictures should stay a few MB in all. Eight seeds in full mode resolve a
+ * verdict to an eighth; three in quick mode are the fewest that give a
+ * standard error with a meaning at a few minutes' cost. */
 static const repro_mode MODE_FULL = {"full", 200,  10000,  100,  1000, 300,
-                                     2000,   1024, 100000, 2500, 250};
+                                     2000,   1024, 100000, 2500, 250,  8};
 static const repro_mode MODE_QUICK = {"quick", 200, 3000,  20,   1000, 150,
-                                      1000,    512, 10000, 1000, 50};
+                                      1000,    512, 10000, 1000, 50,   3};
 /* For the test suite only (tests/reproduce_test.sh): seconds, not minutes. */
 static const repro_mode MODE_TINY = {"tiny", 64,  300, 10,  200, 60,
-                                     200,    512, 400, 100, 10};
+                                     200,    512, 400, 100, 10,  2};
 
 /* ------------------------------------------------------------ scenarios -- */
 
@@ -104,17 +134,21 @@ typedef enum repro_kind {
   SC_SWEEP  /* one point of a regime sweep */
 } repro_kind;
 
+/* One seed of one scenario. */
+typedef struct repro_run {
+  int run_code, plot_code; /* exit codes; -1: not run */
+  double seconds;          /* the run's and its plot's, as seen from here */
+  bool measured;
+  drumca_criteria crit;
+} repro_run;
+
 typedef struct repro_scenario {
   char name[32];
   char what[96];
   repro_kind kind;
   double fab, fbb;
   bool in_fab_sweep, in_fbb_sweep;
-  /* results */
-  int run_code, plot_code; /* exit codes; -1: not run */
-  double seconds;
-  bool measured;
-  drumca_criteria crit;
+  repro_run run[REPRO_MAX_SEEDS]; /* run[s] is seed s + 1 */
 } repro_scenario;
 
 #define MAX_SCENARIOS 20
@@ -122,7 +156,7 @@ typedef struct repro_scenario {
 typedef struct repro {
   const repro_mode *mode;
   char out[REPRO_OUT];
-  int threads;
+  int seeds, jobs, threads;
   bool report_only; /* measure the runs already in out, run nothing */
   repro_scenario sc[MAX_SCENARIOS];
   int n;
@@ -137,7 +171,8 @@ static repro_scenario *add_scenario(repro *R, const char *name, repro_kind kind,
   s->kind = kind;
   s->fab = fab;
   s->fbb = fbb;
-  s->run_code = s->plot_code = -1;
+  for (int i = 0; i < REPRO_MAX_SEEDS; i++)
+    s->run[i].run_code = s->run[i].plot_code = -1;
   return s;
 }
 
@@ -205,12 +240,29 @@ static void arg(argv_buf *a, const char *fmt, ...) {
  * least 4 (two slabs of each colour to share out), else serial updating. */
 static int sectors_for(int ny) { return ny / 128 >= 4 ? ny / 128 : 0; }
 
-/* The `drumca run` arguments of a scenario: only what the scenario sets. */
-static void run_args(const repro *R, const repro_scenario *s, argv_buf *a) {
+static int ny_of(const repro *R, const repro_scenario *s) {
+  return s->kind == SC_FIG5 ? R->mode->ny5 : R->mode->ny;
+}
+
+/* A run's directory, log and criteria file. */
+static void run_dir(const repro *R, const repro_scenario *s, int seed,
+                    char *buf, size_t size) {
+  snprintf(buf, size, "%s/%s/s%d", R->out, s->name, seed);
+}
+
+static void run_log(const repro *R, const repro_scenario *s, int seed,
+                    char *buf, size_t size) {
+  snprintf(buf, size, "%s/logs/%s_s%d.log", R->out, s->name, seed);
+}
+
+/* The `drumca run` arguments of a scenario's seed: only what the scenario
+ * sets, and the seed. */
+static void run_args(const repro *R, const repro_scenario *s, int seed,
+                     argv_buf *a) {
   const repro_mode *m = R->mode;
   arg(a, "drumca");
   arg(a, "run");
-  const int ny = s->kind == SC_FIG5 ? m->ny5 : m->ny;
+  const int ny = ny_of(R, s);
   /* The paper's drum and frictions (Fig. 1 caption), then the scenario's
    * own changes. */
   arg(a, "--nx=10");
@@ -261,7 +313,10 @@ static void run_args(const repro *R, const repro_scenario *s, argv_buf *a) {
     arg(a, "--sectors=%d", k);
     arg(a, "--threads=%d", R->threads);
   }
-  arg(a, "--out=%s/%s", R->out, s->name);
+  arg(a, "--seed=%d", seed);
+  char dir[REPRO_PATH];
+  run_dir(R, s, seed, dir, sizeof dir);
+  arg(a, "--out=%s", dir);
   arg(a, "--force");
 }
 
@@ -287,10 +342,10 @@ static const char *plot_only(const repro_scenario *s) {
   }
 }
 
-/* Runs this program with argv (argv[0] is only a label), stdout and stderr
- * appended to log_path, stdin from /dev/null. Returns the child's exit code,
- * 128 + the signal that ended it, or -1 when it could not be started. */
-static int run_child(const char *log_path, char *const argv[]) {
+/* Starts this program with argv (argv[0] is only a label), stdout and
+ * stderr appended to log_path, stdin from /dev/null. Returns the child's
+ * pid, or -1 when it could not be started. */
+static pid_t start_child(const char *log_path, char *const argv[]) {
   FILE *log = fopen(log_path, "a");
   if (log != NULL) {
     fputs("$", log);
@@ -302,36 +357,36 @@ static int run_child(const char *log_path, char *const argv[]) {
   fflush(stdout);
   fflush(stderr);
   const pid_t pid = fork();
-  if (pid < 0)
-    return -1;
-  if (pid == 0) {
-    const int fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND, 0666);
-    const int in = open("/dev/null", O_RDONLY);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    if (in >= 0) {
-      dup2(in, 0);
-      close(in);
-    }
-    /* OpenMP's default spin-waiting makes the sector mode many times slower
-     * on a machine whose cores are busy; passive waiting costs nothing
-     * when they are not. A user's own setting wins. */
-    setenv("OMP_WAIT_POLICY", "passive", 0);
-    /* The scenario's run ends with this process, even on a kill -9
-     * (parent_death.h). */
-    char parent[32];
-    snprintf(parent, sizeof parent, "%ld", (long)getppid());
-    setenv(CLI_PARENT_PID_ENV, parent, 1);
-    execv("/proc/self/exe", argv);
-    _exit(127);
+  if (pid != 0)
+    return pid;
+  const int fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND, 0666);
+  const int in = open("/dev/null", O_RDONLY);
+  if (fd >= 0) {
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR)
-      return -1;
+  if (in >= 0) {
+    dup2(in, 0);
+    close(in);
+  }
+  /* OpenMP's default spin-waiting makes the sector mode many times slower
+   * on a machine whose cores are busy (as they are with J runs at once);
+   * passive waiting costs nothing when they are not. A user's own setting
+   * wins. */
+  setenv("OMP_WAIT_POLICY", "passive", 0);
+  /* The scenario's run ends with this process, even on a kill -9
+   * (parent_death.h). */
+  char parent[32];
+  snprintf(parent, sizeof parent, "%ld", (long)getppid());
+  setenv(CLI_PARENT_PID_ENV, parent, 1);
+  execv("/proc/self/exe", argv);
+  _exit(127);
+}
+
+/* The exit code of a child's wait status: its code, 128 + the signal that
+ * ended it, or -1. */
+static int exit_code_of(int status) {
   if (WIFEXITED(status))
     return WEXITSTATUS(status);
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
@@ -358,43 +413,30 @@ static drumca_criteria_opts crit_opts(const repro *R, const repro_scenario *s) {
   return o;
 }
 
-/* Runs, plots and measures one scenario; prints its progress line. */
-static void do_scenario(repro *R, int i) {
-  repro_scenario *s = &R->sc[i];
-  char log[REPRO_PATH], dir[REPRO_PATH];
-  snprintf(log, sizeof log, "%s/logs/%s.log", R->out, s->name);
-  snprintf(dir, sizeof dir, "%s/%s", R->out, s->name);
-  printf("reproduce: [%2d/%d] %-14s %s ...", i + 1, R->n, s->name, s->what);
-  fflush(stdout);
-  const double t0 = cli_now();
-  if (R->report_only) {
-    char path[REPRO_PATH + 16];
-    snprintf(path, sizeof path, "%s/run.json", dir);
-    s->run_code = access(path, R_OK) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
-  } else {
-    remove(log);
-    argv_buf a = {.used = 0, .argc = 0};
-    run_args(R, s, &a);
-    s->run_code = run_child(log, a.argv);
-  }
-  /* 3 is an overflow: the run stopped but kept its outputs. */
-  if (s->run_code == CLI_EXIT_OK || s->run_code == CLI_EXIT_OVERFLOW) {
-    const char *only = plot_only(s);
-    s->plot_code = CLI_EXIT_OK;
-    if (only != NULL && !R->report_only) {
-      argv_buf p = {.used = 0, .argc = 0};
-      arg(&p, "drumca");
-      arg(&p, "plot");
-      arg(&p, "%s", dir);
-      arg(&p, "--only=%s", only);
-      if (s->kind == SC_FIG5)
-        arg(&p, "--t1=%ld", R->mode->t1_5);
-      s->plot_code = run_child(log, p.argv);
-    }
+/* ----------------------------------------------------------------- jobs -- */
+
+/* One seed of one scenario on its way: its run, then (seed 1 only) its
+ * plot. */
+typedef struct repro_job {
+  int sc, seed;
+  pid_t pid; /* of the child running now; 0 when none */
+  bool plotting;
+  double t0;
+} repro_job;
+
+/* Measures a finished run (or, with --report-only, one found in DIR) and
+ * writes its criteria file; prints its progress line. */
+static void measure(repro *R, const repro_job *j, int done, int total) {
+  repro_scenario *s = &R->sc[j->sc];
+  repro_run *u = &s->run[j->seed - 1];
+  char dir[REPRO_PATH], log[REPRO_PATH];
+  run_dir(R, s, j->seed, dir, sizeof dir);
+  run_log(R, s, j->seed, log, sizeof log);
+  if (u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) {
     drumca_error err = {{0}};
     const drumca_criteria_opts o = crit_opts(R, s);
-    s->measured = drumca_criteria_load(dir, &o, &s->crit, &err) == DRUMCA_OK;
-    if (!s->measured) {
+    u->measured = drumca_criteria_load(dir, &o, &u->crit, &err) == DRUMCA_OK;
+    if (!u->measured) {
       FILE *f = fopen(log, "a");
       if (f != NULL) {
         fprintf(f, "criteria: %s\n", err.msg);
@@ -402,8 +444,12 @@ static void do_scenario(repro *R, int i) {
       }
     } else {
       char name[REPRO_PATH];
-      snprintf(name, sizeof name, "%s/criteria/%s.json", R->out, s->name);
-      char *text = cli_criteria_json(s->name, &s->crit);
+      snprintf(name, sizeof name, "%s/criteria/%s_s%d.json", R->out, s->name,
+               j->seed);
+      /* The run named as the report names it, not by this machine's path. */
+      char label[64];
+      snprintf(label, sizeof label, "%s/s%d", s->name, j->seed);
+      char *text = cli_criteria_json(label, &u->crit);
       FILE *f = text != NULL ? fopen(name, "w") : NULL;
       if (f != NULL) {
         fputs(text, f);
@@ -413,14 +459,160 @@ static void do_scenario(repro *R, int i) {
       free(text);
     }
   }
-  s->seconds = cli_now() - t0;
-  if (s->run_code == CLI_EXIT_OK && s->plot_code == CLI_EXIT_OK)
-    printf(" done in %.1f s\n", s->seconds);
+  u->seconds = cli_now() - j->t0;
+  printf("reproduce: [%3d/%d] %-14s seed %-2d %s", done, total, s->name,
+         j->seed, s->what);
+  if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
+      u->plot_code == CLI_EXIT_OK && u->measured)
+    printf(": %s in %.1f s\n",
+           R->report_only                     ? "measured"
+           : u->run_code == CLI_EXIT_OVERFLOW ? "overflowed (kept, measured)"
+                                              : "done",
+           u->seconds);
   else
-    printf(" %s (run exit %d, plot exit %d; see logs/%s.log) after %.1f s\n",
-           s->run_code == CLI_EXIT_OVERFLOW ? "overflowed" : "FAILED",
-           s->run_code, s->plot_code, s->name, s->seconds);
+    printf(": FAILED (run exit %d, plot exit %d%s; see logs/%s_s%d.log) after "
+           "%.1f s\n",
+           u->run_code, u->plot_code, u->measured ? "" : ", not measured",
+           s->name, j->seed, u->seconds);
   fflush(stdout);
+}
+
+/* Starts job j's run, or its plot when `plot`; false when it could not. */
+static bool start_job(repro *R, repro_job *j, bool plot) {
+  const repro_scenario *s = &R->sc[j->sc];
+  char log[REPRO_PATH], dir[REPRO_PATH];
+  run_log(R, s, j->seed, log, sizeof log);
+  run_dir(R, s, j->seed, dir, sizeof dir);
+  argv_buf a = {.used = 0, .argc = 0};
+  if (plot) {
+    arg(&a, "drumca");
+    arg(&a, "plot");
+    arg(&a, "%s", dir);
+    arg(&a, "--only=%s", plot_only(s));
+    if (s->kind == SC_FIG5)
+      arg(&a, "--t1=%ld", R->mode->t1_5);
+  } else {
+    remove(log);
+    run_args(R, s, j->seed, &a);
+  }
+  j->plotting = plot;
+  j->pid = start_child(log, a.argv);
+  return j->pid > 0;
+}
+
+/* Ends a job whose current child exited with `code`: starts its plot when
+ * its run succeeded and it is seed 1 of a scenario with figures; true when
+ * the job is then finished. */
+static bool job_step(repro *R, repro_job *j, int code) {
+  repro_scenario *s = &R->sc[j->sc];
+  repro_run *u = &s->run[j->seed - 1];
+  j->pid = 0;
+  if (j->plotting) {
+    u->plot_code = code;
+    return true;
+  }
+  u->run_code = code;
+  /* 3 is an overflow: the run stopped but kept its outputs. */
+  const bool ran = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
+  if (ran && j->seed == 1 && plot_only(s) != NULL) {
+    if (start_job(R, j, true))
+      return false;
+    u->plot_code = -1;
+    return true;
+  }
+  u->plot_code = ran ? CLI_EXIT_OK : -1;
+  return true;
+}
+
+/* The work of a run, to start the longest first: slices x steps. */
+static double job_cost(const repro *R, const repro_job *j) {
+  const repro_scenario *s = &R->sc[j->sc];
+  const repro_mode *m = R->mode;
+  const long steps = s->kind == SC_FIG5   ? m->steps5
+                     : s->kind == SC_SLOW ? m->steps_slow
+                                          : m->steps;
+  return (double)ny_of(R, s) * (double)steps;
+}
+
+/* Runs (or, with --report-only, finds) every seed of every scenario, at
+ * most R->jobs children at once, the costliest first (the Fig. 5 seeds
+ * would otherwise end the ensemble alone on one core), measuring each as it
+ * ends. */
+static void run_all(repro *R) {
+  const int total = R->n * R->seeds;
+  repro_job *jobs = calloc((size_t)total, sizeof *jobs);
+  if (jobs == NULL) {
+    cli_error("out of memory");
+    return;
+  }
+  for (int i = 0; i < total; i++) {
+    jobs[i].sc = i / R->seeds;
+    jobs[i].seed = i % R->seeds + 1;
+  }
+  /* Insertion sort, stable: equal costs keep scenario and seed order. */
+  for (int i = 1; i < total; i++)
+    for (int k = i; k > 0 && job_cost(R, &jobs[k]) > job_cost(R, &jobs[k - 1]);
+         k--) {
+      const repro_job t = jobs[k];
+      jobs[k] = jobs[k - 1];
+      jobs[k - 1] = t;
+    }
+  int next = 0, running = 0, done = 0;
+  if (R->report_only) {
+    for (; next < total; next++) {
+      repro_job *j = &jobs[next];
+      repro_run *u = &R->sc[j->sc].run[j->seed - 1];
+      char path[REPRO_PATH + 16], dir[REPRO_PATH];
+      run_dir(R, &R->sc[j->sc], j->seed, dir, sizeof dir);
+      snprintf(path, sizeof path, "%s/run.json", dir);
+      j->t0 = cli_now();
+      u->run_code = access(path, R_OK) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
+      u->plot_code = u->run_code == CLI_EXIT_OK ? CLI_EXIT_OK : -1;
+      measure(R, j, ++done, total);
+    }
+    free(jobs);
+    return;
+  }
+  while (done < total) {
+    while (running < R->jobs && next < total) {
+      repro_job *j = &jobs[next++];
+      j->t0 = cli_now();
+      if (start_job(R, j, false)) {
+        running++;
+      } else {
+        R->sc[j->sc].run[j->seed - 1].run_code = -1;
+        measure(R, j, ++done, total);
+      }
+    }
+    if (running == 0)
+      continue;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR)
+        continue;
+      /* No child left to wait for although some are counted: count them
+       * failed rather than wait forever. */
+      for (int i = 0; i < next; i++)
+        if (jobs[i].pid > 0) {
+          jobs[i].pid = 0;
+          running--;
+          job_step(R, &jobs[i], -1);
+          measure(R, &jobs[i], ++done, total);
+        }
+      continue;
+    }
+    for (int i = 0; i < next; i++) {
+      if (jobs[i].pid != pid)
+        continue;
+      if (job_step(R, &jobs[i], exit_code_of(status))) {
+        running--;
+        measure(R, &jobs[i], ++done, total);
+      }
+      break;
+    }
+  }
+  free(jobs);
 }
 
 /* --------------------------------------------------------------- report -- */
@@ -534,31 +726,221 @@ static void rep_table_end(report *r) {
   fputs("</table>\n", r->html);
 }
 
+static const char *yn(bool b) { return b ? "yes" : "no"; }
+
+/* ------------------------------------------------------ seed ensembles -- */
+
+/* Seed i + 1's criteria of a scenario, or NULL when that run failed or was
+ * not measured. */
+static const drumca_criteria *crit_at(const repro_scenario *s, int i) {
+  return s != NULL && s->run[i].measured ? &s->run[i].crit : NULL;
+}
+
+/* The first measured seed's criteria (for what every seed shares: the
+ * sample times, the run's size), or NULL. */
+static const drumca_criteria *any_crit(const repro *R,
+                                       const repro_scenario *s) {
+  for (int i = 0; s != NULL && i < R->seeds; i++)
+    if (crit_at(s, i) != NULL)
+      return crit_at(s, i);
+  return NULL;
+}
+
+/* V[i] = EXPR over seed i's criteria `cr`, NaN where that seed was not
+ * measured: one line per quantity instead of a getter function each. */
+#define GATHER(R, S, V, EXPR)                                                  \
+  for (int i_ = 0; i_ < (R)->seeds; i_++) {                                    \
+    const drumca_criteria *cr = crit_at((S), i_);                              \
+    (V)[i_] = cr != NULL ? (double)(EXPR) : NAN;                               \
+  }
+
+/* A table cell, returned by value so that several fit one printf. */
+typedef struct cell {
+  char s[80];
+} cell;
+
+/* "mean ± s.e." of the finite v[0..n-1] with `prec` decimals; "mean (1
+ * seed)" for one value, "n/a" for none. */
+static cell ms(const double *v, int n, int prec) {
+  const drumca_seed_stat st = drumca_seed_stat_of(v, (size_t)n);
+  cell c;
+  if (st.n == 0)
+    snprintf(c.s, sizeof c.s, "n/a");
+  else if (st.n == 1)
+    snprintf(c.s, sizeof c.s, "%.*f (1 seed)", prec, st.mean);
+  else
+    snprintf(c.s, sizeof c.s, "%.*f ± %.*f", prec, st.mean, prec, st.se);
+  return c;
+}
+
+/* "k of N" seeds. */
+static cell of(size_t k, int n) {
+  cell c;
+  snprintf(c.s, sizeof c.s, "%zu of %d", k, n);
+  return c;
+}
+
+/* The count of seeds whose gathered flag (1 or 0; NaN where not measured)
+ * holds. */
+static size_t count_true(const double *v, int n) {
+  return drumca_count_at_least(v, (size_t)n, 0.5);
+}
+
+/* The verdict line: the verdict, the seeds that support it, how the seeds
+ * voted, and why. v is the claim's verdict (the vote's own but for C7,
+ * judged on the seed means). */
 static void rep_verdict(report *r, int claim, drumca_verdict v,
-                        const char *why) {
-  fprintf(r->md, "**Verdict (claim %d): %s.** %s\n\n", claim,
-          drumca_verdict_name(v), why);
-  fprintf(r->html, "<p class=\"verdict %s\"><b>Verdict (claim %d): %s.</b> ",
+                        const drumca_ensemble_verdict *e, const char *why) {
+  char head[160], votes[256];
+  snprintf(head, sizeof head, "Verdict (claim %d): %s: %zu of %zu seeds.",
+           claim, drumca_verdict_name(v), drumca_ensemble_support(e, v),
+           e->seeds);
+  int u = snprintf(votes, sizeof votes,
+                   "Per seed: %zu reproduced, %zu partly, %zu not reproduced",
+                   e->reproduced, e->partly, e->not_reproduced);
+  if (e->not_measured > 0 && u > 0 && (size_t)u < sizeof votes)
+    u += snprintf(votes + u, sizeof votes - (size_t)u, ", %zu not measured",
+                  e->not_measured);
+  if (e->not_measurable > 0 && u > 0 && (size_t)u < sizeof votes)
+    snprintf(votes + u, sizeof votes - (size_t)u, ", %zu not measurable",
+             e->not_measurable);
+  fprintf(r->md, "**%s** %s. %s\n\n", head, votes, why);
+  fprintf(r->html, "<p class=\"verdict %s\"><b>",
           v == DRUMCA_VERDICT_REPRODUCED ? "ok"
           : v == DRUMCA_VERDICT_PARTLY   ? "partly"
-                                         : "no",
-          claim, drumca_verdict_name(v));
+                                         : "no");
+  html_text(r->html, head);
+  fputs("</b> ", r->html);
+  html_text(r->html, votes);
+  fputs(". ", r->html);
   html_text(r->html, why);
   fputs("</p>\n", r->html);
 }
 
-static const char *yn(bool b) { return b ? "yes" : "no"; }
+/* --------------------------------------------------- the claims' votes -- */
 
-/* A scenario's criteria, or NULL when it did not run or was not measured. */
-static const drumca_criteria *crit_of(const repro_scenario *s) {
-  return s != NULL && s->measured ? &s->crit : NULL;
+/* The regime points of one seed's sweeps (fab and fbb), from the runs that
+ * were measured. */
+typedef struct sweep_pts {
+  drumca_regime_point fab[MAX_SCENARIOS], fbb[MAX_SCENARIOS];
+  drumca_regime_point fab_se[MAX_SCENARIOS], fbb_se[MAX_SCENARIOS];
+  size_t nfab, nfbb;
+} sweep_pts;
+
+static void seed_points(const repro *R, int i, sweep_pts *p) {
+  memset(p, 0, sizeof *p);
+  for (int k = 0; k < R->n; k++) {
+    const drumca_criteria *c = crit_at(&R->sc[k], i);
+    if (c == NULL)
+      continue;
+    if (R->sc[k].in_fab_sweep)
+      p->fab[p->nfab++] = drumca_criteria_regime_point(c);
+    if (R->sc[k].in_fbb_sweep)
+      p->fbb[p->nfbb++] = drumca_criteria_regime_point(c);
+  }
 }
 
-/* run.json of a scenario, parsed (NULL when absent or not JSON; the caller
- * deletes it). */
-static cJSON *read_runjson(const repro *R, const repro_scenario *s) {
-  char path[REPRO_PATH + 64];
-  snprintf(path, sizeof path, "%s/%s/run.json", R->out, s->name);
+/* The seed means of each sweep point and their standard errors (a point no
+ * seed measured is left out). */
+static void mean_points(const repro *R, sweep_pts *p) {
+  memset(p, 0, sizeof *p);
+  for (int k = 0; k < R->n; k++) {
+    const repro_scenario *s = &R->sc[k];
+    if ((!s->in_fab_sweep && !s->in_fbb_sweep) || any_crit(R, s) == NULL)
+      continue;
+    double rad[REPRO_MAX_SEEDS], ax[REPRO_MAX_SEEDS], cl[REPRO_MAX_SEEDS],
+        wl[REPRO_MAX_SEEDS];
+    GATHER(R, s, rad, cr->radial_end);
+    GATHER(R, s, ax, cr->axial_end);
+    GATHER(R, s, cl, cr->clean_end);
+    GATHER(R, s, wl, cr->coarsening.wl_late);
+    const size_t n = (size_t)R->seeds;
+    const drumca_seed_stat a = drumca_seed_stat_of(rad, n),
+                           b = drumca_seed_stat_of(ax, n),
+                           c = drumca_seed_stat_of(cl, n),
+                           d = drumca_seed_stat_of(wl, n);
+    const drumca_regime_point m = {s->fab, s->fbb, a.mean,
+                                   b.mean, c.mean, d.mean};
+    const drumca_regime_point e = {s->fab, s->fbb, a.se, b.se, c.se, d.se};
+    if (s->in_fab_sweep) {
+      p->fab_se[p->nfab] = e;
+      p->fab[p->nfab++] = m;
+    }
+    if (s->in_fbb_sweep) {
+      p->fbb_se[p->nfbb] = e;
+      p->fbb[p->nfbb++] = m;
+    }
+  }
+}
+
+static drumca_regimes mean_regimes(const repro *R) {
+  sweep_pts p;
+  mean_points(R, &p);
+  return drumca_crit_regimes_se(p.fab, p.nfab, p.fbb, p.fbb_se, p.nfbb);
+}
+
+/* Claim `claim`'s verdict on each seed (the seed's runs alone, by the
+ * single-run rules of docs/criteria.md). */
+static void seed_verdicts(repro *R, int claim, drumca_verdict *v) {
+  const repro_scenario *f1 = find(R, SC_FIG1), *fd = find(R, SC_FIG1D),
+                       *fs = find(R, SC_SLOW), *f4 = find(R, SC_FIG4),
+                       *f5 = find(R, SC_FIG5);
+  for (int i = 0; i < R->seeds; i++) {
+    const drumca_criteria *c1 = crit_at(f1, i), *cd = crit_at(fd, i),
+                          *cs = crit_at(fs, i), *c4 = crit_at(f4, i),
+                          *c5 = crit_at(f5, i);
+    v[i] = DRUMCA_VERDICT_NOT_MEASURED;
+    switch (claim) {
+    case 1:
+      v[i] = c1 ? c1->c1 : v[i];
+      break;
+    case 2:
+      v[i] = c1 ? c1->c2 : v[i];
+      break;
+    case 3:
+      if (c1 && cd)
+        v[i] = drumca_crit_front_verdict(
+            c1->front_band_fraction, cd->front_band_fraction, cd->axial_end);
+      break;
+    case 4:
+      if (c1 && cs && c1->c4_measured && cs->c4_measured)
+        v[i] = drumca_crit_shape_verdict(&c1->shape, &cs->shape);
+      break;
+    case 5:
+      v[i] = c4 ? c4->c5 : v[i];
+      break;
+    case 6:
+      v[i] = c5 ? c5->c6 : v[i];
+      break;
+    default: {
+      sweep_pts p;
+      seed_points(R, i, &p);
+      if (p.nfab + p.nfbb > 0)
+        v[i] = drumca_crit_regimes(p.fab, p.nfab, p.fbb, p.nfbb).overall;
+    }
+    }
+  }
+}
+
+/* The seeds' vote on a claim, and the claim's verdict (C7: on the seed
+ * means). */
+static drumca_ensemble_verdict vote(repro *R, int claim, drumca_verdict *v) {
+  drumca_verdict per[REPRO_MAX_SEEDS];
+  seed_verdicts(R, claim, per);
+  const drumca_ensemble_verdict e =
+      drumca_ensemble_verdict_of(per, (size_t)R->seeds);
+  *v = claim == 7 ? mean_regimes(R).overall : e.verdict;
+  return e;
+}
+
+/* ------------------------------------------------------------ run.json -- */
+
+/* run.json of a scenario's seed, parsed (NULL when absent or not JSON; the
+ * caller deletes it). */
+static cJSON *read_runjson(const repro *R, const repro_scenario *s, int seed) {
+  char dir[REPRO_PATH], path[REPRO_PATH + 16];
+  run_dir(R, s, seed, dir, sizeof dir);
+  snprintf(path, sizeof path, "%s/run.json", dir);
   FILE *f = fopen(path, "rb");
   if (f == NULL)
     return NULL;
@@ -570,22 +952,22 @@ static cJSON *read_runjson(const repro *R, const repro_scenario *s) {
 }
 
 /* The run's own wall time from its run.json (NaN when unknown). */
-static double run_seconds(const repro *R, const repro_scenario *s) {
-  cJSON *root = read_runjson(R, s);
+static double run_seconds(const repro *R, const repro_scenario *s, int seed) {
+  cJSON *root = read_runjson(R, s, seed);
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "wall_seconds");
   const double t = cJSON_IsNumber(v) ? v->valuedouble : NAN;
   cJSON_Delete(root);
   return t;
 }
 
-/* The reading the runs used, from run.json of the first scenario. */
+/* The reading the runs used, from run.json of the first scenario's seed 1
+ * (every seed differs only in its seed). */
 static void rep_reading(report *r, const repro *R) {
-  const char *path = "run.json";
-  cJSON *root = read_runjson(R, &R->sc[0]);
+  cJSON *root = read_runjson(R, &R->sc[0], 1);
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(root, "parameters");
   if (!cJSON_IsObject(p)) {
-    rep_para(r, "The reading used could not be read from %s/%s.", R->sc[0].name,
-             path);
+    rep_para(r, "The reading used could not be read from %s/s1/run.json.",
+             R->sc[0].name);
     cJSON_Delete(root);
     return;
   }
@@ -593,7 +975,7 @@ static void rep_reading(report *r, const repro *R) {
   size_t used = 0;
   static const char *const keys[] = {
       "h0",         "fill",          "end-wall",  "x-wall", "floor",
-      "slide-unit", "friction-side", "self-term", "seed",   "engine"};
+      "slide-unit", "friction-side", "self-term", "engine"};
   for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(p, keys[i]);
     char val[64];
@@ -610,14 +992,17 @@ static void rep_reading(report *r, const repro *R) {
   }
   rep_para(r,
            "Every run uses drumca's defaults for what its scenario does not "
-           "set; for these runs (from %s/run.json): %s.",
-           R->sc[0].name, buf);
+           "set; for these runs (from %s/s1/run.json): %s; seed = 1..%d.",
+           R->sc[0].name, buf, R->seeds);
   cJSON_Delete(root);
 }
 
+/* -------------------------------------------------------------- claims -- */
+
 static void claim1(report *r, repro *R) {
   const repro_scenario *s = find(R, SC_FIG1);
-  const drumca_criteria *c = crit_of(s);
+  const drumca_criteria *c = any_crit(R, s);
+  const int N = R->seeds;
   rep_heading(r, 2,
               "Claim 1: radial segregation within about 100 steps "
               "(Fig. 1a)");
@@ -625,49 +1010,61 @@ static void claim1(report *r, repro *R) {
                "sandwichlike structure as shown in Fig. 1(a). [...] This "
                "radial segregation is achieved in 100 time steps in the "
                "simulation.");
-  const char *img[] = {"fig1/figures/fig1_core_100.png"};
+  const char *img[] = {"fig1/s1/figures/fig1_core_100.png"};
   rep_images(r, img, 1);
+  drumca_verdict v;
+  const drumca_ensemble_verdict e = vote(R, 1, &v);
   if (c == NULL) {
-    rep_verdict(r, 1, DRUMCA_VERDICT_NOT_MEASURED, "The fig1 run failed.");
+    rep_verdict(r, 1, v, &e, "No fig1 run was measured.");
     return;
   }
-  const char *head[] = {"quantity", "measured", "criterion"};
-  rep_table_start(r, head, 3);
-  rep_row(r, "radial_index at t = %ld|%.3f|>= %.2f", c->c1_t,
-          c->c1_radial_index, DRUMCA_CRIT_RADIAL_MIN);
+  const char *head[] = {"quantity", "mean ± s.e. over seeds",
+                        "seeds meeting it", "criterion"};
+  rep_table_start(r, head, 4);
+  double a[REPRO_MAX_SEEDS], b[REPRO_MAX_SEEDS];
+  GATHER(R, s, a, cr->c1_radial_index);
+  rep_row(r, "radial_index at t = %ld|%s|%s|>= %.2f", c->c1_t, ms(a, N, 3).s,
+          of(drumca_count_at_least(a, (size_t)N, DRUMCA_CRIT_RADIAL_MIN), N).s,
+          DRUMCA_CRIT_RADIAL_MIN);
   char phi[512] = "";
   size_t u = 0;
-  for (int x = 0; x < c->nx && u < sizeof phi; x++)
+  for (int x = 0; x < c->nx && u < sizeof phi; x++) {
+    GATHER(R, s, a, cr->c1_snapshot >= 0 ? cr->slab_phi[x] : NAN);
     u += (size_t)snprintf(phi + u, sizeof phi - u, "%s%.2f", x ? " " : "",
-                          c->slab_phi[x]);
-  rep_row(r, "B fraction phi(x) per x slab, t = %ld|%s|", c->c1_snapshot, phi);
-  rep_row(r, "B-richest middle slab x = %d|%.3f|", c->sandwich.x_mid,
-          c->sandwich.phi_mid);
+                          drumca_seed_stat_of(a, (size_t)N).mean);
+  }
+  rep_row(r, "B fraction phi(x) per x slab, t = %ld (seed means)|%s||",
+          c->c1_snapshot, phi);
+  GATHER(R, s, a, cr->sandwich.phi_mid);
+  rep_row(r, "B fraction of the B-richest middle slab|%s||", ms(a, N, 3).s);
+  GATHER(R, s, a, cr->sandwich.phi_high);
+  GATHER(R, s, b, cr->sandwich.phi_low);
   rep_row(r,
-          "mean of occupied outer slabs, high side / low side|%.3f / "
-          "%.3f|(NaN: no occupied slab)",
-          c->sandwich.phi_high, c->sandwich.phi_low);
-  rep_row(r,
-          "sandwich margin (middle minus each side)|%.3f|>= %.2f on both "
-          "sides",
-          c->sandwich.margin, DRUMCA_CRIT_SANDWICH_MIN);
-  rep_row(r, "sandwich at the last snapshot t = %ld|margin %.3f (%s)|",
-          c->last_snapshot, c->sandwich_last.margin,
-          yn(c->sandwich_last.holds));
+          "mean of occupied outer slabs, high side / low side|%s / %s||(n/a: "
+          "no occupied slab)",
+          ms(a, N, 3).s, ms(b, N, 3).s);
+  GATHER(R, s, a, cr->sandwich.margin);
+  rep_row(
+      r,
+      "sandwich margin (middle minus each side)|%s|%s|>= %.2f on both "
+      "sides",
+      ms(a, N, 3).s,
+      of(drumca_count_at_least(a, (size_t)N, DRUMCA_CRIT_SANDWICH_MIN), N).s,
+      DRUMCA_CRIT_SANDWICH_MIN);
+  GATHER(R, s, a, cr->sandwich_last.margin);
+  GATHER(R, s, b, cr->sandwich_last.holds);
+  rep_row(r, "sandwich margin at the last snapshot t = %ld|%s|%s hold it|",
+          c->last_snapshot, ms(a, N, 3).s, of(count_true(b, N), N).s);
   rep_table_end(r);
-  char why[256];
-  snprintf(why, sizeof why, "Radial index %s the threshold; the sandwich %s.",
-           c->c1_radial_index >= DRUMCA_CRIT_RADIAL_MIN ? "meets" : "misses",
-           c->sandwich.holds ? "holds on both sides"
-           : isnan(c->sandwich.margin)
-               ? "cannot hold: an outer side has no occupied slab"
-               : "does not hold");
-  rep_verdict(r, 1, c->c1, why);
+  rep_verdict(r, 1, v, &e,
+              "A seed reproduces the claim when its radial index and its "
+              "sandwich both meet their thresholds, partly when one does.");
 }
 
 static void claim2(report *r, repro *R) {
   const repro_scenario *s = find(R, SC_FIG1);
-  const drumca_criteria *c = crit_of(s);
+  const drumca_criteria *c = any_crit(R, s);
+  const int N = R->seeds;
   rep_heading(r, 2,
               "Claim 2: axial bands by about 1000 steps, coarser by "
               "10^4 (Fig. 1b, c)");
@@ -675,37 +1072,50 @@ static void claim2(report *r, repro *R) {
                "(c) t = 10000, after long time evolution, the above narrow "
                "band merged and coarsened bands appeared.");
   char a[96], b[96];
-  snprintf(a, sizeof a, "fig1/figures/fig1_core_%ld.png", R->mode->t_early);
-  snprintf(b, sizeof b, "fig1/figures/fig1_core_%ld.png", R->mode->steps);
-  const char *img[] = {a, b, "fig1/figures/spacetime.png",
-                       "fig1/figures/bands.png"};
+  snprintf(a, sizeof a, "fig1/s1/figures/fig1_core_%ld.png", R->mode->t_early);
+  snprintf(b, sizeof b, "fig1/s1/figures/fig1_core_%ld.png", R->mode->steps);
+  const char *img[] = {a, b, "fig1/s1/figures/spacetime.png",
+                       "fig1/s1/figures/bands.png"};
   rep_images(r, img, 4);
+  drumca_verdict v;
+  const drumca_ensemble_verdict e = vote(R, 2, &v);
   if (c == NULL) {
-    rep_verdict(r, 2, DRUMCA_VERDICT_NOT_MEASURED, "The fig1 run failed.");
+    rep_verdict(r, 2, v, &e, "No fig1 run was measured.");
     return;
   }
   const char *head[] = {"t",
                         "axial_index",
+                        "undulations (>= 0.02)",
                         "clean fraction",
-                        "n_bands",
                         "complete (clean >= 0.5)",
-                        "undulations (>= 0.02)"};
+                        "n_bands"};
   rep_table_start(r, head, 6);
-  const drumca_banding *bb[2] = {&c->early, &c->late};
-  for (int i = 0; i < 2; i++)
-    rep_row(r, "%ld|%.4f|%.3f|%d|%s|%s", bb[i]->t, bb[i]->axial_index,
-            bb[i]->clean_fraction, bb[i]->n_bands, yn(bb[i]->complete),
-            yn(bb[i]->undulations));
+  double x[REPRO_MAX_SEEDS], f[REPRO_MAX_SEEDS], y[REPRO_MAX_SEEDS],
+      g[REPRO_MAX_SEEDS], nb[REPRO_MAX_SEEDS];
+  for (int k = 0; k < 2; k++) {
+    GATHER(R, s, x, (k ? &cr->late : &cr->early)->axial_index);
+    GATHER(R, s, f, (k ? &cr->late : &cr->early)->undulations);
+    GATHER(R, s, y, (k ? &cr->late : &cr->early)->clean_fraction);
+    GATHER(R, s, g, (k ? &cr->late : &cr->early)->complete);
+    GATHER(R, s, nb, (k ? &cr->late : &cr->early)->n_bands);
+    rep_row(r, "%ld|%s|%s|%s|%s|%s", (k ? &c->late : &c->early)->t,
+            ms(x, N, 4).s, of(count_true(f, N), N).s, ms(y, N, 3).s,
+            of(count_true(g, N), N).s, ms(nb, N, 1).s);
+  }
   rep_table_end(r);
-  rep_verdict(r, 2, c->c2,
-              "Reproduced needs undulations at the first time, complete "
-              "banding at the second and fewer bands; partly: undulations "
-              "without complete, coarsening banding.");
+  GATHER(R, s, x, cr->late.n_bands < cr->early.n_bands);
+  rep_para(r, "Fewer bands at t = %ld than at t = %ld: %s seeds.", c->late.t,
+           c->early.t, of(count_true(x, N), N).s);
+  rep_verdict(r, 2, v, &e,
+              "A seed reproduces the claim with undulations at the first "
+              "time, complete banding at the second and fewer bands; partly "
+              "with undulations at either time.");
 }
 
 static void claim3(report *r, repro *R) {
-  const drumca_criteria *c1 = crit_of(find(R, SC_FIG1));
-  const drumca_criteria *cd = crit_of(find(R, SC_FIG1D));
+  const repro_scenario *s1 = find(R, SC_FIG1), *sd = find(R, SC_FIG1D);
+  const drumca_criteria *c1 = any_crit(R, s1), *cd = any_crit(R, sd);
+  const int N = R->seeds;
   rep_heading(r, 2,
               "Claim 3: with fbb = 0.7 the undulations do not reach "
               "the front wall (Fig. 1d)");
@@ -714,52 +1124,73 @@ static void claim3(report *r, repro *R) {
                "wall x = 0. [...] These undulations in the core develop "
                "into bands that reach the front x = 0 wall [Fig. 1(c)].");
   char a[96], b[96], d[96];
-  snprintf(a, sizeof a, "fig1/figures/fig1_front_%ld.png", R->mode->steps);
-  snprintf(b, sizeof b, "fig1d/figures/fig1_front_%ld.png", R->mode->steps);
-  snprintf(d, sizeof d, "fig1d/figures/fig1_core_%ld.png", R->mode->steps);
+  snprintf(a, sizeof a, "fig1/s1/figures/fig1_front_%ld.png", R->mode->steps);
+  snprintf(b, sizeof b, "fig1d/s1/figures/fig1_front_%ld.png", R->mode->steps);
+  snprintf(d, sizeof d, "fig1d/s1/figures/fig1_core_%ld.png", R->mode->steps);
   const char *img[] = {a, b, d};
   rep_images(r, img, 3);
+  drumca_verdict v;
+  const drumca_ensemble_verdict e = vote(R, 3, &v);
   if (c1 == NULL || cd == NULL) {
-    rep_verdict(r, 3, DRUMCA_VERDICT_NOT_MEASURED,
-                "The fig1 or fig1d run failed.");
+    rep_verdict(r, 3, v, &e, "No fig1 or no fig1d run was measured.");
     return;
   }
-  const char *head[] = {"run", "band fraction, face x = 0",
-                        "band fraction, face x = nx-1", "axial_index (end)",
-                        "criterion"};
-  rep_table_start(r, head, 5);
-  rep_row(r, "fbb = 1.0 (fig1), t = %ld|%.3f|%.3f|%.4f|front >= %.2f",
-          c1->last_snapshot, c1->front_band_fraction,
-          c1->low_face_band_fraction, c1->axial_end, DRUMCA_CRIT_FRONT_REACH);
+  const char *head[] = {"quantity", "mean ± s.e. over seeds",
+                        "seeds meeting it", "criterion"};
+  rep_table_start(r, head, 4);
+  double x[REPRO_MAX_SEEDS], y[REPRO_MAX_SEEDS];
+  GATHER(R, s1, x, cr->front_band_fraction);
   rep_row(r,
-          "fbb = 0.7 (fig1d), t = %ld|%.3f|%.3f|%.4f|front < %.2f and axial "
-          ">= %.2f",
-          cd->last_snapshot, cd->front_band_fraction,
-          cd->low_face_band_fraction, cd->axial_end,
-          DRUMCA_CRIT_FRONT_NOREACH, DRUMCA_CRIT_UNDULATION_MIN);
+          "fbb = 1.0 (fig1), t = %ld: band fraction, face x = 0|%s|%s|>= "
+          "%.2f",
+          c1->last_snapshot, ms(x, N, 3).s,
+          of(drumca_count_at_least(x, (size_t)N, DRUMCA_CRIT_FRONT_REACH), N).s,
+          DRUMCA_CRIT_FRONT_REACH);
+  GATHER(R, sd, x, cr->front_band_fraction);
+  rep_row(r,
+          "fbb = 0.7 (fig1d), t = %ld: band fraction, face x = 0|%s|%s|< "
+          "%.2f",
+          cd->last_snapshot, ms(x, N, 3).s,
+          of(drumca_count_below(x, (size_t)N, DRUMCA_CRIT_FRONT_NOREACH), N).s,
+          DRUMCA_CRIT_FRONT_NOREACH);
+  GATHER(R, sd, x, cr->axial_end);
+  rep_row(
+      r, "fbb = 0.7 (fig1d): axial_index at the end|%s|%s|>= %.2f",
+      ms(x, N, 4).s,
+      of(drumca_count_at_least(x, (size_t)N, DRUMCA_CRIT_UNDULATION_MIN), N).s,
+      DRUMCA_CRIT_UNDULATION_MIN);
+  GATHER(R, s1, x, cr->low_face_band_fraction);
+  GATHER(R, sd, y, cr->low_face_band_fraction);
+  rep_row(r, "band fraction, face x = nx-1: fig1 / fig1d|%s / %s||",
+          ms(x, N, 3).s, ms(y, N, 3).s);
   rep_table_end(r);
   /* Which face is the paper's "front wall x = 0" is open (docs/model.md):
    * the same criterion on the other face, beside the verdict. */
+  drumca_verdict low[REPRO_MAX_SEEDS];
+  for (int i = 0; i < N; i++) {
+    const drumca_criteria *a1 = crit_at(s1, i), *ad = crit_at(sd, i);
+    low[i] = a1 && ad ? drumca_crit_front_verdict(a1->low_face_band_fraction,
+                                                  ad->low_face_band_fraction,
+                                                  ad->axial_end)
+                      : DRUMCA_VERDICT_NOT_MEASURED;
+  }
+  const drumca_ensemble_verdict el = drumca_ensemble_verdict_of(low, (size_t)N);
   rep_para(r,
            "On the face x = nx-1 (the paper's x = 0 if its downhill is -x) "
-           "the same criterion gives: %s.",
-           drumca_verdict_name(drumca_crit_front_verdict(
-               c1->low_face_band_fraction, cd->low_face_band_fraction,
-               cd->axial_end)));
-  rep_verdict(r, 3,
-              drumca_crit_front_verdict(c1->front_band_fraction,
-                                        cd->front_band_fraction, cd->axial_end),
-              "Reproduced when all three conditions hold, partly when two "
-              "do. A face that is still a mixture exceeds a B fraction of "
-              "0.5 in roughly 40% of the slices by chance, so the front "
-              "counts mean what the claim says only once the core has "
+           "the same criterion gives: %s: %zu of %d seeds.",
+           drumca_verdict_name(el.verdict), el.support, N);
+  rep_verdict(r, 3, v, &e,
+              "A seed reproduces the claim when all three conditions hold, "
+              "partly when two do. A face that is still a mixture exceeds a B "
+              "fraction of 0.5 in roughly 40% of the slices by chance, so the "
+              "front counts mean what the claim says only once the core has "
               "formed (claim 1).");
 }
 
 static void claim4(report *r, repro *R) {
-  const repro_scenario *ss = find(R, SC_SLOW);
-  const drumca_criteria *c1 = crit_of(find(R, SC_FIG1));
-  const drumca_criteria *cs = crit_of(ss);
+  const repro_scenario *s1 = find(R, SC_FIG1), *ss = find(R, SC_SLOW);
+  const drumca_criteria *c1 = any_crit(R, s1), *cs = any_crit(R, ss);
+  const int N = R->seeds;
   rep_heading(r, 2,
               "Claim 4: the S-shaped profile, upper plateau wider; "
               "slower rotation straightens it (Fig. 3)");
@@ -767,46 +1198,65 @@ static void claim4(report *r, repro *R) {
                "the higher part (y ~ 1) is wider than that of the lower part "
                "(y ~ 10). [...] For smaller rotational speeds, the profile "
                "of the slope is a straight line.");
-  const char *img[] = {"fig1/figures/fig3_profile.png",
-                       "fig3_slow/figures/fig3_profile.png"};
+  const char *img[] = {"fig1/s1/figures/fig3_profile.png",
+                       "fig3_slow/s1/figures/fig3_profile.png"};
   rep_images(r, img, 2);
-  if (c1 == NULL || cs == NULL || !c1->c4_measured || !cs->c4_measured) {
-    rep_verdict(r, 4, DRUMCA_VERDICT_NOT_MEASURED,
-                "The fig1 or fig3_slow profile is missing.");
+  drumca_verdict v;
+  const drumca_ensemble_verdict e = vote(R, 4, &v);
+  if (c1 == NULL || cs == NULL) {
+    rep_verdict(r, 4, v, &e, "No fig1 or no fig3_slow profile was measured.");
     return;
   }
   const char *head[] = {"run",
-                        "steepest step at x",
                         "bend (steepest / ends)",
                         "S-shape",
                         "slope centroid - middle (cells)",
                         "upper plateau wider",
                         "straightness"};
-  rep_table_start(r, head, 7);
-  const drumca_criteria *cc[2] = {c1, cs};
-  for (int i = 0; i < 2; i++) {
-    const drumca_profile_shape *p = &cc[i]->shape;
-    rep_row(r, "r = %ld|%.1f|%.2f|%s|%+.3f|%s|%.3f", cc[i]->r,
-            p->steepest + 0.5, p->bend, yn(p->s_shape), p->slope_offset,
-            yn(p->upper_wider), p->straightness);
+  rep_table_start(r, head, 6);
+  const repro_scenario *sc[2] = {s1, ss};
+  const long rr[2] = {c1->r, cs->r};
+  double b[REPRO_MAX_SEEDS], f[REPRO_MAX_SEEDS], o[REPRO_MAX_SEEDS],
+      w[REPRO_MAX_SEEDS], st[REPRO_MAX_SEEDS];
+  for (int k = 0; k < 2; k++) {
+    GATHER(R, sc[k], b, cr->c4_measured ? cr->shape.bend : NAN);
+    GATHER(R, sc[k], f, cr->c4_measured && cr->shape.s_shape);
+    GATHER(R, sc[k], o, cr->c4_measured ? cr->shape.slope_offset : NAN);
+    GATHER(R, sc[k], w, cr->c4_measured && cr->shape.upper_wider);
+    GATHER(R, sc[k], st, cr->c4_measured ? cr->shape.straightness : NAN);
+    rep_row(r, "r = %ld|%s|%s|%s|%s|%s", rr[k], ms(b, N, 2).s,
+            of(count_true(f, N), N).s, ms(o, N, 3).s, of(count_true(w, N), N).s,
+            ms(st, N, 3).s);
   }
   rep_table_end(r);
-  char why[512];
-  snprintf(why, sizeof why,
-           "Reproduced when the r = 30 profile is S-shaped (its steepest "
-           "step inside, at least %.0fx the mean of the end steps), its "
-           "upper plateau wider (the steps' centroid at least %.2f cells "
-           "past the middle) and the slower run's bend at least %.0f%% "
-           "smaller; partly when one or two hold. Bend %.2f at r = %ld "
-           "against %.2f at r = %ld (%+.1f%%).",
-           DRUMCA_CRIT_BEND_MIN, DRUMCA_CRIT_OFFSET_MIN,
-           100 * DRUMCA_CRIT_STRAIGHTEN_MIN, cs->shape.bend, cs->r,
-           c1->shape.bend, c1->r, 100 * (cs->shape.bend / c1->shape.bend - 1));
-  rep_verdict(r, 4, drumca_crit_shape_verdict(&c1->shape, &cs->shape), why);
+  /* The straightening compares the two runs of one seed. */
+  for (int i = 0; i < N; i++) {
+    const drumca_criteria *a = crit_at(s1, i), *z = crit_at(ss, i);
+    b[i] = a && z && a->c4_measured && z->c4_measured
+               ? z->shape.bend / a->shape.bend - 1
+               : NAN;
+  }
+  char why[640];
+  snprintf(
+      why, sizeof why,
+      "A seed reproduces the claim when its r = 30 profile is S-shaped "
+      "(its steepest step inside, at least %.0fx the mean of the end "
+      "steps), its upper plateau wider (the steps' centroid at least "
+      "%.2f cells past the middle) and its slower run's bend at least "
+      "%.0f%% smaller; partly when one or two hold. The slower run's "
+      "bend relative to r = 30's, seed by seed: %s; at least %.0f%% "
+      "smaller in %s seeds.",
+      DRUMCA_CRIT_BEND_MIN, DRUMCA_CRIT_OFFSET_MIN,
+      100 * DRUMCA_CRIT_STRAIGHTEN_MIN, ms(b, N, 3).s,
+      100 * DRUMCA_CRIT_STRAIGHTEN_MIN,
+      of(drumca_count_below(b, (size_t)N, -DRUMCA_CRIT_STRAIGHTEN_MIN), N).s);
+  rep_verdict(r, 4, v, &e, why);
 }
 
 static void claim5(report *r, repro *R) {
-  const drumca_criteria *c = crit_of(find(R, SC_FIG4));
+  const repro_scenario *s = find(R, SC_FIG4);
+  const drumca_criteria *c = any_crit(R, s);
+  const int N = R->seeds;
   rep_heading(r, 2,
               "Claim 5: asymmetric gradient; the B flux follows it, "
               "the A flux does not (Fig. 4)");
@@ -819,33 +1269,156 @@ static void claim5(report *r, repro *R) {
   rep_para(r, "The paper's y is drumca's x (across the drum); its higher "
               "part y < N_y/2 is drumca's high side x < nx/2.");
   const char *img[] = {
-      "fig4/figures/fig4_grad.png", "fig4/figures/fig4_flux_a.png",
-      "fig4/figures/fig4_flux_b.png", "fig4/figures/fig3_profile.png"};
+      "fig4/s1/figures/fig4_grad.png", "fig4/s1/figures/fig4_flux_a.png",
+      "fig4/s1/figures/fig4_flux_b.png", "fig4/s1/figures/fig3_profile.png"};
   rep_images(r, img, 4);
-  if (c == NULL || !c->c5_measured) {
-    rep_verdict(r, 5, DRUMCA_VERDICT_NOT_MEASURED,
-                "The fig4 run or its averaged maps are missing.");
+  drumca_verdict v;
+  const drumca_ensemble_verdict e = vote(R, 5, &v);
+  if (c == NULL) {
+    rep_verdict(r, 5, v, &e, "No fig4 run was measured.");
     return;
   }
-  const char *head[] = {"quantity", "measured", "criterion"};
-  rep_table_start(r, head, 3);
-  rep_row(r, "mean -dh/dx, high side / low side|%.3f / %.3f|",
-          c->fig4.grad_high, c->fig4.grad_low);
-  rep_row(r, "asymmetry (high / low)|%.3f|differs from 1 by >= %.0f%%",
-          c->fig4.asymmetry, 100 * DRUMCA_CRIT_ASYMMETRY_MIN);
-  rep_row(r, "corr(flux_B axial, -dh/dy)|%.3f|>= %.1f", c->fig4.corr_b,
+  const char *head[] = {"quantity", "mean ± s.e. over seeds",
+                        "seeds meeting it", "criterion"};
+  rep_table_start(r, head, 4);
+  double x[REPRO_MAX_SEEDS], y[REPRO_MAX_SEEDS];
+  GATHER(R, s, x, cr->c5_measured ? cr->fig4.grad_high : NAN);
+  GATHER(R, s, y, cr->c5_measured ? cr->fig4.grad_low : NAN);
+  rep_row(r, "mean -dh/dx, high side / low side|%s / %s||", ms(x, N, 3).s,
+          ms(y, N, 3).s);
+  GATHER(R, s, x, cr->c5_measured ? cr->fig4.asymmetry : NAN);
+  GATHER(R, s, y, cr->c5_measured && cr->fig4.asymmetric);
+  rep_row(r, "asymmetry (high / low)|%s|%s|differs from 1 by >= %.0f%%",
+          ms(x, N, 3).s, of(count_true(y, N), N).s,
+          100 * DRUMCA_CRIT_ASYMMETRY_MIN);
+  GATHER(R, s, x, cr->c5_measured ? cr->fig4.corr_b : NAN);
+  rep_row(r, "corr(flux_B axial, -dh/dy)|%s|%s|>= %.1f", ms(x, N, 3).s,
+          of(drumca_count_at_least(x, (size_t)N, DRUMCA_CRIT_CORR_B_MIN), N).s,
           DRUMCA_CRIT_CORR_B_MIN);
-  rep_row(r, "corr(flux_A axial, -dh/dy)|%.3f|corr_B - corr_A >= %.1f",
-          c->fig4.corr_a, DRUMCA_CRIT_CORR_GAP_MIN);
-  rep_row(r, "occupied columns used|%ld|mean height >= 1", c->fig4.n_columns);
+  GATHER(R, s, x, cr->c5_measured ? cr->fig4.corr_a : NAN);
+  rep_row(r, "corr(flux_A axial, -dh/dy)|%s||", ms(x, N, 3).s);
+  GATHER(R, s, x, cr->c5_measured ? cr->fig4.corr_b - cr->fig4.corr_a : NAN);
+  rep_row(
+      r, "corr_B - corr_A|%s|%s|>= %.1f", ms(x, N, 3).s,
+      of(drumca_count_at_least(x, (size_t)N, DRUMCA_CRIT_CORR_GAP_MIN), N).s,
+      DRUMCA_CRIT_CORR_GAP_MIN);
+  GATHER(R, s, y, cr->c5_measured && cr->fig4.b_follows);
+  GATHER(R, s, x, cr->c5_measured ? (double)cr->fig4.n_columns : NAN);
+  rep_row(r, "B follows, A does not (both rows above)|occupied columns %s|%s|",
+          ms(x, N, 0).s, of(count_true(y, N), N).s);
   rep_table_end(r);
-  rep_verdict(r, 5, c->c5,
-              "Reproduced when both the asymmetry and the flux alignment "
-              "hold, partly when one does.");
+  rep_verdict(r, 5, v, &e,
+              "A seed reproduces the claim when both the asymmetry and the "
+              "flux alignment hold, partly when one does.");
+}
+
+/* The fit of the seed-mean wavelength: L averaged over the seeds at each
+ * fitted time, from the seeds whose fitted times are seed `ref`'s (all of
+ * them when every run was sampled alike, as here). *used is their count. */
+static drumca_growth_fit mean_growth(const repro *R, const repro_scenario *s,
+                                     const drumca_criteria *ref, int *used) {
+  double sum[DRUMCA_FIT_MAX_POINTS] = {0};
+  *used = 0;
+  for (int i = 0; i < R->seeds; i++) {
+    const drumca_criteria *c = crit_at(s, i);
+    if (c == NULL || c->growth_n != ref->growth_n ||
+        memcmp(c->growth_t, ref->growth_t, ref->growth_n * sizeof(double)) != 0)
+      continue;
+    for (size_t k = 0; k < c->growth_n; k++)
+      sum[k] += c->growth_L[k];
+    (*used)++;
+  }
+  for (size_t k = 0; k<ref->growth_n && * used> 0; k++)
+    sum[k] /= *used;
+  return drumca_fit_growth(ref->growth_t, sum, *used > 0 ? ref->growth_n : 0);
+}
+
+static void fit_row(report *r, const char *label, const drumca_growth_fit *g) {
+  if (g->n == 0) {
+    rep_row(r, "%s|%zu|no fit|||||||", label, g->n);
+    return;
+  }
+  rep_row(r,
+          "%s|%zu|%.0f..%.0f|%.2f + %.3f ln t|%.4f|%.1f|%.3f t^%.4f|%.4f|"
+          "%.1f|%s",
+          label, g->n, g->t_lo, g->t_hi, g->log_a, g->log_b, g->log_r2,
+          g->log_aic, g->pow_c, g->pow_alpha, g->pow_r2, g->pow_aic,
+          drumca_fit_better(g));
+}
+
+/* C6's wavelength fits: per seed, their seed means, and the fit of the
+ * seed-mean L(t). Not part of the verdict: they say how the coarsening
+ * proceeds, which the claim does not. */
+static void growth_fits(report *r, repro *R, const repro_scenario *s,
+                        const drumca_criteria *c) {
+  const int N = R->seeds;
+  rep_para(r,
+           "The band wavelength L = 2 pi / <k> (<k> the power-weighted mean "
+           "wavenumber of rho(y), which changes smoothly where k* jumps) "
+           "against t from t = %ld to the end, thinned to %d samples a "
+           "decade, fitted to a logarithm L = a + b ln t and to a power law "
+           "L = c t^alpha (docs/criteria.md, C6; scripts/coarsening_fit.py "
+           "computes the same). AIC = n ln(RSS/n) + 4 for each, in the "
+           "residuals of L itself; \"better\" is the lower AIC where the two "
+           "differ by %.0f or more.",
+           c->coarsening.t1, DRUMCA_FIT_PER_DECADE, DRUMCA_FIT_AIC_SAME);
+  const char *head[] = {"seed", "samples",   "t",   "log fit", "R^2",
+                        "AIC",  "power fit", "R^2", "AIC",     "better"};
+  rep_table_start(r, head, 10);
+  size_t n_log = 0, n_pow = 0, n_fit = 0;
+  for (int i = 0; i < N; i++) {
+    const drumca_criteria *ci = crit_at(s, i);
+    if (ci == NULL) {
+      rep_row(r, "%d|not measured|||||||||", i + 1);
+      continue;
+    }
+    char label[16];
+    snprintf(label, sizeof label, "%d", i + 1);
+    fit_row(r, label, &ci->growth);
+    const char *b = drumca_fit_better(&ci->growth);
+    n_fit += ci->growth.n > 0;
+    n_log += strcmp(b, "log") == 0;
+    n_pow += strcmp(b, "power") == 0;
+  }
+  double a[REPRO_MAX_SEEDS], b[REPRO_MAX_SEEDS], q[REPRO_MAX_SEEDS],
+      z[REPRO_MAX_SEEDS];
+  GATHER(R, s, a, cr->growth.n > 0 ? cr->growth.log_b : NAN);
+  GATHER(R, s, b, cr->growth.n > 0 ? cr->growth.log_r2 : NAN);
+  GATHER(R, s, q, cr->growth.n > 0 ? cr->growth.pow_alpha : NAN);
+  GATHER(R, s, z, cr->growth.n > 0 ? cr->growth.pow_r2 : NAN);
+  rep_row(r,
+          "mean ± s.e.|||b = %s|%s||alpha = %s|%s||log in %zu, power in "
+          "%zu of %d",
+          ms(a, N, 3).s, ms(b, N, 4).s, ms(q, N, 4).s, ms(z, N, 4).s, n_log,
+          n_pow, N);
+  int used = 0;
+  const drumca_growth_fit m = mean_growth(R, s, c, &used);
+  char label[48];
+  snprintf(label, sizeof label, "seed-mean L(t) (%d seeds)", used);
+  fit_row(r, label, &m);
+  rep_table_end(r);
+  if (m.n == 0)
+    rep_para(r,
+             "No fit: fewer than %d samples from t = %ld on (the run is too "
+             "short for the fit).",
+             DRUMCA_FIT_MIN_POINTS, c->coarsening.t1);
+  else
+    rep_para(r,
+             "On the seed-mean wavelength the %s (AIC(log) - AIC(power) = "
+             "%.1f); seed by seed the logarithm fits better in %zu and the "
+             "power law in %zu of the %zu fitted seeds.",
+             strcmp(drumca_fit_better(&m), "neither") == 0
+                 ? "two fits are not told apart"
+             : strcmp(drumca_fit_better(&m), "log") == 0
+                 ? "logarithm fits better"
+                 : "power law fits better",
+             m.daic, n_log, n_pow, n_fit);
 }
 
 static void claim6(report *r, repro *R) {
-  const drumca_criteria *c = crit_of(find(R, SC_FIG5));
+  const repro_scenario *s = find(R, SC_FIG5);
+  const drumca_criteria *c = any_crit(R, s);
+  const int N = R->seeds;
   rep_heading(r, 2, "Claim 6: coarsening, k*(t) decreases (Fig. 5)");
   rep_quote(r, "After calculating the power spectrum of rho(x), we can "
                "determine the characteristic wave number which takes a "
@@ -853,35 +1426,55 @@ static void claim6(report *r, repro *R) {
                "decreased with time, indicating the coarsening process of "
                "the band pattern.");
   const char *img[] = {
-      "fig5/figures/fig5_rho.png", "fig5/figures/fig5_spectrum.png",
-      "fig5/figures/fig5_kstar.png", "fig5/figures/spacetime.png"};
+      "fig5/s1/figures/fig5_rho.png", "fig5/s1/figures/fig5_spectrum.png",
+      "fig5/s1/figures/fig5_kstar.png", "fig5/s1/figures/spacetime.png"};
   rep_images(r, img, 4);
+  drumca_verdict v;
+  const drumca_ensemble_verdict e = vote(R, 6, &v);
   if (c == NULL) {
-    rep_verdict(r, 6, DRUMCA_VERDICT_NOT_MEASURED, "The fig5 run failed.");
+    rep_verdict(r, 6, v, &e, "No fig5 run was measured.");
     return;
   }
   const drumca_coarsening *k = &c->coarsening;
   const char *head[] = {"samples", "mean k*", "wavelength 2 pi / k* (cells)"};
   rep_table_start(r, head, 3);
-  rep_row(r, "t = %ld..%ld (nearest t1 = %ld)|%.4f|%.1f", k->t_early_lo,
-          k->t_early_hi, k->t1, k->k_early, k->wl_early);
-  rep_row(r, "t = %ld..%ld (the last)|%.4f|%.1f", k->t_late_lo, k->t_late_hi,
-          k->k_late, k->wl_late);
+  double x[REPRO_MAX_SEEDS], y[REPRO_MAX_SEEDS];
+  GATHER(R, s, x, cr->coarsening.k_early);
+  GATHER(R, s, y, cr->coarsening.wl_early);
+  rep_row(r, "t = %ld..%ld (nearest t1 = %ld)|%s|%s", k->t_early_lo,
+          k->t_early_hi, k->t1, ms(x, N, 4).s, ms(y, N, 1).s);
+  GATHER(R, s, x, cr->coarsening.k_late);
+  GATHER(R, s, y, cr->coarsening.wl_late);
+  rep_row(r, "t = %ld..%ld (the last)|%s|%s", k->t_late_lo, k->t_late_hi,
+          ms(x, N, 4).s, ms(y, N, 1).s);
   rep_table_end(r);
-  char why[384];
-  snprintf(why, sizeof why,
-           "k* fell by %.0f%% (reproduced: >= %.0f%%; partly: any fall). For "
-           "context: the axial index at the end is %.4f (C2's undulation "
-           "threshold %.2f): the pattern whose k* is measured is %s.",
-           100 * k->fall, 100 * DRUMCA_CRIT_COARSEN_MIN, c->axial_end,
-           DRUMCA_CRIT_UNDULATION_MIN,
-           c->axial_end >= DRUMCA_CRIT_UNDULATION_MIN
-               ? "undulations in C2's sense (not necessarily complete bands)"
-               : "a modulation below C2's undulation threshold, not bands");
-  rep_verdict(r, 6, c->c6, why);
+  GATHER(R, s, x, cr->coarsening.fall);
+  GATHER(R, s, y, cr->axial_end);
+  size_t any_fall = 0;
+  for (int i = 0; i < N; i++)
+    any_fall += x[i] > 0; /* NaN compares false */
+  char why[1024];
+  snprintf(
+      why, sizeof why,
+      "k* fell by %s (as a fraction; seed means and s.e.); at least "
+      "%.2f in %s seeds, any fall in %s. A seed reproduces the claim "
+      "when k* falls by at least %.0f%%, partly on any fall; it is not "
+      "measurable when the run is too short for the two windows to be "
+      "apart (%s here). For context: the axial index at the end is %s "
+      "(C2's undulation threshold %.2f, met in %s seeds): below it the "
+      "pattern whose k* is measured is a modulation, not bands.",
+      ms(x, N, 3).s, DRUMCA_CRIT_COARSEN_MIN,
+      of(drumca_count_at_least(x, (size_t)N, DRUMCA_CRIT_COARSEN_MIN), N).s,
+      of(any_fall, N).s, 100 * DRUMCA_CRIT_COARSEN_MIN,
+      k->measurable ? "they are" : "they are not", ms(y, N, 4).s,
+      DRUMCA_CRIT_UNDULATION_MIN,
+      of(drumca_count_at_least(y, (size_t)N, DRUMCA_CRIT_UNDULATION_MIN), N).s);
+  growth_fits(r, R, s, c);
+  rep_verdict(r, 6, v, &e, why);
 }
 
 static void claim7(report *r, repro *R) {
+  const int N = R->seeds;
   rep_heading(r, 2, "Claim 7: regimes in fab and fbb");
   rep_quote(r, "Furthermore, the axial segregation slows down and the "
                "wavelength of the undulation increases with decreasing f_BB "
@@ -890,93 +1483,139 @@ static void claim7(report *r, repro *R) {
                "no radial and axial segregations are observed. While 0.2 < "
                "f_AB < 0.8, f_AA = 0.4, and f_BB = 1.0, complete axial "
                "segregation is observed.");
-  drumca_regime_point fab[MAX_SCENARIOS], fbb[MAX_SCENARIOS];
-  size_t nfab = 0, nfbb = 0;
   const char *head[] = {"run",         "fab",
                         "fbb",         "radial_index",
                         "axial_index", "clean fraction",
                         "n_bands",     "wavelength (cells)"};
   rep_para(r,
-           "All at the end of the run (t = %ld); the wavelength is 2 pi "
-           "over the mean k* of the last 5 samples.",
+           "All at the end of the run (t = %ld), mean ± s.e. over the seeds; "
+           "the wavelength is 2 pi over the mean k* of the last 5 samples.",
            R->mode->steps);
   rep_table_start(r, head, 8);
-  for (int i = 0; i < R->n; i++) {
-    const repro_scenario *s = &R->sc[i];
+  size_t n_none_seeds = 0, n_none_ok = 0, n_cpl_seeds = 0, n_cpl_ok = 0;
+  for (int k = 0; k < R->n; k++) {
+    const repro_scenario *s = &R->sc[k];
     if (!s->in_fab_sweep && !s->in_fbb_sweep)
       continue;
-    const drumca_criteria *c = crit_of(s);
-    if (c == NULL) {
-      rep_row(r, "%s|%g|%g|failed||||", s->name, s->fab, s->fbb);
-      continue;
+    double a[REPRO_MAX_SEEDS], b[REPRO_MAX_SEEDS], c[REPRO_MAX_SEEDS],
+        d[REPRO_MAX_SEEDS], w[REPRO_MAX_SEEDS];
+    GATHER(R, s, a, cr->radial_end);
+    GATHER(R, s, b, cr->axial_end);
+    GATHER(R, s, c, cr->clean_end);
+    GATHER(R, s, d, cr->n_bands_end);
+    GATHER(R, s, w, cr->coarsening.wl_late);
+    rep_row(r, "%s|%g|%g|%s|%s|%s|%s|%s", s->name, s->fab, s->fbb,
+            ms(a, N, 3).s, ms(b, N, 4).s, ms(c, N, 3).s, ms(d, N, 1).s,
+            ms(w, N, 1).s);
+    /* The seeds of each point that meet its part's criterion. */
+    if (s->in_fab_sweep && s->fab > s->fbb)
+      for (int i = 0; i < N; i++) {
+        n_none_seeds += crit_at(s, i) != NULL;
+        n_none_ok += a[i] < DRUMCA_CRIT_NONE_RADIAL_MAX &&
+                     b[i] < DRUMCA_CRIT_NONE_AXIAL_MAX;
+      }
+    if (s->in_fab_sweep && s->fab > 0.2 && s->fab < 0.8) {
+      n_cpl_seeds += drumca_seed_stat_of(c, (size_t)N).n;
+      n_cpl_ok += drumca_count_at_least(c, (size_t)N, DRUMCA_CRIT_COMPLETE_MIN);
     }
-    const drumca_regime_point p = drumca_criteria_regime_point(c);
-    if (s->in_fab_sweep)
-      fab[nfab++] = p;
-    if (s->in_fbb_sweep)
-      fbb[nfbb++] = p;
-    rep_row(r, "%s|%g|%g|%.3f|%.4f|%.3f|%d|%.1f", s->name, s->fab, s->fbb,
-            c->radial_end, c->axial_end, c->clean_end, c->n_bands_end,
-            p.wavelength);
   }
   rep_table_end(r);
-  const drumca_regimes g = drumca_crit_regimes(fab, nfab, fbb, nfbb);
-  const char *h2[] = {"part", "measured", "criterion", "verdict"};
-  rep_table_start(r, h2, 4);
+  const drumca_regimes g = mean_regimes(R);
+  const char *h2[] = {"part", "on the seed means", "runs of all seeds",
+                      "criterion", "verdict"};
+  rep_table_start(r, h2, 5);
   rep_row(r,
-          "no segregation when fab > fbb|%d of %d runs|radial < %.2f and "
-          "axial < %.2f|%s",
-          g.n_none_ok, g.n_none, DRUMCA_CRIT_NONE_RADIAL_MAX,
-          DRUMCA_CRIT_NONE_AXIAL_MAX, drumca_verdict_name(g.none));
+          "no segregation when fab > fbb|%d of %d points|%zu of %zu "
+          "runs|radial < %.2f and axial < %.2f|%s",
+          g.n_none_ok, g.n_none, n_none_ok, n_none_seeds,
+          DRUMCA_CRIT_NONE_RADIAL_MAX, DRUMCA_CRIT_NONE_AXIAL_MAX,
+          drumca_verdict_name(g.none));
   rep_row(r,
-          "complete banding for 0.2 < fab < 0.8|%d of %d runs|clean "
-          "fraction >= %.1f|%s",
-          g.n_complete_ok, g.n_complete, DRUMCA_CRIT_COMPLETE_MIN,
-          drumca_verdict_name(g.complete));
+          "complete banding for 0.2 < fab < 0.8|%d of %d points|%zu of %zu "
+          "runs|clean fraction >= %.1f|%s",
+          g.n_complete_ok, g.n_complete, n_cpl_ok, n_cpl_seeds,
+          DRUMCA_CRIT_COMPLETE_MIN, drumca_verdict_name(g.complete));
+  /* Below the undulation threshold the orderings are not read (criteria.h):
+   * say so rather than print "monotone no". */
+  char slower[160], longer[160];
+  if (g.fbb_banded) {
+    snprintf(slower, sizeof slower,
+             "every point with undulations; monotone %s, beyond the s.e. %s, "
+             "ends %s",
+             yn(g.slower_monotone), yn(g.slower_resolved), yn(g.slower_ends));
+    snprintf(longer, sizeof longer, "monotone %s, beyond the s.e. %s, ends %s",
+             yn(g.longer_monotone), yn(g.longer_resolved), yn(g.longer_ends));
+  } else {
+    snprintf(slower, sizeof slower,
+             "not read: a point's mean axial index is below %.2f",
+             DRUMCA_CRIT_UNDULATION_MIN);
+    snprintf(longer, sizeof longer, "not read (as above)");
+  }
   rep_row(r,
-          "slower as fbb falls in 0.5..0.7 (%d runs)|every run with "
-          "undulations %s; monotone %s, ends %s|axial_index >= %.2f at "
-          "every fbb, rising with fbb|%s (with the next row)",
-          g.n_fbb, yn(g.fbb_banded), yn(g.slower_monotone),
-          yn(g.slower_ends), DRUMCA_CRIT_UNDULATION_MIN,
+          "slower as fbb falls in 0.5..0.7 (%d points)|%s||axial_index >= "
+          "%.2f at every fbb, rising with fbb by more than the combined "
+          "s.e.|%s (with the next row)",
+          g.n_fbb, slower, DRUMCA_CRIT_UNDULATION_MIN,
           drumca_verdict_name(g.fbb_trend));
   rep_row(r,
-          "longer wavelength as fbb falls|monotone %s, ends %s|wavelength "
-          "falls as fbb rises|%s",
-          yn(g.longer_monotone), yn(g.longer_ends),
-          drumca_verdict_name(g.fbb_trend));
+          "longer wavelength as fbb falls|%s||wavelength falls as fbb rises, "
+          "by more than the combined s.e.|%s",
+          longer, drumca_verdict_name(g.fbb_trend));
   rep_table_end(r);
-  rep_verdict(r, 7, g.overall,
-              "Reproduced when every part is; partly when some part is "
-              "reproduced or partly. The fbb trend is read only where every "
-              "run has undulations: below that, the axial index is a random "
-              "mixture's and there is no wavelength to compare.");
+  drumca_verdict v;
+  const drumca_ensemble_verdict e = vote(R, 7, &v);
+  rep_verdict(r, 7, v, &e,
+              "Judged on the seed means: reproduced when every part is, "
+              "partly when some part is reproduced or partly. A trend is read "
+              "only where every point's mean has undulations (below that the "
+              "axial index is a random mixture's and there is no wavelength "
+              "to compare), and it is reproduced only where each step between "
+              "neighbouring points exceeds their combined standard error "
+              "sqrt(se_1^2 + se_2^2); an ordering within the error bars is "
+              "partly. The seeds counted are those whose own sweep, judged "
+              "alone, gives the verdict.");
 }
 
 static void rep_runs(report *r, const repro *R) {
   rep_heading(r, 2, "The runs");
-  const char *head[] = {"scenario", "what", "command line",
-                        "exit (run, "
-                        "plot)",
-                        "run seconds"};
+  const char *head[] = {"scenario", "what", "command line (seed 1)",
+                        "seeds failed or overflowed (run exit, plot "
+                        "exit)",
+                        "run seconds (mean ± s.e.)"};
   rep_table_start(r, head, 5);
-  for (int i = 0; i < R->n; i++) {
-    const repro_scenario *s = &R->sc[i];
+  for (int k = 0; k < R->n; k++) {
+    const repro_scenario *s = &R->sc[k];
     argv_buf a = {.used = 0, .argc = 0};
-    run_args(R, s, &a);
-    char line[1024] = "";
-    size_t u = 0;
-    for (int k = 1; k < a.argc && u < sizeof line; k++)
-      u += (size_t)snprintf(line + u, sizeof line - u, "%s%s", k > 1 ? " " : "",
-                            a.argv[k]);
-    rep_row(r, "%s|%s|drumca %s|%d, %d|%.1f", s->name, s->what, line,
-            s->run_code, s->plot_code, run_seconds(R, s));
+    run_args(R, s, 1, &a);
+    char line[1024] = "", bad[512] = "";
+    size_t u = 0, ub = 0;
+    for (int i = 1; i < a.argc && u < sizeof line; i++)
+      u += (size_t)snprintf(line + u, sizeof line - u, "%s%s", i > 1 ? " " : "",
+                            a.argv[i]);
+    double t[REPRO_MAX_SEEDS];
+    for (int i = 0; i < R->seeds; i++) {
+      const repro_run *x = &s->run[i];
+      t[i] = run_seconds(R, s, i + 1);
+      /* An overflow is a result (its outputs are measured), but the table
+       * names it: that seed's drum ended early. */
+      const bool ok = x->run_code == CLI_EXIT_OK &&
+                      x->plot_code == CLI_EXIT_OK && x->measured;
+      if (!ok && ub < sizeof bad)
+        ub +=
+            (size_t)snprintf(bad + ub, sizeof bad - ub, "%ss%d (%d, %d)",
+                             ub ? ", " : "", i + 1, x->run_code, x->plot_code);
+    }
+    rep_row(r, "%s|%s|drumca %s|%s|%s", s->name, s->what, line,
+            ub ? bad : "none", ms(t, R->seeds, 1).s);
   }
   rep_table_end(r);
-  rep_para(r, "Each run's log (its command lines and output) is in "
-              "logs/<scenario>.log, its measured criteria in "
-              "criteria/<scenario>.json (the output of drumca criteria "
-              "--json).");
+  rep_para(r, "Seed S of a scenario runs the same command line with "
+              "--seed=S into <scenario>/sS/; a run that overflowed (exit "
+              "3) kept its outputs up to the overflow and is measured on "
+              "them. Each run's log (its command "
+              "lines and output) is logs/<scenario>_sS.log, its measured "
+              "criteria criteria/<scenario>_sS.json (the output of drumca "
+              "criteria --json). The figures are seed 1's.");
 }
 
 static int write_report(repro *R, double seconds) {
@@ -1009,47 +1648,24 @@ static int write_report(repro *R, double seconds) {
   fputs("<h1>drumca: reproduction of Yanagita, PRL 82, 3488 (1999)</h1>\n",
         r.html);
   rep_para(&r,
-           "Written by drumca reproduce in %s mode%s in %.0f s. Each claim of "
-           "the paper (docs/model.md, \"The paper's claims\") is measured "
-           "by the criteria of docs/criteria.md, whose thresholds decide the "
-           "verdict. drumca's x runs across the drum (downhill towards +x), "
-           "y along the axis; the paper swaps the two names from its Fig. 3 "
-           "on.",
-           R->mode->name,
+           "Written by drumca reproduce in %s mode with %d seeds per scenario"
+           "%s in %.0f s. Each claim of the paper (docs/model.md, \"The "
+           "paper's claims\") is measured on every seed by the criteria of "
+           "docs/criteria.md; every value is given as the mean ± standard "
+           "error over the seeds, with the count of seeds that meet its "
+           "threshold. A claim is reproduced when at least three quarters of "
+           "the seeds reproduce it, partly when at least a quarter reproduce "
+           "it at least partly, not reproduced otherwise; the regimes (claim "
+           "7) are judged on the seed means (docs/criteria.md, \"Seed "
+           "ensembles\"). drumca's x runs across the drum (downhill towards "
+           "+x), y along the axis; the paper swaps the two names from its "
+           "Fig. 3 on.",
+           R->mode->name, R->seeds,
            R->report_only ? " (--report-only: the runs measured again)" : "",
            seconds);
   rep_reading(&r, R);
 
   /* The summary first, from the same calls the claim sections make. */
-  const drumca_criteria *c1 = crit_of(find(R, SC_FIG1));
-  const drumca_criteria *cd = crit_of(find(R, SC_FIG1D));
-  const drumca_criteria *cs = crit_of(find(R, SC_SLOW));
-  const drumca_criteria *c4 = crit_of(find(R, SC_FIG4));
-  const drumca_criteria *c5 = crit_of(find(R, SC_FIG5));
-  drumca_regime_point fab[MAX_SCENARIOS], fbb[MAX_SCENARIOS];
-  size_t nfab = 0, nfbb = 0;
-  for (int i = 0; i < R->n; i++) {
-    const drumca_criteria *c = crit_of(&R->sc[i]);
-    if (c == NULL)
-      continue;
-    if (R->sc[i].in_fab_sweep)
-      fab[nfab++] = drumca_criteria_regime_point(c);
-    if (R->sc[i].in_fbb_sweep)
-      fbb[nfbb++] = drumca_criteria_regime_point(c);
-  }
-  const drumca_verdict v[7] = {
-      c1 ? c1->c1 : DRUMCA_VERDICT_NOT_MEASURED,
-      c1 ? c1->c2 : DRUMCA_VERDICT_NOT_MEASURED,
-      c1 && cd
-          ? drumca_crit_front_verdict(c1->front_band_fraction,
-                                      cd->front_band_fraction, cd->axial_end)
-          : DRUMCA_VERDICT_NOT_MEASURED,
-      c1 && cs && c1->c4_measured && cs->c4_measured
-          ? drumca_crit_shape_verdict(&c1->shape, &cs->shape)
-          : DRUMCA_VERDICT_NOT_MEASURED,
-      c4 ? c4->c5 : DRUMCA_VERDICT_NOT_MEASURED,
-      c5 ? c5->c6 : DRUMCA_VERDICT_NOT_MEASURED,
-      drumca_crit_regimes(fab, nfab, fbb, nfbb).overall};
   static const char *const names[7] = {
       "radial segregation by t = 100 (Fig. 1a)",
       "axial bands by 1000, coarser by 10^4 (Fig. 1b, c)",
@@ -1057,12 +1673,16 @@ static int write_report(repro *R, double seconds) {
       "S-shaped profile, upper plateau wider; straightens (Fig. 3)",
       "asymmetric gradient, B flux follows it, A does not (Fig. 4)",
       "coarsening: k* decreases (Fig. 5)",
-      "regimes in fab and fbb"};
+      "regimes in fab and fbb (on the seed means)"};
   rep_heading(&r, 2, "Summary");
-  const char *head[] = {"claim", "", "verdict"};
-  rep_table_start(&r, head, 3);
-  for (int i = 0; i < 7; i++)
-    rep_row(&r, "%d|%s|%s", i + 1, names[i], drumca_verdict_name(v[i]));
+  const char *head[] = {"claim", "", "verdict", "seeds"};
+  rep_table_start(&r, head, 4);
+  for (int i = 0; i < 7; i++) {
+    drumca_verdict v;
+    const drumca_ensemble_verdict e = vote(R, i + 1, &v);
+    rep_row(&r, "%d|%s|%s|%zu of %zu", i + 1, names[i], drumca_verdict_name(v),
+            drumca_ensemble_support(&e, v), e.seeds);
+  }
   rep_table_end(&r);
 
   claim1(&r, R);
@@ -1099,18 +1719,32 @@ int cli_reproduce(int argc, char **argv) {
   return code;
 }
 
+/* Parses an integer flag value into *out; false after one error line. */
+static bool int_value(const char *flag, const char *v, long lo, long hi,
+                      int *out) {
+  long t = 0;
+  drumca_error err;
+  if (drumca_parse_integer(flag, v, lo, hi, &t, &err) != DRUMCA_OK) {
+    cli_error("%s", err.msg);
+    return false;
+  }
+  *out = (int)t;
+  return true;
+}
+
 static int reproduce(repro *R, int argc, char **argv) {
   R->mode = &MODE_FULL;
-  R->threads = 2;
   snprintf(R->out, sizeof R->out, "drumca-reproduce");
   bool force = false;
   cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    const bool known = strcmp(a, "--quick") == 0 || strcmp(a, "--tiny") == 0 ||
-                       strcmp(a, "--report-only") == 0 ||
-                       strcmp(a, "--force") == 0 || strcmp(a, "--out") == 0 ||
-                       strcmp(a, "--threads") == 0;
+    const bool valued = strcmp(a, "--out") == 0 ||
+                        strcmp(a, "--threads") == 0 ||
+                        strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0;
+    const bool known =
+        valued || strcmp(a, "--quick") == 0 || strcmp(a, "--tiny") == 0 ||
+        strcmp(a, "--report-only") == 0 || strcmp(a, "--force") == 0;
     if (known && !cli_once(&seen, a))
       return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -1124,7 +1758,7 @@ static int reproduce(repro *R, int argc, char **argv) {
       R->report_only = true;
     } else if (strcmp(a, "--force") == 0) {
       force = true;
-    } else if (strcmp(a, "--out") == 0 || strcmp(a, "--threads") == 0) {
+    } else if (valued) {
       if (i + 1 >= argc || argv[i + 1][0] == '\0') {
         cli_error("option '%s' needs a value", a);
         return CLI_EXIT_USAGE;
@@ -1135,21 +1769,33 @@ static int reproduce(repro *R, int argc, char **argv) {
           cli_error("--out path too long");
           return CLI_EXIT_USAGE;
         }
-      } else {
-        long t = 0;
-        drumca_error err;
-        if (drumca_parse_integer("--threads", v, 1, 1024, &t, &err) !=
-            DRUMCA_OK) {
-          cli_error("%s", err.msg);
-          return CLI_EXIT_USAGE;
-        }
-        R->threads = (int)t;
+      } else if (!int_value(a, v, 1,
+                            strcmp(a, "--seeds") == 0 ? REPRO_MAX_SEEDS : 1024,
+                            strcmp(a, "--seeds") == 0  ? &R->seeds
+                            : strcmp(a, "--jobs") == 0 ? &R->jobs
+                                                       : &R->threads)) {
+        return CLI_EXIT_USAGE;
       }
     } else {
       cli_error("unknown %s '%s' (see 'drumca reproduce --help')",
                 strncmp(a, "--", 2) == 0 ? "option" : "argument", a);
       return CLI_EXIT_USAGE;
     }
+  }
+  /* The Fig. 5 seeds, the costliest runs, start first and may all run at
+   * once: J of them with T threads each must fit the processors. */
+  const int procs = omp_get_num_procs();
+  if (R->seeds == 0)
+    R->seeds = R->mode->seeds;
+  if (R->jobs == 0)
+    R->jobs = procs;
+  if (R->threads == 0)
+    R->threads = procs / R->jobs > 1 ? procs / R->jobs : 1;
+  if (R->threads > 1 && R->jobs * R->threads > procs) {
+    cli_error("--jobs %d x --threads %d = %d threads exceed the %d "
+              "processors; lower one (see 'drumca reproduce --help')",
+              R->jobs, R->threads, R->jobs * R->threads, procs);
+    return CLI_EXIT_USAGE;
   }
   size_t len = strlen(R->out);
   while (len > 1 && R->out[len - 1] == '/')
@@ -1174,23 +1820,32 @@ static int reproduce(repro *R, int argc, char **argv) {
     return CLI_EXIT_FAILURE;
   }
   build_scenarios(R);
-  printf("reproduce: %d scenarios in %s mode into %s/\n", R->n, R->mode->name,
-         R->out);
+  if (R->report_only)
+    printf("reproduce: measuring %d scenarios x %d seeds (%s mode) in %s/\n",
+           R->n, R->seeds, R->mode->name, R->out);
+  else
+    printf("reproduce: %d scenarios x %d seeds in %s mode into %s/, %d at a "
+           "time, %d thread%s per sector-mode run\n",
+           R->n, R->seeds, R->mode->name, R->out, R->jobs, R->threads,
+           R->threads > 1 ? "s" : "");
+  fflush(stdout);
   const double t0 = cli_now();
+  run_all(R);
   bool all_ran = true;
-  for (int i = 0; i < R->n; i++) {
-    do_scenario(R, i);
-    all_ran &= (R->sc[i].run_code == CLI_EXIT_OK ||
-                R->sc[i].run_code == CLI_EXIT_OVERFLOW) &&
-               R->sc[i].plot_code == CLI_EXIT_OK && R->sc[i].measured;
-  }
+  for (int k = 0; k < R->n; k++)
+    for (int i = 0; i < R->seeds; i++) {
+      const repro_run *u = &R->sc[k].run[i];
+      all_ran &=
+          (u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
+          u->plot_code == CLI_EXIT_OK && u->measured;
+    }
   const int code = write_report(R, cli_now() - t0);
   if (code != CLI_EXIT_OK)
     return code;
   printf("reproduce: report in %s/report.md and %s/report.html (%.0f s)\n",
          R->out, R->out, cli_now() - t0);
   if (!all_ran) {
-    cli_error("some scenarios failed (see %s/logs/)", R->out);
+    cli_error("some runs failed (see %s/logs/)", R->out);
     return CLI_EXIT_FAILURE;
   }
   return CLI_EXIT_OK;
