@@ -373,8 +373,9 @@ static void test_settings_table(void **state) {
   /* The core contract's flags (issue: nx ny nz h0 fill faa fab fbb r lambda
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
    * sample-every snapshot-at out) plus preset, engine, sectors, threads,
-   * average-from, force, progress, checkpoint-every, relax-cap. */
-  assert_int_equal(n, 30);
+   * average-from, force, progress, quiet, checkpoint-every, relax-cap. */
+  assert_int_equal(n, 31);
+  assert_true(drumca_config_is_switch("quiet"));
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
 }
