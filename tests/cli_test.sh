@@ -116,6 +116,24 @@ expect_usage_error "a known option as a value" "'--out' needs a value before '--
 [ ! -e u1 ] && [ ! -e ./--bogus ] && [ ! -e ./--steps ] &&
   ok "unknown options wrote nothing" || bad "an unknown option wrote u1 or --bogus"
 
+# Every run writes OUT/config.ini, which runs again to the same bytes;
+# a run.json given as --config is named as such.
+"$BIN" run "${small[@]}" --fbb 0.9 --seed 11 --snapshot-at 10,20 --checkpoint-every 10 \
+  --out ini_a >/dev/null 2>&1
+"$BIN" run --config ini_a/config.ini --out ini_b >/dev/null 2>&1
+same=yes
+for f in ini_a/*; do
+  [ "$(basename "$f")" = run.json ] && continue
+  cmp -s "$f" "ini_b/$(basename "$f")" || same="no ($(basename "$f"))"
+done
+[ -s ini_a/config.ini ] && [ "$same" = yes ] &&
+  ok "config.ini runs again to the same bytes" || bad "config.ini rerun: $same"
+expect_usage_error "run.json as --config" "config.ini" run --config ini_a/run.json --out ini_c
+"$BIN" run --help >out.txt
+grep -q -- '--friction-side S .*(default downhill)' out.txt &&
+  grep -q -- '--fill F .*(default 0.4)' out.txt &&
+  ok "--help prints the defaults used" || bad "--help defaults: $(grep -- '--fill\|--friction-side' out.txt)"
+
 # -h and `drumca help CMD` are --help; --quiet prints nothing but errors.
 for cmd in run resume plot criteria reproduce sweep bench; do
   "$BIN" "$cmd" -h >h1.txt 2>&1
@@ -272,7 +290,7 @@ for f in r1/*; do
   f=${f#r1/}
   [ "$f" = run.json ] || cmp -s "r1/$f" "r2/$f" || same=0
 done
-[ "$(ls r1 | wc -l)" -eq 13 ] || same=0
+[ "$(ls r1 | wc -l)" -eq 14 ] || same=0
 strip_times() { grep -vE '"(start_time|end_time|wall_seconds|attempts_per_second|out)"' "$1"; }
 [ "$(strip_times r1/run.json)" = "$(strip_times r2/run.json)" ] || same=0
 [ $same -eq 1 ] && ok "same seed, same bytes" || bad "same seed gave different outputs"
@@ -288,7 +306,8 @@ relax=(--nx 6 --ny 12 --nz 16 --h0 5 --steps 20 --sample-every 5 --slide-unit re
 same=1
 for f in rx1/*; do
   f=${f#rx1/}
-  [ "$f" = run.json ] || cmp -s "rx1/$f" "rx2/$f" || same=0
+  # run.json and config.ini name the engine
+  [ "$f" = run.json ] || [ "$f" = config.ini ] || cmp -s "rx1/$f" "rx2/$f" || same=0
 done
 attempts=$(sed -n 's/^[[:space:]]*"attempts":[[:space:]]*\([0-9]*\),/\1/p' rx1/run.json)
 per_step=$(sed -n 's/^[[:space:]]*"attempts_per_step":[[:space:]]*\([0-9.e+]*\),/\1/p' rx1/run.json)

@@ -6,12 +6,13 @@ fail=0
 ok() { pass=$((pass + 1)); echo "ok: $1"; }
 bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
 
-# same_outputs A B: every output but run.json and the checkpoints is
-# byte-identical, and both hold the same set of them.
+# same_outputs A B: every output but the records of how the run was made
+# (run.json, config.ini: the engine, checkpoint-every) and the checkpoints
+# is byte-identical, and both hold the same set of them.
 same_outputs() {
   local a=$1 b=$2 f la lb
-  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*)$')
-  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*)$')
+  la=$(cd "$a" && ls | grep -vE '^(run\.json|config\.ini|checkpoint.*)$')
+  lb=$(cd "$b" && ls | grep -vE '^(run\.json|config\.ini|checkpoint.*)$')
   [ "$la" = "$lb" ] || { echo "  file sets differ: $(echo $la) | $(echo $lb)"; return 1; }
   for f in $la; do
     cmp -s "$a/$f" "$b/$f" || { echo "  $f differs"; return 1; }

@@ -365,6 +365,100 @@ static void test_presets(void **state) {
   drumca_config_free(&cfg);
 }
 
+/* Every setting's getter gives the text its setter reads back to the same
+ * value (so the defaults --help prints, read by the getters from
+ * drumca_config_init, are the defaults used), and a config written as INI
+ * reads back to the same config. Checked on the defaults and on a config
+ * with every setting changed. */
+static void assert_getters_round_trip(const drumca_config *cfg) {
+  const drumca_setting_info *s;
+  char text[4096], again[4096];
+  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++) {
+    if (!drumca_config_get(cfg, s->name, text, sizeof text))
+      continue;
+    drumca_config copy;
+    drumca_config_init(&copy);
+    drumca_error err;
+    if (drumca_config_set(&copy, s->name, text, &err) != DRUMCA_OK)
+      fail_msg("%s = %s: %s", s->name, text, err.msg);
+    assert_true(drumca_config_get(&copy, s->name, again, sizeof again));
+    if (strcmp(text, again) != 0)
+      fail_msg("%s: '%s' read back as '%s'", s->name, text, again);
+    drumca_config_free(&copy);
+  }
+  FILE *f = tmpfile();
+  assert_non_null(f);
+  drumca_error err;
+  assert_int_equal(drumca_config_write_ini(cfg, f, &err), DRUMCA_OK);
+  rewind(f);
+  drumca_config back;
+  drumca_config_init(&back);
+  if (drumca_config_load_ini_file(&back, f, "written.ini", &err) != DRUMCA_OK)
+    fail_msg("the written INI does not read back: %s", err.msg);
+  fclose(f);
+  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++) {
+    const bool had = drumca_config_get(cfg, s->name, text, sizeof text);
+    if (strcmp(s->name, "out") == 0 || strcmp(s->name, "force") == 0 ||
+        strcmp(s->name, "progress") == 0 || strcmp(s->name, "quiet") == 0 ||
+        strcmp(s->name, "threads") == 0)
+      continue; /* where and how, not what: not in the file */
+    const bool has = drumca_config_get(&back, s->name, again, sizeof again);
+    assert_int_equal(had, has);
+    if (had && strcmp(text, again) != 0)
+      fail_msg("%s: '%s' came back from the INI as '%s'", s->name, text,
+               again);
+  }
+  drumca_config_free(&back);
+}
+
+static void test_getters_and_ini(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  assert_getters_round_trip(&cfg);
+  char text[64];
+  /* The defaults the old help text got wrong. */
+  assert_true(drumca_config_get(&cfg, "friction-side", text, sizeof text));
+  assert_string_equal(text, "downhill");
+  assert_true(drumca_config_get(&cfg, "fill", text, sizeof text));
+  assert_string_equal(text, "0.4");
+  assert_false(drumca_config_get(&cfg, "h0", text, sizeof text));
+  static const char *const changed[][2] = {
+      {"nx", "12"},           {"ny", "64"},
+      {"nz", "48"},           {"h0", "17"},
+      {"faa", "0.1"},         {"fab", "0.30000000000000004"},
+      {"fbb", "1e-3"},        {"r", "7"},
+      {"lambda", "0.25"},     {"steps", "500"},
+      {"seed", "18446744073709551615"}, {"end-wall", "periodic"},
+      {"x-wall", "B"},        {"floor", "A"},
+      {"slide-unit", "attempt"}, {"relax-cap", "9"},
+      {"friction-side", "uphill"}, {"self-term", "off"},
+      {"engine", "reference"}, {"sectors", "4"},
+      {"threads", "3"},       {"sample-every", "5"},
+      {"snapshot-at", "0,10,500"}, {"average-from", "100"},
+      {"checkpoint-every", "50"}};
+  drumca_error err;
+  for (size_t i = 0; i < sizeof changed / sizeof changed[0]; i++)
+    if (drumca_config_set(&cfg, changed[i][0], changed[i][1], &err) !=
+        DRUMCA_OK)
+      fail_msg("%s", err.msg);
+  assert_getters_round_trip(&cfg);
+  assert_true(drumca_config_get(&cfg, "fab", text, sizeof text));
+  assert_string_equal(text, "0.30000000000000004"); /* every digit kept */
+  drumca_config_free(&cfg);
+
+  /* A run.json given as the INI file is named as such. */
+  FILE *f = tmpfile();
+  fputs("{\n\t\"status\": \"completed\"\n}\n", f);
+  rewind(f);
+  drumca_config_init(&cfg);
+  assert_int_equal(drumca_config_load_ini_file(&cfg, f, "run.json", &err),
+                   DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "config.ini"));
+  fclose(f);
+  drumca_config_free(&cfg);
+}
+
 static void test_settings_table(void **state) {
   (void)state;
   size_t n = 0;
@@ -393,6 +487,7 @@ int main(void) {
       cmocka_unit_test(test_escaped_messages),
       cmocka_unit_test(test_presets),
       cmocka_unit_test(test_settings_table),
+      cmocka_unit_test(test_getters_and_ini),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

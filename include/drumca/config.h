@@ -71,6 +71,19 @@ drumca_status drumca_parse_integer(const char *name, const char *text, long lo,
 drumca_status drumca_parse_real(const char *name, const char *text, double lo,
                                 double hi, double *out, drumca_error *err);
 
+/* Setting `name`'s value in cfg as the text that sets it again: true with
+ * the text in buf (cut to size), false when the setting is unknown, unset
+ * (h0 while fill is used, no snapshots, the average-from of steps / 2) or
+ * not a value (preset). */
+bool drumca_config_get(const drumca_config *cfg, const char *name, char *buf,
+                       size_t size);
+
+/* Writes cfg as an INI file to f: every setting that changes what a run
+ * computes or writes (not out, force, progress, quiet, threads), so that a run of
+ * this file gives the bytes of the run of cfg. DRUMCA_EIO on failure. */
+drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
+                                      drumca_error *err);
+
 /* True if `name` is a setting that needs no value on the command line. */
 bool drumca_config_is_switch(const char *name);
 

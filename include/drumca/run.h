@@ -68,8 +68,9 @@ typedef struct drumca_resume_opts {
  * machine's memory and that the sector mode's threads can be created;
  * creates the directory (and its parents) when missing, refuses one that
  * holds anything but the lock file unless cfg->force (which then removes
- * the files of drumca's own naming, and nothing else), locks it, opens the
- * streams and writes run.json ("running"). The run keeps a copy of cfg.
+ * the files of drumca's own naming, and nothing else), locks it, writes
+ * config.ini (the settings, re-runnable: drumca_config_write_ini), opens
+ * the streams and writes run.json ("running"). The run keeps a copy of cfg.
  *
  * Returns DRUMCA_OK with *run set, or on failure NULL in *run, err set
  * and nothing held: DRUMCA_EINVAL for what the user can change (a
@@ -161,7 +162,7 @@ drumca_status drumca_rundir_lock(const char *dir, int *fd, drumca_error *err);
 bool drumca_rundir_busy(const char *dir);
 
 /* Whether name (no directory part) is one drumca writes into a run
- * directory: run.json, timeseries.csv, rho_y.npy, profile_h.csv,
+ * directory: run.json, config.ini, timeseries.csv, rho_y.npy, profile_h.csv,
  * rho_xy.npy, h_xy.npy, grad_h.npy, flux_a.npy, flux_b.npy,
  * checkpoint.bin, checkpoint.prev.bin, sigma_<t>.npy, sigma_<t>.vti,
  * sigma_<t>.pvti, sigma_<t>_<rank>.vti, or one of these plus ".tmp". */

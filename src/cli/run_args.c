@@ -32,13 +32,22 @@ void cli_run_usage(FILE *out) {
         "options:\n"
         "  --config FILE        read settings from an INI file\n",
         out);
+  /* The defaults are those of drumca_config_init, read through the
+   * settings' own getters, so the help cannot name another. */
+  drumca_config defaults;
+  drumca_config_init(&defaults);
   const drumca_setting_info *s;
   for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++) {
-    char left[64];
+    char left[64], value[128];
     snprintf(left, sizeof left, "--%s%s%s", s->name, s->arg ? " " : "",
              s->arg ? s->arg : "");
-    fprintf(out, "  %-20s %s\n", left, s->help);
+    if (s->arg != NULL &&
+        drumca_config_get(&defaults, s->name, value, sizeof value))
+      fprintf(out, "  %-20s %s (default %s)\n", left, s->help, value);
+    else
+      fprintf(out, "  %-20s %s\n", left, s->help);
   }
+  drumca_config_free(&defaults);
   fputs("  --help               show this help\n"
         "\n"
         "With --checkpoint-every N the whole state is saved every N steps (and\n"

@@ -1,9 +1,10 @@
 /*
  * config.c: a run's settings by name, from flags or an INI file (inih).
  *
- * Invariant: the table below is the one list of settings; the CLI's help,
- * its flag parser, the INI reader and run.json all walk it, so a setting
- * cannot exist in one place and be missing from another.
+ * Invariant: the table below is the one list of settings, each with its
+ * setter (flags and INI files) and its getter (the text that sets the same
+ * value again: the help's defaults and a run's config.ini), so a setting
+ * cannot be read in one place and missing from another.
  */
 #include "drumca/config.h"
 
@@ -356,68 +357,175 @@ SETTER(set_progress) {
   return st;
 }
 
+/* -------------------------------------------------------------- getters -- */
+
+/* A setting's value as the text its setter reads back to the same value:
+ * true and written into buf (NUL-terminated) when the setting has one,
+ * false when it is unset (h0 while fill is used, no snapshots, the
+ * average-from of steps / 2) or not a value (preset). */
+typedef bool (*getter_fn)(const drumca_config *c, char *buf, size_t size);
+#define GETTER(name) \
+  static bool name(const drumca_config *c, char *buf, size_t size)
+
+/* The shortest %g text that reads back to v exactly. */
+static bool put_real(char *buf, size_t size, double v) {
+  for (int digits = 1; digits <= 17; digits++) {
+    snprintf(buf, size, "%.*g", digits, v);
+    if (strtod(buf, NULL) == v)
+      return true;
+  }
+  return true;
+}
+static bool put_long(char *buf, size_t size, long v) {
+  snprintf(buf, size, "%ld", v);
+  return true;
+}
+static bool put_text(char *buf, size_t size, const char *text) {
+  snprintf(buf, size, "%s", text);
+  return true;
+}
+
+GETTER(get_none) {
+  (void)c;
+  (void)buf;
+  (void)size;
+  return false;
+}
+GETTER(get_nx) { return put_long(buf, size, c->model.nx); }
+GETTER(get_ny) { return put_long(buf, size, c->model.ny); }
+GETTER(get_nz) { return put_long(buf, size, c->model.nz); }
+GETTER(get_h0) { return c->model.h0 >= 0 && put_long(buf, size, c->model.h0); }
+GETTER(get_fill) {
+  return c->model.h0 < 0 && put_real(buf, size, c->model.fill);
+}
+GETTER(get_faa) { return put_real(buf, size, c->model.faa); }
+GETTER(get_fab) { return put_real(buf, size, c->model.fab); }
+GETTER(get_fbb) { return put_real(buf, size, c->model.fbb); }
+GETTER(get_r) { return put_long(buf, size, c->model.r); }
+GETTER(get_lambda) { return put_real(buf, size, c->model.lambda); }
+GETTER(get_steps) { return put_long(buf, size, c->steps); }
+GETTER(get_seed) {
+  snprintf(buf, size, "%" PRIu64, c->model.seed);
+  return true;
+}
+GETTER(get_end_wall) {
+  return put_text(buf, size, drumca_wall_name(c->model.end_wall));
+}
+GETTER(get_x_wall) {
+  return put_text(buf, size, drumca_wall_name(c->model.x_wall));
+}
+GETTER(get_floor) {
+  return put_text(buf, size, drumca_wall_name(c->model.floor));
+}
+GETTER(get_slide_unit) {
+  return put_text(buf, size, drumca_slide_unit_name(c->model.slide_unit));
+}
+GETTER(get_relax_cap) { return put_long(buf, size, c->model.relax_cap); }
+GETTER(get_friction_side) {
+  return put_text(buf, size,
+                  drumca_friction_side_name(c->model.friction_side));
+}
+GETTER(get_self_term) {
+  return put_text(buf, size, c->model.self_term ? "on" : "off");
+}
+GETTER(get_engine) { return put_text(buf, size, drumca_engine_name(c->engine)); }
+GETTER(get_sectors) { return put_long(buf, size, c->sectors); }
+GETTER(get_threads) { return put_long(buf, size, c->threads); }
+GETTER(get_sample_every) { return put_long(buf, size, c->sample_every); }
+GETTER(get_snapshot_at) {
+  if (c->n_snapshots == 0 || size == 0)
+    return false;
+  size_t used = 0;
+  buf[0] = '\0';
+  for (size_t i = 0; i < c->n_snapshots && used < size; i++) {
+    const int n = snprintf(buf + used, size - used, "%s%ld", i ? "," : "",
+                           c->snapshot_at[i]);
+    used += n > 0 ? (size_t)n : 0;
+  }
+  return used < size;
+}
+GETTER(get_average_from) {
+  return c->average_from >= 0 && put_long(buf, size, c->average_from);
+}
+GETTER(get_checkpoint_every) {
+  return put_long(buf, size, c->checkpoint_every);
+}
+GETTER(get_out) { return put_text(buf, size, c->out_dir); }
+GETTER(get_force) { return put_text(buf, size, c->force ? "on" : "off"); }
+GETTER(get_progress) {
+  return c->progress != DRUMCA_PROGRESS_AUTO &&
+         put_text(buf, size, c->progress == DRUMCA_PROGRESS_ON ? "on" : "off");
+}
+GETTER(get_quiet) { return put_text(buf, size, c->quiet ? "on" : "off"); }
+
+/* Whether a setting belongs in a run's config.ini: it changes what the run
+ * computes or writes, not where it writes, what the terminal shows or how
+ * many threads this machine gives it (which never changes a result). */
+enum { IN_INI = 1 };
+
 typedef struct setting {
   drumca_setting_info info;
   setter_fn set;
+  getter_fn get;
+  int flags; /* IN_INI */
 } setting;
 
 static const setting settings[] = {
     {{"preset", "NAME", "the reading of the paper: default or literal "
                         "(applied before the other flags)"},
-     set_preset},
-    {{"nx", "N", "cells across the drum, even (default 10)"}, set_nx},
-    {{"ny", "N", "cells along the axis (default 200)"}, set_ny},
-    {{"nz", "N", "cells in height (default 40)"}, set_nz},
-    {{"h0", "N", "initial column height in cells (instead of --fill)"}, set_h0},
-    {{"fill", "F", "initial height as a fraction of nz, h0 = round(F*nz) "
-                   "(0.4)"},
-     set_fill},
-    {{"faa", "F", "friction between two A grains (default 0.4)"}, set_faa},
-    {{"fab", "F", "friction between an A and a B grain (default 0.44)"},
-     set_fab},
-    {{"fbb", "F", "friction between two B grains (default 1.0)"}, set_fbb},
-    {{"r", "N", "slide sweeps per rotation, omega = 1/r (30; unused by "
+     set_preset, get_none, 0},
+    {{"nx", "N", "cells across the drum, even"}, set_nx, get_nx, IN_INI},
+    {{"ny", "N", "cells along the axis"}, set_ny, get_ny, IN_INI},
+    {{"nz", "N", "cells in height"}, set_nz, get_nz, IN_INI},
+    {{"h0", "N", "initial column height in cells (instead of --fill)"}, set_h0, get_h0, IN_INI},
+    {{"fill", "F", "initial height as a fraction of nz, h0 = round(F*nz)"},
+     set_fill, get_fill, IN_INI},
+    {{"faa", "F", "friction between two A grains"}, set_faa, get_faa, IN_INI},
+    {{"fab", "F", "friction between an A and a B grain"},
+     set_fab, get_fab, IN_INI},
+    {{"fbb", "F", "friction between two B grains"}, set_fbb, get_fbb, IN_INI},
+    {{"r", "N", "slide sweeps per rotation, omega = 1/r (unused by "
                 "relax)"},
-     set_r},
-    {{"lambda", "F", "fraction of A grains (default 0.5)"}, set_lambda},
-    {{"steps", "N", "time steps (rotations) to run (default 1000)"}, set_steps},
-    {{"seed", "N", "random seed, 0 .. 2^64-1 (default 1)"}, set_seed},
-    {{"end-wall", "W", "end walls at y=-1, y=ny: B, A, empty, periodic (B)"},
-     set_end_wall},
-    {{"x-wall", "W", "cells at x outside the box: empty, A, B (empty)"},
-     set_x_wall},
-    {{"floor", "W", "cells below z=0: empty, A, B (empty)"}, set_floor},
+     set_r, get_r, IN_INI},
+    {{"lambda", "F", "fraction of A grains"}, set_lambda, get_lambda, IN_INI},
+    {{"steps", "N", "time steps (rotations) to run"}, set_steps, get_steps, IN_INI},
+    {{"seed", "N", "random seed, 0 .. 2^64-1"}, set_seed, get_seed, IN_INI},
+    {{"end-wall", "W", "end walls at y=-1, y=ny: B, A, empty, periodic"},
+     set_end_wall, get_end_wall, IN_INI},
+    {{"x-wall", "W", "cells at x outside the box: empty, A, B"},
+     set_x_wall, get_x_wall, IN_INI},
+    {{"floor", "W", "cells below z=0: empty, A, B"}, set_floor, get_floor, IN_INI},
     {{"slide-unit", "U", "sweep (r x Nx*Ny attempts), attempt (r), relax "
-                         "(sweeps to rest) (sweep)"},
-     set_slide_unit},
-    {{"relax-cap", "N", "most sweeps of one relax step (1000)"},
-     set_relax_cap},
+                         "(sweeps to rest)"},
+     set_slide_unit, get_slide_unit, IN_INI},
+    {{"relax-cap", "N", "most sweeps of one relax step"},
+     set_relax_cap, get_relax_cap, IN_INI},
     {{"friction-side", "S", "stencil side: uphill (ex in 0,-1) or downhill "
-                            "(0,+1) (downhill)"},
-     set_friction_side},
-    {{"self-term", "on|off", "the particle's own cell in the friction (on)"},
-     set_self_term},
-    {{"engine", "E", "fast (default) or reference: the same trajectory"},
-     set_engine},
+                            "(0,+1)"},
+     set_friction_side, get_friction_side, IN_INI},
+    {{"self-term", "on|off", "the particle's own cell in the friction"},
+     set_self_term, get_self_term, IN_INI},
+    {{"engine", "E", "fast or reference: the same trajectory"},
+     set_engine, get_engine, IN_INI},
     {{"sectors", "K", "update K slabs of the axis in parallel (0: serial)"},
-     set_sectors},
+     set_sectors, get_sectors, IN_INI},
     {{"threads", "N", "threads for --sectors (0: one per processor)"},
-     set_threads},
-    {{"sample-every", "N", "steps between samples (default 10)"},
-     set_sample_every},
+     set_threads, get_threads, 0},
+    {{"sample-every", "N", "steps between samples"},
+     set_sample_every, get_sample_every, IN_INI},
     {{"snapshot-at", "T,...", "steps at which to write sigma_<t>.npy/.vti"},
-     set_snapshot_at},
-    {{"average-from", "T", "first step of the profile average (steps/2)"},
-     set_average_from},
+     set_snapshot_at, get_snapshot_at, IN_INI},
+    {{"average-from", "T", "first step of the profile average (steps/2 when not given)"},
+     set_average_from, get_average_from, IN_INI},
     {{"checkpoint-every", "N", "write DIR/checkpoint.bin every N steps "
                                "(0: only on a signal)"},
-     set_checkpoint_every},
-    {{"out", "DIR", "output directory (default drumca-out)"}, set_out},
-    {{"force", NULL, "write into a non-empty --out directory"}, set_force},
+     set_checkpoint_every, get_checkpoint_every, IN_INI},
+    {{"out", "DIR", "output directory"}, set_out, get_out, 0},
+    {{"force", NULL, "write into a non-empty --out directory"}, set_force, get_force, 0},
     {{"progress", NULL, "show the progress line even when not a terminal"},
-     set_progress},
+     set_progress, get_progress, 0},
     {{"quiet", NULL, "print nothing but errors (no progress, no summary)"},
-     set_quiet},
+     set_quiet, get_quiet, 0},
 };
 
 #define N_SETTINGS (sizeof settings / sizeof settings[0])
@@ -436,6 +544,28 @@ static const setting *find_setting(const char *name) {
 bool drumca_config_is_switch(const char *name) {
   const setting *s = find_setting(name);
   return s != NULL && s->info.arg == NULL;
+}
+
+bool drumca_config_get(const drumca_config *cfg, const char *name, char *buf,
+                       size_t size) {
+  const setting *s = find_setting(name);
+  return s != NULL && size > 0 && s->get(cfg, buf, size);
+}
+
+drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
+                                      drumca_error *err) {
+  char value[DRUMCA_PATH_MAX];
+  int bad = fputs("# drumca run settings: drumca run --config THIS_FILE "
+                  "--out DIR\n# gives the bytes of the run that wrote it.\n"
+                  "[run]\n",
+                  f) < 0;
+  for (size_t i = 0; i < N_SETTINGS && !bad; i++)
+    if ((settings[i].flags & IN_INI) &&
+        settings[i].get(cfg, value, sizeof value))
+      bad = fprintf(f, "%s = %s\n", settings[i].info.name, value) < 0;
+  return bad ? drumca_fail(err, DRUMCA_EIO, "cannot write the settings: %s",
+                           strerror(errno))
+             : DRUMCA_OK;
 }
 
 drumca_status drumca_config_set(drumca_config *cfg, const char *name,
@@ -589,6 +719,16 @@ drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
   ctx.err = &inner;
   ctx.status = DRUMCA_OK;
   ctx.f = f;
+  /* A run's run.json given for its config.ini: say so, rather than
+   * "not a 'name = value' line" at its first brace. */
+  const int first = fgetc(f);
+  if (first == '{')
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "'%s' is JSON (a run.json?), not an INI file; give the "
+                       "run's config.ini (drumca run --config DIR/config.ini)",
+                       path);
+  if (first != EOF)
+    ungetc(first, f);
   errno = 0;
   const int rc = ini_parse_stream(read_ini_line, &ctx, on_ini_pair, &ctx);
   /* A read error (a directory given as the file: EISDIR) ends the lines as

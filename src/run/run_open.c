@@ -21,6 +21,7 @@
 
 #include "drumca/checkpoint.h"
 #include "drumca/world.h"
+#include "io/atomic_file.h"
 #include "run_internal.h"
 
 drumca_run *run_new(drumca_error *err) {
@@ -55,6 +56,23 @@ static drumca_status copy_config(drumca_config *dst, const drumca_config *src,
   memcpy(dst->snapshot_at, src->snapshot_at,
          src->n_snapshots * sizeof *dst->snapshot_at);
   return DRUMCA_OK;
+}
+
+/* OUT/config.ini: the run's settings, re-runnable (rank 0). */
+static drumca_status write_config_ini(drumca_run *rs, drumca_error *err) {
+  if (rs->rank != 0)
+    return DRUMCA_OK;
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, run_path(rs, "config.ini"), "w",
+                                        err);
+  if (st != DRUMCA_OK)
+    return st;
+  st = drumca_config_write_ini(rs->cfg, af.f, err);
+  if (st != DRUMCA_OK) {
+    drumca_atomic_abort(&af);
+    return st;
+  }
+  return drumca_atomic_commit(&af, err);
 }
 
 /* ------------------------------------------------------------ new runs -- */
@@ -178,6 +196,8 @@ drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **out,
     drumca_utc_now(rs->info.start_time, sizeof rs->info.start_time);
     st = run_part_start(rs, err);
   }
+  if (st == DRUMCA_OK)
+    st = run_part_agree(rs, write_config_ini(rs, err), err);
   if (st == DRUMCA_OK)
     st = run_part_agree(rs, open_streams(rs, err), err);
   if (st == DRUMCA_OK)
@@ -350,6 +370,7 @@ static drumca_status resume_locked(drumca_run *rs, const char *dir,
                      "the run in %s is complete (step %ld of %ld); give "
                      "--steps N to extend it",
                      dir, t, cfg->steps);
+  const bool extended = o->steps >= 0 && o->steps != cfg->steps;
   if (o->steps >= 0)
     cfg->steps = o->steps;
   if (st == DRUMCA_OK)
@@ -379,6 +400,10 @@ static drumca_status resume_locked(drumca_run *rs, const char *dir,
   if (st == DRUMCA_OK && rs->rank == 0)
     st = cut_timeseries(rs, &marks, err);
   st = run_part_agree(rs, st, err);
+  /* config.ini stays as the run wrote it, unless --steps extended the run
+   * (the checkpoint's settings then say how it was run). */
+  if (st == DRUMCA_OK && extended)
+    st = run_part_agree(rs, write_config_ini(rs, err), err);
   if (st == DRUMCA_OK)
     st = run_write_info(rs, err);
   return st;
