@@ -290,10 +290,23 @@ for f in r1/*; do
   f=${f#r1/}
   [ "$f" = run.json ] || cmp -s "r1/$f" "r2/$f" || same=0
 done
-[ "$(ls r1 | wc -l)" -eq 14 ] || same=0
+[ "$(ls r1 | wc -l)" -eq 15 ] || same=0
 strip_times() { grep -vE '"(start_time|end_time|wall_seconds|attempts_per_second|out)"' "$1"; }
 [ "$(strip_times r1/run.json)" = "$(strip_times r2/run.json)" ] || same=0
 [ $same -eq 1 ] && ok "same seed, same bytes" || bad "same seed gave different outputs"
+# The snapshots as a ParaView time series whose timesteps are the steps.
+if "${PYTHON:-/usr/bin/python3}" - r1 <<'EOF'
+import os, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+root = ET.parse(os.path.join(d, "sigma.pvd")).getroot()
+sets = root.find("Collection").findall("DataSet")
+assert root.get("type") == "Collection"
+assert [int(s.get("timestep")) for s in sets] == [0, 20], sets
+for s in sets:
+    assert s.get("file") == "sigma_%s.vti" % s.get("timestep")
+    assert os.path.exists(os.path.join(d, s.get("file")))
+EOF
+then ok "sigma.pvd: the snapshots, timesteps in steps"; else bad "sigma.pvd"; fi
 "$BIN" run "${small[@]}" --seed 6 --snapshot-at 20 --out r3 >/dev/null 2>&1
 cmp -s r1/sigma_20.npy r3/sigma_20.npy && bad "different seed, same state" ||
   ok "different seed, different trajectory"

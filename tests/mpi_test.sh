@@ -56,8 +56,8 @@ mpi() {
 same_outputs() {
   local a=$1 b=$2 f
   local la lb
-  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*|.*\.p?vti)$')
-  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*|.*\.p?vti)$')
+  la=$(cd "$a" && ls | grep -vE '^(run\.json|checkpoint.*|.*\.p?vti|sigma\.pvd)$')
+  lb=$(cd "$b" && ls | grep -vE '^(run\.json|checkpoint.*|.*\.p?vti|sigma\.pvd)$')
   [ "$la" = "$lb" ] || { echo "  files differ: $a: $la / $b: $lb"; return 1; }
   for f in $la; do
     cmp -s "$a/$f" "$b/$f" || { echo "  $f differs"; return 1; }
@@ -100,6 +100,10 @@ sys.exit(0 if d1 == d2 and np.array_equal(a1, a2) else 1)
 EOF
 then ok "the 4-rank .pvti reads back as the one-process .vti"
 else bad "the 4-rank .pvti"; fi
+if grep -q 'timestep="60" group="" part="0" file="sigma_60.pvti"' r0.4/sigma.pvd &&
+   grep -q 'file="sigma_60.vti"' one0/sigma.pvd
+then ok "sigma.pvd names the .pvti of an MPI run, the .vti of one process"
+else bad "sigma.pvd of the MPI run"; fi
 
 # ------------------------------------------------------- checkpoints -- #
 ck="$base --sectors 8 --checkpoint-every 20"

@@ -10,6 +10,8 @@
 #ifndef DRUMCA_VTI_H
 #define DRUMCA_VTI_H
 
+#include <stddef.h>
+
 #include "drumca/lattice.h"
 #include "drumca/status.h"
 
@@ -36,5 +38,13 @@ drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
                                 int n_pieces, const int *y_first,
                                 const int *y_count, const char *const *sources,
                                 drumca_error *err);
+
+/* A ParaView time series (.pvd collection) of the snapshots taken at the n
+ * steps `steps` (ascending): each the file sigma_<t><suffix> (".vti", or
+ * ".pvti" for an MPI run's index) beside the collection, with the step
+ * number as its timestep, so ParaView's time axis counts steps. Written
+ * atomically. DRUMCA_OK, or DRUMCA_EIO naming the path. */
+drumca_status drumca_pvd_write(const char *path, const long *steps, size_t n,
+                               const char *suffix, drumca_error *err);
 
 #endif

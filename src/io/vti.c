@@ -211,3 +211,30 @@ drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
   }
   return drumca_atomic_commit(&af, err);
 }
+
+/* --------------------------------------------------------- time series -- */
+
+drumca_status drumca_pvd_write(const char *path, const long *steps, size_t n,
+                               const char *suffix, drumca_error *err) {
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "w", err);
+  if (st != DRUMCA_OK)
+    return st;
+  int bad = fputs("<?xml version=\"1.0\"?>\n"
+                  "<VTKFile type=\"Collection\" version=\"0.1\" "
+                  "byte_order=\"LittleEndian\">\n  <Collection>\n",
+                  af.f) < 0;
+  for (size_t i = 0; i < n && !bad; i++)
+    bad = fprintf(af.f,
+                  "    <DataSet timestep=\"%ld\" group=\"\" part=\"0\" "
+                  "file=\"sigma_%ld%s\"/>\n",
+                  steps[i], steps[i], suffix) < 0;
+  bad = bad || fputs("  </Collection>\n</VTKFile>\n", af.f) < 0;
+  if (bad) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
+                     strerror(errno));
+    drumca_atomic_abort(&af);
+    return st;
+  }
+  return drumca_atomic_commit(&af, err);
+}

@@ -123,8 +123,16 @@ static drumca_status observe_step(drumca_run *rs, bool last, drumca_error *err) 
     st = take_sample(rs, err);
   while (st == DRUMCA_OK && rs->next_snapshot < rs->cfg->n_snapshots &&
          rs->cfg->snapshot_at[rs->next_snapshot] <= t) {
-    if (rs->cfg->snapshot_at[rs->next_snapshot] == t)
+    if (rs->cfg->snapshot_at[rs->next_snapshot] == t) {
       st = run_part_snapshot(rs, err);
+      /* The time series of every snapshot so far, at once: ParaView can
+       * open it while the run goes on. */
+      if (st == DRUMCA_OK && rs->rank == 0)
+        st = drumca_pvd_write(run_path(rs, "sigma.pvd"), rs->cfg->snapshot_at,
+                              rs->next_snapshot + 1,
+                              rs->dist != NULL ? ".pvti" : ".vti", err);
+      st = run_part_agree(rs, st, err);
+    }
     rs->next_snapshot++;
   }
   return st;

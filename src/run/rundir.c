@@ -105,7 +105,7 @@ bool drumca_rundir_busy(const char *dir) {
 static const char *const fixed[] = {
     "run.json",   "timeseries.csv", "rho_y.npy",  "profile_h.csv",
     "rho_xy.npy", "h_xy.npy",       "grad_h.npy", "flux_a.npy",
-    "flux_b.npy", "config.ini", DRUMCA_CHECKPOINT_FILE,
+    "flux_b.npy", "config.ini", "sigma.pvd", DRUMCA_CHECKPOINT_FILE,
     DRUMCA_CHECKPOINT_PREV_FILE};
 
 /* The number of decimal digits at the start of s (at least one needed). */
