@@ -135,20 +135,29 @@ if(NOT DRUMCA_SANITIZE AND NOT DRUMCA_FUZZ)
   target_link_options(drumca_shared PRIVATE LINKER:--no-undefined)
 endif()
 
+# The CSV table reader, the claim criteria of docs/criteria.md, the seed
+# ensembles and the growth fits: the program's own analysis of run directories, on libdrumca
+# alone (not installed).
+add_library(drumca_analysis STATIC
+  src/analysis/table.c
+  src/analysis/derive.c
+  src/analysis/criteria.c
+  src/analysis/growth_fit.c
+  src/analysis/ensemble.c
+)
+target_compile_options(drumca_analysis PRIVATE ${DRUMCA_WARNINGS})
+target_include_directories(drumca_analysis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(drumca_analysis PUBLIC drumca)
+
 # The figures live in their own library, drumca_plot, so that libdrumca does
 # not depend on PLplot; the drumca program links both.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 add_library(drumca_plot STATIC
-  src/plot/table.c
-  src/plot/derive.c
   src/plot/rundata.c
   src/plot/figures.c
-  src/observe/criteria.c
-  src/analysis/growth_fit.c
-  src/analysis/ensemble.c
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
-target_link_libraries(drumca_plot PUBLIC drumca PkgConfig::PLPLOT)
+target_link_libraries(drumca_plot PUBLIC drumca drumca_analysis PkgConfig::PLPLOT)
 
 add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/drive.c src/cli/cmd_resume.c src/cli/cmd_plot.c
@@ -159,7 +168,7 @@ set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
                src/cli/sweep_summary.c src/cli/parent_death.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
-target_link_libraries(drumca_cli PRIVATE drumca drumca_plot)
+target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot)
 
 # cmake --install: the libraries, headers, drumca.pc, the CMake package,
 # the program and its man page (README, "Install and use as a library").

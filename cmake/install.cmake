@@ -4,9 +4,9 @@
 #   include/drumca/  the public headers and the generated version.h
 #   lib/pkgconfig/drumca.pc, lib/cmake/drumca/ (find_package(drumca))
 #   bin/drumca, share/man/man1/drumca.1, share/doc/drumca/
-# drumca_plot (PLplot figures, plot.h, criteria.h, ensemble.h,
-# growth_fit.h) is the program's own static library and is not
-# installed. Paths follow GNUInstallDirs.
+# drumca_plot (PLplot figures, plot.h) and drumca_analysis (table.h,
+# derive.h, criteria.h, ensemble.h, growth_fit.h) are the program's own static
+# libraries and are not installed. Paths follow GNUInstallDirs.
 include(CMakePackageConfigHelpers)
 
 set(DRUMCA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/drumca)
@@ -25,6 +25,8 @@ file(GLOB DRUMCA_PUBLIC_HEADERS CONFIGURE_DEPENDS
 list(REMOVE_ITEM DRUMCA_PUBLIC_HEADERS
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/plot.h
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/criteria.h
+     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/table.h
+     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/derive.h
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/ensemble.h
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/growth_fit.h)
 install(FILES ${DRUMCA_PUBLIC_HEADERS}

@@ -95,12 +95,12 @@ endif()
 # verdict line for every claim (reproduce_test.sh).
 add_executable(test_criteria test_criteria.c)
 target_compile_options(test_criteria PRIVATE ${DRUMCA_WARNINGS})
-target_link_libraries(test_criteria PRIVATE drumca_plot PkgConfig::CMOCKA)
+target_link_libraries(test_criteria PRIVATE drumca_analysis PkgConfig::CMOCKA)
 add_test(NAME test_criteria COMMAND test_criteria)
 # The wavelength fit of C6 and the seed ensembles on known answers.
 add_executable(test_analysis test_analysis.c)
 target_compile_options(test_analysis PRIVATE ${DRUMCA_WARNINGS})
-target_link_libraries(test_analysis PRIVATE drumca_plot PkgConfig::CMOCKA)
+target_link_libraries(test_analysis PRIVATE drumca_analysis PkgConfig::CMOCKA)
 add_test(NAME test_analysis COMMAND test_analysis)
 add_test(NAME reproduce COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/reproduce_work)

@@ -46,7 +46,7 @@ fi
 for f in sim.h observe.h params.h lattice.h status.h version.h; do
   [ -f "$P/include/drumca/$f" ] || fail "no include/drumca/$f"
 done
-for f in plot.h criteria.h ensemble.h growth_fit.h; do
+for f in plot.h table.h derive.h criteria.h ensemble.h growth_fit.h; do
   [ ! -e "$P/include/drumca/$f" ] ||
     fail "include/drumca/$f installed (drumca_plot is internal)"
 done

@@ -1,9 +1,8 @@
 /*
  * plot.h: the figures of a finished run (`drumca plot`) and the phase
  * diagram of a sweep (`drumca sweep`), drawn with PLplot's cairo driver
- * into PNG files, and the small readers and derived quantities
- * they need (a CSV table keyed by column name, the B-core height of a
- * column, the plateaus of the mean profile). docs/figures.md describes every
+ * into PNG files (the CSV tables they read are table.h's, the derived
+ * quantities derive.h's). docs/figures.md describes every
  * figure and every definition used here.
  *
  * Invariant: like the rest of libdrumca this module never prints and never
@@ -24,60 +23,8 @@
 #include <stdint.h>
 
 #include "drumca/status.h"
-
-/* ---------------------------------------------------------------- table -- */
-
-/* A CSV file of numbers with a header line of column names. Every field is
- * parsed as a double (strtod: "nan" and "inf" are accepted); values are kept
- * column by column, data[c * nrows + r]. */
-typedef struct drumca_table {
-  size_t ncols, nrows;
-  char **names; /* ncols column names, as in the header */
-  double *data; /* ncols * nrows values */
-} drumca_table;
-
-/* Reads path into *t (which the caller frees with drumca_table_free, also
- * after a failure). DRUMCA_EIO if the file cannot be read; DRUMCA_EFORMAT
- * naming the line for an empty file, an empty or repeated column name, a row
- * with the wrong number of fields, or a field that is not a number. Blank
- * lines, a trailing newline and CRLF line ends are accepted. */
-drumca_status drumca_table_read_csv(const char *path, drumca_table *t,
-                                    drumca_error *err);
-
-/* The nrows values of the column called name, or NULL if there is none. */
-const double *drumca_table_column(const drumca_table *t, const char *name);
-
-/* Frees what drumca_table_read_csv allocated and zeroes *t. NULL-safe. */
-void drumca_table_free(drumca_table *t);
-
-/* ------------------------------------------------------ derived values -- */
-
-/* The height of the B core of one packed column of height h, whose cells
- * from the floor up are column[0 .. h-1] (0 empty, 1 A, 2 B): the k in 0..h
- * that maximises (B cells below k) - (A cells below k), the smallest such k
- * on ties. It is the split that best matches "B below, A above": h for an
- * all-B column, 0 when no bottom part holds more B than A, b for b B cells
- * under A cells; more than half of the k bottom cells are always B. */
-int drumca_core_height(const uint8_t *column, int h);
-
-/* A plateau of the mean profile h(x): the columns x0..x1 (inclusive, at
- * least two) where |h(x+1) - h(x)| < tau for every x0 <= x < x1, maximal. */
-typedef struct drumca_plateau {
-  int x0, x1;    /* first and last column; x0 = x1 = -1 when there is none */
-  double h_mean; /* mean of h over x0..x1 */
-} drumca_plateau;
-
-/* The threshold drumca plot uses: a quarter of the mean slope,
- * tau = (max h - min h) / (4 (nx - 1)); 0 when nx < 2 or h is flat or holds a
- * NaN. */
-double drumca_plateau_threshold(const double *h, int nx);
-
-/* Finds the upper plateau (the one with the largest mean h) and the lower
- * one (the smallest mean h) of h(x), x = 0..nx-1, for threshold tau. Returns
- * the number of plateaus found (0, 1: both outputs are that one, or more).
- * Columns with a NaN break plateaus. */
-int drumca_find_plateaus(const double *h, int nx, double tau,
-                         drumca_plateau *upper, drumca_plateau *lower);
+#include "drumca/derive.h"
+#include "drumca/table.h"
 
 /* ------------------------------------------------------------- the run -- */
 

@@ -1,21 +1,23 @@
 /*
  * table.c: a small CSV reader for drumca's own outputs (timeseries.csv,
  * profile_h.csv): a header of column names, then rows of numbers (see
- * plot.h, drumca_table).
+ * table.h).
  *
  * Invariant: on success every row has exactly ncols fields, every field is a
  * whole number token that strtod consumed entirely, and the names are
  * non-empty and distinct, so a column looked up by name is the column meant.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "drumca/plot.h"
+#include "drumca/table.h"
 
 #include <errno.h>
+#include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "../io/text_file.h"
+#include "io/text_file.h"
 
 /* Cuts the next line out of *cursor (in place), dropping a final '\r'.
  * NULL at the end of the text. */

@@ -1,13 +1,14 @@
 /*
  * derive.c: the quantities the figures derive from a run's outputs that no
  * output file holds: the B-core height of a column and the plateaus of the
- * mean surface profile (definitions in plot.h and docs/figures.md).
+ * mean surface profile (definitions in derive.h and docs/figures.md).
  *
  * Invariant: pure functions of their arguments; no allocation, no I/O.
  */
-#include "drumca/plot.h"
+#include "drumca/derive.h"
 
 #include <math.h>
+#include <stddef.h>
 
 int drumca_core_height(const uint8_t *column, int h) {
   /* The surplus of B over A cells below k, maximised over k (the smallest

@@ -23,7 +23,7 @@
 #include "drumca/npy.h"
 #include "drumca/observe.h"
 
-#include "../io/text_file.h"
+#include "io/text_file.h"
 
 #define CRIT_PATH_MAX 4096
 #define CRIT_TWO_PI 6.283185307179586476925286766559
