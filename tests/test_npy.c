@@ -292,6 +292,18 @@ static void test_stream_three_rows(void **state) {
       rows[r][c] = (float)(r * 10 + c);
     assert_int_equal(drumca_npy_stream_append(s, rows[r], &err), DRUMCA_OK);
     assert_int_equal(drumca_npy_stream_rows(s), (size_t)r + 1);
+    /* Read while still open (a run in progress): the rows so far. */
+    drumca_npy_dtype odt;
+    size_t osh[4], ooff;
+    int ond;
+    assert_int_equal(drumca_npy_read_header(path, &odt, osh, &ond, &ooff, &err),
+                     DRUMCA_OK);
+    assert_int_equal(osh[0], (size_t)r + 1);
+    assert_int_equal(osh[1], 4);
+    size_t now;
+    unsigned char *part = slurp(path, &now);
+    assert_int_equal(now, 128 + (size_t)(r + 1) * sizeof rows[0]);
+    free(part);
   }
   assert_int_equal(drumca_npy_stream_close(s, &err), DRUMCA_OK);
   size_t len;

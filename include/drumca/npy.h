@@ -38,14 +38,17 @@ size_t drumca_npy_itemsize(drumca_npy_dtype dtype);
 
 /* A 2-D float32 array (rows, ncols) written a row at a time, for data whose
  * row count is not known ahead (the samples of a run). The header reserves
- * room for any row count; drumca_npy_stream_close writes the true count. */
+ * room for any row count and always counts the rows appended. */
 typedef struct drumca_npy_stream drumca_npy_stream;
 
 /* Creates (truncating) `path`. NULL with err set on failure. */
 drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
                                           drumca_error *err);
 
-/* Appends one row of ncols values. DRUMCA_EIO on a write error. */
+/* Appends one row of ncols values and rewrites the header for it (not
+ * fsynced: drumca_npy_stream_sync makes the rows durable), so the file is
+ * a valid .npy of the rows so far after every append. DRUMCA_EIO on a
+ * write error. */
 drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
                                        drumca_error *err);
 

@@ -246,20 +246,6 @@ drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
   return s;
 }
 
-drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
-                                       drumca_error *err) {
-  if (s == NULL)
-    return drumca_fail(err, DRUMCA_EINVAL, "npy stream: append to NULL");
-  if (s->ncols > 0 && row == NULL)
-    return drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: no row given",
-                       s->path);
-  if (s->ncols > 0 && fwrite(row, sizeof *row, s->ncols, s->f) != s->ncols)
-    return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", s->path,
-                       strerror(errno));
-  s->rows++;
-  return DRUMCA_OK;
-}
-
 /* Writes the header for the rows so far in place and returns to the end;
  * the header's length never changes (see the file comment). */
 static int stream_write_header(drumca_npy_stream *s) {
@@ -277,6 +263,26 @@ static int stream_write_header(drumca_npy_stream *s) {
     return -1;
   return 0;
 }
+
+drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
+                                       drumca_error *err) {
+  if (s == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy stream: append to NULL");
+  if (s->ncols > 0 && row == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: no row given",
+                       s->path);
+  if (s->ncols > 0 && fwrite(row, sizeof *row, s->ncols, s->f) != s->ncols)
+    return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", s->path,
+                       strerror(errno));
+  s->rows++;
+  /* The row first, then the header that counts it: a reader (numpy.load
+   * in the middle of a run) sees a valid array of the rows so far. */
+  if (stream_write_header(s) != 0)
+    return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", s->path,
+                       strerror(errno));
+  return DRUMCA_OK;
+}
+
 
 drumca_status drumca_npy_stream_sync(drumca_npy_stream *s, drumca_error *err) {
   if (s == NULL)
