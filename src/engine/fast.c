@@ -381,8 +381,9 @@ __attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
   invalidate_around(f, rules, x, y, hs - 1);
   invalidate_around(f, rules, tx, ty, ht);
   /* Both tops changed, and nearly every such threshold is asked for again
-   * before it changes once more (docs/engines.md): learn the two now, while
-   * their cells are in cache, rather than at the next attempt there. Their
+   * before it changes once more (docs/notes/2026-12-12-engine-speed.md):
+   * learn the two now, while their cells are in cache, rather than at the
+   * next attempt there. Their
    * stencils reach y - 2 .. y + 2 of the source, within the reach sectors
    * and ghost slices are sized for (sim.h). */
   f->cells[padded(f, x, y)].thr = threshold(f, sim, x, y, hs - 1);
