@@ -111,6 +111,16 @@ grep -A1 '^C6 coarsen' table.txt | grep -q 'verdict: not measurable' &&
 if [ -n "$PY" ]; then
   "$PY" -c "import json,sys; d=json.load(open('crit.json')); assert d['C1_radial']['t'] == 100; assert d['C6_coarsening']['verdict'] == 'not measurable'" &&
     ok "criteria --json is JSON" || bad "criteria --json is not JSON"
+  # No placeholder numbers: a plateau that is not there has null bounds.
+  "$PY" -c "
+import json
+c4 = json.load(open('crit.json'))['C4_profile']
+for side in ('upper', 'lower'):
+    for k in ('x0', 'x1'):
+        v = c4.get(side + '_' + k)
+        assert v is None or v >= 0, (side, k, v)
+" && ok "criteria --json: null, not -1, for an absent plateau" ||
+    bad "criteria --json has a placeholder plateau bound"
 fi
 
 # Errors: one line, exit 2.

@@ -115,11 +115,12 @@ char *cli_criteria_json(const char *dir, const drumca_criteria *c) {
   if (c->c4_measured) {
     const drumca_profile_shape *s = &c->shape;
     cJSON_AddNumberToObject(c4, "n_plateaus", s->n_plateaus);
-    cJSON_AddNumberToObject(c4, "upper_x0", s->upper.x0);
-    cJSON_AddNumberToObject(c4, "upper_x1", s->upper.x1);
+    /* A plateau that is not there has no bounds: null, not -1. */
+    add_num(c4, "upper_x0", s->upper.x0 >= 0 ? (double)s->upper.x0 : NAN);
+    add_num(c4, "upper_x1", s->upper.x0 >= 0 ? (double)s->upper.x1 : NAN);
     cJSON_AddNumberToObject(c4, "upper_width", s->upper_width);
-    cJSON_AddNumberToObject(c4, "lower_x0", s->lower.x0);
-    cJSON_AddNumberToObject(c4, "lower_x1", s->lower.x1);
+    add_num(c4, "lower_x0", s->lower.x0 >= 0 ? (double)s->lower.x0 : NAN);
+    add_num(c4, "lower_x1", s->lower.x0 >= 0 ? (double)s->lower.x1 : NAN);
     cJSON_AddNumberToObject(c4, "lower_width", s->lower_width);
     add_num(c4, "straightness", s->straightness);
     cJSON_AddNumberToObject(c4, "steepest_step_x", s->steepest + 0.5);
