@@ -89,6 +89,21 @@ grep -qx "drumca: ${#expected[@]} figures in run/figures/" out.txt &&
   [ "$(tail -n1 out.txt)" = "drumca: ${#expected[@]} figures in run/figures/" ] &&
   ok "final count line" || bad "final line: $(tail -n1 out.txt)"
 
+# Vector figures for papers: the same figures as SVG and PDF.
+for fmt in svg pdf; do
+  "$BIN" plot run --format "$fmt" --out "vec_$fmt" >out.txt 2>err.txt
+  rc=$?
+  magic=$([ "$fmt" = svg ] && echo '<?xml' || echo '%PDF-')
+  bad_files=""
+  for f in "${expected[@]}"; do
+    [ "$(head -c 5 "vec_$fmt/$f.$fmt" 2>/dev/null)" = "$magic" ] || bad_files="$bad_files $f"
+  done
+  n=$(find "vec_$fmt" -type f | wc -l)
+  [ $rc -eq 0 ] && [ -z "$bad_files" ] && [ "$n" -eq ${#expected[@]} ] &&
+    ok "--format $fmt: every figure as .$fmt" ||
+    bad "--format $fmt (rc=$rc, n=$n, not $fmt:$bad_files)"
+done
+
 # ------------------------------------------------------ --only, --out --
 "$BIN" plot run --only fig3_profile,bands --out sel/a >out.txt 2>err.txt
 rc=$?
@@ -118,6 +133,7 @@ expect_error "missing RUN_DIR" 2 "not found" plot nowhere
 expect_error "no RUN_DIR" 2 "RUN_DIR" plot
 expect_error "not a run" 2 "run.json" plot sel
 expect_error "unknown flag" 2 "--colour" plot run --colour
+expect_error "unknown format" 2 "not one of: png, svg, pdf" plot run --format eps
 expect_error "unknown figure" 2 "fig7" plot run --only fig7
 expect_error "bad --t1" 2 "--t1" plot run --t1 soon
 expect_error "--t2 past the end" 2 "past the last sample" plot run --t2 999999

@@ -284,15 +284,15 @@ static void test_run_missing(void **state) {
   drumca_plot_run_snapshots(run, &n);
   assert_int_equal(n, 0);
   size_t i1, i2;
-  const drumca_plot_opts opts = {-1, -1};
+  const drumca_plot_opts opts = {-1, -1, DRUMCA_PLOT_PNG};
   assert_int_equal(drumca_plot_pick_samples(run, &opts, &i1, &i2, &err),
                    DRUMCA_OK);
   assert_int_equal(i1, 0);
   assert_int_equal(i2, 1);
-  const drumca_plot_opts late = {5, 11};
+  const drumca_plot_opts late = {5, 11, DRUMCA_PLOT_PNG};
   assert_int_equal(drumca_plot_pick_samples(run, &late, &i1, &i2, &err),
                    DRUMCA_EINVAL);
-  const drumca_plot_opts mid = {5, 10};
+  const drumca_plot_opts mid = {5, 10, DRUMCA_PLOT_PNG};
   assert_int_equal(drumca_plot_pick_samples(run, &mid, &i1, &i2, &err),
                    DRUMCA_OK);
   assert_int_equal(i1, 1);

@@ -86,8 +86,17 @@ drumca_status drumca_figure_select(const char *list,
 
 /* The two times of Fig. 5: a negative value asks for the default (t1: the
  * first sample with t >= 2500, or the first sample; t2: the last sample). */
+/* The file format of the figures: PNG (raster), SVG or PDF (vector, for
+ * papers), through PLplot's pngcairo, svgcairo and pdfcairo devices. */
+typedef enum drumca_plot_format {
+  DRUMCA_PLOT_PNG = 0,
+  DRUMCA_PLOT_SVG,
+  DRUMCA_PLOT_PDF
+} drumca_plot_format;
+
 typedef struct drumca_plot_opts {
   long t1, t2;
+  drumca_plot_format format; /* the figures' files: NAME.png, .svg or .pdf */
 } drumca_plot_opts;
 
 /* Resolves opts against the run's samples: *i1 and *i2 are the indices of

@@ -24,10 +24,11 @@ enum { PLOT_PATH_LEN = 4096 };
 
 static void plot_usage(FILE *out) {
   fputs("usage: drumca plot RUN_DIR [--out DIR] [--only NAME,...] [--t1 T] "
-        "[--t2 T]\n"
+        "[--t2 T] [--format F]\n"
         "\n"
         "Draws the figures of the run in RUN_DIR (the output directory of\n"
-        "'drumca run') as PNG files into DIR, one line per file on stdout.\n"
+        "'drumca run') as PNG (or SVG, PDF) files into DIR, one line per\n"
+        "file on stdout.\n"
         "A figure whose input is absent is left out with a note.\n"
         "\n"
         "options:\n"
@@ -40,6 +41,8 @@ static void plot_usage(FILE *out) {
         "  --t1 T           first time of fig5_rho and fig5_spectrum: the first\n"
         "                   sample with t >= T (default 2500, else the first)\n"
         "  --t2 T           second time (default: the last sample)\n"
+        "  --format F       png (default), or svg or pdf: vector figures for\n"
+        "                   papers (PLplot's svgcairo and pdfcairo devices)\n"
         "  --help           show this help\n"
         "\n"
         "exit codes: 0 done, 1 I/O or memory failure, 2 bad usage or input\n",
@@ -84,15 +87,17 @@ static int parse_args(int argc, char **argv, plot_args *a) {
     memcpy(name, arg + 2, len);
     name[len] = '\0';
     const bool known = strcmp(name, "out") == 0 || strcmp(name, "only") == 0 ||
-                       strcmp(name, "t1") == 0 || strcmp(name, "t2") == 0;
+                       strcmp(name, "t1") == 0 || strcmp(name, "t2") == 0 ||
+                       strcmp(name, "format") == 0;
     if (!known) {
       cli_error("unknown option '--%s' (see 'drumca plot --help')", name);
       return CLI_EXIT_USAGE;
     }
-    if (!cli_once(&seen, strcmp(name, "out") == 0    ? "--out"
-                         : strcmp(name, "only") == 0 ? "--only"
-                         : strcmp(name, "t1") == 0   ? "--t1"
-                                                     : "--t2"))
+    if (!cli_once(&seen, strcmp(name, "out") == 0      ? "--out"
+                         : strcmp(name, "only") == 0   ? "--only"
+                         : strcmp(name, "format") == 0 ? "--format"
+                         : strcmp(name, "t1") == 0     ? "--t1"
+                                                       : "--t2"))
       return CLI_EXIT_USAGE;
     const char *value = eq ? eq + 1 : NULL;
     if (value == NULL) {
@@ -110,6 +115,16 @@ static int parse_args(int argc, char **argv, plot_args *a) {
       a->out_dir = value;
     } else if (strcmp(name, "only") == 0) {
       a->only = value;
+    } else if (strcmp(name, "format") == 0) {
+      static const char *const names[] = {"png", "svg", "pdf"};
+      size_t f = 0;
+      while (f < 3 && strcmp(value, names[f]) != 0)
+        f++;
+      if (f == 3) {
+        cli_error("--format: '%s' is not one of: png, svg, pdf", value);
+        return CLI_EXIT_USAGE;
+      }
+      a->opts.format = (drumca_plot_format)f;
     } else {
       const bool t1 = strcmp(name, "t1") == 0;
       long *t = t1 ? &a->opts.t1 : &a->opts.t2;

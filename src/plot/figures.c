@@ -88,34 +88,49 @@ static int on_plexit(PLCHAR_VECTOR msg) {
   return 1;
 }
 
-static bool have_pngcairo(void) {
-  static int known = -1;
-  if (known < 0) {
-    PLCHAR_VECTOR menu[256], names[256];
-    PLCHAR_VECTOR *pm = menu, *pn = names;
-    int n = 256;
-    plgDevs(&pm, &pn, &n);
-    known = 0;
-    for (int i = 0; i < n && i < 256; i++)
-      if (names[i] != NULL && strcmp(names[i], "pngcairo") == 0)
-        known = 1;
-  }
-  return known == 1;
+/* Where a figure goes: the directory and the file format. */
+typedef struct figure_dest {
+  const char *dir;
+  drumca_plot_format format;
+} figure_dest;
+
+/* Each format's PLplot device, file suffix and first bytes. */
+static const struct {
+  const char *device, *suffix, *magic;
+} formats[] = {
+    [DRUMCA_PLOT_PNG] = {"pngcairo", ".png", "\x89PNG\r\n\x1a\n"},
+    [DRUMCA_PLOT_SVG] = {"svgcairo", ".svg", "<?xml"},
+    [DRUMCA_PLOT_PDF] = {"pdfcairo", ".pdf", "%PDF-"},
+};
+
+/* Whether this PLplot has device `name` (the cairo ones come with the
+ * Debian package plplot-driver-cairo). */
+static bool have_device(const char *name) {
+  PLCHAR_VECTOR menu[256], names[256];
+  PLCHAR_VECTOR *pm = menu, *pn = names;
+  int n = 256;
+  plgDevs(&pm, &pn, &n);
+  for (int i = 0; i < n && i < 256; i++)
+    if (names[i] != NULL && strcmp(names[i], name) == 0)
+      return true;
+  return false;
 }
 
 typedef void (*draw_fn)(const void *ctx);
 
 /* One PLplot session drawing into file (which exists and is writable). */
-static drumca_status render(const char *file, int width, int height,
-                            draw_fn draw, const void *ctx, drumca_error *err) {
+static drumca_status render(const char *file, const char *device, int width,
+                            int height, draw_fn draw, const void *ctx,
+                            drumca_error *err) {
   if (g_poisoned)
     return drumca_fail(err, DRUMCA_EIO,
                        "PLplot failed earlier (%s); no further figures",
                        g_exit_msg);
-  if (!have_pngcairo())
+  if (!have_device(device))
     return drumca_fail(err, DRUMCA_EIO,
-                       "PLplot has no pngcairo device (install the Debian "
-                       "package plplot-driver-cairo)");
+                       "PLplot has no %s device (install the Debian "
+                       "package plplot-driver-cairo)",
+                       device);
   g_pl_code = 0;
   g_pl_msg[0] = '\0';
   plsexit(on_plexit);
@@ -124,7 +139,7 @@ static drumca_status render(const char *file, int width, int height,
     return drumca_fail(err, DRUMCA_EIO, "PLplot: %s", g_exit_msg);
   }
   g_armed = true;
-  plsdev("pngcairo");
+  plsdev(device);
   plsfnam(file);
   plspage(0.0, 0.0, width, height, 0, 0);
   plscmap0(pal_r, pal_g, pal_b, C_NCOL);
@@ -147,25 +162,29 @@ static drumca_status render(const char *file, int width, int height,
   return DRUMCA_OK;
 }
 
-static bool png_signature_ok(const char *path) {
-  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n',
-                                       0x1a, '\n'};
-  unsigned char buf[8];
+/* Whether the file at path starts with magic. */
+static bool starts_with(const char *path, const char *magic) {
+  const size_t n = strlen(magic);
+  char buf[16];
   FILE *f = fopen(path, "rb");
   if (f == NULL)
     return false;
-  const bool ok = fread(buf, 1, 8, f) == 8 && memcmp(buf, sig, 8) == 0;
+  const bool ok = fread(buf, 1, n, f) == n && memcmp(buf, magic, n) == 0;
   fclose(f);
   return ok;
 }
 
-/* Draws name (e.g. "fig3_profile.png") into out_dir via name.tmp. */
-static drumca_status figure_file(const char *out_dir, const char *name,
+/* Draws name (e.g. "fig3_profile.png"; its ".png" becomes the format's
+ * suffix) into dest's directory via name.tmp. */
+static drumca_status figure_file(const figure_dest *dest, const char *name,
                                  int width, int height, draw_fn draw,
                                  const void *ctx, drumca_plot_report report,
                                  void *rctx, drumca_error *err) {
-  char path[PLOT_PATH_MAX], tmp[PLOT_PATH_MAX + 8];
-  drumca_status st = plot_path(path, sizeof path, out_dir, name, err);
+  char path[PLOT_PATH_MAX], tmp[PLOT_PATH_MAX + 8], file[256];
+  const size_t stem = strlen(name) > 4 ? strlen(name) - 4 : strlen(name);
+  snprintf(file, sizeof file, "%.*s%s", (int)stem, name,
+           formats[dest->format].suffix);
+  drumca_status st = plot_path(path, sizeof path, dest->dir, file, err);
   if (st != DRUMCA_OK)
     return st;
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -176,9 +195,11 @@ static drumca_status figure_file(const char *out_dir, const char *name,
     return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
                        strerror(errno));
   fclose(f);
-  st = render(tmp, width, height, draw, ctx, err);
-  if (st == DRUMCA_OK && !png_signature_ok(tmp))
-    st = drumca_fail(err, DRUMCA_EIO, "PLplot wrote no PNG into %s", tmp);
+  st = render(tmp, formats[dest->format].device, width, height, draw, ctx,
+              err);
+  if (st == DRUMCA_OK && !starts_with(tmp, formats[dest->format].magic))
+    st = drumca_fail(err, DRUMCA_EIO, "PLplot wrote no %s file into %s",
+                     formats[dest->format].suffix + 1, tmp);
   if (st == DRUMCA_OK && rename(tmp, path) != 0)
     st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp,
                      path, strerror(errno));
@@ -560,7 +581,7 @@ static drumca_status snap_prepare(snap_ctx *c, bool core,
 }
 
 static drumca_status fig_snapshots(const drumca_plot_run *run,
-                                   drumca_figure fig, const char *out_dir,
+                                   drumca_figure fig, const figure_dest *dest,
                                    drumca_plot_report report, void *rctx,
                                    drumca_error *err) {
   if (run->nsnaps == 0) {
@@ -595,7 +616,7 @@ static drumca_status fig_snapshots(const drumca_plot_run *run,
         c.height = 820;
       }
       snprintf(name, sizeof name, "%s_%ld.png", stem, c.t);
-      st = figure_file(out_dir, name, c.width, c.height, draw, &c, report,
+      st = figure_file(dest, name, c.width, c.height, draw, &c, report,
                        rctx, err);
     }
     snap_free(&c);
@@ -694,7 +715,7 @@ static void draw_profile(const void *p) {
 }
 
 static drumca_status fig_profile(const drumca_plot_run *run,
-                                 const char *out_dir,
+                                 const figure_dest *dest,
                                  drumca_plot_report report, void *rctx,
                                  drumca_error *err) {
   if (run->profile == NULL) {
@@ -718,7 +739,7 @@ static drumca_status fig_profile(const drumca_plot_run *run,
   for (int x = 0; x < run->nx; x++)
     c.xs[x] = x;
   const drumca_status st =
-      figure_file(out_dir, "fig3_profile.png", 1100, 760, draw_profile, &c,
+      figure_file(dest, "fig3_profile.png", 1100, 760, draw_profile, &c,
                   report, rctx, err);
   free(c.xs);
   return st;
@@ -827,7 +848,7 @@ static bool all_finite(const double *v, size_t n) {
 }
 
 static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
-                               const char *out_dir, drumca_plot_report report,
+                               const figure_dest *dest, drumca_plot_report report,
                                void *rctx, drumca_error *err) {
   const char *fname = fig == DRUMCA_FIG4_GRAD     ? "grad_h.npy"
                       : fig == DRUMCA_FIG4_FLUX_A ? "flux_a.npy"
@@ -933,7 +954,7 @@ static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
   snprintf(file, sizeof file, "%s.png", name);
   c.width = 1500;
   c.height = 700;
-  st = figure_file(out_dir, file, c.width, c.height, draw_field, &c, report,
+  st = figure_file(dest, file, c.width, c.height, draw_field, &c, report,
                    rctx, err);
   field_free(&c);
   return st;
@@ -1149,7 +1170,7 @@ static double spectrum_row(drumca_spectrum *spec, const drumca_plot_run *run,
 }
 
 static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
-                             const char *out_dir, const drumca_plot_opts *opts,
+                             const figure_dest *dest, const drumca_plot_opts *opts,
                              drumca_plot_report report, void *rctx,
                              drumca_error *err) {
   const char *name = drumca_figure_name(fig);
@@ -1177,7 +1198,7 @@ static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
     c.r2[y] = run->rho_y[c.i2 * (size_t)ny + (size_t)y];
   }
   if (fig == DRUMCA_FIG5_RHO) {
-    st = figure_file(out_dir, "fig5_rho.png", 1200, 700, draw_rho, &c,
+    st = figure_file(dest, "fig5_rho.png", 1200, 700, draw_rho, &c,
                      report, rctx, err);
     rho_free(&c);
     return st;
@@ -1208,7 +1229,7 @@ static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
     log_range(c.p2, c.nk, &lo2, &hi2);
     c.pmin = lo1 < lo2 ? lo1 : lo2;
     c.pmax = hi1 > hi2 ? hi1 : hi2;
-    st = figure_file(out_dir, "fig5_spectrum.png", 1200, 700, draw_spectrum,
+    st = figure_file(dest, "fig5_spectrum.png", 1200, 700, draw_spectrum,
                      &c, report, rctx, err);
   }
   drumca_spectrum_free(spec);
@@ -1219,7 +1240,7 @@ static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
 
 /* fig5_kstar and bands: a column of the time series against t. */
 static drumca_status fig_series(const drumca_plot_run *run, drumca_figure fig,
-                                const char *out_dir, drumca_plot_report report,
+                                const figure_dest *dest, drumca_plot_report report,
                                 void *rctx, drumca_error *err) {
   const char *name = drumca_figure_name(fig);
   const char *col = fig == DRUMCA_FIG5_KSTAR ? "k_star" : "n_bands";
@@ -1263,7 +1284,7 @@ static drumca_status fig_series(const drumca_plot_run *run, drumca_figure fig,
   } else {
     char file[64];
     snprintf(file, sizeof file, "%s.png", name);
-    st = figure_file(out_dir, file, 1100, 700,
+    st = figure_file(dest, file, 1100, 700,
                      fig == DRUMCA_FIG5_KSTAR ? draw_kstar : draw_bands, &c,
                      report, rctx, err);
   }
@@ -1327,7 +1348,7 @@ static void draw_spacetime(const void *p) {
 }
 
 static drumca_status fig_spacetime(const drumca_plot_run *run,
-                                   const char *out_dir,
+                                   const figure_dest *dest,
                                    drumca_plot_report report, void *rctx,
                                    drumca_error *err) {
   if (run->rho_y == NULL || run->ns == 0) {
@@ -1372,7 +1393,7 @@ static drumca_status fig_spacetime(const drumca_plot_run *run,
   const double tl = run->t[c.rows[c.nrows - 1]];
   const double dt = c.nrows > 1 ? tl - run->t[c.rows[c.nrows - 2]] : 1.0;
   c.t_end = tl + dt;
-  const drumca_status st = figure_file(out_dir, "spacetime.png", c.width,
+  const drumca_status st = figure_file(dest, "spacetime.png", c.width,
                                        c.height, draw_spacetime, &c, report,
                                        rctx, err);
   free(c.rows);
@@ -1573,7 +1594,8 @@ drumca_status drumca_plot_phase(const drumca_phase_map *m, const char *out_dir,
   const int n = m->nfab * m->nfbb;
   phase_range(m->radial, n, 0.1, &c.lo[0], &c.hi[0]);
   phase_range(m->axial, n, 0.01, &c.lo[1], &c.hi[1]);
-  return figure_file(out_dir, name, 1500, 720, draw_phase, &c, NULL, NULL,
+  const figure_dest dest = {out_dir, DRUMCA_PLOT_PNG};
+  return figure_file(&dest, name, 1500, 720, draw_phase, &c, NULL, NULL,
                      err);
 }
 
@@ -1678,25 +1700,28 @@ drumca_status drumca_plot_figure(const drumca_plot_run *run, drumca_figure fig,
                                  drumca_error *err) {
   if (run == NULL || out_dir == NULL)
     return drumca_fail(err, DRUMCA_EINVAL, "drumca_plot_figure: no run");
+  const figure_dest where = {out_dir,
+                             opts != NULL ? opts->format : DRUMCA_PLOT_PNG};
+  const figure_dest *dest = &where;
   switch (fig) {
   case DRUMCA_FIG1_CORE:
   case DRUMCA_FIG1_TOP:
   case DRUMCA_FIG1_FRONT:
-    return fig_snapshots(run, fig, out_dir, report, ctx, err);
+    return fig_snapshots(run, fig, dest, report, ctx, err);
   case DRUMCA_FIG3_PROFILE:
-    return fig_profile(run, out_dir, report, ctx, err);
+    return fig_profile(run, dest, report, ctx, err);
   case DRUMCA_FIG4_GRAD:
   case DRUMCA_FIG4_FLUX_A:
   case DRUMCA_FIG4_FLUX_B:
-    return fig_field(run, fig, out_dir, report, ctx, err);
+    return fig_field(run, fig, dest, report, ctx, err);
   case DRUMCA_FIG5_RHO:
   case DRUMCA_FIG5_SPECTRUM:
-    return fig_rho(run, fig, out_dir, opts, report, ctx, err);
+    return fig_rho(run, fig, dest, opts, report, ctx, err);
   case DRUMCA_FIG5_KSTAR:
   case DRUMCA_FIG_BANDS:
-    return fig_series(run, fig, out_dir, report, ctx, err);
+    return fig_series(run, fig, dest, report, ctx, err);
   case DRUMCA_FIG_SPACETIME:
-    return fig_spacetime(run, out_dir, report, ctx, err);
+    return fig_spacetime(run, dest, report, ctx, err);
   case DRUMCA_FIG_COUNT:
     break;
   }
