@@ -61,7 +61,7 @@ expect_error() {
 
 expected=(fig1_core_0 fig1_core_300 fig1_top_0 fig1_top_300 fig1_front_0
   fig1_front_300 fig3_profile fig5_rho fig5_spectrum fig5_kstar spacetime
-  bands)
+  bands indices)
 # The Fig. 4 maps need the run's time-averaged arrays.
 have_fig4=1
 for f in rho_xy grad_h flux_a flux_b; do

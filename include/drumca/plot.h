@@ -70,6 +70,7 @@ typedef enum drumca_figure {
   DRUMCA_FIG5_KSTAR,    /* fig5_kstar.png: k*(t) */
   DRUMCA_FIG_SPACETIME, /* spacetime.png: rho(y, t) */
   DRUMCA_FIG_BANDS,     /* bands.png: n_bands(t) */
+  DRUMCA_FIG_INDICES,   /* indices.png: the radial and axial index(t) */
   DRUMCA_FIG_COUNT
 } drumca_figure;
 

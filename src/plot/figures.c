@@ -971,8 +971,8 @@ typedef struct rho_ctx {
   int nk;
   double k1, k2;       /* k* of each */
   double pmin, pmax;   /* log10 range */
-  /* fig5_kstar / bands */
-  PLFLT *tt, *vv;
+  /* fig5_kstar / bands / indices (ww: the axial index) */
+  PLFLT *tt, *vv, *ww;
   int nv;
   bool loglog;
 } rho_ctx;
@@ -1127,6 +1127,48 @@ static void draw_kstar(const void *p) {
               c->loglog, C_BLUE);
 }
 
+/* The radial index (top) and the axial index (bottom) against log t. */
+static void draw_indices(const void *p) {
+  const rho_ctx *c = p;
+  const drumca_plot_run *run = c->run;
+  /* The axis spans the data, not whole decades. */
+  const PLFLT x0 = c->tt[0],
+              x1 = c->tt[c->nv - 1] > x0 ? c->tt[c->nv - 1] : x0 + 1.0;
+  PLFLT r0 = 0.0, r1 = 0.0, a1 = 0.0;
+  for (int i = 0; i < c->nv; i++) {
+    r0 = c->vv[i] < r0 ? c->vv[i] : r0;
+    r1 = c->vv[i] > r1 ? c->vv[i] : r1;
+    a1 = c->ww[i] > a1 ? c->ww[i] : a1;
+  }
+  const PLFLT rpad = 0.05 * (r1 - r0 > 0 ? r1 - r0 : 1.0);
+  plvpor(0.12, 0.97, 0.50, 0.84);
+  plwind(x0, x1, r0 - rpad, r1 + rpad);
+  plcol0(C_BLUE);
+  plwidth(2.0);
+  plline(c->nv, c->tt, c->vv);
+  plwidth(1.0);
+  plcol0(C_FG);
+  plbox("bcstl", 0.0, 0, "bcnstv", 0.0, 0);
+  titles(NULL, "radial index", "Radial and axial segregation against t",
+         run->params, NULL);
+  plvpor(0.12, 0.97, 0.12, 0.46);
+  plwind(x0, x1, 0.0, a1 > 0 ? 1.05 * a1 : 1.0);
+  plcol0(C_RED);
+  plwidth(2.0);
+  plline(c->nv, c->tt, c->ww);
+  plwidth(1.0);
+  plcol0(C_FG);
+  /* Plain decimals (0.004, not 4 with an "x10^-3" that would sit on the
+   * panel above). */
+  plsyax(6, 0);
+  plbox("bcnstl", 0.0, 0, "bcnstv", 0.0, 0);
+  plsyax(0, 0);
+  titles("t (steps, log scale)", NULL, "", "", NULL);
+  plschr(0.0, 1.05 * CH);
+  plmtex("l", 5.5, 0.5, 0.5, "axial index");
+  plschr(0.0, CH);
+}
+
 static void draw_bands(const void *p) {
   draw_series(p, "number of bands", "Number of axial bands n#dbands#u(t)",
               "runs of ρ(y) above or below the mean B fraction, with "
@@ -1143,6 +1185,7 @@ static void rho_free(rho_ctx *c) {
   free(c->p2);
   free(c->tt);
   free(c->vv);
+  free(c->ww);
 }
 
 /* Power spectrum of row i of rho_y: log10 P(m), m = 1..ny/2, into lp; the
@@ -1288,6 +1331,49 @@ static drumca_status fig_series(const drumca_plot_run *run, drumca_figure fig,
                      fig == DRUMCA_FIG5_KSTAR ? draw_kstar : draw_bands, &c,
                      report, rctx, err);
   }
+  rho_free(&c);
+  return st;
+}
+
+/* indices.png: the radial and the axial index of timeseries.csv against
+ * log t, over the samples with t > 0. */
+static drumca_status fig_indices(const drumca_plot_run *run,
+                                 const figure_dest *dest,
+                                 drumca_plot_report report, void *rctx,
+                                 drumca_error *err) {
+  const char *name = drumca_figure_name(DRUMCA_FIG_INDICES);
+  const double *radial = drumca_table_column(&run->ts, "radial_index");
+  const double *axial = drumca_table_column(&run->ts, "axial_index");
+  if (radial == NULL || axial == NULL) {
+    skip(report, rctx, "%s: timeseries.csv has no radial_index or "
+                       "axial_index", name);
+    return DRUMCA_OK;
+  }
+  const size_t n = run->ts.nrows;
+  rho_ctx c;
+  memset(&c, 0, sizeof c);
+  c.run = run;
+  c.tt = malloc((n > 0 ? n : 1) * sizeof *c.tt);
+  c.vv = malloc((n > 0 ? n : 1) * sizeof *c.vv);
+  c.ww = malloc((n > 0 ? n : 1) * sizeof *c.ww);
+  if (c.tt == NULL || c.vv == NULL || c.ww == NULL) {
+    rho_free(&c);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
+  }
+  for (size_t i = 0; i < n && c.nv < 0x7fffffff; i++) {
+    if (run->t[i] <= 0 || !isfinite(radial[i]) || !isfinite(axial[i]))
+      continue;
+    c.tt[c.nv] = log10(run->t[i]);
+    c.vv[c.nv] = radial[i];
+    c.ww[c.nv] = axial[i];
+    c.nv++;
+  }
+  drumca_status st = DRUMCA_OK;
+  if (c.nv < 2)
+    skip(report, rctx, "%s: fewer than two samples with t > 0", name);
+  else
+    st = figure_file(dest, "indices.png", 1100, 800, draw_indices, &c, report,
+                     rctx, err);
   rho_free(&c);
   return st;
 }
@@ -1604,7 +1690,8 @@ drumca_status drumca_plot_phase(const drumca_phase_map *m, const char *out_dir,
 static const char *const fig_names[DRUMCA_FIG_COUNT] = {
     "fig1_core",     "fig1_top",     "fig1_front", "fig3_profile",
     "fig4_grad",     "fig4_flux_a",  "fig4_flux_b", "fig5_rho",
-    "fig5_spectrum", "fig5_kstar",   "spacetime",  "bands"};
+    "fig5_spectrum", "fig5_kstar",   "spacetime",  "bands",
+    "indices"};
 
 const char *drumca_figure_name(drumca_figure fig) {
   return (unsigned)fig < DRUMCA_FIG_COUNT ? fig_names[fig] : "?";
@@ -1722,6 +1809,8 @@ drumca_status drumca_plot_figure(const drumca_plot_run *run, drumca_figure fig,
     return fig_series(run, fig, dest, report, ctx, err);
   case DRUMCA_FIG_SPACETIME:
     return fig_spacetime(run, dest, report, ctx, err);
+  case DRUMCA_FIG_INDICES:
+    return fig_indices(run, dest, report, ctx, err);
   case DRUMCA_FIG_COUNT:
     break;
   }
