@@ -1087,14 +1087,12 @@ static void draw_series(const void *p, const char *ylab, const char *title,
                         const char *sub2, bool log_y, PLINT colour) {
   const rho_ctx *c = p;
   const drumca_plot_run *run = c->run;
-  plvpor(0.10, 0.97, 0.12, 0.84);
-  PLFLT x0, x1, y0, y1;
-  if (c->loglog) {
-    log_range(c->tt, c->nv, &x0, &x1);
-  } else {
-    x0 = c->tt[0];
-    x1 = c->tt[c->nv - 1] > x0 ? c->tt[c->nv - 1] : x0 + 1;
-  }
+  plvpor(0.10, 0.97, 0.12, 0.80);
+  PLFLT y0, y1;
+  /* The t axis spans the samples (log or not), not whole decades: a
+   * 2000-step run's axis ends at 2000. */
+  const PLFLT x0 = c->tt[0],
+              x1 = c->tt[c->nv - 1] > x0 ? c->tt[c->nv - 1] : x0 + 1;
   if (log_y) {
     log_range(c->vv, c->nv, &y0, &y1);
   } else {
@@ -1122,8 +1120,7 @@ static void draw_kstar(const void *p) {
   draw_series(p, "k* (radians per cell)",
               c->loglog ? "Characteristic wavenumber k*(t), log-log"
                         : "Characteristic wavenumber k*(t)",
-              "k* = 2πm*/n#dy#u at the maximum of the spectrum of ρ(y), from "
-              "timeseries.csv (paper Fig. 5: k* falls as bands coarsen)",
+              "k* = 2πm*/n#dy#u at the spectrum's maximum (paper Fig. 5)",
               c->loglog, C_BLUE);
 }
 
@@ -1171,8 +1168,7 @@ static void draw_indices(const void *p) {
 
 static void draw_bands(const void *p) {
   draw_series(p, "number of bands", "Number of axial bands n#dbands#u(t)",
-              "runs of ρ(y) above or below the mean B fraction, with "
-              "hysteresis ±0.1 (docs/observables.md); t > 0 only",
+              "runs of ρ(y) above or below the mean, hysteresis ±0.1",
               false, C_RED);
 }
 
@@ -1394,7 +1390,7 @@ static void draw_spacetime(const void *p) {
   const drumca_plot_run *run = c->run;
   const int ny = run->ny;
   const PLFLT t0 = run->t[c->rows[0]];
-  plvpor(0.08, 0.88, 0.10, 0.88);
+  plvpor(0.10, 0.88, 0.10, 0.88);
   plwind(0.0, ny, t0, c->t_end);
   cmap1_rho();
   PLFLT px, py;
@@ -1427,10 +1423,14 @@ static void draw_spacetime(const void *p) {
            "colour range %.2f .. %.2f (the data's, for contrast); %zu of %zu "
            "samples drawn",
            c->lo, c->hi, c->nrows, run->ns);
-  titles("y (along the drum axis)", "t (steps)",
+  titles("y (along the drum axis)", NULL,
          "Space-time diagram of the axial mixing ratio ρ(y, t)", run->params,
          sub2);
   colour_bar(c->lo, c->hi, "ρ(y)");
+  /* Beyond the widest tick label ("10000"), not on it. */
+  plschr(0.0, 1.05 * CH);
+  plmtex("l", 5.0, 0.5, 0.5, "t (steps)");
+  plschr(0.0, CH);
 }
 
 static drumca_status fig_spacetime(const drumca_plot_run *run,
