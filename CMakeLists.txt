@@ -84,7 +84,8 @@ add_library(drumca STATIC
   src/run/run_open.c
 )
 if(DRUMCA_HAVE_MPI)
-  target_sources(drumca PRIVATE src/engine/dist.c src/io/dist_checkpoint.c)
+  target_sources(drumca PRIVATE src/engine/dist.c src/io/dist_io.c
+                 src/io/dist_checkpoint.c)
   target_compile_definitions(drumca PUBLIC DRUMCA_HAVE_MPI=1)
   target_link_libraries(drumca PUBLIC MPI::MPI_C)
 endif()

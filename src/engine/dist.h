@@ -123,22 +123,5 @@ void drumca_dist_observe(drumca_dist *d, drumca_observer *obs,
  * the others). */
 void drumca_dist_add_profile(drumca_dist *d, drumca_observer *obs);
 
-/* Writes an .npy of the whole drum's array `shape` (ndim dims, shape[y_axis]
- * the whole ny) from each rank's part `local`, laid out alike but with the
- * part's ny (ghosts included) along y_axis: every rank writes its own
- * slices straight into PATH.tmp with MPI-IO, then rank 0 renames it to
- * PATH. The file is byte for byte what drumca_npy_write gives on the whole
- * array. DRUMCA_OK or DRUMCA_EIO naming the path, agreed. */
-drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
-                                    drumca_npy_dtype dtype, const void *local,
-                                    const size_t *shape, int ndim, int y_axis,
-                                    drumca_error *err);
-
-/* A snapshot of sigma: DIR/sigma_<t>.npy (drumca_dist_write_npy) and the
- * VTK view: one rank writes DIR/sigma_<t>.vti as drumca_vti_write does;
- * several write a piece each, DIR/sigma_<t>_<rank>.vti, tied together by
- * DIR/sigma_<t>.pvti from rank 0. DRUMCA_OK or the first failure, agreed. */
-drumca_status drumca_dist_write_snapshot(const drumca_dist *d, const char *dir,
-                                         drumca_error *err);
 
 #endif

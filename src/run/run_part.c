@@ -19,6 +19,7 @@
 #ifdef DRUMCA_HAVE_MPI
 #include "engine/dist.h"
 #include "io/dist_checkpoint.h"
+#include "io/dist_io.h"
 #endif
 
 /* The part's observer and averages: the observer sees the whole drum (only
