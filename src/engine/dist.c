@@ -11,14 +11,11 @@
 #define _POSIX_C_SOURCE 200809L
 #include "engine/dist.h"
 
-#include <errno.h>
-#include <fcntl.h>
 #include <limits.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "barrier.h"
 #include "sim_internal.h"
