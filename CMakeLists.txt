@@ -158,6 +158,7 @@ add_library(drumca_plot STATIC
   src/plot/figures.c
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
+target_include_directories(drumca_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(drumca_plot PUBLIC drumca drumca_analysis PkgConfig::PLPLOT)
 
 add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
@@ -170,6 +171,9 @@ target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
                src/cli/sweep_summary.c src/cli/parent_death.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot)
+# The program reaches the library's one whole-file and JSON reader
+# (src/io/text_file.h).
+target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # cmake --install: the libraries, headers, drumca.pc, the CMake package,
 # the program and its man page (README, "Install and use as a library").

@@ -19,7 +19,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "drumca/run.h"
+#include "io/text_file.h"
 
 /* The scratch directory of this process's tests, removed at the end. */
 static char base[64];
@@ -263,12 +266,44 @@ static int remove_one(const char *path, const struct stat *sb, int flag,
   return remove(path);
 }
 
+/* The one JSON reader takes a run.json of any size (reproduce's own copy
+ * read 16 KiB and parsed what fitted) and names a file that is not JSON. */
+static void test_json_reader(void **state) {
+  (void)state;
+  char path[256];
+  scratch(path, sizeof path, "big.json");
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs("{\"snapshot-at\": [", f);
+  for (int i = 0; i < 20000; i++)
+    fprintf(f, "%s%d", i ? ", " : "", i);
+  fputs("], \"status\": \"completed\"}\n", f);
+  fclose(f);
+  cJSON *root = NULL;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_read_json_file(path, &root, &err), DRUMCA_OK);
+  const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "status");
+  assert_true(cJSON_IsString(s));
+  assert_string_equal(s->valuestring, "completed");
+  assert_int_equal(cJSON_GetArraySize(
+                       cJSON_GetObjectItemCaseSensitive(root, "snapshot-at")),
+                   20000);
+  cJSON_Delete(root);
+  f = fopen(path, "w");
+  fputs("{\"status\": \"comp", f); /* cut off */
+  fclose(f);
+  assert_int_equal(drumca_read_json_file(path, &root, &err), DRUMCA_EFORMAT);
+  assert_null(root);
+  assert_non_null(strstr(err.msg, "not valid JSON"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_chunks_give_the_same_bytes),
       cmocka_unit_test(test_stop_then_resume),
       cmocka_unit_test(test_refusals_write_nothing),
       cmocka_unit_test(test_run_files),
+      cmocka_unit_test(test_json_reader),
   };
   const int failed = cmocka_run_group_tests(tests, NULL, NULL);
   if (failed == 0 && base[0] != '\0')

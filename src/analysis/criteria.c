@@ -583,12 +583,10 @@ static drumca_status load_runjson(const char *dir, drumca_criteria *c,
   if (!exists(path))
     return drumca_fail(err, DRUMCA_EINVAL,
                        "'%s' is not a drumca run directory (no run.json)", dir);
-  char *text = NULL;
-  st = drumca_read_text_file(path, &text, NULL, err);
-  if (st != DRUMCA_OK)
+  cJSON *root = NULL;
+  st = drumca_read_json_file(path, &root, err);
+  if (st == DRUMCA_EIO || st == DRUMCA_ENOMEM)
     return st;
-  cJSON *root = cJSON_Parse(text);
-  free(text);
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(root, "parameters");
   if (root == NULL || !cJSON_IsObject(p)) {
     cJSON_Delete(root);

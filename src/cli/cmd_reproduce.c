@@ -36,6 +36,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "io/text_file.h"
 #include "drumca/config.h"
 #include "drumca/criteria.h"
 #include "drumca/ensemble.h"
@@ -941,14 +942,10 @@ static cJSON *read_runjson(const repro *R, const repro_scenario *s, int seed) {
   char dir[REPRO_PATH], path[REPRO_PATH + 16];
   run_dir(R, s, seed, dir, sizeof dir);
   snprintf(path, sizeof path, "%s/run.json", dir);
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return NULL;
-  char text[16384];
-  const size_t n = fread(text, 1, sizeof text - 1, f);
-  fclose(f);
-  text[n] = '\0';
-  return cJSON_Parse(text);
+  cJSON *root = NULL;
+  drumca_error ignored;
+  return drumca_read_json_file(path, &root, &ignored) == DRUMCA_OK ? root
+                                                                  : NULL;
 }
 
 /* The run's own wall time from its run.json (NaN when unknown). */

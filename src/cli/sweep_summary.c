@@ -22,35 +22,14 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "io/text_file.h"
 #include "drumca/plot.h"
 #include "sweep.h"
 
 cJSON *sweep_read_json(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return NULL;
-  char *text = NULL;
-  size_t len = 0, cap = 0;
-  bool ok = true;
-  for (int c; ok && (c = fgetc(f)) != EOF;) {
-    if (len + 1 >= cap) {
-      cap = cap * 2 + 4096;
-      char *more = cap <= (1u << 24) ? realloc(text, cap) : NULL;
-      ok = more != NULL;
-      if (ok)
-        text = more;
-    }
-    if (ok)
-      text[len++] = (char)c;
-  }
-  fclose(f);
   cJSON *j = NULL;
-  if (ok && text != NULL) {
-    text[len] = '\0';
-    j = cJSON_Parse(text);
-  }
-  free(text);
-  return j;
+  drumca_error ignored;
+  return drumca_read_json_file(path, &j, &ignored) == DRUMCA_OK ? j : NULL;
 }
 
 /* ------------------------------------------------------------ results -- */

@@ -178,13 +178,10 @@ drumca_status drumca_runinfo_read_status(const char *path, char *status,
                                          size_t size, drumca_error *err) {
   if (size > 0)
     status[0] = '\0';
-  char *buf = NULL;
-  size_t len = 0;
-  drumca_status st = drumca_read_text_file(path, &buf, &len, err);
+  cJSON *root = NULL;
+  drumca_status st = drumca_read_json_file(path, &root, err);
   if (st != DRUMCA_OK)
     return st;
-  cJSON *root = cJSON_ParseWithLength(buf, len);
-  free(buf);
   const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "status");
   if (!cJSON_IsString(s) || strlen(s->valuestring) >= size)
     st = drumca_fail(err, DRUMCA_EFORMAT, "%s holds no run status", path);

@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "text_file.h"
 
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -58,4 +59,19 @@ drumca_status drumca_read_text_file(const char *path, char **out, size_t *len,
   if (len != NULL)
     *len = n;
   return DRUMCA_OK;
+}
+
+drumca_status drumca_read_json_file(const char *path, cJSON **out,
+                                    drumca_error *err) {
+  *out = NULL;
+  char *text = NULL;
+  size_t len = 0;
+  drumca_status st = drumca_read_text_file(path, &text, &len, err);
+  if (st != DRUMCA_OK)
+    return st;
+  *out = cJSON_ParseWithLength(text, len);
+  free(text);
+  return *out != NULL ? DRUMCA_OK
+                      : drumca_fail(err, DRUMCA_EFORMAT, "%s: not valid JSON",
+                                    path);
 }

@@ -19,6 +19,7 @@
 #include <sys/stat.h>
 
 #include "drumca/npy.h"
+#include "io/text_file.h"
 #include "plot_internal.h"
 
 drumca_status plot_path(char *buf, size_t size, const char *dir,
@@ -247,45 +248,10 @@ static drumca_status load_runjson(drumca_plot_run *run, drumca_error *err) {
     return drumca_fail(err, DRUMCA_EINVAL,
                        "'%s' is not a drumca run directory (no run.json)",
                        run->dir);
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
-  char *text = NULL;
-  size_t n = 0, cap = 0;
-  for (;;) {
-    if (cap - n < 4096) {
-      if (cap > (size_t)16 << 20) {
-        free(text);
-        fclose(f);
-        return drumca_fail(err, DRUMCA_EFORMAT, "%s: too large", path);
-      }
-      char *g = realloc(text, cap + 8192);
-      if (g == NULL) {
-        free(text);
-        fclose(f);
-        return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s",
-                           path);
-      }
-      text = g;
-      cap += 8192;
-    }
-    const size_t got = fread(text + n, 1, cap - n - 1, f);
-    n += got;
-    if (got == 0)
-      break;
-  }
-  const bool failed = ferror(f) != 0;
-  fclose(f);
-  if (failed) {
-    free(text);
-    return drumca_fail(err, DRUMCA_EIO, "cannot read %s", path);
-  }
-  text[n] = '\0';
-  cJSON *root = cJSON_Parse(text);
-  free(text);
-  if (root == NULL)
-    return drumca_fail(err, DRUMCA_EFORMAT, "%s: not valid JSON", path);
+  cJSON *root = NULL;
+  st = drumca_read_json_file(path, &root, err);
+  if (st != DRUMCA_OK)
+    return st;
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(root, "parameters");
   long nx = 0, ny = 0, nz = 0, steps = 0;
   if (!cJSON_IsObject(p))
