@@ -1277,6 +1277,24 @@ static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
   return st;
 }
 
+/* A time-series context of run with room for n samples: t and one value
+ * (vv), and a second (ww) when `second`. False (nothing held) when out of
+ * memory. */
+static bool series_alloc(rho_ctx *c, const drumca_plot_run *run, size_t n,
+                         bool second) {
+  memset(c, 0, sizeof *c);
+  c->run = run;
+  const size_t m = n > 0 ? n : 1;
+  c->tt = malloc(m * sizeof *c->tt);
+  c->vv = malloc(m * sizeof *c->vv);
+  c->ww = second ? malloc(m * sizeof *c->ww) : NULL;
+  if (c->tt == NULL || c->vv == NULL || (second && c->ww == NULL)) {
+    rho_free(c);
+    return false;
+  }
+  return true;
+}
+
 /* fig5_kstar and bands: a column of the time series against t. */
 static drumca_status fig_series(const drumca_plot_run *run, drumca_figure fig,
                                 const figure_dest *dest, drumca_plot_report report,
@@ -1290,14 +1308,8 @@ static drumca_status fig_series(const drumca_plot_run *run, drumca_figure fig,
   }
   const size_t n = run->ts.nrows;
   rho_ctx c;
-  memset(&c, 0, sizeof c);
-  c.run = run;
-  c.tt = malloc((n > 0 ? n : 1) * sizeof *c.tt);
-  c.vv = malloc((n > 0 ? n : 1) * sizeof *c.vv);
-  if (c.tt == NULL || c.vv == NULL) {
-    rho_free(&c);
+  if (!series_alloc(&c, run, n, false))
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
-  }
   /* k*: log-log over the samples with t > 0 and k* > 0 when there are two;
    * bands: log t over t > 0. */
   int npos = 0;
@@ -1347,15 +1359,8 @@ static drumca_status fig_indices(const drumca_plot_run *run,
   }
   const size_t n = run->ts.nrows;
   rho_ctx c;
-  memset(&c, 0, sizeof c);
-  c.run = run;
-  c.tt = malloc((n > 0 ? n : 1) * sizeof *c.tt);
-  c.vv = malloc((n > 0 ? n : 1) * sizeof *c.vv);
-  c.ww = malloc((n > 0 ? n : 1) * sizeof *c.ww);
-  if (c.tt == NULL || c.vv == NULL || c.ww == NULL) {
-    rho_free(&c);
+  if (!series_alloc(&c, run, n, true))
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
-  }
   for (size_t i = 0; i < n && c.nv < 0x7fffffff; i++) {
     if (run->t[i] <= 0 || !isfinite(radial[i]) || !isfinite(axial[i]))
       continue;
