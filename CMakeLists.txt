@@ -169,11 +169,14 @@ add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c sr
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
                src/cli/sweep_summary.c src/cli/parent_death.c)
+# drumca bench's yardstick, a straightforward engine kept out of the library.
+target_sources(drumca_cli PRIVATE bench/straightforward.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot)
 # The program reaches the library's one whole-file and JSON reader
 # (src/io/text_file.h).
-target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 
 # cmake --install: the libraries, headers, drumca.pc, the CMake package,
 # the program and its man page (README, "Install and use as a library").

@@ -27,6 +27,9 @@ drumca_unit_test(test_engines)
 drumca_unit_test(test_barrier)
 drumca_unit_test(test_checkpoint)
 drumca_unit_test(test_run)
+# The yardstick of drumca bench's whole-run rows (bench/straightforward.c).
+drumca_unit_test(test_bench ${PROJECT_SOURCE_DIR}/bench/straightforward.c)
+target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
 # PATH usually does not, so prefer /usr/bin.

@@ -60,7 +60,8 @@ typedef struct drumca_slide_result {
   uint8_t species;     /* the moving particle (0 if the column was empty) */
   int tx, ty;          /* target column (ty wrapped when periodic) */
   int dh;              /* h(x,y) - h(tx,ty), when the target is inside */
-  int64_t friction;    /* F in units of 1e-9, when the target is inside */
+  int64_t friction;    /* F in units of 1e-9, when the target is inside
+                          and dh > 0 (else 0: dh <= 0 never slides) */
 } drumca_slide_result;
 
 /* Rule 1 at column (x, y) with direction (dx, dy), dx in {0,1},

@@ -27,6 +27,7 @@
 #include "cli.h"
 #include "drumca/config.h"
 #include "drumca/sim.h"
+#include "straightforward.h"
 
 enum { MAX_RUNS = 15 };
 
@@ -37,12 +38,18 @@ typedef struct bench_options {
   bool scaling;
   const char *preset; /* the reading of every drum (NULL: the default) */
   int sectors;        /* K of the 10 x 1024 table (0: 8) */
+  long whole_steps;   /* steps of a whole run from step 0 (0: no such rows) */
+  int whole_runs;     /* timed whole runs per case */
+  bool whole_only;    /* the whole-run table alone */
 } bench_options;
 
 typedef struct bench_case {
   const char *label;
   drumca_engine engine;
   int sectors, threads;
+  bool straightforward; /* bench/straightforward.c instead of an engine */
+  long whole_steps;     /* > 0: time whole runs of this many steps from step
+                           0, not steps of a warmed-up drum */
 } bench_case;
 
 typedef struct bench_result {
@@ -121,6 +128,48 @@ static double cpu_seconds(void) {
   return seconds(u.ru_utime) + seconds(u.ru_stime);
 }
 
+/* One whole run of `steps` steps of case c from step 0 (a new drum, its
+ * set-up included in the time); false on an error (in err) or an
+ * overflow. */
+static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
+                      run_report *rep, drumca_error *err) {
+  const double cpu0 = cpu_seconds(), t0 = cli_now();
+  drumca_sim *sim = drumca_sim_alloc(p, err);
+  if (sim == NULL)
+    return false;
+  bool ok = true;
+  uint64_t attempts = 0, accepted = 0;
+  if (c->straightforward) {
+    sf_sim *s = sf_alloc(sim);
+    ok = s != NULL;
+    if (!ok)
+      snprintf(err->msg, sizeof err->msg, "out of memory for the yardstick");
+    for (long t = 0; ok && t < steps; t++)
+      ok = sf_step(s);
+    if (s != NULL) {
+      attempts = sf_attempts(s);
+      accepted = sf_accepted(s);
+    }
+    sf_free(s);
+  } else {
+    ok = drumca_sim_set_engine(sim, c->engine, err) == DRUMCA_OK &&
+         (c->sectors == 0 || drumca_sim_set_sectors(sim, c->sectors,
+                                                    c->threads, err) ==
+                                 DRUMCA_OK);
+    for (long t = 0; ok && t < steps; t++)
+      ok = drumca_sim_step(sim, err) == DRUMCA_OK;
+    attempts = drumca_sim_attempts(sim);
+    accepted = drumca_sim_accepted(sim);
+  }
+  drumca_sim_free(sim);
+  const double t1 = cli_now();
+  if (ok && c->straightforward && attempts == 0)
+    ok = false;
+  *rep = (run_report){(t1 - t0) * 1e9 / (double)attempts, cpu_seconds() - cpu0,
+                      (double)accepted / (double)attempts};
+  return ok;
+}
+
 /* The child of one case: sets the case up (warm-up included), sends
  * {steps, warmup} on `out`, then times one run of `steps` steps for every
  * byte it reads on `in` and sends its run_report; returns at the end of
@@ -128,6 +177,23 @@ static double cpu_seconds(void) {
 static int serve_case(const drumca_params *p, const bench_case *c,
                       const bench_options *o, int in, int out) {
   drumca_error err;
+  if (c->whole_steps > 0) {
+    /* Whole runs: each go makes one from step 0. */
+    const long msg[2] = {c->whole_steps, 0};
+    if (write_all(out, msg, sizeof msg) != 0)
+      return -1;
+    char go;
+    while (read_all(in, &go, 1) == 0) {
+      run_report rep;
+      if (!whole_run(p, c, c->whole_steps, &rep, &err)) {
+        fprintf(stderr, "drumca: error: %s\n", err.msg);
+        return -1;
+      }
+      if (write_all(out, &rep, sizeof rep) != 0)
+        return -1;
+    }
+    return 0;
+  }
   drumca_sim *sim = drumca_sim_alloc(p, &err);
   if (sim == NULL || drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err)) {
     fprintf(stderr, "drumca: error: %s\n", err.msg);
@@ -176,7 +242,7 @@ quiet:
   return -1;
 }
 
-enum { MAX_CASES = 4 };
+enum { MAX_CASES = 5 };
 
 /* Measures n cases, each in a child of its own (its peak resident memory,
  * wait4's ru_maxrss, is its own), with the timed runs interleaved: run 1 of
@@ -349,10 +415,10 @@ static void size_table(int ny, int sectors, const bench_options *o) {
   snprintf(sec1, sizeof sec1, "fast --sectors %d", sectors);
   snprintf(sec2, sizeof sec2, "fast --sectors %d", sectors);
   const bench_case cases[] = {
-      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1},
-      {"fast", DRUMCA_ENGINE_FAST, 0, 1},
-      {sec1, DRUMCA_ENGINE_FAST, sectors, 1},
-      {sec2, DRUMCA_ENGINE_FAST, sectors, 2},
+      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, false, 0},
+      {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, 0},
+      {sec1, DRUMCA_ENGINE_FAST, sectors, 1, false, 0},
+      {sec2, DRUMCA_ENGINE_FAST, sectors, 2, false, 0},
   };
   printf("\n%d x %d x %d, r = %ld, h0 = %d, seed %llu, %s reading: median of "
          "%d runs\n",
@@ -401,8 +467,8 @@ static void scaling_table(const bench_options *o) {
     one.runs = ny >= 100000 ? 1 : (o->runs < 3 ? o->runs : 3);
     int k = ny / 512;
     k = k < 2 ? 2 : k + (k % 2);
-    const bench_case serial = {"fast", DRUMCA_ENGINE_FAST, 0, 1};
-    const bench_case threads = {"fast", DRUMCA_ENGINE_FAST, k, 2};
+    const bench_case serial = {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, 0};
+    const bench_case threads = {"fast", DRUMCA_ENGINE_FAST, k, 2, false, 0};
     const bench_case both[2] = {serial, threads};
     bench_result ab[2];
     measure_cases(&p, both, 2, &one, ab);
@@ -421,6 +487,49 @@ static void scaling_table(const bench_options *o) {
            a.ok ? 100 * a.accepted : NAN, a.warmup, other);
     fflush(stdout);
   }
+}
+
+/* Whole runs from step 0 on the drum of the speed targets (10 x 1024 x 40,
+ * h0 = 14), the yardstick bench/straightforward.c first: a run pays for
+ * its early steps, whose surface flows more than a warmed-up one's. */
+static void whole_run_table(int sectors, const bench_options *o) {
+  drumca_params p = drum(1024, 40);
+  p.h0 = 14;
+  char sec[48];
+  snprintf(sec, sizeof sec, "fast --sectors %d", sectors);
+  const long n = o->whole_steps;
+  const bench_case cases[] = {
+      {"straightforward", DRUMCA_ENGINE_REFERENCE, 0, 1, true, n},
+      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, false, n},
+      {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, n},
+      {sec, DRUMCA_ENGINE_FAST, sectors, 1, false, n},
+      {sec, DRUMCA_ENGINE_FAST, sectors, 2, false, n},
+  };
+  bench_options whole = *o;
+  whole.runs = o->whole_runs;
+  printf("\nwhole runs: %d x %d x %d, h0 = %d, r = %ld, seed %llu, %s "
+         "reading, steps 0 to %ld: median of %d runs\n",
+         p.nx, p.ny, p.nz, drumca_params_h0(&p), p.r,
+         (unsigned long long)p.seed, o->preset != NULL ? o->preset : "default",
+         n, whole.runs);
+  printf("  %-24s %7s  %9s  %16s  %10s  %8s  %9s  %6s  %6s\n", "engine",
+         "threads", "ns/att", "min-max", "attempts/s", "vs sf", "peak MB",
+         "B/cell*", "other**");
+  bench_result r[5];
+  measure_cases(&p, cases, 5, &whole, r);
+  for (int i = 0; i < 5; i++)
+    print_row(&p, &cases[i], &r[i], r[0].ok ? r[0].median_ns : 0.0);
+  const double attempts = (double)n * (double)p.r * p.nx * (double)p.ny;
+  for (int i = 0; i < 5; i++)
+    if (r[i].ok)
+      printf("  %-24s %7d  %8.2f s a run, %5.2f %% accepted\n",
+             cases[i].label, cases[i].threads,
+             r[i].median_ns * attempts * 1e-9, 100 * r[i].accepted);
+  printf("  vs sf: the straightforward engine's time over this one's "
+         "(bench/straightforward.c)\n");
+  if (r[3].ok && r[4].ok)
+    printf("  sectors on 2 threads / on 1: %.2fx\n",
+           r[3].median_ns / r[4].median_ns);
 }
 
 /* A process that keeps one processor busy until killed: the other work of
@@ -446,8 +555,8 @@ static void shared_machine_table(int sectors, const bench_options *o) {
   char label[48];
   snprintf(label, sizeof label, "fast --sectors %d", sectors);
   const bench_case cases[] = {
-      {label, DRUMCA_ENGINE_FAST, sectors, 1},
-      {label, DRUMCA_ENGINE_FAST, sectors, 2},
+      {label, DRUMCA_ENGINE_FAST, sectors, 1, false, 0},
+      {label, DRUMCA_ENGINE_FAST, sectors, 2, false, 0},
   };
   printf("\n%d x %d x %d with %d other process%s keeping %s busy: median of "
          "%d runs\n",
@@ -479,9 +588,14 @@ static void shared_machine_table(int sectors, const bench_options *o) {
 static void bench_usage(FILE *out) {
   fputs("usage: drumca bench [--quick] [--runs N] [--attempts N] "
         "[--no-scaling]\n"
-        "                    [--preset NAME] [--sectors K]\n"
+        "                    [--preset NAME] [--sectors K] [--whole-steps N]\n"
+        "                    [--whole-runs N] [--whole-only]\n"
         "\n"
-        "Measures ns per slide attempt of the reference engine, the fast\n"
+        "First times whole runs from step 0 (10 x 1024 x 40, h0 14): a\n"
+        "straightforward implementation of the rules (the yardstick,\n"
+        "bench/straightforward.c), the reference engine, the fast engine and\n"
+        "its sector mode on 1 and 2 threads. Then it measures ns per slide\n"
+        "attempt of the reference engine, the fast\n"
         "engine and the fast engine's sector mode on 1 and 2 threads, on the\n"
         "paper's drum (10 x 1024 x 40) and a long one (10 x 16384 x 40),\n"
         "with peak memory; the sector mode on 1 and 2 threads while other\n"
@@ -493,6 +607,10 @@ static void bench_usage(FILE *out) {
         "                  (default 6e7; the reference does a sixth)\n"
         "  --quick         fewer runs and sizes (a smoke test)\n"
         "  --no-scaling    skip the scaling rows\n"
+        "  --whole-steps N steps of each whole run (default 1000, --quick\n"
+        "                  100; 0 skips the whole-run rows)\n"
+        "  --whole-runs N  timed whole runs per case (default 3)\n"
+        "  --whole-only    the whole-run rows alone\n"
         "  --preset NAME   the reading of every drum (default, literal;\n"
         "                  default: drumca's default reading)\n"
         "  --sectors K     sectors of the 10 x 1024 x 40 table (default 8;\n"
@@ -505,19 +623,20 @@ static void bench_usage(FILE *out) {
 }
 
 int cli_bench(int argc, char **argv) {
-  bench_options o = {5, 6e7, false, true, NULL, 0};
+  bench_options o = {5, 6e7, false, true, NULL, 0, 1000, 3, false};
   cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     const bool takes_value =
         strcmp(a, "--preset") == 0 || strcmp(a, "--sectors") == 0 ||
-        strcmp(a, "--runs") == 0 || strcmp(a, "--attempts") == 0;
+        strcmp(a, "--runs") == 0 || strcmp(a, "--attempts") == 0 ||
+        strcmp(a, "--whole-steps") == 0 || strcmp(a, "--whole-runs") == 0;
     if (takes_value && i + 1 >= argc) {
       cli_error("option '%s' needs a value", a);
       return CLI_EXIT_USAGE;
     }
     if ((takes_value || strcmp(a, "--quick") == 0 ||
-         strcmp(a, "--no-scaling") == 0) &&
+         strcmp(a, "--no-scaling") == 0 || strcmp(a, "--whole-only") == 0) &&
         !cli_once(&seen, a))
       return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -527,8 +646,28 @@ int cli_bench(int argc, char **argv) {
       o.quick = true;
       o.runs = 3;
       o.attempts = 1e7;
+      o.whole_steps = 100;
+      o.whole_runs = 1;
     } else if (strcmp(a, "--no-scaling") == 0) {
       o.scaling = false;
+    } else if (strcmp(a, "--whole-only") == 0) {
+      o.whole_only = true;
+    } else if ((strcmp(a, "--whole-steps") == 0 ||
+                strcmp(a, "--whole-runs") == 0) &&
+               i + 1 < argc) {
+      const bool steps = strcmp(a, "--whole-steps") == 0;
+      long n = 0;
+      drumca_error err;
+      if (drumca_parse_integer(a, argv[++i], steps ? 0 : 1,
+                               steps ? 100000000 : MAX_RUNS, &n,
+                               &err) != DRUMCA_OK) {
+        cli_error("%s", err.msg);
+        return CLI_EXIT_USAGE;
+      }
+      if (steps)
+        o.whole_steps = n;
+      else
+        o.whole_runs = (int)n;
     } else if (strcmp(a, "--preset") == 0 && i + 1 < argc) {
       drumca_params q = drumca_params_default();
       drumca_error err;
@@ -579,6 +718,10 @@ int cli_bench(int argc, char **argv) {
          "OMP_WAIT_POLICY %s, OMP_PROC_BIND %s\n",
          omp_get_num_procs(), omp_get_max_threads(),
          wait != NULL ? wait : "(unset)", bind != NULL ? bind : "(unset)");
+  if (o.whole_steps > 0)
+    whole_run_table(o.sectors > 0 ? o.sectors : 8, &o);
+  if (o.whole_only)
+    return CLI_EXIT_OK;
   size_table(1024, o.sectors > 0 ? o.sectors : 8, &o);
   shared_machine_table(o.sectors > 0 ? o.sectors : 8, &o);
   if (!o.quick)

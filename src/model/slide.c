@@ -71,8 +71,11 @@ bool drumca_slide(drumca_lattice *lat, const drumca_rules *rules, int x, int y,
       const size_t dst = drumca_col(lat, r.tx, r.ty);
       const int32_t ht = lat->h[dst];
       r.dh = (int)(hs - ht);
-      r.friction = drumca_friction(lat, rules, x, y, hs - 1, r.species);
-      if ((int64_t)r.dh * DRUMCA_FRICTION_SCALE > r.friction) {
+      /* Rule 1.6: frictions are never negative, so dh <= 0 never slides
+       * and needs no sum. */
+      if (r.dh > 0)
+        r.friction = drumca_friction(lat, rules, x, y, hs - 1, r.species);
+      if (r.dh > 0 && (int64_t)r.dh * DRUMCA_FRICTION_SCALE > r.friction) {
         lat->sigma[src * (size_t)lat->nz + (size_t)(hs - 1)] = DRUMCA_EMPTY;
         lat->h[src] = hs - 1;
         lat->sigma[dst * (size_t)lat->nz + (size_t)ht] = r.species;

@@ -1,0 +1,119 @@
+/*
+ * test_bench.c: bench/straightforward.c, the yardstick of `drumca bench`'s
+ * whole-run rows, makes the reference engine's trajectory: over random
+ * parameter sets (every option but the relax step, tiny and odd sizes, a
+ * friction grid that hits dh == F) lattice, heights, random state and
+ * counters agree after every step, and so does an overflow. A yardstick
+ * that did less work than the rules ask would be caught here.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <string.h>
+
+#include "drumca/sim.h"
+#include "engine/sim_internal.h"
+#include "straightforward.h"
+
+static drumca_params random_params(drumca_rng *pick) {
+  drumca_params p = drumca_params_default();
+  p.nx = 2 * (1 + (int)drumca_rng_below(pick, 6));
+  p.ny = 1 + (int)drumca_rng_below(pick, 12);
+  p.nz = 4 + (int)drumca_rng_below(pick, 30);
+  p.h0 = (int)drumca_rng_below(pick, (uint64_t)p.nz / 2 + 1);
+  p.faa = 0.05 * (double)drumca_rng_below(pick, 30);
+  p.fab = 0.05 * (double)drumca_rng_below(pick, 30);
+  p.fbb = 0.05 * (double)drumca_rng_below(pick, 30);
+  p.lambda = drumca_rng_uniform(pick);
+  p.r = 1 + (long)drumca_rng_below(pick, 4);
+  p.seed = drumca_rng_next(pick);
+  p.end_wall = (drumca_wall)drumca_rng_below(pick, 4);
+  p.x_wall = (drumca_wall)drumca_rng_below(pick, 3);
+  p.floor = (drumca_wall)drumca_rng_below(pick, 3);
+  p.slide_unit = (drumca_slide_unit)drumca_rng_below(pick, 2);
+  p.friction_side = (drumca_friction_side)drumca_rng_below(pick, 2);
+  p.self_term = drumca_rng_below(pick, 2) == 1;
+  return p;
+}
+
+static void assert_same(const drumca_sim *ref, const sf_sim *s) {
+  const drumca_lattice *lat = ref->lat;
+  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
+  assert_memory_equal(lat->sigma, sf_sigma(s), cols * (size_t)lat->nz);
+  assert_memory_equal(lat->h, sf_heights(s), cols * sizeof *lat->h);
+  assert_int_equal(ref->attempts, sf_attempts(s));
+  assert_int_equal(ref->accepted, sf_accepted(s));
+}
+
+static void test_random_parameters_follow_the_reference(void **state) {
+  (void)state;
+  drumca_rng pick;
+  drumca_rng_seed(&pick, 7, 0);
+  int overflowed = 0;
+  for (int run = 0; run < 400; run++) {
+    const drumca_params p = random_params(&pick);
+    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+    assert_non_null(ref);
+    sf_sim *s = sf_alloc(ref);
+    assert_non_null(s);
+    for (int t = 0; t < 30; t++) {
+      const bool rotated = drumca_sim_step(ref, NULL) == DRUMCA_OK;
+      assert_int_equal(rotated, sf_step(s));
+      assert_same(ref, s);
+      if (!rotated) {
+        overflowed++;
+        break;
+      }
+    }
+    sf_free(s);
+    drumca_sim_free(ref);
+  }
+  /* The random sizes must reach the overflow branch too. */
+  assert_true(overflowed > 0);
+}
+
+/* The drum the whole-run rows time, in both readings, over its first 12
+ * steps (the slope first flows at about the 5th). */
+static void test_bench_drum_follows_the_reference(void **state) {
+  (void)state;
+  for (int literal = 0; literal <= 1; literal++) {
+    drumca_params p = drumca_params_default();
+    if (literal)
+      assert_int_equal(drumca_params_preset(&p, "literal", NULL), DRUMCA_OK);
+    p.ny = 256;
+    p.h0 = 14;
+    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+    assert_non_null(ref);
+    sf_sim *s = sf_alloc(ref);
+    assert_non_null(s);
+    for (int t = 0; t < 12; t++) {
+      assert_int_equal(drumca_sim_step(ref, NULL), DRUMCA_OK);
+      assert_true(sf_step(s));
+      assert_same(ref, s);
+    }
+    assert_true(sf_accepted(s) > 0);
+    sf_free(s);
+    drumca_sim_free(ref);
+  }
+}
+
+static void test_relax_is_refused(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+  assert_non_null(ref);
+  assert_null(sf_alloc(ref));
+  drumca_sim_free(ref);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_random_parameters_follow_the_reference),
+      cmocka_unit_test(test_bench_drum_follows_the_reference),
+      cmocka_unit_test(test_relax_is_refused),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
