@@ -212,20 +212,25 @@ else
 fi
 
 # ---------------------------------------------------------- overflow -- #
-of="--nx 10 --ny 64 --nz 24 --steps 100 --sectors 4 --threads 1"
-# shellcheck disable=SC2086
-"$BIN" run $of --out of1 >/dev/null 2>of1.err
-rc1=$?
-# shellcheck disable=SC2086
-mpi 2 run $of --out of2
-rc2=$?
-if [ $rc1 -eq 3 ] && [ $rc2 -eq 3 ] && cmp -s of1.err mpi.err &&
-   same_outputs of1 of2; then
-  ok "an overflow on 2 ranks: exit 3, the one-process message and outputs"
-else
-  bad "overflow: rc $rc1 / $rc2"
-  cat of1.err mpi.err
-fi
+# The rotation runs on every thread of a rank, so the overflow test and the
+# rotation's phases are also checked with 2 threads, for both engines.
+for eng in "--threads 1" "--threads 2" "--threads 2 --engine reference"; do
+  of="--nx 10 --ny 64 --nz 24 --steps 100 --sectors 4 $eng"
+  rm -rf of1 of2
+  # shellcheck disable=SC2086
+  "$BIN" run $of --out of1 >/dev/null 2>of1.err
+  rc1=$?
+  # shellcheck disable=SC2086
+  mpi 2 run $of --out of2
+  rc2=$?
+  if [ $rc1 -eq 3 ] && [ $rc2 -eq 3 ] && cmp -s of1.err mpi.err &&
+     same_outputs of1 of2; then
+    ok "an overflow on 2 ranks ($eng): exit 3, the one-process message and outputs"
+  else
+    bad "overflow ($eng): rc $rc1 / $rc2"
+    cat of1.err mpi.err
+  fi
+done
 
 # ----------------------------------------------------------- refusals -- #
 refused() { # refused WHAT PATTERN N ARGS...

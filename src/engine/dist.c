@@ -302,6 +302,11 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
    * barrier after it lets no thread start the next pass before the ghosts
    * are in. */
   drumca_barrier team;
+  const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
+  const int local_ny = sim->lat->ny;
+  /* The first overflowing column of the whole, in drumca_rotate's order
+   * (y, then x): the smallest key y * nx + x over the ranks. */
+  long long first_key = LLONG_MAX;
 #pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
   {
     /* The team's own barrier, as in sim.c (barrier.h: it does not spin
@@ -321,7 +326,7 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
       for (int j = lo; j < hi; j++) {
         drumca_sector *sec = &sectors[first + 2 * j];
         const uint64_t n = (uint64_t)run * nx * (uint64_t)sec->width;
-        if (sim->engine == DRUMCA_ENGINE_FAST)
+        if (fast)
           drumca_fast_sector_slides(sim->fast, sim, sec, n);
         else
           drumca_reference_sector_slides(sim, sec, n);
@@ -332,32 +337,41 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
       drumca_barrier_wait(&team);
       h += run;
     }
+    /* The rotation, by the same team: the master learns from every rank
+     * whether it would overflow; then each thread rotates its share of the
+     * part's slices, ghosts included (copies of owned slices, which cannot
+     * overflow now), in the fast engine's two phases (fast.h). */
+    if (me == 0) {
+      int xo = 0, yo = 0;
+      long long key = LLONG_MAX;
+      if (drumca_rotation_overflow(sim->lat, d->ghost_lo,
+                                   d->ghost_lo + d->y_count, &xo, &yo))
+        key = (long long)(d->y_first + yo - d->ghost_lo) * (long long)nx + xo;
+      MPI_Allreduce(&key, &first_key, 1, MPI_LONG_LONG, MPI_MIN, d->comm);
+    }
+    drumca_barrier_wait(&team);
+    if (first_key == LLONG_MAX) {
+      int lo, hi;
+      drumca_team_share(local_ny, me, team.n, &lo, &hi);
+      if (fast) {
+        drumca_fast_rotate_forget(sim->fast, sim, lo, hi);
+        drumca_barrier_wait(&team);
+        drumca_fast_rotate_slices(sim->fast, sim, lo, hi);
+      } else {
+        drumca_rotate_slices(sim->lat, lo, hi);
+      }
+    }
   }
   for (int i = 0; i < k; i++)
     sim->accepted += sectors[i].accepted;
   sim->attempts += (uint64_t)sweeps * nx * (uint64_t)d->y_count;
-
-  /* The first overflowing column of the whole, in drumca_rotate's order
-   * (y, then x): the smallest key y * nx + x over the ranks. */
-  int xo = 0, yo = 0;
-  long long key = LLONG_MAX, first_key = LLONG_MAX;
-  if (drumca_rotation_overflow(sim->lat, d->ghost_lo,
-                               d->ghost_lo + d->y_count, &xo, &yo))
-    key = (long long)(d->y_first + yo - d->ghost_lo) * (long long)nx + xo;
-  MPI_Allreduce(&key, &first_key, 1, MPI_LONG_LONG, MPI_MIN, d->comm);
   if (first_key != LLONG_MAX)
     return drumca_rotation_overflow_error(err, (int)(first_key % (long long)nx),
                                           (int)(first_key / (long long)nx),
                                           sim->params.nz);
-  /* Ghosts are copies of owned slices, which cannot overflow now. */
-  const drumca_status st = sim->engine == DRUMCA_ENGINE_FAST
-                               ? drumca_fast_rotate(sim->fast, sim, err)
-                               : drumca_rotate(sim->lat, err);
-  if (st == DRUMCA_OK) {
-    sim->t++;
-    sim->flux_steps += sim->flux != NULL;
-  }
-  return st;
+  sim->t++;
+  sim->flux_steps += sim->flux != NULL;
+  return DRUMCA_OK;
 }
 
 void drumca_dist_counters(const drumca_dist *d, uint64_t *attempts,
