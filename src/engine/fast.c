@@ -18,8 +18,9 @@
  *
  * Invariant: every cached threshold that is not 0 equals the one the
  * reference would compute now, and every padded height equals lat->h (or
- * its ghost value). An accepted slide clears the cache of every column
- * whose stencil holds its source or target; a rotation clears it all.
+ * its ghost value). An accepted slide relearns the threshold of every
+ * column whose stencil reads the cells it changed (refresh_around); a
+ * rotation forgets those whose stencil it changes.
  * drumca_fast_check verifies this in the tests.
  */
 #include "fast.h"
@@ -249,28 +250,45 @@ static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
 
 /* The cell at height `level` of column (a, b) has just changed (a particle
  * left or arrived there). Forgets the threshold of (a, b), whose top
- * changed, and of every column whose stencil reads that cell: a column c
- * with (a, b) in its stencil reads the cells h(c) - 1 and h(c) - 2 of its
- * stencil columns, so only those with h(c) = level + 1 or level + 2. Those
- * columns are (a - ex, b + ey) and (a, b + ey): a column outside the box in
- * x is a ghost row, whose height never matches; across a periodic seam the
- * ghost mirrors the column to forget, which is found by wrapping y. */
-static inline void invalidate_around(drumca_fast *f,
-                                     const drumca_rules *rules, int a, int b,
-                                     int32_t level) {
+ * changed (the move relearns it), and brings up to date that of every
+ * column whose stencil reads that cell: a column c with (a, b) in its
+ * stencil reads the cells h(c) - 1 and h(c) - 2 of its stencil columns, so
+ * only those with h(c) = level + 1 or level + 2. Those columns are
+ * (a - ex, b + ey) and (a, b + ey): a column outside the box in x is a
+ * ghost row, whose height never matches; across a periodic seam the ghost
+ * mirrors the column, which is found by wrapping y.
+ *
+ * Such a column is relearnt at once rather than forgotten: its stencil
+ * shares the cache lines of sigma that the move has just touched, and
+ * nearly every one is asked for again before it changes once more
+ * (docs/notes/2026-12-16-speed.md: 1.10x on whole runs). Only a column in
+ * the first or last slice forgets instead: there the stencil would reach
+ * past the lattice, which for a rank of an MPI run is past its ghost
+ * slices (engine/dist.h). */
+static inline void refresh_around(drumca_fast *f, const drumca_sim *sim,
+                                  int a, int b, int32_t level) {
+  const drumca_rules *rules = &sim->rules;
   fast_cell *cells = f->cells;
   const int64_t p = (int64_t)padded(f, a, b);
   cells[p].thr = 0;
   const bool seam = rules->periodic_y && (b == 0 || b == f->ny - 1);
-  const int64_t ny = f->ny;
+  const int ny = f->ny;
   for (int i = 0; i < 2; i++) {
+    const int xq = a - i * rules->ex;
     const int64_t row = p - i * rules->ex * (int64_t)f->stride;
     for (int ey = -1; ey <= 1; ey++) {
       int64_t q = row + ey;
-      if (seam)
-        q += b + ey < 0 ? ny : (b + ey >= ny ? -ny : 0);
+      int yq = b + ey;
+      if (seam) {
+        q += yq < 0 ? ny : (yq >= ny ? -ny : 0);
+        yq = yq < 0 ? yq + ny : (yq >= ny ? yq - ny : yq);
+      }
       const uint32_t above = (uint32_t)(cells[q].h - level - 1);
-      cells[q].thr = above < 2u ? 0 : cells[q].thr;
+      if (above >= 2u || (i == 0 && ey == 0))
+        continue;
+      cells[q].thr = yq >= 1 && yq < ny - 1
+                         ? threshold(f, sim, xq, yq, cells[q].h)
+                         : 0;
     }
   }
 }
@@ -378,14 +396,14 @@ __attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
   lat->sigma[dst * nz + (size_t)ht] = s;
   set_height(f, lat, periodic, x, y, hs - 1);
   set_height(f, lat, periodic, tx, ty, ht + 1);
-  invalidate_around(f, rules, x, y, hs - 1);
-  invalidate_around(f, rules, tx, ty, ht);
+  refresh_around(f, sim, x, y, hs - 1);
+  refresh_around(f, sim, tx, ty, ht);
   /* Both tops changed, and nearly every such threshold is asked for again
    * before it changes once more (docs/notes/2026-12-12-engine-speed.md):
    * learn the two now, while their cells are in cache, rather than at the
-   * next attempt there. Their
-   * stencils reach y - 2 .. y + 2 of the source, within the reach sectors
-   * and ghost slices are sized for (sim.h). */
+   * next attempt there. Their stencils reach y - 2 .. y + 2 of the source,
+   * those of the columns refresh_around relearns y - 3 .. y + 3: within
+   * the reach the sectors and ghost slices are sized for (sim.h). */
   f->cells[padded(f, x, y)].thr = threshold(f, sim, x, y, hs - 1);
   f->cells[padded(f, tx, ty)].thr = threshold(f, sim, tx, ty, ht + 1);
   if (sim->flux != NULL) {
