@@ -168,7 +168,8 @@ add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c sr
                src/cli/cli_mpi.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
-               src/cli/sweep_summary.c src/cli/parent_death.c)
+               src/cli/sweep_summary.c src/cli/parent_death.c
+               src/cli/children.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot)
 # The program reaches the library's one whole-file and JSON reader

@@ -31,17 +31,15 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <omp.h>
-#include <signal.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
+#include "children.h"
 #include "cli_mpi.h"
 #include "drumca/checkpoint.h"
 #include "drumca/runinfo.h"
@@ -49,8 +47,6 @@
 #include "drive.h"
 #include "drumca/run.h"
 #include "sweep.h"
-
-extern char **environ;
 
 /* The copy of the spec a sweep keeps in its directory; it also marks the
  * directory as a sweep's, which may be written into again. */
@@ -303,60 +299,9 @@ static job_action plan_job(const char *dir, const drumca_config *cfg,
 
 /* ------------------------------------------------------------ children -- */
 
-/* The signal count and the last signal, set by the handler and read by the
- * scheduler between waits (the stop signals and SIGCHLD are blocked outside
- * sigsuspend, so nothing is missed between a check and the wait). */
-static volatile sig_atomic_t g_signals = 0, g_last_signal = 0;
-
-static void on_stop(int sig) {
-  g_last_signal = sig;
-  g_signals = g_signals + 1;
-}
-
-/* SIGCHLD only has to end sigsuspend. */
-static void on_child(int sig) { (void)sig; }
-
-/* The environment of a job: this one without the variables through which an
- * MPI launcher tells a process its rank (a job is one process of its own,
- * and an MPI build of drumca would otherwise join the launcher's job as a
- * copy of this rank), and with passive OpenMP waiting unless the user chose
- * (spinning threads of concurrent sector-mode jobs would steal each other's
- * cores; see cmd_reproduce.c), and with this sweep's pid in
- * CLI_PARENT_PID_ENV, so that the job ends with the sweep even when the
- * sweep is killed (parent_death.h). */
-static char **job_environment(void) {
-  static const char *const drop[] = {"OMPI_",     "PMIX_", "PMI_", "HYDRA_",
-                                     "MPI_LOCAL", CLI_PARENT_PID_ENV "="};
-  static char parent[64];
-  snprintf(parent, sizeof parent, "%s=%ld", CLI_PARENT_PID_ENV,
-           (long)getpid());
-  size_t n = 0;
-  while (environ != NULL && environ[n] != NULL)
-    n++;
-  char **env = malloc((n + 3) * sizeof *env);
-  if (env == NULL)
-    return NULL;
-  size_t k = 0;
-  bool wait_policy = false;
-  for (size_t i = 0; i < n; i++) {
-    bool keep = true;
-    for (size_t d = 0; d < sizeof drop / sizeof drop[0]; d++)
-      keep = keep && strncmp(environ[i], drop[d], strlen(drop[d])) != 0;
-    wait_policy |= strncmp(environ[i], "OMP_WAIT_POLICY=", 16) == 0;
-    if (keep)
-      env[k++] = environ[i];
-  }
-  if (!wait_policy)
-    env[k++] = (char *)"OMP_WAIT_POLICY=passive";
-  env[k++] = parent;
-  env[k] = NULL;
-  return env;
-}
-
 typedef struct job_state {
   job_action act;
   double started;
-  pid_t pid; /* while running; 0 otherwise */
   int exit_code;
   bool done;   /* finished: completed or overflow */
   bool failed; /* ended in an error, or busy */
@@ -470,72 +415,34 @@ static int clear_for_start(sweep_run_ctx *R, size_t i, const char *dir) {
   return cli_exit_code(st);
 }
 
-/* Starts job i: its command appended to OUT/logs/<name>.log, its output
- * into the same file, stdin from /dev/null, in a process group of its own
- * (a terminal's ^C reaches the sweep alone, which passes one signal on to
- * each job: a job given two would exit without its checkpoint), with the
- * default actions for the stop signals (a background shell's ignored ones
- * would make it deaf to the stop) and nothing blocked. */
-static int start_job(sweep_run_ctx *R, size_t i) {
+/* Starts job i (a cli_child_ops start): its command appended to
+ * OUT/logs/<name>.log, its output into the same file (children.h). */
+static bool start_job(void *ctx, size_t i, pid_t *pid) {
+  sweep_run_ctx *R = ctx;
   const sweep_spec *s = R->s;
   job_state *js = &R->js[i];
   char dir[SWEEP_DIR_LEN];
   char log[SWEEP_FILE_LEN];
   job_dir(s, i, dir, sizeof dir);
   snprintf(log, sizeof log, "%s/logs/%s.log", s->out, s->job[i].name);
+  js->failed = true; /* until it has started */
   if (js->act == ACT_RUN && clear_for_start(R, i, dir) >= 0)
-    return CLI_EXIT_FAILURE;
+    return false;
   char **argv = job_argv(s, i, js->act, dir);
   if (argv == NULL) {
     cli_error("out of memory starting %s", s->job[i].name);
-    return CLI_EXIT_FAILURE;
+    return false;
   }
-  FILE *lf = fopen(log, "a");
-  if (lf == NULL) {
-    cli_error("cannot write %s: %s", log, strerror(errno));
-    free_argv(argv);
-    return CLI_EXIT_FAILURE;
-  }
-  fputs("$", lf);
-  for (size_t k = 0; argv[k] != NULL; k++)
-    fprintf(lf, " %s", argv[k]);
-  fputc('\n', lf);
-  const bool logged = fclose(lf) == 0;
-  posix_spawn_file_actions_t fa;
-  posix_spawnattr_t attr;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawnattr_init(&attr);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_APPEND,
-                                   0666);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  sigset_t none, defaults;
-  sigemptyset(&none);
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  sigaddset(&defaults, SIGUSR1);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP |
-                                      POSIX_SPAWN_SETSIGMASK |
-                                      POSIX_SPAWN_SETSIGDEF);
-  fflush(stdout);
-  pid_t pid = 0;
-  const int rc = logged ? posix_spawn(&pid, "/proc/self/exe", &fa, &attr,
-                                      argv, R->env)
-                        : errno;
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
+  const int rc = cli_child_spawn(log, argv, R->env, pid);
   free_argv(argv);
   if (rc != 0) {
-    cli_error("cannot start job %s: %s", s->job[i].name, strerror(rc));
-    return CLI_EXIT_FAILURE;
+    cli_error("cannot start job %s (log %s): %s", s->job[i].name, log,
+              strerror(rc));
+    return false;
   }
-  js->pid = pid;
+  js->failed = false;
   js->started = cli_now();
-  return -1;
+  return true;
 }
 
 static void print_prefix(const sweep_run_ctx *R) {
@@ -554,15 +461,13 @@ static void report_busy(sweep_run_ctx *R, size_t i) {
   fflush(stdout);
 }
 
-/* Records how job i's child ended; a resume whose checkpoint was refused
- * (exit 2) is started again from the beginning. Returns true when the job
- * must be queued again. */
-static bool job_ended(sweep_run_ctx *R, size_t i, int status) {
+/* Records how job i's child ended (a cli_child_ops ended); a resume whose
+ * checkpoint was refused (exit 2) is queued again, to start from the
+ * beginning. */
+static cli_child_next job_ended(void *ctx, size_t i, int status) {
+  sweep_run_ctx *R = ctx;
   job_state *js = &R->js[i];
-  const int code = WIFEXITED(status)   ? WEXITSTATUS(status)
-                   : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
-                                         : -1;
-  js->pid = 0;
+  const int code = cli_child_exit_code(status);
   js->exit_code = code;
   const double secs = cli_now() - js->started;
   const char *name = R->s->job[i].name;
@@ -572,18 +477,18 @@ static bool job_ended(sweep_run_ctx *R, size_t i, int status) {
    * looked (its log says by whom): busy, not a bad checkpoint. */
   if (code == CLI_EXIT_USAGE && drumca_rundir_busy(dir)) {
     report_busy(R, i);
-    return false;
+    return CLI_CHILD_DONE;
   }
-  if (js->act == ACT_RESUME && code == CLI_EXIT_USAGE && g_signals == 0) {
+  if (js->act == ACT_RESUME && code == CLI_EXIT_USAGE && cli_stop_count() == 0) {
     print_prefix(R);
     printf("%s: its checkpoint cannot be resumed (see %s/logs/%s.log); "
            "starting it again\n",
            name, R->s->out, name);
     js->act = ACT_RUN;
-    return true;
+    return CLI_CHILD_AGAIN;
   }
   const bool stopped = code == CLI_EXIT_STOPPED ||
-                       (g_signals > 0 && code > 128);
+                       (cli_stop_count() > 0 && code > 128);
   js->done = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
   js->failed = !js->done && !stopped;
   if (js->done)
@@ -598,66 +503,7 @@ static bool job_ended(sweep_run_ctx *R, size_t i, int status) {
     printf("%s: failed with exit code %d (%.1f s); see %s/logs/%s.log\n",
            name, code, secs, R->s->out, name);
   fflush(stdout);
-  return false;
-}
-
-/* Runs the queued jobs, at most `jobs` at a time, until all ended or a
- * signal stopped them. */
-static void run_queue(sweep_run_ctx *R, size_t *queue, size_t nqueue,
-                      int jobs) {
-  sigset_t block, old_mask, wait_mask;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  sigaddset(&block, SIGUSR1);
-  sigaddset(&block, SIGCHLD);
-  sigprocmask(SIG_BLOCK, &block, &old_mask);
-  wait_mask = old_mask;
-  sigdelset(&wait_mask, SIGINT);
-  sigdelset(&wait_mask, SIGTERM);
-  sigdelset(&wait_mask, SIGUSR1);
-  sigdelset(&wait_mask, SIGCHLD);
-  /* Each job can be queued twice (a refused resume starts it again). */
-  size_t *q = malloc((2 * nqueue + 1) * sizeof *q);
-  size_t head = 0, tail = 0;
-  if (q == NULL) {
-    cli_error("out of memory");
-    for (size_t k = 0; k < nqueue; k++)
-      R->js[queue[k]].failed = true;
-    sigprocmask(SIG_SETMASK, &old_mask, NULL);
-    return;
-  }
-  for (size_t k = 0; k < nqueue; k++)
-    q[tail++] = queue[k];
-  int running = 0, forwarded = 0;
-  for (;;) {
-    int status = 0;
-    pid_t pid;
-    while ((pid = waitpid(-1, &status, WNOHANG)) > 0)
-      for (size_t i = 0; i < R->s->njobs; i++)
-        if (R->js[i].pid == pid) {
-          running--;
-          if (job_ended(R, i, status))
-            q[tail++] = i;
-          break;
-        }
-    for (; forwarded < g_signals; forwarded++)
-      for (size_t i = 0; i < R->s->njobs; i++)
-        if (R->js[i].pid > 0)
-          kill(R->js[i].pid, g_last_signal);
-    while (g_signals == 0 && running < jobs && head < tail) {
-      const size_t i = q[head++];
-      if (start_job(R, i) < 0)
-        running++;
-      else
-        R->js[i].failed = true;
-    }
-    if (running == 0 && (g_signals > 0 || head == tail))
-      break;
-    sigsuspend(&wait_mask);
-  }
-  free(q);
-  sigprocmask(SIG_SETMASK, &old_mask, NULL);
+  return CLI_CHILD_DONE;
 }
 
 /* ------------------------------------------------------------ the jobs -- */
@@ -706,7 +552,7 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
                     const char *spec) {
   job_state *js = calloc(s->njobs, sizeof *js);
   size_t *queue = calloc(s->njobs, sizeof *queue);
-  sweep_run_ctx R = {s, js, job_environment(), rank, size, 0, 0};
+  sweep_run_ctx R = {s, js, cli_child_environment(), rank, size, 0, 0};
   if (js == NULL || queue == NULL || R.env == NULL) {
     cli_error("out of memory");
     free(js);
@@ -755,30 +601,12 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
          busy, jobs);
   fflush(stdout);
 
-  /* The stop signals are the runner's: SIGINT, SIGTERM, and SIGUSR1, which
-   * mpirun passes on to every rank as it is (SIGINT and SIGTERM it turns
-   * into a kill of the whole job). */
-  struct sigaction sa, old_int, old_term, old_usr1, old_chld;
-  memset(&sa, 0, sizeof sa);
-  sigemptyset(&sa.sa_mask);
-  sigaddset(&sa.sa_mask, SIGINT);
-  sigaddset(&sa.sa_mask, SIGTERM);
-  sigaddset(&sa.sa_mask, SIGUSR1);
-  sa.sa_handler = on_stop;
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  sigaction(SIGUSR1, &sa, &old_usr1);
-  sa.sa_handler = on_child;
-  sa.sa_flags = SA_NOCLDSTOP;
-  sigaction(SIGCHLD, &sa, &old_chld);
-  run_queue(&R, queue, nqueue, jobs);
-  /* After the jobs a signal ends the sweep at once again: the summary is
-   * written whole through temporary files, and rewritten by the next
-   * invocation. */
-  sigaction(SIGINT, &old_int, NULL);
-  sigaction(SIGTERM, &old_term, NULL);
-  sigaction(SIGUSR1, &old_usr1, NULL);
-  sigaction(SIGCHLD, &old_chld, NULL);
+  const cli_child_ops ops = {&R, start_job, job_ended};
+  if (!cli_run_children(s->njobs, queue, nqueue, jobs, &ops)) {
+    cli_error("out of memory");
+    for (size_t k = 0; k < nqueue; k++)
+      js[queue[k]].failed = true;
+  }
 
   size_t left = 0, failed = 0;
   nbusy = 0;
@@ -792,12 +620,8 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
     print_prefix(&R);
     printf("stopped by %s with %zu job(s) not finished; run 'drumca sweep "
            "%s' again to resume\n",
-           g_last_signal == SIGTERM   ? "SIGTERM"
-           : g_last_signal == SIGINT  ? "SIGINT"
-           : g_last_signal == SIGUSR1 ? "SIGUSR1"
-                                     : "a signal",
-           left, spec);
-    code = g_signals > 1 ? 128 + g_last_signal : CLI_EXIT_STOPPED;
+           cli_signal_name(cli_stop_last()), left, spec);
+    code = cli_stop_count() > 1 ? 128 + cli_stop_last() : CLI_EXIT_STOPPED;
   } else if (failed > 0 || nbusy > 0) {
     if (failed > 0) {
       print_prefix(&R);
