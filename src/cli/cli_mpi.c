@@ -2,9 +2,11 @@
  * cli_mpi.c: the CLI's MPI job (cli_mpi.h); with DRUMCA_HAVE_MPI unset,
  * every function is that of a single rank.
  */
+#define _POSIX_C_SOURCE 200809L
 #include "cli_mpi.h"
 
 #include <stdlib.h>
+#include <time.h>
 
 /* MPI is started only under a launcher (mpirun, srun), which says so in the
  * environment: a plain `drumca run` then never pays for (or depends on) a
@@ -41,6 +43,21 @@ void cli_mpi_stop(void) {
 
 bool cli_mpi_built(void) { return true; }
 
+/* A rank whose children are done waits here for the ranks still running
+ * theirs, often on the same cores: a blocking MPI_Allreduce would spin
+ * (Open MPI polls unless told to yield), so the wait polls a non-blocking
+ * one and sleeps in between; a millisecond's delay at the end is nothing
+ * beside a run. */
+void cli_mpi_max_ints(int *v, int n) {
+  if (!drumca_world_active() || drumca_world_size() < 2)
+    return;
+  MPI_Request req;
+  MPI_Iallreduce(MPI_IN_PLACE, v, n, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &req);
+  const struct timespec nap = {0, 2000000}; /* 2 ms */
+  for (int done = 0; MPI_Test(&req, &done, MPI_STATUS_IGNORE), !done;)
+    nanosleep(&nap, NULL);
+}
+
 #else
 
 void cli_mpi_start(int *argc, char ***argv) {
@@ -49,5 +66,9 @@ void cli_mpi_start(int *argc, char ***argv) {
 }
 void cli_mpi_stop(void) {}
 bool cli_mpi_built(void) { return false; }
+void cli_mpi_max_ints(int *v, int n) {
+  (void)v;
+  (void)n;
+}
 
 #endif

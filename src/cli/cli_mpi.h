@@ -26,5 +26,9 @@ void cli_mpi_stop(void);
 /* Whether the binary was built with MPI. The rank, the size and the
  * collectives of the running job are the library's (drumca/world.h). */
 bool cli_mpi_built(void);
+/* v[0..n-1] replaced by the largest of every rank's v[i], on every rank (a
+ * collective; nothing happens on one rank). The wait for the other ranks
+ * sleeps rather than spins, leaving the cores to this rank's children. */
+void cli_mpi_max_ints(int *v, int n);
 
 #endif

@@ -2,7 +2,8 @@
  * cmd_reproduce.c: `drumca reproduce [--quick] [--seeds N] [--jobs J]
  * [--threads T] [--out DIR]`: runs the scenarios of the paper's Figs. 1a-d,
  * 3, 4, 5 and its regime sweeps, each for the seeds 1..N, as child `drumca
- * run` processes into DIR/<scenario>/s<seed>/ (J at a time), draws the
+ * run` processes into DIR/<scenario>/s<seed>/ (J at a time; under mpirun
+ * the runs are shared out over the ranks, J at a time on each), draws the
  * figures of seed 1 with a child `drumca plot`, measures the criteria of
  * docs/criteria.md on every run, and writes DIR/report.md and
  * DIR/report.html: claim by claim the paper's sentence, the figures, every
@@ -15,16 +16,21 @@
  * seed on its command line, so each run directory is exactly what `drumca
  * run` writes with drumca's current defaults; the criteria are computed by
  * the same library calls `drumca criteria` uses. At most J children run at
- * once and each sector-mode run has T threads, with J x T at most the
- * processors whenever T > 1. The report always has one verdict line per
- * claim, with the count of seeds behind it; a failed run is a seed "not
- * measured", which can only weaken a verdict.
+ * once (on each rank) and each sector-mode run has T threads, with J x T at
+ * most the processors whenever T > 1. The report always has one verdict
+ * line per claim, with the count of seeds behind it; a failed run is a
+ * seed "not measured", which can only weaken a verdict. On any number of
+ * ranks the report is the one-process report byte for byte but for the
+ * wall times: every run's command line is the same, and rank 0 writes the
+ * report alone from every run's exit codes and criteria, measured by the
+ * same calls on the same files. A stop signal stops every running child
+ * (each with its checkpoint) and writes no report.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
 #include <dirent.h>
 #include <errno.h>
-#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <omp.h>
 #include <stdarg.h>
@@ -32,15 +38,15 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "children.h"
 #include "cli.h"
+#include "cli_mpi.h"
 #include "io/text_file.h"
 #include "drumca/config.h"
 #include "drumca/criteria.h"
 #include "drumca/ensemble.h"
-#include "parent_death.h"
 
 /* The output directory's path is kept shorter than the paths built from it,
  * so that every "DIR/<scenario>/s<seed>/<file>" fits. */
@@ -88,10 +94,18 @@ static void reproduce_usage(FILE *out) {
       "  --help        show this help\n"
       "\n"
       "Each run's log is DIR/logs/<scenario>_s<seed>.log, its criteria\n"
-      "DIR/criteria/<scenario>_s<seed>.json.\n"
+      "DIR/criteria/<scenario>_s<seed>.json. Under mpirun the runs are\n"
+      "shared out over the ranks (the k-th costliest on rank k % ranks,\n"
+      "J at a time on each) and rank 0 writes the report, the same as one\n"
+      "process writes but for the wall times.\n"
+      "\n"
+      "SIGINT, SIGTERM or SIGUSR1 (the one mpirun passes on to the ranks)\n"
+      "stops the running runs after their current step, each with a\n"
+      "checkpoint, and writes no report.\n"
       "\n"
       "exit codes: 0 done (every run ran; the verdicts are in the report),\n"
-      "1 a run, a plot or the report failed, 2 bad usage\n",
+      "1 a run, a plot or the report failed, 2 bad usage, 4 stopped by a\n"
+      "signal\n",
       out);
 }
 
@@ -140,6 +154,7 @@ typedef struct repro_run {
   int run_code, plot_code; /* exit codes; -1: not run */
   double seconds;          /* the run's and its plot's, as seen from here */
   bool measured;
+  bool here; /* run (or measured) by this MPI rank */
   drumca_criteria crit;
 } repro_run;
 
@@ -343,56 +358,6 @@ static const char *plot_only(const repro_scenario *s) {
   }
 }
 
-/* Starts this program with argv (argv[0] is only a label), stdout and
- * stderr appended to log_path, stdin from /dev/null. Returns the child's
- * pid, or -1 when it could not be started. */
-static pid_t start_child(const char *log_path, char *const argv[]) {
-  FILE *log = fopen(log_path, "a");
-  if (log != NULL) {
-    fputs("$", log);
-    for (int i = 0; argv[i] != NULL; i++)
-      fprintf(log, " %s", argv[i]);
-    fputc('\n', log);
-    fclose(log);
-  }
-  fflush(stdout);
-  fflush(stderr);
-  const pid_t pid = fork();
-  if (pid != 0)
-    return pid;
-  const int fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND, 0666);
-  const int in = open("/dev/null", O_RDONLY);
-  if (fd >= 0) {
-    dup2(fd, 1);
-    dup2(fd, 2);
-    close(fd);
-  }
-  if (in >= 0) {
-    dup2(in, 0);
-    close(in);
-  }
-  /* OpenMP's default spin-waiting makes the sector mode many times slower
-   * on a machine whose cores are busy (as they are with J runs at once);
-   * passive waiting costs nothing when they are not. A user's own setting
-   * wins. */
-  setenv("OMP_WAIT_POLICY", "passive", 0);
-  /* The scenario's run ends with this process, even on a kill -9
-   * (parent_death.h). */
-  char parent[32];
-  snprintf(parent, sizeof parent, "%ld", (long)getppid());
-  setenv(CLI_PARENT_PID_ENV, parent, 1);
-  execv("/proc/self/exe", argv);
-  _exit(127);
-}
-
-/* The exit code of a child's wait status: its code, 128 + the signal that
- * ended it, or -1. */
-static int exit_code_of(int status) {
-  if (WIFEXITED(status))
-    return WEXITSTATUS(status);
-  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
-}
-
 static bool dir_empty(const char *path) {
   DIR *d = opendir(path);
   if (d == NULL)
@@ -420,49 +385,75 @@ static drumca_criteria_opts crit_opts(const repro *R, const repro_scenario *s) {
  * plot. */
 typedef struct repro_job {
   int sc, seed;
-  pid_t pid; /* of the child running now; 0 when none */
-  bool plotting;
+  bool plotting; /* its run has ended; its child is (to be) the plot */
   double t0;
 } repro_job;
 
+/* This rank's share of the jobs while they run (the cli_child_ops
+ * context). */
+typedef struct repro_queue {
+  repro *R;
+  repro_job *jobs;
+  char **env;
+  int done, total; /* this rank's jobs over, and all of them */
+} repro_queue;
+
+/* "reproduce: ", or "reproduce[rank R]: " on one of several ranks. */
+static void print_prefix(void) {
+  if (drumca_world_size() > 1)
+    printf("reproduce[rank %d]: ", drumca_world_rank());
+  else
+    fputs("reproduce: ", stdout);
+}
+
 /* Measures a finished run (or, with --report-only, one found in DIR) and
- * writes its criteria file; prints its progress line. */
+ * writes its criteria file when `write`; false when it could not be
+ * measured (the reason appended to its log when `write`). */
+static bool load_criteria(const repro *R, const repro_scenario *s, int seed,
+                          drumca_criteria *crit, bool write) {
+  char dir[REPRO_PATH], log[REPRO_PATH];
+  run_dir(R, s, seed, dir, sizeof dir);
+  run_log(R, s, seed, log, sizeof log);
+  drumca_error err = {{0}};
+  const drumca_criteria_opts o = crit_opts(R, s);
+  const bool ok = drumca_criteria_load(dir, &o, crit, &err) == DRUMCA_OK;
+  if (!write)
+    return ok;
+  if (!ok) {
+    FILE *f = fopen(log, "a");
+    if (f != NULL) {
+      fprintf(f, "criteria: %s\n", err.msg);
+      fclose(f);
+    }
+    return false;
+  }
+  char name[REPRO_PATH];
+  snprintf(name, sizeof name, "%s/criteria/%s_s%d.json", R->out, s->name,
+           seed);
+  /* The run named as the report names it, not by this machine's path. */
+  char label[64];
+  snprintf(label, sizeof label, "%s/s%d", s->name, seed);
+  char *text = cli_criteria_json(label, crit);
+  FILE *f = text != NULL ? fopen(name, "w") : NULL;
+  if (f != NULL) {
+    fputs(text, f);
+    fputc('\n', f);
+    fclose(f);
+  }
+  free(text);
+  return true;
+}
+
+/* Measures a finished run and prints its progress line. */
 static void measure(repro *R, const repro_job *j, int done, int total) {
   repro_scenario *s = &R->sc[j->sc];
   repro_run *u = &s->run[j->seed - 1];
-  char dir[REPRO_PATH], log[REPRO_PATH];
-  run_dir(R, s, j->seed, dir, sizeof dir);
-  run_log(R, s, j->seed, log, sizeof log);
-  if (u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) {
-    drumca_error err = {{0}};
-    const drumca_criteria_opts o = crit_opts(R, s);
-    u->measured = drumca_criteria_load(dir, &o, &u->crit, &err) == DRUMCA_OK;
-    if (!u->measured) {
-      FILE *f = fopen(log, "a");
-      if (f != NULL) {
-        fprintf(f, "criteria: %s\n", err.msg);
-        fclose(f);
-      }
-    } else {
-      char name[REPRO_PATH];
-      snprintf(name, sizeof name, "%s/criteria/%s_s%d.json", R->out, s->name,
-               j->seed);
-      /* The run named as the report names it, not by this machine's path. */
-      char label[64];
-      snprintf(label, sizeof label, "%s/s%d", s->name, j->seed);
-      char *text = cli_criteria_json(label, &u->crit);
-      FILE *f = text != NULL ? fopen(name, "w") : NULL;
-      if (f != NULL) {
-        fputs(text, f);
-        fputc('\n', f);
-        fclose(f);
-      }
-      free(text);
-    }
-  }
+  if (u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW)
+    u->measured = load_criteria(R, s, j->seed, &u->crit, true);
   u->seconds = cli_now() - j->t0;
-  printf("reproduce: [%3d/%d] %-14s seed %-2d %s", done, total, s->name,
-         j->seed, s->what);
+  print_prefix();
+  printf("[%3d/%d] %-14s seed %-2d %s", done, total, s->name, j->seed,
+         s->what);
   if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
       u->plot_code == CLI_EXIT_OK && u->measured)
     printf(": %s in %.1f s\n",
@@ -478,14 +469,19 @@ static void measure(repro *R, const repro_job *j, int done, int total) {
   fflush(stdout);
 }
 
-/* Starts job j's run, or its plot when `plot`; false when it could not. */
-static bool start_job(repro *R, repro_job *j, bool plot) {
+/* Starts job i's run, or its plot once the run has ended (a cli_child_ops
+ * start); when it cannot, the job is over and measured as failed. */
+static bool start_job(void *ctx, size_t i, pid_t *pid) {
+  repro_queue *Q = ctx;
+  repro *R = Q->R;
+  repro_job *j = &Q->jobs[i];
   const repro_scenario *s = &R->sc[j->sc];
+  repro_run *u = &R->sc[j->sc].run[j->seed - 1];
   char log[REPRO_PATH], dir[REPRO_PATH];
   run_log(R, s, j->seed, log, sizeof log);
   run_dir(R, s, j->seed, dir, sizeof dir);
   argv_buf a = {.used = 0, .argc = 0};
-  if (plot) {
+  if (j->plotting) {
     arg(&a, "drumca");
     arg(&a, "plot");
     arg(&a, "%s", dir);
@@ -493,36 +489,56 @@ static bool start_job(repro *R, repro_job *j, bool plot) {
     if (s->kind == SC_FIG5)
       arg(&a, "--t1=%ld", R->mode->t1_5);
   } else {
+    j->t0 = cli_now();
     remove(log);
     run_args(R, s, j->seed, &a);
   }
-  j->plotting = plot;
-  j->pid = start_child(log, a.argv);
-  return j->pid > 0;
+  const int rc = cli_child_spawn(log, a.argv, Q->env, pid);
+  if (rc == 0)
+    return true;
+  print_prefix();
+  printf("cannot start the %s of %s seed %d: %s\n",
+         j->plotting ? "plot" : "run", s->name, j->seed, strerror(rc));
+  if (j->plotting)
+    u->plot_code = -1;
+  else
+    u->run_code = -1;
+  measure(R, j, ++Q->done, Q->total);
+  return false;
 }
 
-/* Ends a job whose current child exited with `code`: starts its plot when
- * its run succeeded and it is seed 1 of a scenario with figures; true when
- * the job is then finished. */
-static bool job_step(repro *R, repro_job *j, int code) {
-  repro_scenario *s = &R->sc[j->sc];
-  repro_run *u = &s->run[j->seed - 1];
-  j->pid = 0;
+/* Ends job i's child that exited with `status` (a cli_child_ops ended):
+ * asks for its plot when its run succeeded and it is seed 1 of a scenario
+ * with figures, else measures it. A child stopped by a signal is left
+ * unmeasured: the whole reproduce stops. */
+static cli_child_next job_ended(void *ctx, size_t i, int status) {
+  repro_queue *Q = ctx;
+  repro *R = Q->R;
+  repro_job *j = &Q->jobs[i];
+  const repro_scenario *s = &R->sc[j->sc];
+  repro_run *u = &R->sc[j->sc].run[j->seed - 1];
+  const int code = cli_child_exit_code(status);
+  if (code == CLI_EXIT_STOPPED || (cli_stop_count() > 0 && code > 128)) {
+    print_prefix();
+    printf("%s seed %d: stopped (%.1f s)\n", s->name, j->seed,
+           cli_now() - j->t0);
+    fflush(stdout);
+    return CLI_CHILD_DONE;
+  }
   if (j->plotting) {
     u->plot_code = code;
-    return true;
+  } else {
+    u->run_code = code;
+    /* 3 is an overflow: the run stopped but kept its outputs. */
+    const bool ran = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
+    if (ran && j->seed == 1 && plot_only(s) != NULL) {
+      j->plotting = true;
+      return CLI_CHILD_NEXT;
+    }
+    u->plot_code = ran ? CLI_EXIT_OK : -1;
   }
-  u->run_code = code;
-  /* 3 is an overflow: the run stopped but kept its outputs. */
-  const bool ran = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
-  if (ran && j->seed == 1 && plot_only(s) != NULL) {
-    if (start_job(R, j, true))
-      return false;
-    u->plot_code = -1;
-    return true;
-  }
-  u->plot_code = ran ? CLI_EXIT_OK : -1;
-  return true;
+  measure(R, j, ++Q->done, Q->total);
+  return CLI_CHILD_DONE;
 }
 
 /* The work of a run, to start the longest first: slices x steps. */
@@ -535,16 +551,27 @@ static double job_cost(const repro *R, const repro_job *j) {
   return (double)ny_of(R, s) * (double)steps;
 }
 
-/* Runs (or, with --report-only, finds) every seed of every scenario, at
- * most R->jobs children at once, the costliest first (the Fig. 5 seeds
+/* Runs (or, with --report-only, finds) this rank's seeds of the scenarios,
+ * at most R->jobs children at once, the costliest first (the Fig. 5 seeds
  * would otherwise end the ensemble alone on one core), measuring each as it
- * ends. */
-static void run_all(repro *R) {
+ * ends. The jobs in that order are shared out over the MPI ranks, job k on
+ * rank k % ranks, so the costliest spread over them. Returns 0, or when a
+ * stop signal came before this rank's jobs were over, CLI_EXIT_STOPPED
+ * (128 + the signal after a second one); CLI_EXIT_FAILURE when out of
+ * memory. */
+static int run_all(repro *R) {
   const int total = R->n * R->seeds;
+  const int rank = drumca_world_rank(), size = drumca_world_size();
   repro_job *jobs = calloc((size_t)total, sizeof *jobs);
-  if (jobs == NULL) {
-    cli_error("out of memory");
-    return;
+  size_t *mine = calloc((size_t)total, sizeof *mine);
+  repro_queue Q = {R, jobs, NULL, 0, 0};
+  if (jobs == NULL || mine == NULL ||
+      (!R->report_only && (Q.env = cli_child_environment()) == NULL)) {
+    print_prefix();
+    printf("out of memory\n");
+    free(jobs);
+    free(mine);
+    return CLI_EXIT_FAILURE;
   }
   for (int i = 0; i < total; i++) {
     jobs[i].sc = i / R->seeds;
@@ -558,10 +585,16 @@ static void run_all(repro *R) {
       jobs[k] = jobs[k - 1];
       jobs[k - 1] = t;
     }
-  int next = 0, running = 0, done = 0;
+  size_t n = 0;
+  for (int k = rank; k < total; k += size) {
+    mine[n++] = (size_t)k;
+    R->sc[jobs[k].sc].run[jobs[k].seed - 1].here = true;
+  }
+  Q.total = (int)n;
+  int code = CLI_EXIT_OK;
   if (R->report_only) {
-    for (; next < total; next++) {
-      repro_job *j = &jobs[next];
+    for (size_t k = 0; k < n; k++) {
+      repro_job *j = &jobs[mine[k]];
       repro_run *u = &R->sc[j->sc].run[j->seed - 1];
       char path[REPRO_PATH + 16], dir[REPRO_PATH];
       run_dir(R, &R->sc[j->sc], j->seed, dir, sizeof dir);
@@ -569,51 +602,59 @@ static void run_all(repro *R) {
       j->t0 = cli_now();
       u->run_code = access(path, R_OK) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
       u->plot_code = u->run_code == CLI_EXIT_OK ? CLI_EXIT_OK : -1;
-      measure(R, j, ++done, total);
+      measure(R, j, ++Q.done, Q.total);
     }
-    free(jobs);
-    return;
-  }
-  while (done < total) {
-    while (running < R->jobs && next < total) {
-      repro_job *j = &jobs[next++];
-      j->t0 = cli_now();
-      if (start_job(R, j, false)) {
-        running++;
-      } else {
-        R->sc[j->sc].run[j->seed - 1].run_code = -1;
-        measure(R, j, ++done, total);
-      }
-    }
-    if (running == 0)
-      continue;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR)
-        continue;
-      /* No child left to wait for although some are counted: count them
-       * failed rather than wait forever. */
-      for (int i = 0; i < next; i++)
-        if (jobs[i].pid > 0) {
-          jobs[i].pid = 0;
-          running--;
-          job_step(R, &jobs[i], -1);
-          measure(R, &jobs[i], ++done, total);
-        }
-      continue;
-    }
-    for (int i = 0; i < next; i++) {
-      if (jobs[i].pid != pid)
-        continue;
-      if (job_step(R, &jobs[i], exit_code_of(status))) {
-        running--;
-        measure(R, &jobs[i], ++done, total);
-      }
-      break;
+  } else {
+    const cli_child_ops ops = {&Q, start_job, job_ended};
+    if (!cli_run_children((size_t)total, mine, n, R->jobs, &ops)) {
+      print_prefix();
+      printf("out of memory\n");
+      code = CLI_EXIT_FAILURE;
+    } else if (Q.done < Q.total && cli_stop_count() > 0) {
+      print_prefix();
+      printf("stopped by %s with %d run(s) not finished\n",
+             cli_signal_name(cli_stop_last()), Q.total - Q.done);
+      code = cli_stop_count() > 1 ? 128 + cli_stop_last() : CLI_EXIT_STOPPED;
     }
   }
+  fflush(stdout);
+  free(Q.env);
   free(jobs);
+  free(mine);
+  return code;
+}
+
+/* Gives rank 0 every rank's outcome of its runs (their exit codes, and
+ * their criteria, which rank 0 measures again from the files the owner
+ * measured: the same library calls on the same bytes), and every rank the
+ * worst of their codes (run_all's). An MPI collective; nothing happens in
+ * one process. */
+static int gather_runs(repro *R, int code) {
+  if (drumca_world_size() == 1)
+    return code;
+  const int total = R->n * R->seeds;
+  /* Run c's exit codes and whether it was measured, INT_MIN but on the
+   * rank that ran it; the last, the code. */
+  static int v[3 * MAX_SCENARIOS * REPRO_MAX_SEEDS + 1];
+  for (int c = 0; c < total; c++) {
+    const repro_run *u = &R->sc[c / R->seeds].run[c % R->seeds];
+    v[3 * c] = u->here ? u->run_code : INT_MIN;
+    v[3 * c + 1] = u->here ? u->plot_code : INT_MIN;
+    v[3 * c + 2] = u->here ? (int)u->measured : INT_MIN;
+  }
+  v[3 * total] = code;
+  cli_mpi_max_ints(v, 3 * total + 1);
+  for (int c = 0; drumca_world_rank() == 0 && c < total; c++) {
+    repro_scenario *s = &R->sc[c / R->seeds];
+    repro_run *u = &s->run[c % R->seeds];
+    if (u->here)
+      continue;
+    u->run_code = v[3 * c];
+    u->plot_code = v[3 * c + 1];
+    u->measured = v[3 * c + 2] == 1 &&
+                  load_criteria(R, s, c % R->seeds + 1, &u->crit, false);
+  }
+  return v[3 * total];
 }
 
 /* --------------------------------------------------------------- report -- */
@@ -1729,10 +1770,34 @@ static bool int_value(const char *flag, const char *v, long lo, long hi,
   return true;
 }
 
-static int reproduce(repro *R, int argc, char **argv) {
+/* Rank 0, once every run is over: the report, and the exit code. */
+static int finish(repro *R, double t0) {
+  bool all_ran = true;
+  for (int k = 0; k < R->n; k++)
+    for (int i = 0; i < R->seeds; i++) {
+      const repro_run *u = &R->sc[k].run[i];
+      all_ran &=
+          (u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
+          u->plot_code == CLI_EXIT_OK && u->measured;
+    }
+  const int code = write_report(R, cli_now() - t0);
+  if (code != CLI_EXIT_OK)
+    return code;
+  printf("reproduce: report in %s/report.md and %s/report.html (%.0f s)\n",
+         R->out, R->out, cli_now() - t0);
+  if (!all_ran) {
+    cli_error("some runs failed (see %s/logs/)", R->out);
+    return CLI_EXIT_FAILURE;
+  }
+  return CLI_EXIT_OK;
+}
+
+/* Reads the flags into R and *force (every rank does, to the same result
+ * but for the processor count, a machine's own). Returns -1 to go on, or
+ * the exit code to stop with (0 after --help). Touches no file. */
+static int parse_args(repro *R, int argc, char **argv, bool *force) {
   R->mode = &MODE_FULL;
   snprintf(R->out, sizeof R->out, "drumca-reproduce");
-  bool force = false;
   cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -1745,7 +1810,8 @@ static int reproduce(repro *R, int argc, char **argv) {
     if (known && !cli_once(&seen, a))
       return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-      reproduce_usage(stdout);
+      if (drumca_world_rank() == 0)
+        reproduce_usage(stdout);
       return CLI_EXIT_OK;
     } else if (strcmp(a, "--quick") == 0) {
       R->mode = &MODE_QUICK;
@@ -1754,7 +1820,7 @@ static int reproduce(repro *R, int argc, char **argv) {
     } else if (strcmp(a, "--report-only") == 0) {
       R->report_only = true;
     } else if (strcmp(a, "--force") == 0) {
-      force = true;
+      *force = true;
     } else if (valued) {
       if (i + 1 >= argc || argv[i + 1][0] == '\0') {
         cli_error("option '%s' needs a value", a);
@@ -1797,6 +1863,11 @@ static int reproduce(repro *R, int argc, char **argv) {
   size_t len = strlen(R->out);
   while (len > 1 && R->out[len - 1] == '/')
     R->out[--len] = '\0';
+  return -1;
+}
+
+/* Rank 0's checks of DIR, before anything is written; -1 to go on. */
+static int check_out(const repro *R, bool force) {
   struct stat st;
   if (stat(R->out, &st) == 0 && !S_ISDIR(st.st_mode)) {
     cli_error("--out '%s' exists and is not a directory", R->out);
@@ -1808,6 +1879,11 @@ static int reproduce(repro *R, int argc, char **argv) {
               R->out);
     return CLI_EXIT_USAGE;
   }
+  return -1;
+}
+
+/* Rank 0 creates DIR, DIR/logs and DIR/criteria; -1 when done. */
+static int make_out(const repro *R) {
   char sub[REPRO_PATH];
   snprintf(sub, sizeof sub, "%s/logs", R->out);
   const int e1 = cli_make_dirs(sub);
@@ -1816,34 +1892,49 @@ static int reproduce(repro *R, int argc, char **argv) {
     cli_error("cannot create --out '%s': %s", R->out, strerror(errno));
     return CLI_EXIT_FAILURE;
   }
+  return -1;
+}
+
+/* Under mpirun every rank runs this: rank 0 checks and prepares DIR while
+ * the others wait to learn whether it refused (every rank then exits with
+ * its code); the runs are shared out (run_all); rank 0 writes the report
+ * once every rank's runs are over, and every rank exits with its code. */
+static int reproduce(repro *R, int argc, char **argv) {
+  const bool root = drumca_world_rank() == 0;
+  bool force = false;
+  int code = parse_args(R, argc, argv, &force);
+  if (code < 0 && root)
+    code = check_out(R, force);
+  code = drumca_world_max_int(code);
+  if (code < 0 && root)
+    code = make_out(R);
+  code = drumca_world_max_int(code);
+  if (code >= 0)
+    return code;
   build_scenarios(R);
-  if (R->report_only)
-    printf("reproduce: measuring %d scenarios x %d seeds (%s mode) in %s/\n",
-           R->n, R->seeds, R->mode->name, R->out);
-  else
-    printf("reproduce: %d scenarios x %d seeds in %s mode into %s/, %d at a "
-           "time, %d thread%s per sector-mode run\n",
-           R->n, R->seeds, R->mode->name, R->out, R->jobs, R->threads,
+  char ranks[64] = "";
+  if (drumca_world_size() > 1)
+    snprintf(ranks, sizeof ranks, " over %d ranks", drumca_world_size());
+  if (root && R->report_only)
+    printf("reproduce: measuring %d scenarios x %d seeds (%s mode) in %s/%s\n",
+           R->n, R->seeds, R->mode->name, R->out, ranks);
+  else if (root)
+    printf("reproduce: %d scenarios x %d seeds in %s mode into %s/%s, %d at a "
+           "time%s, %d thread%s per sector-mode run\n",
+           R->n, R->seeds, R->mode->name, R->out, ranks, R->jobs,
+           drumca_world_size() > 1 ? " a rank" : "", R->threads,
            R->threads > 1 ? "s" : "");
   fflush(stdout);
   const double t0 = cli_now();
-  run_all(R);
-  bool all_ran = true;
-  for (int k = 0; k < R->n; k++)
-    for (int i = 0; i < R->seeds; i++) {
-      const repro_run *u = &R->sc[k].run[i];
-      all_ran &=
-          (u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
-          u->plot_code == CLI_EXIT_OK && u->measured;
-    }
-  const int code = write_report(R, cli_now() - t0);
-  if (code != CLI_EXIT_OK)
+  code = gather_runs(R, run_all(R));
+  if (code != CLI_EXIT_OK) {
+    if (root && code != CLI_EXIT_FAILURE)
+      printf("reproduce: stopped; no report written. The runs start again "
+             "from the beginning when the same command is run again with "
+             "--force\n");
     return code;
-  printf("reproduce: report in %s/report.md and %s/report.html (%.0f s)\n",
-         R->out, R->out, cli_now() - t0);
-  if (!all_ran) {
-    cli_error("some runs failed (see %s/logs/)", R->out);
-    return CLI_EXIT_FAILURE;
   }
-  return CLI_EXIT_OK;
+  if (root)
+    code = finish(R, t0);
+  return drumca_world_max_int(code);
 }

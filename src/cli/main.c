@@ -64,10 +64,11 @@ static int dispatch(int argc, char **argv) {
     return CLI_EXIT_USAGE;
   }
   if (drumca_world_size() > 1 && strcmp(cmd, "run") != 0 &&
-      strcmp(cmd, "resume") != 0 && strcmp(cmd, "sweep") != 0) {
+      strcmp(cmd, "resume") != 0 && strcmp(cmd, "sweep") != 0 &&
+      strcmp(cmd, "reproduce") != 0) {
     if (drumca_world_rank() == 0)
-      cli_error("'%s' runs in one process; under mpirun only run, resume and "
-                "sweep use the ranks",
+      cli_error("'%s' runs in one process; under mpirun only run, resume, "
+                "sweep and reproduce use the ranks",
                 cmd);
     return CLI_EXIT_USAGE;
   }
