@@ -114,7 +114,7 @@ set_tests_properties(sweep PROPERTIES
 
 # The MPI parts on 1 to 4 ranks of mpirun --oversubscribe (docs/mpi.md):
 # bytes equal to one process, checkpoints, resume on other rank counts,
-# SIGUSR1, overflow, refusals.
+# SIGUSR1, overflow, refusals; reproduce over 2 ranks.
 if(DRUMCA_HAVE_MPI)
   find_program(DRUMCA_MPIRUN NAMES mpirun mpiexec)
   if(DRUMCA_MPIRUN)

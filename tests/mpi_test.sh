@@ -14,6 +14,9 @@
 # - kill -9 of mpirun ends the ranks at once (a parent-death signal), and
 #   the run resumes from its last checkpoint to the uninterrupted bytes;
 # - an overflow is reported as in one process (exit 3);
+# - reproduce shares its runs out over 2 ranks to the one-process report
+#   (but for the wall times), refuses on every rank alike writing nothing,
+#   and stops at SIGUSR1 with every run at a checkpoint;
 # - refused: no --sectors, fewer sectors than ranks, a one-process command,
 #   a checkpoint without sectors, fewer sectors than ranks on resume, a
 #   corrupted checkpoint: exit 2 and one error line from drumca.
@@ -225,6 +228,98 @@ if [ $rc1 -eq 3 ] && [ $rc2 -eq 3 ] && cmp -s of1.err mpi.err &&
 else
   bad "overflow: rc $rc1 / $rc2"
   cat of1.err mpi.err
+fi
+
+# --------------------------------------------------------- reproduce -- #
+# drumca reproduce in its smallest mode (the hidden --tiny, one seed: 13
+# runs and 5 plots) on 2 ranks: the runs shared out (rank 1 draws the
+# figures of fig1 and fig4) and rank 0's report equal to one process's but for
+# the wall times (the header's total and the runs table's last column).
+# Each runs in a directory of its own, as --out=repro, so that the command
+# lines in the reports are the same.
+rp="reproduce --tiny --seeds 1 --jobs 2 --threads 1 --out repro"
+untimed() {
+  sed -E 's/ in [0-9]+ s\. Each / in N s. Each /
+          /^(\| |<tr><td>)(fig|sweep)/s/(\|[^|]*\||<td>[^<]*<\/td><\/tr>)$/T/' "$1"
+}
+mkdir -p rp1 rp2
+# shellcheck disable=SC2086
+(cd rp1 && "$BIN" $rp >out.txt 2>err.txt)
+rc1=$?
+# shellcheck disable=SC2086
+(cd rp2 && mpi 2 $rp)
+rc2=$?
+same=0
+for f in report.md report.html; do
+  if [ -s rp1/repro/$f ] && [ -s rp2/repro/$f ] &&
+     cmp -s <(untimed rp1/repro/$f) <(untimed rp2/repro/$f); then
+    same=$((same + 1))
+  fi
+done
+n0=$(grep -c '^reproduce\[rank 0\]: \[' rp2/mpi.out)
+n1=$(grep -c '^reproduce\[rank 1\]: \[' rp2/mpi.out)
+if [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ $same -eq 2 ] && [ "$n0" -eq 7 ] &&
+   [ "$n1" -eq 6 ] && [ "$(find rp2/repro/criteria -name '*.json' | wc -l)" -eq 13 ] &&
+   [ -s rp2/repro/fig5/s1/figures/fig5_kstar.png ] &&
+   [ -s rp2/repro/fig4/s1/figures/fig4_grad.png ] &&
+   [ -s rp2/repro/fig1/s1/figures/spacetime.png ]; then
+  ok "reproduce on 2 ranks (7 + 6 runs): the one-process report.md and report.html but for the wall times"
+else
+  bad "reproduce on 2 ranks: rc $rc1 / $rc2, $same reports alike, $n0 + $n1 runs"
+  diff <(untimed rp1/repro/report.md) <(untimed rp2/repro/report.md) | head -20
+  cat rp2/mpi.err
+fi
+# Refused on 2 ranks: every rank exits with the same code (each rank's own
+# code recorded by a shell around it, which itself exits 0 so that mpirun
+# ends no rank early), one error line, and nothing written.
+refused_everywhere() { # WHAT PATTERN ARGS...
+  local what=$1 pattern=$2
+  shift 2
+  rm -f code.*
+  # shellcheck disable=SC2016 # the rank's shell expands them
+  timeout 120 "${MPIRUN[@]}" -n 2 sh -c \
+    '"$0" "$@" 2>>err.$OMPI_COMM_WORLD_RANK; echo $? >code.$OMPI_COMM_WORLD_RANK' \
+    "$BIN" "$@" >/dev/null 2>&1
+  cat err.0 err.1 2>/dev/null | grep '^drumca' >mpi.err
+  rm -f err.0 err.1
+  if [ "$(cat code.0 2>/dev/null)" = 2 ] && [ "$(cat code.1 2>/dev/null)" = 2 ] &&
+     [ "$(wc -l <mpi.err)" -eq 1 ] && grep -q "$pattern" mpi.err; then
+    ok "reproduce refused on 2 ranks: $what: exit 2 on both, one error line"
+  else
+    bad "reproduce refused on 2 ranks: $what: exit $(cat code.0 code.1 2>/dev/null | tr '\n' ' ')"
+    cat mpi.err
+  fi
+}
+before=$(cd rp2 && find repro -printf '%p %s %T@\n' | sort | md5sum)
+refused_everywhere "a non-empty --out" "is not empty" reproduce --tiny --out rp2/repro
+[ "$(cd rp2 && find repro -printf '%p %s %T@\n' | sort | md5sum)" = "$before" ] &&
+  ok "the refused reproduce wrote nothing in the non-empty --out" ||
+  bad "the refused reproduce changed rp2/repro"
+refused_everywhere "a bad flag" "unknown option" reproduce --tiny --nope --out rp3
+[ ! -e rp3 ] && ok "the refused reproduce created no --out" || bad "rp3 was created"
+# SIGUSR1 to mpirun stops every rank's runs (each at a checkpoint), exit 4,
+# no report.
+(cd rp2 && exec timeout 120 "${MPIRUN[@]}" -n 2 "$BIN" reproduce --tiny --seeds 2 \
+  --jobs 1 --threads 1 --out sig >sig.out 2>sig.err) &
+pid=$!
+for _ in $(seq 200); do
+  [ "$(cat rp2/sig/fig5/s1/timeseries.csv 2>/dev/null | wc -l)" -gt 3 ] &&
+    [ "$(cat rp2/sig/fig5/s2/timeseries.csv 2>/dev/null | wc -l)" -gt 3 ] && break
+  sleep 0.05
+done
+kill -USR1 "$(pgrep -P $pid -x mpirun)"
+wait $pid
+rc=$?
+sleep 0.2
+if [ $rc -eq 4 ] && [ ! -e rp2/sig/report.md ] &&
+   [ "$(status_of_run rp2/sig/fig5/s1)" = interrupted ] &&
+   [ "$(status_of_run rp2/sig/fig5/s2)" = interrupted ] &&
+   grep -q 'stopped by SIGUSR1' rp2/sig/logs/fig5_s1.log &&
+   grep -q 'stopped by SIGUSR1' rp2/sig/logs/fig5_s2.log; then
+  ok "SIGUSR1 to mpirun stops reproduce on 2 ranks: exit 4, each run at a checkpoint, no report"
+else
+  bad "SIGUSR1 to a 2-rank reproduce: rc $rc, $(status_of_run rp2/sig/fig5/s1) $(status_of_run rp2/sig/fig5/s2)"
+  cat rp2/sig.out
 fi
 
 # ----------------------------------------------------------- refusals -- #
