@@ -35,11 +35,10 @@ extern char **environ;
  * one), and with this process's pid in CLI_PARENT_PID_ENV, so that the
  * child ends with it even when it is killed (parent_death.h). */
 char **cli_child_environment(void) {
-  static const char *const drop[] = {"OMPI_",     "PMIX_", "PMI_", "HYDRA_",
-                                     "MPI_LOCAL", CLI_PARENT_PID_ENV "="};
+  static const char *const drop[] = {
+      "OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL", CLI_PARENT_PID_ENV "="};
   static char parent[64];
-  snprintf(parent, sizeof parent, "%s=%ld", CLI_PARENT_PID_ENV,
-           (long)getpid());
+  snprintf(parent, sizeof parent, "%s=%ld", CLI_PARENT_PID_ENV, (long)getpid());
   size_t n = 0;
   while (environ != NULL && environ[n] != NULL)
     n++;
@@ -72,8 +71,8 @@ static void stop_set(sigset_t *set) {
   sigaddset(set, SIGUSR1);
 }
 
-int cli_child_spawn(const char *log_path, char *const argv[],
-                    char *const env[], pid_t *pid) {
+int cli_child_spawn(const char *log_path, char *const argv[], char *const env[],
+                    pid_t *pid) {
   FILE *lf = fopen(log_path, "a");
   if (lf == NULL)
     return errno;

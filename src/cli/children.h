@@ -30,8 +30,8 @@ char **cli_child_environment(void);
  * only a label) with env, stdout and stderr appended to log_path, stdin
  * from /dev/null, in a process group of its own, the stop signals at their
  * default actions and none blocked. 0 with *pid set, else an errno value. */
-int cli_child_spawn(const char *log_path, char *const argv[],
-                    char *const env[], pid_t *pid);
+int cli_child_spawn(const char *log_path, char *const argv[], char *const env[],
+                    pid_t *pid);
 
 /* What a job's ended callback asks of the queue. */
 typedef enum cli_child_next {

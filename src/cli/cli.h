@@ -27,6 +27,10 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * it exists as something else, ENAMETOOLONG for 4096 bytes or more). */
 int cli_make_dirs(const char *path);
 
+/* Whether the directory path holds nothing but . and .. (true, too, when
+ * it cannot be opened, as when it does not exist). */
+bool cli_dir_empty(const char *path);
+
 /* The flags a subcommand's parser has seen, to refuse one given twice (a
  * second value would silently win). Zero-initialise; a parser has fewer
  * than 16 flags. */

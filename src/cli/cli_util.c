@@ -1,10 +1,12 @@
 /*
  * cli_util.c: the helpers every subcommand of the drumca program shares:
- * the one-line error, making output directories, refusing a repeated flag.
+ * the one-line error, making output directories, whether one is empty,
+ * refusing a repeated flag.
  * It calls no subcommand, so the subcommands and main.c depend on it and
  * never on each other.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -33,6 +35,18 @@ void cli_error(const char *fmt, ...) {
 int cli_make_dirs(const char *path) {
   drumca_error ignored;
   return drumca_make_dirs(path, &ignored) == DRUMCA_OK ? 0 : -1;
+}
+
+bool cli_dir_empty(const char *path) {
+  DIR *d = opendir(path);
+  if (d == NULL)
+    return true;
+  bool empty = true;
+  for (struct dirent *e; empty && (e = readdir(d)) != NULL;)
+    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+      empty = false;
+  closedir(d);
+  return empty;
 }
 
 bool cli_once(cli_seen *seen, const char *flag) {

@@ -28,7 +28,6 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
-#include <dirent.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -356,18 +355,6 @@ static const char *plot_only(const repro_scenario *s) {
      * would cost a few MB and show little. */
     return NULL;
   }
-}
-
-static bool dir_empty(const char *path) {
-  DIR *d = opendir(path);
-  if (d == NULL)
-    return true;
-  bool empty = true;
-  for (struct dirent *e; (e = readdir(d)) != NULL;)
-    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
-      empty = false;
-  closedir(d);
-  return empty;
 }
 
 static drumca_criteria_opts crit_opts(const repro *R, const repro_scenario *s) {
@@ -1873,7 +1860,7 @@ static int check_out(const repro *R, bool force) {
     cli_error("--out '%s' exists and is not a directory", R->out);
     return CLI_EXIT_USAGE;
   }
-  if (!force && !R->report_only && !dir_empty(R->out)) {
+  if (!force && !R->report_only && !cli_dir_empty(R->out)) {
     cli_error("--out '%s' is not empty; choose another directory or add "
               "--force to write into it",
               R->out);

@@ -27,7 +27,6 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
-#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <omp.h>
@@ -155,18 +154,6 @@ static int parse_sweep_args(int argc, char **argv, sweep_args *a) {
 
 /* ---------------------------------------------------------- directory -- */
 
-static bool dir_empty(const char *path) {
-  DIR *d = opendir(path);
-  if (d == NULL)
-    return true;
-  bool empty = true;
-  for (struct dirent *e; (e = readdir(d)) != NULL;)
-    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
-      empty = false;
-  closedir(d);
-  return empty;
-}
-
 /* Copies the spec into OUT/sweep.ini through a temporary file, so that the
  * directory says which spec made it. */
 static int copy_spec(const char *spec, const char *out) {
@@ -231,7 +218,7 @@ static int prepare_sweep_dir(const char *spec, const char *out, int *lock) {
     cli_error("the sweep's out '%s' exists and is not a directory", out);
     return CLI_EXIT_USAGE;
   }
-  if (!dir_empty(out) && access(path, F_OK) != 0) {
+  if (!cli_dir_empty(out) && access(path, F_OK) != 0) {
     cli_error("'%s' is not empty and holds no %s, so it is not a sweep's "
               "directory; choose another out",
               out, SWEEP_MARK);
