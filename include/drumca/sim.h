@@ -45,12 +45,11 @@ drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
 
 /* The reach of one slide attempt along y, which sizes the sectors: it reads
  * columns y-1..y+1 (the friction stencil, the target's height) and writes
- * cells of y-1..y+1 (source and target); the fast engine's cache upkeep
- * writes thresholds of y-2..y+2 and, relearning them, reads cells of
- * y-3..y+3. Two slabs of one colour have a slab of width W between them:
- * the cell writes of one (up to 1 past its edge) miss the cell reads of
- * the other (from 3 before its edge), and the threshold writes of the two
- * (2 past and 2 before) miss each other, when W >= 4. */
+ * y-1..y+1 (source and target); the fast engine's cache upkeep writes
+ * y-2..y+2 and, relearning the target's threshold, reads y-2..y+2. Two slabs
+ * of one colour have a slab of width W between them; the writes of one (up
+ * to 2 past its edge) miss those of the other and its reads (from 2 before
+ * its edge) when W >= 4. */
 #define DRUMCA_SECTOR_MIN_WIDTH 4
 
 /* A running simulation: its parameters, lattice, random streams, counters

@@ -14,13 +14,15 @@
  *   integer: the same test as the reference's dh * 1e9 > F). That threshold
  *   is cached per column, 0 meaning "not known", and computed when an
  *   attempt with dh > 0 needs it, from the counts of A and B in the 12-cell
- *   stencil through a table.
+ *   stencil through a table; a slide then keeps it current.
  *
  * Invariant: every cached threshold that is not 0 equals the one the
  * reference would compute now, and every padded height equals lat->h (or
- * its ghost value). An accepted slide relearns the threshold of every
- * column whose stencil reads the cells it changed (refresh_around); a
- * rotation forgets those whose stencil it changes.
+ * its ghost value), and where a threshold is known, state[] holds the
+ * stencil state it came from. An accepted slide relearns the source's and
+ * the target's thresholds and steps the state of every other known one
+ * whose stencil reads a cell it changed (refresh_around); a rotation
+ * forgets those whose stencil it changes.
  * drumca_fast_check verifies this in the tests.
  */
 #include "fast.h"
@@ -44,14 +46,32 @@ typedef struct fast_cell {
   uint16_t thr; /* smallest dh that moves the top particle; 0 = unknown */
 } fast_cell;
 
+/* What a column's threshold is a function of, as one byte: the species
+ * of its top particle and the A and B counts of its stencil (na + nb <= 12:
+ * 91 pairs a species), or an empty column. A slide changes one cell of a
+ * neighbour's stencil, so the neighbour's state takes one step through a
+ * table (fill_tables) instead of the twelve-cell count. */
+enum {
+  PAIRS = 91,                /* (na, nb) with na + nb <= 12 */
+  EMPTY_STATE = 2 * PAIRS,   /* an empty column */
+  STATES = 2 * PAIRS + 1
+};
+
+/* The steps of a state: a cell of the stencil gains or loses an A or B. */
+enum { GAIN_A, GAIN_B, LOSE_A, LOSE_B, STEPS };
+
 struct drumca_fast {
   int nx, ny, nz;
   size_t stride;        /* ny + 2 */
   fast_cell *cells;     /* (nx + 2) rows of stride: rows x = -1 .. nx */
+  uint8_t *state;       /* the stencil state of each cell's column, by the
+                           padded index; meaningful where thr != 0 */
   int64_t off[6];       /* index offset of the target of direction d */
   uint64_t ny_inverse;  /* floor((2^64 - 1) / ny), for col / ny */
   uint64_t stride_inverse; /* the same for the stride */
-  uint16_t table[2][13][13]; /* threshold by species (A, B), nA, nB */
+  uint8_t state_of[2][13][13]; /* state by species (A, B), nA, nB */
+  uint16_t thr_of[STATES];      /* threshold by state */
+  uint8_t step[STEPS][STATES];  /* the state after a change of one cell */
 };
 
 static size_t padded(const drumca_fast *f, int x, int y) {
@@ -62,20 +82,45 @@ void drumca_fast_free(drumca_fast *fast) {
   if (fast == NULL)
     return;
   free(fast->cells);
+  free(fast->state);
   free(fast);
 }
 
-static void fill_table(drumca_fast *f, const drumca_rules *rules) {
+static void fill_tables(drumca_fast *f, const drumca_rules *rules) {
   const int64_t never = (int64_t)f->nz + 1;
-  for (int s = 1; s <= 2; s++)
-    for (int na = 0; na <= 12; na++)
-      for (int nb = 0; nb + na <= 12; nb++) {
-        const int64_t friction = na * rules->f_nano[s] + nb * rules->f_nano[2 * s];
+  memset(f->state_of, EMPTY_STATE, sizeof f->state_of);
+  int pair_a[PAIRS], pair_b[PAIRS];
+  int k = 0;
+  for (int na = 0; na <= 12; na++)
+    for (int nb = 0; nb + na <= 12; nb++, k++) {
+      pair_a[k] = na;
+      pair_b[k] = nb;
+      for (int s = 1; s <= 2; s++) {
+        const int64_t friction =
+            na * rules->f_nano[s] + nb * rules->f_nano[2 * s];
         int64_t t = friction / DRUMCA_FRICTION_SCALE + 1;
         if (t > never)
           t = never;
-        f->table[s - 1][na][nb] = (uint16_t)t;
+        f->state_of[s - 1][na][nb] = (uint8_t)((s - 1) * PAIRS + k);
+        f->thr_of[(s - 1) * PAIRS + k] = (uint16_t)t;
       }
+    }
+  f->thr_of[EMPTY_STATE] = (uint16_t)never;
+  for (int st = 0; st < STATES; st++) {
+    for (int c = 0; c < STEPS; c++)
+      f->step[c][st] = EMPTY_STATE; /* no valid state takes this step */
+    if (st == EMPTY_STATE)
+      continue;
+    const int s = st / PAIRS, na = pair_a[st % PAIRS], nb = pair_b[st % PAIRS];
+    if (na + nb < 12) {
+      f->step[GAIN_A][st] = f->state_of[s][na + 1][nb];
+      f->step[GAIN_B][st] = f->state_of[s][na][nb + 1];
+    }
+    if (na > 0)
+      f->step[LOSE_A][st] = f->state_of[s][na - 1][nb];
+    if (nb > 0)
+      f->step[LOSE_B][st] = f->state_of[s][na][nb - 1];
+  }
 }
 
 drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
@@ -96,7 +141,8 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
   f->stride = (size_t)lat->ny + 2;
   const size_t n = ((size_t)lat->nx + 2) * f->stride;
   f->cells = calloc(n, sizeof *f->cells);
-  if (f->cells == NULL) {
+  f->state = calloc(n, sizeof *f->state);
+  if (f->cells == NULL || f->state == NULL) {
     drumca_fast_free(f);
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for the fast engine");
   }
@@ -104,7 +150,7 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
     f->off[d] = (d / 3) * (int64_t)f->stride + (d % 3) - 1;
   f->ny_inverse = UINT64_MAX / (uint64_t)lat->ny;
   f->stride_inverse = UINT64_MAX / (uint64_t)f->stride;
-  fill_table(f, &sim->rules);
+  fill_tables(f, &sim->rules);
   drumca_fast_reload(f, sim);
   *out = f;
   return DRUMCA_OK;
@@ -202,16 +248,16 @@ static inline unsigned cell_pair(const uint8_t *cells) {
   return pair;
 }
 
-/* The acceptance threshold of the top particle of column (x, y), whose
- * height is h; for an empty column one that no dh reaches. */
-static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
-                          int y, int32_t h) {
+/* The stencil state of column (x, y), whose height is h (EMPTY_STATE for
+ * an empty column); its threshold is thr_of[state]. */
+static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim,
+                             int x, int y, int32_t h) {
   const drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const size_t c = drumca_col(lat, x, y);
   const int z = h - 1;
   if (z < 0)
-    return (uint16_t)(f->nz + 1);
+    return EMPTY_STATE;
   const size_t nz = (size_t)lat->nz;
   const uint8_t s = lat->sigma[c * nz + (size_t)z];
   int na = 0, nb = 0;
@@ -238,57 +284,60 @@ static uint16_t threshold(const drumca_fast *f, const drumca_sim *sim, int x,
       na -= s == DRUMCA_A;
       nb -= s == DRUMCA_B;
     }
-    return f->table[s - 1][na][nb];
+    return f->state_of[s - 1][na][nb];
   }
   for (int i = 0; i < 2; i++) {
     for (int ey = -1; ey <= 1; ey++)
       count_column(lat, rules, x + i * rules->ex, y + ey, z,
                    !rules->self_term && i == 0 && ey == 0, &na, &nb);
   }
-  return f->table[s - 1][na][nb];
+  return f->state_of[s - 1][na][nb];
 }
 
-/* The cell at height `level` of column (a, b) has just changed (a particle
- * left or arrived there). Forgets the threshold of (a, b), whose top
- * changed (the move relearns it), and brings up to date that of every
- * column whose stencil reads that cell: a column c with (a, b) in its
- * stencil reads the cells h(c) - 1 and h(c) - 2 of its stencil columns, so
- * only those with h(c) = level + 1 or level + 2. Those columns are
- * (a - ex, b + ey) and (a, b + ey): a column outside the box in x is a
+/* Learns the threshold (and stencil state) of the column at padded index
+ * p, (x, y), from its stencil. */
+static inline uint16_t relearn(drumca_fast *f, const drumca_sim *sim,
+                               size_t p, int x, int y) {
+  const uint8_t st = stencil_state(f, sim, x, y, f->cells[p].h);
+  f->state[p] = st;
+  return f->cells[p].thr = f->thr_of[st];
+}
+
+/* The cell at height `level` of column (a, b) has just changed: it lost
+ * (or gained) a particle of species s. Brings up to date the threshold of
+ * every other column whose stencil reads that cell: a column c with (a, b)
+ * in its stencil reads the cells h(c) - 1 and h(c) - 2 of its stencil
+ * columns, so only those with h(c) = level + 1 or level + 2. Those columns
+ * are (a - ex, b + ey) and (a, b + ey): a column outside the box in x is a
  * ghost row, whose height never matches; across a periodic seam the ghost
- * mirrors the column, which is found by wrapping y.
+ * mirrors the column, which is found by wrapping y (a stencil that wraps
+ * onto (a, b) twice counts the cell twice, and so is stepped twice).
  *
- * Such a column is relearnt at once rather than forgotten: its stencil
- * shares the cache lines of sigma that the move has just touched, and
- * nearly every one is asked for again before it changes once more
- * (docs/notes/2026-12-16-speed.md: 1.10x on whole runs). Only a column in
- * the first or last slice forgets instead: there the stencil would reach
- * past the lattice, which for a rank of an MPI run is past its ghost
- * slices (engine/dist.h). */
-static inline void refresh_around(drumca_fast *f, const drumca_sim *sim,
-                                  int a, int b, int32_t level) {
-  const drumca_rules *rules = &sim->rules;
+ * A known threshold takes one step of its stencil state, rather than being
+ * forgotten and its twelve cells counted again when next needed: nearly
+ * every one is asked for again before it changes once more
+ * (docs/notes/2026-12-16-speed.md). An unknown one stays unknown. The
+ * caller has forgotten the thresholds of (a, b) and the move's other
+ * column, whose tops moved: their stencils shift as a whole. */
+static inline void refresh_around(drumca_fast *f, const drumca_rules *rules,
+                                  int a, int b, int32_t level, int change) {
   fast_cell *cells = f->cells;
   const int64_t p = (int64_t)padded(f, a, b);
-  cells[p].thr = 0;
   const bool seam = rules->periodic_y && (b == 0 || b == f->ny - 1);
-  const int ny = f->ny;
+  const int64_t ny = f->ny;
+  const uint8_t *step = f->step[change];
   for (int i = 0; i < 2; i++) {
-    const int xq = a - i * rules->ex;
     const int64_t row = p - i * rules->ex * (int64_t)f->stride;
     for (int ey = -1; ey <= 1; ey++) {
       int64_t q = row + ey;
-      int yq = b + ey;
-      if (seam) {
-        q += yq < 0 ? ny : (yq >= ny ? -ny : 0);
-        yq = yq < 0 ? yq + ny : (yq >= ny ? yq - ny : yq);
-      }
+      if (seam)
+        q += b + ey < 0 ? ny : (b + ey >= ny ? -ny : 0);
       const uint32_t above = (uint32_t)(cells[q].h - level - 1);
-      if (above >= 2u || (i == 0 && ey == 0))
+      if (above >= 2u || cells[q].thr == 0)
         continue;
-      cells[q].thr = yq >= 1 && yq < ny - 1
-                         ? threshold(f, sim, xq, yq, cells[q].h)
-                         : 0;
+      const uint8_t st = step[f->state[q]];
+      f->state[q] = st;
+      cells[q].thr = f->thr_of[st];
     }
   }
 }
@@ -396,16 +445,18 @@ __attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
   lat->sigma[dst * nz + (size_t)ht] = s;
   set_height(f, lat, periodic, x, y, hs - 1);
   set_height(f, lat, periodic, tx, ty, ht + 1);
-  refresh_around(f, sim, x, y, hs - 1);
-  refresh_around(f, sim, tx, ty, ht);
+  const size_t ps = padded(f, x, y), pt = padded(f, tx, ty);
+  f->cells[ps].thr = f->cells[pt].thr = 0;
+  const bool a = s == DRUMCA_A;
+  refresh_around(f, rules, x, y, hs - 1, a ? LOSE_A : LOSE_B);
+  refresh_around(f, rules, tx, ty, ht, a ? GAIN_A : GAIN_B);
   /* Both tops changed, and nearly every such threshold is asked for again
    * before it changes once more (docs/notes/2026-12-12-engine-speed.md):
    * learn the two now, while their cells are in cache, rather than at the
    * next attempt there. Their stencils reach y - 2 .. y + 2 of the source,
-   * those of the columns refresh_around relearns y - 3 .. y + 3: within
-   * the reach the sectors and ghost slices are sized for (sim.h). */
-  f->cells[padded(f, x, y)].thr = threshold(f, sim, x, y, hs - 1);
-  f->cells[padded(f, tx, ty)].thr = threshold(f, sim, tx, ty, ht + 1);
+   * within the reach the sectors and ghost slices are sized for (sim.h). */
+  relearn(f, sim, ps, x, y);
+  relearn(f, sim, pt, tx, ty);
   if (sim->flux != NULL) {
     const size_t cols = (size_t)f->nx * (size_t)f->ny;
     int64_t *sums = sim->flux + 2 * (size_t)(s - 1) * cols;
@@ -418,7 +469,7 @@ __attribute__((noinline)) static uint16_t learn_threshold(drumca_fast *f,
                                                           const drumca_sim *sim,
                                                           size_t p, int x,
                                                           int y) {
-  return f->cells[p].thr = threshold(f, sim, x, y, f->cells[p].h);
+  return relearn(f, sim, p, x, y);
 }
 
 bool drumca_fast_can_slide(drumca_fast *f, const drumca_sim *sim) {
@@ -575,12 +626,15 @@ drumca_status drumca_fast_check(const drumca_fast *f, const drumca_sim *sim,
                            "fast engine: padded height of (%d, %d) is %d, "
                            "lattice says %d",
                            x, y, (int)f->cells[p].h, (int)h);
-      if (f->cells[p].thr != 0 && f->cells[p].thr != threshold(f, sim, x, y, h))
+      const uint8_t st = stencil_state(f, sim, x, y, h);
+      if (f->cells[p].thr != 0 &&
+          (f->cells[p].thr != f->thr_of[st] || f->state[p] != st))
         return drumca_fail(err, DRUMCA_EFORMAT,
                            "fast engine: cached threshold of (%d, %d) is "
-                           "stale (%u, now %u)",
+                           "stale (%u, state %u; now %u, state %u)",
                            x, y, (unsigned)f->cells[p].thr,
-                           (unsigned)threshold(f, sim, x, y, h));
+                           (unsigned)f->state[p], (unsigned)f->thr_of[st],
+                           (unsigned)st);
     }
     const int32_t left = f->cells[padded(f, x, -1)].h, right = f->cells[padded(f, x, f->ny)].h;
     const int32_t want_left = sim->rules.periodic_y
