@@ -439,13 +439,17 @@ __attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
   if (periodic)
     ty = ty < 0 ? ty + f->ny : (ty >= f->ny ? ty - f->ny : ty);
   const size_t src = (size_t)col, dst = drumca_col(lat, tx, ty);
-  const int32_t hs = lat->h[src], ht = lat->h[dst];
-  const uint8_t s = lat->sigma[src * nz + (size_t)(hs - 1)];
+  const size_t ps = padded(f, x, y), pt = padded(f, tx, ty);
+  /* The heights and the mover's species from the engine's own arrays,
+   * which the attempt has just read (the source's threshold, hence its
+   * state, is known when it moves): the lattice's lines are not in cache,
+   * and the move only writes them. */
+  const int32_t hs = f->cells[ps].h, ht = f->cells[pt].h;
+  const uint8_t s = f->state[ps] < PAIRS ? DRUMCA_A : DRUMCA_B;
   lat->sigma[src * nz + (size_t)(hs - 1)] = DRUMCA_EMPTY;
   lat->sigma[dst * nz + (size_t)ht] = s;
   set_height(f, lat, periodic, x, y, hs - 1);
   set_height(f, lat, periodic, tx, ty, ht + 1);
-  const size_t ps = padded(f, x, y), pt = padded(f, tx, ty);
   f->cells[ps].thr = f->cells[pt].thr = 0;
   const bool a = s == DRUMCA_A;
   refresh_around(f, rules, x, y, hs - 1, a ? LOSE_A : LOSE_B);
