@@ -459,6 +459,36 @@ static void test_getters_and_ini(void **state) {
   drumca_config_free(&cfg);
 }
 
+/* Every default the help prints (the getter's text on drumca_config_init,
+ * as cli_run_usage prints it) is the default used: set again on a default
+ * config, it leaves every byte of the config as drumca_config_init made
+ * it. */
+static void test_help_defaults_are_used(void **state) {
+  (void)state;
+  drumca_config init, again;
+  drumca_config_init(&init);
+  const drumca_setting_info *s;
+  size_t printed = 0;
+  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++) {
+    char text[4096];
+    if (s->arg == NULL || !drumca_config_get(&init, s->name, text, sizeof text))
+      continue;
+    printed++;
+    drumca_config_init(&again);
+    drumca_error err;
+    if (drumca_config_set(&again, s->name, text, &err) != DRUMCA_OK)
+      fail_msg("--%s's default '%s': %s", s->name, text, err.msg);
+    if (memcmp(&again, &init, sizeof init) != 0)
+      fail_msg("--%s's printed default '%s' is not the default used",
+               s->name, text);
+    drumca_config_free(&again);
+  }
+  /* All but preset (not a value), h0 (fill is used), average-from
+   * (steps / 2), snapshot-at (none) and the switches. */
+  assert_int_equal(printed, 24);
+  drumca_config_free(&init);
+}
+
 static void test_settings_table(void **state) {
   (void)state;
   size_t n = 0;
@@ -488,6 +518,7 @@ int main(void) {
       cmocka_unit_test(test_presets),
       cmocka_unit_test(test_settings_table),
       cmocka_unit_test(test_getters_and_ini),
+      cmocka_unit_test(test_help_defaults_are_used),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

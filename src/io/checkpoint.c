@@ -61,7 +61,8 @@ void drumca_ck_layout(const ck_head *h, ck_layout *l) {
   l->sums = drumca_ck_mul_sat(cols, 32);
   l->heights = drumca_ck_mul_sat(cols, 4);
   l->sigma = drumca_ck_mul_sat(cols, (uint64_t)h->nz);
-  uint64_t t = CK_HEAD;
+  l->head = drumca_ck_head_len(h->version);
+  uint64_t t = l->head;
   t = drumca_ck_add_sat(t, l->snapshots);
   t = drumca_ck_add_sat(t, l->sectors);
   t = drumca_ck_add_sat(t, l->flux);
@@ -76,33 +77,8 @@ void drumca_ck_layout(const ck_head *h, ck_layout *l) {
 
 void drumca_ck_head_of(ck_head *h, const drumca_config *cfg, int has_flux) {
   memset(h, 0, sizeof *h);
-  const drumca_params *p = &cfg->model;
-  h->nx = p->nx;
-  h->ny = p->ny;
-  h->nz = p->nz;
-  h->h0 = p->h0;
-  h->fill = p->fill;
-  h->faa = p->faa;
-  h->fab = p->fab;
-  h->fbb = p->fbb;
-  h->lambda = p->lambda;
-  h->r = p->r;
-  h->seed = p->seed;
-  h->end_wall = (uint8_t)p->end_wall;
-  h->x_wall = (uint8_t)p->x_wall;
-  h->floor = (uint8_t)p->floor;
-  h->slide_unit = (uint8_t)p->slide_unit;
-  h->friction_side = (uint8_t)p->friction_side;
-  h->self_term = p->self_term;
-  h->engine = (uint8_t)cfg->engine;
+  drumca_settings_to_ck(cfg, h);
   h->has_flux = has_flux != 0;
-  h->steps = cfg->steps;
-  h->sample_every = cfg->sample_every;
-  h->average_from = drumca_config_average_from(cfg);
-  h->checkpoint_every = cfg->checkpoint_every;
-  h->n_snapshots = cfg->n_snapshots;
-  h->n_sectors = cfg->sectors;
-  h->relax_cap = p->relax_cap;
   h->version = DRUMCA_CHECKPOINT_VERSION;
 }
 
@@ -116,19 +92,24 @@ uint64_t drumca_checkpoint_bytes(const drumca_config *cfg, int has_flux) {
 
 /* ----------------------------------------------------- fixed part codec -- */
 
-/* The fixed part field by field into buf (CK_HEAD bytes), or out of it:
- * one list of fields for both directions, so they cannot disagree. */
-#define CK_FIELDS(F)                                                           \
-  F(nx) F(ny) F(nz) F(h0) F(fill) F(faa) F(fab) F(fbb) F(lambda) F(r) F(seed)  \
-  F(end_wall) F(x_wall) F(floor) F(slide_unit) F(friction_side) F(self_term)   \
-  F(engine) F(has_flux) F(steps) F(sample_every) F(average_from)               \
-  F(checkpoint_every) F(n_snapshots) F(n_sectors) F(relax_cap) F(t)            \
-  F(attempts) F(accepted) F(rng) F(flux_steps) F(n_profile) F(avg_samples)     \
-  F(marks)
+uint64_t drumca_ck_head_len(uint32_t version) {
+  if (version < DRUMCA_CHECKPOINT_OLDEST_VERSION ||
+      version > DRUMCA_CHECKPOINT_VERSION)
+    return 0;
+  uint64_t n = CK_PREFIX;
+#define LEN(field, since)                                                      \
+  if (version >= (since))                                                      \
+    n += sizeof(((ck_head *)0)->field);
+  CK_FIELDS(LEN)
+#undef LEN
+  return n;
+}
 
+/* The fixed part field by field into buf, or out of it: one list of
+ * fields (CK_FIELDS) for both directions, so they cannot disagree. */
 void drumca_ck_head_encode(const ck_head *h, uint8_t *buf) {
   size_t off = CK_PREFIX;
-#define PUT(field)                                                             \
+#define PUT(field, since)                                                      \
   memcpy(buf + off, &h->field, sizeof h->field);                               \
   off += sizeof h->field;
   CK_FIELDS(PUT)
@@ -136,19 +117,25 @@ void drumca_ck_head_encode(const ck_head *h, uint8_t *buf) {
 }
 
 void drumca_ck_head_decode(ck_head *h, const uint8_t *buf) {
+  memset(h, 0, sizeof *h);
   memcpy(&h->version, buf + 8, sizeof h->version);
   size_t off = CK_PREFIX;
-#define GET(field)                                                             \
-  memcpy(&h->field, buf + off, sizeof h->field);                               \
-  off += sizeof h->field;
+#define GET(field, since)                                                      \
+  if (h->version >= (since)) {                                                 \
+    memcpy(&h->field, buf + off, sizeof h->field);                             \
+    off += sizeof h->field;                                                    \
+  }
   CK_FIELDS(GET)
 #undef GET
 }
 
-/* The fields fill CK_HEAD exactly (checked once, at compile time). */
-#define SIZE_OF(field) +sizeof(((ck_head *)0)->field)
+/* The fields of the version written fill CK_HEAD exactly (checked at
+ * compile time). */
+#define SIZE_OF(field, since) +sizeof(((ck_head *)0)->field)
 _Static_assert(CK_PREFIX CK_FIELDS(SIZE_OF) == CK_HEAD,
                "the fixed part of a checkpoint is CK_HEAD bytes");
+_Static_assert(CK_HEAD % 8 == 0, "the arrays after the fixed part start at "
+                                 "a multiple of 8");
 #undef SIZE_OF
 
 /* ------------------------------------------------------------- writer -- */
@@ -300,10 +287,9 @@ void drumca_checkpoint_free(drumca_checkpoint *ck) {
 /* The checks on the fixed part that need no allocation. */
 drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
                                 drumca_error *err) {
-  if (h->end_wall > DRUMCA_WALL_PERIODIC || h->x_wall > DRUMCA_WALL_B ||
-      h->floor > DRUMCA_WALL_B || h->slide_unit > DRUMCA_SLIDE_UNIT_RELAX ||
-      h->friction_side > DRUMCA_FRICTION_DOWNHILL || h->self_term > 1 ||
-      h->engine > DRUMCA_ENGINE_FAST || h->has_flux > 1)
+  /* The settings' codes are checked with the table (config_of); these
+   * are the checks a setting's range alone does not make. */
+  if (h->has_flux > 1)
     return REFUSE("checkpoint %s: a setting holds an unknown code", name);
   /* Version 1 had neither the relax unit nor its cap (a zero there). */
   if (h->version < 2 &&
@@ -343,32 +329,10 @@ drumca_status drumca_ck_config_of(const ck_head *h, const uint8_t *snaps,
                                int threads, drumca_config *cfg,
                                const char *name, drumca_error *err) {
   drumca_config_init(cfg);
-  drumca_params *p = &cfg->model;
-  p->nx = h->nx;
-  p->ny = h->ny;
-  p->nz = h->nz;
-  p->h0 = h->h0;
-  p->fill = h->fill;
-  p->faa = h->faa;
-  p->fab = h->fab;
-  p->fbb = h->fbb;
-  p->lambda = h->lambda;
-  p->r = (long)h->r;
-  p->seed = h->seed;
-  p->end_wall = (drumca_wall)h->end_wall;
-  p->x_wall = (drumca_wall)h->x_wall;
-  p->floor = (drumca_wall)h->floor;
-  p->slide_unit = (drumca_slide_unit)h->slide_unit;
-  p->friction_side = (drumca_friction_side)h->friction_side;
-  p->self_term = h->self_term != 0;
-  p->relax_cap = h->version < 2 ? DRUMCA_DEFAULT_RELAX_CAP : h->relax_cap;
-  cfg->engine = (drumca_engine)h->engine;
-  cfg->sectors = h->n_sectors;
+  const drumca_status st = drumca_settings_from_ck(h, cfg, name, err);
+  if (st != DRUMCA_OK)
+    return st;
   cfg->threads = threads;
-  cfg->steps = (long)h->steps;
-  cfg->sample_every = (long)h->sample_every;
-  cfg->average_from = (long)h->average_from;
-  cfg->checkpoint_every = (long)h->checkpoint_every;
   if (h->n_snapshots > 0) {
     cfg->snapshot_at = calloc((size_t)h->n_snapshots, sizeof *cfg->snapshot_at);
     if (cfg->snapshot_at == NULL)
@@ -441,7 +405,7 @@ drumca_status drumca_ck_check_prefix(const uint8_t *buf, uint64_t len,
     return REFUSE("checkpoint %s is truncated or extended: %llu bytes, its "
                   "header says %llu",
                   name, (unsigned long long)len, (unsigned long long)total);
-  if (len < CK_HEAD + CK_CRC)
+  if (len < drumca_ck_head_len(version) + CK_CRC)
     return REFUSE("checkpoint %s is too short (%llu bytes)", name,
                   (unsigned long long)len);
   return DRUMCA_OK;
@@ -475,7 +439,7 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
     return st;
 
   memset(out, 0, sizeof *out);
-  const uint8_t *p = buf + CK_HEAD;
+  const uint8_t *p = buf + l.head;
   st = drumca_ck_config_of(&h, p, threads, &out->cfg, name, err);
   p += l.snapshots;
   if (st != DRUMCA_OK)

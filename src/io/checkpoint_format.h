@@ -19,13 +19,15 @@ extern const char drumca_ck_magic[8]; /* "DRUMCACK" */
 
 enum {
   CK_PREFIX = 24, /* magic, version, byte-order mark, total length */
-  CK_HEAD = 272,  /* the fixed part, prefix included; a multiple of 8 */
+  CK_HEAD = 272,  /* the fixed part of the version written, prefix
+                     included; a multiple of 8 */
   CK_CRC = 4
 };
 
 /* The fixed part of the file, as its fields lie in order from CK_PREFIX,
  * and the format version from the prefix (decode fills it; the writers put
- * DRUMCA_CHECKPOINT_VERSION in the prefix). */
+ * DRUMCA_CHECKPOINT_VERSION in the prefix). Which setting goes into which
+ * field is the settings table's business (config.c); this is the layout. */
 typedef struct ck_head {
   uint32_t version;
   int32_t nx, ny, nz, h0;
@@ -44,18 +46,44 @@ typedef struct ck_head {
   uint64_t marks[5];
 } ck_head;
 
-/* Every field of drumca_params is saved (head_of, config_of). A parameter
- * added there must be added here too, with a new format version; this
- * trips on x86-64 when the struct grows, as a reminder. */
+/* The fields in file order, each with the first format version whose
+ * layout holds it: a field is only ever added at the end, so an older
+ * version's fixed part is a prefix of this one (relax_cap's slot is in
+ * version 1's layout, as a zero). Encode, decode and the fixed part's
+ * length all walk this one list. */
+#define CK_FIELDS(F)                                                           \
+  F(nx, 1) F(ny, 1) F(nz, 1) F(h0, 1) F(fill, 1) F(faa, 1) F(fab, 1)           \
+  F(fbb, 1) F(lambda, 1) F(r, 1) F(seed, 1) F(end_wall, 1) F(x_wall, 1)        \
+  F(floor, 1) F(slide_unit, 1) F(friction_side, 1) F(self_term, 1)             \
+  F(engine, 1) F(has_flux, 1) F(steps, 1) F(sample_every, 1)                   \
+  F(average_from, 1) F(checkpoint_every, 1) F(n_snapshots, 1) F(n_sectors, 1)  \
+  F(relax_cap, 1) F(t, 1) F(attempts, 1) F(accepted, 1) F(rng, 1)              \
+  F(flux_steps, 1) F(n_profile, 1) F(avg_samples, 1) F(marks, 1)
+
+/* The length of the fixed part of a file of format `version` (prefix
+ * included), or 0 for a version this drumca does not know. */
+uint64_t drumca_ck_head_len(uint32_t version);
+
+/* Every field of drumca_params and every run setting that shapes the
+ * outputs is saved (the settings table's checkpoint column, config.c). A
+ * setting added there needs a field here, at the end of CK_FIELDS, with a
+ * new format version; this trips on x86-64 when the structs grow, as a
+ * reminder. */
 #if defined(__x86_64__)
 _Static_assert(sizeof(drumca_params) == 104,
                "drumca_params changed: save the new field in the checkpoint "
                "(ck_head) and raise DRUMCA_CHECKPOINT_VERSION");
+_Static_assert(sizeof(drumca_config) == 4280,
+               "drumca_config changed: save a new setting in the checkpoint "
+               "(ck_head) and raise DRUMCA_CHECKPOINT_VERSION, or say in the "
+               "settings table why it is not saved");
 #endif
 
-/* The length of a file of this fixed part, and of each variable region. */
+/* The length of a file of this fixed part, and of each variable region;
+ * head: the fixed part's own (drumca_ck_head_len of h->version). */
 typedef struct ck_layout {
-  uint64_t snapshots, sectors, flux, profile, sums, heights, sigma, total;
+  uint64_t head, snapshots, sectors, flux, profile, sums, heights, sigma,
+      total;
 } ck_layout;
 
 /* a + b and a * b that stick at UINT64_MAX on overflow. */
@@ -65,11 +93,22 @@ uint64_t drumca_ck_mul_sat(uint64_t a, uint64_t b);
 /* The regions' lengths for h (total 0 when they overflow). */
 void drumca_ck_layout(const ck_head *h, ck_layout *l);
 
-/* The settings part of the fixed part, from a run's config. */
+/* The settings part of the fixed part, from a run's config (through the
+ * settings table), and the current version. */
 void drumca_ck_head_of(ck_head *h, const drumca_config *cfg, int has_flux);
 
-/* The fixed part's fields after the prefix, into or out of buf (CK_HEAD
- * bytes). */
+/* The settings of a fixed part into cfg, which holds the defaults: a
+ * setting the file's version does not hold keeps its default. Codes out of
+ * range are refused (DRUMCA_EFORMAT naming `name`); the snapshot list
+ * itself (a region after the fixed part) is the caller's. Defined with the
+ * table, in config.c. */
+void drumca_settings_to_ck(const drumca_config *cfg, ck_head *h);
+drumca_status drumca_settings_from_ck(const ck_head *h, drumca_config *cfg,
+                                      const char *name, drumca_error *err);
+
+/* The fixed part's fields after the prefix, into buf (CK_HEAD bytes: the
+ * current version), or out of it (the fields of h->version, taken from the
+ * prefix; the rest zero). */
 void drumca_ck_head_encode(const ck_head *h, uint8_t *buf);
 void drumca_ck_head_decode(ck_head *h, const uint8_t *buf);
 

@@ -8,6 +8,8 @@
  */
 #include "drumca/config.h"
 
+#include <cjson/cJSON.h>
+
 #include <errno.h>
 #include <ini.h>
 #include <inttypes.h>
@@ -15,7 +17,16 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <string.h>
+
+#include "checkpoint_format.h"
+#include "settings.h"
+
+static int compare_long(const void *a, const void *b) {
+  const long x = *(const long *)a, y = *(const long *)b;
+  return (x > y) - (x < y);
+}
 
 void drumca_config_init(drumca_config *cfg) {
   memset(cfg, 0, sizeof *cfg);
@@ -115,15 +126,6 @@ static drumca_status parse_long(const char *name, const char *text, long lo,
   return DRUMCA_OK;
 }
 
-static drumca_status parse_int(const char *name, const char *text, int lo,
-                               int *out, drumca_error *err) {
-  long v = 0;
-  const drumca_status st = parse_long(name, text, lo, INT_MAX, &v, err);
-  if (st == DRUMCA_OK)
-    *out = (int)v;
-  return st;
-}
-
 static drumca_status parse_double(const char *name, const char *text,
                                   double lo, double hi, double *out,
                                   drumca_error *err) {
@@ -187,10 +189,6 @@ static drumca_status parse_bool(const char *name, const char *text, bool *out,
                      name, text);
 }
 
-static int compare_long(const void *a, const void *b) {
-  const long x = *(const long *)a, y = *(const long *)b;
-  return (x > y) - (x < y);
-}
 
 /* "t1,t2,..." into a sorted list without duplicates; "" or "none" clears. */
 static drumca_status parse_snapshots(drumca_config *cfg, const char *text,
@@ -247,288 +245,398 @@ static drumca_status parse_snapshots(drumca_config *cfg, const char *text,
 
 /* ----------------------------------------------------------- the table -- */
 
-typedef drumca_status (*setter_fn)(drumca_config *, const char *,
-                                   drumca_error *);
+/* What a setting's value is, which says how the text of a flag or INI line
+ * becomes the value, the value the text again (the help's defaults,
+ * config.ini), a run.json value and a checkpoint field. */
+typedef enum kind {
+  K_INT,    /* int, in [lo, hi] */
+  K_LONG,   /* long, in [lo, hi] */
+  K_REAL,   /* double, finite, in [rlo, rhi] */
+  K_SEED,   /* uint64_t; a string in run.json (a double would round it) */
+  K_BOOL,   /* bool: on|off (also true/false, yes/no, 1/0) */
+  K_ENUM,   /* an enum, named by its codec */
+  K_LIST,   /* the snapshot list (sorted, without duplicates) */
+  K_TEXT,   /* a directory name (out_dir) */
+  K_PRESET, /* not a value: sets a whole reading of the paper */
+  K_SWITCH3 /* the progress mode: on, off, or (unset) the terminal's */
+} kind;
 
-#define SETTER(fname) \
-  static drumca_status fname(drumca_config *c, const char *v, drumca_error *e)
+/* An enum setting's names: code -> name, name -> code, the largest code
+ * and the names in the order the error message lists them. */
+typedef struct enum_codec {
+  const char *(*name)(int code);
+  bool (*parse)(const char *text, int *code);
+  int max;
+  const char *choices;
+} enum_codec;
 
-SETTER(set_nx) { return parse_int("nx", v, 1, &c->model.nx, e); }
-SETTER(set_ny) { return parse_int("ny", v, 1, &c->model.ny, e); }
-SETTER(set_nz) { return parse_int("nz", v, 1, &c->model.nz, e); }
-SETTER(set_h0) {
-  const drumca_status st = parse_int("h0", v, 0, &c->model.h0, e);
-  if (st == DRUMCA_OK)
-    c->model.fill = NAN;
-  return st;
-}
-SETTER(set_fill) {
-  const drumca_status st = parse_double("fill", v, 0.0, 1.0, &c->model.fill, e);
-  if (st == DRUMCA_OK)
-    c->model.h0 = -1;
-  return st;
-}
-SETTER(set_faa) {
-  return parse_double("faa", v, 0.0, DRUMCA_FRICTION_MAX, &c->model.faa, e);
-}
-SETTER(set_fab) {
-  return parse_double("fab", v, 0.0, DRUMCA_FRICTION_MAX, &c->model.fab, e);
-}
-SETTER(set_fbb) {
-  return parse_double("fbb", v, 0.0, DRUMCA_FRICTION_MAX, &c->model.fbb, e);
-}
-SETTER(set_r) { return parse_long("r", v, 1, LONG_MAX, &c->model.r, e); }
-SETTER(set_lambda) {
-  return parse_double("lambda", v, 0.0, 1.0, &c->model.lambda, e);
-}
-SETTER(set_steps) { return parse_long("steps", v, 0, LONG_MAX, &c->steps, e); }
-SETTER(set_seed) { return parse_seed(v, &c->model.seed, e); }
-SETTER(set_end_wall) {
-  return drumca_wall_parse(v, true, &c->model.end_wall, e) == DRUMCA_OK
-             ? DRUMCA_OK
-             : drumca_fail(e, DRUMCA_EINVAL,
-                           "end-wall: '%s' is not one of: B, A, empty, periodic",
-                           v);
-}
-SETTER(set_x_wall) {
-  return drumca_wall_parse(v, false, &c->model.x_wall, e) == DRUMCA_OK
-             ? DRUMCA_OK
-             : drumca_fail(e, DRUMCA_EINVAL,
-                           "x-wall: '%s' is not one of: empty, A, B", v);
-}
-SETTER(set_floor) {
-  return drumca_wall_parse(v, false, &c->model.floor, e) == DRUMCA_OK
-             ? DRUMCA_OK
-             : drumca_fail(e, DRUMCA_EINVAL,
-                           "floor: '%s' is not one of: empty, A, B", v);
-}
-SETTER(set_slide_unit) {
-  return drumca_slide_unit_parse(v, &c->model.slide_unit, e) == DRUMCA_OK
-             ? DRUMCA_OK
-             : drumca_fail(e, DRUMCA_EINVAL,
-                           "slide-unit: '%s' is not one of: sweep, attempt, "
-                           "relax",
-                           v);
-}
-SETTER(set_relax_cap) {
-  return parse_int("relax-cap", v, 1, &c->model.relax_cap, e);
-}
-SETTER(set_friction_side) {
-  return drumca_friction_side_parse(v, &c->model.friction_side, e) == DRUMCA_OK
-             ? DRUMCA_OK
-             : drumca_fail(e, DRUMCA_EINVAL,
-                           "friction-side: '%s' is not one of: uphill, "
-                           "downhill",
-                           v);
-}
-SETTER(set_self_term) {
-  return parse_bool("self-term", v, &c->model.self_term, e);
-}
-SETTER(set_preset) { return drumca_params_preset(&c->model, v, e); }
-SETTER(set_engine) { return drumca_engine_parse(v, &c->engine, e); }
-SETTER(set_sectors) { return parse_int("sectors", v, 0, &c->sectors, e); }
-SETTER(set_threads) { return parse_int("threads", v, 0, &c->threads, e); }
-SETTER(set_sample_every) {
-  return parse_long("sample-every", v, 1, LONG_MAX, &c->sample_every, e);
-}
-SETTER(set_snapshot_at) { return parse_snapshots(c, v, e); }
-SETTER(set_average_from) {
-  return parse_long("average-from", v, 0, LONG_MAX, &c->average_from, e);
-}
-SETTER(set_checkpoint_every) {
-  return parse_long("checkpoint-every", v, 0, LONG_MAX, &c->checkpoint_every,
-                    e);
-}
-SETTER(set_out) {
-  if (v[0] == '\0')
-    return drumca_fail(e, DRUMCA_EINVAL, "out: the directory name is empty");
-  if (strlen(v) >= sizeof c->out_dir - 64)
-    return drumca_fail(e, DRUMCA_EINVAL, "out: the directory name is too long");
-  snprintf(c->out_dir, sizeof c->out_dir, "%s", v);
-  return DRUMCA_OK;
-}
-SETTER(set_force) { return parse_bool("force", v, &c->force, e); }
-SETTER(set_quiet) { return parse_bool("quiet", v, &c->quiet, e); }
-SETTER(set_progress) {
-  bool on = false;
-  const drumca_status st = parse_bool("progress", v, &on, e);
-  if (st == DRUMCA_OK)
-    c->progress = on ? DRUMCA_PROGRESS_ON : DRUMCA_PROGRESS_OFF;
-  return st;
-}
+#define ENUM_CODEC(id, type, name_fn, parse_expr, max_code, list)             \
+  static const char *id##_name(int code) { return name_fn((type)code); }     \
+  static bool id##_parse(const char *text, int *code) {                      \
+    type v;                                                                  \
+    const bool ok = (parse_expr) == DRUMCA_OK;                               \
+    if (ok)                                                                  \
+      *code = (int)v;                                                        \
+    return ok;                                                               \
+  }                                                                          \
+  static const enum_codec id = {id##_name, id##_parse, max_code, list};
 
-/* -------------------------------------------------------------- getters -- */
+ENUM_CODEC(end_wall_codec, drumca_wall, drumca_wall_name,
+           drumca_wall_parse(text, true, &v, NULL), DRUMCA_WALL_PERIODIC,
+           "B, A, empty, periodic")
+ENUM_CODEC(wall_codec, drumca_wall, drumca_wall_name,
+           drumca_wall_parse(text, false, &v, NULL), DRUMCA_WALL_B,
+           "empty, A, B")
+ENUM_CODEC(slide_unit_codec, drumca_slide_unit, drumca_slide_unit_name,
+           drumca_slide_unit_parse(text, &v, NULL), DRUMCA_SLIDE_UNIT_RELAX,
+           "sweep, attempt, relax")
+ENUM_CODEC(friction_side_codec, drumca_friction_side,
+           drumca_friction_side_name,
+           drumca_friction_side_parse(text, &v, NULL),
+           DRUMCA_FRICTION_DOWNHILL, "uphill, downhill")
+ENUM_CODEC(engine_codec, drumca_engine, drumca_engine_name,
+           drumca_engine_parse(text, &v, NULL), DRUMCA_ENGINE_FAST,
+           "fast, reference")
 
-/* A setting's value as the text its setter reads back to the same value:
- * true and written into buf (NUL-terminated) when the setting has one,
- * false when it is unset (h0 while fill is used, no snapshots, the
- * average-from of steps / 2) or not a value (preset). */
-typedef bool (*getter_fn)(const drumca_config *c, char *buf, size_t size);
-#define GETTER(name) \
-  static bool name(const drumca_config *c, char *buf, size_t size)
+/* An enum field is read and written as an int: these enums are. */
+_Static_assert(sizeof(drumca_wall) == sizeof(int) &&
+                   sizeof(drumca_slide_unit) == sizeof(int) &&
+                   sizeof(drumca_friction_side) == sizeof(int) &&
+                   sizeof(drumca_engine) == sizeof(int),
+               "an enum setting is an int");
 
-/* The shortest %g text that reads back to v exactly. */
-static bool put_real(char *buf, size_t size, double v) {
-  for (int digits = 1; digits <= 17; digits++) {
-    snprintf(buf, size, "%.*g", digits, v);
-    if (strtod(buf, NULL) == v)
-      return true;
-  }
-  return true;
-}
-static bool put_long(char *buf, size_t size, long v) {
-  snprintf(buf, size, "%ld", v);
-  return true;
-}
-static bool put_text(char *buf, size_t size, const char *text) {
-  snprintf(buf, size, "%s", text);
-  return true;
-}
+/* Where a setting goes besides the flags and the help. */
+enum {
+  /* config.ini: it changes what a run computes or writes, not where it
+   * writes, what the terminal shows or how many threads this machine
+   * gives it (which never changes a result). */
+  IN_INI = 1,
+  IN_JSON = 2, /* run.json's "parameters", under the setting's name */
+  /* Left out of config.ini and run.json while 0 (off): a setting added
+   * after runs were made, so that theirs stay the bytes they were and a
+   * sweep still finds its finished runs (absent means 0). */
+  OMIT_ZERO = 4,
+  /* run.json (JSON_RESOLVED) or the checkpoint (CK_RESOLVED) holds the
+   * value the run uses (resolved()), not the one given (h0 from fill,
+   * average-from's steps / 2). */
+  JSON_RESOLVED = 8,
+  CK_RESOLVED = 16
+};
 
-GETTER(get_none) {
-  (void)c;
-  (void)buf;
-  (void)size;
-  return false;
-}
-GETTER(get_nx) { return put_long(buf, size, c->model.nx); }
-GETTER(get_ny) { return put_long(buf, size, c->model.ny); }
-GETTER(get_nz) { return put_long(buf, size, c->model.nz); }
-GETTER(get_h0) { return c->model.h0 >= 0 && put_long(buf, size, c->model.h0); }
-GETTER(get_fill) {
-  return c->model.h0 < 0 && put_real(buf, size, c->model.fill);
-}
-GETTER(get_faa) { return put_real(buf, size, c->model.faa); }
-GETTER(get_fab) { return put_real(buf, size, c->model.fab); }
-GETTER(get_fbb) { return put_real(buf, size, c->model.fbb); }
-GETTER(get_r) { return put_long(buf, size, c->model.r); }
-GETTER(get_lambda) { return put_real(buf, size, c->model.lambda); }
-GETTER(get_steps) { return put_long(buf, size, c->steps); }
-GETTER(get_seed) {
-  snprintf(buf, size, "%" PRIu64, c->model.seed);
-  return true;
-}
-GETTER(get_end_wall) {
-  return put_text(buf, size, drumca_wall_name(c->model.end_wall));
-}
-GETTER(get_x_wall) {
-  return put_text(buf, size, drumca_wall_name(c->model.x_wall));
-}
-GETTER(get_floor) {
-  return put_text(buf, size, drumca_wall_name(c->model.floor));
-}
-GETTER(get_slide_unit) {
-  return put_text(buf, size, drumca_slide_unit_name(c->model.slide_unit));
-}
-GETTER(get_relax_cap) { return put_long(buf, size, c->model.relax_cap); }
-GETTER(get_friction_side) {
-  return put_text(buf, size,
-                  drumca_friction_side_name(c->model.friction_side));
-}
-GETTER(get_self_term) {
-  return put_text(buf, size, c->model.self_term ? "on" : "off");
-}
-GETTER(get_engine) { return put_text(buf, size, drumca_engine_name(c->engine)); }
-GETTER(get_sectors) { return put_long(buf, size, c->sectors); }
-GETTER(get_threads) { return put_long(buf, size, c->threads); }
-GETTER(get_sample_every) { return put_long(buf, size, c->sample_every); }
-GETTER(get_snapshot_at) {
-  if (c->n_snapshots == 0 || size == 0)
-    return false;
-  size_t used = 0;
-  buf[0] = '\0';
-  for (size_t i = 0; i < c->n_snapshots && used < size; i++) {
-    const int n = snprintf(buf + used, size - used, "%s%ld", i ? "," : "",
-                           c->snapshot_at[i]);
-    used += n > 0 ? (size_t)n : 0;
-  }
-  return used < size;
-}
-GETTER(get_average_from) {
-  return c->average_from >= 0 && put_long(buf, size, c->average_from);
-}
-GETTER(get_checkpoint_every) {
-  return put_long(buf, size, c->checkpoint_every);
-}
-GETTER(get_out) { return put_text(buf, size, c->out_dir); }
-GETTER(get_force) { return put_text(buf, size, c->force ? "on" : "off"); }
-GETTER(get_progress) {
-  return c->progress != DRUMCA_PROGRESS_AUTO &&
-         put_text(buf, size, c->progress == DRUMCA_PROGRESS_ON ? "on" : "off");
-}
-GETTER(get_quiet) { return put_text(buf, size, c->quiet ? "on" : "off"); }
-
-/* Whether a setting belongs in a run's config.ini: it changes what the run
- * computes or writes, not where it writes, what the terminal shows or how
- * many threads this machine gives it (which never changes a result). */
-enum { IN_INI = 1 };
+/* A setting's checkpoint field: its offset in ck_head and its width (1, 4
+ * or 8 bytes; a real is 8), and the first format version whose files hold
+ * the value (an older file's setting keeps its default). width 0: not
+ * saved (the table says why). */
+typedef struct ck_field {
+  size_t at, width;
+  uint32_t since;
+} ck_field;
 
 typedef struct setting {
-  drumca_setting_info info;
-  setter_fn set;
-  getter_fn get;
-  int flags; /* IN_INI */
+  drumca_setting_info info; /* name: the flag, the INI key, run.json's key */
+  kind kind;
+  size_t at;                /* offsetof(drumca_config, the value) */
+  long lo, hi;              /* K_INT, K_LONG */
+  double rlo, rhi;          /* K_REAL */
+  const enum_codec *codec;  /* K_ENUM */
+  int flags;
+  ck_field ck;
+  /* The odd ones (NULL for most): whether the value is unset (nothing in
+   * config.ini or the help's default, null in run.json), what setting it
+   * does to the others, and the value the run uses. */
+  bool (*unset)(const drumca_config *c);
+  void (*after_set)(drumca_config *c);
+  long (*resolved)(const drumca_config *c);
 } setting;
 
+static bool h0_unset(const drumca_config *c) { return c->model.h0 < 0; }
+static bool fill_unset(const drumca_config *c) { return c->model.h0 >= 0; }
+static bool average_from_unset(const drumca_config *c) {
+  return c->average_from < 0;
+}
+/* h0 and fill are one choice: setting one clears the other. */
+static void h0_set(drumca_config *c) { c->model.fill = NAN; }
+static void fill_set(drumca_config *c) { c->model.h0 = -1; }
+static long h0_resolved(const drumca_config *c) {
+  return drumca_params_h0(&c->model);
+}
+static long average_from_resolved(const drumca_config *c) {
+  return drumca_config_average_from(c);
+}
+
+#define AT(member) offsetof(drumca_config, member)
+#define CK(field, since)                                                       \
+  {offsetof(ck_head, field), sizeof(((ck_head *)0)->field), since}
+#define NO_CK {0, 0, 0}
+#define INFO(name, arg, help) {name, arg, help}
+/* Rows by kind: name, metavariable, help, the value, then its range or
+ * codec, the flags and the checkpoint field. */
+#define INT(n, a, h, m, lo, flags, ck)                                         \
+  {INFO(n, a, h), K_INT, AT(m), lo, INT_MAX, 0, 0, NULL, flags, ck, NULL,      \
+   NULL, NULL}
+#define LONG(n, a, h, m, lo, flags, ck)                                        \
+  {INFO(n, a, h), K_LONG, AT(m), lo, LONG_MAX, 0, 0, NULL, flags, ck, NULL,    \
+   NULL, NULL}
+#define REAL(n, a, h, m, lo, hi, flags, ck)                                    \
+  {INFO(n, a, h), K_REAL, AT(m), 0, 0, lo, hi, NULL, flags, ck, NULL, NULL,    \
+   NULL}
+#define ENUM(n, a, h, m, codec, flags, ck)                                     \
+  {INFO(n, a, h), K_ENUM, AT(m), 0, 0, 0, 0, &codec, flags, ck, NULL, NULL,    \
+   NULL}
+#define OF_KIND(n, a, h, k, m, flags, ck)                                      \
+  {INFO(n, a, h), k, AT(m), 0, 0, 0, 0, NULL, flags, ck, NULL, NULL, NULL}
+
+#define RUN (IN_INI | IN_JSON)
+
+/* The one list of settings, in the help's order. Each row is the flag
+ * --name, the INI key `name` and run.json's "name"; the defaults are not
+ * repeated here: they are drumca_config_init's (the model's from
+ * drumca_params_default, whose open choices the presets share), read
+ * through the row, so the help, config.ini and run.json cannot name
+ * another. A new setting is one row here (and a ck_head field, with a new
+ * checkpoint version, when it changes what a run computes or writes). */
 static const setting settings[] = {
-    {{"preset", "NAME", "the reading of the paper: default or literal "
-                        "(applied before the other flags)"},
-     set_preset, get_none, 0},
-    {{"nx", "N", "cells across the drum, even"}, set_nx, get_nx, IN_INI},
-    {{"ny", "N", "cells along the axis"}, set_ny, get_ny, IN_INI},
-    {{"nz", "N", "cells in height"}, set_nz, get_nz, IN_INI},
-    {{"h0", "N", "initial column height in cells (instead of --fill)"}, set_h0, get_h0, IN_INI},
-    {{"fill", "F", "initial height as a fraction of nz, h0 = round(F*nz)"},
-     set_fill, get_fill, IN_INI},
-    {{"faa", "F", "friction between two A grains"}, set_faa, get_faa, IN_INI},
-    {{"fab", "F", "friction between an A and a B grain"},
-     set_fab, get_fab, IN_INI},
-    {{"fbb", "F", "friction between two B grains"}, set_fbb, get_fbb, IN_INI},
-    {{"r", "N", "slide sweeps per rotation, omega = 1/r (unused by "
-                "relax)"},
-     set_r, get_r, IN_INI},
-    {{"lambda", "F", "fraction of A grains"}, set_lambda, get_lambda, IN_INI},
-    {{"steps", "N", "time steps (rotations) to run"}, set_steps, get_steps, IN_INI},
-    {{"seed", "N", "random seed, 0 .. 2^64-1"}, set_seed, get_seed, IN_INI},
-    {{"end-wall", "W", "end walls at y=-1, y=ny: B, A, empty, periodic"},
-     set_end_wall, get_end_wall, IN_INI},
-    {{"x-wall", "W", "cells at x outside the box: empty, A, B"},
-     set_x_wall, get_x_wall, IN_INI},
-    {{"floor", "W", "cells below z=0: empty, A, B"}, set_floor, get_floor, IN_INI},
-    {{"slide-unit", "U", "sweep (r x Nx*Ny attempts), attempt (r), relax "
-                         "(sweeps to rest)"},
-     set_slide_unit, get_slide_unit, IN_INI},
-    {{"relax-cap", "N", "most sweeps of one relax step"},
-     set_relax_cap, get_relax_cap, IN_INI},
-    {{"friction-side", "S", "stencil side: uphill (ex in 0,-1) or downhill "
-                            "(0,+1)"},
-     set_friction_side, get_friction_side, IN_INI},
-    {{"self-term", "on|off", "the particle's own cell in the friction"},
-     set_self_term, get_self_term, IN_INI},
-    {{"engine", "E", "fast or reference: the same trajectory"},
-     set_engine, get_engine, IN_INI},
-    {{"sectors", "K", "update K slabs of the axis in parallel (0: serial)"},
-     set_sectors, get_sectors, IN_INI},
-    {{"threads", "N", "threads for --sectors (0: one per processor)"},
-     set_threads, get_threads, 0},
-    {{"sample-every", "N", "steps between samples"},
-     set_sample_every, get_sample_every, IN_INI},
-    {{"snapshot-at", "T,...", "steps at which to write sigma_<t>.npy/.vti"},
-     set_snapshot_at, get_snapshot_at, IN_INI},
-    {{"average-from", "T", "first step of the profile average (steps/2 when not given)"},
-     set_average_from, get_average_from, IN_INI},
-    {{"checkpoint-every", "N", "write DIR/checkpoint.bin every N steps "
-                               "(0: only on a signal)"},
-     set_checkpoint_every, get_checkpoint_every, IN_INI},
-    {{"out", "DIR", "output directory"}, set_out, get_out, 0},
-    {{"force", NULL, "write into a non-empty --out directory"}, set_force, get_force, 0},
-    {{"progress", NULL, "show the progress line even when not a terminal"},
-     set_progress, get_progress, 0},
-    {{"quiet", NULL, "print nothing but errors (no progress, no summary)"},
-     set_quiet, get_quiet, 0},
+    OF_KIND("preset", "NAME",
+            "the reading of the paper: default or literal (applied before "
+            "the other flags)",
+            K_PRESET, model, 0, NO_CK), /* sets others, which are saved */
+    INT("nx", "N", "cells across the drum, even", model.nx, 1, RUN,
+        CK(nx, 1)),
+    INT("ny", "N", "cells along the axis", model.ny, 1, RUN, CK(ny, 1)),
+    INT("nz", "N", "cells in height", model.nz, 1, RUN, CK(nz, 1)),
+    {INFO("h0", "N", "initial column height in cells (instead of --fill)"),
+     K_INT, AT(model.h0), 0, INT_MAX, 0, 0, NULL, RUN | JSON_RESOLVED,
+     CK(h0, 1), h0_unset, h0_set, h0_resolved},
+    {INFO("fill", "F", "initial height as a fraction of nz, h0 = round(F*nz)"),
+     K_REAL, AT(model.fill), 0, 0, 0.0, 1.0, NULL, RUN, CK(fill, 1),
+     fill_unset, fill_set, NULL},
+    REAL("faa", "F", "friction between two A grains", model.faa, 0.0,
+         DRUMCA_FRICTION_MAX, RUN, CK(faa, 1)),
+    REAL("fab", "F", "friction between an A and a B grain", model.fab, 0.0,
+         DRUMCA_FRICTION_MAX, RUN, CK(fab, 1)),
+    REAL("fbb", "F", "friction between two B grains", model.fbb, 0.0,
+         DRUMCA_FRICTION_MAX, RUN, CK(fbb, 1)),
+    LONG("r", "N", "slide sweeps per rotation, omega = 1/r (unused by relax)",
+         model.r, 1, RUN, CK(r, 1)),
+    REAL("lambda", "F", "fraction of A grains", model.lambda, 0.0, 1.0, RUN,
+         CK(lambda, 1)),
+    LONG("steps", "N", "time steps (rotations) to run", steps, 0, RUN,
+         CK(steps, 1)),
+    OF_KIND("seed", "N", "random seed, 0 .. 2^64-1", K_SEED, model.seed, RUN,
+            CK(seed, 1)),
+    ENUM("end-wall", "W", "end walls at y=-1, y=ny: B, A, empty, periodic",
+         model.end_wall, end_wall_codec, RUN, CK(end_wall, 1)),
+    ENUM("x-wall", "W", "cells at x outside the box: empty, A, B",
+         model.x_wall, wall_codec, RUN, CK(x_wall, 1)),
+    ENUM("floor", "W", "cells below z=0: empty, A, B", model.floor,
+         wall_codec, RUN, CK(floor, 1)),
+    ENUM("slide-unit", "U",
+         "sweep (r x Nx*Ny attempts), attempt (r), relax (sweeps to rest)",
+         model.slide_unit, slide_unit_codec, RUN, CK(slide_unit, 1)),
+    INT("relax-cap", "N", "most sweeps of one relax step", model.relax_cap, 1,
+        RUN, CK(relax_cap, 2)),
+    ENUM("friction-side", "S",
+         "stencil side: uphill (ex in 0,-1) or downhill (0,+1)",
+         model.friction_side, friction_side_codec, RUN,
+         CK(friction_side, 1)),
+    OF_KIND("self-term", "on|off", "the particle's own cell in the friction",
+            K_BOOL, model.self_term, RUN, CK(self_term, 1)),
+    ENUM("engine", "E", "fast or reference: the same trajectory", engine,
+         engine_codec, RUN, CK(engine, 1)),
+    INT("sectors", "K", "update K slabs of the axis in parallel (0: serial)",
+        sectors, 0, RUN, CK(n_sectors, 1)),
+    /* Not saved: the trajectory does not depend on it (resume takes it
+     * anew). */
+    INT("threads", "N", "threads for --sectors (0: one per processor)",
+        threads, 0, IN_JSON, NO_CK),
+    LONG("sample-every", "N", "steps between samples", sample_every, 1, RUN,
+         CK(sample_every, 1)),
+    /* The list itself is a region after the fixed part (checkpoint.c);
+     * the field holds its length. */
+    OF_KIND("snapshot-at", "T,...",
+            "steps at which to write sigma_<t>.npy/.vti", K_LIST, snapshot_at,
+            RUN, CK(n_snapshots, 1)),
+    LONG("checkpoint-every", "N",
+         "write DIR/checkpoint.bin every N steps (0: only on a signal)",
+         checkpoint_every, 0, RUN, CK(checkpoint_every, 1)),
+    {INFO("average-from", "T",
+          "first step of the profile average (steps/2 when not given)"),
+     K_LONG, AT(average_from), 0, LONG_MAX, 0, 0, NULL,
+     RUN | JSON_RESOLVED | CK_RESOLVED, CK(average_from, 1),
+     average_from_unset, NULL, average_from_resolved},
+    /* Not saved: the checkpoint lives in the directory. */
+    OF_KIND("out", "DIR", "output directory", K_TEXT, out_dir, IN_JSON, NO_CK),
+    /* Not saved, not in run.json: how a run is started and shown, never
+     * what it computes. */
+    OF_KIND("force", NULL, "write into a non-empty --out directory", K_BOOL,
+            force, 0, NO_CK),
+    OF_KIND("progress", NULL,
+            "show the progress line even when not a terminal", K_SWITCH3,
+            progress, 0, NO_CK),
+    OF_KIND("quiet", NULL, "print nothing but errors (no progress, no "
+                           "summary)",
+            K_BOOL, quiet, 0, NO_CK),
 };
 
 #define N_SETTINGS (sizeof settings / sizeof settings[0])
+
+/* ------------------------------------------------- the table's accessors -- */
+
+static void *field_of(drumca_config *c, const setting *s) {
+  return (char *)c + s->at;
+}
+static const void *cfield_of(const drumca_config *c, const setting *s) {
+  return (const char *)c + s->at;
+}
+
+/* An integer setting's value (K_INT, K_LONG, K_ENUM, K_BOOL, K_SWITCH3 and
+ * the length of K_LIST), widened. */
+static long long int_value(const drumca_config *c, const setting *s) {
+  const void *f = cfield_of(c, s);
+  switch (s->kind) {
+  case K_INT:
+  case K_ENUM: {
+    int v;
+    memcpy(&v, f, sizeof v);
+    return v;
+  }
+  case K_LONG:
+    return *(const long *)f;
+  case K_BOOL:
+    return *(const bool *)f;
+  case K_LIST:
+    return (long long)c->n_snapshots;
+  default:
+    return 0;
+  }
+}
+
+static drumca_status set_value(drumca_config *c, const setting *s,
+                               const char *v, drumca_error *e) {
+  const char *name = s->info.name;
+  void *f = field_of(c, s);
+  drumca_status st = DRUMCA_OK;
+  switch (s->kind) {
+  case K_INT: {
+    long x = 0;
+    st = parse_long(name, v, s->lo, s->hi, &x, e);
+    if (st == DRUMCA_OK)
+      *(int *)f = (int)x;
+    break;
+  }
+  case K_LONG:
+    st = parse_long(name, v, s->lo, s->hi, (long *)f, e);
+    break;
+  case K_REAL:
+    st = parse_double(name, v, s->rlo, s->rhi, (double *)f, e);
+    break;
+  case K_SEED:
+    st = parse_seed(v, (uint64_t *)f, e);
+    break;
+  case K_BOOL:
+    st = parse_bool(name, v, (bool *)f, e);
+    break;
+  case K_ENUM: {
+    int code = 0;
+    if (!s->codec->parse(v, &code))
+      return drumca_fail(e, DRUMCA_EINVAL, "%s: '%s' is not one of: %s", name,
+                         v, s->codec->choices);
+    memcpy(f, &code, sizeof code);
+    break;
+  }
+  case K_LIST:
+    st = parse_snapshots(c, v, e);
+    break;
+  case K_TEXT:
+    if (v[0] == '\0')
+      return drumca_fail(e, DRUMCA_EINVAL, "%s: the directory name is empty",
+                         name);
+    if (strlen(v) >= sizeof c->out_dir - 64)
+      return drumca_fail(e, DRUMCA_EINVAL,
+                         "%s: the directory name is too long", name);
+    snprintf(c->out_dir, sizeof c->out_dir, "%s", v);
+    break;
+  case K_PRESET:
+    st = drumca_params_preset(&c->model, v, e);
+    break;
+  case K_SWITCH3: {
+    bool on = false;
+    st = parse_bool(name, v, &on, e);
+    if (st == DRUMCA_OK)
+      c->progress = on ? DRUMCA_PROGRESS_ON : DRUMCA_PROGRESS_OFF;
+    break;
+  }
+  }
+  if (st == DRUMCA_OK && s->after_set != NULL)
+    s->after_set(c);
+  return st;
+}
+
+/* The shortest %g text that reads back to v exactly. */
+static void put_real(char *buf, size_t size, double v) {
+  for (int digits = 1; digits <= 17; digits++) {
+    snprintf(buf, size, "%.*g", digits, v);
+    if (strtod(buf, NULL) == v)
+      return;
+  }
+}
+
+/* The value as the text its setter reads back to the same value: true and
+ * written into buf (NUL-terminated) when the setting has one, false when
+ * it is unset (h0 while fill is used, no snapshots, the average-from of
+ * steps / 2, progress left to the terminal) or not a value (preset). */
+static bool get_text(const drumca_config *c, const setting *s, char *buf,
+                     size_t size) {
+  if (size == 0 || (s->unset != NULL && s->unset(c)))
+    return false;
+  const void *f = cfield_of(c, s);
+  switch (s->kind) {
+  case K_INT:
+  case K_LONG:
+    snprintf(buf, size, "%lld", int_value(c, s));
+    return true;
+  case K_REAL:
+    put_real(buf, size, *(const double *)f);
+    return true;
+  case K_SEED:
+    snprintf(buf, size, "%" PRIu64, *(const uint64_t *)f);
+    return true;
+  case K_BOOL:
+    snprintf(buf, size, "%s", *(const bool *)f ? "on" : "off");
+    return true;
+  case K_ENUM:
+    snprintf(buf, size, "%s", s->codec->name((int)int_value(c, s)));
+    return true;
+  case K_LIST: {
+    if (c->n_snapshots == 0)
+      return false;
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < c->n_snapshots && used < size; i++) {
+      const int n = snprintf(buf + used, size - used, "%s%ld", i ? "," : "",
+                             c->snapshot_at[i]);
+      used += n > 0 ? (size_t)n : 0;
+    }
+    return used < size;
+  }
+  case K_TEXT:
+    snprintf(buf, size, "%s", c->out_dir);
+    return true;
+  case K_PRESET:
+    return false;
+  case K_SWITCH3:
+    if (c->progress == DRUMCA_PROGRESS_AUTO)
+      return false;
+    snprintf(buf, size, "%s", c->progress == DRUMCA_PROGRESS_ON ? "on" : "off");
+    return true;
+  }
+  return false;
+}
+
+/* Whether OMIT_ZERO leaves the setting out of config.ini and run.json. */
+static bool omitted(const drumca_config *c, const setting *s) {
+  return (s->flags & OMIT_ZERO) && int_value(c, s) == 0;
+}
 
 const drumca_setting_info *drumca_config_setting(size_t i) {
   return i < N_SETTINGS ? &settings[i].info : NULL;
@@ -549,7 +657,7 @@ bool drumca_config_is_switch(const char *name) {
 bool drumca_config_get(const drumca_config *cfg, const char *name, char *buf,
                        size_t size) {
   const setting *s = find_setting(name);
-  return s != NULL && size > 0 && s->get(cfg, buf, size);
+  return s != NULL && get_text(cfg, s, buf, size);
 }
 
 drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
@@ -560,8 +668,8 @@ drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
                   "[run]\n",
                   f) < 0;
   for (size_t i = 0; i < N_SETTINGS && !bad; i++)
-    if ((settings[i].flags & IN_INI) &&
-        settings[i].get(cfg, value, sizeof value))
+    if ((settings[i].flags & IN_INI) && !omitted(cfg, &settings[i]) &&
+        get_text(cfg, &settings[i], value, sizeof value))
       bad = fprintf(f, "%s = %s\n", settings[i].info.name, value) < 0;
   return bad ? drumca_fail(err, DRUMCA_EIO, "cannot write the settings: %s",
                            strerror(errno))
@@ -573,7 +681,124 @@ drumca_status drumca_config_set(drumca_config *cfg, const char *name,
   const setting *s = find_setting(name);
   if (s == NULL)
     return drumca_fail(err, DRUMCA_EINVAL, "unknown setting '%s'", name);
-  return s->set(cfg, value, err);
+  return set_value(cfg, s, value, err);
+}
+
+/* ------------------------------------------------------------- run.json -- */
+
+/* One setting as run.json holds it: numbers as numbers, the seed and the
+ * names as strings, the snapshot list as an array, unset as null. */
+static cJSON *json_value(const drumca_config *c, const setting *s) {
+  if (s->flags & JSON_RESOLVED)
+    return cJSON_CreateNumber((double)s->resolved(c));
+  if (s->kind == K_LIST) {
+    cJSON *a = cJSON_CreateArray();
+    for (size_t i = 0; a != NULL && i < c->n_snapshots; i++)
+      cJSON_AddItemToArray(a, cJSON_CreateNumber((double)c->snapshot_at[i]));
+    return a;
+  }
+  if (s->unset != NULL && s->unset(c))
+    return cJSON_CreateNull();
+  char text[DRUMCA_PATH_MAX];
+  switch (s->kind) {
+  case K_INT:
+  case K_LONG:
+    return cJSON_CreateNumber((double)int_value(c, s));
+  case K_REAL:
+    return cJSON_CreateNumber(*(const double *)cfield_of(c, s));
+  default:
+    return get_text(c, s, text, sizeof text) ? cJSON_CreateString(text)
+                                             : cJSON_CreateNull();
+  }
+}
+
+cJSON *drumca_settings_json(const drumca_config *cfg) {
+  cJSON *o = cJSON_CreateObject();
+  for (size_t i = 0; o != NULL && i < N_SETTINGS; i++) {
+    const setting *s = &settings[i];
+    if (!(s->flags & IN_JSON) || omitted(cfg, s))
+      continue;
+    cJSON *v = json_value(cfg, s);
+    if (v == NULL || !cJSON_AddItemToObject(o, s->info.name, v)) {
+      cJSON_Delete(v);
+      cJSON_Delete(o);
+      return NULL;
+    }
+  }
+  return o;
+}
+
+/* ----------------------------------------------------------- checkpoint -- */
+
+void drumca_settings_to_ck(const drumca_config *cfg, ck_head *h) {
+  for (size_t i = 0; i < N_SETTINGS; i++) {
+    const setting *s = &settings[i];
+    if (s->ck.width == 0)
+      continue;
+    uint8_t *f = (uint8_t *)h + s->ck.at;
+    const long long v =
+        (s->flags & CK_RESOLVED) ? s->resolved(cfg) : int_value(cfg, s);
+    if (s->kind == K_REAL) {
+      memcpy(f, cfield_of(cfg, s), 8);
+    } else if (s->kind == K_SEED) {
+      memcpy(f, cfield_of(cfg, s), 8);
+    } else if (s->ck.width == 1) {
+      const uint8_t x = (uint8_t)v;
+      memcpy(f, &x, 1);
+    } else if (s->ck.width == 4) {
+      const int32_t x = (int32_t)v;
+      memcpy(f, &x, 4);
+    } else {
+      const int64_t x = (int64_t)v;
+      memcpy(f, &x, 8);
+    }
+  }
+}
+
+drumca_status drumca_settings_from_ck(const ck_head *h, drumca_config *cfg,
+                                      const char *name, drumca_error *err) {
+  for (size_t i = 0; i < N_SETTINGS; i++) {
+    const setting *s = &settings[i];
+    /* The list is the caller's region; an older file keeps the default. */
+    if (s->ck.width == 0 || s->kind == K_LIST || h->version < s->ck.since)
+      continue;
+    const uint8_t *f = (const uint8_t *)h + s->ck.at;
+    void *to = field_of(cfg, s);
+    long long v = 0;
+    if (s->kind == K_REAL || s->kind == K_SEED) {
+      memcpy(to, f, 8);
+      continue;
+    }
+    if (s->ck.width == 1) {
+      uint8_t x;
+      memcpy(&x, f, 1);
+      v = x;
+    } else if (s->ck.width == 4) {
+      int32_t x;
+      memcpy(&x, f, 4);
+      v = x;
+    } else {
+      int64_t x;
+      memcpy(&x, f, 8);
+      v = x;
+    }
+    /* A code no name stands for would pass into the run unchecked. */
+    if ((s->kind == K_ENUM && v > s->codec->max) ||
+        (s->kind == K_BOOL && v > 1))
+      return drumca_fail(err, DRUMCA_EFORMAT,
+                         "checkpoint %s: a setting holds an unknown code "
+                         "(%s = %lld)",
+                         name, s->info.name, v);
+    if (s->kind == K_BOOL) {
+      *(bool *)to = v != 0;
+    } else if (s->kind == K_INT || s->kind == K_ENUM) {
+      const int x = (int)v;
+      memcpy(to, &x, sizeof x);
+    } else {
+      *(long *)to = (long)v;
+    }
+  }
+  return DRUMCA_OK;
 }
 
 /* ------------------------------------------------------------ INI files -- */

@@ -170,7 +170,7 @@ static drumca_status io_fail(drumca_error *err, int code, const char *what,
 static uint8_t *lead_bytes(const drumca_config *cfg,
                            const ck_head *h, const ck_layout *l,
                            const uint8_t *sector_rng) {
-  const size_t n = CK_HEAD + (size_t)l->snapshots + (size_t)l->sectors;
+  const size_t n = (size_t)l->head + (size_t)l->snapshots + (size_t)l->sectors;
   uint8_t *buf = calloc(1, n);
   if (buf == NULL)
     return NULL;
@@ -182,9 +182,9 @@ static uint8_t *lead_bytes(const drumca_config *cfg,
   drumca_ck_head_encode(h, buf);
   for (size_t i = 0; i < cfg->n_snapshots; i++) {
     const int64_t s = cfg->snapshot_at[i];
-    memcpy(buf + CK_HEAD + 8 * i, &s, 8);
+    memcpy(buf + l->head + 8 * i, &s, 8);
   }
-  memcpy(buf + CK_HEAD + l->snapshots, sector_rng, (size_t)l->sectors);
+  memcpy(buf + l->head + l->snapshots, sector_rng, (size_t)l->sectors);
   return buf;
 }
 
@@ -309,7 +309,8 @@ drumca_status drumca_dist_checkpoint_write(const drumca_dist *d,
       opened = false;
     }
   }
-  const size_t lead_len = CK_HEAD + (size_t)l.snapshots + (size_t)l.sectors;
+  const size_t lead_len =
+      (size_t)l.head + (size_t)l.snapshots + (size_t)l.sectors;
   const MPI_Offset regions_at = (MPI_Offset)lead_len;
   const MPI_Offset profile_at = regions_at + (MPI_Offset)l.flux;
   if (st == DRUMCA_OK) {
@@ -391,7 +392,9 @@ void drumca_dist_checkpoint_free(drumca_dist_checkpoint *ck) {
 }
 
 /* Rank 0's checks on the file's start, as drumca_checkpoint_read makes
- * them, reading the fixed part into head (CK_HEAD bytes). */
+ * them, reading the fixed part into head (CK_HEAD bytes: the current
+ * version's fixed part; an older one is shorter, and the decoder reads
+ * only its own fields). */
 static drumca_status check_start(MPI_File fh, MPI_Offset size,
                                  const char *name, uint8_t *head,
                                  drumca_error *err) {
@@ -547,12 +550,12 @@ drumca_status drumca_dist_checkpoint_read(MPI_Comm comm, const char *path,
   }
   if (st == DRUMCA_OK) {
     if (rank == 0) {
-      rc = MPI_File_read_at(fh, CK_HEAD, small,
+      rc = MPI_File_read_at(fh, (MPI_Offset)l.head, small,
                             (int)(l.snapshots + l.sectors), MPI_BYTE,
                             MPI_STATUS_IGNORE);
       if (rc == MPI_SUCCESS)
         rc = MPI_File_read_at(
-            fh, (MPI_Offset)(CK_HEAD + l.snapshots + l.sectors + l.flux),
+            fh, (MPI_Offset)(l.head + l.snapshots + l.sectors + l.flux),
             small + l.snapshots + l.sectors, (int)l.profile, MPI_BYTE,
             MPI_STATUS_IGNORE);
       if (rc == MPI_SUCCESS)
@@ -613,7 +616,7 @@ drumca_status drumca_dist_checkpoint_read(MPI_Comm comm, const char *path,
     st = drumca_dist_agree(d, st, err);
   }
   if (st == DRUMCA_OK) {
-    rc = regions_io(d, fh, (MPI_Offset)(CK_HEAD + l.snapshots + l.sectors),
+    rc = regions_io(d, fh, (MPI_Offset)(l.head + l.snapshots + l.sectors),
                     l.profile, &g, false, row_crc);
     if (rc != MPI_SUCCESS)
       st = io_fail(err, rc, "read", path);
@@ -622,7 +625,7 @@ drumca_status drumca_dist_checkpoint_read(MPI_Comm comm, const char *path,
   if (st == DRUMCA_OK) {
     uint32_t lead_crc = 0, profile_crc = 0;
     if (rank == 0) {
-      lead_crc = (uint32_t)crc32_z(0L, head, CK_HEAD);
+      lead_crc = (uint32_t)crc32_z(0L, head, (z_size_t)l.head);
       lead_crc = (uint32_t)crc32_z(lead_crc, small,
                                    (z_size_t)(l.snapshots + l.sectors));
       profile_crc = (uint32_t)crc32_z(0L, small + l.snapshots + l.sectors,

@@ -1,7 +1,8 @@
 /*
  * runinfo.c: run.json (see runinfo.h). The parameters object holds every
  * setting under the name it has on the command line and in INI files, with
- * the value as used, so a run can be redone from its run.json alone.
+ * the value as used, so a run can be redone from its run.json alone; the
+ * settings table (config.c, settings.h) writes it.
  * run.json is replaced whole (PATH.tmp, fsync, rename: atomic_file.h), so
  * a reader never sees half of it.
  */
@@ -23,6 +24,7 @@
 #include "drumca/version.h"
 
 #include "atomic_file.h"
+#include "settings.h"
 #include "text_file.h"
 
 void drumca_utc_now(char *buf, size_t size) {
@@ -34,54 +36,8 @@ void drumca_utc_now(char *buf, size_t size) {
 
 static int rewrite_in_place(const char *path, const char *text, size_t n);
 
-static cJSON *parameters_json(const drumca_config *cfg) {
-  const drumca_params *p = &cfg->model;
-  cJSON *o = cJSON_CreateObject();
-  if (o == NULL)
-    return NULL;
-  char seed[32];
-  snprintf(seed, sizeof seed, "%llu", (unsigned long long)p->seed);
-  cJSON_AddNumberToObject(o, "nx", p->nx);
-  cJSON_AddNumberToObject(o, "ny", p->ny);
-  cJSON_AddNumberToObject(o, "nz", p->nz);
-  cJSON_AddNumberToObject(o, "h0", drumca_params_h0(p));
-  if (p->h0 < 0)
-    cJSON_AddNumberToObject(o, "fill", p->fill);
-  else
-    cJSON_AddNullToObject(o, "fill");
-  cJSON_AddNumberToObject(o, "faa", p->faa);
-  cJSON_AddNumberToObject(o, "fab", p->fab);
-  cJSON_AddNumberToObject(o, "fbb", p->fbb);
-  cJSON_AddNumberToObject(o, "r", (double)p->r);
-  cJSON_AddNumberToObject(o, "lambda", p->lambda);
-  cJSON_AddNumberToObject(o, "steps", (double)cfg->steps);
-  /* A string: JSON numbers are doubles and would round seeds above 2^53. */
-  cJSON_AddStringToObject(o, "seed", seed);
-  cJSON_AddStringToObject(o, "end-wall", drumca_wall_name(p->end_wall));
-  cJSON_AddStringToObject(o, "x-wall", drumca_wall_name(p->x_wall));
-  cJSON_AddStringToObject(o, "floor", drumca_wall_name(p->floor));
-  cJSON_AddStringToObject(o, "slide-unit",
-                          drumca_slide_unit_name(p->slide_unit));
-  cJSON_AddNumberToObject(o, "relax-cap", p->relax_cap);
-  cJSON_AddStringToObject(o, "friction-side",
-                          drumca_friction_side_name(p->friction_side));
-  cJSON_AddStringToObject(o, "self-term", p->self_term ? "on" : "off");
-  cJSON_AddStringToObject(o, "engine", drumca_engine_name(cfg->engine));
-  cJSON_AddNumberToObject(o, "sectors", cfg->sectors);
-  cJSON_AddNumberToObject(o, "threads", cfg->threads);
-  cJSON_AddNumberToObject(o, "sample-every", (double)cfg->sample_every);
-  cJSON *snaps = cJSON_AddArrayToObject(o, "snapshot-at");
-  for (size_t i = 0; snaps != NULL && i < cfg->n_snapshots; i++)
-    cJSON_AddItemToArray(snaps, cJSON_CreateNumber((double)cfg->snapshot_at[i]));
-  cJSON_AddNumberToObject(o, "checkpoint-every", (double)cfg->checkpoint_every);
-  cJSON_AddNumberToObject(o, "average-from",
-                          (double)drumca_config_average_from(cfg));
-  cJSON_AddStringToObject(o, "out", cfg->out_dir);
-  return o;
-}
-
 char *drumca_runinfo_parameters_text(const drumca_config *cfg) {
-  cJSON *params = parameters_json(cfg);
+  cJSON *params = drumca_settings_json(cfg);
   char *text = params != NULL ? cJSON_PrintUnformatted(params) : NULL;
   cJSON_Delete(params);
   return text;
@@ -91,7 +47,7 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
                                    const drumca_runinfo *info,
                                    drumca_error *err) {
   cJSON *root = cJSON_CreateObject();
-  cJSON *params = parameters_json(cfg);
+  cJSON *params = drumca_settings_json(cfg);
   if (root == NULL || params == NULL) {
     cJSON_Delete(root);
     cJSON_Delete(params);

@@ -1,0 +1,19 @@
+/*
+ * settings.h (private to the library): what the settings table of
+ * config.c generates for the other writers, so that no writer keeps its
+ * own list of settings: run.json's "parameters" object (runinfo.c) here,
+ * the checkpoint's fields in checkpoint_format.h.
+ */
+#ifndef DRUMCA_IO_SETTINGS_H
+#define DRUMCA_IO_SETTINGS_H
+
+#include <cjson/cJSON.h>
+
+#include "drumca/config.h"
+
+/* run.json's "parameters": every setting a run uses, under its flag's
+ * name, in the help's order, with the value as used (h0 and average-from
+ * resolved, fill null when h0 is given). NULL when out of memory. */
+cJSON *drumca_settings_json(const drumca_config *cfg);
+
+#endif
