@@ -119,7 +119,7 @@ expect_usage_error "a known option as a value" "'--out' needs a value before '--
 # Every run writes OUT/config.ini, which runs again to the same bytes;
 # a run.json given as --config is named as such.
 "$BIN" run "${small[@]}" --fbb 0.9 --seed 11 --snapshot-at 10,20 --checkpoint-every 10 \
-  --out ini_a >/dev/null 2>&1
+  --snapshot-every 15 --out ini_a >/dev/null 2>&1
 "$BIN" run --config ini_a/config.ini --out ini_b >/dev/null 2>&1
 same=yes
 for f in ini_a/*; do
@@ -307,6 +307,49 @@ for s in sets:
     assert os.path.exists(os.path.join(d, s.get("file")))
 EOF
 then ok "sigma.pvd: the snapshots, timesteps in steps"; else bad "sigma.pvd"; fi
+# --snapshot-every N: a snapshot at every multiple of N (0 included), the
+# listed ones besides, each once; in config.ini and run.json. A run
+# stopped at step 8 and resumed to 20 gives the bytes of the whole run.
+every=(--nx 6 --ny 12 --nz 16 --h0 5 --r 2 --sample-every 4 --snapshot-every 4
+  --snapshot-at 7,8 --average-from 5)
+"$BIN" run "${every[@]}" --steps 20 --out se >/dev/null 2>err.txt
+rc=$?
+got=$(cd se && ls sigma_*.npy | sed 's/sigma_\([0-9]*\).npy/\1/' | sort -n | tr '\n' ' ')
+if [ $rc -eq 0 ] && [ "$got" = "0 4 7 8 12 16 20 " ] &&
+   grep -qx 'snapshot-every = 4' se/config.ini &&
+   grep -q '"snapshot-every":[[:space:]]*4,' se/run.json &&
+   "${PYTHON:-/usr/bin/python3}" - se <<'EOF'
+import os, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+sets = ET.parse(os.path.join(d, "sigma.pvd")).getroot().find("Collection")
+steps = [int(s.get("timestep")) for s in sets.findall("DataSet")]
+assert steps == [0, 4, 7, 8, 12, 16, 20], steps
+assert all(os.path.exists(os.path.join(d, "sigma_%d.vti" % t)) for t in steps)
+EOF
+then ok "--snapshot-every: snapshots at 0, 4, ..., 20 and the listed 7, 8; sigma.pvd lists them"
+else bad "--snapshot-every (rc=$rc, snapshots: $got): $(head -c 200 err.txt)"; fi
+grep -q 'snapshot-every' r1/config.ini r1/run.json &&
+  bad "snapshot-every 0 is written (old runs' files would change)" ||
+  ok "snapshot-every 0 (off) leaves config.ini and run.json as they were"
+"$BIN" run "${every[@]}" --steps 8 --checkpoint-every 3 --out se2 >/dev/null 2>&1 &&
+  "$BIN" resume se2 --steps 20 >/dev/null 2>err.txt
+rc=$?
+same=yes
+for f in se/*; do
+  f=${f#se/}
+  case $f in run.json | config.ini | checkpoint*) continue ;; esac
+  cmp -s "se/$f" "se2/$f" || same="no ($f)"
+done
+[ $rc -eq 0 ] && [ "$same" = yes ] && [ "$(ls se | grep -c '^sigma_')" = "$(ls se2 | grep -c '^sigma_')" ] &&
+  grep -qx 'snapshot-every = 4' se2/config.ini &&
+  ok "--snapshot-every survives a resume: the bytes of the whole run" ||
+  bad "--snapshot-every resumed (rc=$rc, same: $same): $(head -c 200 err.txt)"
+expect_usage_error "snapshot-every negative" "snapshot-every = -1 is out of range" \
+  run "${small[@]}" --snapshot-every -1 --out u5
+expect_usage_error "snapshot-every past the end" "snapshot-every = 21 is out of range [0, steps = 20]" \
+  run "${small[@]}" --snapshot-every 21 --out u5
+expect_usage_error "snapshot-every not a number" "snapshot-every: '5s' is not an integer" \
+  run "${small[@]}" --snapshot-every 5s --out u5
 "$BIN" run "${small[@]}" --seed 6 --snapshot-at 20 --out r3 >/dev/null 2>&1
 cmp -s r1/sigma_20.npy r3/sigma_20.npy && bad "different seed, same state" ||
   ok "different seed, different trajectory"

@@ -66,7 +66,7 @@ same_outputs() {
 
 # ------------------------------------------------------- same bytes -- #
 base="--nx 10 --ny 64 --nz 40 --steps 60 --sample-every 10
-      --snapshot-at 30,60 --average-from 20"
+      --snapshot-at 30,60 --snapshot-every 25 --average-from 20"
 # Each case names its threads: a flag may be given once.
 cases=("--sectors 8 --threads 1"
        "--sectors 8 --engine reference --end-wall periodic --threads 1"

@@ -136,8 +136,8 @@ for off in 100 $((size / 2)) $((size - 50)) $((size - 2)); do
   mk_victim && flip v/checkpoint.bin $off 3
   expect_bad_ckpt "bit flip at byte $off" "checksum mismatch"
 done
-mk_victim && flip v/checkpoint.bin 8 0
-expect_bad_ckpt "wrong format version" "format version 3"
+mk_victim && flip v/checkpoint.bin 8 2
+expect_bad_ckpt "wrong format version" "format version 7"
 mk_victim && $PY - v/checkpoint.bin <<'EOF'
 import sys
 p = sys.argv[1]; b = bytearray(open(p, 'rb').read()); b[12:16] = b[12:16][::-1]; open(p, 'wb').write(b)
@@ -159,15 +159,35 @@ mk_victim && patch_param v/checkpoint.bin 72 d 0.7
 expect_bad_ckpt "wrong parameter (lambda) with a valid checksum" "wrong parameters"
 mk_victim && patch_param v/checkpoint.bin 24 i 7
 expect_bad_ckpt "wrong parameter (nx) with a valid checksum" "checkpoint"
-# A version 1 checkpoint (before relax: 0 where version 2 holds relax-cap,
-# at offset 148) still resumes, to the bytes of the whole run.
-mk_victim && patch_param v/checkpoint.bin 148 i 0 && patch_param v/checkpoint.bin 8 I 1
+# Version 2 (before snapshot-every: the fixed part 8 bytes shorter, 272)
+# and version 1 (before relax: 0 where version 2 holds relax-cap, at
+# offset 148) checkpoints still resume, to the bytes of the whole run.
+as_version_2() { # as_version_2 FILE: a version 3 file as version 2 wrote it
+  $PY - "$1" <<'EOF'
+import sys, struct, zlib
+p = sys.argv[1]
+b = bytearray(open(p, 'rb').read())
+assert struct.unpack_from('<I', b, 8)[0] == 3
+del b[272:280]
+struct.pack_into('<I', b, 8, 2)
+struct.pack_into('<Q', b, 16, len(b))
+struct.pack_into('<I', b, len(b) - 4, zlib.crc32(bytes(b[:-4])) & 0xffffffff)
+open(p, 'wb').write(b)
+EOF
+}
+mk_victim && as_version_2 v/checkpoint.bin
+"$BIN" resume v >/dev/null 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && same_outputs full v && ok "a version 2 checkpoint resumes" ||
+  bad "version 2 checkpoint (rc=$rc): $(cat err.txt)"
+mk_victim && as_version_2 v/checkpoint.bin && patch_param v/checkpoint.bin 148 i 0 &&
+  patch_param v/checkpoint.bin 8 I 1
 "$BIN" resume v >/dev/null 2>err.txt
 rc=$?
 [ $rc -eq 0 ] && same_outputs full v && ok "a version 1 checkpoint resumes" ||
   bad "version 1 checkpoint (rc=$rc): $(cat err.txt)"
-mk_victim && patch_param v/checkpoint.bin 99 B 2 && patch_param v/checkpoint.bin 148 i 0 &&
-  patch_param v/checkpoint.bin 8 I 1
+mk_victim && as_version_2 v/checkpoint.bin && patch_param v/checkpoint.bin 99 B 2 &&
+  patch_param v/checkpoint.bin 148 i 0 && patch_param v/checkpoint.bin 8 I 1
 expect_bad_ckpt "a version 1 checkpoint claiming relax" "version 1 with a relax setting"
 head -c 4096 /dev/urandom >v/checkpoint.bin
 expect_bad_ckpt "random bytes" "not a drumca checkpoint"
@@ -204,9 +224,10 @@ for s in INT TERM; do
     ok "SIG$s: exit 4, run.json interrupted, checkpoint at step ${t:-?}" ||
     bad "SIG$s (rc=$rc): $(cat err.txt)"
 done
-# A stopped run, resumed (on another thread count), equals the whole run.
+# A stopped run, resumed (on another thread count), equals the whole run,
+# its periodic snapshots (--snapshot-every, from the checkpoint) included.
 short=(--nx 10 --ny 200 --nz 40 --r 30 --steps 600 --sample-every 5
-  --snapshot-at 100,300 --checkpoint-every 50)
+  --snapshot-at 100,300 --snapshot-every 150 --checkpoint-every 50)
 "$BIN" run "${short[@]}" --out sig_full >/dev/null 2>&1
 rm -rf sig_a
 "$BIN" run "${short[@]}" --out sig_a >/dev/null 2>err.txt &
@@ -218,7 +239,8 @@ rc=$?
 if [ $rc -eq 4 ]; then
   "$BIN" resume sig_a --threads 3 >/dev/null 2>err.txt
   rc=$?
-  [ $rc -eq 0 ] && same_outputs sig_full sig_a && ok "SIGINT then resume: the bytes of the whole run" ||
+  [ $rc -eq 0 ] && same_outputs sig_full sig_a && [ -s sig_a/sigma_450.vti ] &&
+    ok "SIGINT then resume: the bytes of the whole run" ||
     bad "SIGINT then resume (rc=$rc): $(cat err.txt)"
 elif [ $rc -eq 0 ]; then
   echo "skip: the run finished before SIGINT arrived"

@@ -4,7 +4,8 @@
  * sector mode, restored on another thread count), and the reader refuses
  * every truncation and every single-bit flip of a real checkpoint, and a
  * wrong version, without leaking; slide-unit relax and its cap round-trip,
- * and a version 1 file (before relax) is still read.
+ * snapshot-every round-trips, and version 1 (before relax) and 2 (before
+ * snapshot-every) files are still read.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdarg.h>
@@ -191,15 +192,29 @@ static void reseal(char *buf, size_t len) {
   memcpy(buf + len - 4, &crc, 4);
 }
 
-/* Version 1, before relax: the same layout with 0 for relax-cap, which is
- * read as the default; a version 1 file claiming relax is refused, as is
- * a version 2 one with relax-cap 0. */
+/* A current (version 3) file as version 2 wrote it: the same layout
+ * without snapshot-every, the last 8 bytes of the fixed part. */
+static void as_version_2(char *buf, size_t *len) {
+  memmove(buf + 272, buf + 280, *len - 280);
+  *len -= 8;
+  const uint64_t total = *len;
+  const uint32_t version = 2;
+  memcpy(buf + 16, &total, 8);
+  memcpy(buf + 8, &version, 4);
+  reseal(buf, *len);
+}
+
+/* Version 2, before snapshot-every, reads with snapshot-every 0; version
+ * 1, before relax: the same layout with 0 for relax-cap, which is read as
+ * the default; a version 1 file claiming relax is refused, as is a
+ * version 2 one with relax-cap 0. */
 static void test_version_1_read(void **state) {
   (void)state;
   char dir[] = "/tmp/drumca_ckpt_XXXXXX";
   assert_non_null(mkdtemp(dir));
   run a;
   run_init_unit(&a, DRUMCA_ENGINE_FAST, 0, DRUMCA_SLIDE_UNIT_SWEEP, 77);
+  a.cfg.snapshot_every = 7;
   for (int i = 0; i < 3; i++)
     run_step(&a.cfg, a.sim, a.obs, a.avg);
   const drumca_checkpoint_marks marks = {a.sim->accepted, 0, 4, 100, 4};
@@ -212,12 +227,26 @@ static void test_version_1_read(void **state) {
   char *buf = read_all(path, &len);
   uint32_t version;
   int32_t cap;
+  int64_t every;
   memcpy(&version, buf + 8, 4);
   memcpy(&cap, buf + 148, 4);
-  assert_int_equal(version, 2);
+  memcpy(&every, buf + 272, 8);
+  assert_int_equal(version, 3);
   assert_int_equal(cap, 77);
+  assert_int_equal(every, 7);
   drumca_checkpoint ck;
   drumca_error err;
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_OK);
+  assert_int_equal(ck.cfg.snapshot_every, 7);
+  drumca_checkpoint_free(&ck);
+  as_version_2(buf, &len);
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_OK);
+  assert_int_equal(ck.cfg.snapshot_every, 0);
+  assert_int_equal(ck.cfg.model.relax_cap, 77);
+  assert_int_equal(ck.sim->t, 3);
+  drumca_checkpoint_free(&ck);
   const int32_t zero = 0;
   memcpy(buf + 148, &zero, 4);
   reseal(buf, len);
@@ -236,6 +265,14 @@ static void test_version_1_read(void **state) {
   assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
                    DRUMCA_EFORMAT);
   assert_non_null(strstr(err.msg, "version 1"));
+  /* A code no name stands for, with a valid checksum. */
+  buf[8] = 2;
+  buf[99] = 7;
+  memcpy(buf + 148, &cap, 4);
+  reseal(buf, len);
+  assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
+                   DRUMCA_EFORMAT);
+  assert_non_null(strstr(err.msg, "slide-unit = 7"));
   free(buf);
   run_free(&a);
   unlink(path);
@@ -288,16 +325,16 @@ static void test_refusals(void **state) {
                      DRUMCA_EFORMAT);
     buf[bit / 8] = (char)(buf[bit / 8] ^ (1 << (bit % 8)));
   }
-  buf[8] = 3; /* version 3 */
+  buf[8] = 4; /* version 4 */
   assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
                    DRUMCA_EFORMAT);
-  assert_non_null(strstr(err.msg, "format version 3"));
+  assert_non_null(strstr(err.msg, "format version 4"));
   buf[8] = 0;
   assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
                    DRUMCA_EFORMAT);
   assert_non_null(strstr(err.msg, "format version 0"));
   /* Unaligned input is decoded from a copy. */
-  buf[8] = 2;
+  buf[8] = 3;
   char *odd = malloc(len + 1);
   memcpy(odd + 1, buf, len);
   assert_int_equal(drumca_checkpoint_decode(odd + 1, len, "t", 1, &ck, &err),

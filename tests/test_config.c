@@ -435,8 +435,8 @@ static void test_getters_and_ini(void **state) {
       {"friction-side", "uphill"}, {"self-term", "off"},
       {"engine", "reference"}, {"sectors", "4"},
       {"threads", "3"},       {"sample-every", "5"},
-      {"snapshot-at", "0,10,500"}, {"average-from", "100"},
-      {"checkpoint-every", "50"}};
+      {"snapshot-at", "0,10,500"}, {"snapshot-every", "25"},
+      {"average-from", "100"}, {"checkpoint-every", "50"}};
   drumca_error err;
   for (size_t i = 0; i < sizeof changed / sizeof changed[0]; i++)
     if (drumca_config_set(&cfg, changed[i][0], changed[i][1], &err) !=
@@ -485,8 +485,32 @@ static void test_help_defaults_are_used(void **state) {
   }
   /* All but preset (not a value), h0 (fill is used), average-from
    * (steps / 2), snapshot-at (none) and the switches. */
-  assert_int_equal(printed, 24);
+  assert_int_equal(printed, 25);
   drumca_config_free(&init);
+}
+
+/* snapshot-every: a count of steps, 0 (off) to steps, one line naming it. */
+static void test_snapshot_every(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  drumca_error err;
+  assert_int_equal(cfg.snapshot_every, 0);
+  assert_int_equal(drumca_config_set(&cfg, "snapshot-every", "-1", &err),
+                   DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "snapshot-every = -1 is out of range"));
+  assert_int_equal(drumca_config_set(&cfg, "snapshot-every", "1e3", &err),
+                   DRUMCA_EINVAL);
+  assert_int_equal(drumca_config_set(&cfg, "snapshot-every", "1001", &err),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_config_validate(&cfg, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "snapshot-every = 1001 is out of range "
+                                  "[0, steps = 1000]"));
+  assert_null(strchr(err.msg, '\n'));
+  assert_int_equal(drumca_config_set(&cfg, "snapshot-every", "1000", &err),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_config_validate(&cfg, &err), DRUMCA_OK);
+  drumca_config_free(&cfg);
 }
 
 static void test_settings_table(void **state) {
@@ -498,7 +522,7 @@ static void test_settings_table(void **state) {
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
    * sample-every snapshot-at out) plus preset, engine, sectors, threads,
    * average-from, force, progress, quiet, checkpoint-every, relax-cap. */
-  assert_int_equal(n, 31);
+  assert_int_equal(n, 32); /* and snapshot-every */
   assert_true(drumca_config_is_switch("quiet"));
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
@@ -519,6 +543,7 @@ int main(void) {
       cmocka_unit_test(test_settings_table),
       cmocka_unit_test(test_getters_and_ini),
       cmocka_unit_test(test_help_defaults_are_used),
+      cmocka_unit_test(test_snapshot_every),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

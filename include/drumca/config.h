@@ -37,6 +37,7 @@ typedef struct drumca_config {
                             signal and at the end, see docs/reliability.md) */
   long *snapshot_at; /* sorted, without duplicates; owned */
   size_t n_snapshots;
+  long snapshot_every; /* also a snapshot at every multiple; 0: none */
   char out_dir[DRUMCA_PATH_MAX];
   bool force;
   drumca_progress_mode progress;
@@ -103,7 +104,8 @@ drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
                                           const char *name, drumca_error *err);
 
 /* Checks the model's parameters and the run's settings together (steps >= 0,
- * sample-every >= 1, snapshots within [0, steps]). */
+ * sample-every >= 1, snapshots within [0, steps], snapshot-every at most
+ * steps). */
 drumca_status drumca_config_validate(const drumca_config *cfg,
                                      drumca_error *err);
 

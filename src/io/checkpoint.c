@@ -129,14 +129,18 @@ void drumca_ck_head_decode(ck_head *h, const uint8_t *buf) {
 #undef GET
 }
 
-/* The fields of the version written fill CK_HEAD exactly (checked at
- * compile time). */
+/* The fields of the version written fill CK_HEAD exactly, and those of
+ * versions 1 and 2 the 272 bytes they had (checked at compile time). */
 #define SIZE_OF(field, since) +sizeof(((ck_head *)0)->field)
+#define SIZE_TO_2(field, since) +((since) <= 2 ? sizeof(((ck_head *)0)->field) : 0)
 _Static_assert(CK_PREFIX CK_FIELDS(SIZE_OF) == CK_HEAD,
                "the fixed part of a checkpoint is CK_HEAD bytes");
+_Static_assert(CK_PREFIX CK_FIELDS(SIZE_TO_2) == 272,
+               "the fixed part of versions 1 and 2 is 272 bytes");
 _Static_assert(CK_HEAD % 8 == 0, "the arrays after the fixed part start at "
                                  "a multiple of 8");
 #undef SIZE_OF
+#undef SIZE_TO_2
 
 /* ------------------------------------------------------------- writer -- */
 
@@ -300,9 +304,9 @@ drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
     return REFUSE("checkpoint %s: relax-cap = %d is out of range", name,
                   (int)h->relax_cap);
   if (h->steps < 0 || h->sample_every < 1 || h->average_from < 0 ||
-      h->checkpoint_every < 0)
-    return REFUSE("checkpoint %s: steps, sample-every, average-from or "
-                  "checkpoint-every out of range",
+      h->checkpoint_every < 0 || h->snapshot_every < 0)
+    return REFUSE("checkpoint %s: steps, sample-every, average-from, "
+                  "checkpoint-every or snapshot-every out of range",
                   name);
   if (h->t < 0 || h->t > h->steps)
     return REFUSE("checkpoint %s: step %lld is outside [0, steps = %lld]",

@@ -19,8 +19,8 @@ extern const char drumca_ck_magic[8]; /* "DRUMCACK" */
 
 enum {
   CK_PREFIX = 24, /* magic, version, byte-order mark, total length */
-  CK_HEAD = 272,  /* the fixed part of the version written, prefix
-                     included; a multiple of 8 */
+  CK_HEAD = 280,  /* the fixed part of the version written, prefix
+                     included; a multiple of 8 (versions 1 and 2: 272) */
   CK_CRC = 4
 };
 
@@ -44,6 +44,7 @@ typedef struct ck_head {
   uint64_t rng[4];
   int64_t flux_steps, n_profile, avg_samples;
   uint64_t marks[5];
+  int64_t snapshot_every; /* version 3 on */
 } ck_head;
 
 /* The fields in file order, each with the first format version whose
@@ -58,7 +59,8 @@ typedef struct ck_head {
   F(engine, 1) F(has_flux, 1) F(steps, 1) F(sample_every, 1)                   \
   F(average_from, 1) F(checkpoint_every, 1) F(n_snapshots, 1) F(n_sectors, 1)  \
   F(relax_cap, 1) F(t, 1) F(attempts, 1) F(accepted, 1) F(rng, 1)              \
-  F(flux_steps, 1) F(n_profile, 1) F(avg_samples, 1) F(marks, 1)
+  F(flux_steps, 1) F(n_profile, 1) F(avg_samples, 1) F(marks, 1)               \
+  F(snapshot_every, 3)
 
 /* The length of the fixed part of a file of format `version` (prefix
  * included), or 0 for a version this drumca does not know. */
@@ -73,7 +75,7 @@ uint64_t drumca_ck_head_len(uint32_t version);
 _Static_assert(sizeof(drumca_params) == 104,
                "drumca_params changed: save the new field in the checkpoint "
                "(ck_head) and raise DRUMCA_CHECKPOINT_VERSION");
-_Static_assert(sizeof(drumca_config) == 4280,
+_Static_assert(sizeof(drumca_config) == 4288,
                "drumca_config changed: save a new setting in the checkpoint "
                "(ck_head) and raise DRUMCA_CHECKPOINT_VERSION, or say in the "
                "settings table why it is not saved");

@@ -456,6 +456,9 @@ static const setting settings[] = {
     OF_KIND("snapshot-at", "T,...",
             "steps at which to write sigma_<t>.npy/.vti", K_LIST, snapshot_at,
             RUN, CK(n_snapshots, 1)),
+    LONG("snapshot-every", "N",
+         "also a snapshot at every multiple of N steps (0: none)",
+         snapshot_every, 0, RUN | OMIT_ZERO, CK(snapshot_every, 3)),
     LONG("checkpoint-every", "N",
          "write DIR/checkpoint.bin every N steps (0: only on a signal)",
          checkpoint_every, 0, RUN, CK(checkpoint_every, 1)),
@@ -1004,6 +1007,12 @@ drumca_status drumca_config_validate(const drumca_config *cfg,
       return drumca_fail(err, DRUMCA_EINVAL,
                          "snapshot-at %ld is after the last step (steps = %ld)",
                          cfg->snapshot_at[i], cfg->steps);
+  /* Past the last step a period would give step 0's snapshot alone: a
+   * mistake, as a listed snapshot past the end is. */
+  if (cfg->snapshot_every < 0 || cfg->snapshot_every > cfg->steps)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "snapshot-every = %ld is out of range [0, steps = %ld]",
+                       cfg->snapshot_every, cfg->steps);
   /* Nothing would be averaged: every map and the profile would be empty. */
   if (cfg->average_from > cfg->steps)
     return drumca_fail(err, DRUMCA_EINVAL,

@@ -11,6 +11,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -115,27 +116,62 @@ static drumca_status take_sample(drumca_run *rs, drumca_error *err) {
   return run_part_agree(rs, st, err);
 }
 
-/* Samples and snapshots due at the current step. */
+/* The steps of every snapshot up to t, in order and each once: the listed
+ * ones and the multiples of snapshot-every (sigma.pvd names them all).
+ * malloc'd into *out. */
+static drumca_status snapshots_so_far(const drumca_config *cfg, long t,
+                                      long **out, size_t *n,
+                                      drumca_error *err) {
+  size_t listed = 0;
+  while (listed < cfg->n_snapshots && cfg->snapshot_at[listed] <= t)
+    listed++;
+  const long every = cfg->snapshot_every;
+  const size_t periodic = every > 0 ? (size_t)(t / every) + 1 : 0;
+  long *steps = malloc((listed + periodic + 1) * sizeof *steps);
+  if (steps == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing sigma.pvd");
+  size_t i = 0, k = 0, m = 0;
+  while (i < listed || k < periodic) {
+    const long a = i < listed ? cfg->snapshot_at[i] : LONG_MAX;
+    const long b = k < periodic ? (long)k * every : LONG_MAX;
+    steps[m++] = a < b ? a : b;
+    i += a <= b;
+    k += b <= a;
+  }
+  *out = steps;
+  *n = m;
+  return DRUMCA_OK;
+}
+
+/* Samples and snapshots due at the current step. The listed snapshots
+ * passed are counted by next_snapshot (a checkpoint keeps it); the
+ * periodic ones need no count: the step says whether one is due. */
 static drumca_status observe_step(drumca_run *rs, bool last, drumca_error *err) {
+  const drumca_config *cfg = rs->cfg;
   const long t = rs->sim->t;
   drumca_status st = DRUMCA_OK;
-  if (t % rs->cfg->sample_every == 0 || last)
+  if (t % cfg->sample_every == 0 || last)
     st = take_sample(rs, err);
-  while (st == DRUMCA_OK && rs->next_snapshot < rs->cfg->n_snapshots &&
-         rs->cfg->snapshot_at[rs->next_snapshot] <= t) {
-    if (rs->cfg->snapshot_at[rs->next_snapshot] == t) {
-      st = run_part_snapshot(rs, err);
-      /* The time series of every snapshot so far, at once: ParaView can
-       * open it while the run goes on. */
-      if (st == DRUMCA_OK && rs->rank == 0)
-        st = drumca_pvd_write(run_path(rs, "sigma.pvd"), rs->cfg->snapshot_at,
-                              rs->next_snapshot + 1,
-                              rs->dist != NULL ? ".pvti" : ".vti", err);
-      st = run_part_agree(rs, st, err);
-    }
-    rs->next_snapshot++;
+  bool due = cfg->snapshot_every > 0 && t % cfg->snapshot_every == 0;
+  for (; rs->next_snapshot < cfg->n_snapshots &&
+         cfg->snapshot_at[rs->next_snapshot] <= t;
+       rs->next_snapshot++)
+    due = due || cfg->snapshot_at[rs->next_snapshot] == t;
+  if (st != DRUMCA_OK || !due)
+    return st;
+  st = run_part_snapshot(rs, err);
+  /* The time series of every snapshot so far, at once: ParaView can open
+   * it while the run goes on. */
+  if (st == DRUMCA_OK && rs->rank == 0) {
+    long *steps = NULL;
+    size_t n = 0;
+    st = snapshots_so_far(cfg, t, &steps, &n, err);
+    if (st == DRUMCA_OK)
+      st = drumca_pvd_write(run_path(rs, "sigma.pvd"), steps, n,
+                            rs->dist != NULL ? ".pvti" : ".vti", err);
+    free(steps);
   }
-  return st;
+  return run_part_agree(rs, st, err);
 }
 
 drumca_status run_write_info(drumca_run *rs, drumca_error *err) {
