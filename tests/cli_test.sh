@@ -437,5 +437,42 @@ fi
   grep -q '"ny":[[:space:]]*200' drumca-out/run.json && ok "defaults: paper's drum into drumca-out" ||
   bad "default run: $(cat err.txt)"
 
+# Every default `drumca run --help` prints is the one a run without flags
+# uses, as its run.json and config.ini record it.
+mkdir -p noflags && (cd noflags && "$BIN" run >/dev/null 2>&1) &&
+  "$BIN" run --help >help.txt 2>&1 &&
+  "${PYTHON:-/usr/bin/python3}" - help.txt noflags/drumca-out <<'EOF'
+import json, os, re, sys
+help_text, run = sys.argv[1], sys.argv[2]
+params = json.load(open(os.path.join(run, "run.json")))["parameters"]
+ini = {}
+for line in open(os.path.join(run, "config.ini")):
+    m = re.match(r"^([a-z0-9-]+) = (.*)$", line.rstrip("\n"))
+    if m:
+        ini[m.group(1)] = m.group(2)
+n = 0
+for line in open(help_text):
+    m = re.match(r"^  --([a-z0-9-]+) \S+ .*\(default (.*)\)$", line.rstrip("\n"))
+    if not m:
+        continue
+    name, text = m.groups()
+    n += 1
+    if name == "snapshot-every":  # off: left out of both files
+        assert text == "0" and name not in params and name not in ini, line
+        continue
+    assert name in params, "--%s is not in run.json" % name
+    used = params[name]
+    if name == "threads":  # 0: one per processor; run.json holds the count
+        assert text == "0" and used >= 1, line
+        continue
+    same = float(text) == used if isinstance(used, (int, float)) else text == used
+    assert same, "--%s: the help says %s, run.json %r" % (name, text, used)
+    if name in ini:
+        assert ini[name] == text, "--%s: config.ini says %s" % (name, ini[name])
+assert n == 25, "%d defaults in the help" % n
+EOF
+[ $? -eq 0 ] && ok "every default in run --help is the default used (run.json, config.ini)" ||
+  bad "run --help defaults against a run without flags"
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
