@@ -49,43 +49,33 @@ typedef struct {
   bool busy;
 } SimObject;
 
-/* The keywords of Sim(), in the order of `drumca run --help`, and the
- * setting each one sets ("lambda_" because lambda is a Python keyword). */
-static const char *const sim_keywords[][2] = {
-    {"preset", "preset"},       {"nx", "nx"},
-    {"ny", "ny"},               {"nz", "nz"},
-    {"h0", "h0"},               {"fill", "fill"},
-    {"faa", "faa"},             {"fab", "fab"},
-    {"fbb", "fbb"},             {"r", "r"},
-    {"lambda_", "lambda"},      {"seed", "seed"},
-    {"end_wall", "end-wall"},   {"x_wall", "x-wall"},
-    {"floor", "floor"},         {"slide_unit", "slide-unit"},
-    {"relax_cap", "relax-cap"}, {"friction_side", "friction-side"},
-    {"self_term", "self-term"}, {"engine", "engine"},
-    {"sectors", "sectors"},     {"threads", "threads"},
-};
-#define N_SIM_KEYWORDS (sizeof sim_keywords / sizeof sim_keywords[0])
+/* The keywords are the settings of config.h's table, so that a setting
+ * added there is a keyword here too: its flag's name with '_' for '-'
+ * ("lambda_" for lambda, a Python keyword). Sim() takes the model's
+ * settings (DRUMCA_SETTING_MODEL), run() those, a run's and force. */
+static void keyword_of(const drumca_setting_info *s, char *buf, size_t size) {
+  snprintf(buf, size, "%s%s", s->name, strcmp(s->name, "lambda") == 0 ? "_" : "");
+  for (char *c = buf; *c; c++)
+    if (*c == '-')
+      *c = '_';
+}
 
-/* The further keywords of run(): what to run and write. */
-static const char *const run_keywords[][2] = {
-    {"steps", "steps"},
-    {"sample_every", "sample-every"},
-    {"snapshot_at", "snapshot-at"},
-    {"average_from", "average-from"},
-    {"checkpoint_every", "checkpoint-every"},
-    {"force", "force"},
-};
-#define N_RUN_KEYWORDS (sizeof run_keywords / sizeof run_keywords[0])
+static bool takes(const drumca_setting_info *s, bool run) {
+  return s->group == DRUMCA_SETTING_MODEL ||
+         (run && (s->group == DRUMCA_SETTING_RUN ||
+                  strcmp(s->name, "force") == 0));
+}
 
-/* The setting of keyword k, from Sim()'s table and, for run(), from
- * run()'s too; NULL when it is neither. */
+/* The setting of keyword k for Sim() (or run(), when `run`); NULL when it
+ * takes no such keyword. */
 static const char *setting_of(const char *k, bool run) {
-  for (size_t i = 0; i < N_SIM_KEYWORDS; i++)
-    if (strcmp(k, sim_keywords[i][0]) == 0)
-      return sim_keywords[i][1];
-  for (size_t i = 0; run && i < N_RUN_KEYWORDS; i++)
-    if (strcmp(k, run_keywords[i][0]) == 0)
-      return run_keywords[i][1];
+  const drumca_setting_info *s;
+  char kw[64];
+  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++) {
+    keyword_of(s, kw, sizeof kw);
+    if (takes(s, run) && strcmp(k, kw) == 0)
+      return s->name;
+  }
   return NULL;
 }
 
@@ -223,13 +213,14 @@ static int config_from_kwargs(drumca_config *cfg, PyObject *kwargs,
   }
   /* In table order: the preset first, as `drumca run` does, so that the
    * single settings adjust the reading it sets. */
-  for (size_t i = 0; i < N_SIM_KEYWORDS + (run ? N_RUN_KEYWORDS : 0); i++) {
-    const char *const *kw =
-        i < N_SIM_KEYWORDS ? sim_keywords[i] : run_keywords[i - N_SIM_KEYWORDS];
-    PyObject *v = PyDict_GetItemString(kwargs, kw[0]);
+  const drumca_setting_info *s;
+  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++) {
+    char kw[64];
+    keyword_of(s, kw, sizeof kw);
+    PyObject *v = takes(s, run) ? PyDict_GetItemString(kwargs, kw) : NULL;
     if (v == NULL || v == Py_None)
       continue;
-    if (set_one(cfg, fn, kw[0], kw[1], v) < 0)
+    if (set_one(cfg, fn, kw, s->name, v) < 0)
       return -1;
   }
   return 0;

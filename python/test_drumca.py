@@ -427,17 +427,19 @@ def test_run_matches_cli(workdir):
         pytest.skip("DRUMCA_BIN is not set (run through ctest)")
     py = os.path.join(workdir, "run_py")
     assert drumca.run(py, ny=40, fbb=0.8, steps=300, sample_every=20,
-                      snapshot_at=[100, 300], checkpoint_every=100,
-                      seed=3) == "completed"
+                      snapshot_at=[100, 300], snapshot_every=250,
+                      checkpoint_every=100, seed=3) == "completed"
     cli = os.path.join(workdir, "run_cli")
     r = subprocess.run([DRUMCA_BIN, "run", "--ny", "40", "--fbb", "0.8",
                         "--steps", "300", "--sample-every", "20",
-                        "--snapshot-at", "100,300", "--checkpoint-every",
-                        "100", "--seed", "3", "--out", cli],
+                        "--snapshot-at", "100,300", "--snapshot-every", "250",
+                        "--checkpoint-every", "100", "--seed", "3",
+                        "--out", cli],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert_same_run(py, cli)
     assert drumca.load(py)["run"]["status"] == "completed"
+    assert os.path.exists(os.path.join(py, "sigma_250.npy"))
 
 
 def test_run_refusals(workdir):

@@ -526,6 +526,19 @@ static void test_settings_table(void **state) {
   assert_true(drumca_config_is_switch("quiet"));
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
+  /* The groups the Python module's keywords follow. */
+  size_t model = 0, run = 0, session = 0;
+  for (size_t i = 0; i < n; i++) {
+    const drumca_setting_info *s = drumca_config_setting(i);
+    model += s->group == DRUMCA_SETTING_MODEL;
+    run += s->group == DRUMCA_SETTING_RUN;
+    session += s->group == DRUMCA_SETTING_SESSION;
+  }
+  assert_int_equal(model, 22); /* preset .. threads */
+  assert_int_equal(run, 6);    /* steps, sample-every, snapshot-at,
+                                  snapshot-every, checkpoint-every,
+                                  average-from */
+  assert_int_equal(session, 4); /* out, force, progress, quiet */
 }
 
 int main(void) {

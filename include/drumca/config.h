@@ -112,11 +112,21 @@ drumca_status drumca_config_validate(const drumca_config *cfg,
 /* The first step whose sample enters the time averages. */
 long drumca_config_average_from(const drumca_config *cfg);
 
+/* What a setting is about. */
+typedef enum drumca_setting_group {
+  DRUMCA_SETTING_MODEL = 0,  /* the drum and how it is computed (engine,
+                                sectors, threads): Python's Sim() */
+  DRUMCA_SETTING_RUN = 1,    /* how long a run goes and what it writes */
+  DRUMCA_SETTING_SESSION = 2 /* where it writes and what the terminal shows
+                                (out, force, progress, quiet) */
+} drumca_setting_group;
+
 /* The i-th setting in help order, or NULL past the last. */
 typedef struct drumca_setting_info {
   const char *name;
   const char *arg;  /* metavariable, or NULL for a switch */
   const char *help;
+  drumca_setting_group group;
 } drumca_setting_info;
 const drumca_setting_info *drumca_config_setting(size_t i);
 

@@ -320,8 +320,18 @@ enum {
    * value the run uses (resolved()), not the one given (h0 from fill,
    * average-from's steps / 2). */
   JSON_RESOLVED = 8,
-  CK_RESOLVED = 16
+  CK_RESOLVED = 16,
+  /* The drum and how it is computed, not how long or what a run writes
+   * (drumca_setting_group; the Python module's Sim() takes these). */
+  G_MODEL = 32
 };
+
+/* A row's group, from its flags: the model's, else a run's if config.ini
+ * holds it, else the session's (out, force, progress, quiet). */
+#define GROUP_OF(flags)                                                        \
+  ((flags)&G_MODEL  ? DRUMCA_SETTING_MODEL                                     \
+   : (flags)&IN_INI ? DRUMCA_SETTING_RUN                                       \
+                    : DRUMCA_SETTING_SESSION)
 
 /* A setting's checkpoint field: its offset in ck_head and its width (1, 4
  * or 8 bytes; a real is 8), and the first format version whose files hold
@@ -368,25 +378,30 @@ static long average_from_resolved(const drumca_config *c) {
 #define CK(field, since)                                                       \
   {offsetof(ck_head, field), sizeof(((ck_head *)0)->field), since}
 #define NO_CK {0, 0, 0}
-#define INFO(name, arg, help) {name, arg, help}
+#define INFO(name, arg, help, flags) {name, arg, help, GROUP_OF(flags)}
 /* Rows by kind: name, metavariable, help, the value, then its range or
  * codec, the flags and the checkpoint field. */
 #define INT(n, a, h, m, lo, flags, ck)                                         \
-  {INFO(n, a, h), K_INT, AT(m), lo, INT_MAX, 0, 0, NULL, flags, ck, NULL,      \
+  {INFO(n, a, h, flags), K_INT, AT(m), lo, INT_MAX, 0, 0, NULL, flags, ck, NULL,      \
    NULL, NULL}
 #define LONG(n, a, h, m, lo, flags, ck)                                        \
-  {INFO(n, a, h), K_LONG, AT(m), lo, LONG_MAX, 0, 0, NULL, flags, ck, NULL,    \
+  {INFO(n, a, h, flags), K_LONG, AT(m), lo, LONG_MAX, 0, 0, NULL, flags, ck, NULL,    \
    NULL, NULL}
 #define REAL(n, a, h, m, lo, hi, flags, ck)                                    \
-  {INFO(n, a, h), K_REAL, AT(m), 0, 0, lo, hi, NULL, flags, ck, NULL, NULL,    \
+  {INFO(n, a, h, flags), K_REAL, AT(m), 0, 0, lo, hi, NULL, flags, ck, NULL, NULL,    \
    NULL}
 #define ENUM(n, a, h, m, codec, flags, ck)                                     \
-  {INFO(n, a, h), K_ENUM, AT(m), 0, 0, 0, 0, &codec, flags, ck, NULL, NULL,    \
+  {INFO(n, a, h, flags), K_ENUM, AT(m), 0, 0, 0, 0, &codec, flags, ck, NULL, NULL,    \
    NULL}
 #define OF_KIND(n, a, h, k, m, flags, ck)                                      \
-  {INFO(n, a, h), k, AT(m), 0, 0, 0, 0, NULL, flags, ck, NULL, NULL, NULL}
+  {INFO(n, a, h, flags), k, AT(m), 0, 0, 0, 0, NULL, flags, ck, NULL, NULL, NULL}
+/* A number with the hooks of the odd ones (h0, fill, average-from). */
+#define HOOKED(k, n, a, h, m, lo, hi, rlo, rhi, flags, ck, unset, after, res)   \
+  {INFO(n, a, h, flags), k, AT(m), lo, hi, rlo, rhi, NULL, flags, ck, unset,   \
+   after, res}
 
 #define RUN (IN_INI | IN_JSON)
+#define MODEL (RUN | G_MODEL)
 
 /* The one list of settings, in the help's order. Each row is the flag
  * --name, the INI key `name` and run.json's "name"; the defaults are not
@@ -399,56 +414,57 @@ static const setting settings[] = {
     OF_KIND("preset", "NAME",
             "the reading of the paper: default or literal (applied before "
             "the other flags)",
-            K_PRESET, model, 0, NO_CK), /* sets others, which are saved */
-    INT("nx", "N", "cells across the drum, even", model.nx, 1, RUN,
+            K_PRESET, model, G_MODEL, NO_CK), /* sets others, which are saved */
+    INT("nx", "N", "cells across the drum, even", model.nx, 1, MODEL,
         CK(nx, 1)),
-    INT("ny", "N", "cells along the axis", model.ny, 1, RUN, CK(ny, 1)),
-    INT("nz", "N", "cells in height", model.nz, 1, RUN, CK(nz, 1)),
-    {INFO("h0", "N", "initial column height in cells (instead of --fill)"),
-     K_INT, AT(model.h0), 0, INT_MAX, 0, 0, NULL, RUN | JSON_RESOLVED,
-     CK(h0, 1), h0_unset, h0_set, h0_resolved},
-    {INFO("fill", "F", "initial height as a fraction of nz, h0 = round(F*nz)"),
-     K_REAL, AT(model.fill), 0, 0, 0.0, 1.0, NULL, RUN, CK(fill, 1),
-     fill_unset, fill_set, NULL},
+    INT("ny", "N", "cells along the axis", model.ny, 1, MODEL, CK(ny, 1)),
+    INT("nz", "N", "cells in height", model.nz, 1, MODEL, CK(nz, 1)),
+    HOOKED(K_INT, "h0", "N",
+           "initial column height in cells (instead of --fill)", model.h0, 0,
+           INT_MAX, 0, 0, MODEL | JSON_RESOLVED, CK(h0, 1), h0_unset, h0_set,
+           h0_resolved),
+    HOOKED(K_REAL, "fill", "F",
+           "initial height as a fraction of nz, h0 = round(F*nz)", model.fill,
+           0, 0, 0.0, 1.0, MODEL, CK(fill, 1), fill_unset, fill_set, NULL),
     REAL("faa", "F", "friction between two A grains", model.faa, 0.0,
-         DRUMCA_FRICTION_MAX, RUN, CK(faa, 1)),
+         DRUMCA_FRICTION_MAX, MODEL, CK(faa, 1)),
     REAL("fab", "F", "friction between an A and a B grain", model.fab, 0.0,
-         DRUMCA_FRICTION_MAX, RUN, CK(fab, 1)),
+         DRUMCA_FRICTION_MAX, MODEL, CK(fab, 1)),
     REAL("fbb", "F", "friction between two B grains", model.fbb, 0.0,
-         DRUMCA_FRICTION_MAX, RUN, CK(fbb, 1)),
+         DRUMCA_FRICTION_MAX, MODEL, CK(fbb, 1)),
     LONG("r", "N", "slide sweeps per rotation, omega = 1/r (unused by relax)",
-         model.r, 1, RUN, CK(r, 1)),
-    REAL("lambda", "F", "fraction of A grains", model.lambda, 0.0, 1.0, RUN,
+         model.r, 1, MODEL, CK(r, 1)),
+    REAL("lambda", "F", "fraction of A grains", model.lambda, 0.0, 1.0, MODEL,
          CK(lambda, 1)),
     LONG("steps", "N", "time steps (rotations) to run", steps, 0, RUN,
          CK(steps, 1)),
-    OF_KIND("seed", "N", "random seed, 0 .. 2^64-1", K_SEED, model.seed, RUN,
+    OF_KIND("seed", "N", "random seed, 0 .. 2^64-1", K_SEED, model.seed, MODEL,
             CK(seed, 1)),
     ENUM("end-wall", "W", "end walls at y=-1, y=ny: B, A, empty, periodic",
-         model.end_wall, end_wall_codec, RUN, CK(end_wall, 1)),
+         model.end_wall, end_wall_codec, MODEL, CK(end_wall, 1)),
     ENUM("x-wall", "W", "cells at x outside the box: empty, A, B",
-         model.x_wall, wall_codec, RUN, CK(x_wall, 1)),
+         model.x_wall, wall_codec, MODEL, CK(x_wall, 1)),
     ENUM("floor", "W", "cells below z=0: empty, A, B", model.floor,
-         wall_codec, RUN, CK(floor, 1)),
+         wall_codec, MODEL, CK(floor, 1)),
     ENUM("slide-unit", "U",
          "sweep (r x Nx*Ny attempts), attempt (r), relax (sweeps to rest)",
-         model.slide_unit, slide_unit_codec, RUN, CK(slide_unit, 1)),
+         model.slide_unit, slide_unit_codec, MODEL, CK(slide_unit, 1)),
     INT("relax-cap", "N", "most sweeps of one relax step", model.relax_cap, 1,
-        RUN, CK(relax_cap, 2)),
+        MODEL, CK(relax_cap, 2)),
     ENUM("friction-side", "S",
          "stencil side: uphill (ex in 0,-1) or downhill (0,+1)",
-         model.friction_side, friction_side_codec, RUN,
+         model.friction_side, friction_side_codec, MODEL,
          CK(friction_side, 1)),
     OF_KIND("self-term", "on|off", "the particle's own cell in the friction",
-            K_BOOL, model.self_term, RUN, CK(self_term, 1)),
+            K_BOOL, model.self_term, MODEL, CK(self_term, 1)),
     ENUM("engine", "E", "fast or reference: the same trajectory", engine,
-         engine_codec, RUN, CK(engine, 1)),
+         engine_codec, MODEL, CK(engine, 1)),
     INT("sectors", "K", "update K slabs of the axis in parallel (0: serial)",
-        sectors, 0, RUN, CK(n_sectors, 1)),
+        sectors, 0, MODEL, CK(n_sectors, 1)),
     /* Not saved: the trajectory does not depend on it (resume takes it
      * anew). */
     INT("threads", "N", "threads for --sectors (0: one per processor)",
-        threads, 0, IN_JSON, NO_CK),
+        threads, 0, IN_JSON | G_MODEL, NO_CK),
     LONG("sample-every", "N", "steps between samples", sample_every, 1, RUN,
          CK(sample_every, 1)),
     /* The list itself is a region after the fixed part (checkpoint.c);
@@ -462,11 +478,11 @@ static const setting settings[] = {
     LONG("checkpoint-every", "N",
          "write DIR/checkpoint.bin every N steps (0: only on a signal)",
          checkpoint_every, 0, RUN, CK(checkpoint_every, 1)),
-    {INFO("average-from", "T",
-          "first step of the profile average (steps/2 when not given)"),
-     K_LONG, AT(average_from), 0, LONG_MAX, 0, 0, NULL,
-     RUN | JSON_RESOLVED | CK_RESOLVED, CK(average_from, 1),
-     average_from_unset, NULL, average_from_resolved},
+    HOOKED(K_LONG, "average-from", "T",
+           "first step of the profile average (steps/2 when not given)",
+           average_from, 0, LONG_MAX, 0, 0, RUN | JSON_RESOLVED | CK_RESOLVED,
+           CK(average_from, 1), average_from_unset, NULL,
+           average_from_resolved),
     /* Not saved: the checkpoint lives in the directory. */
     OF_KIND("out", "DIR", "output directory", K_TEXT, out_dir, IN_JSON, NO_CK),
     /* Not saved, not in run.json: how a run is started and shown, never
