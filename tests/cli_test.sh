@@ -6,6 +6,7 @@
 set -u
 BIN=$1
 WORK=$2
+SRC=$(cd "$(dirname "$0")/.." && pwd) # the source tree, for its docs
 rm -rf "$WORK"
 mkdir -p "$WORK"
 cd "$WORK" || exit 1
@@ -473,6 +474,18 @@ assert n == 25, "%d defaults in the help" % n
 EOF
 [ $? -eq 0 ] && ok "every default in run --help is the default used (run.json, config.ini)" ||
   bad "run --help defaults against a run without flags"
+
+# The README's flag table and the man page name every setting the help
+# lists (both are written by hand: this keeps them true).
+missing=
+for n in $(sed -n 's/^  --\([a-z0-9-]*\).*/\1/p' help.txt); do
+  [ "$n" = help ] && continue
+  grep -qF -- "\`--$n" "$SRC/README.md" || missing="$missing README:$n"
+  grep -qF -- "\\-\\-$(echo "$n" | sed 's/-/\\-/g')" "$SRC/docs/drumca.1" ||
+    missing="$missing drumca.1:$n"
+done
+[ -z "$missing" ] && ok "README.md and drumca.1 name every setting" ||
+  bad "settings missing from the docs:$missing"
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
