@@ -80,8 +80,9 @@ bool drumca_config_get(const drumca_config *cfg, const char *name, char *buf,
                        size_t size);
 
 /* Writes cfg as an INI file to f: every setting that changes what a run
- * computes or writes (not out, force, progress, quiet, threads), so that a run of
- * this file gives the bytes of the run of cfg. DRUMCA_EIO on failure. */
+ * computes or writes (not out, force, progress, quiet, threads; not an
+ * unset one, nor snapshot-every while 0), so that a run of this file gives
+ * the bytes of the run of cfg. DRUMCA_EIO on failure. */
 drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
                                       drumca_error *err);
 

@@ -1,10 +1,14 @@
 /*
  * config.c: a run's settings by name, from flags or an INI file (inih).
  *
- * Invariant: the table below is the one list of settings, each with its
- * setter (flags and INI files) and its getter (the text that sets the same
- * value again: the help's defaults and a run's config.ini), so a setting
- * cannot be read in one place and missing from another.
+ * Invariant: the table below is the one list of settings. Each row says
+ * what the setting is (kind, range, the config field), its help, whether
+ * config.ini and run.json hold it and which checkpoint field keeps it;
+ * from the rows come the flag parser and the INI reader (one setter), the
+ * help's defaults and config.ini (one getter: the text that sets the same
+ * value again), run.json's "parameters" (settings.h) and the checkpoint's
+ * settings fields (checkpoint_format.h), so a setting cannot be read in
+ * one place and missing from another.
  */
 #include "drumca/config.h"
 
