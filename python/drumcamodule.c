@@ -54,7 +54,8 @@ typedef struct {
  * ("lambda_" for lambda, a Python keyword). Sim() takes the model's
  * settings (DRUMCA_SETTING_MODEL), run() those, a run's and force. */
 static void keyword_of(const drumca_setting_info *s, char *buf, size_t size) {
-  snprintf(buf, size, "%s%s", s->name, strcmp(s->name, "lambda") == 0 ? "_" : "");
+  snprintf(buf, size, "%s%s", s->name,
+           strcmp(s->name, "lambda") == 0 ? "_" : "");
   for (char *c = buf; *c; c++)
     if (*c == '-')
       *c = '_';
@@ -62,8 +63,8 @@ static void keyword_of(const drumca_setting_info *s, char *buf, size_t size) {
 
 static bool takes(const drumca_setting_info *s, bool run) {
   return s->group == DRUMCA_SETTING_MODEL ||
-         (run && (s->group == DRUMCA_SETTING_RUN ||
-                  strcmp(s->name, "force") == 0));
+         (run &&
+          (s->group == DRUMCA_SETTING_RUN || strcmp(s->name, "force") == 0));
 }
 
 /* The setting of keyword k for Sim() (or run(), when `run`); NULL when it

@@ -479,8 +479,8 @@ static void test_help_defaults_are_used(void **state) {
     if (drumca_config_set(&again, s->name, text, &err) != DRUMCA_OK)
       fail_msg("--%s's default '%s': %s", s->name, text, err.msg);
     if (memcmp(&again, &init, sizeof init) != 0)
-      fail_msg("--%s's printed default '%s' is not the default used",
-               s->name, text);
+      fail_msg("--%s's printed default '%s' is not the default used", s->name,
+               text);
     drumca_config_free(&again);
   }
   /* All but preset (not a value), h0 (fill is used), average-from
@@ -534,10 +534,10 @@ static void test_settings_table(void **state) {
     run += s->group == DRUMCA_SETTING_RUN;
     session += s->group == DRUMCA_SETTING_SESSION;
   }
-  assert_int_equal(model, 22); /* preset .. threads */
-  assert_int_equal(run, 6);    /* steps, sample-every, snapshot-at,
-                                  snapshot-every, checkpoint-every,
-                                  average-from */
+  assert_int_equal(model, 22);  /* preset .. threads */
+  assert_int_equal(run, 6);     /* steps, sample-every, snapshot-at,
+                                   snapshot-every, checkpoint-every,
+                                   average-from */
   assert_int_equal(session, 4); /* out, force, progress, quiet */
 }
 

@@ -1,8 +1,8 @@
 /*
  * runinfo.h: run.json, the metadata of a run (cJSON): every setting as used,
  * defaults included (but snapshot-every, there only when on, so that the
- * files of runs made before it stay as they were), the program version, start and end time, attempts,
- * accepted slides, wall time, and how the run ended.
+ * files of runs made before it stay as they were), the program version, start
+ * and end time, attempts, accepted slides, wall time, and how the run ended.
  */
 #ifndef DRUMCA_RUNINFO_H
 #define DRUMCA_RUNINFO_H

@@ -132,7 +132,8 @@ void drumca_ck_head_decode(ck_head *h, const uint8_t *buf) {
 /* The fields of the version written fill CK_HEAD exactly, and those of
  * versions 1 and 2 the 272 bytes they had (checked at compile time). */
 #define SIZE_OF(field, since) +sizeof(((ck_head *)0)->field)
-#define SIZE_TO_2(field, since) +((since) <= 2 ? sizeof(((ck_head *)0)->field) : 0)
+#define SIZE_TO_2(field, since)                                                \
+  +((since) <= 2 ? sizeof(((ck_head *)0)->field) : 0)
 _Static_assert(CK_PREFIX CK_FIELDS(SIZE_OF) == CK_HEAD,
                "the fixed part of a checkpoint is CK_HEAD bytes");
 _Static_assert(CK_PREFIX CK_FIELDS(SIZE_TO_2) == 272,

@@ -52,6 +52,8 @@ typedef struct ck_head {
  * version's fixed part is a prefix of this one (relax_cap's slot is in
  * version 1's layout, as a zero). Encode, decode and the fixed part's
  * length all walk this one list. */
+/* The list is laid out by hand, lines of fields in file order. */
+/* clang-format off */
 #define CK_FIELDS(F)                                                           \
   F(nx, 1) F(ny, 1) F(nz, 1) F(h0, 1) F(fill, 1) F(faa, 1) F(fab, 1)           \
   F(fbb, 1) F(lambda, 1) F(r, 1) F(seed, 1) F(end_wall, 1) F(x_wall, 1)        \
@@ -61,6 +63,7 @@ typedef struct ck_head {
   F(relax_cap, 1) F(t, 1) F(attempts, 1) F(accepted, 1) F(rng, 1)              \
   F(flux_steps, 1) F(n_profile, 1) F(avg_samples, 1) F(marks, 1)               \
   F(snapshot_every, 3)
+/* clang-format on */
 
 /* The length of the fixed part of a file of format `version` (prefix
  * included), or 0 for a version this drumca does not know. */
@@ -84,8 +87,7 @@ _Static_assert(sizeof(drumca_config) == 4288,
 /* The length of a file of this fixed part, and of each variable region;
  * head: the fixed part's own (drumca_ck_head_len of h->version). */
 typedef struct ck_layout {
-  uint64_t head, snapshots, sectors, flux, profile, sums, heights, sigma,
-      total;
+  uint64_t head, snapshots, sectors, flux, profile, sums, heights, sigma, total;
 } ck_layout;
 
 /* a + b and a * b that stick at UINT64_MAX on overflow. */

@@ -19,9 +19,9 @@
 #include <inttypes.h>
 #include <limits.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <stddef.h>
 #include <string.h>
 
 #include "checkpoint_format.h"
@@ -193,7 +193,6 @@ static drumca_status parse_bool(const char *name, const char *text, bool *out,
                      name, text);
 }
 
-
 /* "t1,t2,..." into a sorted list without duplicates; "" or "none" clears. */
 static drumca_status parse_snapshots(drumca_config *cfg, const char *text,
                                      drumca_error *err) {
@@ -274,15 +273,15 @@ typedef struct enum_codec {
   const char *choices;
 } enum_codec;
 
-#define ENUM_CODEC(id, type, name_fn, parse_expr, max_code, list)             \
-  static const char *id##_name(int code) { return name_fn((type)code); }     \
-  static bool id##_parse(const char *text, int *code) {                      \
-    type v;                                                                  \
-    const bool ok = (parse_expr) == DRUMCA_OK;                               \
-    if (ok)                                                                  \
-      *code = (int)v;                                                        \
-    return ok;                                                               \
-  }                                                                          \
+#define ENUM_CODEC(id, type, name_fn, parse_expr, max_code, list)              \
+  static const char *id##_name(int code) { return name_fn((type)code); }       \
+  static bool id##_parse(const char *text, int *code) {                        \
+    type v;                                                                    \
+    const bool ok = (parse_expr) == DRUMCA_OK;                                 \
+    if (ok)                                                                    \
+      *code = (int)v;                                                          \
+    return ok;                                                                 \
+  }                                                                            \
   static const enum_codec id = {id##_name, id##_parse, max_code, list};
 
 ENUM_CODEC(end_wall_codec, drumca_wall, drumca_wall_name,
@@ -294,10 +293,9 @@ ENUM_CODEC(wall_codec, drumca_wall, drumca_wall_name,
 ENUM_CODEC(slide_unit_codec, drumca_slide_unit, drumca_slide_unit_name,
            drumca_slide_unit_parse(text, &v, NULL), DRUMCA_SLIDE_UNIT_RELAX,
            "sweep, attempt, relax")
-ENUM_CODEC(friction_side_codec, drumca_friction_side,
-           drumca_friction_side_name,
-           drumca_friction_side_parse(text, &v, NULL),
-           DRUMCA_FRICTION_DOWNHILL, "uphill, downhill")
+ENUM_CODEC(friction_side_codec, drumca_friction_side, drumca_friction_side_name,
+           drumca_friction_side_parse(text, &v, NULL), DRUMCA_FRICTION_DOWNHILL,
+           "uphill, downhill")
 ENUM_CODEC(engine_codec, drumca_engine, drumca_engine_name,
            drumca_engine_parse(text, &v, NULL), DRUMCA_ENGINE_FAST,
            "fast, reference")
@@ -349,10 +347,10 @@ typedef struct ck_field {
 typedef struct setting {
   drumca_setting_info info; /* name: the flag, the INI key, run.json's key */
   kind kind;
-  size_t at;                /* offsetof(drumca_config, the value) */
-  long lo, hi;              /* K_INT, K_LONG */
-  double rlo, rhi;          /* K_REAL */
-  const enum_codec *codec;  /* K_ENUM */
+  size_t at;               /* offsetof(drumca_config, the value) */
+  long lo, hi;             /* K_INT, K_LONG */
+  double rlo, rhi;         /* K_REAL */
+  const enum_codec *codec; /* K_ENUM */
   int flags;
   ck_field ck;
   /* The odd ones (NULL for most): whether the value is unset (nothing in
@@ -380,29 +378,44 @@ static long average_from_resolved(const drumca_config *c) {
 
 #define AT(member) offsetof(drumca_config, member)
 #define CK(field, since)                                                       \
-  {offsetof(ck_head, field), sizeof(((ck_head *)0)->field), since}
-#define NO_CK {0, 0, 0}
-#define INFO(name, arg, help, flags) {name, arg, help, GROUP_OF(flags)}
+  { offsetof(ck_head, field), sizeof(((ck_head *)0)->field), since }
+#define NO_CK                                                                  \
+  { 0, 0, 0 }
+#define INFO(name, arg, help, flags)                                           \
+  { name, arg, help, GROUP_OF(flags) }
 /* Rows by kind: name, metavariable, help, the value, then its range or
  * codec, the flags and the checkpoint field. */
 #define INT(n, a, h, m, lo, flags, ck)                                         \
-  {INFO(n, a, h, flags), K_INT, AT(m), lo, INT_MAX, 0, 0, NULL, flags, ck, NULL,      \
-   NULL, NULL}
+  {                                                                            \
+    INFO(n, a, h, flags), K_INT, AT(m), lo, INT_MAX, 0, 0, NULL, flags, ck,    \
+        NULL, NULL, NULL                                                       \
+  }
 #define LONG(n, a, h, m, lo, flags, ck)                                        \
-  {INFO(n, a, h, flags), K_LONG, AT(m), lo, LONG_MAX, 0, 0, NULL, flags, ck, NULL,    \
-   NULL, NULL}
+  {                                                                            \
+    INFO(n, a, h, flags), K_LONG, AT(m), lo, LONG_MAX, 0, 0, NULL, flags, ck,  \
+        NULL, NULL, NULL                                                       \
+  }
 #define REAL(n, a, h, m, lo, hi, flags, ck)                                    \
-  {INFO(n, a, h, flags), K_REAL, AT(m), 0, 0, lo, hi, NULL, flags, ck, NULL, NULL,    \
-   NULL}
+  {                                                                            \
+    INFO(n, a, h, flags), K_REAL, AT(m), 0, 0, lo, hi, NULL, flags, ck, NULL,  \
+        NULL, NULL                                                             \
+  }
 #define ENUM(n, a, h, m, codec, flags, ck)                                     \
-  {INFO(n, a, h, flags), K_ENUM, AT(m), 0, 0, 0, 0, &codec, flags, ck, NULL, NULL,    \
-   NULL}
+  {                                                                            \
+    INFO(n, a, h, flags), K_ENUM, AT(m), 0, 0, 0, 0, &codec, flags, ck, NULL,  \
+        NULL, NULL                                                             \
+  }
 #define OF_KIND(n, a, h, k, m, flags, ck)                                      \
-  {INFO(n, a, h, flags), k, AT(m), 0, 0, 0, 0, NULL, flags, ck, NULL, NULL, NULL}
+  {                                                                            \
+    INFO(n, a, h, flags), k, AT(m), 0, 0, 0, 0, NULL, flags, ck, NULL, NULL,   \
+        NULL                                                                   \
+  }
 /* A number with the hooks of the odd ones (h0, fill, average-from). */
-#define HOOKED(k, n, a, h, m, lo, hi, rlo, rhi, flags, ck, unset, after, res)   \
-  {INFO(n, a, h, flags), k, AT(m), lo, hi, rlo, rhi, NULL, flags, ck, unset,   \
-   after, res}
+#define HOOKED(k, n, a, h, m, lo, hi, rlo, rhi, flags, ck, unset, after, res)  \
+  {                                                                            \
+    INFO(n, a, h, flags), k, AT(m), lo, hi, rlo, rhi, NULL, flags, ck, unset,  \
+        after, res                                                             \
+  }
 
 #define RUN (IN_INI | IN_JSON)
 #define MODEL (RUN | G_MODEL)
@@ -446,10 +459,10 @@ static const setting settings[] = {
             CK(seed, 1)),
     ENUM("end-wall", "W", "end walls at y=-1, y=ny: B, A, empty, periodic",
          model.end_wall, end_wall_codec, MODEL, CK(end_wall, 1)),
-    ENUM("x-wall", "W", "cells at x outside the box: empty, A, B",
-         model.x_wall, wall_codec, MODEL, CK(x_wall, 1)),
-    ENUM("floor", "W", "cells below z=0: empty, A, B", model.floor,
-         wall_codec, MODEL, CK(floor, 1)),
+    ENUM("x-wall", "W", "cells at x outside the box: empty, A, B", model.x_wall,
+         wall_codec, MODEL, CK(x_wall, 1)),
+    ENUM("floor", "W", "cells below z=0: empty, A, B", model.floor, wall_codec,
+         MODEL, CK(floor, 1)),
     ENUM("slide-unit", "U",
          "sweep (r x Nx*Ny attempts), attempt (r), relax (sweeps to rest)",
          model.slide_unit, slide_unit_codec, MODEL, CK(slide_unit, 1)),
@@ -457,8 +470,7 @@ static const setting settings[] = {
         MODEL, CK(relax_cap, 2)),
     ENUM("friction-side", "S",
          "stencil side: uphill (ex in 0,-1) or downhill (0,+1)",
-         model.friction_side, friction_side_codec, MODEL,
-         CK(friction_side, 1)),
+         model.friction_side, friction_side_codec, MODEL, CK(friction_side, 1)),
     OF_KIND("self-term", "on|off", "the particle's own cell in the friction",
             K_BOOL, model.self_term, MODEL, CK(self_term, 1)),
     ENUM("engine", "E", "fast or reference: the same trajectory", engine,
@@ -467,8 +479,8 @@ static const setting settings[] = {
         sectors, 0, MODEL, CK(n_sectors, 1)),
     /* Not saved: the trajectory does not depend on it (resume takes it
      * anew). */
-    INT("threads", "N", "threads for --sectors (0: one per processor)",
-        threads, 0, IN_JSON | G_MODEL, NO_CK),
+    INT("threads", "N", "threads for --sectors (0: one per processor)", threads,
+        0, IN_JSON | G_MODEL, NO_CK),
     LONG("sample-every", "N", "steps between samples", sample_every, 1, RUN,
          CK(sample_every, 1)),
     /* The list itself is a region after the fixed part (checkpoint.c);
@@ -493,11 +505,11 @@ static const setting settings[] = {
      * what it computes. */
     OF_KIND("force", NULL, "write into a non-empty --out directory", K_BOOL,
             force, 0, NO_CK),
-    OF_KIND("progress", NULL,
-            "show the progress line even when not a terminal", K_SWITCH3,
-            progress, 0, NO_CK),
-    OF_KIND("quiet", NULL, "print nothing but errors (no progress, no "
-                           "summary)",
+    OF_KIND("progress", NULL, "show the progress line even when not a terminal",
+            K_SWITCH3, progress, 0, NO_CK),
+    OF_KIND("quiet", NULL,
+            "print nothing but errors (no progress, no "
+            "summary)",
             K_BOOL, quiet, 0, NO_CK),
 };
 
@@ -575,8 +587,8 @@ static drumca_status set_value(drumca_config *c, const setting *s,
       return drumca_fail(e, DRUMCA_EINVAL, "%s: the directory name is empty",
                          name);
     if (strlen(v) >= sizeof c->out_dir - 64)
-      return drumca_fail(e, DRUMCA_EINVAL,
-                         "%s: the directory name is too long", name);
+      return drumca_fail(e, DRUMCA_EINVAL, "%s: the directory name is too long",
+                         name);
     snprintf(c->out_dir, sizeof c->out_dir, "%s", v);
     break;
   case K_PRESET:
