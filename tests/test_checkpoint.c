@@ -22,6 +22,7 @@
 
 #include "engine/sim_internal.h"
 #include "drumca/checkpoint.h"
+#include "io/checkpoint_format.h"
 
 typedef struct run {
   drumca_config cfg;
@@ -347,6 +348,15 @@ static void test_refusals(void **state) {
   rmdir(dir);
 }
 
+/* Every setting a run's config.ini holds has its checkpoint field, each
+ * its own, of its width. */
+static void test_settings_table_fields(void **state) {
+  (void)state;
+  const char *bad = drumca_settings_table_check();
+  if (bad != NULL)
+    fail_msg("setting '%s': its checkpoint field is missing or wrong", bad);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_resume_reference),
@@ -355,6 +365,7 @@ int main(void) {
       cmocka_unit_test(test_resume_relax),
       cmocka_unit_test(test_version_1_read),
       cmocka_unit_test(test_refusals),
+      cmocka_unit_test(test_settings_table_fields),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

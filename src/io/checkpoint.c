@@ -295,7 +295,8 @@ drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
   /* The settings' codes are checked with the table (config_of); these
    * are the checks a setting's range alone does not make. */
   if (h->has_flux > 1)
-    return REFUSE("checkpoint %s: a setting holds an unknown code", name);
+    return REFUSE("checkpoint %s: the flux-on byte holds %u, not 0 or 1", name,
+                  (unsigned)h->has_flux);
   /* Version 1 had neither the relax unit nor its cap (a zero there). */
   if (h->version < 2 &&
       (h->relax_cap != 0 || h->slide_unit == DRUMCA_SLIDE_UNIT_RELAX))

@@ -110,6 +110,12 @@ void drumca_settings_to_ck(const drumca_config *cfg, ck_head *h);
 drumca_status drumca_settings_from_ck(const ck_head *h, drumca_config *cfg,
                                       const char *name, drumca_error *err);
 
+/* The first row of the settings table whose checkpoint column is wrong
+ * (a setting config.ini holds but the checkpoint does not, a width that is
+ * not its field's, two settings in one field), or NULL: the tests' check
+ * that a new row was given its field. */
+const char *drumca_settings_table_check(void);
+
 /* The fixed part's fields after the prefix, into buf (CK_HEAD bytes: the
  * current version), or out of it (the fields of h->version, taken from the
  * prefix; the rest zero). */

@@ -790,6 +790,26 @@ void drumca_settings_to_ck(const drumca_config *cfg, ck_head *h) {
   }
 }
 
+const char *drumca_settings_table_check(void) {
+  for (size_t i = 0; i < N_SETTINGS; i++) {
+    const setting *s = &settings[i];
+    const size_t w = s->ck.width;
+    /* What changes a run's outputs must survive a resume. */
+    if ((s->flags & IN_INI) && w == 0)
+      return s->info.name;
+    if (w != 0 &&
+        (s->ck.at < offsetof(ck_head, nx) || s->ck.at + w > sizeof(ck_head) ||
+         (w != 1 && w != 4 && w != 8) ||
+         ((s->kind == K_REAL || s->kind == K_SEED) && w != 8) ||
+         s->ck.since < 1 || s->ck.since > DRUMCA_CHECKPOINT_VERSION))
+      return s->info.name;
+    for (size_t j = 0; w != 0 && j < i; j++)
+      if (settings[j].ck.width != 0 && settings[j].ck.at == s->ck.at)
+        return s->info.name;
+  }
+  return NULL;
+}
+
 drumca_status drumca_settings_from_ck(const ck_head *h, drumca_config *cfg,
                                       const char *name, drumca_error *err) {
   for (size_t i = 0; i < N_SETTINGS; i++) {
