@@ -6,6 +6,7 @@
 set -u
 BIN=$1
 WORK=$2
+SRC=$(cd "$(dirname "$0")/.." && pwd) # the source tree, for its docs
 rm -rf "$WORK"
 mkdir -p "$WORK"
 cd "$WORK" || exit 1
@@ -119,7 +120,7 @@ expect_usage_error "a known option as a value" "'--out' needs a value before '--
 # Every run writes OUT/config.ini, which runs again to the same bytes;
 # a run.json given as --config is named as such.
 "$BIN" run "${small[@]}" --fbb 0.9 --seed 11 --snapshot-at 10,20 --checkpoint-every 10 \
-  --out ini_a >/dev/null 2>&1
+  --snapshot-every 15 --out ini_a >/dev/null 2>&1
 "$BIN" run --config ini_a/config.ini --out ini_b >/dev/null 2>&1
 same=yes
 for f in ini_a/*; do
@@ -307,6 +308,49 @@ for s in sets:
     assert os.path.exists(os.path.join(d, s.get("file")))
 EOF
 then ok "sigma.pvd: the snapshots, timesteps in steps"; else bad "sigma.pvd"; fi
+# --snapshot-every N: a snapshot at every multiple of N (0 included), the
+# listed ones besides, each once; in config.ini and run.json. A run
+# stopped at step 8 and resumed to 20 gives the bytes of the whole run.
+every=(--nx 6 --ny 12 --nz 16 --h0 5 --r 2 --sample-every 4 --snapshot-every 4
+  --snapshot-at 7,8 --average-from 5)
+"$BIN" run "${every[@]}" --steps 20 --out se >/dev/null 2>err.txt
+rc=$?
+got=$(cd se && ls sigma_*.npy | sed 's/sigma_\([0-9]*\).npy/\1/' | sort -n | tr '\n' ' ')
+if [ $rc -eq 0 ] && [ "$got" = "0 4 7 8 12 16 20 " ] &&
+   grep -qx 'snapshot-every = 4' se/config.ini &&
+   grep -q '"snapshot-every":[[:space:]]*4,' se/run.json &&
+   "${PYTHON:-/usr/bin/python3}" - se <<'EOF'
+import os, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+sets = ET.parse(os.path.join(d, "sigma.pvd")).getroot().find("Collection")
+steps = [int(s.get("timestep")) for s in sets.findall("DataSet")]
+assert steps == [0, 4, 7, 8, 12, 16, 20], steps
+assert all(os.path.exists(os.path.join(d, "sigma_%d.vti" % t)) for t in steps)
+EOF
+then ok "--snapshot-every: snapshots at 0, 4, ..., 20 and the listed 7, 8; sigma.pvd lists them"
+else bad "--snapshot-every (rc=$rc, snapshots: $got): $(head -c 200 err.txt)"; fi
+grep -q 'snapshot-every' r1/config.ini r1/run.json &&
+  bad "snapshot-every 0 is written (old runs' files would change)" ||
+  ok "snapshot-every 0 (off) leaves config.ini and run.json as they were"
+"$BIN" run "${every[@]}" --steps 8 --checkpoint-every 3 --out se2 >/dev/null 2>&1 &&
+  "$BIN" resume se2 --steps 20 >/dev/null 2>err.txt
+rc=$?
+same=yes
+for f in se/*; do
+  f=${f#se/}
+  case $f in run.json | config.ini | checkpoint*) continue ;; esac
+  cmp -s "se/$f" "se2/$f" || same="no ($f)"
+done
+[ $rc -eq 0 ] && [ "$same" = yes ] && [ "$(ls se | grep -c '^sigma_')" = "$(ls se2 | grep -c '^sigma_')" ] &&
+  grep -qx 'snapshot-every = 4' se2/config.ini &&
+  ok "--snapshot-every survives a resume: the bytes of the whole run" ||
+  bad "--snapshot-every resumed (rc=$rc, same: $same): $(head -c 200 err.txt)"
+expect_usage_error "snapshot-every negative" "snapshot-every = -1 is out of range" \
+  run "${small[@]}" --snapshot-every -1 --out u5
+expect_usage_error "snapshot-every past the end" "snapshot-every = 21 is out of range [0, steps = 20]" \
+  run "${small[@]}" --snapshot-every 21 --out u5
+expect_usage_error "snapshot-every not a number" "snapshot-every: '5s' is not an integer" \
+  run "${small[@]}" --snapshot-every 5s --out u5
 "$BIN" run "${small[@]}" --seed 6 --snapshot-at 20 --out r3 >/dev/null 2>&1
 cmp -s r1/sigma_20.npy r3/sigma_20.npy && bad "different seed, same state" ||
   ok "different seed, different trajectory"
@@ -393,6 +437,55 @@ fi
 "$BIN" run --steps 3 >out.txt 2>err.txt && grep -q 'output in drumca-out/' out.txt &&
   grep -q '"ny":[[:space:]]*200' drumca-out/run.json && ok "defaults: paper's drum into drumca-out" ||
   bad "default run: $(cat err.txt)"
+
+# Every default `drumca run --help` prints is the one a run without flags
+# uses, as its run.json and config.ini record it.
+mkdir -p noflags && (cd noflags && "$BIN" run >/dev/null 2>&1) &&
+  "$BIN" run --help >help.txt 2>&1 &&
+  "${PYTHON:-/usr/bin/python3}" - help.txt noflags/drumca-out <<'EOF'
+import json, os, re, sys
+help_text, run = sys.argv[1], sys.argv[2]
+params = json.load(open(os.path.join(run, "run.json")))["parameters"]
+ini = {}
+for line in open(os.path.join(run, "config.ini")):
+    m = re.match(r"^([a-z0-9-]+) = (.*)$", line.rstrip("\n"))
+    if m:
+        ini[m.group(1)] = m.group(2)
+n = 0
+for line in open(help_text):
+    m = re.match(r"^  --([a-z0-9-]+) \S+ .*\(default (.*)\)$", line.rstrip("\n"))
+    if not m:
+        continue
+    name, text = m.groups()
+    n += 1
+    if name == "snapshot-every":  # off: left out of both files
+        assert text == "0" and name not in params and name not in ini, line
+        continue
+    assert name in params, "--%s is not in run.json" % name
+    used = params[name]
+    if name == "threads":  # 0: one per processor; run.json holds the count
+        assert text == "0" and used >= 1, line
+        continue
+    same = float(text) == used if isinstance(used, (int, float)) else text == used
+    assert same, "--%s: the help says %s, run.json %r" % (name, text, used)
+    if name in ini:
+        assert ini[name] == text, "--%s: config.ini says %s" % (name, ini[name])
+assert n == 25, "%d defaults in the help" % n
+EOF
+[ $? -eq 0 ] && ok "every default in run --help is the default used (run.json, config.ini)" ||
+  bad "run --help defaults against a run without flags"
+
+# The README's flag table and the man page name every setting the help
+# lists (both are written by hand: this keeps them true).
+missing=
+for n in $(sed -n 's/^  --\([a-z0-9-]*\).*/\1/p' help.txt); do
+  [ "$n" = help ] && continue
+  grep -qF -- "\`--$n" "$SRC/README.md" || missing="$missing README:$n"
+  grep -qF -- "\\-\\-$(echo "$n" | sed 's/-/\\-/g')" "$SRC/docs/drumca.1" ||
+    missing="$missing drumca.1:$n"
+done
+[ -z "$missing" ] && ok "README.md and drumca.1 name every setting" ||
+  bad "settings missing from the docs:$missing"
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -37,6 +37,7 @@ typedef struct drumca_config {
                             signal and at the end, see docs/reliability.md) */
   long *snapshot_at; /* sorted, without duplicates; owned */
   size_t n_snapshots;
+  long snapshot_every; /* also a snapshot at every multiple; 0: none */
   char out_dir[DRUMCA_PATH_MAX];
   bool force;
   drumca_progress_mode progress;
@@ -79,8 +80,9 @@ bool drumca_config_get(const drumca_config *cfg, const char *name, char *buf,
                        size_t size);
 
 /* Writes cfg as an INI file to f: every setting that changes what a run
- * computes or writes (not out, force, progress, quiet, threads), so that a run of
- * this file gives the bytes of the run of cfg. DRUMCA_EIO on failure. */
+ * computes or writes (not out, force, progress, quiet, threads; not an
+ * unset one, nor snapshot-every while 0), so that a run of this file gives
+ * the bytes of the run of cfg. DRUMCA_EIO on failure. */
 drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
                                       drumca_error *err);
 
@@ -103,18 +105,29 @@ drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
                                           const char *name, drumca_error *err);
 
 /* Checks the model's parameters and the run's settings together (steps >= 0,
- * sample-every >= 1, snapshots within [0, steps]). */
+ * sample-every >= 1, snapshots within [0, steps], snapshot-every at most
+ * steps). */
 drumca_status drumca_config_validate(const drumca_config *cfg,
                                      drumca_error *err);
 
 /* The first step whose sample enters the time averages. */
 long drumca_config_average_from(const drumca_config *cfg);
 
+/* What a setting is about. */
+typedef enum drumca_setting_group {
+  DRUMCA_SETTING_MODEL = 0,  /* the drum and how it is computed (engine,
+                                sectors, threads): Python's Sim() */
+  DRUMCA_SETTING_RUN = 1,    /* how long a run goes and what it writes */
+  DRUMCA_SETTING_SESSION = 2 /* where it writes and what the terminal shows
+                                (out, force, progress, quiet) */
+} drumca_setting_group;
+
 /* The i-th setting in help order, or NULL past the last. */
 typedef struct drumca_setting_info {
   const char *name;
   const char *arg;  /* metavariable, or NULL for a switch */
   const char *help;
+  drumca_setting_group group;
 } drumca_setting_info;
 const drumca_setting_info *drumca_config_setting(size_t i);
 
