@@ -104,12 +104,39 @@ for t in [0, 20, STEPS]:
     reader.SetFileName(os.path.join(out, f"sigma_{t}.vti"))
     reader.Update()
     img = reader.GetOutput()
-    check(img.GetDimensions() == (NX, NY, NZ), f"sigma_{t}.vti dimensions")
-    arr = img.GetPointData().GetArray("sigma")
-    check(arr is not None, f"sigma_{t}.vti has point array sigma")
-    if arr is not None:
+    # One cube per cell: points 0..n on each axis, bounds the drum's.
+    check(img.GetDimensions() == (NX + 1, NY + 1, NZ + 1),
+          f"sigma_{t}.vti point dimensions (nx+1, ny+1, nz+1)")
+    check(tuple(img.GetBounds()) == (0, NX, 0, NY, 0, NZ),
+          f"sigma_{t}.vti bounds 0..nx, 0..ny, 0..nz")
+    arr = img.GetCellData().GetArray("sigma")
+    check(arr is not None and arr.GetNumberOfTuples() == NX * NY * NZ,
+          f"sigma_{t}.vti has cell array sigma of nx*ny*nz values")
+    if arr is not None and arr.GetNumberOfTuples() == NX * NY * NZ:
         v = vtk_to_numpy(arr).reshape(NZ, NY, NX).transpose(2, 1, 0)
         check(np.array_equal(v, sigma), f"sigma_{t}.vti equals sigma_{t}.npy")
+    fd = img.GetFieldData()
+    got = {}
+    for i in range(fd.GetNumberOfArrays()):
+        a = fd.GetAbstractArray(i)
+        got[a.GetName()] = (a.GetValue(0) if a.IsA("vtkStringArray")
+                            else vtk_to_numpy(a)[0])
+    check(got.get("step") == t, f"sigma_{t}.vti FieldData step = {t}")
+    # Every parameter run.json gives of the model, with the same value
+    # (run.json writes the seed as a string, fill null when h0 is given).
+    for key in ["nx", "ny", "nz", "h0", "faa", "fab", "fbb", "r", "lambda",
+                "seed", "end-wall", "x-wall", "floor", "slide-unit",
+                "relax-cap", "friction-side", "self-term"]:
+        want = params[key]
+        have = got.get(key)
+        if key == "seed":
+            same = have is not None and int(have) == int(want)
+        else:
+            same = have is not None and have == want
+        check(same, f"sigma_{t}.vti FieldData {key} = run.json's {want!r}"
+              f" (got {have!r})")
+    check("fill" not in got, f"sigma_{t}.vti FieldData: no fill with h0 given")
+    check(got.get("sectors") == 0, f"sigma_{t}.vti FieldData sectors = 0")
 
 prof = np.genfromtxt(os.path.join(out, "profile_h.csv"), delimiter=",",
                      names=True)

@@ -4,7 +4,8 @@
 # - with the same --sectors, 1, 2, 3 and 4 ranks give every output of the
 #   one-process sector run byte for byte (fast and reference engines, end
 #   walls and periodic ends, the literal reading, 2 threads a rank), and the
-#   .pvti snapshot reads back (VTK) as the one-process .vti;
+#   .pvti snapshot reads back (VTK) as the one-process .vti, its cells
+#   the .npy and its FieldData the same;
 # - their checkpoints are byte for byte the one-process run's; a run
 #   resumes on another number of ranks (4 -> 1, 2, 3, and one process), and
 #   a one-process checkpoint resumes on 2 ranks, all to the same bytes;
@@ -83,7 +84,7 @@ for i in "${!cases[@]}"; do
     fi
   done
 done
-if "$PY" - one0/sigma_60.vti r0.4/sigma_60.pvti <<'EOF'
+if "$PY" - one0/sigma_60.vti r0.4/sigma_60.pvti r0.4/sigma_60.npy <<'EOF'
 import sys
 import numpy as np
 import vtk
@@ -93,12 +94,28 @@ def read(path, reader):
     r.SetFileName(path)
     r.Update()
     o = r.GetOutput()
-    return o.GetDimensions(), vtk_to_numpy(o.GetPointData().GetArray("sigma"))
-d1, a1 = read(sys.argv[1], vtk.vtkXMLImageDataReader)
-d2, a2 = read(sys.argv[2], vtk.vtkXMLPImageDataReader)
-sys.exit(0 if d1 == d2 and np.array_equal(a1, a2) else 1)
+    fd = o.GetFieldData()
+    fields = {}
+    for i in range(fd.GetNumberOfArrays()):
+        a = fd.GetAbstractArray(i)
+        fields[a.GetName()] = (a.GetValue(0) if a.IsA("vtkStringArray")
+                               else vtk_to_numpy(a)[0])
+    return (o.GetDimensions(), o.GetBounds(),
+            vtk_to_numpy(o.GetCellData().GetArray("sigma")), fields)
+d1, b1, a1, f1 = read(sys.argv[1], vtk.vtkXMLImageDataReader)
+d2, b2, a2, f2 = read(sys.argv[2], vtk.vtkXMLPImageDataReader)
+s = np.load(sys.argv[3])
+nx, ny, nz = s.shape
+ok = (d1 == d2 == (nx + 1, ny + 1, nz + 1) and
+      b1 == b2 == (0, nx, 0, ny, 0, nz) and np.array_equal(a1, a2) and
+      np.array_equal(a2.reshape(nz, ny, nx).transpose(2, 1, 0), s) and
+      f1 == f2 and f2["step"] == 60 and f2["sectors"] == 8 and
+      f2["ny"] == ny)
+if not ok:
+    print(d1, d2, b1, b2, f1, f2)
+sys.exit(0 if ok else 1)
 EOF
-then ok "the 4-rank .pvti reads back as the one-process .vti"
+then ok "the 4-rank .pvti reads back as the one-process .vti: cells = .npy, bounds, FieldData"
 else bad "the 4-rank .pvti"; fi
 if grep -q 'timestep="60" group="" part="0" file="sigma_60.pvti"' r0.4/sigma.pvd &&
    grep -q 'file="sigma_60.vti"' one0/sigma.pvd

@@ -79,7 +79,7 @@ static uint64_t write_and_check(const fixture *fx, const drumca_lattice *lat) {
   char path[256];
   snprintf(path, sizeof path, "%s/lat.vti", fx->dir);
   drumca_error err = {{0}};
-  assert_int_equal(drumca_vti_write(path, lat, &err), DRUMCA_OK);
+  assert_int_equal(drumca_vti_write(path, lat, NULL, &err), DRUMCA_OK);
   char tmp[300];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   assert_int_equal(access(tmp, F_OK), -1);
@@ -95,15 +95,17 @@ static uint64_t write_and_check(const fixture *fx, const drumca_lattice *lat) {
   assert_memory_equal(file, head, sizeof head - 1);
 
   char extent[128];
+  /* One cube per cell: the points run to nx, ny, nz. */
   snprintf(extent, sizeof extent, "WholeExtent=\"0 %d 0 %d 0 %d\"",
-           lat->nx - 1, lat->ny - 1, lat->nz - 1);
+           lat->nx, lat->ny, lat->nz);
   assert_non_null(strstr(text, extent));
   snprintf(extent, sizeof extent, "<Piece Extent=\"0 %d 0 %d 0 %d\">",
-           lat->nx - 1, lat->ny - 1, lat->nz - 1);
+           lat->nx, lat->ny, lat->nz);
   assert_non_null(strstr(text, extent));
   assert_non_null(strstr(text, "Origin=\"0 0 0\""));
   assert_non_null(strstr(text, "Spacing=\"1 1 1\""));
-  assert_non_null(strstr(text, "<PointData Scalars=\"sigma\">"));
+  assert_non_null(strstr(text, "<CellData Scalars=\"sigma\">"));
+  assert_null(strstr(text, "<FieldData>")); /* none without a meta */
   assert_non_null(strstr(text, "<DataArray type=\"UInt8\" Name=\"sigma\" "
                                "format=\"appended\" offset=\"0\""));
 
@@ -197,7 +199,7 @@ static void test_write_errors(void **state) {
   char path[256], tmp[300];
 
   snprintf(path, sizeof path, "%s/no/such/dir/a.vti", fx->dir);
-  assert_int_equal(drumca_vti_write(path, lat, &err), DRUMCA_EIO);
+  assert_int_equal(drumca_vti_write(path, lat, NULL, &err), DRUMCA_EIO);
   assert_non_null(strstr(err.msg, path));
 
   snprintf(path, sizeof path, "%s/keep.vti", fx->dir);
@@ -207,7 +209,7 @@ static void test_write_errors(void **state) {
   fputs("old", f);
   fclose(f);
   assert_int_equal(mkdir(tmp, 0700), 0);
-  assert_int_equal(drumca_vti_write(path, lat, &err), DRUMCA_EIO);
+  assert_int_equal(drumca_vti_write(path, lat, NULL, &err), DRUMCA_EIO);
   assert_non_null(strstr(err.msg, path));
   size_t len;
   unsigned char *got = slurp(path, &len);
@@ -216,7 +218,38 @@ static void test_write_errors(void **state) {
   free(got);
   assert_int_equal(rmdir(tmp), 0);
 
-  assert_int_equal(drumca_vti_write(path, NULL, &err), DRUMCA_EINVAL);
+  assert_int_equal(drumca_vti_write(path, NULL, NULL, &err), DRUMCA_EINVAL);
+  drumca_lattice_free(lat);
+}
+
+/* The step and the parameters as FieldData, before the piece. */
+static void test_field_data(void **state) {
+  const fixture *fx = *state;
+  drumca_lattice *lat = labelled(2, 3, 4);
+  drumca_params p = drumca_params_default();
+  p.seed = 18446744073709551615u;
+  const drumca_vti_meta meta = {4200, &p, 8};
+  char path[256];
+  snprintf(path, sizeof path, "%s/meta.vti", fx->dir);
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_vti_write(path, lat, &meta, &err), DRUMCA_OK);
+  size_t len;
+  unsigned char *file = slurp(path, &len);
+  const char *text = (const char *)file;
+  const char *fd = strstr(text, "<FieldData>");
+  assert_non_null(fd);
+  assert_true(fd < strstr(text, "<Piece"));
+  assert_non_null(strstr(text, "<DataArray type=\"Int64\" Name=\"step\" "
+                               "NumberOfTuples=\"1\" format=\"ascii\">4200<"));
+  assert_non_null(strstr(text, "Name=\"seed\" NumberOfTuples=\"1\" "
+                               "format=\"ascii\">18446744073709551615<"));
+  assert_non_null(strstr(text, "Name=\"sectors\" NumberOfTuples=\"1\" "
+                               "format=\"ascii\">8<"));
+  /* "downhill", byte by byte, then 0 */
+  assert_non_null(strstr(text, "Name=\"friction-side\" NumberOfTuples=\"1\" "
+                               "format=\"ascii\">100 111 119 110 104 105 "
+                               "108 108 0<"));
+  free(file);
   drumca_lattice_free(lat);
 }
 
@@ -227,6 +260,7 @@ int main(void) {
       cmocka_unit_test(test_multi_block_partial),
       cmocka_unit_test(test_multi_block_exact),
       cmocka_unit_test(test_write_errors),
+      cmocka_unit_test(test_field_data),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

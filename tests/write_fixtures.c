@@ -4,12 +4,14 @@
  * with numpy and VTK. Every value is a simple function of its index, so the
  * checker recomputes it rather than trusting anything written here.
  */
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "drumca/lattice.h"
 #include "drumca/npy.h"
+#include "drumca/params.h"
 #include "drumca/vti.h"
 
 static int fail(const char *what, const drumca_error *err) {
@@ -76,14 +78,16 @@ static int write_npy_fixtures(const char *dir) {
   return 1;
 }
 
-/* Writes lat as NAME.vti and its sigma as NAME.npy (x, y, z). */
+/* Writes lat as NAME.vti (with meta's FieldData) and its sigma as NAME.npy
+ * (x, y, z). */
 static int write_lattice_pair(const char *dir, const char *name,
-                              const drumca_lattice *lat) {
+                              const drumca_lattice *lat,
+                              const drumca_vti_meta *meta) {
   char file[256], path[4096];
   drumca_error err = {{0}};
   snprintf(file, sizeof file, "%s.vti", name);
   if (!join(path, sizeof path, dir, file) ||
-      (drumca_vti_write(path, lat, &err) != DRUMCA_OK && !fail(file, &err)))
+      (drumca_vti_write(path, lat, meta, &err) != DRUMCA_OK && !fail(file, &err)))
     return 0;
   snprintf(file, sizeof file, "%s.npy", name);
   const size_t shape[3] = {(size_t)lat->nx, (size_t)lat->ny, (size_t)lat->nz};
@@ -114,9 +118,63 @@ static int write_lattice_fixture(const char *dir) {
     }
   int ok = drumca_lattice_check(lat, &err) == DRUMCA_OK ||
            fail("lattice check", &err);
-  ok = ok && write_lattice_pair(dir, "lattice", lat);
+  /* The FieldData values check_writers.py expects, every one set here (not
+   * the defaults, which may change): a seed above 2^63, a friction with no
+   * short decimal form. */
+  drumca_params p = drumca_params_default();
+  p.nx = 4;
+  p.ny = 3;
+  p.nz = 5;
+  p.h0 = -1;
+  p.fill = 0.4;
+  p.faa = 0.1;
+  p.fab = 0.6;
+  p.fbb = 0.3;
+  p.r = 10;
+  p.lambda = 0.35;
+  p.seed = UINT64_MAX;
+  p.end_wall = DRUMCA_WALL_PERIODIC;
+  p.x_wall = DRUMCA_WALL_B;
+  p.floor = DRUMCA_WALL_B;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_SWEEP;
+  p.friction_side = DRUMCA_FRICTION_DOWNHILL;
+  p.self_term = false;
+  p.relax_cap = 1000;
+  const drumca_vti_meta meta = {123, &p, 2};
+  ok = ok && write_lattice_pair(dir, "lattice", lat, &meta);
   drumca_lattice_free(lat);
   return ok;
+}
+
+/* NAME_pieces.pvti: lat cut into 3 pieces along y as MPI ranks write them
+ * (dist_io.c), each NAME_piece_<i>.vti. */
+static int write_pieces(const char *dir, const char *name,
+                        const drumca_lattice *lat) {
+  enum { N = 3 };
+  int first[N], count[N];
+  char files[N][256], path[4096];
+  const char *sources[N];
+  drumca_error err = {{0}};
+  const drumca_vti_meta meta = {7, NULL, 0};
+  for (int i = 0; i < N; i++) {
+    first[i] = i * lat->ny / N;
+    count[i] = (i + 1) * lat->ny / N - first[i];
+    snprintf(files[i], sizeof files[i], "%s_piece_%d.vti", name, i);
+    sources[i] = files[i];
+    if (!join(path, sizeof path, dir, files[i]))
+      return 0;
+    if (drumca_vti_write_slices(path, lat, first[i], first[i] + count[i],
+                                first[i], &meta, &err) != DRUMCA_OK)
+      return fail(files[i], &err);
+  }
+  char file[256];
+  snprintf(file, sizeof file, "%s_pieces.pvti", name);
+  if (!join(path, sizeof path, dir, file))
+    return 0;
+  if (drumca_pvti_write(path, lat->nx, lat->ny, lat->nz, N, first, count,
+                        sources, &err) != DRUMCA_OK)
+    return fail(file, &err);
+  return 1;
 }
 
 /* Lattices whose snapshot spans several 32 KiB compressed blocks, one with a
@@ -138,7 +196,9 @@ static int write_block_fixtures(const char *dir) {
         for (int z = 0; z < lat->nz; z++)
           drumca_column(lat, x, y)[z] =
               (uint8_t)((x * 7 + y * 31 + z * 101) & 0xff);
-    const int ok = write_lattice_pair(dir, sizes[i].name, lat);
+    int ok = write_lattice_pair(dir, sizes[i].name, lat, NULL);
+    if (ok && i == 0)
+      ok = write_pieces(dir, sizes[i].name, lat);
     drumca_lattice_free(lat);
     if (!ok)
       return 0;

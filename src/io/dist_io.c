@@ -140,42 +140,37 @@ drumca_status drumca_dist_write_snapshot(const drumca_dist *d, const char *dir,
                                            shape, 3, 1, err);
   if (st != DRUMCA_OK)
     return st;
+  const drumca_vti_meta meta = {t, &d->global, d->k};
   if (d->size == 1) {
     snprintf(path, sizeof path, "%s/sigma_%ld.vti", dir, t);
-    return drumca_dist_agree(d, drumca_vti_write(path, lat, err), err);
+    return drumca_dist_agree(d, drumca_vti_write(path, lat, &meta, err), err);
   }
-  /* VTK pieces share their boundary points (the cells between two pieces
-   * belong to both), so each but the last also holds the next one's first
-   * slice, its first ghost. */
-  const int overlap = d->rank < d->size - 1;
+  /* Each piece holds its own cells, no ghost: neighbouring pieces meet on
+   * a plane of points, which VTK's cell data does not duplicate. */
   snprintf(path, sizeof path, "%s/sigma_%ld_%d.vti", dir, t, d->rank);
   st = drumca_vti_write_slices(path, lat, d->ghost_lo,
-                               d->ghost_lo + d->y_count + overlap, d->y_first,
+                               d->ghost_lo + d->y_count, d->y_first, &meta,
                                err);
   st = drumca_dist_agree(d, st, err);
   if (st != DRUMCA_OK || d->rank != 0)
     return drumca_dist_agree(d, st, err);
   char **names = calloc((size_t)d->size, sizeof *names);
-  int *counts = malloc((size_t)d->size * sizeof *counts);
   for (int r = 0; names != NULL && r < d->size; r++) {
     names[r] = malloc(64);
     if (names[r] == NULL)
       break;
     snprintf(names[r], 64, "sigma_%ld_%d.vti", t, r);
   }
-  bool named = names != NULL && counts != NULL;
+  bool named = names != NULL;
   for (int r = 0; named && r < d->size; r++)
     named = names[r] != NULL;
   if (!named)
     st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing a snapshot");
   snprintf(path, sizeof path, "%s/sigma_%ld.pvti", dir, t);
-  for (int r = 0; st == DRUMCA_OK && r < d->size; r++)
-    counts[r] = d->all_count[r] + (r < d->size - 1);
   if (st == DRUMCA_OK)
     st = drumca_pvti_write(path, lat->nx, d->global.ny, lat->nz, d->size,
-                           d->all_first, counts, (const char *const *)names,
-                           err);
-  free(counts);
+                           d->all_first, d->all_count,
+                           (const char *const *)names, err);
   for (int r = 0; names != NULL && r < d->size; r++)
     free(names[r]);
   free(names);

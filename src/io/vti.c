@@ -6,7 +6,7 @@
  * (number of blocks, uncompressed block size, uncompressed size of a
  * partial last block or 0 when the last block is full, compressed size of
  * each block), all little-endian UInt64, then the zlib streams back to back.
- * The uncompressed data is sigma in VTK point order (x fastest), reordered
+ * The uncompressed data is sigma in VTK cell order (x fastest), reordered
  * from the lattice's z-fastest layout one block at a time, so a snapshot
  * never needs a second lattice-sized buffer. The file appears at PATH only
  * complete: it is built in PATH.tmp, synced and renamed (atomic_file.h).
@@ -16,6 +16,7 @@
 #include "drumca/vti.h"
 
 #include <errno.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +24,7 @@
 #include <zlib.h>
 
 #include "atomic_file.h"
+#include "drumca/version.h"
 
 /* VTK's own default block size, so readers see the layout they are tuned
  * for; the header costs 8 bytes per 32 KiB. */
@@ -56,47 +58,129 @@ static void gather(const drumca_lattice *lat, int y_lo, int y_hi,
   *z = cz;
 }
 
-/* The XML before the appended data, for points y0 .. y1 along y. */
-static int write_xml_head(FILE *f, const drumca_lattice *lat, int y0, int y1) {
-  const int ex = lat->nx - 1, ez = lat->nz - 1;
-  return fprintf(
-             f,
-             "<?xml version=\"1.0\"?>\n"
-             "<VTKFile type=\"ImageData\" version=\"1.0\" "
-             "byte_order=\"LittleEndian\" header_type=\"UInt64\" "
-             "compressor=\"vtkZLibDataCompressor\">\n"
-             "  <ImageData WholeExtent=\"0 %d %d %d 0 %d\" Origin=\"0 0 0\" "
-             "Spacing=\"1 1 1\">\n"
-             "    <Piece Extent=\"0 %d %d %d 0 %d\">\n"
-             "      <PointData Scalars=\"sigma\">\n"
-             "        <DataArray type=\"UInt8\" Name=\"sigma\" "
-             "format=\"appended\" offset=\"0\"/>\n"
-             "      </PointData>\n"
-             "      <CellData>\n"
-             "      </CellData>\n"
-             "    </Piece>\n"
-             "  </ImageData>\n"
-             "  <AppendedData encoding=\"raw\">\n"
-             "   _",
-             ex, y0, y1, ez, ex, y0, y1, ez) >= 0;
+/* FieldData: one array of one tuple per value, in ASCII (VTK reads an
+ * inline ASCII array in a compressed file; these are a few bytes). */
+static bool field_int(FILE *f, const char *type, const char *name,
+                      long long v) {
+  return fprintf(f,
+                 "      <DataArray type=\"%s\" Name=\"%s\" "
+                 "NumberOfTuples=\"1\" format=\"ascii\">%lld</DataArray>\n",
+                 type, name, v) >= 0;
+}
+
+static bool field_real(FILE *f, const char *name, double v) {
+  /* The shortest of %.15g .. %.17g that reads back as v: 0.4, not
+   * 0.40000000000000002, in ParaView's spreadsheet. */
+  char text[40];
+  for (int digits = 15; digits <= 17; digits++) {
+    snprintf(text, sizeof text, "%.*g", digits, v);
+    if (strtod(text, NULL) == v)
+      break;
+  }
+  return fprintf(f,
+                 "      <DataArray type=\"Float64\" Name=\"%s\" "
+                 "NumberOfTuples=\"1\" format=\"ascii\">%s</DataArray>\n",
+                 name, text) >= 0;
+}
+
+/* VTK's ASCII string array: each byte as a number, then 0. */
+static bool field_text(FILE *f, const char *name, const char *v) {
+  bool ok = fprintf(f,
+                    "      <Array type=\"String\" Name=\"%s\" "
+                    "NumberOfTuples=\"1\" format=\"ascii\">",
+                    name) >= 0;
+  for (const unsigned char *c = (const unsigned char *)v; ok && *c; c++)
+    ok = fprintf(f, "%u ", (unsigned)*c) >= 0;
+  return ok && fputs("0</Array>\n", f) >= 0;
+}
+
+/* The step and the model's parameters under the names of run.json's
+ * "parameters" (docs/observables.md, "Snapshots"), so that a snapshot
+ * opened alone in ParaView says what it is. */
+static bool write_field_data(FILE *f, const drumca_vti_meta *m) {
+  const drumca_params *p = m->model;
+  bool ok = fputs("    <FieldData>\n", f) >= 0 &&
+            field_int(f, "Int64", "step", m->step) &&
+            field_text(f, "drumca-version", DRUMCA_VERSION);
+  if (ok && p != NULL) {
+    char seed[32];
+    snprintf(seed, sizeof seed, "%llu", (unsigned long long)p->seed);
+    ok = field_int(f, "Int32", "nx", p->nx) &&
+         field_int(f, "Int32", "ny", p->ny) &&
+         field_int(f, "Int32", "nz", p->nz) &&
+         field_int(f, "Int32", "h0", drumca_params_h0(p)) &&
+         (p->h0 >= 0 || field_real(f, "fill", p->fill)) &&
+         field_real(f, "faa", p->faa) && field_real(f, "fab", p->fab) &&
+         field_real(f, "fbb", p->fbb) && field_int(f, "Int64", "r", p->r) &&
+         field_real(f, "lambda", p->lambda) &&
+         /* UInt64 in full: the seed may exceed Int64 (and 2^53). */
+         fprintf(f,
+                 "      <DataArray type=\"UInt64\" Name=\"seed\" "
+                 "NumberOfTuples=\"1\" format=\"ascii\">%s</DataArray>\n",
+                 seed) >= 0 &&
+         field_text(f, "end-wall", drumca_wall_name(p->end_wall)) &&
+         field_text(f, "x-wall", drumca_wall_name(p->x_wall)) &&
+         field_text(f, "floor", drumca_wall_name(p->floor)) &&
+         field_text(f, "slide-unit", drumca_slide_unit_name(p->slide_unit)) &&
+         field_int(f, "Int32", "relax-cap", p->relax_cap) &&
+         field_text(f, "friction-side",
+                    drumca_friction_side_name(p->friction_side)) &&
+         field_text(f, "self-term", p->self_term ? "on" : "off") &&
+         field_int(f, "Int32", "sectors", m->sectors);
+  }
+  return ok && fputs("    </FieldData>\n", f) >= 0;
+}
+
+/* The XML before the appended data, for the cells y0 .. y1 along y: their
+ * points run to y1 + 1. A piece's whole extent is its own, as before, so
+ * that it also opens alone. */
+static bool write_xml_head(FILE *f, const drumca_lattice *lat, int y0, int y1,
+                           const drumca_vti_meta *meta) {
+  if (fprintf(f,
+              "<?xml version=\"1.0\"?>\n"
+              "<VTKFile type=\"ImageData\" version=\"1.0\" "
+              "byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+              "compressor=\"vtkZLibDataCompressor\">\n"
+              "  <ImageData WholeExtent=\"0 %d %d %d 0 %d\" Origin=\"0 0 0\" "
+              "Spacing=\"1 1 1\">\n",
+              lat->nx, y0, y1 + 1, lat->nz) < 0)
+    return false;
+  if (meta != NULL && !write_field_data(f, meta))
+    return false;
+  return fprintf(f,
+                 "    <Piece Extent=\"0 %d %d %d 0 %d\">\n"
+                 "      <PointData>\n"
+                 "      </PointData>\n"
+                 "      <CellData Scalars=\"sigma\">\n"
+                 "        <DataArray type=\"UInt8\" Name=\"sigma\" "
+                 "format=\"appended\" offset=\"0\"/>\n"
+                 "      </CellData>\n"
+                 "    </Piece>\n"
+                 "  </ImageData>\n"
+                 "  <AppendedData encoding=\"raw\">\n"
+                 "   _",
+                 lat->nx, y0, y1 + 1, lat->nz) >= 0;
 }
 
 drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
+                               const drumca_vti_meta *meta,
                                drumca_error *err) {
   if (lat == NULL)
     return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write",
                        path != NULL ? path : "");
-  return drumca_vti_write_slices(path, lat, 0, lat->ny, 0, err);
+  return drumca_vti_write_slices(path, lat, 0, lat->ny, 0, meta, err);
 }
 
 drumca_status drumca_vti_write_slices(const char *path,
                                       const drumca_lattice *lat, int y_lo,
                                       int y_hi, int y_origin,
+                                      const drumca_vti_meta *meta,
                                       drumca_error *err) {
   if (path == NULL)
     return drumca_fail(err, DRUMCA_EINVAL, "vti: no path given");
   if (lat == NULL || lat->sigma == NULL || lat->nx <= 0 || lat->ny <= 0 ||
-      lat->nz <= 0 || y_lo < 0 || y_hi > lat->ny || y_lo >= y_hi)
+      lat->nz <= 0 || y_lo < 0 || y_hi > lat->ny || y_lo >= y_hi ||
+      y_origin < 0)
     return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write",
                        path);
 
@@ -130,7 +214,9 @@ drumca_status drumca_vti_write_slices(const char *path,
   FILE *const f = af.f;
 
   long head_pos = -1;
-  if (!write_xml_head(f, lat, y_origin, y_origin + (y_hi - y_lo) - 1) || (head_pos = ftell(f)) < 0 ||
+  if (!write_xml_head(f, lat, y_origin,
+                      y_origin + (y_hi - y_lo) - 1, meta) ||
+      (head_pos = ftell(f)) < 0 ||
       fwrite(head, 1, head_bytes, f) != head_bytes) {
     st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
                      strerror(errno));
@@ -193,14 +279,16 @@ drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
                    "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
                    "  <PImageData WholeExtent=\"0 %d 0 %d 0 %d\" "
                    "GhostLevel=\"0\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n"
-                   "    <PPointData Scalars=\"sigma\">\n"
+                   "    <PCellData Scalars=\"sigma\">\n"
                    "      <PDataArray type=\"UInt8\" Name=\"sigma\"/>\n"
-                   "    </PPointData>\n",
-                   nx - 1, ny - 1, nz - 1) >= 0;
+                   "    </PCellData>\n",
+                   nx, ny, nz) >= 0;
+  /* Cells belong to one piece each; neighbouring pieces share the plane of
+   * points between them. */
   for (int i = 0; ok && i < n_pieces; i++)
     ok = fprintf(af.f,
                  "    <Piece Extent=\"0 %d %d %d 0 %d\" Source=\"%s\"/>\n",
-                 nx - 1, y_first[i], y_first[i] + y_count[i] - 1, nz - 1,
+                 nx, y_first[i], y_first[i] + y_count[i], nz,
                  sources[i]) >= 0;
   ok = ok && fputs("  </PImageData>\n</VTKFile>\n", af.f) >= 0;
   if (!ok) {
