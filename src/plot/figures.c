@@ -477,11 +477,55 @@ static void draw_core(const void *p) {
    * 1.5. */
   plvpor(0.0, 0.90, 0.08, 0.86);
   plwind(-3.9, 3.9, -1.9, 2.9);
-  plw3d(6.5, 1.6, 1.5, 0.0, run->ny, 0.0, run->nx, 0.0, zmax, 32.0, 28.0);
+  enum { ALT = 32, AZ = 28 };
+  const PLFLT basex = 6.5, basey = 1.6, height = 1.5;
+  plw3d(basex, basey, height, 0.0, run->ny, 0.0, run->nx, 0.0, zmax, ALT, AZ);
   plcol0(C_FG);
   const PLFLT ztick = zmax > 40 ? 20.0 : zmax > 16 ? 10.0 : 5.0;
+  /* The z numbers and label are written here, not by plbox3: PLplot
+   * writes the numbers along the slanted base edge and a good part of a
+   * tick interval above their ticks, so at this view each sat among the
+   * minor ticks of the next interval, which seemed to strike through it;
+   * and its label stands at a fixed distance that three digits reach.
+   * Here each number is level with its tick, upright, left of the axis,
+   * and the label left of the widest. */
   plbox3("bnstu", "y (along the axis)", 0.0, 0, "bnstu", "x (across)", 0.0,
-         0, "bnstu", "height z", ztick, 5);
+         0, "bst", "", ztick, 5);
+  {
+    /* plw3d's projection (PLplot's plP_w3wcx/y, not public): the z axis
+     * plbox3 draws at this azimuth stands at (y = 0, x = nx). */
+    const double pi = 3.14159265358979323846;
+    const double az = AZ * pi / 180.0, alt = ALT * pi / 180.0;
+    const double cx = basex / run->ny, cy = basey / run->nx;
+    const double dx = -0.5 * run->ny, dy = 0.5 * run->nx;
+    const double wx = cx * cos(az) * dx - cy * sin(az) * dy;
+    const double wy0 =
+        cx * sin(az) * sin(alt) * dx + cy * cos(az) * sin(alt) * dy;
+    const double zs = height / zmax * cos(alt);
+    /* World units per mm, from the viewport's width. */
+    PLFLT sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1, wx0, wx1, wy_0, wy_1;
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgvpw(&wx0, &wx1, &wy_0, &wy_1);
+    const double per_mm = (wx1 - wx0) / ((vx1 - vx0) * (sx1 - sx0));
+    plschr(0.0, 0.95 * CH);
+    PLFLT def_mm, ht_mm;
+    plgchr(&def_mm, &ht_mm);
+    const double gap = 0.8 * ht_mm * per_mm;
+    char num[32];
+    size_t widest = 1;
+    for (PLFLT z = 0.0; z <= zmax + 1e-9; z += ztick) {
+      snprintf(num, sizeof num, "%.0f", z);
+      widest = strlen(num) > widest ? strlen(num) : widest;
+      plptex(wx - gap, wy0 + zs * z, 1.0, 0.0, 1.0, num);
+    }
+    plschr(0.0, CH);
+    plgchr(&def_mm, &ht_mm);
+    /* A digit is about 0.75 of the character height wide. */
+    const double lx =
+        wx - gap - (0.75 * (double)widest + 1.5) * ht_mm * per_mm;
+    plptex(lx, wy0 + 0.5 * zs * zmax, 0.0, 1.0, 0.5, "height z");
+  }
 
   /* The B core, coloured by its height: pale at 0 (no core), brown up. */
   {
