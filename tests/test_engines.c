@@ -304,7 +304,9 @@ static void test_sector_rotation_is_rule_2(void **state) {
         break;
     /* slides after the last rotation: the fast engine learns thresholds */
     drumca_sim_slides(sim, 20 * cols_of(&p));
-    drumca_lattice *whole = drumca_lattice_alloc(p.nx, p.ny, p.nz, NULL);
+    drumca_lattice *whole;
+    assert_int_equal(drumca_lattice_alloc(p.nx, p.ny, p.nz, &whole, NULL),
+                     DRUMCA_OK);
     const size_t cols = (size_t)p.nx * (size_t)p.ny;
     const size_t cells = cols * (size_t)p.nz;
     memcpy(whole->sigma, sim->lat->sigma, cells);

@@ -14,7 +14,9 @@
  * round(420) = 420 A and 980 B (docs/model.md, "The initial state"). */
 static void test_init_exact_counts(void **state) {
   (void)state;
-  drumca_lattice *lat = drumca_lattice_alloc(10, 20, 12, NULL);
+  drumca_lattice *lat;
+  assert_int_equal(drumca_lattice_alloc(10, 20, 12, &lat, NULL),
+                   DRUMCA_OK);
   drumca_rng rng;
   drumca_rng_seed(&rng, 5, 0);
   drumca_lattice_init_mixed(lat, 7, 0.3, &rng);
@@ -34,7 +36,9 @@ static void test_init_exact_counts(void **state) {
  * of each fraction is sqrt(0.25 / 700) = 0.019. */
 static void test_init_is_shuffled(void **state) {
   (void)state;
-  drumca_lattice *lat = drumca_lattice_alloc(10, 20, 12, NULL);
+  drumca_lattice *lat;
+  assert_int_equal(drumca_lattice_alloc(10, 20, 12, &lat, NULL),
+                   DRUMCA_OK);
   drumca_rng rng;
   drumca_rng_seed(&rng, 11, 0);
   drumca_lattice_init_mixed(lat, 7, 0.5, &rng);
@@ -51,7 +55,9 @@ static void test_init_is_shuffled(void **state) {
 
 static void test_init_edge_cases(void **state) {
   (void)state;
-  drumca_lattice *lat = drumca_lattice_alloc(2, 3, 4, NULL);
+  drumca_lattice *lat;
+  assert_int_equal(drumca_lattice_alloc(2, 3, 4, &lat, NULL),
+                   DRUMCA_OK);
   drumca_rng rng;
   drumca_rng_seed(&rng, 1, 0);
   uint64_t c[3];
@@ -70,7 +76,9 @@ static void test_init_edge_cases(void **state) {
 
 static void test_check_detects_broken_states(void **state) {
   (void)state;
-  drumca_lattice *lat = drumca_lattice_alloc(2, 2, 4, NULL);
+  drumca_lattice *lat;
+  assert_int_equal(drumca_lattice_alloc(2, 2, 4, &lat, NULL),
+                   DRUMCA_OK);
   set_col(lat, 1, 1, "AB");
   assert_int_equal(drumca_lattice_check(lat, NULL), DRUMCA_OK);
   drumca_error err;
@@ -93,7 +101,10 @@ static void test_sizes(void **state) {
   /* 2^30 cubed overflows size_t: refused, not wrapped. */
   assert_int_equal(drumca_lattice_bytes(1 << 30, 1 << 30, 1 << 30), 0);
   drumca_error err;
-  assert_null(drumca_lattice_alloc(1 << 30, 1 << 30, 1 << 30, &err));
+  drumca_lattice *lat = (drumca_lattice *)&err; /* not left as it was */
+  assert_int_equal(drumca_lattice_alloc(1 << 30, 1 << 30, 1 << 30, &lat, &err),
+                   DRUMCA_EINVAL);
+  assert_null(lat);
   assert_non_null(strstr(err.msg, "too large"));
 }
 
@@ -104,14 +115,18 @@ static void test_init_slices_match_whole(void **state) {
   (void)state;
   const int nx = 6, ny = 20, nz = 9, h0 = 5;
   drumca_error err;
-  drumca_lattice *whole = drumca_lattice_alloc(nx, ny, nz, &err);
+  drumca_lattice *whole;
+  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &whole, &err),
+                   DRUMCA_OK);
   drumca_rng r_whole;
   drumca_rng_seed(&r_whole, 77, 0);
   drumca_lattice_init_mixed(whole, h0, 0.37, &r_whole);
   const int firsts[] = {0, 7, -2, 18};
   const int widths[] = {20, 6, 9, 5};
   for (int k = 0; k < 4; k++) {
-    drumca_lattice *part = drumca_lattice_alloc(nx, widths[k], nz, &err);
+    drumca_lattice *part;
+    assert_int_equal(drumca_lattice_alloc(nx, widths[k], nz, &part, &err),
+                     DRUMCA_OK);
     drumca_rng r_part;
     drumca_rng_seed(&r_part, 77, 0);
     assert_int_equal(drumca_lattice_init_mixed_slices(part, ny, firsts[k], h0,

@@ -266,7 +266,9 @@ static void test_stream_zero_rows(void **state) {
   char path[256];
   path_in(fx, "s0.npy", path, sizeof path);
   drumca_error err = {{0}};
-  drumca_npy_stream *s = drumca_npy_stream_open(path, 7, &err);
+  drumca_npy_stream *s;
+  assert_int_equal(drumca_npy_stream_open(path, 7, &s, &err),
+                   DRUMCA_OK);
   assert_non_null(s);
   assert_int_equal(drumca_npy_stream_rows(s), 0);
   assert_int_equal(drumca_npy_stream_close(s, &err), DRUMCA_OK);
@@ -284,7 +286,9 @@ static void test_stream_three_rows(void **state) {
   char path[256];
   path_in(fx, "s3.npy", path, sizeof path);
   drumca_error err = {{0}};
-  drumca_npy_stream *s = drumca_npy_stream_open(path, 4, &err);
+  drumca_npy_stream *s;
+  assert_int_equal(drumca_npy_stream_open(path, 4, &s, &err),
+                   DRUMCA_OK);
   assert_non_null(s);
   float rows[3][4];
   for (int r = 0; r < 3; r++) {
@@ -338,7 +342,9 @@ static void test_stream_many_rows(void **state) {
   char path[256];
   path_in(fx, "smany.npy", path, sizeof path);
   drumca_error err = {{0}};
-  drumca_npy_stream *s = drumca_npy_stream_open(path, 1, &err);
+  drumca_npy_stream *s;
+  assert_int_equal(drumca_npy_stream_open(path, 1, &s, &err),
+                   DRUMCA_OK);
   assert_non_null(s);
   for (int r = 0; r < 12345; r++) {
     const float v = (float)r;
@@ -363,7 +369,9 @@ static void test_stream_errors(void **state) {
   char path[256];
   path_in(fx, "missing/s.npy", path, sizeof path);
   drumca_error err = {{0}};
-  assert_null(drumca_npy_stream_open(path, 3, &err));
+  drumca_npy_stream *s = (drumca_npy_stream *)&err; /* not left as it was */
+  assert_int_equal(drumca_npy_stream_open(path, 3, &s, &err), DRUMCA_EIO);
+  assert_null(s);
   assert_non_null(strstr(err.msg, path));
   assert_int_equal(drumca_npy_stream_close(NULL, &err), DRUMCA_OK);
   assert_int_equal(drumca_npy_stream_rows(NULL), 0);

@@ -121,6 +121,30 @@ static void test_invalid_parameters_refused(void **state) {
   drumca_error err;
   assert_null(drumca_sim_alloc(&p, &err));
   assert_non_null(strstr(err.msg, "odd"));
+  drumca_sim *sim = (drumca_sim *)&err; /* not left as it was */
+  assert_int_equal(drumca_sim_new(&p, &sim, &err), DRUMCA_EINVAL);
+  assert_null(sim);
+}
+
+/* The constructor's own status reaches the caller: a lattice too large to
+ * address (valid parameters, r * nx * ny within range) is EINVAL, the
+ * CLI's exit 2, where the callers used to guess ENOMEM (exit 1) from a
+ * NULL. Nothing is allocated before the size is refused. */
+static void test_constructor_status(void **state) {
+  (void)state;
+  drumca_params p = small_params();
+  p.nx = p.ny = 1 << 20;
+  p.nz = 1 << 30;
+  p.h0 = 1;
+  p.r = 1;
+  drumca_error err = {{0}};
+  drumca_sim *sim = (drumca_sim *)&err;
+  assert_int_equal(drumca_sim_new(&p, &sim, &err), DRUMCA_EINVAL);
+  assert_null(sim);
+  assert_non_null(strstr(err.msg, "too large to address"));
+  sim = (drumca_sim *)&err;
+  assert_int_equal(drumca_sim_new_blank(&p, &sim, &err), DRUMCA_EINVAL);
+  assert_null(sim);
 }
 
 /* Overflow from a full start: h0 = nz leaves no room for the first
@@ -431,6 +455,7 @@ int main(void) {
       cmocka_unit_test(test_attempts_per_step),
       cmocka_unit_test(test_determinism),
       cmocka_unit_test(test_invalid_parameters_refused),
+      cmocka_unit_test(test_constructor_status),
       cmocka_unit_test(test_overflow_reported),
       cmocka_unit_test(test_radial_core_forms),
       cmocka_unit_test(test_flux_sums_are_displacements),

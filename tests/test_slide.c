@@ -26,7 +26,8 @@ typedef struct fixture {
  * columns empty; each test changes what it tests. */
 static int setup(void **state) {
   fixture *fx = test_malloc(sizeof *fx);
-  fx->lat = drumca_lattice_alloc(6, 5, 8, NULL);
+  assert_int_equal(drumca_lattice_alloc(6, 5, 8, &fx->lat, NULL),
+                   DRUMCA_OK);
   fx->p = drumca_params_default();
   assert_int_equal(drumca_params_preset(&fx->p, "literal", NULL), DRUMCA_OK);
   fx->p.nx = 6;

@@ -64,7 +64,9 @@ static uint8_t label(int x, int y, int z) {
 
 static drumca_lattice *labelled(int nx, int ny, int nz) {
   drumca_error err = {{0}};
-  drumca_lattice *lat = drumca_lattice_alloc(nx, ny, nz, &err);
+  drumca_lattice *lat;
+  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &lat, &err),
+                   DRUMCA_OK);
   assert_non_null(lat);
   for (int x = 0; x < nx; x++)
     for (int y = 0; y < ny; y++)

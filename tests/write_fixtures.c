@@ -53,8 +53,8 @@ static int write_npy_fixtures(const char *dir) {
 
   if (!join(path, sizeof path, dir, "stream.npy"))
     return 0;
-  drumca_npy_stream *s = drumca_npy_stream_open(path, 4, &err);
-  if (s == NULL)
+  drumca_npy_stream *s;
+  if (drumca_npy_stream_open(path, 4, &s, &err) != DRUMCA_OK)
     return fail("stream.npy", &err);
   for (int r = 0; r < 3; r++) {
     float row[4];
@@ -70,8 +70,7 @@ static int write_npy_fixtures(const char *dir) {
 
   if (!join(path, sizeof path, dir, "stream0.npy"))
     return 0;
-  s = drumca_npy_stream_open(path, 7, &err);
-  if (s == NULL)
+  if (drumca_npy_stream_open(path, 7, &s, &err) != DRUMCA_OK)
     return fail("stream0.npy", &err);
   if (drumca_npy_stream_close(s, &err) != DRUMCA_OK)
     return fail("stream0.npy", &err);
@@ -103,8 +102,8 @@ static int write_lattice_pair(const char *dir, const char *name,
  * ((x + 2y + z) % 2) + 1 below h. */
 static int write_lattice_fixture(const char *dir) {
   drumca_error err = {{0}};
-  drumca_lattice *lat = drumca_lattice_alloc(4, 3, 5, &err);
-  if (lat == NULL)
+  drumca_lattice *lat;
+  if (drumca_lattice_alloc(4, 3, 5, &lat, &err) != DRUMCA_OK)
     return fail("lattice", &err);
   for (int x = 0; x < lat->nx; x++)
     for (int y = 0; y < lat->ny; y++) {
@@ -187,9 +186,9 @@ static int write_block_fixtures(const char *dir) {
   } sizes[2] = {{"lattice_big", 41, 37, 45}, {"lattice_exact", 64, 32, 32}};
   for (int i = 0; i < 2; i++) {
     drumca_error err = {{0}};
-    drumca_lattice *lat =
-        drumca_lattice_alloc(sizes[i].nx, sizes[i].ny, sizes[i].nz, &err);
-    if (lat == NULL)
+    drumca_lattice *lat;
+    if (drumca_lattice_alloc(sizes[i].nx, sizes[i].ny, sizes[i].nz, &lat,
+                             &err) != DRUMCA_OK)
       return fail(sizes[i].name, &err);
     for (int x = 0; x < lat->nx; x++)
       for (int y = 0; y < lat->ny; y++)

@@ -18,8 +18,15 @@
 
 typedef struct drumca_averages drumca_averages;
 
-/* Workspace for nx x ny lattices. periodic_y makes the y-gradient wrap at
- * the ends (end-wall = periodic). NULL with err set on failure. */
+/* Workspace for nx x ny lattices, into *out. periodic_y makes the
+ * y-gradient wrap at the ends (end-wall = periodic). DRUMCA_OK, or with
+ * *out NULL and err set: DRUMCA_EINVAL (nx or ny < 1), DRUMCA_ENOMEM. */
+drumca_status drumca_averages_new(int nx, int ny, bool periodic_y,
+                                  drumca_averages **out, drumca_error *err);
+
+/* drumca_averages_new returning the workspace, NULL on failure (the status
+ * lost: err says it in words). Kept for the callers not moved yet
+ * (src/io/checkpoint.c); new code calls drumca_averages_new. */
 drumca_averages *drumca_averages_alloc(int nx, int ny, bool periodic_y,
                                        drumca_error *err);
 void drumca_averages_free(drumca_averages *avg);

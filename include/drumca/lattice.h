@@ -42,10 +42,12 @@ static inline uint8_t drumca_cell(const drumca_lattice *lat, int x, int y,
 /* Bytes an nx*ny*nz lattice needs, or 0 if that overflows size_t. */
 size_t drumca_lattice_bytes(int nx, int ny, int nz);
 
-/* Allocates an empty lattice. Returns NULL with err set (ENOMEM, naming the
- * bytes it would need) on failure. The caller owns the result and frees it
- * with drumca_lattice_free. */
-drumca_lattice *drumca_lattice_alloc(int nx, int ny, int nz, drumca_error *err);
+/* Allocates an empty lattice into *out. DRUMCA_OK, or with *out NULL and
+ * err set: DRUMCA_EINVAL (too large to address), DRUMCA_ENOMEM (naming the
+ * bytes it would need). The caller owns the result and frees it with
+ * drumca_lattice_free. */
+drumca_status drumca_lattice_alloc(int nx, int ny, int nz,
+                                   drumca_lattice **out, drumca_error *err);
 
 /* Frees lat and its arrays; NULL is a no-op. */
 void drumca_lattice_free(drumca_lattice *lat);

@@ -41,9 +41,11 @@ size_t drumca_npy_itemsize(drumca_npy_dtype dtype);
  * room for any row count and always counts the rows appended. */
 typedef struct drumca_npy_stream drumca_npy_stream;
 
-/* Creates (truncating) `path`. NULL with err set on failure. */
-drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
-                                          drumca_error *err);
+/* Creates (truncating) `path`, the stream in *out. DRUMCA_OK, or with
+ * *out NULL and err set: DRUMCA_EINVAL, DRUMCA_ENOMEM, DRUMCA_EIO. */
+drumca_status drumca_npy_stream_open(const char *path, size_t ncols,
+                                     drumca_npy_stream **out,
+                                     drumca_error *err);
 
 /* Appends one row of ncols values and rewrites the header for it (not
  * fsynced: drumca_npy_stream_sync makes the rows durable), so the file is

@@ -97,8 +97,10 @@ int drumca_max_height(const drumca_lattice *lat);
 typedef struct drumca_spectrum drumca_spectrum;
 
 /* Workspace for power spectra of length-ny signals (FFTW r2c plan made
- * once). Returns NULL with err set on failure. */
-drumca_spectrum *drumca_spectrum_alloc(int ny, drumca_error *err);
+ * once), into *out. DRUMCA_OK, or with *out NULL and err set:
+ * DRUMCA_EINVAL (ny < 1), DRUMCA_ENOMEM. */
+drumca_status drumca_spectrum_alloc(int ny, drumca_spectrum **out,
+                                    drumca_error *err);
 void drumca_spectrum_free(drumca_spectrum *spec);
 
 /* Power spectrum of rho - mean(rho): P(m) = |sum_y (rho(y) - mean)
@@ -129,7 +131,14 @@ typedef struct drumca_sample {
 typedef struct drumca_observer drumca_observer;
 
 /* Workspace for sampling an nx x ny x nz lattice: rho(y), rho as float32,
- * the spectrum, the running mean of h per x. NULL with err on failure. */
+ * the spectrum, the running mean of h per x, into *out. DRUMCA_OK, or with
+ * *out NULL and err set: DRUMCA_EINVAL (nx or ny < 1), DRUMCA_ENOMEM. */
+drumca_status drumca_observer_new(int nx, int ny, drumca_observer **out,
+                                  drumca_error *err);
+
+/* drumca_observer_new returning the observer, NULL on failure (the status
+ * lost: err says it in words). Kept for the callers not moved yet
+ * (src/io/checkpoint.c); new code calls drumca_observer_new. */
 drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err);
 void drumca_observer_free(drumca_observer *obs);
 

@@ -56,17 +56,28 @@ drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
  * and the engine's workspaces (opaque; the queries below read it). */
 typedef struct drumca_sim drumca_sim;
 
-/* Validates p, allocates the lattice and draws the initial state; the
- * engine is the reference until drumca_sim_set_engine says otherwise.
- * Returns NULL with err set (EINVAL, ENOMEM) on failure; a failed call frees
- * what it took. The caller frees the result with drumca_sim_free. */
-drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
+/* Validates p, allocates the lattice and draws the initial state into
+ * *out; the engine is the reference until drumca_sim_set_engine says
+ * otherwise. DRUMCA_OK, or with *out NULL and err set: DRUMCA_EINVAL (bad
+ * parameters, a lattice too large to address), DRUMCA_ENOMEM; a failed
+ * call frees what it took. The caller frees the result with
+ * drumca_sim_free. */
+drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
+                             drumca_error *err);
 
-/* As drumca_sim_alloc, but draws nothing: the lattice is left empty and the
+/* As drumca_sim_new, but draws nothing: the lattice is left empty and the
  * serial stream freshly seeded. For restoring a saved state (checkpoint.h),
  * which then overwrites the lattice, the streams and the counters; the
  * caller must set the engine (drumca_sim_set_engine) only after the lattice
  * holds its final content, since the fast engine reads the heights. */
+drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
+                                   drumca_error *err);
+
+/* drumca_sim_new and drumca_sim_new_blank returning the simulation, NULL on
+ * failure (the status lost: err says it in words). Kept for the callers
+ * not moved yet (src/cli/cmd_bench.c, bench/, src/io/checkpoint.c); new
+ * code calls the drumca_sim_new forms. */
+drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
 drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err);
 
 void drumca_sim_free(drumca_sim *sim);

@@ -30,9 +30,10 @@ drumca_status drumca_wavelengths(const double *rho, size_t n_samples, int ny,
   if (ny < 2)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "a wavelength needs ny >= 2 slices (got %d)", ny);
-  drumca_spectrum *spec = drumca_spectrum_alloc(ny, err);
-  if (spec == NULL)
-    return DRUMCA_ENOMEM;
+  drumca_spectrum *spec;
+  const drumca_status st = drumca_spectrum_alloc(ny, &spec, err);
+  if (st != DRUMCA_OK)
+    return st;
   for (size_t i = 0; i < n_samples; i++) {
     drumca_spectrum_compute(spec, rho + i * (size_t)ny);
     size_t nm = 0;

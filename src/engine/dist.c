@@ -129,10 +129,10 @@ static drumca_status alloc_part(drumca_dist *d, int threads,
   local.ny = d->ghost_lo + d->y_count + d->ghost_hi;
   if (!alone && periodic)
     local.end_wall = DRUMCA_WALL_EMPTY;
-  d->sim = drumca_sim_alloc_blank(&local, err);
-  if (d->sim == NULL)
-    return DRUMCA_ENOMEM;
-  drumca_status st = set_local_sectors(d, threads, err);
+  drumca_status st = drumca_sim_new_blank(&local, &d->sim, err);
+  if (st != DRUMCA_OK)
+    return st;
+  st = set_local_sectors(d, threads, err);
   if (st != DRUMCA_OK)
     return st;
   const size_t nx = (size_t)p->nx;
@@ -159,9 +159,10 @@ static drumca_status alloc_part(drumca_dist *d, int threads,
   return st;
 }
 
-drumca_dist *drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
-                               int threads, drumca_engine engine, bool draw,
-                               drumca_error *err) {
+drumca_status drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
+                                int threads, drumca_engine engine, bool draw,
+                                drumca_dist **out, drumca_error *err) {
+  *out = NULL;
   drumca_dist probe = {.comm = comm};
   MPI_Comm_rank(comm, &probe.rank);
   MPI_Comm_size(comm, &probe.size);
@@ -194,9 +195,10 @@ drumca_dist *drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
   st = drumca_dist_agree(&probe, st, err);
   if (st != DRUMCA_OK) {
     drumca_dist_free(d);
-    return NULL;
+    return st;
   }
-  return d;
+  *out = d;
+  return DRUMCA_OK;
 }
 
 drumca_status drumca_dist_prime(drumca_dist *d, drumca_engine engine,

@@ -65,12 +65,13 @@ typedef struct drumca_dist {
  * engine. With `draw` the initial state is drawn (the slices of the
  * one-process state, lattice.h) and the fast engine primed; without, the
  * part is left empty for a checkpoint to fill (then call
- * drumca_dist_prime). Returns NULL on every rank with err set on every rank
- * when any rank fails: EINVAL (k < size, or the checks of
- * drumca_sectors_validate), ENOMEM. Free with drumca_dist_free. */
-drumca_dist *drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
-                               int threads, drumca_engine engine, bool draw,
-                               drumca_error *err);
+ * drumca_dist_prime), into *out. DRUMCA_OK, or on every rank when any
+ * rank fails the lowest failing rank's status, with *out NULL and its
+ * message in err: EINVAL (k < size, the checks of drumca_sectors_validate,
+ * a part too large to address), ENOMEM. Free with drumca_dist_free. */
+drumca_status drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
+                                int threads, drumca_engine engine, bool draw,
+                                drumca_dist **out, drumca_error *err);
 
 /* The first of the slabs rank `rank` of `size` holds in a layout of k
  * (not collective). */

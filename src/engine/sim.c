@@ -15,30 +15,46 @@
 #include "fast.h"
 #include "sectors.h"
 
-drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err) {
-  if (drumca_params_validate(p, err) != DRUMCA_OK)
-    return NULL;
+drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
+                                   drumca_error *err) {
+  *out = NULL;
+  drumca_status st = drumca_params_validate(p, err);
+  if (st != DRUMCA_OK)
+    return st;
   drumca_sim *sim = calloc(1, sizeof *sim);
-  if (sim == NULL) {
-    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a simulation");
-    return NULL;
-  }
+  if (sim == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory allocating a simulation");
   sim->params = *p;
-  sim->lat = drumca_lattice_alloc(p->nx, p->ny, p->nz, err);
-  if (sim->lat == NULL) {
+  st = drumca_lattice_alloc(p->nx, p->ny, p->nz, &sim->lat, err);
+  if (st != DRUMCA_OK) {
     free(sim);
-    return NULL;
+    return st;
   }
   drumca_rules_init(&sim->rules, p);
   drumca_rng_seed(&sim->rng, p->seed, 0);
+  *out = sim;
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
+                             drumca_error *err) {
+  const drumca_status st = drumca_sim_new_blank(p, out, err);
+  if (st == DRUMCA_OK)
+    drumca_lattice_init_mixed((*out)->lat, drumca_params_h0(p), p->lambda,
+                              &(*out)->rng);
+  return st;
+}
+
+drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err) {
+  drumca_sim *sim;
+  (void)drumca_sim_new_blank(p, &sim, err);
   return sim;
 }
 
 drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
-  drumca_sim *sim = drumca_sim_alloc_blank(p, err);
-  if (sim != NULL)
-    drumca_lattice_init_mixed(sim->lat, drumca_params_h0(p), p->lambda,
-                              &sim->rng);
+  drumca_sim *sim;
+  (void)drumca_sim_new(p, &sim, err);
   return sim;
 }
 

@@ -569,10 +569,8 @@ drumca_status drumca_dist_checkpoint_read(MPI_Comm comm, const char *path,
     st = drumca_mpi_agree(comm, st, err);
   }
   if (st == DRUMCA_OK) {
-    out->dist = drumca_dist_alloc(comm, &out->cfg.model, h.n_sectors, threads,
-                                  out->cfg.engine, false, err);
-    if (out->dist == NULL)
-      st = DRUMCA_EINVAL;
+    st = drumca_dist_alloc(comm, &out->cfg.model, h.n_sectors, threads,
+                           out->cfg.engine, false, &out->dist, err);
   }
   drumca_dist *d = out->dist;
   double *sums = NULL;
@@ -643,12 +641,12 @@ drumca_status drumca_dist_checkpoint_read(MPI_Comm comm, const char *path,
   if (st == DRUMCA_OK) {
     const double *prof =
         (const double *)(const void *)(small + l.snapshots + l.sectors);
-    out->obs = drumca_observer_alloc(h.nx, h.ny, err);
-    out->avg = drumca_averages_alloc(
-        h.nx, d->sim->lat->ny,
-        out->cfg.model.end_wall == DRUMCA_WALL_PERIODIC && size == 1, err);
-    if (out->obs == NULL || out->avg == NULL)
-      st = DRUMCA_ENOMEM;
+    st = drumca_observer_new(h.nx, h.ny, &out->obs, err);
+    if (st == DRUMCA_OK)
+      st = drumca_averages_new(
+          h.nx, d->sim->lat->ny,
+          out->cfg.model.end_wall == DRUMCA_WALL_PERIODIC && size == 1,
+          &out->avg, err);
     for (int x = 0; st == DRUMCA_OK && x < h.nx; x++) {
       double v;
       memcpy(&v, prof + x, sizeof v);

@@ -196,25 +196,23 @@ static void stream_free(drumca_npy_stream *s) {
   free(s);
 }
 
-drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
-                                          drumca_error *err) {
-  if (path == NULL) {
-    drumca_fail(err, DRUMCA_EINVAL, "npy stream: no path given");
-    return NULL;
-  }
-  if (ncols > SIZE_MAX / sizeof(float)) {
-    drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: %zu columns is too many",
-                path, ncols);
-    return NULL;
-  }
+drumca_status drumca_npy_stream_open(const char *path, size_t ncols,
+                                     drumca_npy_stream **out,
+                                     drumca_error *err) {
+  *out = NULL;
+  drumca_status st;
+  if (path == NULL)
+    return drumca_fail(err, DRUMCA_EINVAL, "npy stream: no path given");
+  if (ncols > SIZE_MAX / sizeof(float))
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "npy stream %s: %zu columns is too many", path, ncols);
   drumca_npy_stream *s = calloc(1, sizeof *s);
   const size_t n = strlen(path);
   char *copy = malloc(n + 1);
   if (s == NULL || copy == NULL) {
     free(s);
     free(copy);
-    drumca_fail(err, DRUMCA_ENOMEM, "out of memory opening %s", path);
-    return NULL;
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory opening %s", path);
   }
   memcpy(copy, path, n + 1);
   s->path = copy;
@@ -225,25 +223,28 @@ drumca_npy_stream *drumca_npy_stream_open(const char *path, size_t ncols,
   s->header_len = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
                                     shape, 2);
   if (s->header_len == 0) {
-    drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: header too long", path);
+    st = drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: header too long",
+                     path);
     stream_free(s);
-    return NULL;
+    return st;
   }
   s->f = fopen(path, "wb");
   if (s->f == NULL) {
-    drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s", path,
-                strerror(errno));
+    st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s", path,
+                     strerror(errno));
     stream_free(s);
-    return NULL;
+    return st;
   }
   if (fwrite(header, 1, s->header_len, s->f) != s->header_len ||
       fflush(s->f) != 0) {
-    drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", path, strerror(errno));
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", path,
+                     strerror(errno));
     fclose(s->f);
     stream_free(s);
-    return NULL;
+    return st;
   }
-  return s;
+  *out = s;
+  return DRUMCA_OK;
 }
 
 /* Writes the header for the rows so far in place and returns to the end;

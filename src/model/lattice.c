@@ -24,18 +24,18 @@ size_t drumca_lattice_bytes(int nx, int ny, int nz) {
   return cells + heights;
 }
 
-drumca_lattice *drumca_lattice_alloc(int nx, int ny, int nz, drumca_error *err) {
+drumca_status drumca_lattice_alloc(int nx, int ny, int nz,
+                                   drumca_lattice **out, drumca_error *err) {
+  *out = NULL;
   const size_t bytes = drumca_lattice_bytes(nx, ny, nz);
-  if (bytes == 0) {
-    drumca_fail(err, DRUMCA_EINVAL,
-                "a %d x %d x %d lattice is too large to address", nx, ny, nz);
-    return NULL;
-  }
+  if (bytes == 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "a %d x %d x %d lattice is too large to address", nx,
+                       ny, nz);
   drumca_lattice *lat = calloc(1, sizeof *lat);
-  if (lat == NULL) {
-    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a lattice");
-    return NULL;
-  }
+  if (lat == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory allocating a lattice");
   lat->nx = nx;
   lat->ny = ny;
   lat->nz = nz;
@@ -44,12 +44,12 @@ drumca_lattice *drumca_lattice_alloc(int nx, int ny, int nz, drumca_error *err) 
   lat->h = calloc(cols, sizeof *lat->h);
   if (lat->sigma == NULL || lat->h == NULL) {
     drumca_lattice_free(lat);
-    drumca_fail(err, DRUMCA_ENOMEM,
-                "out of memory: a %d x %d x %d lattice needs %.3g GB", nx, ny,
-                nz, (double)bytes / 1e9);
-    return NULL;
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory: a %d x %d x %d lattice needs %.3g GB",
+                       nx, ny, nz, (double)bytes / 1e9);
   }
-  return lat;
+  *out = lat;
+  return DRUMCA_OK;
 }
 
 void drumca_lattice_free(drumca_lattice *lat) {

@@ -30,13 +30,12 @@ void drumca_averages_free(drumca_averages *avg) {
   free(avg);
 }
 
-drumca_averages *drumca_averages_alloc(int nx, int ny, bool periodic_y,
-                                       drumca_error *err) {
-  if (nx < 1 || ny < 1) {
-    drumca_fail(err, DRUMCA_EINVAL, "averages need nx, ny >= 1, not %d x %d",
-                nx, ny);
-    return NULL;
-  }
+drumca_status drumca_averages_new(int nx, int ny, bool periodic_y,
+                                  drumca_averages **out, drumca_error *err) {
+  *out = NULL;
+  if (nx < 1 || ny < 1)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "averages need nx, ny >= 1, not %d x %d", nx, ny);
   drumca_averages *avg = calloc(1, sizeof *avg);
   const size_t cols = (size_t)nx * (size_t)ny;
   if (avg != NULL) {
@@ -51,11 +50,18 @@ drumca_averages *drumca_averages_alloc(int nx, int ny, bool periodic_y,
   if (avg == NULL || avg->h_sum == NULL || avg->gx_num == NULL ||
       avg->gy_num == NULL || avg->rho_sum == NULL) {
     drumca_averages_free(avg);
-    drumca_fail(err, DRUMCA_ENOMEM,
-                "out of memory allocating time averages for %d x %d columns",
-                nx, ny);
-    return NULL;
+    return drumca_fail(
+        err, DRUMCA_ENOMEM,
+        "out of memory allocating time averages for %d x %d columns", nx, ny);
   }
+  *out = avg;
+  return DRUMCA_OK;
+}
+
+drumca_averages *drumca_averages_alloc(int nx, int ny, bool periodic_y,
+                                       drumca_error *err) {
+  drumca_averages *avg;
+  (void)drumca_averages_new(nx, ny, periodic_y, &avg, err);
   return avg;
 }
 

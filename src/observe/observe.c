@@ -227,15 +227,15 @@ void drumca_spectrum_free(drumca_spectrum *spec) {
 
 /* FFTW's planner is not thread-safe: two threads must not call this (or any
  * other FFTW planning) at once. Executing distinct plans concurrently is. */
-drumca_spectrum *drumca_spectrum_alloc(int ny, drumca_error *err) {
+drumca_status drumca_spectrum_alloc(int ny, drumca_spectrum **out,
+                                    drumca_error *err) {
+  *out = NULL;
   if (ny < 1) {
-    drumca_fail(err, DRUMCA_EINVAL, "a spectrum needs ny >= 1, not %d", ny);
-    return NULL;
+    return drumca_fail(err, DRUMCA_EINVAL, "a spectrum needs ny >= 1, not %d", ny);
   }
   drumca_spectrum *spec = calloc(1, sizeof *spec);
   if (spec == NULL) {
-    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a spectrum");
-    return NULL;
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a spectrum");
   }
   spec->ny = ny;
   const size_t nm = (size_t)ny / 2 + 1;
@@ -245,19 +245,18 @@ drumca_spectrum *drumca_spectrum_alloc(int ny, drumca_error *err) {
   spec->power = calloc(nm, sizeof *spec->power);
   if (spec->in == NULL || spec->out == NULL || spec->power == NULL) {
     drumca_spectrum_free(spec);
-    drumca_fail(err, DRUMCA_ENOMEM,
+    return drumca_fail(err, DRUMCA_ENOMEM,
                 "out of memory allocating a spectrum of length %d", ny);
-    return NULL;
   }
   /* FFTW_ESTIMATE leaves in and out untouched while planning. */
   spec->plan = fftw_plan_dft_r2c_1d(ny, spec->in, spec->out, FFTW_ESTIMATE);
   if (spec->plan == NULL) {
     drumca_spectrum_free(spec);
-    drumca_fail(err, DRUMCA_ENOMEM, "FFTW could not plan a length-%d r2c "
+    return drumca_fail(err, DRUMCA_ENOMEM, "FFTW could not plan a length-%d r2c "
                 "transform", ny);
-    return NULL;
   }
-  return spec;
+  *out = spec;
+  return DRUMCA_OK;
 }
 
 double drumca_spectrum_compute(drumca_spectrum *spec, const double *rho) {
@@ -319,16 +318,16 @@ void drumca_observer_free(drumca_observer *obs) {
   free(obs);
 }
 
-drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err) {
+drumca_status drumca_observer_new(int nx, int ny, drumca_observer **out,
+                                  drumca_error *err) {
+  *out = NULL;
   if (nx < 1 || ny < 1) {
-    drumca_fail(err, DRUMCA_EINVAL,
+    return drumca_fail(err, DRUMCA_EINVAL,
                 "an observer needs nx, ny >= 1, not %d x %d", nx, ny);
-    return NULL;
   }
   drumca_observer *obs = calloc(1, sizeof *obs);
   if (obs == NULL) {
-    drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating an observer");
-    return NULL;
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating an observer");
   }
   obs->nx = nx;
   obs->ny = ny;
@@ -340,18 +339,24 @@ drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err) {
   if (obs->rho == NULL || obs->rho_f == NULL || obs->h_sum == NULL ||
       obs->h_mean == NULL || obs->h_x == NULL) {
     drumca_observer_free(obs);
-    drumca_fail(err, DRUMCA_ENOMEM,
+    return drumca_fail(err, DRUMCA_ENOMEM,
                 "out of memory allocating an observer for %d x %d columns", nx,
                 ny);
-    return NULL;
   }
-  obs->spec = drumca_spectrum_alloc(ny, err);
-  if (obs->spec == NULL) {
+  const drumca_status st = drumca_spectrum_alloc(ny, &obs->spec, err);
+  if (st != DRUMCA_OK) {
     drumca_observer_free(obs);
-    return NULL;
+    return st;
   }
   for (int x = 0; x < nx; x++)
     obs->h_mean[x] = NAN;
+  *out = obs;
+  return DRUMCA_OK;
+}
+
+drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err) {
+  drumca_observer *obs;
+  (void)drumca_observer_new(nx, ny, &obs, err);
   return obs;
 }
 

@@ -1300,9 +1300,7 @@ static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
   drumca_spectrum *spec = NULL;
   if (c.k == NULL || c.p1 == NULL || c.p2 == NULL || buf == NULL) {
     st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
-  } else if ((spec = drumca_spectrum_alloc(ny, err)) == NULL) {
-    st = DRUMCA_ENOMEM;
-  } else {
+  } else if ((st = drumca_spectrum_alloc(ny, &spec, err)) == DRUMCA_OK) {
     for (int m = 1; m <= c.nk; m++)
       c.k[m - 1] = 2.0 * PLOT_PI * m / ny;
     c.k1 = spectrum_row(spec, run, c.i1, buf, c.p1, c.nk);

@@ -54,7 +54,7 @@ struct drumca_run {
 
 /* A fresh run of nothing yet: counters at zero, no checkpoint, no lock,
  * settings an empty default. NULL (err set) when out of memory. */
-drumca_run *run_new(drumca_error *err);
+drumca_status run_new(drumca_run **out, drumca_error *err);
 
 /* A monotonic clock in seconds. */
 double run_now(void);

@@ -24,12 +24,11 @@
 #include "io/atomic_file.h"
 #include "run_internal.h"
 
-drumca_run *run_new(drumca_error *err) {
+drumca_status run_new(drumca_run **out, drumca_error *err) {
   drumca_run *rs = calloc(1, sizeof *rs);
-  if (rs == NULL) {
-    drumca_fail(err, DRUMCA_ENOMEM, "out of memory for a run");
-    return NULL;
-  }
+  *out = rs;
+  if (rs == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for a run");
   drumca_config_init(&rs->own);
   rs->cfg = &rs->own;
   rs->last_checkpoint = -1;
@@ -37,7 +36,7 @@ drumca_run *run_new(drumca_error *err) {
   rs->info.resumed_from = -1;
   rs->info.status = "running";
   rs->rank = drumca_world_rank();
-  return rs;
+  return DRUMCA_OK;
 }
 
 /* A deep copy of src into dst (whose own list is freed first). */
@@ -162,21 +161,20 @@ static drumca_status open_streams(drumca_run *rs, drumca_error *err) {
     return DRUMCA_OK;
   drumca_status st =
       drumca_timeseries_open(&rs->ts, run_path(rs, "timeseries.csv"), err);
-  if (st == DRUMCA_OK &&
-      (rs->rho = drumca_npy_stream_open(run_path(rs, "rho_y.npy"),
-                                        (size_t)rs->cfg->model.ny, err)) ==
-          NULL)
-    st = DRUMCA_EIO;
+  if (st == DRUMCA_OK)
+    st = drumca_npy_stream_open(run_path(rs, "rho_y.npy"),
+                                (size_t)rs->cfg->model.ny, &rs->rho, err);
   return st;
 }
 
 drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **out,
                               drumca_error *err) {
   *out = NULL;
-  drumca_run *rs = run_new(err);
-  if (rs == NULL)
-    return drumca_world_agree(DRUMCA_ENOMEM, err);
-  drumca_status st = copy_config(&rs->own, cfg, err);
+  drumca_run *rs;
+  drumca_status st = run_new(&rs, err);
+  if (st != DRUMCA_OK)
+    return drumca_world_agree(st, err);
+  st = copy_config(&rs->own, cfg, err);
   if (st == DRUMCA_OK)
     st = drumca_config_validate(rs->cfg, err);
   if (st == DRUMCA_OK)
@@ -421,8 +419,8 @@ drumca_status drumca_run_resume(const char *dir, const drumca_resume_opts *o,
   off_t ck_size = 0;
   drumca_status st = check_resumable(dir, path, o->prev, &ck_size, err);
   drumca_run *rs = NULL;
-  if (st == DRUMCA_OK && (rs = run_new(err)) == NULL)
-    st = DRUMCA_ENOMEM;
+  if (st == DRUMCA_OK)
+    st = run_new(&rs, err);
   /* The lock comes before the checkpoint is read: another process may be
    * writing it. Rank 0 holds it for all ranks. */
   if (st == DRUMCA_OK && rs->rank == 0)

@@ -27,12 +27,12 @@
 static drumca_status alloc_observers(drumca_run *rs, bool periodic_avg,
                                      drumca_error *err) {
   const drumca_config *cfg = rs->cfg;
-  rs->obs = drumca_observer_alloc(cfg->model.nx, cfg->model.ny, err);
-  if (rs->obs == NULL)
-    return DRUMCA_ENOMEM;
-  rs->avg = drumca_averages_alloc(cfg->model.nx, rs->sim->lat->ny,
-                                  periodic_avg, err);
-  return rs->avg == NULL ? DRUMCA_ENOMEM : DRUMCA_OK;
+  const drumca_status st =
+      drumca_observer_new(cfg->model.nx, cfg->model.ny, &rs->obs, err);
+  if (st != DRUMCA_OK)
+    return st;
+  return drumca_averages_new(cfg->model.nx, rs->sim->lat->ny, periodic_avg,
+                             &rs->avg, err);
 }
 
 drumca_status run_part_start(drumca_run *rs, drumca_error *err) {
@@ -43,20 +43,19 @@ drumca_status run_part_start(drumca_run *rs, drumca_error *err) {
   rs->rank = drumca_world_rank();
 #ifdef DRUMCA_HAVE_MPI
   if (drumca_world_active() && cfg->sectors > 0) {
-    rs->dist = drumca_dist_alloc(MPI_COMM_WORLD, &cfg->model, cfg->sectors,
-                                 cfg->threads, cfg->engine, true, err);
-    if (rs->dist == NULL)
-      return DRUMCA_EINVAL;
+    drumca_status st =
+        drumca_dist_alloc(MPI_COMM_WORLD, &cfg->model, cfg->sectors,
+                          cfg->threads, cfg->engine, true, &rs->dist, err);
+    if (st != DRUMCA_OK)
+      return st;
     rs->sim = rs->dist->sim;
-    const drumca_status st =
-        alloc_observers(rs, periodic && rs->dist->size == 1, err);
+    st = alloc_observers(rs, periodic && rs->dist->size == 1, err);
     return drumca_dist_agree(rs->dist, st, err);
   }
 #endif
-  rs->sim = drumca_sim_alloc(&cfg->model, err);
-  if (rs->sim == NULL)
-    return DRUMCA_ENOMEM;
-  drumca_status st = drumca_sim_set_engine(rs->sim, cfg->engine, err);
+  drumca_status st = drumca_sim_new(&cfg->model, &rs->sim, err);
+  if (st == DRUMCA_OK)
+    st = drumca_sim_set_engine(rs->sim, cfg->engine, err);
   if (st == DRUMCA_OK && cfg->sectors > 0)
     st = drumca_sim_set_sectors(rs->sim, cfg->sectors, cfg->threads, err);
   if (st == DRUMCA_OK)
