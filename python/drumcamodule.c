@@ -5,7 +5,7 @@
  * A Sim is set up exactly as `drumca run` sets up one process
  * (src/cli/run_args.c, src/run/run_part.c run_part_start): every keyword is
  * given to drumca_config_set as text ("preset" first, then the others),
- * then drumca_config_validate, drumca_sim_alloc, drumca_sim_set_engine and
+ * then drumca_config_validate, drumca_sim_new, drumca_sim_set_engine and
  * drumca_sim_set_sectors, so every value passes the library's own checks
  * and a failure carries the library's message.
  *
@@ -91,7 +91,10 @@ static const char *setting_of(const char *k, bool run) {
 
 /* Raises the Python exception of a library failure. */
 static void raise_status(drumca_status st, const drumca_error *err) {
-  const char *msg = err->msg[0] != '\0' ? err->msg : drumca_status_name(st);
+  /* Every failing library call fills err (status.h); the fallback is for a
+   * broken promise, not a case. */
+  const char *msg =
+      err->msg[0] != '\0' ? err->msg : "drumca failed without a message";
   switch (st) {
   case DRUMCA_ENOMEM:
     PyErr_SetString(PyExc_MemoryError, msg);
@@ -270,22 +273,13 @@ static int Sim_init(SimObject *self, PyObject *args, PyObject *kwargs) {
   if (rc == 0) {
     if (cfg.threads == 0)
       cfg.threads = omp_get_num_procs();
-    sim = drumca_sim_alloc(&cfg.model, &err);
-    /* The parameters passed drumca_config_validate, so a NULL here is the
-     * lattice's memory (EINVAL is only for parameters that fail it). */
-    st = sim != NULL ? DRUMCA_OK
-         : drumca_params_validate(&cfg.model, NULL) != DRUMCA_OK
-             ? DRUMCA_EINVAL
-             : DRUMCA_ENOMEM;
+    st = drumca_sim_new(&cfg.model, &sim, &err);
     if (st == DRUMCA_OK)
       st = drumca_sim_set_engine(sim, cfg.engine, &err);
     if (st == DRUMCA_OK && cfg.sectors > 0)
       st = drumca_sim_set_sectors(sim, cfg.sectors, cfg.threads, &err);
-    if (st == DRUMCA_OK) {
-      obs = drumca_observer_alloc(cfg.model.nx, cfg.model.ny, &err);
-      if (obs == NULL)
-        st = DRUMCA_ENOMEM;
-    }
+    if (st == DRUMCA_OK)
+      st = drumca_observer_new(cfg.model.nx, cfg.model.ny, &obs, &err);
     if (st != DRUMCA_OK) {
       drumca_sim_free(sim);
       raise_status(st, &err);

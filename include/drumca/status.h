@@ -44,7 +44,4 @@ drumca_status drumca_fail(drumca_error *err, drumca_status code,
  * that does not fit is cut before a whole character or \xNN. Returns dst. */
 char *drumca_escape(char *dst, size_t size, const char *text);
 
-/* A short static name for a status code ("invalid input", "I/O error"...). */
-const char *drumca_status_name(drumca_status code);
-
 #endif

@@ -5,7 +5,7 @@
  *
  * Invariant: every call is valid at any time; between MPI_Init and
  * MPI_Finalize the collective ones (drumca_world_max_int,
- * drumca_world_barrier) must be made by every rank in the same order.
+ * drumca_world_agree) must be made by every rank in the same order.
  */
 #ifndef DRUMCA_WORLD_H
 #define DRUMCA_WORLD_H
@@ -25,7 +25,5 @@ int drumca_world_max_int(int value);
 /* st agreed over the ranks: DRUMCA_OK when every rank passed, else the
  * status and message (into err) of the lowest rank that failed. */
 drumca_status drumca_world_agree(drumca_status st, drumca_error *err);
-/* Waits for every rank (returns at once without MPI). */
-void drumca_world_barrier(void);
 
 #endif

@@ -82,15 +82,3 @@ drumca_status drumca_fail(drumca_error *err, drumca_status code,
   }
   return code;
 }
-
-const char *drumca_status_name(drumca_status code) {
-  switch (code) {
-  case DRUMCA_OK: return "ok";
-  case DRUMCA_EINVAL: return "invalid input";
-  case DRUMCA_ENOMEM: return "out of memory";
-  case DRUMCA_EIO: return "I/O error";
-  case DRUMCA_EOVERFLOW: return "column overflow";
-  case DRUMCA_EFORMAT: return "bad file format";
-  }
-  return "unknown error";
-}

@@ -44,11 +44,6 @@ drumca_status drumca_world_agree(drumca_status st, drumca_error *err) {
                                : st;
 }
 
-void drumca_world_barrier(void) {
-  if (drumca_world_active())
-    MPI_Barrier(MPI_COMM_WORLD);
-}
-
 #else
 
 bool drumca_world_active(void) { return false; }
@@ -59,6 +54,5 @@ drumca_status drumca_world_agree(drumca_status st, drumca_error *err) {
   (void)err;
   return st;
 }
-void drumca_world_barrier(void) {}
 
 #endif
