@@ -43,14 +43,30 @@ const char *drumca_engine_name(drumca_engine e);
 drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
                                   drumca_error *err);
 
-/* The reach of one slide attempt along y, which sizes the sectors: it reads
- * columns y-1..y+1 (the friction stencil, the target's height) and writes
- * y-1..y+1 (source and target); the fast engine's cache upkeep writes
- * y-2..y+2 and, relearning the target's threshold, reads y-2..y+2. Two slabs
- * of one colour have a slab of width W between them; the writes of one (up
- * to 2 past its edge) miss those of the other and its reads (from 2 before
- * its edge) when W >= 4. */
-#define DRUMCA_SECTOR_MIN_WIDTH 4
+/* The reach of one slide attempt along y, which sizes the sectors: the rule
+ * reads and writes DRUMCA_SLIDE_READ_REACH and DRUMCA_SLIDE_WRITE_REACH
+ * slices either side of the source (slide.h). The fast engine's upkeep
+ * after a move forgets the cached thresholds of every column whose stencil
+ * holds the target, and learns the target's anew from its stencil: it
+ * writes its cache and reads the lattice up to the write reach plus the
+ * read reach from the source. An engine reaches as far as the farther. */
+#define DRUMCA_FAST_READ_REACH                                                 \
+  (DRUMCA_SLIDE_WRITE_REACH + DRUMCA_SLIDE_READ_REACH)
+#define DRUMCA_FAST_WRITE_REACH                                                \
+  (DRUMCA_SLIDE_WRITE_REACH + DRUMCA_SLIDE_READ_REACH)
+#define DRUMCA_REACH_MAX(a, b) ((a) > (b) ? (a) : (b))
+#define DRUMCA_ENGINE_READ_REACH                                               \
+  DRUMCA_REACH_MAX(DRUMCA_SLIDE_READ_REACH, DRUMCA_FAST_READ_REACH)
+#define DRUMCA_ENGINE_WRITE_REACH                                              \
+  DRUMCA_REACH_MAX(DRUMCA_SLIDE_WRITE_REACH, DRUMCA_FAST_WRITE_REACH)
+
+/* Two slabs of one colour have a slab of width W between them: the writes
+ * of one (up to the write reach past its edge) miss the writes and the
+ * reads (from the read reach before its edge) of the other when W is at
+ * least the write reach twice and the write reach plus the read reach. */
+#define DRUMCA_SECTOR_MIN_WIDTH                                                \
+  DRUMCA_REACH_MAX(2 * DRUMCA_ENGINE_WRITE_REACH,                              \
+                   DRUMCA_ENGINE_WRITE_REACH + DRUMCA_ENGINE_READ_REACH)
 
 /* A running simulation: its parameters, lattice, random streams, counters
  * and the engine's workspaces (opaque; the queries below read it). */

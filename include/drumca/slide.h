@@ -21,6 +21,15 @@
 #include "drumca/lattice.h"
 #include "drumca/params.h"
 
+/* The Reach above along y, as numbers: an attempt at slice y reads the
+ * slices y - DRUMCA_SLIDE_READ_REACH .. y + DRUMCA_SLIDE_READ_REACH and
+ * writes y - DRUMCA_SLIDE_WRITE_REACH .. y + DRUMCA_SLIDE_WRITE_REACH. The
+ * sector width and the MPI ghost depth are derived from them (sim.h,
+ * engine/dist.h); a rule that reached further would change these two
+ * numbers and nothing else by hand. */
+#define DRUMCA_SLIDE_READ_REACH 1
+#define DRUMCA_SLIDE_WRITE_REACH 1
+
 /* The rules derived once from drumca_params. */
 typedef struct drumca_rules {
   int64_t f_nano[5];  /* f(product of species codes): [0]=0, [1]=fAA,

@@ -136,11 +136,14 @@ static drumca_status alloc_part(drumca_dist *d, int threads,
   if (st != DRUMCA_OK)
     return st;
   const size_t nx = (size_t)p->nx;
-  /* A pass sends three slices; filling the ghosts sends two and takes two
-   * through the same buffer. */
-  d->buf_bytes = nx * 3 * ((size_t)p->nz + sizeof(int32_t));
-  d->buf[0] = malloc(d->buf_bytes / 3 * 4);
-  d->buf[1] = malloc(d->buf_bytes / 3 * 4);
+  /* A pass sends DRUMCA_DIST_SENT slices; filling the ghosts sends
+   * DRUMCA_DIST_GHOST and takes as many through the same buffer. */
+  const size_t slice = nx * ((size_t)p->nz + sizeof(int32_t));
+  d->buf_bytes = slice * DRUMCA_DIST_SENT;
+  const size_t room =
+      slice * DRUMCA_REACH_MAX(DRUMCA_DIST_SENT, 2 * DRUMCA_DIST_GHOST);
+  d->buf[0] = malloc(room);
+  d->buf[1] = malloc(room);
   d->rho = malloc((size_t)d->y_count * sizeof *d->rho);
   d->h_x = malloc(nx * sizeof *d->h_x);
   d->h_x_sum = malloc(nx * sizeof *d->h_x_sum);
@@ -208,7 +211,7 @@ drumca_status drumca_dist_prime(drumca_dist *d, drumca_engine engine,
 
 /* ----------------------------------------------------------- exchange -- */
 
-/* n (<= 3) slices from local slice y on, every x: cells, then heights. */
+/* n slices from local slice y on, every x: cells, then heights. */
 static void pack(const drumca_lattice *lat, int y, int n, uint8_t *buf) {
   const size_t nz = (size_t)lat->nz, m = (size_t)n;
   for (int x = 0; x < lat->nx; x++) {
@@ -247,11 +250,15 @@ static void exchange(drumca_dist *d, int colour) {
         side == 0 ? d->slab_first : d->slab_first + d->slab_count - 1;
     const int count = (int)d->buf_bytes;
     if (edge_slab % 2 == colour) {
-      pack(sim->lat, side == 0 ? own_lo - 1 : own_hi - 2, 3, d->buf[side]);
+      pack(sim->lat,
+           side == 0 ? own_lo - DRUMCA_SLIDE_WRITE_REACH
+                     : own_hi - DRUMCA_DIST_GHOST,
+           DRUMCA_DIST_SENT, d->buf[side]);
       MPI_Isend(d->buf[side], count, MPI_BYTE, peer, 1 - side, d->comm,
                 &req[n++]);
     } else {
-      at[side] = side == 0 ? own_lo - 2 : own_hi - 1;
+      at[side] = side == 0 ? own_lo - DRUMCA_DIST_GHOST
+                           : own_hi - DRUMCA_SLIDE_WRITE_REACH;
       MPI_Irecv(d->buf[side], count, MPI_BYTE, peer, side, d->comm,
                 &req[n++]);
     }
@@ -260,9 +267,10 @@ static void exchange(drumca_dist *d, int colour) {
   for (int side = 0; side < 2; side++) {
     if (at[side] < 0)
       continue;
-    unpack(sim->lat, at[side], 3, d->buf[side]);
+    unpack(sim->lat, at[side], DRUMCA_DIST_SENT, d->buf[side]);
     if (sim->engine == DRUMCA_ENGINE_FAST)
-      drumca_fast_reload_columns(sim->fast, sim, at[side], at[side] + 3);
+      drumca_fast_reload_columns(sim->fast, sim, at[side],
+                                 at[side] + DRUMCA_DIST_SENT);
   }
 }
 

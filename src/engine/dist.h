@@ -12,12 +12,15 @@
  * K, ...)` in one process, for any number of ranks (<= K) and threads; the
  * tests check it on 1, 2 and 4 ranks (tests/mpi_test.sh).
  *
- * Why two ghost slices: a slab's attempts read and write one slice past its
- * edge (DRUMCA_SECTOR_MIN_WIDTH); after a pass the rank whose edge slab was
- * active sends the three slices around the edge it may have changed (its
- * last two and the first ghost, or the mirror image), and the other rank,
- * idle on that side, takes them. A second ghost slice keeps the local
- * lattice's own end (with its wall rule) out of reach of every attempt.
+ * Why two ghost slices: a slab's attempts read as far past its edge as an
+ * engine reads (DRUMCA_ENGINE_READ_REACH, sim.h: 2, the fast engine
+ * relearning a threshold), so the ghost depth is that reach, which also
+ * keeps the local lattice's own end (with its wall rule) out of reach of
+ * every attempt. The lattice is written DRUMCA_SLIDE_WRITE_REACH (1) past
+ * the edge; after a pass the rank whose edge slab was active sends the
+ * DRUMCA_DIST_SENT slices around the edge it may have changed (its last
+ * two and the first ghost, or the mirror image), and the other rank, idle
+ * on that side, takes them.
  *
  * Every function here is collective over the communicator unless it says
  * otherwise: every rank calls it, in the same order. Only built with MPI
@@ -36,8 +39,19 @@
 #include "drumca/sim.h"
 #include "drumca/status.h"
 
-/* Ghost slices beyond an inner edge of a rank's range. */
-#define DRUMCA_DIST_GHOST 2
+/* Ghost slices beyond an inner edge of a rank's range: as many as an
+ * attempt at the edge reads past it. */
+#define DRUMCA_DIST_GHOST DRUMCA_ENGINE_READ_REACH
+/* The slices a pass sends across an edge: those written past it, and the
+ * sender's own slices that are the receiver's ghosts. */
+#define DRUMCA_DIST_SENT (DRUMCA_SLIDE_WRITE_REACH + DRUMCA_DIST_GHOST)
+/* Every slice a pass writes past the edge is a ghost, and every ghost the
+ * receiver holds is one of the sender's own slices (a rank holds a slab at
+ * least, DRUMCA_SECTOR_MIN_WIDTH slices). */
+_Static_assert(DRUMCA_DIST_GHOST >= DRUMCA_SLIDE_WRITE_REACH,
+               "a pass writes past the ghost slices");
+_Static_assert(DRUMCA_SECTOR_MIN_WIDTH >= DRUMCA_DIST_GHOST,
+               "a ghost would lie beyond the neighbour's own slices");
 
 typedef struct drumca_dist {
   MPI_Comm comm;
@@ -52,9 +66,11 @@ typedef struct drumca_dist {
   int *all_first, *all_count; /* every rank's y_first and y_count */
   drumca_sim *sim;          /* this rank's part: local slice ghost_lo + i is
                                the whole's y_first + i */
-  uint8_t *buf[2];          /* the exchange across each edge, room for 4
+  uint8_t *buf[2];          /* the exchange across each edge, room for
+                               DRUMCA_DIST_SENT slices and for twice
+                               DRUMCA_DIST_GHOST */
+  size_t buf_bytes;         /* one pass's message: DRUMCA_DIST_SENT
                                slices */
-  size_t buf_bytes;         /* one pass's message: 3 slices */
   double *rho;              /* rho(y) of the own slices */
   uint64_t *h_x, *h_x_sum;  /* per-x heights of the own slices, and summed */
 } drumca_dist;

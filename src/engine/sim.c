@@ -15,6 +15,11 @@
 #include "fast.h"
 #include "sectors.h"
 
+/* docs/sectors.md's statistics were measured with slabs of at least 4
+ * slices: a rule or engine of another reach must measure them again. */
+_Static_assert(DRUMCA_SECTOR_MIN_WIDTH == 4,
+               "the sector width changed: rerun docs/sectors.md's checks");
+
 drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
                                    drumca_error *err) {
   *out = NULL;
@@ -201,10 +206,10 @@ drumca_status drumca_sectors_validate(const drumca_params *p, int k,
   if (k > 0 && ny / k < DRUMCA_SECTOR_MIN_WIDTH)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "sectors = %d would cut ny = %d into slabs narrower than "
-                       "%d cells (a slide reaches 2 cells along y); use at "
+                       "%d cells (a slide reaches %d cells along y); use at "
                        "most %d sectors",
                        k, ny, DRUMCA_SECTOR_MIN_WIDTH,
-                       ny / DRUMCA_SECTOR_MIN_WIDTH);
+                       DRUMCA_ENGINE_WRITE_REACH, ny / DRUMCA_SECTOR_MIN_WIDTH);
   if (k > 1 && k % 2 != 0 && p->end_wall == DRUMCA_WALL_PERIODIC)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "sectors = %d is odd: with periodic ends the last slab "
