@@ -268,9 +268,7 @@ static void exchange(drumca_dist *d, int colour) {
     if (at[side] < 0)
       continue;
     unpack(sim->lat, at[side], DRUMCA_DIST_SENT, d->buf[side]);
-    if (sim->engine == DRUMCA_ENGINE_FAST)
-      drumca_fast_reload_columns(sim->fast, sim, at[side],
-                                 at[side] + DRUMCA_DIST_SENT);
+    sim->ops->reload_columns(sim, at[side], at[side] + DRUMCA_DIST_SENT);
   }
 }
 
@@ -331,10 +329,7 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
       for (int j = lo; j < hi; j++) {
         drumca_sector *sec = &sectors[first + 2 * j];
         const uint64_t n = (uint64_t)run * nx * (uint64_t)sec->width;
-        if (sim->engine == DRUMCA_ENGINE_FAST)
-          drumca_fast_sector_slides(sim->fast, sim, sec, n);
-        else
-          drumca_reference_sector_slides(sim, sec, n);
+        sim->ops->sector_slides(sim, sec, n);
       }
       drumca_barrier_wait(&team);
       if (me == 0)
@@ -360,9 +355,7 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
                                           (int)(first_key / (long long)nx),
                                           sim->params.nz);
   /* Ghosts are copies of owned slices, which cannot overflow now. */
-  const drumca_status st = sim->engine == DRUMCA_ENGINE_FAST
-                               ? drumca_fast_rotate(sim->fast, sim, err)
-                               : drumca_rotate(sim->lat, err);
+  const drumca_status st = sim->ops->rotate(sim, err);
   if (st == DRUMCA_OK) {
     sim->t++;
     sim->flux_steps += sim->flux != NULL;

@@ -20,6 +20,19 @@
 _Static_assert(DRUMCA_SECTOR_MIN_WIDTH == 4,
                "the sector width changed: rerun docs/sectors.md's checks");
 
+/* The engine tables (at the end of this file), by engine. */
+static const drumca_engine_ops reference_ops, fast_ops;
+static const drumca_engine_ops *const engines[] = {
+    [DRUMCA_ENGINE_REFERENCE] = &reference_ops,
+    [DRUMCA_ENGINE_FAST] = &fast_ops};
+#define N_ENGINES (sizeof engines / sizeof engines[0])
+
+/* An out-of-range engine (a caller's bug) falls back to the reference, as
+ * drumca_engine_name always has. */
+static const drumca_engine_ops *engine_ops_of(drumca_engine e) {
+  return (unsigned)e < N_ENGINES ? engines[e] : &reference_ops;
+}
+
 drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
                                    drumca_error *err) {
   *out = NULL;
@@ -38,6 +51,8 @@ drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
   }
   drumca_rules_init(&sim->rules, p);
   drumca_rng_seed(&sim->rng, p->seed, 0);
+  sim->engine = DRUMCA_ENGINE_REFERENCE;
+  sim->ops = &reference_ops;
   *out = sim;
   return DRUMCA_OK;
 }
@@ -75,31 +90,28 @@ void drumca_sim_free(drumca_sim *sim) {
 }
 
 const char *drumca_engine_name(drumca_engine e) {
-  return e == DRUMCA_ENGINE_FAST ? "fast" : "reference";
+  return engine_ops_of(e)->name;
 }
 
 drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
                                   drumca_error *err) {
-  if (strcmp(name, "reference") == 0)
-    *out = DRUMCA_ENGINE_REFERENCE;
-  else if (strcmp(name, "fast") == 0)
-    *out = DRUMCA_ENGINE_FAST;
-  else
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "engine: '%s' is not one of: fast, reference", name);
-  return DRUMCA_OK;
+  for (size_t i = 0; i < N_ENGINES; i++)
+    if (strcmp(name, engines[i]->name) == 0) {
+      *out = engines[i]->engine;
+      return DRUMCA_OK;
+    }
+  return drumca_fail(err, DRUMCA_EINVAL,
+                     "engine: '%s' is not one of: fast, reference", name);
 }
 
 drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
                                     drumca_error *err) {
-  if (engine == DRUMCA_ENGINE_FAST && sim->fast == NULL) {
-    const drumca_status st = drumca_fast_alloc(sim, &sim->fast, err);
-    if (st != DRUMCA_OK)
-      return st;
-  }
-  if (engine == DRUMCA_ENGINE_FAST)
-    drumca_fast_reload(sim->fast, sim);
+  const drumca_engine_ops *ops = engine_ops_of(engine);
+  const drumca_status st = ops->prime(sim, err);
+  if (st != DRUMCA_OK)
+    return st;
   sim->engine = engine;
+  sim->ops = ops;
   return DRUMCA_OK;
 }
 
@@ -143,10 +155,10 @@ static uint64_t reference_attempt(drumca_sim *sim, int x, int y, uint64_t d) {
 }
 
 void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
-  if (sim->engine == DRUMCA_ENGINE_FAST) {
-    drumca_fast_slides(sim->fast, sim, n);
-    return;
-  }
+  sim->ops->slides(sim, n);
+}
+
+static void reference_slides(drumca_sim *sim, uint64_t n) {
   const uint64_t ny = (uint64_t)sim->lat->ny;
   const uint64_t choices = 6 * (uint64_t)sim->lat->nx * ny;
   uint64_t accepted = 0;
@@ -160,8 +172,10 @@ void drumca_sim_slides(drumca_sim *sim, uint64_t n) {
 }
 
 bool drumca_sim_can_slide(drumca_sim *sim) {
-  if (sim->engine == DRUMCA_ENGINE_FAST)
-    return drumca_fast_can_slide(sim->fast, sim);
+  return sim->ops->can_slide(sim);
+}
+
+static bool reference_can_slide(drumca_sim *sim) {
   for (int x = 0; x < sim->lat->nx; x++)
     for (int y = 0; y < sim->lat->ny; y++)
       if (drumca_slide_possible(sim->lat, &sim->rules, x, y))
@@ -270,7 +284,7 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
 
 int drumca_sector_rotate(drumca_sim *sim, drumca_barrier *team) {
   const int k = sim->n_sectors;
-  const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
+  const drumca_engine_ops *ops = sim->ops;
   drumca_sector *sectors = sim->sectors;
   int lo = 0, hi = k;
   if (team != NULL)
@@ -279,9 +293,8 @@ int drumca_sector_rotate(drumca_sim *sim, drumca_barrier *team) {
     drumca_sector *sec = &sectors[i];
     sec->overflow_x = -1;
     if (!drumca_rotation_overflow(sim->lat, sec->y0, sec->y0 + sec->width,
-                                  &sec->overflow_x, &sec->overflow_y) &&
-        fast)
-      drumca_fast_rotate_forget(sim->fast, sim, sec->y0, sec->y0 + sec->width);
+                                  &sec->overflow_x, &sec->overflow_y))
+      ops->rotate_forget(sim, sec->y0, sec->y0 + sec->width);
   }
   if (team != NULL)
     drumca_barrier_wait(team);
@@ -291,10 +304,7 @@ int drumca_sector_rotate(drumca_sim *sim, drumca_barrier *team) {
       return i;
   for (int i = lo; i < hi; i++) {
     const int y_lo = sectors[i].y0, y_hi = y_lo + sectors[i].width;
-    if (fast)
-      drumca_fast_rotate_slices(sim->fast, sim, y_lo, y_hi);
-    else
-      drumca_rotate_slices(sim->lat, y_lo, y_hi);
+    ops->rotate_slices(sim, y_lo, y_hi);
   }
   return -1;
 }
@@ -315,7 +325,7 @@ static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
   const int k = sim->n_sectors;
   const long sweeps = sim->params.r, passes = 2 * sweeps;
   const uint64_t nx = (uint64_t)sim->params.nx;
-  const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
+  const drumca_engine_ops *ops = sim->ops;
   drumca_sector *sectors = sim->sectors;
   int overflowing = -1;
   drumca_barrier team;
@@ -339,10 +349,7 @@ static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
       for (int j = lo; j < hi; j++) {
         drumca_sector *sec = &sectors[colour + 2 * j];
         const uint64_t n = (uint64_t)run * nx * (uint64_t)sec->width;
-        if (fast)
-          drumca_fast_sector_slides(sim->fast, sim, sec, n);
-        else
-          drumca_reference_sector_slides(sim, sec, n);
+        ops->sector_slides(sim, sec, n);
       }
       drumca_barrier_wait(&team);
       h += run;
@@ -372,9 +379,7 @@ drumca_status drumca_sim_step(drumca_sim *sim, drumca_error *err) {
       (void)drumca_sim_relax(sim);
     else
       drumca_sim_slides(sim, drumca_sim_attempts_per_step(sim));
-    st = sim->engine == DRUMCA_ENGINE_FAST
-             ? drumca_fast_rotate(sim->fast, sim, err)
-             : drumca_rotate(sim->lat, err);
+    st = sim->ops->rotate(sim, err);
   }
   sim->step_attempts = sim->attempts - attempts_before;
   if (st == DRUMCA_OK) {
@@ -401,3 +406,94 @@ const int64_t *drumca_sim_flux(const drumca_sim *sim, long *steps) {
 }
 drumca_engine drumca_sim_engine(const drumca_sim *sim) { return sim->engine; }
 int drumca_sim_sectors(const drumca_sim *sim) { return sim->n_sectors; }
+
+/* ------------------------------------------------------ engine tables -- */
+
+static drumca_status reference_prime(drumca_sim *sim, drumca_error *err) {
+  (void)sim;
+  (void)err;
+  return DRUMCA_OK;
+}
+
+static drumca_status reference_rotate(drumca_sim *sim, drumca_error *err) {
+  return drumca_rotate(sim->lat, err);
+}
+
+/* The reference keeps nothing of the lattice: nothing goes stale. */
+static void reference_forget(drumca_sim *sim, int y_lo, int y_hi) {
+  (void)sim;
+  (void)y_lo;
+  (void)y_hi;
+}
+
+static void reference_rotate_slices(drumca_sim *sim, int y_lo, int y_hi) {
+  drumca_rotate_slices(sim->lat, y_lo, y_hi);
+}
+
+static const drumca_engine_ops reference_ops = {
+    .engine = DRUMCA_ENGINE_REFERENCE,
+    .name = "reference",
+    .prime = reference_prime,
+    .slides = reference_slides,
+    .sector_slides = drumca_reference_sector_slides,
+    .can_slide = reference_can_slide,
+    .rotate = reference_rotate,
+    .rotate_forget = reference_forget,
+    .rotate_slices = reference_rotate_slices,
+    .reload_columns = reference_forget,
+};
+
+/* The fast engine's entries (fast.h) take its workspace first. */
+
+/* The workspace is made once, then re-read: the lattice may have changed
+ * under the reference since. */
+static drumca_status fast_prime(drumca_sim *sim, drumca_error *err) {
+  if (sim->fast == NULL) {
+    const drumca_status st = drumca_fast_alloc(sim, &sim->fast, err);
+    if (st != DRUMCA_OK)
+      return st;
+  }
+  drumca_fast_reload(sim->fast, sim);
+  return DRUMCA_OK;
+}
+static void fast_slides(drumca_sim *sim, uint64_t n) {
+  drumca_fast_slides(sim->fast, sim, n);
+}
+
+static void fast_sector_slides(drumca_sim *sim, drumca_sector *sec,
+                               uint64_t n) {
+  drumca_fast_sector_slides(sim->fast, sim, sec, n);
+}
+
+static bool fast_can_slide(drumca_sim *sim) {
+  return drumca_fast_can_slide(sim->fast, sim);
+}
+
+static drumca_status fast_rotate(drumca_sim *sim, drumca_error *err) {
+  return drumca_fast_rotate(sim->fast, sim, err);
+}
+
+static void fast_rotate_forget(drumca_sim *sim, int y_lo, int y_hi) {
+  drumca_fast_rotate_forget(sim->fast, sim, y_lo, y_hi);
+}
+
+static void fast_rotate_slices(drumca_sim *sim, int y_lo, int y_hi) {
+  drumca_fast_rotate_slices(sim->fast, sim, y_lo, y_hi);
+}
+
+static void fast_reload_columns(drumca_sim *sim, int y_lo, int y_hi) {
+  drumca_fast_reload_columns(sim->fast, sim, y_lo, y_hi);
+}
+
+static const drumca_engine_ops fast_ops = {
+    .engine = DRUMCA_ENGINE_FAST,
+    .name = "fast",
+    .prime = fast_prime,
+    .slides = fast_slides,
+    .sector_slides = fast_sector_slides,
+    .can_slide = fast_can_slide,
+    .rotate = fast_rotate,
+    .rotate_forget = fast_rotate_forget,
+    .rotate_slices = fast_rotate_slices,
+    .reload_columns = fast_reload_columns,
+};

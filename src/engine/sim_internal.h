@@ -4,9 +4,10 @@
  * sector mode, the MPI part, checkpoints and the run driver, and the
  * white-box tests and benchmarks. Not installed.
  *
- * Invariant: lat, rules and params agree (drumca_sim_alloc made them from
- * the same validated parameters); fast is non-NULL exactly when engine is
- * DRUMCA_ENGINE_FAST; sectors holds n_sectors slabs, none when serial.
+ * Invariant: lat, rules and params agree (drumca_sim_new made them from
+ * the same validated parameters); ops is the table of engine; fast is
+ * non-NULL when engine is DRUMCA_ENGINE_FAST; sectors holds n_sectors
+ * slabs, none when serial.
  */
 #ifndef DRUMCA_SIM_INTERNAL_H
 #define DRUMCA_SIM_INTERNAL_H
@@ -14,6 +15,37 @@
 #include "drumca/sim.h"
 
 struct drumca_fast;
+struct drumca_sector;
+
+/* What an engine does its own way, one table per engine, chosen once by
+ * drumca_sim_set_engine (sim->ops): the drivers (sim.c, dist.c) call these
+ * and never ask which engine runs. Every entry gives the reference's
+ * result bit for bit. */
+typedef struct drumca_engine_ops {
+  drumca_engine engine;
+  const char *name; /* as drumca_engine_name */
+  /* Makes or refreshes the engine's workspace from the lattice as it is
+   * (drumca_sim_set_engine); ENOMEM, or EINVAL for a lattice the engine
+   * cannot take. */
+  drumca_status (*prime)(drumca_sim *sim, drumca_error *err);
+  /* n attempts of the serial protocol (drumca_sim_slides). */
+  void (*slides)(drumca_sim *sim, uint64_t n);
+  /* n attempts inside one sector (sectors.h). */
+  void (*sector_slides)(drumca_sim *sim, struct drumca_sector *sec,
+                        uint64_t n);
+  /* Whether any attempt could move a grain (drumca_sim_can_slide). */
+  bool (*can_slide)(drumca_sim *sim);
+  /* Rule 2 on the whole lattice (drumca_rotate). */
+  drumca_status (*rotate)(drumca_sim *sim, drumca_error *err);
+  /* Rule 2 in two phases over slices y_lo <= y < y_hi (sectors.h,
+   * drumca_sector_rotate): forget what the rotation makes stale, then,
+   * after every range has, rotate. */
+  void (*rotate_forget)(drumca_sim *sim, int y_lo, int y_hi);
+  void (*rotate_slices)(drumca_sim *sim, int y_lo, int y_hi);
+  /* The lattice's slices y_lo <= y < y_hi were replaced from outside
+   * (dist.c's exchange): read them again. */
+  void (*reload_columns)(drumca_sim *sim, int y_lo, int y_hi);
+} drumca_engine_ops;
 
 /* One sector of the sector mode: the slab y0 <= y < y0 + width of the axis,
  * with its own random stream (stream 1 + its index). */
@@ -40,6 +72,7 @@ struct drumca_sim {
   int64_t *flux;     /* NULL, or the slide-flux sums (drumca_sim_enable_flux) */
   long flux_steps;   /* steps completed while the flux sums were on */
   drumca_engine engine;
+  const drumca_engine_ops *ops; /* engine's table */
   struct drumca_fast *fast; /* the fast engine's workspace, or NULL */
   int n_sectors;            /* 0: serial random-sequential updating */
   drumca_sector *sectors;
