@@ -19,8 +19,7 @@
 static void test_linear_ramp(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(3, 4, 16, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(3, 4, 16, &lat, NULL), DRUMCA_OK);
   char col[16];
   for (int x = 0; x < 3; x++)
     for (int y = 0; y < 4; y++) {
@@ -60,8 +59,7 @@ static void test_linear_ramp(void **state) {
 static void test_edges_and_periodic(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(2, 4, 8, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(2, 4, 8, &lat, NULL), DRUMCA_OK);
   const char *cols[4] = {"", "AAAA", "B", "A"};
   for (int x = 0; x < 2; x++)
     for (int y = 0; y < 4; y++)
@@ -89,8 +87,7 @@ static void test_edges_and_periodic(void **state) {
 static void test_shape_checked(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(2, 4, 8, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(2, 4, 8, &lat, NULL), DRUMCA_OK);
   drumca_averages *avg = drumca_averages_alloc(2, 5, false, NULL);
   drumca_error err;
   assert_int_equal(drumca_averages_add(avg, lat, &err), DRUMCA_EINVAL);

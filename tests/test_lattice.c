@@ -15,8 +15,7 @@
 static void test_init_exact_counts(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(10, 20, 12, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(10, 20, 12, &lat, NULL), DRUMCA_OK);
   drumca_rng rng;
   drumca_rng_seed(&rng, 5, 0);
   drumca_lattice_init_mixed(lat, 7, 0.3, &rng);
@@ -37,8 +36,7 @@ static void test_init_exact_counts(void **state) {
 static void test_init_is_shuffled(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(10, 20, 12, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(10, 20, 12, &lat, NULL), DRUMCA_OK);
   drumca_rng rng;
   drumca_rng_seed(&rng, 11, 0);
   drumca_lattice_init_mixed(lat, 7, 0.5, &rng);
@@ -56,8 +54,7 @@ static void test_init_is_shuffled(void **state) {
 static void test_init_edge_cases(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(2, 3, 4, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(2, 3, 4, &lat, NULL), DRUMCA_OK);
   drumca_rng rng;
   drumca_rng_seed(&rng, 1, 0);
   uint64_t c[3];
@@ -77,8 +74,7 @@ static void test_init_edge_cases(void **state) {
 static void test_check_detects_broken_states(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(2, 2, 4, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(2, 2, 4, &lat, NULL), DRUMCA_OK);
   set_col(lat, 1, 1, "AB");
   assert_int_equal(drumca_lattice_check(lat, NULL), DRUMCA_OK);
   drumca_error err;
@@ -116,8 +112,7 @@ static void test_init_slices_match_whole(void **state) {
   const int nx = 6, ny = 20, nz = 9, h0 = 5;
   drumca_error err;
   drumca_lattice *whole;
-  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &whole, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &whole, &err), DRUMCA_OK);
   drumca_rng r_whole;
   drumca_rng_seed(&r_whole, 77, 0);
   drumca_lattice_init_mixed(whole, h0, 0.37, &r_whole);

@@ -267,8 +267,7 @@ static void test_stream_zero_rows(void **state) {
   path_in(fx, "s0.npy", path, sizeof path);
   drumca_error err = {{0}};
   drumca_npy_stream *s;
-  assert_int_equal(drumca_npy_stream_open(path, 7, &s, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_npy_stream_open(path, 7, &s, &err), DRUMCA_OK);
   assert_non_null(s);
   assert_int_equal(drumca_npy_stream_rows(s), 0);
   assert_int_equal(drumca_npy_stream_close(s, &err), DRUMCA_OK);
@@ -287,8 +286,7 @@ static void test_stream_three_rows(void **state) {
   path_in(fx, "s3.npy", path, sizeof path);
   drumca_error err = {{0}};
   drumca_npy_stream *s;
-  assert_int_equal(drumca_npy_stream_open(path, 4, &s, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_npy_stream_open(path, 4, &s, &err), DRUMCA_OK);
   assert_non_null(s);
   float rows[3][4];
   for (int r = 0; r < 3; r++) {
@@ -343,8 +341,7 @@ static void test_stream_many_rows(void **state) {
   path_in(fx, "smany.npy", path, sizeof path);
   drumca_error err = {{0}};
   drumca_npy_stream *s;
-  assert_int_equal(drumca_npy_stream_open(path, 1, &s, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_npy_stream_open(path, 1, &s, &err), DRUMCA_OK);
   assert_non_null(s);
   for (int r = 0; r < 12345; r++) {
     const float v = (float)r;

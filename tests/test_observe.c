@@ -35,8 +35,7 @@ static void check_near(double got, double want, double eps, const char *expr,
 static drumca_lattice *make(int nx, int ny, int nz) {
   drumca_error err = {{0}};
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &lat, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &lat, &err), DRUMCA_OK);
   assert_non_null(lat);
   return lat;
 }
@@ -312,8 +311,7 @@ static void test_spectrum_cosine(void **state) {
   enum { NY = 64 };
   drumca_error err = {{0}};
   drumca_spectrum *spec;
-  assert_int_equal(drumca_spectrum_alloc(NY, &spec, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_spectrum_alloc(NY, &spec, &err), DRUMCA_OK);
   assert_non_null(spec);
   /* rho(y) = 0.5 + A cos(2 pi 5 y / 64), A = 0.3: 5 cycles over the axis. */
   const double amp = 0.3;
@@ -341,8 +339,7 @@ static void test_spectrum_nyquist(void **state) {
   (void)state;
   drumca_error err = {{0}};
   drumca_spectrum *spec;
-  assert_int_equal(drumca_spectrum_alloc(2, &spec, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_spectrum_alloc(2, &spec, &err), DRUMCA_OK);
   assert_non_null(spec);
   /* {0, 1}: mean 1/2, deviations {-1/2, 1/2}; X(1) = -1/2 - 1/2 = -1, so
    * P(1) = 1/2; m* = 1 = ny/2, k* = 2 pi / 2 = pi. */
@@ -361,8 +358,7 @@ static void test_spectrum_constant(void **state) {
   enum { NY = 48 };
   drumca_error err = {{0}};
   drumca_spectrum *spec;
-  assert_int_equal(drumca_spectrum_alloc(NY, &spec, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_spectrum_alloc(NY, &spec, &err), DRUMCA_OK);
   assert_non_null(spec);
   /* 0.1 is not a binary fraction, so its mean over 48 slices may be off by
    * an ulp; a constant still has no spectrum: k* = 0, power 0 everywhere. */
@@ -381,8 +377,7 @@ static void test_spectrum_ny1(void **state) {
   (void)state;
   drumca_error err = {{0}};
   drumca_spectrum *spec;
-  assert_int_equal(drumca_spectrum_alloc(1, &spec, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_spectrum_alloc(1, &spec, &err), DRUMCA_OK);
   assert_non_null(spec);
   /* One slice: no m >= 1, so k* = 0, and the power has ny/2 + 1 = 1 entry. */
   const double rho[1] = {0.7};
@@ -458,8 +453,7 @@ static drumca_sample observe_consistently(const drumca_lattice *lat) {
   drumca_observer *obs = drumca_observer_alloc(lat->nx, lat->ny, &err);
   assert_non_null(obs);
   drumca_spectrum *spec;
-  assert_int_equal(drumca_spectrum_alloc(lat->ny, &spec, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_spectrum_alloc(lat->ny, &spec, &err), DRUMCA_OK);
   assert_non_null(spec);
   double rho[64];
   assert_true(lat->ny <= 64);

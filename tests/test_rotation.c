@@ -19,8 +19,7 @@
 static void test_mirror_mapping(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(4, 2, 6, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(4, 2, 6, &lat, NULL), DRUMCA_OK);
   set_col(lat, 0, 0, "AA");
   set_col(lat, 1, 0, "B");
   set_col(lat, 2, 0, "BAA");
@@ -52,8 +51,7 @@ static void test_mirror_mapping(void **state) {
 static void test_mirror_mapping_wide(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(10, 1, 8, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(10, 1, 8, &lat, NULL), DRUMCA_OK);
   fill_all(lat, "AAA");
   set_col(lat, 7, 0, "BAA");
   assert_int_equal(drumca_rotate(lat, NULL), DRUMCA_OK);
@@ -68,8 +66,7 @@ static void test_mirror_mapping_wide(void **state) {
 static void test_conservation(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(6, 3, 10, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(6, 3, 10, &lat, NULL), DRUMCA_OK);
   const char *cols[] = {"AB", "BBA", "", "ABABA", "B", "AAAA"};
   for (int x = 0; x < 6; x++)
     for (int y = 0; y < 3; y++)
@@ -90,8 +87,7 @@ static void test_conservation(void **state) {
 static void test_overflow_and_empty_low(void **state) {
   (void)state;
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(4, 2, 3, &lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(4, 2, 3, &lat, NULL), DRUMCA_OK);
   set_col(lat, 0, 0, "AAA");
   set_col(lat, 3, 0, "");
   set_col(lat, 1, 0, "B");

@@ -26,8 +26,7 @@ typedef struct fixture {
  * columns empty; each test changes what it tests. */
 static int setup(void **state) {
   fixture *fx = test_malloc(sizeof *fx);
-  assert_int_equal(drumca_lattice_alloc(6, 5, 8, &fx->lat, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(6, 5, 8, &fx->lat, NULL), DRUMCA_OK);
   fx->p = drumca_params_default();
   assert_int_equal(drumca_params_preset(&fx->p, "literal", NULL), DRUMCA_OK);
   fx->p.nx = 6;

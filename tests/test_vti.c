@@ -65,8 +65,7 @@ static uint8_t label(int x, int y, int z) {
 static drumca_lattice *labelled(int nx, int ny, int nz) {
   drumca_error err = {{0}};
   drumca_lattice *lat;
-  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &lat, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_lattice_alloc(nx, ny, nz, &lat, &err), DRUMCA_OK);
   assert_non_null(lat);
   for (int x = 0; x < nx; x++)
     for (int y = 0; y < ny; y++)
@@ -98,11 +97,11 @@ static uint64_t write_and_check(const fixture *fx, const drumca_lattice *lat) {
 
   char extent[128];
   /* One cube per cell: the points run to nx, ny, nz. */
-  snprintf(extent, sizeof extent, "WholeExtent=\"0 %d 0 %d 0 %d\"",
-           lat->nx, lat->ny, lat->nz);
+  snprintf(extent, sizeof extent, "WholeExtent=\"0 %d 0 %d 0 %d\"", lat->nx,
+           lat->ny, lat->nz);
   assert_non_null(strstr(text, extent));
-  snprintf(extent, sizeof extent, "<Piece Extent=\"0 %d 0 %d 0 %d\">",
-           lat->nx, lat->ny, lat->nz);
+  snprintf(extent, sizeof extent, "<Piece Extent=\"0 %d 0 %d 0 %d\">", lat->nx,
+           lat->ny, lat->nz);
   assert_non_null(strstr(text, extent));
   assert_non_null(strstr(text, "Origin=\"0 0 0\""));
   assert_non_null(strstr(text, "Spacing=\"1 1 1\""));

@@ -86,7 +86,8 @@ static int write_lattice_pair(const char *dir, const char *name,
   drumca_error err = {{0}};
   snprintf(file, sizeof file, "%s.vti", name);
   if (!join(path, sizeof path, dir, file) ||
-      (drumca_vti_write(path, lat, meta, &err) != DRUMCA_OK && !fail(file, &err)))
+      (drumca_vti_write(path, lat, meta, &err) != DRUMCA_OK &&
+       !fail(file, &err)))
     return 0;
   snprintf(file, sizeof file, "%s.npy", name);
   const size_t shape[3] = {(size_t)lat->nx, (size_t)lat->ny, (size_t)lat->nz};

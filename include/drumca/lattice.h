@@ -46,8 +46,8 @@ size_t drumca_lattice_bytes(int nx, int ny, int nz);
  * err set: DRUMCA_EINVAL (too large to address), DRUMCA_ENOMEM (naming the
  * bytes it would need). The caller owns the result and frees it with
  * drumca_lattice_free. */
-drumca_status drumca_lattice_alloc(int nx, int ny, int nz,
-                                   drumca_lattice **out, drumca_error *err);
+drumca_status drumca_lattice_alloc(int nx, int ny, int nz, drumca_lattice **out,
+                                   drumca_error *err);
 
 /* Frees lat and its arrays; NULL is a no-op. */
 void drumca_lattice_free(drumca_lattice *lat);

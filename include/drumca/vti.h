@@ -40,8 +40,7 @@ typedef struct drumca_vti_meta {
 /* Writes lat's sigma to path, with meta's FieldData unless meta is NULL.
  * DRUMCA_OK, DRUMCA_ENOMEM, or DRUMCA_EIO naming the path. */
 drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
-                               const drumca_vti_meta *meta,
-                               drumca_error *err);
+                               const drumca_vti_meta *meta, drumca_error *err);
 
 /* The slices y_lo <= y < y_hi of lat as a .vti of its own, its cells at
  * y = y_origin .. y_origin + (y_hi - y_lo) - 1: one piece of a snapshot

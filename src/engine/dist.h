@@ -7,10 +7,11 @@
  * pass of a sweep and the first of the next share theirs), each ghost slice
  * equals the slice its owner holds, so the slabs of a pass read and write
  * exactly the cells they would in one process (within a run the idle side
- * of an edge stays idle, so it needs no copy until the run ends). With the same sectors K the
- * trajectory is therefore bit for bit that of `drumca_sim_set_sectors(sim,
- * K, ...)` in one process, for any number of ranks (<= K) and threads; the
- * tests check it on 1, 2 and 4 ranks (tests/mpi_test.sh).
+ * of an edge stays idle, so it needs no copy until the run ends). With the same
+ * sectors K the trajectory is therefore bit for bit that of
+ * `drumca_sim_set_sectors(sim, K, ...)` in one process, for any number of ranks
+ * (<= K) and threads; the tests check it on 1, 2 and 4 ranks
+ * (tests/mpi_test.sh).
  *
  * Why two ghost slices: a slab's attempts read as far past its edge as an
  * engine reads (DRUMCA_ENGINE_READ_REACH, sim.h: 2, the fast engine

@@ -171,9 +171,7 @@ static void reference_slides(drumca_sim *sim, uint64_t n) {
   sim->accepted += accepted;
 }
 
-bool drumca_sim_can_slide(drumca_sim *sim) {
-  return sim->ops->can_slide(sim);
-}
+bool drumca_sim_can_slide(drumca_sim *sim) { return sim->ops->can_slide(sim); }
 
 static bool reference_can_slide(drumca_sim *sim) {
   for (int x = 0; x < sim->lat->nx; x++)
@@ -218,12 +216,13 @@ drumca_status drumca_sectors_validate(const drumca_params *p, int k,
     return drumca_fail(err, DRUMCA_EINVAL, "threads = %d is negative",
                        threads);
   if (k > 0 && ny / k < DRUMCA_SECTOR_MIN_WIDTH)
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "sectors = %d would cut ny = %d into slabs narrower than "
-                       "%d cells (a slide reaches %d cells along y); use at "
-                       "most %d sectors",
-                       k, ny, DRUMCA_SECTOR_MIN_WIDTH,
-                       DRUMCA_ENGINE_WRITE_REACH, ny / DRUMCA_SECTOR_MIN_WIDTH);
+    return drumca_fail(
+        err, DRUMCA_EINVAL,
+        "sectors = %d would cut ny = %d into slabs narrower than "
+        "%d cells (a slide reaches %d cells along y); use at "
+        "most %d sectors",
+        k, ny, DRUMCA_SECTOR_MIN_WIDTH, DRUMCA_ENGINE_WRITE_REACH,
+        ny / DRUMCA_SECTOR_MIN_WIDTH);
   if (k > 1 && k % 2 != 0 && p->end_wall == DRUMCA_WALL_PERIODIC)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "sectors = %d is odd: with periodic ends the last slab "

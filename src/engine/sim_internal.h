@@ -31,8 +31,7 @@ typedef struct drumca_engine_ops {
   /* n attempts of the serial protocol (drumca_sim_slides). */
   void (*slides)(drumca_sim *sim, uint64_t n);
   /* n attempts inside one sector (sectors.h). */
-  void (*sector_slides)(drumca_sim *sim, struct drumca_sector *sec,
-                        uint64_t n);
+  void (*sector_slides)(drumca_sim *sim, struct drumca_sector *sec, uint64_t n);
   /* Whether any attempt could move a grain (drumca_sim_can_slide). */
   bool (*can_slide)(drumca_sim *sim);
   /* Rule 2 on the whole lattice (drumca_rotate). */

@@ -148,9 +148,8 @@ drumca_status drumca_dist_write_snapshot(const drumca_dist *d, const char *dir,
   /* Each piece holds its own cells, no ghost: neighbouring pieces meet on
    * a plane of points, which VTK's cell data does not duplicate. */
   snprintf(path, sizeof path, "%s/sigma_%ld_%d.vti", dir, t, d->rank);
-  st = drumca_vti_write_slices(path, lat, d->ghost_lo,
-                               d->ghost_lo + d->y_count, d->y_first, &meta,
-                               err);
+  st = drumca_vti_write_slices(path, lat, d->ghost_lo, d->ghost_lo + d->y_count,
+                               d->y_first, &meta, err);
   st = drumca_dist_agree(d, st, err);
   if (st != DRUMCA_OK || d->rank != 0)
     return drumca_dist_agree(d, st, err);

@@ -223,8 +223,8 @@ drumca_status drumca_npy_stream_open(const char *path, size_t ncols,
   s->header_len = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
                                     shape, 2);
   if (s->header_len == 0) {
-    st = drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: header too long",
-                     path);
+    st =
+        drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: header too long", path);
     stream_free(s);
     return st;
   }

@@ -163,8 +163,7 @@ static bool write_xml_head(FILE *f, const drumca_lattice *lat, int y0, int y1,
 }
 
 drumca_status drumca_vti_write(const char *path, const drumca_lattice *lat,
-                               const drumca_vti_meta *meta,
-                               drumca_error *err) {
+                               const drumca_vti_meta *meta, drumca_error *err) {
   if (lat == NULL)
     return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write",
                        path != NULL ? path : "");
@@ -214,8 +213,7 @@ drumca_status drumca_vti_write_slices(const char *path,
   FILE *const f = af.f;
 
   long head_pos = -1;
-  if (!write_xml_head(f, lat, y_origin,
-                      y_origin + (y_hi - y_lo) - 1, meta) ||
+  if (!write_xml_head(f, lat, y_origin, y_origin + (y_hi - y_lo) - 1, meta) ||
       (head_pos = ftell(f)) < 0 ||
       fwrite(head, 1, head_bytes, f) != head_bytes) {
     st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
@@ -286,10 +284,9 @@ drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
   /* Cells belong to one piece each; neighbouring pieces share the plane of
    * points between them. */
   for (int i = 0; ok && i < n_pieces; i++)
-    ok = fprintf(af.f,
-                 "    <Piece Extent=\"0 %d %d %d 0 %d\" Source=\"%s\"/>\n",
-                 nx, y_first[i], y_first[i] + y_count[i], nz,
-                 sources[i]) >= 0;
+    ok =
+        fprintf(af.f, "    <Piece Extent=\"0 %d %d %d 0 %d\" Source=\"%s\"/>\n",
+                nx, y_first[i], y_first[i] + y_count[i], nz, sources[i]) >= 0;
   ok = ok && fputs("  </PImageData>\n</VTKFile>\n", af.f) >= 0;
   if (!ok) {
     st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,

@@ -24,14 +24,14 @@ size_t drumca_lattice_bytes(int nx, int ny, int nz) {
   return cells + heights;
 }
 
-drumca_status drumca_lattice_alloc(int nx, int ny, int nz,
-                                   drumca_lattice **out, drumca_error *err) {
+drumca_status drumca_lattice_alloc(int nx, int ny, int nz, drumca_lattice **out,
+                                   drumca_error *err) {
   *out = NULL;
   const size_t bytes = drumca_lattice_bytes(nx, ny, nz);
   if (bytes == 0)
     return drumca_fail(err, DRUMCA_EINVAL,
-                       "a %d x %d x %d lattice is too large to address", nx,
-                       ny, nz);
+                       "a %d x %d x %d lattice is too large to address", nx, ny,
+                       nz);
   drumca_lattice *lat = calloc(1, sizeof *lat);
   if (lat == NULL)
     return drumca_fail(err, DRUMCA_ENOMEM,

@@ -231,11 +231,13 @@ drumca_status drumca_spectrum_alloc(int ny, drumca_spectrum **out,
                                     drumca_error *err) {
   *out = NULL;
   if (ny < 1) {
-    return drumca_fail(err, DRUMCA_EINVAL, "a spectrum needs ny >= 1, not %d", ny);
+    return drumca_fail(err, DRUMCA_EINVAL, "a spectrum needs ny >= 1, not %d",
+                       ny);
   }
   drumca_spectrum *spec = calloc(1, sizeof *spec);
   if (spec == NULL) {
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating a spectrum");
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory allocating a spectrum");
   }
   spec->ny = ny;
   const size_t nm = (size_t)ny / 2 + 1;
@@ -246,14 +248,16 @@ drumca_status drumca_spectrum_alloc(int ny, drumca_spectrum **out,
   if (spec->in == NULL || spec->out == NULL || spec->power == NULL) {
     drumca_spectrum_free(spec);
     return drumca_fail(err, DRUMCA_ENOMEM,
-                "out of memory allocating a spectrum of length %d", ny);
+                       "out of memory allocating a spectrum of length %d", ny);
   }
   /* FFTW_ESTIMATE leaves in and out untouched while planning. */
   spec->plan = fftw_plan_dft_r2c_1d(ny, spec->in, spec->out, FFTW_ESTIMATE);
   if (spec->plan == NULL) {
     drumca_spectrum_free(spec);
-    return drumca_fail(err, DRUMCA_ENOMEM, "FFTW could not plan a length-%d r2c "
-                "transform", ny);
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "FFTW could not plan a length-%d r2c "
+                       "transform",
+                       ny);
   }
   *out = spec;
   return DRUMCA_OK;
@@ -323,11 +327,12 @@ drumca_status drumca_observer_new(int nx, int ny, drumca_observer **out,
   *out = NULL;
   if (nx < 1 || ny < 1) {
     return drumca_fail(err, DRUMCA_EINVAL,
-                "an observer needs nx, ny >= 1, not %d x %d", nx, ny);
+                       "an observer needs nx, ny >= 1, not %d x %d", nx, ny);
   }
   drumca_observer *obs = calloc(1, sizeof *obs);
   if (obs == NULL) {
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory allocating an observer");
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory allocating an observer");
   }
   obs->nx = nx;
   obs->ny = ny;
@@ -339,9 +344,9 @@ drumca_status drumca_observer_new(int nx, int ny, drumca_observer **out,
   if (obs->rho == NULL || obs->rho_f == NULL || obs->h_sum == NULL ||
       obs->h_mean == NULL || obs->h_x == NULL) {
     drumca_observer_free(obs);
-    return drumca_fail(err, DRUMCA_ENOMEM,
-                "out of memory allocating an observer for %d x %d columns", nx,
-                ny);
+    return drumca_fail(
+        err, DRUMCA_ENOMEM,
+        "out of memory allocating an observer for %d x %d columns", nx, ny);
   }
   const drumca_status st = drumca_spectrum_alloc(ny, &obs->spec, err);
   if (st != DRUMCA_OK) {

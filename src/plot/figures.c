@@ -489,8 +489,8 @@ static void draw_core(const void *p) {
    * and its label stands at a fixed distance that three digits reach.
    * Here each number is level with its tick, upright, left of the axis,
    * and the label left of the widest. */
-  plbox3("bnstu", "y (along the axis)", 0.0, 0, "bnstu", "x (across)", 0.0,
-         0, "bst", "", ztick, 5);
+  plbox3("bnstu", "y (along the axis)", 0.0, 0, "bnstu", "x (across)", 0.0, 0,
+         "bst", "", ztick, 5);
   {
     /* plw3d's projection (PLplot's plP_w3wcx/y, not public): the z axis
      * plbox3 draws at this azimuth stands at (y = 0, x = nx). */
@@ -522,8 +522,7 @@ static void draw_core(const void *p) {
     plschr(0.0, CH);
     plgchr(&def_mm, &ht_mm);
     /* A digit is about 0.75 of the character height wide. */
-    const double lx =
-        wx - gap - (0.75 * (double)widest + 1.5) * ht_mm * per_mm;
+    const double lx = wx - gap - (0.75 * (double)widest + 1.5) * ht_mm * per_mm;
     plptex(lx, wy0 + 0.5 * zs * zmax, 0.0, 1.0, 0.5, "height z");
   }
 

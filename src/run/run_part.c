@@ -148,8 +148,7 @@ drumca_status run_part_snapshot(drumca_run *rs, drumca_error *err) {
   if (st != DRUMCA_OK)
     return st;
   snprintf(name, sizeof name, "sigma_%ld.vti", rs->sim->t);
-  const drumca_vti_meta meta = {rs->sim->t, &rs->cfg->model,
-                                rs->cfg->sectors};
+  const drumca_vti_meta meta = {rs->sim->t, &rs->cfg->model, rs->cfg->sectors};
   return drumca_vti_write(run_path(rs, name), lat, &meta, err);
 }
 
