@@ -129,18 +129,21 @@ static drumca_status alloc_part(drumca_dist *d, int threads,
   local.ny = d->ghost_lo + d->y_count + d->ghost_hi;
   if (!alone && periodic)
     local.end_wall = DRUMCA_WALL_EMPTY;
-  d->sim = drumca_sim_alloc_blank(&local, err);
-  if (d->sim == NULL)
-    return DRUMCA_ENOMEM;
-  drumca_status st = set_local_sectors(d, threads, err);
+  drumca_status st = drumca_sim_new_blank(&local, &d->sim, err);
+  if (st != DRUMCA_OK)
+    return st;
+  st = set_local_sectors(d, threads, err);
   if (st != DRUMCA_OK)
     return st;
   const size_t nx = (size_t)p->nx;
-  /* A pass sends three slices; filling the ghosts sends two and takes two
-   * through the same buffer. */
-  d->buf_bytes = nx * 3 * ((size_t)p->nz + sizeof(int32_t));
-  d->buf[0] = malloc(d->buf_bytes / 3 * 4);
-  d->buf[1] = malloc(d->buf_bytes / 3 * 4);
+  /* A pass sends DRUMCA_DIST_SENT slices; filling the ghosts sends
+   * DRUMCA_DIST_GHOST and takes as many through the same buffer. */
+  const size_t slice = nx * ((size_t)p->nz + sizeof(int32_t));
+  d->buf_bytes = slice * DRUMCA_DIST_SENT;
+  const size_t room =
+      slice * DRUMCA_REACH_MAX(DRUMCA_DIST_SENT, 2 * DRUMCA_DIST_GHOST);
+  d->buf[0] = malloc(room);
+  d->buf[1] = malloc(room);
   d->rho = malloc((size_t)d->y_count * sizeof *d->rho);
   d->h_x = malloc(nx * sizeof *d->h_x);
   d->h_x_sum = malloc(nx * sizeof *d->h_x_sum);
@@ -159,9 +162,10 @@ static drumca_status alloc_part(drumca_dist *d, int threads,
   return st;
 }
 
-drumca_dist *drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
-                               int threads, drumca_engine engine, bool draw,
-                               drumca_error *err) {
+drumca_status drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
+                                int threads, drumca_engine engine, bool draw,
+                                drumca_dist **out, drumca_error *err) {
+  *out = NULL;
   drumca_dist probe = {.comm = comm};
   MPI_Comm_rank(comm, &probe.rank);
   MPI_Comm_size(comm, &probe.size);
@@ -194,9 +198,10 @@ drumca_dist *drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
   st = drumca_dist_agree(&probe, st, err);
   if (st != DRUMCA_OK) {
     drumca_dist_free(d);
-    return NULL;
+    return st;
   }
-  return d;
+  *out = d;
+  return DRUMCA_OK;
 }
 
 drumca_status drumca_dist_prime(drumca_dist *d, drumca_engine engine,
@@ -206,7 +211,7 @@ drumca_status drumca_dist_prime(drumca_dist *d, drumca_engine engine,
 
 /* ----------------------------------------------------------- exchange -- */
 
-/* n (<= 3) slices from local slice y on, every x: cells, then heights. */
+/* n slices from local slice y on, every x: cells, then heights. */
 static void pack(const drumca_lattice *lat, int y, int n, uint8_t *buf) {
   const size_t nz = (size_t)lat->nz, m = (size_t)n;
   for (int x = 0; x < lat->nx; x++) {
@@ -245,11 +250,15 @@ static void exchange(drumca_dist *d, int colour) {
         side == 0 ? d->slab_first : d->slab_first + d->slab_count - 1;
     const int count = (int)d->buf_bytes;
     if (edge_slab % 2 == colour) {
-      pack(sim->lat, side == 0 ? own_lo - 1 : own_hi - 2, 3, d->buf[side]);
+      pack(sim->lat,
+           side == 0 ? own_lo - DRUMCA_SLIDE_WRITE_REACH
+                     : own_hi - DRUMCA_DIST_GHOST,
+           DRUMCA_DIST_SENT, d->buf[side]);
       MPI_Isend(d->buf[side], count, MPI_BYTE, peer, 1 - side, d->comm,
                 &req[n++]);
     } else {
-      at[side] = side == 0 ? own_lo - 2 : own_hi - 1;
+      at[side] = side == 0 ? own_lo - DRUMCA_DIST_GHOST
+                           : own_hi - DRUMCA_SLIDE_WRITE_REACH;
       MPI_Irecv(d->buf[side], count, MPI_BYTE, peer, side, d->comm,
                 &req[n++]);
     }
@@ -258,9 +267,8 @@ static void exchange(drumca_dist *d, int colour) {
   for (int side = 0; side < 2; side++) {
     if (at[side] < 0)
       continue;
-    unpack(sim->lat, at[side], 3, d->buf[side]);
-    if (sim->engine == DRUMCA_ENGINE_FAST)
-      drumca_fast_reload_columns(sim->fast, sim, at[side], at[side] + 3);
+    unpack(sim->lat, at[side], DRUMCA_DIST_SENT, d->buf[side]);
+    sim->ops->reload_columns(sim, at[side], at[side] + DRUMCA_DIST_SENT);
   }
 }
 
@@ -302,7 +310,6 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
    * barrier after it lets no thread start the next pass before the ghosts
    * are in. */
   drumca_barrier team;
-  const bool fast = sim->engine == DRUMCA_ENGINE_FAST;
   const int local_ny = sim->lat->ny;
   /* The first overflowing column of the whole, in drumca_rotate's order
    * (y, then x): the smallest key y * nx + x over the ranks. */
@@ -326,10 +333,7 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
       for (int j = lo; j < hi; j++) {
         drumca_sector *sec = &sectors[first + 2 * j];
         const uint64_t n = (uint64_t)run * nx * (uint64_t)sec->width;
-        if (fast)
-          drumca_fast_sector_slides(sim->fast, sim, sec, n);
-        else
-          drumca_reference_sector_slides(sim, sec, n);
+        sim->ops->sector_slides(sim, sec, n);
       }
       drumca_barrier_wait(&team);
       if (me == 0)
@@ -340,7 +344,7 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
     /* The rotation, by the same team: the master learns from every rank
      * whether it would overflow; then each thread rotates its share of the
      * part's slices, ghosts included (copies of owned slices, which cannot
-     * overflow now), in the fast engine's two phases (fast.h). */
+     * overflow now), in the engine's two phases (sim_internal.h). */
     if (me == 0) {
       int xo = 0, yo = 0;
       long long key = LLONG_MAX;
@@ -353,13 +357,9 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
     if (first_key == LLONG_MAX) {
       int lo, hi;
       drumca_team_share(local_ny, me, team.n, &lo, &hi);
-      if (fast) {
-        drumca_fast_rotate_forget(sim->fast, sim, lo, hi);
-        drumca_barrier_wait(&team);
-        drumca_fast_rotate_slices(sim->fast, sim, lo, hi);
-      } else {
-        drumca_rotate_slices(sim->lat, lo, hi);
-      }
+      sim->ops->rotate_forget(sim, lo, hi);
+      drumca_barrier_wait(&team);
+      sim->ops->rotate_slices(sim, lo, hi);
     }
   }
   for (int i = 0; i < k; i++)
