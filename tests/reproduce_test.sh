@@ -123,6 +123,125 @@ for side in ('upper', 'lower'):
     bad "criteria --json has a placeholder plateau bound"
 fi
 
+# ------------------------------------------------- stops and reruns -- #
+# The same small reproduce (one seed: 13 runs, 5 plots, --jobs 2) three
+# times, each in a directory of its own as --out=repro, so that the reports'
+# command lines are alike: uninterrupted (r0), stopped by SIGUSR1 and run
+# again (r1), killed with -9 with its children and run again (r2). A rerun
+# of the same command continues: the reports equal r0's but for the wall
+# times (as tests/mpi_test.sh compares them).
+rs="reproduce --tiny --seeds 1 --jobs 2 --threads 1 --out repro"
+untimed() {
+  sed -E 's/ in [0-9]+ s\. Each / in N s. Each /
+          /^(\| |<tr><td>)(fig|sweep)/s/(\|[^|]*\||<td>[^<]*<\/td><\/tr>)$/T/' "$1"
+}
+snapshot() { (cd "$1" && find . -printf '%p %s %T@\n' | sort | md5sum); }
+progress() { grep -c '^reproduce: \[' "$1" 2>/dev/null; }
+status_of() { grep -o '"status":[[:space:]]*"[a-z]*"' "$1" 2>/dev/null | grep -o '"[a-z]*"$' | tr -d '"'; }
+same_report() { cmp -s <(untimed r0/repro/report.md) <(untimed "$1/repro/report.md"); }
+mkdir -p r0 r1 r2
+# shellcheck disable=SC2086
+(cd r0 && "$BIN" $rs >out.txt 2>err.txt)
+[ $? -eq 0 ] && [ "$(status_of r0/repro/reproduce.json)" = completed ] &&
+  ok "reproduce writes reproduce.json, status completed last" || bad "r0 reproduce"
+
+# r1: the Fig. 5 run (the costliest, started first) is held with SIGSTOP
+# while the other slot runs the twelve others; then a second reproduce
+# into the busy directory is refused, changing nothing; then SIGUSR1 stops
+# the reproduce (the held child gets it once let go) at exit 4.
+# shellcheck disable=SC2086
+(cd r1 && exec "$BIN" $rs >out1.txt 2>err1.txt) &
+pid=$!
+child=
+for _ in $(seq 400); do
+  child=$(pgrep -P $pid -f 'fig5/s1' | head -1)
+  [ -n "$child" ] && [ "$(wc -l <r1/repro/fig5/s1/timeseries.csv 2>/dev/null || echo 0)" -gt 3 ] && break
+  child=
+  sleep 0.02
+done
+[ -n "$child" ] && kill -STOP "$child"
+for _ in $(seq 600); do
+  [ "$(progress r1/out1.txt)" -ge 12 ] && break
+  sleep 0.05
+done
+sleep 0.2
+before=$(snapshot r1/repro)
+for extra in "" --force; do
+  # shellcheck disable=SC2086
+  (cd r1 && "$BIN" $rs $extra >busy.out 2>busy.err)
+  code=$?
+  if [ $code -eq 2 ] && [ "$(wc -l <r1/busy.err)" -eq 1 ] && grep -q 'in use by another drumca process' r1/busy.err &&
+     [ "$(snapshot r1/repro)" = "$before" ]; then
+    ok "a second reproduce ${extra:+$extra }into a busy directory: refused (exit 2, one line), nothing changed"
+  else
+    bad "a second reproduce ${extra:+$extra }into a busy directory: exit $code"
+    cat r1/busy.err
+  fi
+done
+kill -USR1 $pid
+sleep 0.2
+[ -n "$child" ] && kill -CONT "$child"
+wait $pid
+rc=$?
+if [ $rc -eq 4 ] && [ ! -e r1/repro/report.md ] && [ "$(progress r1/out1.txt)" -eq 12 ] &&
+   [ "$(status_of r1/repro/fig5/s1/run.json)" = interrupted ] &&
+   [ "$(status_of r1/repro/reproduce.json)" = interrupted ]; then
+  ok "SIGUSR1 stops reproduce: exit 4, 12 runs done, fig5 interrupted, no report"
+else
+  bad "SIGUSR1 to reproduce: rc $rc, $(progress r1/out1.txt) runs, fig5 $(status_of r1/repro/fig5/s1/run.json)"
+fi
+kept=$(cd r1/repro && md5sum fig1/s1/run.json fig4/s1/run.json sweep_fab_0.1/s1/run.json \
+  logs/fig1_s1.log logs/fig4_s1.log logs/sweep_fab_0.1_s1.log fig1/s1/figures/*.png | md5sum)
+# shellcheck disable=SC2086
+(cd r1 && "$BIN" $rs >out2.txt 2>err2.txt)
+code=$?
+if [ $code -eq 0 ] && same_report r1 && [ "$(status_of r1/repro/reproduce.json)" = completed ] &&
+   grep -q '12 run(s) finished before and kept (0 of them to plot), 1 to resume, 0 to start' r1/out2.txt &&
+   grep -q '^\$ drumca resume ' r1/repro/logs/fig5_s1.log && grep -q 'stopped by SIGUSR1' r1/repro/logs/fig5_s1.log &&
+   [ "$(status_of r1/repro/fig5/s1/run.json)" = completed ] && [ -s r1/repro/fig5/s1/figures/fig5_kstar.png ] &&
+   [ "$(cd r1/repro && md5sum fig1/s1/run.json fig4/s1/run.json sweep_fab_0.1/s1/run.json \
+     logs/fig1_s1.log logs/fig4_s1.log logs/sweep_fab_0.1_s1.log fig1/s1/figures/*.png | md5sum)" = "$kept" ]; then
+  ok "rerun after SIGUSR1: fig5 resumed, the 12 finished runs kept untouched, the uninterrupted report"
+else
+  bad "rerun after SIGUSR1: exit $code"
+  cat r1/out2.txt r1/err2.txt
+  diff <(untimed r0/repro/report.md) <(untimed r1/repro/report.md) | head -10
+fi
+# A rerun with other settings is refused, changing nothing.
+before=$(snapshot r1/repro)
+(cd r1 && "$BIN" reproduce --tiny --seeds 2 --jobs 2 --out repro >other.out 2>other.err)
+code=$?
+[ $code -eq 2 ] && [ "$(wc -l <r1/other.err)" -eq 1 ] && grep -q 'holds a drumca reproduce in tiny mode with 1 seed' r1/other.err &&
+  [ "$(snapshot r1/repro)" = "$before" ] && ok "a rerun with another --seeds: refused (exit 2, one line), nothing changed" ||
+  { bad "a rerun with another --seeds: exit $code"; cat r1/other.err; }
+
+# r2: kill -9 of the reproduce and of every child it has, once 3 runs are
+# done (the reproduce held with SIGSTOP first, so that it starts no child
+# between the listing and the kill); the rerun starts the killed runs
+# again (they left no checkpoint) and keeps the rest.
+# shellcheck disable=SC2086
+(cd r2 && exec "$BIN" $rs >out1.txt 2>err1.txt) &
+pid=$!
+for _ in $(seq 600); do
+  [ "$(progress r2/out1.txt)" -ge 3 ] && break
+  sleep 0.02
+done
+kill -STOP $pid
+# shellcheck disable=SC2046
+kill -9 $pid $(pgrep -P $pid) 2>/dev/null
+wait $pid 2>/dev/null
+ndone=$(progress r2/out1.txt)
+(cd r2 && "$BIN" $rs >out2.txt 2>err2.txt)
+code=$?
+nkept=$(sed -n 's/.*: \([0-9]*\) run(s) finished before and kept.*/\1/p' r2/out2.txt)
+if [ $code -eq 0 ] && same_report r2 && [ "${nkept:-0}" -ge "$ndone" ] && [ ! -e r2/repro/report.md.tmp ]; then
+  ok "rerun after kill -9 ($ndone runs done, ${nkept:-?} kept): the uninterrupted report"
+else
+  bad "rerun after kill -9: exit $code, $ndone done, ${nkept:-?} kept"
+  cat r2/out2.txt r2/err2.txt
+  diff <(untimed r0/repro/report.md) <(untimed r2/repro/report.md) | head -10
+fi
+
 # Errors: one line, exit 2.
 expect_error() { # NAME CODE ARGS...
   local name=$1 code=$2
@@ -147,7 +266,11 @@ expect_error "reproduce bad threads" 2 reproduce --threads 0 --out x
 expect_error "reproduce bad seeds" 2 reproduce --seeds 0 --out x
 expect_error "reproduce too many seeds" 2 reproduce --seeds 65 --out x
 expect_error "reproduce jobs x threads beyond the processors" 2 reproduce --jobs 2 --threads 1024 --out x
-expect_error "reproduce non-empty out" 2 reproduce --tiny --out "$OUT"
+mkdir -p foreign && touch foreign/notes.txt
+expect_error "reproduce into a non-empty directory not a reproduce's" 2 reproduce --tiny --out foreign
+cp -r r0/repro mixed && touch mixed/notes.txt
+expect_error "reproduce into a reproduce's directory with a file of another" 2 reproduce --tiny --seeds 1 --out mixed
+expect_error "reproduce into a reproduce of other settings" 2 reproduce --tiny --out "$OUT" --seeds 1
 
 echo "reproduce_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

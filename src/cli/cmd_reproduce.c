@@ -24,10 +24,19 @@
  * wall times: every run's command line is the same, and rank 0 writes the
  * report alone from every run's exit codes and criteria, measured by the
  * same calls on the same files. A stop signal stops every running child
- * (each with its checkpoint) and writes no report.
+ * (each with its checkpoint) and writes no report. DIR is written by one
+ * reproduce at a time (rank 0 holds its lock, drumca_rundir_lock, for the
+ * whole command); DIR/reproduce.json, written before the first run, names
+ * the settings that change the runs (mode, seeds), and its status
+ * ("completed" or "failed") is written last, after the report. The same
+ * command run again continues (plan_jobs): a run is kept only when its
+ * run.json says it finished with exactly the parameters this reproduce
+ * gives it, so a continued reproduce's report is the uninterrupted one but
+ * for the wall times.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <cjson/cJSON.h>
+#include <dirent.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -37,15 +46,20 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "children.h"
 #include "cli.h"
 #include "cli_mpi.h"
+#include "drive.h"
 #include "io/text_file.h"
+#include "drumca/checkpoint.h"
 #include "drumca/config.h"
 #include "drumca/criteria.h"
 #include "drumca/ensemble.h"
+#include "drumca/run.h"
+#include "drumca/runinfo.h"
 
 /* The output directory's path is kept shorter than the paths built from it,
  * so that every "DIR/<scenario>/s<seed>/<file>" fits. */
@@ -86,7 +100,9 @@ static void reproduce_usage(FILE *out) {
       "                first and may all run together, so J x T may not\n"
       "                exceed the processors when T > 1\n"
       "  --out DIR     where to write (default drumca-reproduce; created)\n"
-      "  --force       write into a non-empty DIR\n"
+      "  --force       start over: run every run again, even in a DIR that\n"
+      "                is not empty (drumca's own files are replaced, the\n"
+      "                others left)\n"
       "  --report-only run nothing: measure the runs already in DIR (made\n"
       "                by the same mode, with at least N seeds) and write\n"
       "                the report again\n"
@@ -101,6 +117,14 @@ static void reproduce_usage(FILE *out) {
       "SIGINT, SIGTERM or SIGUSR1 (the one mpirun passes on to the ranks)\n"
       "stops the running runs after their current step, each with a\n"
       "checkpoint, and writes no report.\n"
+      "\n"
+      "The same command run again into the same DIR (the same mode and\n"
+      "--seeds; --jobs and --threads may differ; no --force) continues a\n"
+      "stopped, killed or finished reproduce: the runs whose run.json says\n"
+      "completed are kept, those stopped with a checkpoint resumed, the\n"
+      "others started; then the report. DIR/reproduce.json holds the\n"
+      "settings; a DIR of other settings, or with files reproduce does not\n"
+      "write, is refused, and so is a DIR another drumca process is using.\n"
       "\n"
       "exit codes: 0 done (every run ran; the verdicts are in the report),\n"
       "1 a run, a plot or the report failed, 2 bad usage, 4 stopped by a\n"
@@ -168,13 +192,34 @@ typedef struct repro_scenario {
 
 #define MAX_SCENARIOS 20
 
+/* What a seed's job does: its run started (again), its stopped run resumed
+ * from the checkpoint, or its finished run kept (then plotted only when
+ * seed 1's figures are missing). */
+typedef enum repro_act { ACT_RUN, ACT_RESUME, ACT_KEEP } repro_act;
+
+/* One seed of one scenario on its way: its run, then (seed 1 only) its
+ * plot. */
+typedef struct repro_job {
+  int sc, seed;
+  repro_act act;
+  bool plotting; /* its run has ended; its child is (to be) the plot */
+  double t0;
+} repro_job;
+
 typedef struct repro {
   const repro_mode *mode;
   char out[REPRO_OUT];
   int seeds, jobs, threads;
   bool report_only; /* measure the runs already in out, run nothing */
+  bool force;       /* start every run again */
+  bool continuing;  /* out holds this same reproduce, stopped or done */
+  int lock;         /* rank 0: out's lock (drumca_rundir_lock), or -1 */
   repro_scenario sc[MAX_SCENARIOS];
   int n;
+  /* Every job, the costliest first, and this rank's share of them. */
+  repro_job *list;
+  size_t *mine;
+  size_t nmine;
 } repro;
 
 static repro_scenario *add_scenario(repro *R, const char *name, repro_kind kind,
@@ -368,14 +413,6 @@ static drumca_criteria_opts crit_opts(const repro *R, const repro_scenario *s) {
 
 /* ----------------------------------------------------------------- jobs -- */
 
-/* One seed of one scenario on its way: its run, then (seed 1 only) its
- * plot. */
-typedef struct repro_job {
-  int sc, seed;
-  bool plotting; /* its run has ended; its child is (to be) the plot */
-  double t0;
-} repro_job;
-
 /* This rank's share of the jobs while they run (the cli_child_ops
  * context). */
 typedef struct repro_queue {
@@ -442,7 +479,11 @@ static void measure(repro *R, const repro_job *j, int done, int total) {
   printf("[%3d/%d] %-14s seed %-2d %s", done, total, s->name, j->seed,
          s->what);
   if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
-      u->plot_code == CLI_EXIT_OK && u->measured)
+      u->plot_code == CLI_EXIT_OK && u->measured && j->act == ACT_KEEP)
+    printf(": %s before, kept and measured\n",
+           u->run_code == CLI_EXIT_OVERFLOW ? "overflowed" : "done");
+  else if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
+           u->plot_code == CLI_EXIT_OK && u->measured)
     printf(": %s in %.1f s\n",
            R->report_only                     ? "measured"
            : u->run_code == CLI_EXIT_OVERFLOW ? "overflowed (kept, measured)"
@@ -456,15 +497,21 @@ static void measure(repro *R, const repro_job *j, int done, int total) {
   fflush(stdout);
 }
 
-/* Starts job i's run, or its plot once the run has ended (a cli_child_ops
- * start); when it cannot, the job is over and measured as failed. */
+static void crit_file(const repro *R, const repro_scenario *s, int seed,
+                      char *buf, size_t size) {
+  snprintf(buf, size, "%s/criteria/%s_s%d.json", R->out, s->name, seed);
+}
+
+/* Starts job i's run (or its resume), or its plot once the run has ended (a
+ * cli_child_ops start); when it cannot, the job is over and measured as
+ * failed. */
 static bool start_job(void *ctx, size_t i, pid_t *pid) {
   repro_queue *Q = ctx;
   repro *R = Q->R;
   repro_job *j = &Q->jobs[i];
   const repro_scenario *s = &R->sc[j->sc];
   repro_run *u = &R->sc[j->sc].run[j->seed - 1];
-  char log[REPRO_PATH], dir[REPRO_PATH];
+  char log[REPRO_PATH], dir[REPRO_PATH], crit[REPRO_PATH];
   run_log(R, s, j->seed, log, sizeof log);
   run_dir(R, s, j->seed, dir, sizeof dir);
   argv_buf a = {.used = 0, .argc = 0};
@@ -477,8 +524,21 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
       arg(&a, "--t1=%ld", R->mode->t1_5);
   } else {
     j->t0 = cli_now();
-    remove(log);
-    run_args(R, s, j->seed, &a);
+    /* The run changes: an older measurement of it would lie beside it. */
+    crit_file(R, s, j->seed, crit, sizeof crit);
+    remove(crit);
+    if (j->act == ACT_RESUME) {
+      /* The log keeps the stopped part's lines; only the threads may be
+       * given anew (the rest is the checkpoint's). */
+      arg(&a, "drumca");
+      arg(&a, "resume");
+      arg(&a, "%s", dir);
+      if (sectors_for(ny_of(R, s)) > 0)
+        arg(&a, "--threads=%d", R->threads);
+    } else {
+      remove(log);
+      run_args(R, s, j->seed, &a);
+    }
   }
   const int rc = cli_child_spawn(log, a.argv, Q->env, pid);
   if (rc == 0)
@@ -538,31 +598,23 @@ static double job_cost(const repro *R, const repro_job *j) {
   return (double)ny_of(R, s) * (double)steps;
 }
 
-/* Runs (or, with --report-only, finds) this rank's seeds of the scenarios,
- * at most R->jobs children at once, the costliest first (the Fig. 5 seeds
- * would otherwise end the ensemble alone on one core), measuring each as it
- * ends. The jobs in that order are shared out over the MPI ranks, job k on
- * rank k % ranks, so the costliest spread over them. Returns 0, or when a
- * stop signal came before this rank's jobs were over, CLI_EXIT_STOPPED
- * (128 + the signal after a second one); CLI_EXIT_FAILURE when out of
- * memory. */
-static int run_all(repro *R) {
+/* Lists every seed's job, the costliest first (the Fig. 5 seeds would
+ * otherwise end the ensemble alone on one core), and this rank's share of
+ * them: job k in that order is rank k % ranks's, so that the costliest
+ * spread over the ranks. The same on every rank, from the flags alone.
+ * False when out of memory. */
+static bool make_jobs(repro *R) {
   const int total = R->n * R->seeds;
   const int rank = drumca_world_rank(), size = drumca_world_size();
-  repro_job *jobs = calloc((size_t)total, sizeof *jobs);
-  size_t *mine = calloc((size_t)total, sizeof *mine);
-  repro_queue Q = {R, jobs, NULL, 0, 0};
-  if (jobs == NULL || mine == NULL ||
-      (!R->report_only && (Q.env = cli_child_environment()) == NULL)) {
-    print_prefix();
-    printf("out of memory\n");
-    free(jobs);
-    free(mine);
-    return CLI_EXIT_FAILURE;
-  }
+  R->list = calloc((size_t)total, sizeof *R->list);
+  R->mine = calloc((size_t)total, sizeof *R->mine);
+  if (R->list == NULL || R->mine == NULL)
+    return false;
+  repro_job *jobs = R->list;
   for (int i = 0; i < total; i++) {
     jobs[i].sc = i / R->seeds;
     jobs[i].seed = i % R->seeds + 1;
+    jobs[i].act = ACT_RUN;
   }
   /* Insertion sort, stable: equal costs keep scenario and seed order. */
   for (int i = 1; i < total; i++)
@@ -572,28 +624,246 @@ static int run_all(repro *R) {
       jobs[k] = jobs[k - 1];
       jobs[k - 1] = t;
     }
-  size_t n = 0;
+  R->nmine = 0;
   for (int k = rank; k < total; k += size) {
-    mine[n++] = (size_t)k;
+    R->mine[R->nmine++] = (size_t)k;
     R->sc[jobs[k].sc].run[jobs[k].seed - 1].here = true;
   }
-  Q.total = (int)n;
-  int code = CLI_EXIT_OK;
-  if (R->report_only) {
-    for (size_t k = 0; k < n; k++) {
-      repro_job *j = &jobs[mine[k]];
-      repro_run *u = &R->sc[j->sc].run[j->seed - 1];
+  return true;
+}
+
+/* ------------------------------------------------------------ planning -- */
+
+/* Whether the figures of seed 1 that the report shows are all in its
+ * figures/ (drumca plot writes each whole, through a .tmp, so one that is
+ * there is complete). Kept in step with the claim sections below. */
+static bool have_figures(const repro *R, const repro_scenario *s) {
+  const repro_mode *m = R->mode;
+  char f[8][64];
+  int n = 0;
+  switch (s->kind) {
+  case SC_FIG1:
+    snprintf(f[n++], sizeof f[0], "fig1_core_%d.png", DRUMCA_CRIT_RADIAL_T);
+    snprintf(f[n++], sizeof f[0], "fig1_core_%ld.png", m->t_early);
+    snprintf(f[n++], sizeof f[0], "fig1_core_%ld.png", m->steps);
+    snprintf(f[n++], sizeof f[0], "fig1_front_%ld.png", m->steps);
+    snprintf(f[n++], sizeof f[0], "fig3_profile.png");
+    snprintf(f[n++], sizeof f[0], "spacetime.png");
+    snprintf(f[n++], sizeof f[0], "bands.png");
+    break;
+  case SC_FIG1D:
+    snprintf(f[n++], sizeof f[0], "fig1_core_%ld.png", m->steps);
+    snprintf(f[n++], sizeof f[0], "fig1_front_%ld.png", m->steps);
+    break;
+  case SC_SLOW:
+    snprintf(f[n++], sizeof f[0], "fig3_profile.png");
+    break;
+  case SC_FIG4:
+    snprintf(f[n++], sizeof f[0], "fig4_grad.png");
+    snprintf(f[n++], sizeof f[0], "fig4_flux_a.png");
+    snprintf(f[n++], sizeof f[0], "fig4_flux_b.png");
+    snprintf(f[n++], sizeof f[0], "fig3_profile.png");
+    break;
+  case SC_FIG5:
+    snprintf(f[n++], sizeof f[0], "fig5_rho.png");
+    snprintf(f[n++], sizeof f[0], "fig5_spectrum.png");
+    snprintf(f[n++], sizeof f[0], "fig5_kstar.png");
+    snprintf(f[n++], sizeof f[0], "spacetime.png");
+    break;
+  case SC_SWEEP:
+    break;
+  }
+  char dir[REPRO_PATH], path[REPRO_PATH + 600];
+  run_dir(R, s, 1, dir, sizeof dir);
+  for (int i = 0; i < n; i++) {
+    snprintf(path, sizeof path, "%s/figures/%s", dir, f[i]);
+    if (access(path, R_OK) != 0)
+      return false;
+  }
+  return true;
+}
+
+/* The parameters object of run.json without what does not change a run's
+ * result or belongs to where it lies: the thread count and the path (as
+ * cmd_sweep.c's plan compares them). */
+static cJSON *comparable(cJSON *params) {
+  cJSON_DeleteItemFromObjectCaseSensitive(params, "threads");
+  cJSON_DeleteItemFromObjectCaseSensitive(params, "out");
+  return params;
+}
+
+/* What job j needs in a reproduce that continues (drumca sweep's plan_job
+ * for reproduce's runs): nothing when its run.json says it finished
+ * (completed, or overflowed: a result) with the parameters this reproduce
+ * gives it (*run_code then says which), a resume when it stopped with a
+ * checkpoint ("interrupted", or "running" left by a killed process: its
+ * directory is free by now), else a (re)start; *why says why a directory
+ * that holds a run is started again. Reads only. */
+static repro_act plan_run(const repro *R, const repro_job *j, int *run_code,
+                          const char **why) {
+  *why = NULL;
+  const repro_scenario *s = &R->sc[j->sc];
+  char dir[REPRO_PATH], path[REPRO_PATH + 32];
+  run_dir(R, s, j->seed, dir, sizeof dir);
+  snprintf(path, sizeof path, "%s/run.json", dir);
+  cJSON *info = NULL;
+  drumca_error ignored;
+  if (drumca_read_json_file(path, &info, &ignored) != DRUMCA_OK) {
+    if (access(path, F_OK) == 0)
+      *why = "its run.json cannot be read";
+    return ACT_RUN;
+  }
+  /* The parameters this reproduce's command line gives the run, read by
+   * the same parser `drumca run` uses. */
+  argv_buf a = {.used = 0, .argc = 0};
+  run_args(R, s, j->seed, &a);
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  char *text = cli_parse_run_args(a.argc - 1, a.argv + 1, &cfg) < 0
+                   ? drumca_runinfo_parameters_text(&cfg)
+                   : NULL;
+  drumca_config_free(&cfg);
+  cJSON *want = text != NULL ? cJSON_Parse(text) : NULL;
+  free(text);
+  cJSON *have = cJSON_GetObjectItemCaseSensitive(info, "parameters");
+  const cJSON *status = cJSON_GetObjectItemCaseSensitive(info, "status");
+  repro_act act = ACT_RUN;
+  if (want == NULL || !cJSON_IsObject(have) ||
+      !cJSON_Compare(comparable(want), comparable(have), true)) {
+    *why = "its run.json holds other parameters";
+  } else if (cJSON_IsString(status) &&
+             (strcmp(status->valuestring, "completed") == 0 ||
+              strcmp(status->valuestring, "overflow") == 0)) {
+    act = ACT_KEEP;
+    *run_code = strcmp(status->valuestring, "completed") == 0
+                    ? CLI_EXIT_OK
+                    : CLI_EXIT_OVERFLOW;
+  } else {
+    snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
+    if (access(path, F_OK) == 0)
+      act = ACT_RESUME;
+    else
+      *why = "it stopped without a checkpoint";
+  }
+  cJSON_Delete(want);
+  cJSON_Delete(info);
+  return act;
+}
+
+/* How long the plan waits, in all, for run directories that another
+ * drumca process holds (drumca_rundir_lock): the runs of a reproduce
+ * killed a moment ago are still finishing their step and writing their
+ * checkpoint (parent_death.h), and must be neither read half-written nor
+ * started beside. drumca sweep's default wait. */
+#define REPRO_LOCK_WAIT 30.0
+
+/* Waits, polling, until no other process holds dir's lock or the deadline
+ * passes; true when it is free. */
+static bool wait_for_dir(const char *dir, double deadline) {
+  if (!drumca_rundir_busy(dir))
+    return true;
+  print_prefix();
+  printf("%s is in use by another drumca process; waiting for it (up to "
+         "%.0f s)\n",
+         dir, deadline > cli_now() ? deadline - cli_now() : 0.0);
+  fflush(stdout);
+  const struct timespec poll = {0, 100000000}; /* 0.1 s */
+  while (drumca_rundir_busy(dir)) {
+    if (cli_now() >= deadline)
+      return false;
+    nanosleep(&poll, NULL);
+  }
+  return true;
+}
+
+/* Plans this rank's jobs before anything is written: each run directory
+ * free (waiting a while for one still held), then in a reproduce that
+ * continues what each run needs (plan_run); a kept seed 1 is plotted again
+ * only when a figure of it is missing. -1 to go on, or CLI_EXIT_USAGE
+ * after one error line when a run directory stays in use. */
+static int plan_jobs(repro *R) {
+  const double deadline = cli_now() + REPRO_LOCK_WAIT;
+  size_t nkeep = 0, nresume = 0, nplot = 0;
+  for (size_t k = 0; k < R->nmine; k++) {
+    repro_job *j = &R->list[R->mine[k]];
+    const repro_scenario *s = &R->sc[j->sc];
+    repro_run *u = &R->sc[j->sc].run[j->seed - 1];
+    char dir[REPRO_PATH];
+    run_dir(R, s, j->seed, dir, sizeof dir);
+    if (!wait_for_dir(dir, deadline)) {
+      cli_error("'%s' is in use by another drumca process; wait for it to "
+                "finish or stop it, then run the same command again",
+                dir);
+      return CLI_EXIT_USAGE;
+    }
+    if (!R->continuing)
+      continue;
+    const char *why = NULL;
+    j->act = plan_run(R, j, &u->run_code, &why);
+    if (j->act == ACT_KEEP) {
+      nkeep++;
+      u->plot_code = CLI_EXIT_OK;
+      j->plotting = j->seed == 1 &&
+                    plot_only(s) != NULL && !have_figures(R, s);
+      nplot += j->plotting;
+    }
+    nresume += j->act == ACT_RESUME;
+    if (why != NULL) {
+      print_prefix();
+      printf("%s seed %d: starting it again: %s\n", s->name, j->seed, why);
+    }
+  }
+  if (R->continuing) {
+    print_prefix();
+    printf("continuing in %s/: %zu run(s) finished before and kept (%zu of "
+           "them to plot), %zu to resume, %zu to start\n",
+           R->out, nkeep, nplot, nresume, R->nmine - nkeep - nresume);
+    fflush(stdout);
+  }
+  return -1;
+}
+
+/* ------------------------------------------------------------- running -- */
+
+/* Runs (or, with --report-only, finds) this rank's seeds of the scenarios,
+ * at most R->jobs children at once, in make_jobs's order, measuring each as
+ * it ends; a run kept from before is measured at once (or after its plot).
+ * Returns 0, or when a stop signal came before this rank's jobs were over,
+ * CLI_EXIT_STOPPED (128 + the signal after a second one); CLI_EXIT_FAILURE
+ * when out of memory. */
+static int run_all(repro *R) {
+  const int total = R->n * R->seeds;
+  size_t *queue = calloc(R->nmine + 1, sizeof *queue);
+  repro_queue Q = {R, R->list, NULL, 0, (int)R->nmine};
+  if (queue == NULL ||
+      (!R->report_only && (Q.env = cli_child_environment()) == NULL)) {
+    print_prefix();
+    printf("out of memory\n");
+    free(queue);
+    return CLI_EXIT_FAILURE;
+  }
+  size_t nq = 0;
+  for (size_t k = 0; k < R->nmine; k++) {
+    repro_job *j = &R->list[R->mine[k]];
+    repro_run *u = &R->sc[j->sc].run[j->seed - 1];
+    j->t0 = cli_now();
+    if (R->report_only) {
       char path[REPRO_PATH + 16], dir[REPRO_PATH];
       run_dir(R, &R->sc[j->sc], j->seed, dir, sizeof dir);
       snprintf(path, sizeof path, "%s/run.json", dir);
-      j->t0 = cli_now();
       u->run_code = access(path, R_OK) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
       u->plot_code = u->run_code == CLI_EXIT_OK ? CLI_EXIT_OK : -1;
       measure(R, j, ++Q.done, Q.total);
+    } else if (j->act == ACT_KEEP && !j->plotting) {
+      measure(R, j, ++Q.done, Q.total);
+    } else {
+      queue[nq++] = R->mine[k];
     }
-  } else {
+  }
+  int code = CLI_EXIT_OK;
+  if (nq > 0) {
     const cli_child_ops ops = {&Q, start_job, job_ended};
-    if (!cli_run_children((size_t)total, mine, n, R->jobs, &ops)) {
+    if (!cli_run_children((size_t)total, queue, nq, R->jobs, &ops)) {
       print_prefix();
       printf("out of memory\n");
       code = CLI_EXIT_FAILURE;
@@ -606,8 +876,7 @@ static int run_all(repro *R) {
   }
   fflush(stdout);
   free(Q.env);
-  free(jobs);
-  free(mine);
+  free(queue);
   return code;
 }
 
@@ -1739,7 +2008,12 @@ int cli_reproduce(int argc, char **argv) {
     cli_error("out of memory");
     return CLI_EXIT_FAILURE;
   }
+  R->lock = -1;
   const int code = reproduce(R, argc, argv);
+  if (R->lock >= 0)
+    close(R->lock); /* held to the end, the report's writing included */
+  free(R->list);
+  free(R->mine);
   free(R);
   return code;
 }
@@ -1853,25 +2127,165 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
   return -1;
 }
 
-/* Rank 0's checks of DIR, before anything is written; -1 to go on. */
-static int check_out(const repro *R, bool force) {
+/* The file that says DIR is a reproduce's, and with which settings: those
+ * that change its runs' results (the mode and the seed count; --jobs and
+ * --threads do not). Written before the first run, its status last. */
+#define REPRO_MARK "reproduce.json"
+
+/* Whether name, at the top of DIR, is one reproduce writes. */
+static bool reproduce_file(const repro *R, const char *name) {
+  static const char *const fixed[] = {
+      DRUMCA_RUN_LOCK_FILE, REPRO_MARK,     REPRO_MARK ".tmp",
+      "report.md",          "report.html",  "report.md.tmp",
+      "report.html.tmp",    "logs",         "criteria"};
+  for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++)
+    if (strcmp(name, fixed[i]) == 0)
+      return true;
+  for (int k = 0; k < R->n; k++)
+    if (strcmp(name, R->sc[k].name) == 0)
+      return true;
+  return false;
+}
+
+/* The first entry of DIR that reproduce does not write (into buf), and
+ * whether DIR holds anything but its lock file; false when it cannot be
+ * read (as a missing DIR). */
+static bool scan_out(const repro *R, char *foreign, size_t size,
+                     bool *anything) {
+  foreign[0] = '\0';
+  *anything = false;
+  DIR *d = opendir(R->out);
+  if (d == NULL)
+    return false;
+  for (struct dirent *e; (e = readdir(d)) != NULL;) {
+    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+      continue;
+    *anything |= strcmp(e->d_name, DRUMCA_RUN_LOCK_FILE) != 0;
+    if (foreign[0] == '\0' && !reproduce_file(R, e->d_name))
+      snprintf(foreign, size, "%s", e->d_name);
+  }
+  closedir(d);
+  return true;
+}
+
+/* Rank 0's checks of DIR, before anything is written; -1 to go on. A DIR
+ * in use by another drumca process (a reproduce still running) is refused.
+ * An empty or missing DIR starts afresh, and so does --force (every run
+ * started again, the user's files left). Otherwise DIR must be this same
+ * reproduce's, stopped or done (its reproduce.json with the same mode and
+ * seeds, nothing at its top reproduce does not write): then it continues
+ * (R->continuing). --report-only measures what DIR holds. */
+static int check_out(repro *R) {
   struct stat st;
   if (stat(R->out, &st) == 0 && !S_ISDIR(st.st_mode)) {
     cli_error("--out '%s' exists and is not a directory", R->out);
     return CLI_EXIT_USAGE;
   }
-  if (!force && !R->report_only && !cli_dir_empty(R->out)) {
-    cli_error("--out '%s' is not empty; choose another directory or add "
-              "--force to write into it",
+  if (drumca_rundir_busy(R->out)) {
+    cli_error("--out '%s' is in use by another drumca process (a reproduce "
+              "still running?); wait for it to finish or stop it first",
               R->out);
     return CLI_EXIT_USAGE;
+  }
+  char foreign[256];
+  bool anything = false;
+  if (R->report_only || R->force ||
+      !scan_out(R, foreign, sizeof foreign, &anything) || !anything)
+    return -1;
+  char path[REPRO_PATH];
+  snprintf(path, sizeof path, "%s/%s", R->out, REPRO_MARK);
+  cJSON *mark = NULL;
+  drumca_error ignored;
+  if (drumca_read_json_file(path, &mark, &ignored) != DRUMCA_OK) {
+    cli_error("--out '%s' is not empty and holds no readable %s, so it is "
+              "not a drumca reproduce's; choose another directory or add "
+              "--force to write into it",
+              R->out, REPRO_MARK);
+    return CLI_EXIT_USAGE;
+  }
+  const cJSON *mode = cJSON_GetObjectItemCaseSensitive(mark, "mode");
+  const cJSON *seeds = cJSON_GetObjectItemCaseSensitive(mark, "seeds");
+  const bool same = cJSON_IsString(mode) && cJSON_IsNumber(seeds) &&
+                    strcmp(mode->valuestring, R->mode->name) == 0 &&
+                    seeds->valueint == R->seeds;
+  if (!same) {
+    cli_error("--out '%s' holds a drumca reproduce in %s mode with %d "
+              "seed(s), not %s mode with %d; run it with its own settings "
+              "to continue it, choose another directory, or add --force to "
+              "start over",
+              R->out, cJSON_IsString(mode) ? mode->valuestring : "another",
+              cJSON_IsNumber(seeds) ? seeds->valueint : 0, R->mode->name,
+              R->seeds);
+    cJSON_Delete(mark);
+    return CLI_EXIT_USAGE;
+  }
+  cJSON_Delete(mark);
+  if (foreign[0] != '\0') {
+    cli_error("--out '%s' holds '%s', which drumca reproduce does not "
+              "write; choose another directory or add --force to write "
+              "into it",
+              R->out, foreign);
+    return CLI_EXIT_USAGE;
+  }
+  R->continuing = true;
+  return -1;
+}
+
+/* Rank 0 writes DIR/reproduce.json with `status` ("running", then
+ * "completed", "failed" or "interrupted"), whole through a .tmp. */
+static int write_mark(const repro *R, const char *status) {
+  char path[REPRO_PATH], tmp[REPRO_PATH + 8];
+  snprintf(path, sizeof path, "%s/%s", R->out, REPRO_MARK);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  cJSON *o = cJSON_CreateObject();
+  char *text = NULL;
+  if (o != NULL && cJSON_AddStringToObject(o, "program", "drumca reproduce") &&
+      cJSON_AddStringToObject(o, "mode", R->mode->name) &&
+      cJSON_AddNumberToObject(o, "seeds", R->seeds) &&
+      cJSON_AddStringToObject(o, "status", status))
+    text = cJSON_Print(o);
+  cJSON_Delete(o);
+  FILE *f = text != NULL ? fopen(tmp, "w") : NULL;
+  bool ok = f != NULL && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
+  if (f != NULL && fclose(f) != 0)
+    ok = false;
+  free(text);
+  if (!ok || rename(tmp, path) != 0) {
+    cli_error("cannot write %s: %s", path, strerror(errno));
+    remove(tmp);
+    return CLI_EXIT_FAILURE;
   }
   return -1;
 }
 
-/* Rank 0 creates DIR, DIR/logs and DIR/criteria; -1 when done. */
-static int make_out(const repro *R) {
+/* Rank 0 creates DIR and takes its lock for the whole command (a second
+ * reproduce into DIR is refused, not run beside this one), then, unless
+ * --report-only, writes reproduce.json ("running"), removes with --force
+ * the report of an earlier reproduce (the runs it summed up are started
+ * again), and creates DIR/logs and DIR/criteria; -1 when done. */
+static int make_out(repro *R) {
+  if (cli_make_dirs(R->out) != 0) {
+    cli_error("cannot create --out '%s': %s", R->out, strerror(errno));
+    return CLI_EXIT_FAILURE;
+  }
+  drumca_error err;
+  const drumca_status st = drumca_rundir_lock(R->out, &R->lock, &err);
+  if (st != DRUMCA_OK) {
+    cli_error("%s", err.msg);
+    return cli_exit_code(st);
+  }
   char sub[REPRO_PATH];
+  if (!R->report_only) {
+    if (R->force) {
+      snprintf(sub, sizeof sub, "%s/report.md", R->out);
+      remove(sub);
+      snprintf(sub, sizeof sub, "%s/report.html", R->out);
+      remove(sub);
+    }
+    const int code = write_mark(R, "running");
+    if (code >= 0)
+      return code;
+  }
   snprintf(sub, sizeof sub, "%s/logs", R->out);
   const int e1 = cli_make_dirs(sub);
   snprintf(sub, sizeof sub, "%s/criteria", R->out);
@@ -1882,46 +2296,69 @@ static int make_out(const repro *R) {
   return -1;
 }
 
-/* Under mpirun every rank runs this: rank 0 checks and prepares DIR while
- * the others wait to learn whether it refused (every rank then exits with
- * its code); the runs are shared out (run_all); rank 0 writes the report
- * once every rank's runs are over, and every rank exits with its code. */
+/* Under mpirun every rank runs this: rank 0 checks DIR while the others
+ * wait to learn whether it refused (every rank then exits with its code);
+ * every rank plans its own jobs from the files (the same plan on any
+ * number of ranks, as each run's files are its own); rank 0 prepares DIR;
+ * the runs are shared out (run_all); rank 0 writes the report once every
+ * rank's runs are over, then reproduce.json's status, and every rank exits
+ * with its code. */
 static int reproduce(repro *R, int argc, char **argv) {
   const bool root = drumca_world_rank() == 0;
-  bool force = false;
-  int code = parse_args(R, argc, argv, &force);
+  int code = parse_args(R, argc, argv, &R->force);
+  if (code < 0)
+    build_scenarios(R);
   if (code < 0 && root)
-    code = check_out(R, force);
-  code = drumca_world_max_int(code);
-  if (code < 0 && root)
-    code = make_out(R);
+    code = check_out(R);
   code = drumca_world_max_int(code);
   if (code >= 0)
     return code;
-  build_scenarios(R);
+  R->continuing = drumca_world_max_int(R->continuing ? 1 : 0) > 0;
+  if (!make_jobs(R)) {
+    print_prefix();
+    printf("out of memory\n");
+    code = CLI_EXIT_FAILURE;
+  }
   char ranks[64] = "";
   if (drumca_world_size() > 1)
     snprintf(ranks, sizeof ranks, " over %d ranks", drumca_world_size());
-  if (root && R->report_only)
+  if (code < 0 && root && R->report_only)
     printf("reproduce: measuring %d scenarios x %d seeds (%s mode) in %s/%s\n",
            R->n, R->seeds, R->mode->name, R->out, ranks);
-  else if (root)
+  else if (code < 0 && root)
     printf("reproduce: %d scenarios x %d seeds in %s mode into %s/%s, %d at a "
            "time%s, %d thread%s per sector-mode run\n",
            R->n, R->seeds, R->mode->name, R->out, ranks, R->jobs,
            drumca_world_size() > 1 ? " a rank" : "", R->threads,
            R->threads > 1 ? "s" : "");
   fflush(stdout);
+  if (code < 0 && !R->report_only)
+    code = plan_jobs(R);
+  code = drumca_world_max_int(code);
+  if (code < 0 && root)
+    code = make_out(R);
+  code = drumca_world_max_int(code);
+  if (code >= 0)
+    return code;
   const double t0 = cli_now();
   code = gather_runs(R, run_all(R));
   if (code != CLI_EXIT_OK) {
+    if (root && !R->report_only)
+      write_mark(R, code == CLI_EXIT_FAILURE ? "failed" : "interrupted");
     if (root && code != CLI_EXIT_FAILURE)
-      printf("reproduce: stopped; no report written. The runs start again "
-             "from the beginning when the same command is run again with "
-             "--force\n");
+      printf("reproduce: stopped; no report written. Run the same command "
+             "again (without --force) to continue: the finished runs are "
+             "kept, the stopped ones resumed from their checkpoints\n");
     return code;
   }
-  if (root)
+  if (root) {
     code = finish(R, t0);
+    /* Last: the status says the report is there, and whether every run
+     * ran. */
+    if (!R->report_only &&
+        write_mark(R, code == CLI_EXIT_OK ? "completed" : "failed") >= 0 &&
+        code == CLI_EXIT_OK)
+      code = CLI_EXIT_FAILURE;
+  }
   return drumca_world_max_int(code);
 }
