@@ -16,7 +16,8 @@
 # - an overflow is reported as in one process (exit 3);
 # - reproduce shares its runs out over 2 ranks to the one-process report
 #   (but for the wall times), refuses on every rank alike writing nothing,
-#   and stops at SIGUSR1 with every run at a checkpoint;
+#   stops at SIGUSR1 with every run at a checkpoint, and run again
+#   continues (the stopped runs resumed);
 # - refused: no --sectors, fewer sectors than ranks, a one-process command,
 #   a checkpoint without sectors, fewer sectors than ranks on resume, a
 #   corrupted checkpoint: exit 2 and one error line from drumca.
@@ -296,9 +297,9 @@ refused_everywhere() { # WHAT PATTERN ARGS...
   fi
 }
 before=$(cd rp2 && find repro -printf '%p %s %T@\n' | sort | md5sum)
-refused_everywhere "a non-empty --out" "is not empty" reproduce --tiny --out rp2/repro
+refused_everywhere "a --out of other settings" "holds a drumca reproduce in tiny mode with 1 seed" reproduce --tiny --out rp2/repro
 [ "$(cd rp2 && find repro -printf '%p %s %T@\n' | sort | md5sum)" = "$before" ] &&
-  ok "the refused reproduce wrote nothing in the non-empty --out" ||
+  ok "the refused reproduce wrote nothing in the --out of other settings" ||
   bad "the refused reproduce changed rp2/repro"
 refused_everywhere "a bad flag" "unknown option" reproduce --tiny --nope --out rp3
 [ ! -e rp3 ] && ok "the refused reproduce created no --out" || bad "rp3 was created"
@@ -325,6 +326,21 @@ if [ $rc -eq 4 ] && [ ! -e rp2/sig/report.md ] &&
 else
   bad "SIGUSR1 to a 2-rank reproduce: rc $rc, $(status_of_run rp2/sig/fig5/s1) $(status_of_run rp2/sig/fig5/s2)"
   cat rp2/sig.out
+fi
+# The same command again on 2 ranks continues: each rank plans its own
+# runs from their files, resumes the stopped Fig. 5 seeds and writes the
+# report.
+(cd rp2 && mpi 2 reproduce --tiny --seeds 2 --jobs 1 --threads 1 --out sig)
+rc=$?
+if [ $rc -eq 0 ] && [ -s rp2/sig/report.md ] &&
+   grep -q '^\$ drumca resume ' rp2/sig/logs/fig5_s1.log &&
+   grep -q '^\$ drumca resume ' rp2/sig/logs/fig5_s2.log &&
+   [ "$(status_of_run rp2/sig/fig5/s1)" = completed ] &&
+   grep -q '"status":[[:space:]]*"completed"' rp2/sig/reproduce.json; then
+  ok "the stopped 2-rank reproduce run again continues: fig5 seeds resumed, report written"
+else
+  bad "the stopped 2-rank reproduce run again: rc $rc"
+  cat rp2/mpi.out rp2/mpi.err
 fi
 
 # ----------------------------------------------------------- refusals -- #
