@@ -12,8 +12,12 @@
 # verdicts; `drumca criteria` prints a table and valid JSON for a run, says
 # "not measurable" for C6 on a run too short for it, and refuses a non-run
 # directory; `drumca reproduce` refuses a bad flag, bad --seeds and
-# --jobs x --threads beyond the processors, and a non-empty --out without
-# --force. Nothing asserts that a claim is reproduced at these sizes: only
+# --jobs x --threads beyond the processors, a non-empty --out that is not
+# a reproduce's (or of other settings) without --force. A second reproduce
+# into a busy --out is refused, changing nothing; a reproduce stopped by
+# SIGUSR1, or killed with -9 with its children, continues when run again
+# (finished runs untouched, stopped ones resumed) to the uninterrupted
+# report but for the wall times. Nothing asserts that a claim is reproduced at these sizes: only
 # that every value was measured (the physics of the fab > fbb run, which
 # depends on the reading, is pinned in tests/test_sim.c).
 set -u
@@ -241,6 +245,19 @@ else
   cat r2/out2.txt r2/err2.txt
   diff <(untimed r0/repro/report.md) <(untimed r2/repro/report.md) | head -10
 fi
+
+# r3: a stopped run whose checkpoint resume refuses (here, junk) is started
+# again from the beginning, to the same report.
+mkdir -p r3 && cp -r r0/repro r3/repro
+sed -i 's/"status":[[:space:]]*"completed"/"status": "interrupted"/' r3/repro/fig5/s1/run.json
+head -c 4096 /dev/urandom >r3/repro/fig5/s1/checkpoint.bin
+# shellcheck disable=SC2086
+(cd r3 && "$BIN" $rs >out.txt 2>err.txt)
+code=$?
+[ $code -eq 0 ] && same_report r3 && grep -q 'fig5 seed 1: its checkpoint cannot be resumed' r3/out.txt &&
+  [ "$(status_of r3/repro/fig5/s1/run.json)" = completed ] &&
+  ok "a checkpoint resume refuses: the run started again, the same report" ||
+  { bad "a bad checkpoint on rerun: exit $code"; cat r3/out.txt; }
 
 # Errors: one line, exit 2.
 expect_error() { # NAME CODE ARGS...

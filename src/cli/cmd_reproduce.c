@@ -572,6 +572,21 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
     fflush(stdout);
     return CLI_CHILD_DONE;
   }
+  /* A checkpoint that resume refuses (exit 2: one that does not check out)
+   * is started again from the beginning, as drumca sweep does; not when
+   * another process took the directory after the plan looked. */
+  char dir[REPRO_PATH];
+  run_dir(R, s, j->seed, dir, sizeof dir);
+  if (!j->plotting && j->act == ACT_RESUME && code == CLI_EXIT_USAGE &&
+      cli_stop_count() == 0 && !drumca_rundir_busy(dir)) {
+    print_prefix();
+    printf("%s seed %d: its checkpoint cannot be resumed (see "
+           "logs/%s_s%d.log); starting it again\n",
+           s->name, j->seed, s->name, j->seed);
+    fflush(stdout);
+    j->act = ACT_RUN;
+    return CLI_CHILD_AGAIN;
+  }
   if (j->plotting) {
     u->plot_code = code;
   } else {
@@ -803,8 +818,7 @@ static int plan_jobs(repro *R) {
     if (j->act == ACT_KEEP) {
       nkeep++;
       u->plot_code = CLI_EXIT_OK;
-      j->plotting = j->seed == 1 &&
-                    plot_only(s) != NULL && !have_figures(R, s);
+      j->plotting = j->seed == 1 && plot_only(s) != NULL && !have_figures(R, s);
       nplot += j->plotting;
     }
     nresume += j->act == ACT_RESUME;
@@ -2135,9 +2149,9 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
 /* Whether name, at the top of DIR, is one reproduce writes. */
 static bool reproduce_file(const repro *R, const char *name) {
   static const char *const fixed[] = {
-      DRUMCA_RUN_LOCK_FILE, REPRO_MARK,     REPRO_MARK ".tmp",
-      "report.md",          "report.html",  "report.md.tmp",
-      "report.html.tmp",    "logs",         "criteria"};
+      DRUMCA_RUN_LOCK_FILE, REPRO_MARK,    REPRO_MARK ".tmp",
+      "report.md",          "report.html", "report.md.tmp",
+      "report.html.tmp",    "logs",        "criteria"};
   for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++)
     if (strcmp(name, fixed[i]) == 0)
       return true;
