@@ -1,7 +1,10 @@
 /*
  * atomic_file.c: whole-file replacement by temp file, fsync and rename (see
  * atomic_file.h), the one copy of the discipline every whole-file writer of
- * the library uses (.npy arrays, .vti snapshots, profile_h.csv, run.json).
+ * the library and its program uses (.npy arrays, .vti snapshots,
+ * profile_h.csv, run.json, checkpoints, figures, the sweep's tables). Files
+ * that another writer produced (PLplot, MPI-IO) come in through
+ * drumca_atomic_install, which does the same from the fsync on.
  *
  * Invariant: PATH is either its old content (or absent, if it was) or the
  * complete new content, never partial. New content goes to PATH.tmp, which
@@ -28,18 +31,21 @@ static void atomic_release(drumca_atomic_file *af) {
   af->tmp = NULL;
 }
 
-/* Fsyncs the directory holding af->path, reusing af->tmp (which begins with
- * af->path and is no longer needed once renamed) for the directory's name.
- * A directory that cannot be opened is not an error: there is then nothing
- * we can sync, and the rename has happened. A failed fsync is, except
- * EINVAL/ENOTSUP: some filesystems cannot sync a directory at all. */
-static drumca_status sync_dir(drumca_atomic_file *af, drumca_error *err) {
-  const char *slash = strrchr(af->path, '/');
+/* Fsyncs the directory holding path, writing the directory's name into
+ * scratch (at least strlen(path) + 1 bytes, path's own copy or a longer
+ * string that begins with it, such as PATH.tmp). A directory that cannot be
+ * opened is not an error: there is then nothing we can sync, and the rename
+ * has happened. A failed fsync is, except EINVAL/ENOTSUP: some filesystems
+ * cannot sync a directory at all. */
+static drumca_status sync_dir(const char *path, char *scratch,
+                              drumca_error *err) {
+  const char *slash = strrchr(path, '/');
   const char *dir = ".";
   if (slash != NULL) {
-    const size_t len = slash == af->path ? 1 : (size_t)(slash - af->path);
-    af->tmp[len] = '\0';
-    dir = af->tmp;
+    const size_t len = slash == path ? 1 : (size_t)(slash - path);
+    memcpy(scratch, path, len);
+    scratch[len] = '\0';
+    dir = scratch;
   }
   const int fd = open(dir, O_RDONLY | O_DIRECTORY);
   if (fd < 0)
@@ -47,7 +53,7 @@ static drumca_status sync_dir(drumca_atomic_file *af, drumca_error *err) {
   drumca_status st = DRUMCA_OK;
   if (fsync(fd) != 0 && errno != EINVAL && errno != ENOTSUP)
     st = drumca_fail(err, DRUMCA_EIO, "cannot sync directory %s (for %s): %s",
-                     dir, af->path, strerror(errno));
+                     dir, path, strerror(errno));
   close(fd);
   return st;
 }
@@ -118,7 +124,9 @@ drumca_status drumca_atomic_commit(drumca_atomic_file *af, drumca_error *err) {
   if (st != DRUMCA_OK)
     remove(af->tmp);
   else
-    st = sync_dir(af, err); /* PATH.tmp is gone: nothing to remove */
+    /* PATH.tmp is gone: nothing to remove, and its name (which begins
+     * with PATH) is scratch for the directory's. */
+    st = sync_dir(af->path, af->tmp, err);
   atomic_release(af);
   return st;
 }
@@ -134,4 +142,52 @@ void drumca_atomic_abort(drumca_atomic_file *af) {
   fclose(af->f);
   remove(af->tmp);
   atomic_release(af);
+}
+
+/* Installs a file another writer produced (PLplot, MPI-IO) as PATH: opens
+ * TMP, fsyncs it (its bytes reach the disk before any name points at them),
+ * renames it over PATH, then fsyncs PATH's directory, as
+ * drumca_atomic_commit does for a file written through af->f. TMP and PATH
+ * are the caller's; TMP need not be named PATH.tmp, but must be on PATH's
+ * filesystem. The writer must have closed (or at least flushed) TMP.
+ *
+ * Returns DRUMCA_OK, or with err set: DRUMCA_ENOMEM ("out of memory
+ * installing PATH"); DRUMCA_EIO "cannot open TMP: <strerror>" (a missing
+ * TMP, say), "cannot sync TMP: <strerror>", "cannot rename TMP to PATH:
+ * <strerror>" (PATH's directory missing, say). On each of these TMP is
+ * removed (a TMP that could not be opened included: it is the caller's
+ * unfinished file, and no one else's) and PATH keeps its old content. If
+ * only the directory fsync fails ("cannot sync directory DIR (for PATH):
+ * <strerror>"), PATH already holds the new content but the rename may not
+ * survive a crash. */
+drumca_status drumca_atomic_install(const char *tmp, const char *path,
+                                    drumca_error *err) {
+  /* Allocated before the rename, so that running out of memory leaves PATH
+   * as it was rather than failing after the rename. */
+  char *dir = malloc(strlen(path) + 1);
+  if (dir == NULL) {
+    remove(tmp);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory installing %s",
+                       path);
+  }
+  drumca_status st = DRUMCA_OK;
+  const int fd = open(tmp, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", tmp,
+                     strerror(errno));
+  } else {
+    if (fsync(fd) != 0)
+      st = drumca_fail(err, DRUMCA_EIO, "cannot sync %s: %s", tmp,
+                       strerror(errno));
+    close(fd);
+  }
+  if (st == DRUMCA_OK && rename(tmp, path) != 0)
+    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp, path,
+                     strerror(errno));
+  if (st != DRUMCA_OK)
+    remove(tmp);
+  else
+    st = sync_dir(path, dir, err);
+  free(dir);
+  return st;
 }

@@ -1,6 +1,14 @@
 /*
  * atomic_file.h: whole-file replacement by temp file, fsync and rename,
- * private to the library (used by npy.c, vti.c, timeseries.c, runinfo.c).
+ * private to the library and its program. Written through the handle:
+ * npy.c, vti.c, timeseries.c, runinfo.c, checkpoint.c, run/run_open.c, and
+ * the program's cli/sweep_summary.c and cli/cmd_sweep.c. Written by another
+ * writer, then installed with drumca_atomic_install: the figures
+ * (plot/figures.c, PLplot writes the temp file) and the MPI outputs
+ * (dist_io.c, dist_checkpoint.c: MPI-IO writes it collectively, one rank
+ * installs it). Nothing else renames a file into place but checkpoint.c's
+ * rotation of checkpoint.bin to checkpoint.prev.bin (intended) and, for
+ * now, cli/cmd_reproduce.c's report.md/report.html pair.
  *
  * Invariant: at every moment, including after a crash or a failed write,
  * PATH holds either its old content (or does not exist, if it did not
@@ -19,6 +27,12 @@
  *     return st;
  *   }
  *   return drumca_atomic_commit(&af, err);
+ *
+ * Or, when a library (PLplot, MPI-IO) writes the file itself, by name:
+ *
+ *   st = <the other writer fills and closes tmp>;
+ *   if (st != DRUMCA_OK) { remove(tmp); return st; }
+ *   return drumca_atomic_install(tmp, path, err);  // removes tmp if it fails
  *
  * See atomic_file.c for each function's contract.
  */
@@ -39,5 +53,8 @@ drumca_status drumca_atomic_open(drumca_atomic_file *af, const char *path,
                                  const char *mode, drumca_error *err);
 drumca_status drumca_atomic_commit(drumca_atomic_file *af, drumca_error *err);
 void drumca_atomic_abort(drumca_atomic_file *af);
+
+drumca_status drumca_atomic_install(const char *tmp, const char *path,
+                                    drumca_error *err);
 
 #endif
