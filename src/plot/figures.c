@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "drumca/observe.h"
+#include "io/atomic_file.h"
 #include "plot_internal.h"
 
 #define PLOT_PI 3.14159265358979323846
@@ -200,13 +201,15 @@ static drumca_status figure_file(const figure_dest *dest, const char *name,
   if (st == DRUMCA_OK && !starts_with(tmp, formats[dest->format].magic))
     st = drumca_fail(err, DRUMCA_EIO, "PLplot wrote no %s file into %s",
                      formats[dest->format].suffix + 1, tmp);
-  if (st == DRUMCA_OK && rename(tmp, path) != 0)
-    st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp,
-                     path, strerror(errno));
   if (st != DRUMCA_OK) {
     remove(tmp);
     return st;
   }
+  /* PLplot closed tmp without an fsync: install syncs it, renames it over
+   * path and syncs the directory, removing tmp if any of that fails. */
+  st = drumca_atomic_install(tmp, path, err);
+  if (st != DRUMCA_OK)
+    return st;
   if (report != NULL)
     report(rctx, path, NULL);
   return DRUMCA_OK;
