@@ -12,6 +12,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "engine/sim_internal.h"
+#include "io/atomic_file.h"
 #include "io/dist_checkpoint.h"
 
 #include <errno.h>
@@ -358,18 +359,13 @@ drumca_status drumca_dist_checkpoint_write(const drumca_dist *d,
   if (d->rank == 0) {
     if (st == DRUMCA_OK)
       st = drumca_ck_rotate(path, prev, err);
-    if (st == DRUMCA_OK && rename(tmp, path) != 0)
-      st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp,
-                       path, strerror(errno));
-    if (st == DRUMCA_OK) {
-      const int fd = open(dir, O_RDONLY);
-      if (fd >= 0) {
-        fsync(fd);
-        close(fd);
-      }
-    } else {
+    /* As checkpoint.c: the rotation keeps the last good checkpoint (as a
+     * hard link, or renamed), so a failed install, which removes tmp,
+     * loses nothing. */
+    if (st == DRUMCA_OK)
+      st = drumca_atomic_install(tmp, path, err);
+    else
       unlink(tmp);
-    }
   }
   free(row_crc);
   free(lead);

@@ -1,8 +1,9 @@
 /*
  * dist_io.c: dist_io.h, the parallel files of an MPI run.
  *
- * Invariant: as dist_io.h; the rename into place comes after MPI_File_sync
- * and before the directory's fsync, whose failure is the write's failure.
+ * Invariant: as dist_io.h; every rank's MPI_File_sync and MPI_File_close
+ * come before rank 0 installs the file (drumca_atomic_install: fsync,
+ * rename, the directory's fsync), whose every failure is the write's.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "io/dist_io.h"
@@ -17,6 +18,7 @@
 
 #include "drumca/vti.h"
 #include "engine/sim_internal.h"
+#include "io/atomic_file.h"
 
 /* ------------------------------------------------------ parallel files -- */
 
@@ -26,28 +28,6 @@ static drumca_status mpi_io_fail(drumca_error *err, int code, const char *what,
   int len = 0;
   MPI_Error_string(code, text, &len);
   return drumca_fail(err, DRUMCA_EIO, "cannot %s %s: %s", what, path, text);
-}
-
-/* Fsyncs the directory holding path, so a rename into it is durable;
- * a failure is the write's (as atomic_file.c's commit). */
-static drumca_status sync_dir_of(const char *path, drumca_error *err) {
-  char dir[4096];
-  snprintf(dir, sizeof dir, "%s", path);
-  char *slash = strrchr(dir, '/');
-  if (slash == NULL)
-    snprintf(dir, sizeof dir, ".");
-  else
-    *slash = '\0';
-  const int fd = open(dir, O_RDONLY);
-  if (fd < 0 || fsync(fd) != 0) {
-    const int e = errno;
-    if (fd >= 0)
-      close(fd);
-    return drumca_fail(err, DRUMCA_EIO, "cannot sync the directory of %s: %s",
-                       path, strerror(e));
-  }
-  close(fd);
-  return DRUMCA_OK;
 }
 
 drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
@@ -114,13 +94,11 @@ drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
     st = drumca_dist_agree(d, st, err);
   }
   if (d->rank == 0) {
-    if (st == DRUMCA_OK && rename(tmp, path) != 0)
-      st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp,
-                       path, strerror(errno));
-    if (st != DRUMCA_OK)
-      unlink(tmp);
+    /* Every rank has synced and closed tmp; one rank installs it. */
+    if (st == DRUMCA_OK)
+      st = drumca_atomic_install(tmp, path, err);
     else
-      st = sync_dir_of(path, err);
+      unlink(tmp);
   }
   MPI_Type_free(&mem_type);
   MPI_Type_free(&file_type);
