@@ -42,6 +42,7 @@
 #include "cli_mpi.h"
 #include "drumca/checkpoint.h"
 #include "drumca/runinfo.h"
+#include "io/atomic_file.h"
 #include "parent_death.h"
 #include "drive.h"
 #include "drumca/run.h"
@@ -154,26 +155,34 @@ static int parse_sweep_args(int argc, char **argv, sweep_args *a) {
 
 /* ---------------------------------------------------------- directory -- */
 
-/* Copies the spec into OUT/sweep.ini through a temporary file, so that the
- * directory says which spec made it. */
+/* Copies the spec into OUT/sweep.ini through a temporary file
+ * (atomic_file.h), so that the directory says which spec made it. */
 static int copy_spec(const char *spec, const char *out) {
-  char path[DRUMCA_PATH_MAX + 32], tmp[DRUMCA_PATH_MAX + 40];
+  char path[DRUMCA_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/%s", out, SWEEP_MARK);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  drumca_error err;
   FILE *in = fopen(spec, "rb");
-  FILE *o = in != NULL ? fopen(tmp, "wb") : NULL;
-  bool ok = in != NULL && o != NULL;
+  if (in == NULL) {
+    cli_error("cannot read %s: %s", spec, strerror(errno));
+    return CLI_EXIT_FAILURE;
+  }
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "wb", &err);
   char buf[8192];
-  for (size_t n; ok && (n = fread(buf, 1, sizeof buf, in)) > 0;)
-    ok = fwrite(buf, 1, n, o) == n;
-  ok = ok && !ferror(in);
-  if (o != NULL && fclose(o) != 0)
-    ok = false;
-  if (in != NULL)
-    fclose(in);
-  if (!ok || rename(tmp, path) != 0) {
-    cli_error("cannot write %s: %s", path, strerror(errno));
-    remove(tmp);
+  size_t n;
+  while (st == DRUMCA_OK && (n = fread(buf, 1, sizeof buf, in)) > 0)
+    if (fwrite(buf, 1, n, af.f) != n)
+      st = drumca_fail(&err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
+                       strerror(errno));
+  if (st == DRUMCA_OK && ferror(in))
+    st = drumca_fail(&err, DRUMCA_EIO, "cannot read %s", spec);
+  fclose(in);
+  if (st == DRUMCA_OK)
+    st = drumca_atomic_commit(&af, &err);
+  else
+    drumca_atomic_abort(&af); /* does nothing if the open failed */
+  if (st != DRUMCA_OK) {
+    cli_error("%s", err.msg);
     return CLI_EXIT_FAILURE;
   }
   return -1;

@@ -19,9 +19,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "cli.h"
+#include "io/atomic_file.h"
 #include "io/text_file.h"
 #include "drumca/plot.h"
 #include "sweep.h"
@@ -92,20 +92,25 @@ static void put_num(FILE *f, double v, bool integer) {
     fprintf(f, "%.6g", v);
 }
 
-/* Replaces OUT/name with the len bytes of text, through OUT/name.tmp. */
+/* Replaces OUT/name with the len bytes of text, through OUT/name.tmp
+ * (atomic_file.h: a failed write, fsync or rename is reported and leaves
+ * the old OUT/name). */
 static int write_whole(const sweep_spec *s, const char *name, const char *text,
                        size_t len) {
-  char path[DRUMCA_PATH_MAX + 64], tmp[DRUMCA_PATH_MAX + 72];
+  char path[DRUMCA_PATH_MAX + 64];
   snprintf(path, sizeof path, "%s/%s", s->out, name);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "wb");
-  bool ok = f != NULL && fwrite(text, 1, len, f) == len && fflush(f) == 0 &&
-            fsync(fileno(f)) == 0;
-  if (f != NULL && fclose(f) != 0)
-    ok = false;
-  if (!ok || rename(tmp, path) != 0) {
-    cli_error("cannot write %s: %s", path, strerror(errno));
-    remove(tmp);
+  drumca_error err;
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "wb", &err);
+  if (st == DRUMCA_OK && fwrite(text, 1, len, af.f) != len) {
+    st = drumca_fail(&err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
+                     strerror(errno));
+    drumca_atomic_abort(&af);
+  } else if (st == DRUMCA_OK) {
+    st = drumca_atomic_commit(&af, &err);
+  }
+  if (st != DRUMCA_OK) {
+    cli_error("%s", err.msg);
     return CLI_EXIT_FAILURE;
   }
   return -1;
