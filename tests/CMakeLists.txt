@@ -76,7 +76,7 @@ set_tests_properties(reliability PROPERTIES
   ENVIRONMENT "PYTHON=${DRUMCA_PYTHON};DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
 
 # Nothing lost, nothing touched outside the run directory: the run lock,
-# --force, refused resumes, the final outputs after a kill or ENOSPC
+# --force, refused resumes, the final outputs after a kill, ENOSPC or EIO
 # (injected with strace), FIFOs, SIGHUP/SIGPIPE/SIGXFSZ, full disks.
 add_test(NAME safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/safety_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/safety_work)

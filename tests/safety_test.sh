@@ -7,7 +7,8 @@
 # output is in place, FIFOs in a run directory refused at once, SIGHUP,
 # SIGPIPE and SIGXFSZ handled, no NaN in profile_h.csv, and the README's
 # two commands in order. Faults are injected with strace (a SIGKILL at a
-# rename, ENOSPC at a write) where strace is installed. A case that cannot
+# rename, ENOSPC at a write, EIO at the fsync of a figure, sweep.ini and
+# summary.csv) where strace is installed. A case that cannot
 # run here prints "skip: <reason>" and passes.
 set -u
 BIN=$(realpath "$1")
@@ -105,7 +106,7 @@ done
 
 # ------------------------------- the final outputs: killed, or a failed write --
 if ! command -v strace >/dev/null 2>&1; then
-  echo "skip: no strace: the kill and ENOSPC injections at the final outputs not run"
+  echo "skip: no strace: the kill, ENOSPC and EIO injections at the final outputs not run"
 else
   # LeakSanitizer cannot run under ptrace: off for the traced processes.
   no_lsan="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
@@ -140,6 +141,43 @@ else
   rc=$?
   [ $rc -eq 2 ] && one_error_line err.txt "is complete" &&
     ok "a completed run is not resumed again" || bad "resume of a completed run (rc=$rc)"
+
+  # A failed fsync (EIO) of a replaced file's temp copy: exit 1, one error
+  # line naming it, the old file kept, no .tmp left (atomic_file.h). The
+  # figure (PLplot writes the temp file) and sweep.ini were once renamed
+  # into place without an fsync, so nothing failed here.
+  # eio_at FILE CMD...: CMD under strace, fsync of FILE.tmp failing.
+  eio_at() {
+    local f=$1
+    shift
+    ASAN_OPTIONS=$no_lsan strace -f -qq -o /dev/null -P "$PWD/$f.tmp" -e trace=fsync \
+      -e inject=fsync:error=EIO "$@"
+  }
+  # old_kept FILE: FILE still holds the marker put there, and no FILE.tmp.
+  old_kept() { [ "$(cat "$1")" = "old $1" ] && [ ! -e "$1.tmp" ]; }
+  ASAN_OPTIONS=$no_lsan "$BIN" plot ref --only fig3_profile --out figs >/dev/null 2>&1
+  f=figs/fig3_profile.png
+  if [ ! -s $f ]; then
+    bad "plot of the reference run wrote no $f"
+  else
+    echo "old $f" >$f
+    eio_at $f "$BIN" plot ref --only fig3_profile --out figs >out.txt 2>err.txt
+    rc=$?
+    [ $rc -eq 1 ] && one_error_line err.txt "cannot sync $f.tmp: Input/output error" && old_kept $f &&
+      ok "EIO at the fsync of a figure: exit 1, the file named, the old figure kept, no .tmp" ||
+      bad "EIO at a figure's fsync (rc=$rc): $(cat err.txt; ls figs)"
+  fi
+  printf '[sweep]\nout = sw\njobs = 1\nnx = 6\nny = 24\nnz = 16\nh0 = 5\nsteps = 40\n\n[grid]\nseed = 1, 2\n' >sw.ini
+  "$BIN" sweep sw.ini >/dev/null 2>&1 || bad "the sweep sw.ini"
+  # (The second invocation runs no job, and rewrites both.)
+  for f in sw/sweep.ini sw/summary.csv; do
+    echo "old $f" >$f
+    eio_at $f "$BIN" sweep sw.ini >out.txt 2>err.txt
+    rc=$?
+    [ $rc -eq 1 ] && one_error_line err.txt "cannot write $f.tmp: Input/output error" && old_kept $f &&
+      ok "EIO at the fsync of $f: exit 1, the file named, the old one kept, no .tmp" ||
+      bad "EIO at the fsync of $f (rc=$rc): $(cat err.txt; ls sw)"
+  done
 fi
 
 # ------------------------------------------- SIGHUP, SIGPIPE, SIGXFSZ --
