@@ -119,8 +119,8 @@ static void test_install_in_cwd(void **state) {
   assert_int_equal(chdir(fx->dir), 0);
   put_file("cwd.txt.tmp", "cwd");
   drumca_error err;
-  const drumca_status st = drumca_atomic_install("cwd.txt.tmp", "cwd.txt",
-                                                 &err);
+  const drumca_status st =
+      drumca_atomic_install("cwd.txt.tmp", "cwd.txt", &err);
   const int moved = exists("cwd.txt") && !exists("cwd.txt.tmp");
   assert_int_equal(chdir(here), 0);
   assert_int_equal(st, DRUMCA_OK);

@@ -167,8 +167,7 @@ drumca_status drumca_atomic_install(const char *tmp, const char *path,
   char *dir = malloc(strlen(path) + 1);
   if (dir == NULL) {
     remove(tmp);
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory installing %s",
-                       path);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory installing %s", path);
   }
   drumca_status st = DRUMCA_OK;
   const int fd = open(tmp, O_RDONLY | O_CLOEXEC);
