@@ -67,6 +67,22 @@ grep '^\*\*Verdict' "$OUT/report.md" >verdicts.txt
   grep '^\*\*Verdict' "$OUT/report.md" | cmp -s - verdicts.txt &&
   ok "--report-only measures the ensemble again to the same verdicts" || bad "--report-only"
 grep -q '^</body></html>$' "$OUT/report.html" && ok "report.html complete" || bad "report.html not closed"
+# A failed fsync of the new report's temp copy: exit 1, the file named, the
+# old report kept whole, no .tmp (the pair once went in by a bare rename).
+if command -v strace >/dev/null 2>&1; then
+  cp "$OUT/report.md" md_before
+  strace -f -qq -o /dev/null -P "$OUT/report.md.tmp" -e trace=fsync \
+    -e inject=fsync:error=EIO \
+    "$BIN" reproduce --tiny --seeds 2 --out "$OUT" --report-only >eio.txt 2>&1
+  rc=$?
+  [ $rc -eq 1 ] && grep -q "cannot write $OUT/report.md.tmp: Input/output error" eio.txt &&
+    cmp -s md_before "$OUT/report.md" && [ ! -e "$OUT/report.md.tmp" ] &&
+    [ ! -e "$OUT/report.html.tmp" ] &&
+    ok "EIO at the fsync of report.md: exit 1, the file named, the old report kept, no .tmp" ||
+    bad "EIO at report.md's fsync (rc=$rc): $(tail -3 eio.txt)"
+else
+  echo "skip: no strace: the EIO injection at the report not run"
+fi
 # Every <img> link is relative and names a PNG that exists.
 imgs=$(grep -o '<img src="[^"]*"' "$OUT/report.html" | sed 's/<img src="//; s/"$//')
 nimg=0

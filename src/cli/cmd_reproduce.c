@@ -53,6 +53,7 @@
 #include "cli.h"
 #include "cli_mpi.h"
 #include "drive.h"
+#include "io/atomic_file.h"
 #include "io/text_file.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
@@ -1927,21 +1928,23 @@ static void rep_runs(report *r, const repro *R) {
 }
 
 static int write_report(repro *R, double seconds) {
-  char md_path[REPRO_PATH], html_path[REPRO_PATH], tmp_md[REPRO_PATH],
-      tmp_html[REPRO_PATH];
+  /* Each of the two replaces its old self whole (atomic_file.h): a
+   * failure leaves the earlier report and no .tmp. */
+  char md_path[REPRO_PATH], html_path[REPRO_PATH];
   snprintf(md_path, sizeof md_path, "%s/report.md", R->out);
   snprintf(html_path, sizeof html_path, "%s/report.html", R->out);
-  snprintf(tmp_md, sizeof tmp_md, "%s/report.md.tmp", R->out);
-  snprintf(tmp_html, sizeof tmp_html, "%s/report.html.tmp", R->out);
-  report r = {fopen(tmp_md, "w"), fopen(tmp_html, "w"), R->out};
-  if (r.md == NULL || r.html == NULL) {
-    cli_error("cannot write the report in '%s': %s", R->out, strerror(errno));
-    if (r.md != NULL)
-      fclose(r.md);
-    if (r.html != NULL)
-      fclose(r.html);
+  drumca_error err;
+  drumca_atomic_file md, html;
+  if (drumca_atomic_open(&md, md_path, "w", &err) != DRUMCA_OK) {
+    cli_error("%s", err.msg);
     return CLI_EXIT_FAILURE;
   }
+  if (drumca_atomic_open(&html, html_path, "w", &err) != DRUMCA_OK) {
+    drumca_atomic_abort(&md);
+    cli_error("%s", err.msg);
+    return CLI_EXIT_FAILURE;
+  }
+  report r = {md.f, html.f, R->out};
   fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">\n"
         "<title>drumca: reproduction of Yanagita, PRL 82, 3488 (1999)</title>\n"
         "<style>body{font-family:sans-serif;max-width:1200px;margin:auto;"
@@ -2002,11 +2005,20 @@ static int write_report(repro *R, double seconds) {
   claim7(&r, R);
   rep_runs(&r, R);
   fputs("</body></html>\n", r.html);
-  const bool bad_md = ferror(r.md) != 0, bad_html = ferror(r.html) != 0;
-  const int e1 = fclose(r.md), e2 = fclose(r.html);
-  if (bad_md || bad_html || e1 != 0 || e2 != 0 ||
-      rename(tmp_md, md_path) != 0 || rename(tmp_html, html_path) != 0) {
-    cli_error("cannot write the report in '%s': %s", R->out, strerror(errno));
+  if (ferror(r.md) != 0 || ferror(r.html) != 0) {
+    cli_error("cannot write %s: %s", ferror(r.md) ? md.tmp : html.tmp,
+              strerror(errno));
+    drumca_atomic_abort(&md);
+    drumca_atomic_abort(&html);
+    return CLI_EXIT_FAILURE;
+  }
+  if (drumca_atomic_commit(&md, &err) != DRUMCA_OK) {
+    drumca_atomic_abort(&html);
+    cli_error("%s", err.msg);
+    return CLI_EXIT_FAILURE;
+  }
+  if (drumca_atomic_commit(&html, &err) != DRUMCA_OK) {
+    cli_error("%s", err.msg);
     return CLI_EXIT_FAILURE;
   }
   return CLI_EXIT_OK;
@@ -2248,9 +2260,8 @@ static int check_out(repro *R) {
 /* Rank 0 writes DIR/reproduce.json with `status` ("running", then
  * "completed", "failed" or "interrupted"), whole through a .tmp. */
 static int write_mark(const repro *R, const char *status) {
-  char path[REPRO_PATH], tmp[REPRO_PATH + 8];
+  char path[REPRO_PATH];
   snprintf(path, sizeof path, "%s/%s", R->out, REPRO_MARK);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
   cJSON *o = cJSON_CreateObject();
   char *text = NULL;
   if (o != NULL && cJSON_AddStringToObject(o, "program", "drumca reproduce") &&
@@ -2259,14 +2270,23 @@ static int write_mark(const repro *R, const char *status) {
       cJSON_AddStringToObject(o, "status", status))
     text = cJSON_Print(o);
   cJSON_Delete(o);
-  FILE *f = text != NULL ? fopen(tmp, "w") : NULL;
-  bool ok = f != NULL && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
-  if (f != NULL && fclose(f) != 0)
-    ok = false;
+  if (text == NULL) {
+    cli_error("out of memory writing %s", path);
+    return CLI_EXIT_FAILURE;
+  }
+  drumca_error err;
+  drumca_atomic_file af;
+  drumca_status st = drumca_atomic_open(&af, path, "w", &err);
+  if (st == DRUMCA_OK && (fputs(text, af.f) < 0 || fputc('\n', af.f) == EOF)) {
+    st = drumca_fail(&err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,
+                     strerror(errno));
+    drumca_atomic_abort(&af);
+  } else if (st == DRUMCA_OK) {
+    st = drumca_atomic_commit(&af, &err);
+  }
   free(text);
-  if (!ok || rename(tmp, path) != 0) {
-    cli_error("cannot write %s: %s", path, strerror(errno));
-    remove(tmp);
+  if (st != DRUMCA_OK) {
+    cli_error("%s", err.msg);
     return CLI_EXIT_FAILURE;
   }
   return -1;
