@@ -45,8 +45,7 @@ static int step(drumca_sim *sim, int rule) {
     sim->sectors[i].accepted = 0;
   for (long s = 0; s < r; s++)
     for (int p = 0; p < 2; p++)
-      for (int i = colour_of(rule, sim->t, r, s, p); i < sim->n_sectors;
-           i += 2)
+      for (int i = colour_of(rule, sim->t, r, s, p); i < sim->n_sectors; i += 2)
         drumca_fast_sector_slides(sim->fast, sim, &sim->sectors[i],
                                   nx * (uint64_t)sim->sectors[i].width);
   for (int i = 0; i < sim->n_sectors; i++)
@@ -97,7 +96,8 @@ int main(int argc, char **argv) {
   if (!rho || !rho_sum || !h_sum || !odd)
     return 1;
   for (int i = 0; i < k; i++)
-    for (int y = sim->sectors[i].y0; y < sim->sectors[i].y0 + sim->sectors[i].width; y++)
+    for (int y = sim->sectors[i].y0;
+         y < sim->sectors[i].y0 + sim->sectors[i].width; y++)
       odd[y] = i % 2;
   int samples = 0;
   for (long t = 0; t <= steps; t++) {

@@ -137,11 +137,13 @@ static int step(drumca_sim *sim, int mode, acc *a) {
       if (mode == 2) {
 #pragma omp for schedule(dynamic, 1) nowait
         for (int i = colour[ph]; i < k; i += 2)
-          slab(sim, i, (uint64_t)len[ph] * nx * (uint64_t)sim->sectors[i].width);
+          slab(sim, i,
+               (uint64_t)len[ph] * nx * (uint64_t)sim->sectors[i].width);
       } else {
 #pragma omp for schedule(static) nowait
         for (int i = colour[ph]; i < k; i += 2)
-          slab(sim, i, (uint64_t)len[ph] * nx * (uint64_t)sim->sectors[i].width);
+          slab(sim, i,
+               (uint64_t)len[ph] * nx * (uint64_t)sim->sectors[i].width);
       }
       busy[ph][me] = now() - b0;
 #pragma omp barrier
@@ -218,7 +220,8 @@ static int same(const drumca_sim *a, const drumca_sim *b) {
       memcmp(la->sigma, lb->sigma, cols * (size_t)la->nz) != 0)
     return 0;
   for (int i = 0; i < a->n_sectors; i++)
-    if (memcmp(&a->sectors[i].rng, &b->sectors[i].rng, sizeof a->sectors[i].rng))
+    if (memcmp(&a->sectors[i].rng, &b->sectors[i].rng,
+               sizeof a->sectors[i].rng))
       return 0;
   return a->accepted == b->accepted && a->attempts == b->attempts &&
          a->t == b->t;
@@ -267,12 +270,12 @@ int main(int argc, char **argv) {
     fprintf(stderr, "slabs: at most %d slabs\n", MAX_SLABS);
     return 2;
   }
-  const int m = time_slabs                      ? 0
-                : strcmp(mode, "fixed") == 0    ? 0
-                : strcmp(mode, "merged") == 0 ? 1
+  const int m = time_slabs                     ? 0
+                : strcmp(mode, "fixed") == 0   ? 0
+                : strcmp(mode, "merged") == 0  ? 1
                 : strcmp(mode, "dynamic") == 0 ? 2
                 : strcmp(mode, "split") == 0   ? 3
-                                                : -1;
+                                               : -1;
   if (alternate) {
     const int mm = time_slabs ? -1 : m;
     drumca_sim *sim = make(ny, k, 2);
@@ -351,7 +354,8 @@ int main(int argc, char **argv) {
       }
       if (time_slabs) {
         printf("run %d, per slab call (nx * width attempts): mean +- sd of "
-               "its time (us) and accepted slides\n", run);
+               "its time (us) and accepted slides\n",
+               run);
         for (int i = 0; i < k; i++) {
           const double n = slab_n[i], mt = slab_t[i] / n, ma = slab_a[i] / n;
           printf("  slab %3d (y %5d..%5d, colour %d): %8.2f +- %6.2f us  "

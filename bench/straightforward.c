@@ -107,7 +107,8 @@ static void attempt(sf_sim *s, int x, int y, int dx, int dy) {
     for (int ey = -1; ey <= 1; ey++)
       for (int ez = 0; ez >= -1; ez--)
         if (s->self_term || i != 0 || ey != 0 || ez != 0)
-          friction += s->f[species * material(s, x + i * s->ex, y + ey, z + ez)];
+          friction +=
+              s->f[species * material(s, x + i * s->ex, y + ey, z + ez)];
   const int ht = s->h[tx * s->ny + ty];
   if ((int64_t)(hs - ht) * DRUMCA_FRICTION_SCALE <= friction)
     return;

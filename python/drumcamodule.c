@@ -42,8 +42,7 @@
 static PyObject *drumca_overflow_error; /* drumca.OverflowError */
 
 typedef struct {
-  PyObject_HEAD
-  drumca_sim *sim;
+  PyObject_HEAD drumca_sim *sim;
   drumca_observer *obs;
   uint64_t accepted_at_last_observe;
   bool busy;
@@ -107,8 +106,8 @@ static void raise_status(drumca_status st, const drumca_error *err) {
  * (repr: the shortest text that reads back to the same double), str as
  * itself, and when list_ok a list or tuple of these as their texts
  * joined by commas. A new reference to a str, or NULL with TypeError set. */
-static PyObject *value_text(const char *fn, const char *keyword,
-                            PyObject *v, bool list_ok) {
+static PyObject *value_text(const char *fn, const char *keyword, PyObject *v,
+                            bool list_ok) {
   /* A list or tuple (snapshot_at's steps): its items' texts joined by
    * commas, the flag's own form. */
   if (list_ok && (PyList_Check(v) || PyTuple_Check(v))) {
@@ -321,10 +320,8 @@ static PyObject *Sim_step(SimObject *self, PyObject *args, PyObject *kwargs) {
   for (long i = 0; i < n; i++) {
     drumca_error err = {{0}};
     drumca_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = drumca_sim_step(sim, &err);
-    Py_END_ALLOW_THREADS
-    if (st != DRUMCA_OK) {
+    Py_BEGIN_ALLOW_THREADS st = drumca_sim_step(sim, &err);
+    Py_END_ALLOW_THREADS if (st != DRUMCA_OK) {
       self->busy = false;
       raise_status(st, &err);
       return NULL;
@@ -373,8 +370,8 @@ static PyObject *Sim_rho_y(SimObject *self, PyObject *Py_UNUSED(ignored)) {
 }
 
 /* A read-only view of lattice memory whose base is self. */
-static PyObject *lattice_view(SimObject *self, int nd, npy_intp *dims,
-                              int type, void *data) {
+static PyObject *lattice_view(SimObject *self, int nd, npy_intp *dims, int type,
+                              void *data) {
   PyObject *arr =
       PyArray_New(&PyArray_Type, nd, dims, type, NULL, data, 0, 0, NULL);
   if (arr == NULL)
@@ -450,7 +447,8 @@ static PyMethodDef Sim_methods[] = {
 static PyGetSetDef Sim_getset[] = {
     {"sigma", (getter)Sim_get_sigma, NULL,
      "The lattice, a read-only uint8 view (nx, ny, nz) of the simulation's "
-     "memory (0 empty, 1 A, 2 B); it keeps the Sim alive.", NULL},
+     "memory (0 empty, 1 A, 2 B); it keeps the Sim alive.",
+     NULL},
     {"heights", (getter)Sim_get_heights, NULL,
      "The column heights, a read-only int32 view (nx, ny).", NULL},
     {"t", (getter)Sim_get_t, NULL, "Completed time steps.", NULL},
@@ -469,7 +467,8 @@ static PyTypeObject SimType = {
     .tp_doc = "Sim(*, nx=10, ny=200, nz=40, h0=None, fill=None, faa=0.4, "
               "fab=0.44, fbb=1.0, r=30, lambda_=0.5, seed=1, end_wall='B', "
               "x_wall='empty', floor='empty', slide_unit='sweep', "
-              "relax_cap=1000, friction_side=..., self_term=True, engine='fast', sectors=0, "
+              "relax_cap=1000, friction_side=..., self_term=True, "
+              "engine='fast', sectors=0, "
               "threads=1, preset=None)\n--\n\n"
               "A rotating-drum simulation set up as `drumca run` sets it up. "
               "Keywords are the run flags with '_' for '-' (lambda_ for "
@@ -673,8 +672,7 @@ static PyObject *load_json(PyObject *path) {
   }
   if (!PyDict_Check(r)) {
     Py_DECREF(r);
-    PyErr_Format(PyExc_ValueError, "%U: malformed JSON (not an object)",
-                 path);
+    PyErr_Format(PyExc_ValueError, "%U: malformed JSON (not an object)", path);
     return NULL;
   }
   return r;
@@ -747,7 +745,8 @@ static PyObject *load_csv(PyObject *path) {
         if (names[i][0] == '\0') {
           PyErr_Format(PyExc_ValueError,
                        "%U: malformed CSV (an empty column name in the "
-                       "header)", path);
+                       "header)",
+                       path);
           goto done;
         }
         for (size_t j = 0; j < i; j++)
@@ -763,8 +762,8 @@ static PyObject *load_csv(PyObject *path) {
       if (n != ncols) {
         PyErr_Format(PyExc_ValueError,
                      "%U: line %zu: malformed CSV (%s fields, the header "
-                     "has %zu)", path, lineno, n > ncols ? "more" : "fewer",
-                     ncols);
+                     "has %zu)",
+                     path, lineno, n > ncols ? "more" : "fewer", ncols);
         goto done;
       }
       if (nrows == cap) {
@@ -784,7 +783,8 @@ static PyObject *load_csv(PyObject *path) {
           PyErr_Clear();
           PyErr_Format(PyExc_ValueError,
                        "%U: line %zu: malformed CSV ('%s' in column %s is "
-                       "not a number)", path, lineno, fields[i], names[i]);
+                       "not a number)",
+                       path, lineno, fields[i], names[i]);
           goto done;
         }
         vals[nrows * ncols + i] = v;
@@ -978,11 +978,10 @@ static PyObject *drumca_load(PyObject *Py_UNUSED(mod), PyObject *arg) {
   if (result == NULL)
     goto fail;
   if (load_into(result, "run", dir, "run.json", load_json, false) < 0 ||
-      load_into(result, "timeseries", dir, "timeseries.csv", load_csv,
-                false) < 0 ||
+      load_into(result, "timeseries", dir, "timeseries.csv", load_csv, false) <
+          0 ||
       load_into(result, "rho_y", dir, "rho_y.npy", load_npy, false) < 0 ||
-      load_into(result, "profile_h", dir, "profile_h.csv", load_csv,
-                false) < 0)
+      load_into(result, "profile_h", dir, "profile_h.csv", load_csv, false) < 0)
     goto fail;
   static const char *const optional[] = {"rho_xy", "h_xy", "grad_h", "flux_a",
                                          "flux_b"};
@@ -1086,13 +1085,13 @@ static PyObject *drumca_run_py(PyObject *Py_UNUSED(mod), PyObject *args,
     return NULL;
   }
   const drumca_run_hooks hooks = {run_stop, NULL, NULL};
-  Py_BEGIN_ALLOW_THREADS
-  st = drumca_run_step(run, drumca_run_steps(run), &hooks, &err);
+  Py_BEGIN_ALLOW_THREADS st =
+      drumca_run_step(run, drumca_run_steps(run), &hooks, &err);
   drumca_error fin_err = {{0}};
   st = drumca_run_finish(run, st, &err, &fin_err);
   err = fin_err;
-  Py_END_ALLOW_THREADS
-  const drumca_run_outcome outcome = drumca_run_outcome_of(run);
+  Py_END_ALLOW_THREADS const drumca_run_outcome outcome =
+      drumca_run_outcome_of(run);
   drumca_run_free(run);
   if (PyErr_Occurred())
     return NULL; /* the KeyboardInterrupt that stopped it, checkpoint written */
@@ -1130,9 +1129,15 @@ static PyMethodDef drumca_functions[] = {
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef drumca_module = {
-    PyModuleDef_HEAD_INIT, "drumca",
+    PyModuleDef_HEAD_INIT,
+    "drumca",
     "drumca: the Yanagita rotating-drum segregation automaton (libdrumca).",
-    -1, drumca_functions, NULL, NULL, NULL, NULL};
+    -1,
+    drumca_functions,
+    NULL,
+    NULL,
+    NULL,
+    NULL};
 
 PyMODINIT_FUNC PyInit_drumca(void);
 

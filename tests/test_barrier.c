@@ -171,8 +171,10 @@ static void test_changing_sizes_change_nothing(void **state) {
   drumca_sim *a = drumca_sim_alloc(&p, NULL), *b = drumca_sim_alloc(&p, NULL);
   assert_non_null(a);
   assert_non_null(b);
-  assert_int_equal(drumca_sim_set_engine(a, DRUMCA_ENGINE_FAST, NULL), DRUMCA_OK);
-  assert_int_equal(drumca_sim_set_engine(b, DRUMCA_ENGINE_FAST, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(a, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(b, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
   assert_int_equal(drumca_sim_set_sectors(a, 8, 1, NULL), DRUMCA_OK);
   assert_int_equal(drumca_sim_set_sectors(b, 8, 4, NULL), DRUMCA_OK);
   for (int t = 0; t < 40; t++) {

@@ -57,7 +57,6 @@ static void run_init_unit(run *r, drumca_engine engine, int sectors,
   r->avg = drumca_averages_alloc(6, 16, false, NULL);
 }
 
-
 /* One step as the CLI makes it: flux from average-from on, a sample every
  * step into the averages. */
 static void run_step(drumca_config *cfg, drumca_sim *sim, drumca_observer *obs,
@@ -123,9 +122,9 @@ static void check_resume_unit(drumca_engine engine, int sectors,
     run_step(&a.cfg, a.sim, a.obs, a.avg);
   const drumca_checkpoint_marks marks = {a.sim->accepted, 0, 13, 1234, 13};
   drumca_error err;
-  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
-                                           &marks, &err),
-                   DRUMCA_OK);
+  assert_int_equal(
+      drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg, &marks, &err),
+      DRUMCA_OK);
   char path[128];
   snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
   drumca_checkpoint ck;
@@ -143,9 +142,9 @@ static void check_resume_unit(drumca_engine engine, int sectors,
   }
   assert_same_state(&a, &ck);
   /* A second checkpoint keeps the first as checkpoint.prev.bin. */
-  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
-                                           &marks, &err),
-                   DRUMCA_OK);
+  assert_int_equal(
+      drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg, &marks, &err),
+      DRUMCA_OK);
   char prev[128];
   snprintf(prev, sizeof prev, "%s/%s", dir, DRUMCA_CHECKPOINT_PREV_FILE);
   drumca_checkpoint old;
@@ -219,9 +218,9 @@ static void test_version_1_read(void **state) {
   for (int i = 0; i < 3; i++)
     run_step(&a.cfg, a.sim, a.obs, a.avg);
   const drumca_checkpoint_marks marks = {a.sim->accepted, 0, 4, 100, 4};
-  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
-                                           &marks, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(
+      drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg, &marks, NULL),
+      DRUMCA_OK);
   char path[128];
   snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
   size_t len;
@@ -301,9 +300,9 @@ static void test_refusals(void **state) {
   for (int i = 0; i < 2; i++)
     run_step(&a.cfg, a.sim, a.obs, a.avg);
   const drumca_checkpoint_marks marks = {0, 0, 2, 100, 2};
-  assert_int_equal(drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg,
-                                           &marks, NULL),
-                   DRUMCA_OK);
+  assert_int_equal(
+      drumca_checkpoint_write(dir, &a.cfg, a.sim, a.obs, a.avg, &marks, NULL),
+      DRUMCA_OK);
   char path[128];
   snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
   size_t len;

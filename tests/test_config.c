@@ -31,9 +31,8 @@ static void test_set_by_name(void **state) {
                    DRUMCA_OK);
   assert_int_equal(drumca_config_set(&cfg, "self-term", "off", NULL),
                    DRUMCA_OK);
-  assert_int_equal(drumca_config_set(&cfg, "seed", "18446744073709551615",
-                                     NULL),
-                   DRUMCA_OK);
+  assert_int_equal(
+      drumca_config_set(&cfg, "seed", "18446744073709551615", NULL), DRUMCA_OK);
   assert_int_equal(cfg.model.nx, 12);
   assert_true(cfg.model.fbb == 0.7);
   assert_int_equal(cfg.model.end_wall, DRUMCA_WALL_PERIODIC);
@@ -164,20 +163,21 @@ static void test_number_rule(void **state) {
   drumca_config cfg;
   drumca_config_init(&cfg);
   static const char *const not_numbers[] = {
-      " 5", "5 ", "\t5", "5\n", "0x10", "0X10", "inf", "nan", "",
-      "+",  "-",  "1e3", "1.5", "5,", "1_000", "0b1", "\xef\xbc\x95"};
+      " 5", "5 ", "\t5", "5\n", "0x10", "0X10",  "inf", "nan",         "",
+      "+",  "-",  "1e3", "1.5", "5,",   "1_000", "0b1", "\xef\xbc\x95"};
   for (size_t i = 0; i < sizeof not_numbers / sizeof *not_numbers; i++) {
     expect_error(&cfg, "steps", not_numbers[i], "not an integer");
     expect_error(&cfg, "nx", not_numbers[i], "not an integer");
     expect_error(&cfg, "seed", not_numbers[i], "not an integer");
   }
-  static const char *const not_times[] = {"0x10", "inf", "1e3", "1.5", "5,",
-                                          "0,,5", "+", "5\n"};
+  static const char *const not_times[] = {"0x10", "inf",  "1e3", "1.5",
+                                          "5,",   "0,,5", "+",   "5\n"};
   for (size_t i = 0; i < sizeof not_times / sizeof *not_times; i++)
     expect_error(&cfg, "snapshot-at", not_times[i], "not an integer");
   static const char *const not_reals[] = {
-      " 0.5", "0.5 ", "0x1p-1", "0x10", "inf", "-inf", "nan", "infinity",
-      "NAN", ".", "e3", "1e", "1e+", "0.5f", "--1", "1..2", ""};
+      " 0.5", "0.5 ",     "0x1p-1", "0x10", "inf", "-inf",
+      "nan",  "infinity", "NAN",    ".",    "e3",  "1e",
+      "1e+",  "0.5f",     "--1",    "1..2", ""};
   for (size_t i = 0; i < sizeof not_reals / sizeof *not_reals; i++) {
     expect_error(&cfg, "lambda", not_reals[i], "not a finite number");
     expect_error(&cfg, "fbb", not_reals[i], "not a finite number");
@@ -193,12 +193,11 @@ static void test_number_rule(void **state) {
   assert_true(cfg.model.seed == 0);
   assert_int_equal(drumca_config_set(&cfg, "seed", "007", NULL), DRUMCA_OK);
   assert_true(cfg.model.seed == 7);
-  static const char *const reals[] = {"1e-1", "+.25", "5.", "2.5E-1", "0",
-                                      "-0", "1e+0", "0.44"};
+  static const char *const reals[] = {"1e-1", "+.25", "5.",   "2.5E-1",
+                                      "0",    "-0",   "1e+0", "0.44"};
   static const double values[] = {0.1, 0.25, 5.0, 0.25, 0, 0, 1, 0.44};
   for (size_t i = 0; i < sizeof reals / sizeof *reals; i++) {
-    assert_int_equal(drumca_config_set(&cfg, "fbb", reals[i], NULL),
-                     DRUMCA_OK);
+    assert_int_equal(drumca_config_set(&cfg, "fbb", reals[i], NULL), DRUMCA_OK);
     assert_true(cfg.model.fbb == values[i]);
   }
   /* Blanks around a list's commas are the list's, not the numbers'. */
@@ -311,9 +310,9 @@ static void test_escaped_messages(void **state) {
   /* Valid UTF-8 passes; C1 controls, overlongs, surrogates do not. */
   assert_string_equal(drumca_escape(out, sizeof out, "\xc3\xa9\xe2\x82\xac"),
                       "\xc3\xa9\xe2\x82\xac");
-  assert_string_equal(drumca_escape(out, sizeof out,
-                                   "\xc2\x9b\xc0\xaf\xed\xa0\x80"),
-                      "\\xc2\\x9b\\xc0\\xaf\\xed\\xa0\\x80");
+  assert_string_equal(
+      drumca_escape(out, sizeof out, "\xc2\x9b\xc0\xaf\xed\xa0\x80"),
+      "\\xc2\\x9b\\xc0\\xaf\\xed\\xa0\\x80");
   /* Escaping again changes nothing; a cut never splits an escape. */
   char twice[64];
   assert_string_equal(drumca_escape(twice, sizeof twice, out), out);
@@ -405,8 +404,7 @@ static void assert_getters_round_trip(const drumca_config *cfg) {
     const bool has = drumca_config_get(&back, s->name, again, sizeof again);
     assert_int_equal(had, has);
     if (had && strcmp(text, again) != 0)
-      fail_msg("%s: '%s' came back from the INI as '%s'", s->name, text,
-               again);
+      fail_msg("%s: '%s' came back from the INI as '%s'", s->name, text, again);
   }
   drumca_config_free(&back);
 }
@@ -423,20 +421,32 @@ static void test_getters_and_ini(void **state) {
   assert_true(drumca_config_get(&cfg, "fill", text, sizeof text));
   assert_string_equal(text, "0.4");
   assert_false(drumca_config_get(&cfg, "h0", text, sizeof text));
-  static const char *const changed[][2] = {
-      {"nx", "12"},           {"ny", "64"},
-      {"nz", "48"},           {"h0", "17"},
-      {"faa", "0.1"},         {"fab", "0.30000000000000004"},
-      {"fbb", "1e-3"},        {"r", "7"},
-      {"lambda", "0.25"},     {"steps", "500"},
-      {"seed", "18446744073709551615"}, {"end-wall", "periodic"},
-      {"x-wall", "B"},        {"floor", "A"},
-      {"slide-unit", "attempt"}, {"relax-cap", "9"},
-      {"friction-side", "uphill"}, {"self-term", "off"},
-      {"engine", "reference"}, {"sectors", "4"},
-      {"threads", "3"},       {"sample-every", "5"},
-      {"snapshot-at", "0,10,500"}, {"snapshot-every", "25"},
-      {"average-from", "100"}, {"checkpoint-every", "50"}};
+  static const char *const changed[][2] = {{"nx", "12"},
+                                           {"ny", "64"},
+                                           {"nz", "48"},
+                                           {"h0", "17"},
+                                           {"faa", "0.1"},
+                                           {"fab", "0.30000000000000004"},
+                                           {"fbb", "1e-3"},
+                                           {"r", "7"},
+                                           {"lambda", "0.25"},
+                                           {"steps", "500"},
+                                           {"seed", "18446744073709551615"},
+                                           {"end-wall", "periodic"},
+                                           {"x-wall", "B"},
+                                           {"floor", "A"},
+                                           {"slide-unit", "attempt"},
+                                           {"relax-cap", "9"},
+                                           {"friction-side", "uphill"},
+                                           {"self-term", "off"},
+                                           {"engine", "reference"},
+                                           {"sectors", "4"},
+                                           {"threads", "3"},
+                                           {"sample-every", "5"},
+                                           {"snapshot-at", "0,10,500"},
+                                           {"snapshot-every", "25"},
+                                           {"average-from", "100"},
+                                           {"checkpoint-every", "50"}};
   drumca_error err;
   for (size_t i = 0; i < sizeof changed / sizeof changed[0]; i++)
     if (drumca_config_set(&cfg, changed[i][0], changed[i][1], &err) !=

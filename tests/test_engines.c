@@ -151,8 +151,8 @@ static void test_relax_bit_for_bit(void **state) {
                      DRUMCA_OK);
     assert_int_equal(drumca_sim_enable_flux(ref, NULL), DRUMCA_OK);
     assert_int_equal(drumca_sim_enable_flux(fast, NULL), DRUMCA_OK);
-    const uint64_t cap = (uint64_t)p.relax_cap * (uint64_t)p.nx *
-                         (uint64_t)p.ny;
+    const uint64_t cap =
+        (uint64_t)p.relax_cap * (uint64_t)p.nx * (uint64_t)p.ny;
     for (int t = 0; t < 30; t++) {
       const drumca_status a = drumca_sim_step(ref, NULL);
       const drumca_status b = drumca_sim_step(fast, NULL);
@@ -258,7 +258,8 @@ static void test_sectors_bit_for_bit_and_thread_independent(void **state) {
       assert_same(sims[0], sims[1]);
       assert_same(sims[1], sims[2]);
       for (int i = 0; i < k; i++)
-        assert_memory_equal(sims[0]->sectors[i].rng.s, sims[2]->sectors[i].rng.s,
+        assert_memory_equal(sims[0]->sectors[i].rng.s,
+                            sims[2]->sectors[i].rng.s,
                             sizeof sims[0]->sectors[i].rng.s);
       assert_int_equal(drumca_fast_check(sims[2]->fast, sims[2], NULL),
                        DRUMCA_OK);
@@ -290,7 +291,8 @@ static void test_sector_rotation_is_rule_2(void **state) {
     p.slide_unit = DRUMCA_SLIDE_UNIT_SWEEP;
     p.ny = 4 + (int)drumca_rng_below(&pick, 40);
     p.h0 = (int)drumca_rng_below(&pick, (uint64_t)p.nz + 1);
-    int k = 1 + (int)drumca_rng_below(&pick, (uint64_t)p.ny / DRUMCA_SECTOR_MIN_WIDTH);
+    int k = 1 + (int)drumca_rng_below(&pick,
+                                      (uint64_t)p.ny / DRUMCA_SECTOR_MIN_WIDTH);
     if (p.end_wall == DRUMCA_WALL_PERIODIC && k > 1 && k % 2 != 0)
       k--;
     const int threads = 1 + run % 2;
@@ -348,7 +350,8 @@ static void test_sectors_depend_on_k_not_threads(void **state) {
   drumca_params p = drumca_params_default();
   p.ny = 64;
   drumca_sim *a = drumca_sim_alloc(&p, NULL), *b = drumca_sim_alloc(&p, NULL);
-  drumca_sim *c = drumca_sim_alloc(&p, NULL), *serial = drumca_sim_alloc(&p, NULL);
+  drumca_sim *c = drumca_sim_alloc(&p, NULL),
+             *serial = drumca_sim_alloc(&p, NULL);
   drumca_sim *all[4] = {a, b, c, serial};
   for (int i = 0; i < 4; i++)
     assert_int_equal(drumca_sim_set_engine(all[i], DRUMCA_ENGINE_FAST, NULL),

@@ -92,7 +92,8 @@ static void test_check_detects_broken_states(void **state) {
 
 static void test_sizes(void **state) {
   (void)state;
-  assert_int_equal(drumca_lattice_bytes(10, 20, 40), 10 * 20 * 40 + 10 * 20 * 4);
+  assert_int_equal(drumca_lattice_bytes(10, 20, 40),
+                   10 * 20 * 40 + 10 * 20 * 4);
   assert_int_equal(drumca_lattice_bytes(0, 20, 40), 0);
   /* 2^30 cubed overflows size_t: refused, not wrapped. */
   assert_int_equal(drumca_lattice_bytes(1 << 30, 1 << 30, 1 << 30), 0);

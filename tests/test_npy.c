@@ -388,9 +388,9 @@ static void test_read_header_round_trip(void **state) {
   static const double zeros[120];
   for (int t = 0; t < 3; t++) {
     for (int nd = 1; nd <= 4; nd++) {
-      assert_int_equal(drumca_npy_write(path, types[t], zeros,
-                                        shapes[nd - 1], nd, &err),
-                       DRUMCA_OK);
+      assert_int_equal(
+          drumca_npy_write(path, types[t], zeros, shapes[nd - 1], nd, &err),
+          DRUMCA_OK);
       drumca_npy_dtype dt;
       size_t sh[4] = {99, 99, 99, 99};
       int got_nd;
@@ -503,7 +503,8 @@ static void test_read_header_rejects(void **state) {
   }
 
   /* Wrong version: the same good dict, as format 2.0. */
-  const char *good = "{'descr': '<f4', 'fortran_order': False, 'shape': (3,), }";
+  const char *good =
+      "{'descr': '<f4', 'fortran_order': False, 'shape': (3,), }";
   write_raw_npy(path, good, 1, 12);
   assert_int_equal(read_hdr(path, &err), DRUMCA_OK);
   write_raw_npy(path, good, 2, 12);
@@ -578,7 +579,7 @@ static void test_read_header_mutations(void **state) {
                    DRUMCA_OK);
   size_t len;
   unsigned char *bytes = slurp(src, &len);
-  static const unsigned char subs[] = {0,   '\'', '"', '(', ')', ',', '{',
+  static const unsigned char subs[] = {0,   '\'', '"', '(', ')',  ',',  '{',
                                        '}', ':',  ' ', '9', '\n', 0x80, 0xff};
   for (size_t i = 0; i < 128; i++) {
     const unsigned char orig = bytes[i];

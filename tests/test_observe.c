@@ -21,7 +21,7 @@
 #define EPS 1e-12
 
 /* cmocka 1.1 compares floats only; doubles need their own check. */
-#define assert_near(got, want, eps)                                          \
+#define assert_near(got, want, eps)                                            \
   check_near((got), (want), (eps), #got, __FILE__, __LINE__)
 
 static void check_near(double got, double want, double eps, const char *expr,
@@ -470,11 +470,9 @@ static drumca_sample observe_consistently(const drumca_lattice *lat) {
   drumca_mean_heights(lat, &high, &low);
   assert_int_equal(s.t, 12345);
   assert_int_equal(s.accepted, 678);
-  assert_near(s.surface_b_fraction, drumca_surface_b_fraction(lat),
-                      0.0);
+  assert_near(s.surface_b_fraction, drumca_surface_b_fraction(lat), 0.0);
   assert_near(s.radial_index, drumca_radial_index(lat), 0.0);
-  assert_near(s.axial_index, drumca_axial_index(rho, lat->ny, phi),
-                      0.0);
+  assert_near(s.axial_index, drumca_axial_index(rho, lat->ny, phi), 0.0);
   assert_near(s.k_star, drumca_spectrum_compute(spec, rho), 0.0);
   assert_int_equal(s.n_bands,
                    drumca_count_bands(rho, lat->ny, phi, DRUMCA_BAND_DELTA));

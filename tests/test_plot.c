@@ -99,8 +99,7 @@ static void expect_bad(fixture *fx, const char *text, const char *needle) {
   write_text(fx->path, text);
   drumca_table t;
   drumca_error err = {{0}};
-  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err),
-                   DRUMCA_EFORMAT);
+  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err), DRUMCA_EFORMAT);
   if (strstr(err.msg, needle) == NULL)
     fail_msg("message '%s' lacks '%s'", err.msg, needle);
   assert_null(t.data);
@@ -122,8 +121,7 @@ static void test_table_bad(void **state) {
   write_bytes(fx->path, nul, sizeof nul - 1);
   drumca_table t;
   drumca_error err = {{0}};
-  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err),
-                   DRUMCA_EFORMAT);
+  assert_int_equal(drumca_table_read_csv(fx->path, &t, &err), DRUMCA_EFORMAT);
   assert_non_null(strstr(err.msg, "not a text file"));
   drumca_table_free(&t);
 }
@@ -154,11 +152,11 @@ static void test_core_height(void **state) {
   assert_int_equal(core_of(""), 0);
   assert_int_equal(core_of("BBBB"), 4);
   assert_int_equal(core_of("AAAA"), 0);
-  assert_int_equal(core_of("BBBAAA"), 3);      /* B under A: the B layer */
-  assert_int_equal(core_of("ABBBAA"), 4);      /* surplus 2 at k = 4 */
-  assert_int_equal(core_of("BABABA"), 1);      /* smallest k on ties */
-  assert_int_equal(core_of("ABAB"), 0);        /* never more B than A */
-  assert_int_equal(core_of("BBABBAAAAB"), 5);  /* 4 B, 1 A below 5 */
+  assert_int_equal(core_of("BBBAAA"), 3);     /* B under A: the B layer */
+  assert_int_equal(core_of("ABBBAA"), 4);     /* surplus 2 at k = 4 */
+  assert_int_equal(core_of("BABABA"), 1);     /* smallest k on ties */
+  assert_int_equal(core_of("ABAB"), 0);       /* never more B than A */
+  assert_int_equal(core_of("BBABBAAAAB"), 5); /* 4 B, 1 A below 5 */
   /* More than half of the cells below the core top are B. */
   const char *cols[] = {"BBABBAAAAB", "ABBBAA", "BAABBBAB", "BBBBBBBBBB"};
   for (size_t i = 0; i < sizeof cols / sizeof *cols; i++) {
@@ -188,10 +186,9 @@ static void test_plateaus(void **state) {
 
   /* A straight line has none. */
   const double line[5] = {8, 6, 4, 2, 0};
-  assert_int_equal(
-      drumca_find_plateaus(line, 5, drumca_plateau_threshold(line, 5), &up,
-                           &lo),
-      0);
+  assert_int_equal(drumca_find_plateaus(
+                       line, 5, drumca_plateau_threshold(line, 5), &up, &lo),
+                   0);
   assert_int_equal(up.x0, -1);
   assert_int_equal(lo.x1, -1);
 
@@ -255,13 +252,11 @@ static void test_run_missing(void **state) {
   snprintf(p, sizeof p, "%s/run.json", fx->dir);
   write_text(p, "{\"parameters\": {\"nx\": 9, \"ny\": 10, \"nz\": 5, "
                 "\"steps\": 1}}");
-  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err),
-                   DRUMCA_EFORMAT);
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err), DRUMCA_EFORMAT);
   assert_non_null(strstr(err.msg, "odd"));
   write_text(p, "{\"parameters\": {\"nx\": 10, \"ny\": -1, \"nz\": 5, "
                 "\"steps\": 1}}");
-  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err),
-                   DRUMCA_EFORMAT);
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err), DRUMCA_EFORMAT);
   assert_non_null(strstr(err.msg, "parameters.ny"));
   /* A good run.json, no timeseries.csv. */
   write_text(p, "{\"parameters\": {\"nx\": 4, \"ny\": 8, \"nz\": 5, "
@@ -271,8 +266,7 @@ static void test_run_missing(void **state) {
   /* With a time series whose t goes back. */
   snprintf(p, sizeof p, "%s/timeseries.csv", fx->dir);
   write_text(p, "t,k_star\n0,0\n10,0\n5,0\n");
-  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err),
-                   DRUMCA_EFORMAT);
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err), DRUMCA_EFORMAT);
   assert_non_null(strstr(err.msg, "increasing"));
   /* A consistent minimal run: loads; rho_y and the profile absent. */
   write_text(p, "t,k_star\n0,0\n10,0\n");

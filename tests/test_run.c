@@ -164,22 +164,20 @@ static void test_stop_then_resume(void **state) {
   assert_int_equal(drumca_run_stop_reason(run), 15);
   assert_int_equal(drumca_run_finish(run, DRUMCA_OK, NULL, &err), DRUMCA_OK);
   assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_STOPPED);
-  assert_non_null(strstr(drumca_run_stop_message(run),
-                         "stopped by SIGTERM at step 25"));
+  assert_non_null(
+      strstr(drumca_run_stop_message(run), "stopped by SIGTERM at step 25"));
   drumca_run_free(run);
 
   /* While a run holds the directory, a resume is refused. */
   drumca_run *holder = NULL, *second = NULL;
-  assert_int_equal(drumca_run_resume(stopped, NULL, &holder, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_run_resume(stopped, NULL, &holder, &err), DRUMCA_OK);
   assert_int_equal(drumca_run_resume(stopped, NULL, &second, &err),
                    DRUMCA_EINVAL);
   assert_null(second);
   assert_non_null(strstr(err.msg, "in use by another drumca process"));
   assert_int_equal(drumca_run_t(holder), 25);
   assert_int_equal(drumca_run_step(holder, 1000, NULL, &err), DRUMCA_OK);
-  assert_int_equal(drumca_run_finish(holder, DRUMCA_OK, NULL, &err),
-                   DRUMCA_OK);
+  assert_int_equal(drumca_run_finish(holder, DRUMCA_OK, NULL, &err), DRUMCA_OK);
   assert_int_equal(drumca_run_outcome_of(holder), DRUMCA_RUN_COMPLETED);
   drumca_run_free(holder);
   drumca_config_free(&cfg);
@@ -248,10 +246,11 @@ static void test_refusals_write_nothing(void **state) {
 
 static void test_run_files(void **state) {
   (void)state;
-  const char *yes[] = {"run.json", "sigma_10.npy", "sigma_3_1.vti",
+  const char *yes[] = {"run.json",     "sigma_10.npy",        "sigma_3_1.vti",
                        "sigma_0.pvti", "checkpoint.prev.bin", "flux_a.npy.tmp"};
-  const char *no[] = {"notes.txt", "sigma_.npy", "sigma_1a.npy", "run.json~",
-                      ".drumca.lock", "sigma_1_.vti", "figures"};
+  const char *no[] = {"notes.txt", "sigma_.npy",   "sigma_1a.npy",
+                      "run.json~", ".drumca.lock", "sigma_1_.vti",
+                      "figures"};
   for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++)
     assert_true(drumca_rundir_is_run_file(yes[i]));
   for (size_t i = 0; i < sizeof no / sizeof no[0]; i++)
@@ -285,9 +284,9 @@ static void test_json_reader(void **state) {
   const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "status");
   assert_true(cJSON_IsString(s));
   assert_string_equal(s->valuestring, "completed");
-  assert_int_equal(cJSON_GetArraySize(
-                       cJSON_GetObjectItemCaseSensitive(root, "snapshot-at")),
-                   20000);
+  assert_int_equal(
+      cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "snapshot-at")),
+      20000);
   cJSON_Delete(root);
   f = fopen(path, "w");
   fputs("{\"status\": \"comp", f); /* cut off */

@@ -13,7 +13,7 @@
 #include "drumca/slide.h"
 #include "testutil.h"
 
-#define NANO(f) ((int64_t)((f) * 1e9 + 0.5))
+#define NANO(f) ((int64_t)((f)*1e9 + 0.5))
 
 typedef struct fixture {
   drumca_lattice *lat;

@@ -117,9 +117,9 @@ static void test_round_trip_doubles(void **state) {
   const char *row = strchr(text, '\n');
   assert_non_null(row);
   double f[9];
-  assert_int_equal(sscanf(row + 1, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf",
-                          &f[0], &f[1], &f[2], &f[3], &f[4], &f[5], &f[6],
-                          &f[7], &f[8]),
+  assert_int_equal(sscanf(row + 1, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &f[0],
+                          &f[1], &f[2], &f[3], &f[4], &f[5], &f[6], &f[7],
+                          &f[8]),
                    9);
   assert_true(f[3] == 0.1 + 0.2);
   assert_true(f[8] == nextafter(1.0, 2.0));

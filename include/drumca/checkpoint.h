@@ -56,9 +56,9 @@ typedef struct drumca_checkpoint_marks {
 
 /* A restored run. */
 typedef struct drumca_checkpoint {
-  drumca_config cfg;     /* the saved settings; average_from resolved (>= 0),
-                            threads as asked, out_dir the default */
-  drumca_sim *sim;       /* engine and sectors set, caches rebuilt */
+  drumca_config cfg; /* the saved settings; average_from resolved (>= 0),
+                        threads as asked, out_dir the default */
+  drumca_sim *sim;   /* engine and sectors set, caches rebuilt */
   drumca_observer *obs;
   drumca_averages *avg;
   drumca_checkpoint_marks marks;

@@ -32,10 +32,10 @@ typedef struct drumca_config {
   int threads; /* threads of the sector mode; 0: one per processor */
   long steps;
   long sample_every;
-  long average_from; /* < 0: the second half of the run, steps / 2 */
+  long average_from;     /* < 0: the second half of the run, steps / 2 */
   long checkpoint_every; /* steps between checkpoints; 0: none (but on a
                             signal and at the end, see docs/reliability.md) */
-  long *snapshot_at; /* sorted, without duplicates; owned */
+  long *snapshot_at;     /* sorted, without duplicates; owned */
   size_t n_snapshots;
   long snapshot_every; /* also a snapshot at every multiple; 0: none */
   char out_dir[DRUMCA_PATH_MAX];
@@ -125,7 +125,7 @@ typedef enum drumca_setting_group {
 /* The i-th setting in help order, or NULL past the last. */
 typedef struct drumca_setting_info {
   const char *name;
-  const char *arg;  /* metavariable, or NULL for a switch */
+  const char *arg; /* metavariable, or NULL for a switch */
   const char *help;
   drumca_setting_group group;
 } drumca_setting_info;

@@ -27,24 +27,24 @@
 
 /* ----------------------------------------------------------- thresholds -- */
 
-#define DRUMCA_CRIT_RADIAL_T 100         /* C1: the paper's "in 100 steps" */
-#define DRUMCA_CRIT_RADIAL_MIN 0.2       /* C1: radial_index at t = 100 */
-#define DRUMCA_CRIT_SANDWICH_MIN 0.2     /* C1: middle minus each outer side */
-#define DRUMCA_CRIT_CLEAN_LO 0.2         /* C2: rho(y) < 0.2 is an A slice */
-#define DRUMCA_CRIT_CLEAN_HI 0.8         /* C2: rho(y) > 0.8 is a B slice */
-#define DRUMCA_CRIT_COMPLETE_MIN 0.5     /* C2: clean fraction, complete */
-#define DRUMCA_CRIT_UNDULATION_MIN 0.02  /* C2: axial_index, undulations */
-#define DRUMCA_CRIT_FRONT_B 0.5          /* C3: B fraction of a face column */
-#define DRUMCA_CRIT_FRONT_REACH 0.1      /* C3: band fraction, bands reach */
-#define DRUMCA_CRIT_FRONT_NOREACH 0.05   /* C3: band fraction, do not reach */
-#define DRUMCA_CRIT_BEND_MIN 2.0         /* C4: steepest step / end steps */
-#define DRUMCA_CRIT_OFFSET_MIN 0.25      /* C4: slope centroid past the middle */
-#define DRUMCA_CRIT_STRAIGHTEN_MIN 0.1   /* C4: relative fall of the bend */
-#define DRUMCA_CRIT_ASYMMETRY_MIN 0.2    /* C5: |asymmetry - 1| */
-#define DRUMCA_CRIT_CORR_B_MIN 0.3       /* C5: corr(flux_B, -dh/dy) */
-#define DRUMCA_CRIT_CORR_GAP_MIN 0.2     /* C5: corr_B - corr_A */
-#define DRUMCA_CRIT_COARSEN_MIN 0.2      /* C6: relative fall of k* */
-#define DRUMCA_CRIT_KSTAR_SAMPLES 5      /* C6: samples averaged */
+#define DRUMCA_CRIT_RADIAL_T 100        /* C1: the paper's "in 100 steps" */
+#define DRUMCA_CRIT_RADIAL_MIN 0.2      /* C1: radial_index at t = 100 */
+#define DRUMCA_CRIT_SANDWICH_MIN 0.2    /* C1: middle minus each outer side */
+#define DRUMCA_CRIT_CLEAN_LO 0.2        /* C2: rho(y) < 0.2 is an A slice */
+#define DRUMCA_CRIT_CLEAN_HI 0.8        /* C2: rho(y) > 0.8 is a B slice */
+#define DRUMCA_CRIT_COMPLETE_MIN 0.5    /* C2: clean fraction, complete */
+#define DRUMCA_CRIT_UNDULATION_MIN 0.02 /* C2: axial_index, undulations */
+#define DRUMCA_CRIT_FRONT_B 0.5         /* C3: B fraction of a face column */
+#define DRUMCA_CRIT_FRONT_REACH 0.1     /* C3: band fraction, bands reach */
+#define DRUMCA_CRIT_FRONT_NOREACH 0.05  /* C3: band fraction, do not reach */
+#define DRUMCA_CRIT_BEND_MIN 2.0        /* C4: steepest step / end steps */
+#define DRUMCA_CRIT_OFFSET_MIN 0.25     /* C4: slope centroid past the middle */
+#define DRUMCA_CRIT_STRAIGHTEN_MIN 0.1  /* C4: relative fall of the bend */
+#define DRUMCA_CRIT_ASYMMETRY_MIN 0.2   /* C5: |asymmetry - 1| */
+#define DRUMCA_CRIT_CORR_B_MIN 0.3      /* C5: corr(flux_B, -dh/dy) */
+#define DRUMCA_CRIT_CORR_GAP_MIN 0.2    /* C5: corr_B - corr_A */
+#define DRUMCA_CRIT_COARSEN_MIN 0.2     /* C6: relative fall of k* */
+#define DRUMCA_CRIT_KSTAR_SAMPLES 5     /* C6: samples averaged */
 #define DRUMCA_CRIT_NONE_RADIAL_MAX 0.05 /* C7: no radial segregation */
 #define DRUMCA_CRIT_NONE_AXIAL_MAX 0.02  /* C7: no axial segregation */
 
@@ -280,8 +280,8 @@ typedef struct drumca_criteria {
   drumca_verdict c2;
 
   /* C3 (single run: the measurement; the claim compares two runs) */
-  double front_band_fraction; /* face x = 0, of the last snapshot; NaN if
-                                 none */
+  double front_band_fraction;    /* face x = 0, of the last snapshot; NaN if
+                                    none */
   double low_face_band_fraction; /* the same on the face x = nx - 1 */
 
   /* C4 */

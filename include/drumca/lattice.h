@@ -5,7 +5,8 @@
  * column is contiguous and a snapshot is the array as it lies in memory.
  *
  * Invariant (docs/model.md, "Coordinates and state"): sigma(x,y,z) != 0
- * exactly when z < h(x,y); every column is packed by gravity. Each function below keeps it.
+ * exactly when z < h(x,y); every column is packed by gravity. Each function
+ * below keeps it.
  */
 #ifndef DRUMCA_LATTICE_H
 #define DRUMCA_LATTICE_H
@@ -64,10 +65,10 @@ void drumca_lattice_init_mixed(drumca_lattice *lat, int h0, double lambda,
  * so rng ends where it would; needs one bit a particle of the whole while
  * it runs. DRUMCA_OK, or DRUMCA_ENOMEM with err set (lat unchanged). */
 drumca_status drumca_lattice_init_mixed_slices(drumca_lattice *lat,
-                                              int ny_global, int y_first,
-                                              int h0, double lambda,
-                                              drumca_rng *rng,
-                                              drumca_error *err);
+                                               int ny_global, int y_first,
+                                               int h0, double lambda,
+                                               drumca_rng *rng,
+                                               drumca_error *err);
 
 /* Counts particles of each species: counts[1] A, counts[2] B. */
 void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]);
@@ -75,6 +76,7 @@ void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]);
 /* Checks the packing invariant, that every cell holds 0, 1 or 2 and that
  * 0 <= h <= nz. Returns DRUMCA_OK, or DRUMCA_EFORMAT naming the first column
  * that breaks it. */
-drumca_status drumca_lattice_check(const drumca_lattice *lat, drumca_error *err);
+drumca_status drumca_lattice_check(const drumca_lattice *lat,
+                                   drumca_error *err);
 
 #endif

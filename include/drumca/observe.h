@@ -27,11 +27,11 @@
  * the union, so the observables of a lattice split along y across MPI ranks
  * are bit for bit those of the whole (dist.h). */
 typedef struct drumca_tally {
-  uint64_t b, n;               /* B particles, particles */
-  uint64_t top_b, full;        /* columns topped by B, non-empty columns */
+  uint64_t b, n;                 /* B particles, particles */
+  uint64_t top_b, full;          /* columns topped by B, non-empty columns */
   uint64_t side_b[2], side_n[2]; /* B, particles: [0] outer, [1] middle x */
-  uint64_t h_side[2];          /* summed heights: [0] high side, [1] low */
-  uint64_t h_max;              /* the tallest column (combine by max) */
+  uint64_t h_side[2];            /* summed heights: [0] high side, [1] low */
+  uint64_t h_max;                /* the tallest column (combine by max) */
 } drumca_tally;
 
 /* The number of uint64 fields of a tally that combine by summing (all but
@@ -185,7 +185,6 @@ const double *drumca_observer_profile_sums(const drumca_observer *obs,
  * (nothing changed) when n_samples < 0. */
 drumca_status drumca_observer_import_profile(drumca_observer *obs,
                                              const double *h_sum,
-                                             long n_samples,
-                                             drumca_error *err);
+                                             long n_samples, drumca_error *err);
 
 #endif

@@ -76,10 +76,10 @@ drumca_params drumca_params_default(void);
 
 /* Sets the open choices of the reading called `name` (friction side, self
  * term, fill, walls, floor, slide unit), leaving sizes, frictions, r,
- * relax-cap, lambda and seed alone: "literal" is the paper's most literal reading
- * (docs/model.md), "default" is drumca's default (docs/interpretation.md
- * says why they differ).
- * DRUMCA_EINVAL naming the valid presets for any other name. */
+ * relax-cap, lambda and seed alone: "literal" is the paper's most literal
+ * reading (docs/model.md), "default" is drumca's default
+ * (docs/interpretation.md says why they differ). DRUMCA_EINVAL naming the valid
+ * presets for any other name. */
 drumca_status drumca_params_preset(drumca_params *p, const char *name,
                                    drumca_error *err);
 
@@ -91,8 +91,9 @@ int drumca_params_h0(const drumca_params *p);
 drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err);
 
 /* Names of enum values as used in flags and files ("B", "periodic",
- * "sweep", "relax", "uphill", "on"...). The parse functions return DRUMCA_EINVAL with
- * a message listing the valid names when `name` is not one of them. */
+ * "sweep", "relax", "uphill", "on"...). The parse functions return
+ * DRUMCA_EINVAL with a message listing the valid names when `name` is not one
+ * of them. */
 const char *drumca_wall_name(drumca_wall w);
 const char *drumca_slide_unit_name(drumca_slide_unit u);
 const char *drumca_friction_side_name(drumca_friction_side s);

@@ -104,9 +104,8 @@ typedef struct drumca_plot_opts {
  * the first sample with t >= t1 (resp. t2). DRUMCA_EINVAL when a time is
  * past the last sample or the run has no sample. */
 drumca_status drumca_plot_pick_samples(const drumca_plot_run *run,
-                                       const drumca_plot_opts *opts,
-                                       size_t *i1, size_t *i2,
-                                       drumca_error *err);
+                                       const drumca_plot_opts *opts, size_t *i1,
+                                       size_t *i2, drumca_error *err);
 
 /* Called once per figure file written (path set, note NULL) and once per
  * figure left out because its input is absent or empty (path NULL, note a
@@ -135,8 +134,8 @@ typedef struct drumca_phase_map {
   const double *fab, *fbb;      /* the values, strictly increasing */
   const double *radial, *axial; /* means, [i * nfbb + j] at fab[i], fbb[j];
                                    NaN where no run finished */
-  double faa;         /* drawn as the line f_AB = f_AA; NaN: not drawn */
-  const char *title;  /* the page's title */
+  double faa;           /* drawn as the line f_AB = f_AA; NaN: not drawn */
+  const char *title;    /* the page's title */
   const char *subtitle; /* one line under it: sizes, steps, seeds */
 } drumca_phase_map;
 

@@ -105,20 +105,18 @@ drumca_status drumca_run_resume(const char *dir, const drumca_resume_opts *o,
  * DRUMCA_EOVERFLOW, DRUMCA_EIO, DRUMCA_ENOMEM; after an error only
  * drumca_run_finish and drumca_run_free may follow. */
 drumca_status drumca_run_step(drumca_run *run, long n,
-                              const drumca_run_hooks *hooks,
-                              drumca_error *err);
+                              const drumca_run_hooks *hooks, drumca_error *err);
 
 /* Ends the run: writes a last checkpoint when it ends before its last
- * step (a stop: run.json "interrupted") or when checkpoints were asked for, closes the streams, writes
- * profile_h.csv, the averaged maps and fluxes, then run.json with the
- * outcome. `st` and `st_err` are what the last drumca_run_step returned
- * (DRUMCA_OK and NULL when it succeeded). Returns st with its message in
- * err when st failed (run.json then "failed" or "overflow"), else DRUMCA_OK
- * or the error of a file that could not be written (run.json "failed").
- * Call it once; drumca_run_free must still follow. */
+ * step (a stop: run.json "interrupted") or when checkpoints were asked for,
+ * closes the streams, writes profile_h.csv, the averaged maps and fluxes, then
+ * run.json with the outcome. `st` and `st_err` are what the last
+ * drumca_run_step returned (DRUMCA_OK and NULL when it succeeded). Returns st
+ * with its message in err when st failed (run.json then "failed" or
+ * "overflow"), else DRUMCA_OK or the error of a file that could not be written
+ * (run.json "failed"). Call it once; drumca_run_free must still follow. */
 drumca_status drumca_run_finish(drumca_run *run, drumca_status st,
-                                const drumca_error *st_err,
-                                drumca_error *err);
+                                const drumca_error *st_err, drumca_error *err);
 
 /* Frees the run's state and releases its directory's lock. NULL is fine. */
 void drumca_run_free(drumca_run *run);
@@ -191,7 +189,6 @@ drumca_status drumca_run_check_memory(const drumca_config *cfg, uint64_t extra,
  * for, so that a limit on threads is an error here instead of libgomp
  * exiting the process in the middle of a run. DRUMCA_ENOMEM naming the
  * count and the reason on failure. Writes nothing. */
-drumca_status drumca_threads_check(int sectors, int threads,
-                                   drumca_error *err);
+drumca_status drumca_threads_check(int sectors, int threads, drumca_error *err);
 
 #endif

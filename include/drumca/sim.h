@@ -108,11 +108,12 @@ drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
  * (k = 0). In the sector mode the axis is cut into k slabs of near-equal
  * width; each sweep of a step updates the slabs of one colour (even or odd
  * index), all at once, then those of the other, the colours taking turns
- * to go first from one sweep to the next, each slab making nx * width attempts with the serial draw
- * protocol restricted to itself (docs/sectors.md). Slabs of one colour are
- * at least DRUMCA_SECTOR_MIN_WIDTH apart, so the result depends on the seed
- * and k, never on `threads` (>= 1) nor on the order of the slabs. Each slab
- * draws from stream 1 + its index of the seed, seeded when the mode is set.
+ * to go first from one sweep to the next, each slab making nx * width attempts
+ * with the serial draw protocol restricted to itself (docs/sectors.md). Slabs
+ * of one colour are at least DRUMCA_SECTOR_MIN_WIDTH apart, so the result
+ * depends on the seed and k, never on `threads` (>= 1) nor on the order of the
+ * slabs. Each slab draws from stream 1 + its index of the seed, seeded when the
+ * mode is set.
  *
  * DRUMCA_EINVAL with err set (nothing changed) when a slab would be
  * narrower than DRUMCA_SECTOR_MIN_WIDTH, when k is odd and > 1 with periodic

@@ -32,15 +32,15 @@
 
 /* The rules derived once from drumca_params. */
 typedef struct drumca_rules {
-  int64_t f_nano[5];  /* f(product of species codes): [0]=0, [1]=fAA,
-                         [2]=fAB, [4]=fBB, in units of 1e-9; [3] unused */
-  bool periodic_y;    /* end-wall = periodic */
-  uint8_t end_wall;   /* material at y < 0 and y >= ny when not periodic */
-  uint8_t x_wall;     /* material at x outside [0, nx) */
-  uint8_t floor;      /* material at z < 0 */
-  int ex;             /* -1: stencil on the uphill side (ex in {0,-1});
-                         +1: downhill (ex in {0,+1}) */
-  bool self_term;     /* the particle's own cell is one of the 12 terms */
+  int64_t f_nano[5]; /* f(product of species codes): [0]=0, [1]=fAA,
+                        [2]=fAB, [4]=fBB, in units of 1e-9; [3] unused */
+  bool periodic_y;   /* end-wall = periodic */
+  uint8_t end_wall;  /* material at y < 0 and y >= ny when not periodic */
+  uint8_t x_wall;    /* material at x outside [0, nx) */
+  uint8_t floor;     /* material at z < 0 */
+  int ex;            /* -1: stencil on the uphill side (ex in {0,-1});
+                        +1: downhill (ex in {0,+1}) */
+  bool self_term;    /* the particle's own cell is one of the 12 terms */
 } drumca_rules;
 
 /* Derives the rules from validated parameters. Never fails. */
@@ -58,19 +58,19 @@ int64_t drumca_friction(const drumca_lattice *lat, const drumca_rules *rules,
                         int x, int y, int z, uint8_t s);
 
 typedef enum drumca_slide_outcome {
-  DRUMCA_SLIDE_EMPTY = 0,   /* the chosen column is empty */
-  DRUMCA_SLIDE_OUTSIDE = 1, /* the target lies outside the box */
-  DRUMCA_SLIDE_REJECTED = 2,/* dh <= F */
-  DRUMCA_SLIDE_ACCEPTED = 3 /* the particle moved */
+  DRUMCA_SLIDE_EMPTY = 0,    /* the chosen column is empty */
+  DRUMCA_SLIDE_OUTSIDE = 1,  /* the target lies outside the box */
+  DRUMCA_SLIDE_REJECTED = 2, /* dh <= F */
+  DRUMCA_SLIDE_ACCEPTED = 3  /* the particle moved */
 } drumca_slide_outcome;
 
 typedef struct drumca_slide_result {
   drumca_slide_outcome outcome;
-  uint8_t species;     /* the moving particle (0 if the column was empty) */
-  int tx, ty;          /* target column (ty wrapped when periodic) */
-  int dh;              /* h(x,y) - h(tx,ty), when the target is inside */
-  int64_t friction;    /* F in units of 1e-9, when the target is inside
-                          and dh > 0 (else 0: dh <= 0 never slides) */
+  uint8_t species;  /* the moving particle (0 if the column was empty) */
+  int tx, ty;       /* target column (ty wrapped when periodic) */
+  int dh;           /* h(x,y) - h(tx,ty), when the target is inside */
+  int64_t friction; /* F in units of 1e-9, when the target is inside
+                       and dh > 0 (else 0: dh <= 0 never slides) */
 } drumca_slide_result;
 
 /* Rule 1 at column (x, y) with direction (dx, dy), dx in {0,1},

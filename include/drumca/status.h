@@ -13,11 +13,11 @@
 
 typedef enum drumca_status {
   DRUMCA_OK = 0,
-  DRUMCA_EINVAL,    /* a parameter or input value is out of range or malformed */
-  DRUMCA_ENOMEM,    /* an allocation failed */
-  DRUMCA_EIO,       /* a file could not be read or written */
+  DRUMCA_EINVAL, /* a parameter or input value is out of range or malformed */
+  DRUMCA_ENOMEM, /* an allocation failed */
+  DRUMCA_EIO,    /* a file could not be read or written */
   DRUMCA_EOVERFLOW, /* the rotation would push a column past Nz */
-  DRUMCA_EFORMAT    /* a file exists but its contents are not what was expected */
+  DRUMCA_EFORMAT /* a file exists but its contents are not what was expected */
 } drumca_status;
 
 #define DRUMCA_ERROR_LEN 512

@@ -196,8 +196,8 @@ drumca_profile_shape drumca_crit_profile_shape(const double *h, int nx) {
   const double ends = 0.5 * ((h[0] - h[1]) + (h[nx - 2] - h[nx - 1]));
   s.bend = ends > 0 ? steepest / ends : INFINITY;
   s.slope_offset = moment / total - 0.5 * (nx - 1);
-  s.s_shape = s.steepest > 0 && s.steepest < nx - 2 &&
-              s.bend >= DRUMCA_CRIT_BEND_MIN;
+  s.s_shape =
+      s.steepest > 0 && s.steepest < nx - 2 && s.bend >= DRUMCA_CRIT_BEND_MIN;
   s.upper_wider = s.slope_offset >= DRUMCA_CRIT_OFFSET_MIN;
   double worst = 0.0;
   for (int x = 0; x < nx; x++) {

@@ -38,9 +38,7 @@ static char *next_line(char **cursor) {
   return s;
 }
 
-static bool blank(const char *s) {
-  return s[strspn(s, " \t")] == '\0';
-}
+static bool blank(const char *s) { return s[strspn(s, " \t")] == '\0'; }
 
 static size_t count_fields(const char *s) {
   size_t n = 1;

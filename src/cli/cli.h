@@ -83,7 +83,8 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg);
 
 typedef struct cli_progress {
   bool enabled;
-  long first, total; /* the step counted from (a resumed run's start), the last */
+  long first,
+      total; /* the step counted from (a resumed run's start), the last */
   double start, last_print;
 } cli_progress;
 

@@ -153,9 +153,8 @@ static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
     sf_free(s);
   } else {
     ok = drumca_sim_set_engine(sim, c->engine, err) == DRUMCA_OK &&
-         (c->sectors == 0 || drumca_sim_set_sectors(sim, c->sectors,
-                                                    c->threads, err) ==
-                                 DRUMCA_OK);
+         (c->sectors == 0 || drumca_sim_set_sectors(sim, c->sectors, c->threads,
+                                                    err) == DRUMCA_OK);
     for (long t = 0; ok && t < steps; t++)
       ok = drumca_sim_step(sim, err) == DRUMCA_OK;
     attempts = drumca_sim_attempts(sim);
@@ -343,9 +342,9 @@ static void measure_cases(const drumca_params *p, const bench_case *cases,
       continue;
     }
     qsort(times[i], (size_t)o->runs, sizeof times[i][0], compare_double);
-    res[i].median_ns = o->runs % 2 ? times[i][o->runs / 2]
-                                   : 0.5 * (times[i][o->runs / 2 - 1] +
-                                            times[i][o->runs / 2]);
+    res[i].median_ns =
+        o->runs % 2 ? times[i][o->runs / 2]
+                    : 0.5 * (times[i][o->runs / 2 - 1] + times[i][o->runs / 2]);
     res[i].min_ns = times[i][0];
     res[i].max_ns = times[i][o->runs - 1];
     res[i].peak_kb = usage.ru_maxrss;
@@ -403,7 +402,8 @@ static void print_row(const drumca_params *p, const bench_case *c,
   printf("  %-24s %7d  %9.2f  %9.2f-%-6.2f  %10.3g  %8.2f  %9.1f  %6.2f  "
          "%6s\n",
          c->label, c->threads, r->median_ns, r->min_ns, r->max_ns,
-         1e9 / r->median_ns, reference_ns > 0 ? reference_ns / r->median_ns : 1.0,
+         1e9 / r->median_ns,
+         reference_ns > 0 ? reference_ns / r->median_ns : 1.0,
          (double)r->peak_kb / 1024.0,
          (double)(r->peak_kb - base_kb) * 1024.0 / cells, other);
   fflush(stdout);
@@ -481,8 +481,8 @@ static void scaling_table(const bench_options *o) {
       snprintf(other, sizeof other, "%.2f", fmax(a.other, b.other));
     printf("  %-16s  %12.3f  %9.2f  %12.3f  %9.2f  %9.1f  %6.2f  %5ld  %6s\n",
            dims, a.ok ? a.median_ns * per_step * 1e-6 : NAN,
-           a.ok ? a.median_ns : NAN,
-           b.ok ? b.median_ns * per_step * 1e-6 : NAN, b.ok ? b.median_ns : NAN,
+           a.ok ? a.median_ns : NAN, b.ok ? b.median_ns * per_step * 1e-6 : NAN,
+           b.ok ? b.median_ns : NAN,
            (double)(a.peak_kb > b.peak_kb ? a.peak_kb : b.peak_kb) / 1024.0,
            a.ok ? 100 * a.accepted : NAN, a.warmup, other);
     fflush(stdout);
@@ -522,9 +522,9 @@ static void whole_run_table(int sectors, const bench_options *o) {
   const double attempts = (double)n * (double)p.r * p.nx * (double)p.ny;
   for (int i = 0; i < 5; i++)
     if (r[i].ok)
-      printf("  %-24s %7d  %8.2f s a run, %5.2f %% accepted\n",
-             cases[i].label, cases[i].threads,
-             r[i].median_ns * attempts * 1e-9, 100 * r[i].accepted);
+      printf("  %-24s %7d  %8.2f s a run, %5.2f %% accepted\n", cases[i].label,
+             cases[i].threads, r[i].median_ns * attempts * 1e-9,
+             100 * r[i].accepted);
   printf("  vs sf: the straightforward engine's time over this one's "
          "(bench/straightforward.c)\n");
   if (r[3].ok && r[4].ok)

@@ -223,13 +223,12 @@ static void print_table(const char *dir, const drumca_criteria *c) {
          "(x = nx-1)\n",
          c->last_snapshot, c->front_band_fraction, c->low_face_band_fraction);
   if (c->c4_measured)
-    printf(
-        "C4 profile   steepest step at x=%.1f, bend %.3f, S-shape %s; slope "
-        "centroid %+.3f cells from the middle, upper plateau wider %s; "
-        "straightness %.4f\n",
-        c->shape.steepest + 0.5, c->shape.bend, yes(c->shape.s_shape),
-        c->shape.slope_offset, yes(c->shape.upper_wider),
-        c->shape.straightness);
+    printf("C4 profile   steepest step at x=%.1f, bend %.3f, S-shape %s; slope "
+           "centroid %+.3f cells from the middle, upper plateau wider %s; "
+           "straightness %.4f\n",
+           c->shape.steepest + 0.5, c->shape.bend, yes(c->shape.s_shape),
+           c->shape.slope_offset, yes(c->shape.upper_wider),
+           c->shape.straightness);
   else
     printf(
         "C4 profile   not measured (no profile_h.csv, or no sample in it)\n");

@@ -23,30 +23,32 @@
 enum { PLOT_PATH_LEN = 4096 };
 
 static void plot_usage(FILE *out) {
-  fputs("usage: drumca plot RUN_DIR [--out DIR] [--only NAME,...] [--t1 T] "
-        "[--t2 T] [--format F]\n"
-        "\n"
-        "Draws the figures of the run in RUN_DIR (the output directory of\n"
-        "'drumca run') as PNG (or SVG, PDF) files into DIR, one line per\n"
-        "file on stdout.\n"
-        "A figure whose input is absent is left out with a note.\n"
-        "\n"
-        "options:\n"
-        "  --out DIR        where to write (default RUN_DIR/figures; created)\n"
-        "  --only LIST      only these figures, comma-separated: fig1_core,\n"
-        "                   fig1_top, fig1_front, fig3_profile, fig4_grad,\n"
-        "                   fig4_flux_a, fig4_flux_b, fig5_rho, fig5_spectrum,\n"
-        "                   fig5_kstar, spacetime, bands, indices; or the groups\n"
-        "                   fig1, fig4, fig5\n"
-        "  --t1 T           first time of fig5_rho and fig5_spectrum: the first\n"
-        "                   sample with t >= T (default 2500, else the first)\n"
-        "  --t2 T           second time (default: the last sample)\n"
-        "  --format F       png (default), or svg or pdf: vector figures for\n"
-        "                   papers (PLplot's svgcairo and pdfcairo devices)\n"
-        "  --help           show this help\n"
-        "\n"
-        "exit codes: 0 done, 1 I/O or memory failure, 2 bad usage or input\n",
-        out);
+  fputs(
+      "usage: drumca plot RUN_DIR [--out DIR] [--only NAME,...] [--t1 T] "
+      "[--t2 T] [--format F]\n"
+      "\n"
+      "Draws the figures of the run in RUN_DIR (the output directory of\n"
+      "'drumca run') as PNG (or SVG, PDF) files into DIR, one line per\n"
+      "file on stdout.\n"
+      "A figure whose input is absent is left out with a note.\n"
+      "\n"
+      "options:\n"
+      "  --out DIR        where to write (default RUN_DIR/figures; created)\n"
+      "  --only LIST      only these figures, comma-separated: fig1_core,\n"
+      "                   fig1_top, fig1_front, fig3_profile, fig4_grad,\n"
+      "                   fig4_flux_a, fig4_flux_b, fig5_rho, fig5_spectrum,\n"
+      "                   fig5_kstar, spacetime, bands, indices; or the "
+      "groups\n"
+      "                   fig1, fig4, fig5\n"
+      "  --t1 T           first time of fig5_rho and fig5_spectrum: the first\n"
+      "                   sample with t >= T (default 2500, else the first)\n"
+      "  --t2 T           second time (default: the last sample)\n"
+      "  --format F       png (default), or svg or pdf: vector figures for\n"
+      "                   papers (PLplot's svgcairo and pdfcairo devices)\n"
+      "  --help           show this help\n"
+      "\n"
+      "exit codes: 0 done, 1 I/O or memory failure, 2 bad usage or input\n",
+      out);
 }
 
 typedef struct plot_args {
@@ -222,8 +224,8 @@ int cli_plot(int argc, char **argv) {
   for (int f = 0; f < DRUMCA_FIG_COUNT && code == CLI_EXIT_OK; f++) {
     if (!selected[f])
       continue;
-    const drumca_status st = drumca_plot_figure(
-        run, (drumca_figure)f, out, &a.opts, on_report, &rs, &err);
+    const drumca_status st = drumca_plot_figure(run, (drumca_figure)f, out,
+                                                &a.opts, on_report, &rs, &err);
     if (st != DRUMCA_OK) {
       cli_error("%s", err.msg);
       code = exit_code(st);

@@ -453,8 +453,7 @@ static bool load_criteria(const repro *R, const repro_scenario *s, int seed,
     return false;
   }
   char name[REPRO_PATH];
-  snprintf(name, sizeof name, "%s/criteria/%s_s%d.json", R->out, s->name,
-           seed);
+  snprintf(name, sizeof name, "%s/criteria/%s_s%d.json", R->out, s->name, seed);
   /* The run named as the report names it, not by this machine's path. */
   char label[64];
   snprintf(label, sizeof label, "%s/s%d", s->name, seed);
@@ -477,8 +476,7 @@ static void measure(repro *R, const repro_job *j, int done, int total) {
     u->measured = load_criteria(R, s, j->seed, &u->crit, true);
   u->seconds = cli_now() - j->t0;
   print_prefix();
-  printf("[%3d/%d] %-14s seed %-2d %s", done, total, s->name, j->seed,
-         s->what);
+  printf("[%3d/%d] %-14s seed %-2d %s", done, total, s->name, j->seed, s->what);
   if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
       u->plot_code == CLI_EXIT_OK && u->measured && j->act == ACT_KEEP)
     printf(": %s before, kept and measured\n",
@@ -1257,7 +1255,7 @@ static cJSON *read_runjson(const repro *R, const repro_scenario *s, int seed) {
   cJSON *root = NULL;
   drumca_error ignored;
   return drumca_read_json_file(path, &root, &ignored) == DRUMCA_OK ? root
-                                                                  : NULL;
+                                                                   : NULL;
 }
 
 /* The run's own wall time from its run.json (NaN when unknown). */

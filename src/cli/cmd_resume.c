@@ -24,29 +24,30 @@
 #include "drumca/world.h"
 
 static void resume_usage(FILE *out) {
-  fputs("usage: drumca resume DIR [--steps N] [--threads N] [--progress] "
-        "[--quiet] "
-        "[--prev]\n"
-        "\n"
-        "Continues the run in DIR from DIR/checkpoint.bin (written by 'drumca\n"
-        "run --checkpoint-every N', at the end of such a run, or when a run is\n"
-        "stopped by SIGINT/SIGTERM). The outputs are those the run would have\n"
-        "written had it never stopped. The parameters come from the\n"
-        "checkpoint and cannot be changed.\n"
-        "\n"
-        "options:\n"
-        "  --steps N            run to step N instead (only to extend the run)\n"
-        "  --threads N          threads for the sector mode (0: one per "
-        "processor)\n"
-        "  --quiet              print nothing but errors and a stop\n"
-        "  --progress           show the progress line even when not a "
-        "terminal\n"
-        "  --prev               resume from DIR/checkpoint.prev.bin, the one "
-        "before\n"
-        "  --help               show this help\n"
-        "\n"
-        "exit codes as for 'drumca run' (see 'drumca run --help').\n",
-        out);
+  fputs(
+      "usage: drumca resume DIR [--steps N] [--threads N] [--progress] "
+      "[--quiet] "
+      "[--prev]\n"
+      "\n"
+      "Continues the run in DIR from DIR/checkpoint.bin (written by 'drumca\n"
+      "run --checkpoint-every N', at the end of such a run, or when a run is\n"
+      "stopped by SIGINT/SIGTERM). The outputs are those the run would have\n"
+      "written had it never stopped. The parameters come from the\n"
+      "checkpoint and cannot be changed.\n"
+      "\n"
+      "options:\n"
+      "  --steps N            run to step N instead (only to extend the run)\n"
+      "  --threads N          threads for the sector mode (0: one per "
+      "processor)\n"
+      "  --quiet              print nothing but errors and a stop\n"
+      "  --progress           show the progress line even when not a "
+      "terminal\n"
+      "  --prev               resume from DIR/checkpoint.prev.bin, the one "
+      "before\n"
+      "  --help               show this help\n"
+      "\n"
+      "exit codes as for 'drumca run' (see 'drumca run --help').\n",
+      out);
 }
 
 static bool is_setting(const char *name) {
@@ -97,8 +98,8 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
       i++;
       continue;
     }
-    const int next = cli_next_flag(argc, argv, i, "resume", name, sizeof name,
-                                   &value);
+    const int next =
+        cli_next_flag(argc, argv, i, "resume", name, sizeof name, &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     i = next;
@@ -106,8 +107,8 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
       resume_usage(stdout);
       return CLI_EXIT_OK;
     }
-    bool *given = strcmp(name, "steps") == 0     ? &steps_given
-                  : strcmp(name, "threads") == 0 ? &threads_given
+    bool *given = strcmp(name, "steps") == 0      ? &steps_given
+                  : strcmp(name, "threads") == 0  ? &threads_given
                   : strcmp(name, "progress") == 0 ? &progress_given
                   : strcmp(name, "quiet") == 0    ? &quiet_given
                                                   : NULL;

@@ -27,9 +27,8 @@ int cli_run(int argc, char **argv) {
   drumca_run *run = NULL;
   drumca_error err = {{0}};
   const drumca_status st = drumca_run_open(&cfg, &run, &err);
-  const bool progress =
-      cfg.progress == DRUMCA_PROGRESS_ON ||
-      (cfg.progress == DRUMCA_PROGRESS_AUTO && isatty(2));
+  const bool progress = cfg.progress == DRUMCA_PROGRESS_ON ||
+                        (cfg.progress == DRUMCA_PROGRESS_AUTO && isatty(2));
   const bool quiet = cfg.quiet;
   drumca_config_free(&cfg);
   if (st != DRUMCA_OK) {

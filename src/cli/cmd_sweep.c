@@ -11,9 +11,9 @@
  * job whose run.json says it finished with the same parameters is never
  * run again, so a sweep run twice does no work the second time. The sweep
  * itself removes from a job directory only the files drumca writes there
- * (drumca_rundir_clear), and only while it holds the directory's lock; a directory
- * another drumca process holds is never read or started in. A job ends
- * with the sweep, even a killed one (parent_death.h). Every mistake in the
+ * (drumca_rundir_clear), and only while it holds the directory's lock; a
+ * directory another drumca process holds is never read or started in. A job
+ * ends with the sweep, even a killed one (parent_death.h). Every mistake in the
  * spec ends in one "drumca: error:" line and exit 2 before any job starts.
  *
  * Why child processes rather than threads: the CLI drives one run per
@@ -58,8 +58,10 @@ static void sweep_usage(FILE *out) {
       "\n"
       "Runs every parameter set of SPEC_FILE as its own 'drumca run' into\n"
       "OUT/<job name>/, N at a time, skipping the jobs already finished and\n"
-      "resuming the interrupted ones, then writes OUT/summary.csv (one row per\n"
-      "job), OUT/summary_mean.csv (the mean over seeds) and, where fab and fbb\n"
+      "resuming the interrupted ones, then writes OUT/summary.csv (one row "
+      "per\n"
+      "job), OUT/summary_mean.csv (the mean over seeds) and, where fab and "
+      "fbb\n"
       "are both [grid] keys, the phase diagram OUT/phase.png (radial and\n"
       "axial index over fab x fbb). Under mpirun, job i runs on rank\n"
       "i % ranks and rank 0 writes the summary.\n"
@@ -76,7 +78,8 @@ static void sweep_usage(FILE *out) {
       "  after its run and grid values: NAME_fab=0.2_seed=1.\n"
       "\n"
       "options:\n"
-      "  --jobs N      jobs at once on this machine (default: the spec's jobs,\n"
+      "  --jobs N      jobs at once on this machine (default: the spec's "
+      "jobs,\n"
       "                else one per processor)\n"
       "  --out DIR     the sweep's directory (default: the spec's out, else\n"
       "                drumca-sweep)\n"
@@ -109,10 +112,10 @@ static int parse_sweep_args(int argc, char **argv, sweep_args *a) {
       sweep_usage(stdout);
       return CLI_EXIT_OK;
     }
-    const bool is_jobs = strncmp(arg, "--jobs", 6) == 0 &&
-                         (arg[6] == '\0' || arg[6] == '=');
-    const bool is_out = strncmp(arg, "--out", 5) == 0 &&
-                        (arg[5] == '\0' || arg[5] == '=');
+    const bool is_jobs =
+        strncmp(arg, "--jobs", 6) == 0 && (arg[6] == '\0' || arg[6] == '=');
+    const bool is_out =
+        strncmp(arg, "--out", 5) == 0 && (arg[5] == '\0' || arg[5] == '=');
     if (is_jobs || is_out) {
       const char *eq = strchr(arg, '=');
       const char *value = eq != NULL ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
@@ -475,7 +478,8 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
     report_busy(R, i);
     return CLI_CHILD_DONE;
   }
-  if (js->act == ACT_RESUME && code == CLI_EXIT_USAGE && cli_stop_count() == 0) {
+  if (js->act == ACT_RESUME && code == CLI_EXIT_USAGE &&
+      cli_stop_count() == 0) {
     print_prefix(R);
     printf("%s: its checkpoint cannot be resumed (see %s/logs/%s.log); "
            "starting it again\n",
@@ -483,8 +487,8 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
     js->act = ACT_RUN;
     return CLI_CHILD_AGAIN;
   }
-  const bool stopped = code == CLI_EXIT_STOPPED ||
-                       (cli_stop_count() > 0 && code > 128);
+  const bool stopped =
+      code == CLI_EXIT_STOPPED || (cli_stop_count() > 0 && code > 128);
   js->done = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
   js->failed = !js->done && !stopped;
   if (js->done)
@@ -496,8 +500,8 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
   else if (stopped)
     printf("%s: stopped at a checkpoint (%.1f s)\n", name, secs);
   else
-    printf("%s: failed with exit code %d (%.1f s); see %s/logs/%s.log\n",
-           name, code, secs, R->s->out, name);
+    printf("%s: failed with exit code %d (%.1f s); see %s/logs/%s.log\n", name,
+           code, secs, R->s->out, name);
   fflush(stdout);
   return CLI_CHILD_DONE;
 }
@@ -505,8 +509,8 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
 /* ------------------------------------------------------------ the jobs -- */
 
 /* How long the sweep waits, in all, for job directories that another
- * drumca process holds (drumca_rundir_lock) before it gives those jobs up as busy:
- * the jobs of a sweep killed a moment ago are still finishing their step
+ * drumca process holds (drumca_rundir_lock) before it gives those jobs up as
+ * busy: the jobs of a sweep killed a moment ago are still finishing their step
  * and writing their checkpoint (parent_death.h), and the sweep run again
  * must neither read their files half-written nor start beside them.
  * DRUMCA_SWEEP_LOCK_WAIT (seconds, 0 to 3600) changes it. */
@@ -514,9 +518,8 @@ static double lock_wait_seconds(void) {
   const char *v = getenv("DRUMCA_SWEEP_LOCK_WAIT");
   char *end = NULL;
   const double w = v != NULL ? strtod(v, &end) : 30.0;
-  return v == NULL || end == v || *end != '\0' || !(w >= 0 && w <= 3600)
-             ? 30.0
-             : w;
+  return v == NULL || end == v || *end != '\0' || !(w >= 0 && w <= 3600) ? 30.0
+                                                                         : w;
 }
 
 /* Waits, polling, until no other process holds dir's lock or the deadline
@@ -593,8 +596,8 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
   print_prefix(&R);
   printf("%zu jobs in %s: %zu done before, %zu to resume, %zu to start%s "
          "(%d at a time)\n",
-         ndone + nqueue + nbusy, s->out, ndone, nresume, nqueue - nresume,
-         busy, jobs);
+         ndone + nqueue + nbusy, s->out, ndone, nresume, nqueue - nresume, busy,
+         jobs);
   fflush(stdout);
 
   const cli_child_ops ops = {&R, start_job, job_ended};
@@ -621,8 +624,7 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
   } else if (failed > 0 || nbusy > 0) {
     if (failed > 0) {
       print_prefix(&R);
-      printf("%zu job(s) failed; their logs are in %s/logs/\n", failed,
-             s->out);
+      printf("%zu job(s) failed; their logs are in %s/logs/\n", failed, s->out);
     }
     if (nbusy > 0) {
       print_prefix(&R);

@@ -51,7 +51,7 @@ void cli_install_stop_signals(void) {
 }
 
 int cli_exit_code(drumca_status st) {
-  return st == DRUMCA_OK                                ? CLI_EXIT_OK
+  return st == DRUMCA_OK                               ? CLI_EXIT_OK
          : st == DRUMCA_EINVAL || st == DRUMCA_EFORMAT ? CLI_EXIT_USAGE
          : st == DRUMCA_EOVERFLOW                      ? CLI_EXIT_OVERFLOW
                                                        : CLI_EXIT_FAILURE;

@@ -13,28 +13,33 @@
 #include "parent_death.h"
 
 static void usage(FILE *out) {
-  fputs("usage: drumca <command> [options]\n"
-        "\n"
-        "drumca simulates the segregation of a binary granular mixture (smooth\n"
-        "A, rough B grains) in a slowly rotating drum, with the 3-D cellular\n"
-        "automaton of T. Yanagita, Phys. Rev. Lett. 82, 3488 (1999).\n"
-        "\n"
-        "commands:\n"
-        "  run        run a simulation and write its outputs (drumca run --help)\n"
-        "  resume     continue a stopped run from its checkpoint (drumca resume --help)\n"
-        "  plot       draw a run's figures as PNG files (drumca plot --help)\n"
-        "  bench      measure the engines' speed and memory (drumca bench --help)\n"
-        "  criteria   measure the paper's claims on a run (drumca criteria --help)\n"
-        "  reproduce  run the paper's scenarios and write a report\n"
-        "             (drumca reproduce --help)\n"
-        "  sweep      run a grid of parameter sets, then a summary and a phase\n"
-        "             diagram (drumca sweep --help)\n"
-        "  help       show this help; 'drumca help CMD' that of CMD\n"
-        "\n"
-        "options:\n"
-        "  --help     show this help\n"
-        "  --version  print the version\n",
-        out);
+  fputs(
+      "usage: drumca <command> [options]\n"
+      "\n"
+      "drumca simulates the segregation of a binary granular mixture (smooth\n"
+      "A, rough B grains) in a slowly rotating drum, with the 3-D cellular\n"
+      "automaton of T. Yanagita, Phys. Rev. Lett. 82, 3488 (1999).\n"
+      "\n"
+      "commands:\n"
+      "  run        run a simulation and write its outputs (drumca run "
+      "--help)\n"
+      "  resume     continue a stopped run from its checkpoint (drumca resume "
+      "--help)\n"
+      "  plot       draw a run's figures as PNG files (drumca plot --help)\n"
+      "  bench      measure the engines' speed and memory (drumca bench "
+      "--help)\n"
+      "  criteria   measure the paper's claims on a run (drumca criteria "
+      "--help)\n"
+      "  reproduce  run the paper's scenarios and write a report\n"
+      "             (drumca reproduce --help)\n"
+      "  sweep      run a grid of parameter sets, then a summary and a phase\n"
+      "             diagram (drumca sweep --help)\n"
+      "  help       show this help; 'drumca help CMD' that of CMD\n"
+      "\n"
+      "options:\n"
+      "  --help     show this help\n"
+      "  --version  print the version\n",
+      out);
 }
 
 static int dispatch(int argc, char **argv);

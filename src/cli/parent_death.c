@@ -65,8 +65,7 @@ static void arm_job(pid_t parent) {
   sa.sa_handler = on_parent_death;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = SA_RESTART;
-  if (sigaction(relay, &sa, NULL) != 0 ||
-      prctl(PR_SET_PDEATHSIG, relay) != 0)
+  if (sigaction(relay, &sa, NULL) != 0 || prctl(PR_SET_PDEATHSIG, relay) != 0)
     return;
   /* The sweep may have died between the spawn and the prctl: then the
    * kernel sends nothing, and this process has been reparented. Nothing

@@ -14,8 +14,7 @@ double cli_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-void cli_progress_start(cli_progress *p, bool enabled, long first,
-                        long total) {
+void cli_progress_start(cli_progress *p, bool enabled, long first, long total) {
   p->enabled = enabled;
   p->first = first;
   p->total = total;

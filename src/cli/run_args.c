@@ -48,24 +48,25 @@ void cli_run_usage(FILE *out) {
       fprintf(out, "  %-20s %s\n", left, s->help);
   }
   drumca_config_free(&defaults);
-  fputs("  --help               show this help\n"
-        "\n"
-        "With --checkpoint-every N the whole state is saved every N steps (and\n"
-        "at the end) in OUT/checkpoint.bin, the one before kept as\n"
-        "OUT/checkpoint.prev.bin; SIGINT, SIGTERM or SIGUSR1 ends the current\n"
-        "step, writes a checkpoint and stops (a second one stops at once);\n"
-        "'drumca resume OUT' continues, giving the bytes of an uninterrupted\n"
-        "run.\n"
-        "\n"
-        "Under mpirun (an MPI build) the ranks share the --sectors K slabs\n"
-        "(K >= ranks) and give the bytes of the one-process run with the same\n"
-        "K; stop such a run with SIGUSR1 to mpirun (docs/mpi.md).\n"
-        "\n"
-        "exit codes: 0 done, 1 I/O or memory failure, 2 bad usage or input,\n"
-        "3 the rotation overflowed nz (raise --nz or lower --fill),\n"
-        "4 stopped by a signal with a checkpoint written (resume it),\n"
-        "128+N killed by a second signal N before the checkpoint\n",
-        out);
+  fputs(
+      "  --help               show this help\n"
+      "\n"
+      "With --checkpoint-every N the whole state is saved every N steps (and\n"
+      "at the end) in OUT/checkpoint.bin, the one before kept as\n"
+      "OUT/checkpoint.prev.bin; SIGINT, SIGTERM or SIGUSR1 ends the current\n"
+      "step, writes a checkpoint and stops (a second one stops at once);\n"
+      "'drumca resume OUT' continues, giving the bytes of an uninterrupted\n"
+      "run.\n"
+      "\n"
+      "Under mpirun (an MPI build) the ranks share the --sectors K slabs\n"
+      "(K >= ranks) and give the bytes of the one-process run with the same\n"
+      "K; stop such a run with SIGUSR1 to mpirun (docs/mpi.md).\n"
+      "\n"
+      "exit codes: 0 done, 1 I/O or memory failure, 2 bad usage or input,\n"
+      "3 the rotation overflowed nz (raise --nz or lower --fill),\n"
+      "4 stopped by a signal with a checkpoint written (resume it),\n"
+      "128+N killed by a second signal N before the checkpoint\n",
+      out);
 }
 
 /* The index of setting `name` in config.h's table, or -1. */
@@ -159,8 +160,8 @@ static int refuse_repeats(int argc, char **argv) {
   const char *value = NULL;
   int code = -1;
   for (int i = 1; i < argc && code < 0;) {
-    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
-                                   &value);
+    const int next =
+        cli_next_flag(argc, argv, i, "run", name, sizeof name, &value);
     if (next < 0) {
       code = CLI_EXIT_USAGE;
       break;
@@ -191,8 +192,8 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg) {
     return code;
   /* First pass: --help and --config, so that flags override the file. */
   for (int i = 1; i < argc;) {
-    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
-                                   &value);
+    const int next =
+        cli_next_flag(argc, argv, i, "run", name, sizeof name, &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     if (strcmp(name, "help") == 0) {
@@ -211,8 +212,8 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg) {
   /* Second pass: a --preset sets a whole reading, so it goes before the
    * single flags that may adjust it, wherever it stands. */
   for (int i = 1; i < argc;) {
-    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
-                                   &value);
+    const int next =
+        cli_next_flag(argc, argv, i, "run", name, sizeof name, &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     drumca_error err;
@@ -225,8 +226,8 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg) {
   }
   bool h0_flag = false, fill_flag = false;
   for (int i = 1; i < argc;) {
-    const int next = cli_next_flag(argc, argv, i, "run", name, sizeof name,
-                                   &value);
+    const int next =
+        cli_next_flag(argc, argv, i, "run", name, sizeof name, &value);
     if (next < 0)
       return CLI_EXIT_USAGE;
     if (strcmp(name, "config") != 0 && strcmp(name, "preset") != 0) {
@@ -251,4 +252,3 @@ int cli_parse_run_args(int argc, char **argv, struct drumca_config *cfg) {
   }
   return -1;
 }
-

@@ -24,9 +24,10 @@
 #include "drumca/status.h"
 
 enum {
-  SWEEP_MAX_JOBS = 10000,  /* jobs in one spec */
-  SWEEP_NAME_MAX = 160,    /* bytes of a job's directory name */
-  SWEEP_RUN_NAME_MAX = 40, /* bytes of a [run NAME] (inih keeps 50 of a section) */
+  SWEEP_MAX_JOBS = 10000, /* jobs in one spec */
+  SWEEP_NAME_MAX = 160,   /* bytes of a job's directory name */
+  SWEEP_RUN_NAME_MAX =
+      40, /* bytes of a [run NAME] (inih keeps 50 of a section) */
   SWEEP_MAX_CONCURRENT = 1024,
   /* OUT/<name>, and a file in it (the names drumca writes are short) */
   SWEEP_DIR_LEN = DRUMCA_PATH_MAX + SWEEP_NAME_MAX + 2,
@@ -64,11 +65,11 @@ typedef struct sweep_run {
 } sweep_run;
 
 typedef struct sweep_job {
-  char *name;   /* its directory under out: "fab=0.3_fbb=0.5_seed=2" */
-  char *group;  /* name without the seed: its row of the mean table */
-  char *figure; /* name without fab, fbb and seed: its phase diagram */
-  long run;     /* index into runs, -1 when the spec has none */
-  size_t *pick; /* pick[a]: the index of axis a's value */
+  char *name;      /* its directory under out: "fab=0.3_fbb=0.5_seed=2" */
+  char *group;     /* name without the seed: its row of the mean table */
+  char *figure;    /* name without fab, fbb and seed: its phase diagram */
+  long run;        /* index into runs, -1 when the spec has none */
+  size_t *pick;    /* pick[a]: the index of axis a's value */
   double fab, fbb; /* as the job's config has them */
   uint64_t seed;
 } sweep_job;

@@ -70,11 +70,16 @@ static void sanitise(char *s) {
 
 /* The entries of the sweep's own directory: a job named so would write
  * into one of them, or the sweep over a job (docs/sweep.md). */
-static const char *const sweep_entries[] = {
-    "logs",          "sweep.ini",          "sweep.ini.tmp",
-    "sweep.lock",    "summary.csv",        "summary.csv.tmp",
-    "summary_mean.csv", "summary_mean.csv.tmp", "phase.png",
-    "phase.png.tmp"};
+static const char *const sweep_entries[] = {"logs",
+                                            "sweep.ini",
+                                            "sweep.ini.tmp",
+                                            "sweep.lock",
+                                            "summary.csv",
+                                            "summary.csv.tmp",
+                                            "summary_mean.csv",
+                                            "summary_mean.csv.tmp",
+                                            "phase.png",
+                                            "phase.png.tmp"};
 
 const char *sweep_unsafe_name(const char *name) {
   if (name[0] == '\0')
@@ -119,8 +124,8 @@ static int fail(spec_ctx *c, int line, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(what, sizeof what, fmt, ap);
   va_end(ap);
-  c->status = drumca_fail(c->err, DRUMCA_EINVAL, "%s:%d: %s", c->s->path,
-                          line, what);
+  c->status =
+      drumca_fail(c->err, DRUMCA_EINVAL, "%s:%d: %s", c->s->path, line, what);
   return 0;
 }
 
@@ -189,16 +194,17 @@ static void note_section(spec_ctx *c, const char *line) {
   sanitise(clean);
   for (size_t i = 0; i < s->nruns; i++)
     if (strcmp(s->runs[i].name, clean) == 0) {
-      fail(c, line_no, "[run %s] is given twice (the first on line %d)",
-           clean, s->runs[i].line);
+      fail(c, line_no, "[run %s] is given twice (the first on line %d)", clean,
+           s->runs[i].line);
       return;
     }
   /* The name is a directory under the sweep's: never '..' (a sweep's
    * cleanup would then reach the folder above) nor one of its own. */
   const char *unsafe = sweep_unsafe_name(clean);
   if (unsafe != NULL) {
-    fail(c, line_no, "[run %s] cannot name a job directory: %s; name the "
-                     "run otherwise",
+    fail(c, line_no,
+         "[run %s] cannot name a job directory: %s; name the "
+         "run otherwise",
          clean, unsafe);
     return;
   }
@@ -299,8 +305,8 @@ static uint64_t text_hash(const char *s) {
 
 /* Whether value is the setting of one of axis a's values already listed;
  * *same is then that value's spelling. -1 when out of memory. */
-static int same_setting(const sweep_axis *a, const char *value,
-                        uint64_t *hash, const char **same) {
+static int same_setting(const sweep_axis *a, const char *value, uint64_t *hash,
+                        const char **same) {
   char *text = setting_text(a->key, value);
   if (text == NULL)
     return -1;
@@ -326,8 +332,7 @@ static int same_setting(const sweep_axis *a, const char *value,
 static int check_value(spec_ctx *c, int line, const char *key,
                        const char *value) {
   if (!is_setting(key))
-    return fail(c, line, "unknown setting '%s' (see 'drumca run --help')",
-                key);
+    return fail(c, line, "unknown setting '%s' (see 'drumca run --help')", key);
   drumca_error e;
   if (drumca_config_set(&c->scratch, key, value, &e) != DRUMCA_OK)
     return fail(c, line, "%s", e.msg);
@@ -336,16 +341,18 @@ static int check_value(spec_ctx *c, int line, const char *key,
 
 /* Adds key = value to a section's list, refusing a repeated key and h0
  * with fill. */
-static int add_setting(spec_ctx *c, sweep_setting **set, size_t *n,
-                       int line, const char *key, const char *value) {
+static int add_setting(spec_ctx *c, sweep_setting **set, size_t *n, int line,
+                       const char *key, const char *value) {
   for (size_t i = 0; i < *n; i++)
     if (same_choice((*set)[i].key, key))
       return strcmp((*set)[i].key, key) == 0
-                 ? fail(c, line, "%s is given twice in one section (first "
-                                 "on line %d)",
+                 ? fail(c, line,
+                        "%s is given twice in one section (first "
+                        "on line %d)",
                         key, (*set)[i].line)
-                 : fail(c, line, "give h0 or fill, not both (%s is on line "
-                                 "%d)",
+                 : fail(c, line,
+                        "give h0 or fill, not both (%s is on line "
+                        "%d)",
                         (*set)[i].key, (*set)[i].line);
   if (!check_value(c, line, key, value))
     return 0;
@@ -360,8 +367,7 @@ static int add_setting(spec_ctx *c, sweep_setting **set, size_t *n,
   return s->key != NULL && s->value != NULL ? 1 : out_of_memory(c);
 }
 
-static int on_sweep(spec_ctx *c, int line, const char *key,
-                    const char *value) {
+static int on_sweep(spec_ctx *c, int line, const char *key, const char *value) {
   sweep_spec *s = c->s;
   if (strcmp(key, "out") == 0) {
     drumca_error e;
@@ -394,8 +400,7 @@ static int on_grid(spec_ctx *c, int line, const char *key, const char *value) {
   if (why != NULL)
     return fail(c, line, "%s: %s", key, why);
   if (!is_setting(key))
-    return fail(c, line, "unknown setting '%s' (see 'drumca run --help')",
-                key);
+    return fail(c, line, "unknown setting '%s' (see 'drumca run --help')", key);
   sweep_axis *a = NULL;
   for (size_t i = 0; i < s->naxes; i++) {
     if (strcmp(s->axes[i].key, key) == 0)
@@ -445,8 +450,8 @@ static int on_grid(spec_ctx *c, int line, const char *key, const char *value) {
       break;
     }
     if (dup > 0)
-      ok = fail(c, line, "%s: %s and %s are the same value, listed twice",
-                key, same, item);
+      ok = fail(c, line, "%s: %s and %s are the same value, listed twice", key,
+                same, item);
     if (ok) {
       uint64_t *h = realloc(a->hash, (a->n + 1) * sizeof *h);
       if (h == NULL) {
@@ -492,8 +497,9 @@ static int on_pair(void *user, const char *section, const char *key,
       return add_setting(c, &r->set, &r->n, line, key, value);
     }
   if (section[0] == '\0')
-    return fail(c, line, "'%s' comes before any section ([sweep], [grid] or "
-                         "[run NAME])",
+    return fail(c, line,
+                "'%s' comes before any section ([sweep], [grid] or "
+                "[run NAME])",
                 key);
   return fail(c, line, "unknown section [%s]", section);
 }
@@ -669,8 +675,7 @@ static drumca_status build_jobs(sweep_spec *s, drumca_error *err) {
                          "%s:%d: the job name '%s' cannot name a job "
                          "directory: %s",
                          s->path,
-                         j->run >= 0 ? s->runs[j->run].line
-                                     : s->axes[0].line,
+                         j->run >= 0 ? s->runs[j->run].line : s->axes[0].line,
                          buf, unsafe);
     if ((j->name = dup_str(buf)) == NULL)
       return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
@@ -710,8 +715,8 @@ drumca_status sweep_spec_load(const char *path, sweep_spec *s,
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
   FILE *f = fopen(path, "r");
   if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot read sweep spec '%s': %s",
-                       path, strerror(errno));
+    return drumca_fail(err, DRUMCA_EIO, "cannot read sweep spec '%s': %s", path,
+                       strerror(errno));
   spec_ctx c;
   memset(&c, 0, sizeof c);
   c.s = s;
@@ -731,8 +736,8 @@ drumca_status sweep_spec_load(const char *path, sweep_spec *s,
   /* A directory given as the file ends its lines as EOF would (EISDIR);
    * it must not pass for an empty spec. */
   if (c.status == DRUMCA_OK && read_error)
-    return drumca_fail(err, DRUMCA_EIO, "cannot read sweep spec '%s': %s",
-                       path, strerror(read_errno != 0 ? read_errno : EIO));
+    return drumca_fail(err, DRUMCA_EIO, "cannot read sweep spec '%s': %s", path,
+                       strerror(read_errno != 0 ? read_errno : EIO));
   if (c.status != DRUMCA_OK)
     return c.status;
   if (rc == -2)

@@ -50,8 +50,8 @@ static void read_result(const sweep_spec *s, const sweep_job *j,
   if (cJSON_IsString(status)) {
     /* A word for a CSV field, whatever the file says. */
     size_t k = 0;
-    for (const char *c = status->valuestring;
-         *c && k + 1 < sizeof r->status; c++)
+    for (const char *c = status->valuestring; *c && k + 1 < sizeof r->status;
+         c++)
       if ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || *c == '-')
         r->status[k++] = *c;
     r->status[k] = '\0';
@@ -63,10 +63,10 @@ static void read_result(const sweep_spec *s, const sweep_job *j,
   memset(&t, 0, sizeof t);
   if (drumca_table_read_csv(path, &t, &err) == DRUMCA_OK && t.nrows > 0) {
     const size_t last = t.nrows - 1;
-    static const char *const cols[6] = {"t",       "radial_index",
+    static const char *const cols[6] = {"t",           "radial_index",
                                         "axial_index", "n_bands",
-                                        "k_star",  "surface_b_fraction"};
-    double *out[6] = {&r->t,      &r->radial, &r->axial,
+                                        "k_star",      "surface_b_fraction"};
+    double *out[6] = {&r->t,       &r->radial, &r->axial,
                       &r->n_bands, &r->k_star, &r->surface_b};
     for (int c = 0; c < 6; c++) {
       const double *col = drumca_table_column(&t, cols[c]);
@@ -324,8 +324,8 @@ static int write_means(const sweep_spec *s, const job_result *res) {
     put_keys(f, s, j, true);
     fprintf(f, ",%zu,%zu", m->jobs, m->done);
     const double v[9] = {m->radial, m->radial_min, m->radial_max,
-                          m->axial,  m->axial_min,  m->axial_max,
-                          m->bands,  m->kstar,      m->surface};
+                         m->axial,  m->axial_min,  m->axial_max,
+                         m->bands,  m->kstar,      m->surface};
     for (int c = 0; c < 9; c++) {
       fputc(',', f);
       put_num(f, v[c], false);
@@ -420,7 +420,7 @@ static int draw_one(const sweep_spec *s, const job_result *res,
              s->axis_seed >= 0 ? "its seeds" : "its runs");
     snprintf(name, sizeof name, "phase%s%s.png", figure[0] != '\0' ? "_" : "",
              figure);
-    const drumca_phase_map map = {nfab, nfbb, fab,   fbb,  radial,
+    const drumca_phase_map map = {nfab,  nfbb,   fab,   fbb, radial,
                                   axial, p->faa, title, sub};
     drumca_config_free(&cfg);
     if (drumca_plot_phase(&map, s->out, name, &err) != DRUMCA_OK) {
@@ -446,9 +446,8 @@ static int write_phase(const sweep_spec *s, const job_result *res) {
   }
   size_t *id = malloc(s->njobs * sizeof *id);
   size_t *first = malloc(s->njobs * sizeof *first);
-  const size_t groups = id != NULL && first != NULL
-                            ? group_jobs(s, true, id, first)
-                            : 0;
+  const size_t groups =
+      id != NULL && first != NULL ? group_jobs(s, true, id, first) : 0;
   int code = groups > 0 ? -1 : CLI_EXIT_FAILURE;
   if (groups == 0)
     cli_error("out of memory drawing the phase diagram");

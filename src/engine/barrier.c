@@ -45,8 +45,7 @@ void drumca_barrier_wait(drumca_barrier *b) {
     atomic_store(&b->arrived, 0u);
     atomic_fetch_add(&b->round, 1u);
     if (atomic_load(&b->sleepers) > 0u)
-      syscall(SYS_futex, &b->round, FUTEX_WAKE_PRIVATE, INT_MAX, NULL, NULL,
-              0);
+      syscall(SYS_futex, &b->round, FUTEX_WAKE_PRIVATE, INT_MAX, NULL, NULL, 0);
     return;
   }
   for (int i = 0; i < BARRIER_SPINS; i++) {

@@ -22,10 +22,10 @@
 #include <stdatomic.h>
 
 typedef struct drumca_barrier {
-  int n;                        /* threads of the team */
-  atomic_uint arrived;          /* threads at the barrier of this round */
-  atomic_uint round;            /* rounds completed; the futex word */
-  atomic_uint sleepers;         /* threads asleep on the futex word */
+  int n;                /* threads of the team */
+  atomic_uint arrived;  /* threads at the barrier of this round */
+  atomic_uint round;    /* rounds completed; the futex word */
+  atomic_uint sleepers; /* threads asleep on the futex word */
 } drumca_barrier;
 
 /* A barrier for a team of n >= 1 threads. */

@@ -25,7 +25,8 @@
 
 /* ------------------------------------------------------------- layout -- */
 
-/* Slab i of k along ny: [i ny / k, (i + 1) ny / k), as drumca_sim_set_sectors. */
+/* Slab i of k along ny: [i ny / k, (i + 1) ny / k), as drumca_sim_set_sectors.
+ */
 static int slab_start(int ny, int k, int i) {
   return (int)((int64_t)i * ny / k);
 }
@@ -51,8 +52,8 @@ drumca_status drumca_mpi_agree(MPI_Comm comm, drumca_status st,
   int code = (int)st;
   MPI_Bcast(&code, 1, MPI_INT, first, comm);
   char scratch[DRUMCA_ERROR_LEN];
-  MPI_Bcast(err != NULL ? err->msg : scratch, DRUMCA_ERROR_LEN, MPI_CHAR,
-            first, comm);
+  MPI_Bcast(err != NULL ? err->msg : scratch, DRUMCA_ERROR_LEN, MPI_CHAR, first,
+            comm);
   return (drumca_status)code;
 }
 
@@ -153,10 +154,9 @@ static drumca_status alloc_part(drumca_dist *d, int threads,
                        "out of memory for the exchange buffers");
   if (!draw)
     return DRUMCA_OK;
-  st = drumca_lattice_init_mixed_slices(d->sim->lat, p->ny,
-                                        d->y_first - d->ghost_lo,
-                                        drumca_params_h0(p), p->lambda,
-                                        &d->sim->rng, err);
+  st = drumca_lattice_init_mixed_slices(
+      d->sim->lat, p->ny, d->y_first - d->ghost_lo, drumca_params_h0(p),
+      p->lambda, &d->sim->rng, err);
   if (st == DRUMCA_OK)
     st = drumca_sim_set_engine(d->sim, engine, err);
   return st;
@@ -178,8 +178,7 @@ drumca_status drumca_dist_alloc(MPI_Comm comm, const drumca_params *p, int k,
                      "--sectors %d",
                      probe.size, k);
   if (st == DRUMCA_OK && threads < 1)
-    st = drumca_fail(err, DRUMCA_EINVAL, "threads = %d must be >= 1",
-                     threads);
+    st = drumca_fail(err, DRUMCA_EINVAL, "threads = %d must be >= 1", threads);
   drumca_dist *d = NULL;
   if (st == DRUMCA_OK) {
     d = calloc(1, sizeof *d);
@@ -259,8 +258,7 @@ static void exchange(drumca_dist *d, int colour) {
     } else {
       at[side] = side == 0 ? own_lo - DRUMCA_DIST_GHOST
                            : own_hi - DRUMCA_SLIDE_WRITE_REACH;
-      MPI_Irecv(d->buf[side], count, MPI_BYTE, peer, side, d->comm,
-                &req[n++]);
+      MPI_Irecv(d->buf[side], count, MPI_BYTE, peer, side, d->comm, &req[n++]);
     }
   }
   MPI_Waitall(n, req, MPI_STATUSES_IGNORE);
@@ -276,8 +274,8 @@ void drumca_dist_fill_ghosts(drumca_dist *d) {
   drumca_lattice *lat = d->sim->lat;
   const int own_lo = d->ghost_lo, own_hi = d->ghost_lo + d->y_count;
   const int g = DRUMCA_DIST_GHOST;
-  const int count = (int)((size_t)lat->nx * (size_t)g *
-                          ((size_t)lat->nz + sizeof(int32_t)));
+  const int count =
+      (int)((size_t)lat->nx * (size_t)g * ((size_t)lat->nz + sizeof(int32_t)));
   uint8_t *out[2] = {d->buf[0], d->buf[1]};
   uint8_t *in[2] = {d->buf[0] + count, d->buf[1] + count};
   MPI_Request req[4];

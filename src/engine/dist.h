@@ -57,23 +57,23 @@ _Static_assert(DRUMCA_SECTOR_MIN_WIDTH >= DRUMCA_DIST_GHOST,
 typedef struct drumca_dist {
   MPI_Comm comm;
   int rank, size;
-  drumca_params global;     /* the whole drum's parameters */
-  int k;                    /* sectors of the whole axis */
+  drumca_params global;       /* the whole drum's parameters */
+  int k;                      /* sectors of the whole axis */
   int slab_first, slab_count; /* this rank's slabs */
-  int y_first, y_count;     /* and its slices of the whole, y_first .. */
-  int ghost_lo, ghost_hi;   /* ghost slices below and above its own */
-  int neighbour[2];         /* ranks across the low and high edges, or
-                               MPI_PROC_NULL at an end wall */
+  int y_first, y_count;       /* and its slices of the whole, y_first .. */
+  int ghost_lo, ghost_hi;     /* ghost slices below and above its own */
+  int neighbour[2];           /* ranks across the low and high edges, or
+                                 MPI_PROC_NULL at an end wall */
   int *all_first, *all_count; /* every rank's y_first and y_count */
-  drumca_sim *sim;          /* this rank's part: local slice ghost_lo + i is
-                               the whole's y_first + i */
-  uint8_t *buf[2];          /* the exchange across each edge, room for
-                               DRUMCA_DIST_SENT slices and for twice
-                               DRUMCA_DIST_GHOST */
-  size_t buf_bytes;         /* one pass's message: DRUMCA_DIST_SENT
-                               slices */
-  double *rho;              /* rho(y) of the own slices */
-  uint64_t *h_x, *h_x_sum;  /* per-x heights of the own slices, and summed */
+  drumca_sim *sim;            /* this rank's part: local slice ghost_lo + i is
+                                 the whole's y_first + i */
+  uint8_t *buf[2];            /* the exchange across each edge, room for
+                                 DRUMCA_DIST_SENT slices and for twice
+                                 DRUMCA_DIST_GHOST */
+  size_t buf_bytes;           /* one pass's message: DRUMCA_DIST_SENT
+                                 slices */
+  double *rho;                /* rho(y) of the own slices */
+  uint64_t *h_x, *h_x_sum;    /* per-x heights of the own slices, and summed */
 } drumca_dist;
 
 /* Cuts the whole drum of parameters p into the sector layout of k slabs
@@ -140,6 +140,5 @@ void drumca_dist_observe(drumca_dist *d, drumca_observer *obs,
 /* drumca_observer_add_profile of the whole drum into rank 0's obs (NULL on
  * the others). */
 void drumca_dist_add_profile(drumca_dist *d, drumca_observer *obs);
-
 
 #endif

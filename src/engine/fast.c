@@ -52,8 +52,8 @@ typedef struct fast_cell {
  * neighbour's stencil, so the neighbour's state takes one step through a
  * table (fill_tables) instead of the twelve-cell count. */
 enum {
-  PAIRS = 91,                /* (na, nb) with na + nb <= 12 */
-  EMPTY_STATE = 2 * PAIRS,   /* an empty column */
+  PAIRS = 91,              /* (na, nb) with na + nb <= 12 */
+  EMPTY_STATE = 2 * PAIRS, /* an empty column */
   STATES = 2 * PAIRS + 1
 };
 
@@ -62,16 +62,16 @@ enum { GAIN_A, GAIN_B, LOSE_A, LOSE_B, STEPS };
 
 struct drumca_fast {
   int nx, ny, nz;
-  size_t stride;        /* ny + 2 */
-  fast_cell *cells;     /* (nx + 2) rows of stride: rows x = -1 .. nx */
-  uint8_t *state;       /* the stencil state of each cell's column, by the
-                           padded index; meaningful where thr != 0 */
-  int64_t off[6];       /* index offset of the target of direction d */
-  uint64_t ny_inverse;  /* floor((2^64 - 1) / ny), for col / ny */
+  size_t stride;           /* ny + 2 */
+  fast_cell *cells;        /* (nx + 2) rows of stride: rows x = -1 .. nx */
+  uint8_t *state;          /* the stencil state of each cell's column, by the
+                              padded index; meaningful where thr != 0 */
+  int64_t off[6];          /* index offset of the target of direction d */
+  uint64_t ny_inverse;     /* floor((2^64 - 1) / ny), for col / ny */
   uint64_t stride_inverse; /* the same for the stride */
   uint8_t state_of[2][13][13]; /* state by species (A, B), nA, nB */
-  uint16_t thr_of[STATES];      /* threshold by state */
-  uint8_t step[STEPS][STATES];  /* the state after a change of one cell */
+  uint16_t thr_of[STATES];     /* threshold by state */
+  uint8_t step[STEPS][STATES]; /* the state after a change of one cell */
 };
 
 static size_t padded(const drumca_fast *f, int x, int y) {
@@ -183,8 +183,8 @@ void drumca_fast_reload(drumca_fast *f, const drumca_sim *sim) {
   copy_heights(f, sim, 0, f->ny);
 }
 
-void drumca_fast_reload_columns(drumca_fast *f, const drumca_sim *sim,
-                                int y_lo, int y_hi) {
+void drumca_fast_reload_columns(drumca_fast *f, const drumca_sim *sim, int y_lo,
+                                int y_hi) {
   const drumca_lattice *lat = sim->lat;
   /* A column's threshold reads its stencil, y - 1 .. y + 1. */
   const int c_lo = y_lo > 0 ? y_lo - 1 : 0;
@@ -250,8 +250,8 @@ static inline unsigned cell_pair(const uint8_t *cells) {
 
 /* The stencil state of column (x, y), whose height is h (EMPTY_STATE for
  * an empty column); its threshold is thr_of[state]. */
-static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim,
-                             int x, int y, int32_t h) {
+static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim, int x,
+                             int y, int32_t h) {
   const drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const size_t c = drumca_col(lat, x, y);
@@ -296,8 +296,8 @@ static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim,
 
 /* Learns the threshold (and stencil state) of the column at padded index
  * p, (x, y), from its stencil. */
-static inline uint16_t relearn(drumca_fast *f, const drumca_sim *sim,
-                               size_t p, int x, int y) {
+static inline uint16_t relearn(drumca_fast *f, const drumca_sim *sim, size_t p,
+                               int x, int y) {
   const uint8_t st = stencil_state(f, sim, x, y, f->cells[p].h);
   f->state[p] = st;
   return f->cells[p].thr = f->thr_of[st];
@@ -397,8 +397,8 @@ static bool threshold_survives(const drumca_fast *f, const drumca_rules *rules,
   return true;
 }
 
-void drumca_fast_rotate_forget(drumca_fast *f, const drumca_sim *sim,
-                               int y_lo, int y_hi) {
+void drumca_fast_rotate_forget(drumca_fast *f, const drumca_sim *sim, int y_lo,
+                               int y_hi) {
   for (int x = 0; x < f->nx; x++)
     for (int y = y_lo; y < y_hi; y++)
       if (!threshold_survives(f, &sim->rules, x, y))
@@ -426,9 +426,8 @@ drumca_status drumca_fast_rotate(drumca_fast *f, drumca_sim *sim,
 /* The accepted move of the top of column col (x, y) in direction d: the
  * reference's move, plus the cache upkeep. Kept out of line: it runs for
  * about 1 attempt in 100, and inlining it would crowd the loop's registers. */
-__attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
-                                           uint64_t col, int x, int y,
-                                           uint64_t d) {
+__attribute__((noinline)) static void
+move(drumca_fast *f, drumca_sim *sim, uint64_t col, int x, int y, uint64_t d) {
   drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const bool periodic = rules->periodic_y;
@@ -469,10 +468,8 @@ __attribute__((noinline)) static void move(drumca_fast *f, drumca_sim *sim,
   }
 }
 
-__attribute__((noinline)) static uint16_t learn_threshold(drumca_fast *f,
-                                                          const drumca_sim *sim,
-                                                          size_t p, int x,
-                                                          int y) {
+__attribute__((noinline)) static uint16_t
+learn_threshold(drumca_fast *f, const drumca_sim *sim, size_t p, int x, int y) {
   return relearn(f, sim, p, x, y);
 }
 
@@ -562,7 +559,8 @@ static inline uint64_t decide_block(drumca_fast *f, drumca_sim *sim,
       if (dh < (int32_t)t)
         continue;
     }
-    move(f, sim, drumca_col(sim->lat, x, y), x, y, direction(f, b->target[j] - (int64_t)p));
+    move(f, sim, drumca_col(sim->lat, x, y), x, y,
+         direction(f, b->target[j] - (int64_t)p));
     accepted++;
   }
   return accepted;
@@ -607,8 +605,7 @@ void drumca_fast_sector_slides(drumca_fast *f, drumca_sim *sim,
       const uint64_t x = divide(local, width, sec->width_inverse);
       /* padded(x, y0 + local - x w) = local + x (stride - w) + stride +
        * y0 + 1 */
-      draw_into(&b, j, f, (size_t)(local + x * skip + base),
-                u - 6 * local);
+      draw_into(&b, j, f, (size_t)(local + x * skip + base), u - 6 * local);
     }
     accepted += decide_block(f, sim, &b, m);
   }
@@ -640,7 +637,8 @@ drumca_status drumca_fast_check(const drumca_fast *f, const drumca_sim *sim,
                            (unsigned)f->state[p], (unsigned)f->thr_of[st],
                            (unsigned)st);
     }
-    const int32_t left = f->cells[padded(f, x, -1)].h, right = f->cells[padded(f, x, f->ny)].h;
+    const int32_t left = f->cells[padded(f, x, -1)].h,
+                  right = f->cells[padded(f, x, f->ny)].h;
     const int32_t want_left = sim->rules.periodic_y
                                   ? lat->h[drumca_col(lat, x, f->ny - 1)]
                                   : GHOST_HEIGHT;

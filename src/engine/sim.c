@@ -213,8 +213,7 @@ drumca_status drumca_sectors_validate(const drumca_params *p, int k,
   if (k < 0)
     return drumca_fail(err, DRUMCA_EINVAL, "sectors = %d is negative", k);
   if (threads < 0)
-    return drumca_fail(err, DRUMCA_EINVAL, "threads = %d is negative",
-                       threads);
+    return drumca_fail(err, DRUMCA_EINVAL, "threads = %d is negative", threads);
   if (k > 0 && ny / k < DRUMCA_SECTOR_MIN_WIDTH)
     return drumca_fail(
         err, DRUMCA_EINVAL,
@@ -246,8 +245,8 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
   if (threads < 1)
     return drumca_fail(err, DRUMCA_EINVAL, "threads = %d must be >= 1",
                        threads);
-  const drumca_status st = drumca_sectors_validate(&sim->params, k, threads,
-                                                   err);
+  const drumca_status st =
+      drumca_sectors_validate(&sim->params, k, threads, err);
   if (st != DRUMCA_OK)
     return st;
   drumca_sector *sectors = NULL;

@@ -84,8 +84,8 @@ void drumca_team_record(drumca_team *t, double seconds) {
   const bool settled = l == t->previous;
   t->previous = l;
   if (settled)
-    t->cost[l] = t->cost[l] > 0 ? (1 - WEIGHT) * t->cost[l] + WEIGHT * seconds
-                                : seconds;
+    t->cost[l] =
+        t->cost[l] > 0 ? (1 - WEIGHT) * t->cost[l] + WEIGHT * seconds : seconds;
   t->steps++;
   if (!t->adaptive)
     return;

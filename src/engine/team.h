@@ -25,20 +25,20 @@
 enum { DRUMCA_TEAM_LEVELS = 8 }; /* sizes max, max/2, ... (>= 1) */
 
 typedef struct drumca_team {
-  int levels;                          /* sizes the team may take */
-  int size[DRUMCA_TEAM_LEVELS];        /* threads at each level */
-  double cost[DRUMCA_TEAM_LEVELS];     /* mean seconds a step; 0: unknown */
-  double low;                          /* the current level's lowest mean
-                                          since it was taken */
-  long backoff[DRUMCA_TEAM_LEVELS];    /* steps between probes of a level */
-  int current;                         /* the level of ordinary steps */
-  int running;                         /* the level of the step in progress */
-  int previous;                        /* the level of the step before */
-  int probe_left;                      /* steps left of the probe running */
-  long steps;                          /* steps recorded */
-  long next_probe;                     /* the step that probes next */
-  int probe_up;                        /* which neighbour is probed next */
-  int adaptive;                        /* 0: always the size asked for */
+  int levels;                       /* sizes the team may take */
+  int size[DRUMCA_TEAM_LEVELS];     /* threads at each level */
+  double cost[DRUMCA_TEAM_LEVELS];  /* mean seconds a step; 0: unknown */
+  double low;                       /* the current level's lowest mean
+                                       since it was taken */
+  long backoff[DRUMCA_TEAM_LEVELS]; /* steps between probes of a level */
+  int current;                      /* the level of ordinary steps */
+  int running;                      /* the level of the step in progress */
+  int previous;                     /* the level of the step before */
+  int probe_left;                   /* steps left of the probe running */
+  long steps;                       /* steps recorded */
+  long next_probe;                  /* the step that probes next */
+  int probe_up;                     /* which neighbour is probed next */
+  int adaptive;                     /* 0: always the size asked for */
 } drumca_team;
 
 /* A team of at most max >= 1 threads, starting at max. With adaptive 0 it

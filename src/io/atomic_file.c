@@ -82,9 +82,8 @@ drumca_status drumca_atomic_open(drumca_atomic_file *af, const char *path,
   memcpy(tmp + n, ".tmp", sizeof ".tmp");
   FILE *f = fopen(tmp, mode);
   if (f == NULL) {
-    const drumca_status st = drumca_fail(err, DRUMCA_EIO,
-                                         "cannot create %s: %s", tmp,
-                                         strerror(errno));
+    const drumca_status st = drumca_fail(
+        err, DRUMCA_EIO, "cannot create %s: %s", tmp, strerror(errno));
     free(tmp);
     return st;
   }
@@ -107,8 +106,9 @@ drumca_status drumca_atomic_open(drumca_atomic_file *af, const char *path,
  * left inert (a later drumca_atomic_abort on it does nothing). */
 drumca_status drumca_atomic_commit(drumca_atomic_file *af, drumca_error *err) {
   if (af->f == NULL)
-    return drumca_fail(err, DRUMCA_EINVAL, "atomic file: commit of a file "
-                                           "that is not open");
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "atomic file: commit of a file "
+                       "that is not open");
   drumca_status st = DRUMCA_OK;
   if (fflush(af->f) != 0 || fsync(fileno(af->f)) != 0) {
     st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af->tmp,

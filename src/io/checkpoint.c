@@ -164,7 +164,7 @@ static void put(ck_writer *w, const void *p, uint64_t n) {
  * moment; where links are not supported it is renamed (and for an instant
  * only checkpoint.prev.bin exists). */
 drumca_status drumca_ck_rotate(const char *path, const char *prev,
-                            drumca_error *err) {
+                               drumca_error *err) {
   struct stat st;
   if (stat(path, &st) != 0)
     return DRUMCA_OK; /* the first checkpoint */
@@ -191,8 +191,9 @@ drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
   if (path == NULL || prev == NULL) {
     free(path);
     free(prev);
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing a "
-                                           "checkpoint");
+    return drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory writing a "
+                       "checkpoint");
   }
   const size_t cap = dlen + sizeof "/" DRUMCA_CHECKPOINT_PREV_FILE;
   snprintf(path, cap, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
@@ -291,7 +292,7 @@ void drumca_checkpoint_free(drumca_checkpoint *ck) {
 
 /* The checks on the fixed part that need no allocation. */
 drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
-                                drumca_error *err) {
+                                   drumca_error *err) {
   /* The settings' codes are checked with the table (config_of); these
    * are the checks a setting's range alone does not make. */
   if (h->has_flux > 1)
@@ -311,8 +312,8 @@ drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
                   "checkpoint-every or snapshot-every out of range",
                   name);
   if (h->t < 0 || h->t > h->steps)
-    return REFUSE("checkpoint %s: step %lld is outside [0, steps = %lld]",
-                  name, (long long)h->t, (long long)h->steps);
+    return REFUSE("checkpoint %s: step %lld is outside [0, steps = %lld]", name,
+                  (long long)h->t, (long long)h->steps);
   if (h->flux_steps < 0 || h->flux_steps > h->t ||
       (!h->has_flux && h->flux_steps != 0))
     return REFUSE("checkpoint %s: %lld flux steps at step %lld", name,
@@ -332,8 +333,8 @@ drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
 
 /* The decoded settings as a config (out_dir and progress the defaults). */
 drumca_status drumca_ck_config_of(const ck_head *h, const uint8_t *snaps,
-                               int threads, drumca_config *cfg,
-                               const char *name, drumca_error *err) {
+                                  int threads, drumca_config *cfg,
+                                  const char *name, drumca_error *err) {
   drumca_config_init(cfg);
   const drumca_status st = drumca_settings_from_ck(h, cfg, name, err);
   if (st != DRUMCA_OK)
@@ -372,8 +373,8 @@ static drumca_status check_lattice(const drumca_sim *sim, const char *name,
   const drumca_params *p = &sim->params;
   uint64_t counts[3];
   drumca_lattice_count(sim->lat, counts);
-  const uint64_t n = (uint64_t)p->nx * (uint64_t)p->ny *
-                     (uint64_t)drumca_params_h0(p);
+  const uint64_t n =
+      (uint64_t)p->nx * (uint64_t)p->ny * (uint64_t)drumca_params_h0(p);
   const uint64_t n_a = (uint64_t)llround(p->lambda * (double)n);
   if (counts[1] + counts[2] != n || counts[1] != n_a)
     return REFUSE("checkpoint %s: the lattice holds %llu A and %llu B grains, "
@@ -385,7 +386,7 @@ static drumca_status check_lattice(const drumca_sim *sim, const char *name,
 }
 
 drumca_status drumca_ck_check_prefix(const uint8_t *buf, uint64_t len,
-                                    const char *name, drumca_error *err) {
+                                     const char *name, drumca_error *err) {
   if (len < CK_PREFIX ||
       memcmp(buf, drumca_ck_magic, sizeof drumca_ck_magic) != 0)
     return REFUSE("%s is not a drumca checkpoint (no DRUMCACK magic)", name);
@@ -419,8 +420,7 @@ drumca_status drumca_ck_check_prefix(const uint8_t *buf, uint64_t len,
 
 static drumca_status decode_aligned(const uint8_t *buf, size_t len,
                                     const char *name, int threads,
-                                    drumca_checkpoint *out,
-                                    drumca_error *err) {
+                                    drumca_checkpoint *out, drumca_error *err) {
   const drumca_status pre = drumca_ck_check_prefix(buf, len, name, err);
   if (pre != DRUMCA_OK)
     return pre;
@@ -465,8 +465,9 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
   memcpy(sim->rng.s, h.rng, sizeof h.rng);
   /* attempts_per_step is r nx ny: a product that wraps would make the
    * counters below meaningless (and such a run never ends a step). */
-  if (h.r > 0 && drumca_ck_mul_sat(drumca_ck_mul_sat((uint64_t)h.r, (uint64_t)h.nx),
-                         (uint64_t)h.ny) >= (uint64_t)INT64_MAX) {
+  if (h.r > 0 &&
+      drumca_ck_mul_sat(drumca_ck_mul_sat((uint64_t)h.r, (uint64_t)h.nx),
+                        (uint64_t)h.ny) >= (uint64_t)INT64_MAX) {
     st = REFUSE("checkpoint %s: r = %lld sweeps of %d x %d attempts per step "
                 "overflows",
                 name, (long long)h.r, h.nx, h.ny);
@@ -544,9 +545,8 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
     goto fail;
   }
   out->obs = drumca_observer_alloc(h.nx, h.ny, err);
-  out->avg = drumca_averages_alloc(h.nx, h.ny,
-                                   cfg->model.end_wall == DRUMCA_WALL_PERIODIC,
-                                   err);
+  out->avg = drumca_averages_alloc(
+      h.nx, h.ny, cfg->model.end_wall == DRUMCA_WALL_PERIODIC, err);
   if (out->obs == NULL || out->avg == NULL) {
     st = DRUMCA_ENOMEM;
     goto fail;
@@ -600,8 +600,9 @@ drumca_status drumca_checkpoint_decode(const void *data, size_t len,
                                        drumca_error *err) {
   memset(out, 0, sizeof *out);
   if (threads < 1)
-    return drumca_fail(err, DRUMCA_EINVAL, "checkpoint: threads = %d must be "
-                                           ">= 1",
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "checkpoint: threads = %d must be "
+                       ">= 1",
                        threads);
   /* The arrays are read in place, so they need an 8-aligned buffer. */
   if ((uintptr_t)data % 8 == 0)
@@ -634,9 +635,9 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
   FILE *f = NULL;
   if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 ||
       (f = fdopen(fd, "rb")) == NULL) {
-    const drumca_status failed = drumca_fail(
-        err, DRUMCA_EIO, "cannot open checkpoint %s: %s", path,
-        strerror(errno));
+    const drumca_status failed =
+        drumca_fail(err, DRUMCA_EIO, "cannot open checkpoint %s: %s", path,
+                    strerror(errno));
     close(fd);
     return failed;
   }
@@ -646,7 +647,8 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
   /* The header's length must be the file's before its size is trusted for
    * an allocation; decode repeats every check on the whole buffer. */
   const size_t n = fread(prefix, 1, sizeof prefix, f);
-  if (n < sizeof drumca_ck_magic || memcmp(prefix, drumca_ck_magic, sizeof drumca_ck_magic) != 0) {
+  if (n < sizeof drumca_ck_magic ||
+      memcmp(prefix, drumca_ck_magic, sizeof drumca_ck_magic) != 0) {
     st = REFUSE("%s is not a drumca checkpoint (no DRUMCACK magic)", path);
     goto done;
   }
@@ -655,8 +657,9 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
     goto done;
   }
   if (threads < 1) {
-    st = drumca_fail(err, DRUMCA_EINVAL, "checkpoint: threads = %d must be "
-                                         ">= 1",
+    st = drumca_fail(err, DRUMCA_EINVAL,
+                     "checkpoint: threads = %d must be "
+                     ">= 1",
                      threads);
     goto done;
   }
@@ -671,8 +674,9 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
   const size_t size = (size_t)sb.st_size;
   buf = malloc(size);
   if (buf == NULL) {
-    st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading checkpoint "
-                                         "%s (%zu bytes)",
+    st = drumca_fail(err, DRUMCA_ENOMEM,
+                     "out of memory reading checkpoint "
+                     "%s (%zu bytes)",
                      path, size);
     goto done;
   }

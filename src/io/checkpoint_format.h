@@ -34,8 +34,8 @@ typedef struct ck_head {
   double fill, faa, fab, fbb, lambda;
   int64_t r;
   uint64_t seed;
-  uint8_t end_wall, x_wall, floor, slide_unit, friction_side, self_term,
-      engine, has_flux;
+  uint8_t end_wall, x_wall, floor, slide_unit, friction_side, self_term, engine,
+      has_flux;
   int64_t steps, sample_every, average_from, checkpoint_every;
   uint64_t n_snapshots;
   int32_t n_sectors, relax_cap; /* relax_cap: 0 in version 1 */

@@ -124,15 +124,14 @@ static drumca_status parse_long(const char *name, const char *text, long lo,
   if (!big && mag <= most)
     v = negative ? (mag == most ? LONG_MIN : -(long)mag) : (long)mag;
   if (big || mag > most || v < lo || v > hi)
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "%s = %s is out of range [%ld, %ld]", name, text, lo, hi);
+    return drumca_fail(err, DRUMCA_EINVAL, "%s = %s is out of range [%ld, %ld]",
+                       name, text, lo, hi);
   *out = v;
   return DRUMCA_OK;
 }
 
-static drumca_status parse_double(const char *name, const char *text,
-                                  double lo, double hi, double *out,
-                                  drumca_error *err) {
+static drumca_status parse_double(const char *name, const char *text, double lo,
+                                  double hi, double *out, drumca_error *err) {
   if (!is_decimal_real(text))
     return drumca_fail(err, DRUMCA_EINVAL,
                        "%s: '%s' is not a finite number (decimal, such as "
@@ -867,8 +866,8 @@ typedef struct ini_ctx {
   FILE *f;
   int lines_read;
   int error_line;
-  bool had_pair;     /* inih holds a name since the last [section] */
-  bool continuation; /* the line read continues that name's value */
+  bool had_pair;              /* inih holds a name since the last [section] */
+  bool continuation;          /* the line read continues that name's value */
   int first_line[N_SETTINGS]; /* where each setting was given; 0: not yet */
 } ini_ctx;
 
@@ -876,7 +875,6 @@ typedef struct ini_ctx {
 static bool is_ini_blank(int c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
 }
-
 
 /* Hands inih one whole line per call. inih gives a buffer of num bytes
  * (INI_MAX_LINE, 200) and would take the rest of a longer line for the
@@ -911,8 +909,8 @@ static char *read_ini_line(char *str, int num, void *stream) {
         break;
       ungetc(next, ctx->f);
     }
-    const bool in_bom = line == 1 && pos < 3 && pos == bom_run &&
-                        (unsigned char)c == bom[pos];
+    const bool in_bom =
+        line == 1 && pos < 3 && pos == bom_run && (unsigned char)c == bom[pos];
     bom_run += in_bom;
     if (first == 0 && !in_bom && !is_ini_blank(c))
       first = c;

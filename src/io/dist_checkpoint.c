@@ -73,18 +73,16 @@ static int region_io(const drumca_dist *d, MPI_File fh, MPI_Offset off,
                            &mem_type);
   MPI_Type_commit(&file_type);
   MPI_Type_commit(&mem_type);
-  int rc = MPI_File_set_view(fh, off, item, file_type, "native",
-                             MPI_INFO_NULL);
+  int rc = MPI_File_set_view(fh, off, item, file_type, "native", MPI_INFO_NULL);
   if (rc == MPI_SUCCESS)
-    rc = write ? MPI_File_write_all(fh, rg->local, 1, mem_type,
-                                    MPI_STATUS_IGNORE)
-               : MPI_File_read_all(fh, rg->local, 1, mem_type,
-                                   MPI_STATUS_IGNORE);
+    rc = write
+             ? MPI_File_write_all(fh, rg->local, 1, mem_type, MPI_STATUS_IGNORE)
+             : MPI_File_read_all(fh, rg->local, 1, mem_type, MPI_STATUS_IGNORE);
   const unsigned char *base = rg->local;
   const size_t run = (size_t)d->y_count * rg->item;
   for (int row = 0; row < rg->rows; row++) {
-    const size_t at = ((size_t)row * (size_t)ny_local + (size_t)d->ghost_lo) *
-                      rg->item;
+    const size_t at =
+        ((size_t)row * (size_t)ny_local + (size_t)d->ghost_lo) * rg->item;
     row_crc[row] = (uint32_t)crc32_z(0L, base + at, (z_size_t)run);
   }
   MPI_Type_free(&mem_type);
@@ -127,8 +125,9 @@ static uint32_t whole_crc(const drumca_dist *d, const ck_regions *g,
   if (d->rank == 0) {
     all = malloc((size_t)d->size * (size_t)g->rows * sizeof *all);
     if (all == NULL)
-      *st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory for checkpoint "
-                                            "checksums");
+      *st = drumca_fail(err, DRUMCA_ENOMEM,
+                        "out of memory for checkpoint "
+                        "checksums");
   }
   *st = drumca_dist_agree(d, *st, err);
   if (*st != DRUMCA_OK) {
@@ -160,17 +159,16 @@ static drumca_status io_fail(drumca_error *err, int code, const char *what,
   char text[MPI_MAX_ERROR_STRING];
   int len = 0;
   MPI_Error_string(code, text, &len);
-  return drumca_fail(err, DRUMCA_EIO, "cannot %s checkpoint %s: %s", what,
-                     path, text);
+  return drumca_fail(err, DRUMCA_EIO, "cannot %s checkpoint %s: %s", what, path,
+                     text);
 }
 
 /* ------------------------------------------------------------- writer -- */
 
 /* The rank-0 parts of the file: the fixed part, the snapshot list and the
  * sectors' streams, as one buffer (their CRC is the file's start). */
-static uint8_t *lead_bytes(const drumca_config *cfg,
-                           const ck_head *h, const ck_layout *l,
-                           const uint8_t *sector_rng) {
+static uint8_t *lead_bytes(const drumca_config *cfg, const ck_head *h,
+                           const ck_layout *l, const uint8_t *sector_rng) {
   const size_t n = (size_t)l->head + (size_t)l->snapshots + (size_t)l->sectors;
   uint8_t *buf = calloc(1, n);
   if (buf == NULL)
@@ -238,13 +236,10 @@ static drumca_status gather_sector_rng(const drumca_dist *d, uint8_t *all,
   return st;
 }
 
-drumca_status drumca_dist_checkpoint_write(const drumca_dist *d,
-                                           const char *dir,
-                                           const drumca_config *cfg,
-                                           const drumca_observer *obs,
-                                           const drumca_averages *avg,
-                                           const drumca_checkpoint_marks *marks,
-                                           drumca_error *err) {
+drumca_status drumca_dist_checkpoint_write(
+    const drumca_dist *d, const char *dir, const drumca_config *cfg,
+    const drumca_observer *obs, const drumca_averages *avg,
+    const drumca_checkpoint_marks *marks, drumca_error *err) {
   const drumca_sim *sim = d->sim;
   char path[4200], prev[4200], tmp[4300];
   snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
@@ -274,8 +269,9 @@ drumca_status drumca_dist_checkpoint_write(const drumca_dist *d,
   if (d->rank == 0) {
     sector_rng = malloc((size_t)l.sectors + 1);
     if (sector_rng == NULL)
-      st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing a "
-                                           "checkpoint");
+      st = drumca_fail(err, DRUMCA_ENOMEM,
+                       "out of memory writing a "
+                       "checkpoint");
   }
   st = drumca_dist_agree(d, st, err);
   if (st != DRUMCA_OK) {
@@ -299,8 +295,8 @@ drumca_status drumca_dist_checkpoint_write(const drumca_dist *d,
   MPI_File fh;
   bool opened = false;
   if (st == DRUMCA_OK) {
-    const int rc = MPI_File_open(d->comm, tmp, MPI_MODE_CREATE | MPI_MODE_WRONLY,
-                                 MPI_INFO_NULL, &fh);
+    const int rc = MPI_File_open(
+        d->comm, tmp, MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &fh);
     opened = rc == MPI_SUCCESS;
     if (!opened)
       st = io_fail(err, rc, "create", tmp);
@@ -333,11 +329,11 @@ drumca_status drumca_dist_checkpoint_write(const drumca_dist *d,
     const uint32_t lead_crc =
         d->rank == 0 ? (uint32_t)crc32_z(0L, lead, (z_size_t)lead_len) : 0;
     const uint32_t profile_crc =
-        d->rank == 0 ? (uint32_t)crc32_z(0L, (const void *)profile,
-                                         (z_size_t)l.profile)
-                     : 0;
-    const uint32_t crc = whole_crc(d, &g, row_crc, lead_crc, profile_crc,
-                                   l.profile, &st, err);
+        d->rank == 0
+            ? (uint32_t)crc32_z(0L, (const void *)profile, (z_size_t)l.profile)
+            : 0;
+    const uint32_t crc =
+        whole_crc(d, &g, row_crc, lead_crc, profile_crc, l.profile, &st, err);
     int rc = MPI_SUCCESS;
     if (st == DRUMCA_OK && d->rank == 0)
       rc = MPI_File_write_at(fh, (MPI_Offset)l.total - CK_CRC, &crc, 4,
@@ -391,13 +387,12 @@ void drumca_dist_checkpoint_free(drumca_dist_checkpoint *ck) {
  * them, reading the fixed part into head (CK_HEAD bytes: the current
  * version's fixed part; an older one is shorter, and the decoder reads
  * only its own fields). */
-static drumca_status check_start(MPI_File fh, MPI_Offset size,
-                                 const char *name, uint8_t *head,
-                                 drumca_error *err) {
+static drumca_status check_start(MPI_File fh, MPI_Offset size, const char *name,
+                                 uint8_t *head, drumca_error *err) {
   const MPI_Offset want = size < CK_HEAD ? size : CK_HEAD;
   memset(head, 0, CK_HEAD);
-  int rc = MPI_File_read_at(fh, 0, head, (int)want, MPI_BYTE,
-                            MPI_STATUS_IGNORE);
+  int rc =
+      MPI_File_read_at(fh, 0, head, (int)want, MPI_BYTE, MPI_STATUS_IGNORE);
   if (rc != MPI_SUCCESS)
     return io_fail(err, rc, "read", name);
   if (size < 8 || memcmp(head, drumca_ck_magic, 8) != 0)
@@ -493,8 +488,8 @@ static drumca_status check_part(const drumca_dist *d, const ck_head *h,
   uint64_t mine[2] = {t.n, t.b}, all[2] = {0, 0};
   MPI_Allreduce(mine, all, 2, MPI_UINT64_T, MPI_SUM, d->comm);
   const drumca_params *p = &d->global;
-  const uint64_t n = (uint64_t)p->nx * (uint64_t)p->ny *
-                     (uint64_t)drumca_params_h0(p);
+  const uint64_t n =
+      (uint64_t)p->nx * (uint64_t)p->ny * (uint64_t)drumca_params_h0(p);
   const uint64_t n_a = (uint64_t)llround(p->lambda * (double)n);
   if (all[0] != n || all[0] - all[1] != n_a)
     return REFUSE("checkpoint %s: the lattice holds %llu A and %llu B grains, "
@@ -515,8 +510,8 @@ drumca_status drumca_dist_checkpoint_read(MPI_Comm comm, const char *path,
   MPI_Comm_size(comm, &size);
   MPI_File fh;
   int rc = MPI_File_open(comm, path, MPI_MODE_RDONLY, MPI_INFO_NULL, &fh);
-  drumca_status st = rc == MPI_SUCCESS ? DRUMCA_OK
-                                       : io_fail(err, rc, "open", path);
+  drumca_status st =
+      rc == MPI_SUCCESS ? DRUMCA_OK : io_fail(err, rc, "open", path);
   st = drumca_mpi_agree(comm, st, err);
   if (st != DRUMCA_OK)
     return st;
@@ -625,8 +620,8 @@ drumca_status drumca_dist_checkpoint_read(MPI_Comm comm, const char *path,
       profile_crc = (uint32_t)crc32_z(0L, small + l.snapshots + l.sectors,
                                       (z_size_t)l.profile);
     }
-    const uint32_t crc = whole_crc(d, &g, row_crc, lead_crc, profile_crc,
-                                   l.profile, &st, err);
+    const uint32_t crc =
+        whole_crc(d, &g, row_crc, lead_crc, profile_crc, l.profile, &st, err);
     if (st == DRUMCA_OK && rank == 0 && crc != stored_crc)
       st = REFUSE("checkpoint %s is corrupted: checksum mismatch", path);
     st = drumca_dist_agree(d, st, err);

@@ -27,20 +27,17 @@
  * does (the previous one kept as checkpoint.prev.bin): cfg and marks as on
  * rank 0, obs rank 0's observer, avg this rank's averages. DRUMCA_OK or
  * DRUMCA_EIO/ENOMEM, agreed; on failure the previous checkpoint stays. */
-drumca_status drumca_dist_checkpoint_write(const drumca_dist *d,
-                                           const char *dir,
-                                           const drumca_config *cfg,
-                                           const drumca_observer *obs,
-                                           const drumca_averages *avg,
-                                           const drumca_checkpoint_marks *marks,
-                                           drumca_error *err);
+drumca_status drumca_dist_checkpoint_write(
+    const drumca_dist *d, const char *dir, const drumca_config *cfg,
+    const drumca_observer *obs, const drumca_averages *avg,
+    const drumca_checkpoint_marks *marks, drumca_error *err);
 
 /* A restored MPI run. */
 typedef struct drumca_dist_checkpoint {
-  drumca_config cfg;     /* as drumca_checkpoint's */
-  drumca_dist *dist;     /* this rank's part, engine set, ghosts filled */
-  drumca_observer *obs;  /* the whole drum's observer, profile restored */
-  drumca_averages *avg;  /* this part's averages */
+  drumca_config cfg;    /* as drumca_checkpoint's */
+  drumca_dist *dist;    /* this rank's part, engine set, ghosts filled */
+  drumca_observer *obs; /* the whole drum's observer, profile restored */
+  drumca_averages *avg; /* this part's averages */
   drumca_checkpoint_marks marks;
 } drumca_dist_checkpoint;
 

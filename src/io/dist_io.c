@@ -35,8 +35,8 @@ drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
                                     const size_t *shape, int ndim, int y_axis,
                                     drumca_error *err) {
   char header[DRUMCA_NPY_HEADER_MAX];
-  const size_t hlen = drumca_npy_header(header, sizeof header, dtype, shape,
-                                        ndim);
+  const size_t hlen =
+      drumca_npy_header(header, sizeof header, dtype, shape, ndim);
   char tmp[4200];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   drumca_status st = DRUMCA_OK;
@@ -58,8 +58,8 @@ drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
   MPI_Datatype item, file_type, mem_type;
   MPI_Type_contiguous((int)drumca_npy_itemsize(dtype), MPI_BYTE, &item);
   MPI_Type_commit(&item);
-  MPI_Type_create_subarray(ndim, file_sizes, sub, file_start, MPI_ORDER_C,
-                           item, &file_type);
+  MPI_Type_create_subarray(ndim, file_sizes, sub, file_start, MPI_ORDER_C, item,
+                           &file_type);
   MPI_Type_create_subarray(ndim, mem_sizes, sub, mem_start, MPI_ORDER_C, item,
                            &mem_type);
   MPI_Type_commit(&file_type);

@@ -44,18 +44,24 @@ static const char npy_magic[NPY_MAGIC_LEN] = {'\x93', 'N', 'U', 'M', 'P', 'Y'};
 
 static const char *npy_descr(drumca_npy_dtype dtype) {
   switch (dtype) {
-  case DRUMCA_NPY_U8: return "|u1";
-  case DRUMCA_NPY_F32: return "<f4";
-  case DRUMCA_NPY_F64: return "<f8";
+  case DRUMCA_NPY_U8:
+    return "|u1";
+  case DRUMCA_NPY_F32:
+    return "<f4";
+  case DRUMCA_NPY_F64:
+    return "<f8";
   }
   return NULL;
 }
 
 static size_t npy_itemsize(drumca_npy_dtype dtype) {
   switch (dtype) {
-  case DRUMCA_NPY_U8: return 1;
-  case DRUMCA_NPY_F32: return 4;
-  case DRUMCA_NPY_F64: return 8;
+  case DRUMCA_NPY_U8:
+    return 1;
+  case DRUMCA_NPY_F32:
+    return 4;
+  case DRUMCA_NPY_F64:
+    return 8;
   }
   return 0;
 }
@@ -162,8 +168,8 @@ drumca_status drumca_npy_write(const char *path, drumca_npy_dtype dtype,
     return drumca_fail(err, DRUMCA_EINVAL, "npy %s: no data given", path);
 
   char header[NPY_HEADER_CAP];
-  const size_t hlen = npy_format_header(header, sizeof header, dtype, shape,
-                                        ndim);
+  const size_t hlen =
+      npy_format_header(header, sizeof header, dtype, shape, ndim);
   if (hlen == 0)
     return drumca_fail(err, DRUMCA_EINVAL, "npy %s: header too long", path);
 
@@ -220,8 +226,8 @@ drumca_status drumca_npy_stream_open(const char *path, size_t ncols,
 
   char header[NPY_HEADER_CAP];
   const size_t shape[2] = {0, ncols};
-  s->header_len = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
-                                    shape, 2);
+  s->header_len =
+      npy_format_header(header, sizeof header, DRUMCA_NPY_F32, shape, 2);
   if (s->header_len == 0) {
     st =
         drumca_fail(err, DRUMCA_EINVAL, "npy stream %s: header too long", path);
@@ -252,8 +258,8 @@ drumca_status drumca_npy_stream_open(const char *path, size_t ncols,
 static int stream_write_header(drumca_npy_stream *s) {
   char header[NPY_HEADER_CAP];
   const size_t shape[2] = {s->rows, s->ncols};
-  const size_t hlen = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
-                                        shape, 2);
+  const size_t hlen =
+      npy_format_header(header, sizeof header, DRUMCA_NPY_F32, shape, 2);
   if (hlen != s->header_len) {
     errno = EOVERFLOW;
     return -1;
@@ -283,7 +289,6 @@ drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
                        strerror(errno));
   return DRUMCA_OK;
 }
-
 
 drumca_status drumca_npy_stream_sync(drumca_npy_stream *s, drumca_error *err) {
   if (s == NULL)
@@ -320,22 +325,22 @@ drumca_status drumca_npy_stream_open_append(const char *path, size_t ncols,
   s->rows = rows;
   char want[NPY_HEADER_CAP], have[NPY_HEADER_CAP];
   const size_t shape[2] = {0, ncols};
-  s->header_len = npy_format_header(want, sizeof want, DRUMCA_NPY_F32, shape,
-                                    2);
+  s->header_len =
+      npy_format_header(want, sizeof want, DRUMCA_NPY_F32, shape, 2);
   const size_t row_bytes = ncols * sizeof(float);
-  if (s->header_len == 0 || (ncols > 0 && rows > (SIZE_MAX - s->header_len) /
-                                                      row_bytes)) {
+  if (s->header_len == 0 ||
+      (ncols > 0 && rows > (SIZE_MAX - s->header_len) / row_bytes)) {
     stream_free(s);
     return drumca_fail(err, DRUMCA_EINVAL,
-                       "npy stream %s: %zu rows of %zu is too many", path,
-                       rows, ncols);
+                       "npy stream %s: %zu rows of %zu is too many", path, rows,
+                       ncols);
   }
   const size_t keep = s->header_len + rows * row_bytes;
   s->f = fopen(path, "r+b");
   if (s->f == NULL) {
-    const drumca_status st = drumca_fail(
-        err, errno == ENOENT ? DRUMCA_EFORMAT : DRUMCA_EIO,
-        "cannot open %s for appending: %s", path, strerror(errno));
+    const drumca_status st =
+        drumca_fail(err, errno == ENOENT ? DRUMCA_EFORMAT : DRUMCA_EIO,
+                    "cannot open %s for appending: %s", path, strerror(errno));
     stream_free(s);
     return st;
   }
@@ -393,14 +398,14 @@ drumca_status drumca_npy_stream_close(drumca_npy_stream *s, drumca_error *err) {
   drumca_status st = DRUMCA_OK;
   char header[NPY_HEADER_CAP];
   const size_t shape[2] = {s->rows, s->ncols};
-  const size_t hlen = npy_format_header(header, sizeof header, DRUMCA_NPY_F32,
-                                        shape, 2);
+  const size_t hlen =
+      npy_format_header(header, sizeof header, DRUMCA_NPY_F32, shape, 2);
   if (hlen != s->header_len) {
     /* Cannot happen (numpy's growth room covers 21 digits); kept because
      * writing a longer header would overwrite the first row. */
     st = drumca_fail(err, DRUMCA_EIO,
-                     "npy stream %s: header for %zu rows does not fit",
-                     s->path, s->rows);
+                     "npy stream %s: header for %zu rows does not fit", s->path,
+                     s->rows);
   } else if (fflush(s->f) != 0 || fseek(s->f, 0, SEEK_SET) != 0 ||
              fwrite(header, 1, hlen, s->f) != hlen || fflush(s->f) != 0 ||
              fsync(fileno(s->f)) != 0) {
@@ -423,8 +428,8 @@ typedef struct npy_cursor {
 } npy_cursor;
 
 static void skip_space(npy_cursor *c) {
-  while (c->p < c->end && (*c->p == ' ' || *c->p == '\t' || *c->p == '\n' ||
-                           *c->p == '\r'))
+  while (c->p < c->end &&
+         (*c->p == ' ' || *c->p == '\t' || *c->p == '\n' || *c->p == '\r'))
     c->p++;
 }
 
@@ -651,8 +656,8 @@ drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
     goto done;
   }
   /* A regular file must hold all the data the header promises. */
-  if (S_ISREG(sb.st_mode) && (sb.st_size < 0 ||
-                              (uintmax_t)sb.st_size < offset + nbytes)) {
+  if (S_ISREG(sb.st_mode) &&
+      (sb.st_size < 0 || (uintmax_t)sb.st_size < offset + nbytes)) {
     st = drumca_fail(err, DRUMCA_EFORMAT,
                      "%s: truncated: %jd bytes, the header needs %zu", path,
                      (intmax_t)sb.st_size, offset + nbytes);

@@ -69,8 +69,7 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
    * slide-unit = relax varies from step to step (docs/model.md, Rule 3). */
   if (info->steps_done > 0)
     cJSON_AddNumberToObject(root, "attempts_per_step",
-                            (double)info->attempts /
-                                (double)info->steps_done);
+                            (double)info->attempts / (double)info->steps_done);
   else
     cJSON_AddNullToObject(root, "attempts_per_step");
   cJSON_AddNumberToObject(root, "wall_seconds", info->wall_seconds);
@@ -123,8 +122,9 @@ static int rewrite_in_place(const char *path, const char *text, size_t n) {
   int rc = -1;
   if (fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) &&
       (uint64_t)sb.st_blocks * 512u >= (uint64_t)n + 1 &&
-      pwrite(fd, text, n, 0) == (ssize_t)n && pwrite(fd, "\n", 1, (off_t)n) == 1 &&
-      ftruncate(fd, (off_t)n + 1) == 0 && fsync(fd) == 0)
+      pwrite(fd, text, n, 0) == (ssize_t)n &&
+      pwrite(fd, "\n", 1, (off_t)n) == 1 && ftruncate(fd, (off_t)n + 1) == 0 &&
+      fsync(fd) == 0)
     rc = 0;
   close(fd);
   return rc;

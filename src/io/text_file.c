@@ -71,7 +71,7 @@ drumca_status drumca_read_json_file(const char *path, cJSON **out,
     return st;
   *out = cJSON_ParseWithLength(text, len);
   free(text);
-  return *out != NULL ? DRUMCA_OK
-                      : drumca_fail(err, DRUMCA_EFORMAT, "%s: not valid JSON",
-                                    path);
+  return *out != NULL
+             ? DRUMCA_OK
+             : drumca_fail(err, DRUMCA_EFORMAT, "%s: not valid JSON", path);
 }

@@ -73,14 +73,16 @@ drumca_status drumca_timeseries_append(drumca_timeseries *ts,
               s->accepted, fmt_double(a, s->surface_b_fraction),
               fmt_double(b, s->radial_index), fmt_double(c, s->axial_index),
               fmt_double(d, s->k_star), s->n_bands,
-              fmt_double(e, s->mean_h_high), fmt_double(g, s->mean_h_low), s->h_max) < 0 ||
+              fmt_double(e, s->mean_h_high), fmt_double(g, s->mean_h_low),
+              s->h_max) < 0 ||
       fflush(ts->f) != 0)
     return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", ts->path,
                        strerror(errno));
   return DRUMCA_OK;
 }
 
-drumca_status drumca_timeseries_close(drumca_timeseries *ts, drumca_error *err) {
+drumca_status drumca_timeseries_close(drumca_timeseries *ts,
+                                      drumca_error *err) {
   if (ts == NULL || ts->f == NULL)
     return DRUMCA_OK;
   drumca_status st = DRUMCA_OK;

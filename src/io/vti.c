@@ -180,8 +180,7 @@ drumca_status drumca_vti_write_slices(const char *path,
   if (lat == NULL || lat->sigma == NULL || lat->nx <= 0 || lat->ny <= 0 ||
       lat->nz <= 0 || y_lo < 0 || y_hi > lat->ny || y_lo >= y_hi ||
       y_origin < 0)
-    return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write",
-                       path);
+    return drumca_fail(err, DRUMCA_EINVAL, "vti %s: no lattice to write", path);
 
   /* The lattice was allocated, so its cell count fits size_t. */
   const size_t total =
@@ -228,8 +227,8 @@ drumca_status drumca_vti_write_slices(const char *path,
     const size_t n = (b + 1 < nblocks || last == 0) ? VTI_BLOCK : last;
     gather(lat, y_lo, y_hi, raw, n, &x, &y, &z);
     uLongf clen = bound;
-    const int zr = compress2(packed, &clen, raw, (uLong)n,
-                             Z_DEFAULT_COMPRESSION);
+    const int zr =
+        compress2(packed, &clen, raw, (uLong)n, Z_DEFAULT_COMPRESSION);
     if (zr != Z_OK) {
       st = drumca_fail(err, zr == Z_MEM_ERROR ? DRUMCA_ENOMEM : DRUMCA_EIO,
                        "vti %s: zlib compress2 failed (%d)", path, zr);

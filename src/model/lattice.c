@@ -88,10 +88,10 @@ void drumca_lattice_init_mixed(drumca_lattice *lat, int h0, double lambda,
 }
 
 drumca_status drumca_lattice_init_mixed_slices(drumca_lattice *lat,
-                                              int ny_global, int y_first,
-                                              int h0, double lambda,
-                                              drumca_rng *rng,
-                                              drumca_error *err) {
+                                               int ny_global, int y_first,
+                                               int h0, double lambda,
+                                               drumca_rng *rng,
+                                               drumca_error *err) {
   const size_t per_col = (size_t)h0;
   const size_t n = (size_t)lat->nx * (size_t)ny_global * per_col;
   /* One bit a particle, set for A: the same shuffle as
@@ -121,8 +121,8 @@ drumca_status drumca_lattice_init_mixed_slices(drumca_lattice *lat,
     for (int y = 0; y < lat->ny; y++) {
       const int gy = ((y_first + y) % ny_global + ny_global) % ny_global;
       const size_t c = drumca_col(lat, x, y);
-      const size_t first = ((size_t)x * (size_t)ny_global + (size_t)gy) *
-                           per_col;
+      const size_t first =
+          ((size_t)x * (size_t)ny_global + (size_t)gy) * per_col;
       lat->h[c] = (int32_t)h0;
       for (size_t z = 0; z < per_col; z++) {
         const size_t i = first + z;
@@ -142,7 +142,8 @@ void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]) {
     counts[lat->sigma[i] <= 2 ? lat->sigma[i] : 0]++;
 }
 
-drumca_status drumca_lattice_check(const drumca_lattice *lat, drumca_error *err) {
+drumca_status drumca_lattice_check(const drumca_lattice *lat,
+                                   drumca_error *err) {
   for (int x = 0; x < lat->nx; x++) {
     for (int y = 0; y < lat->ny; y++) {
       const int32_t hc = lat->h[drumca_col(lat, x, y)];

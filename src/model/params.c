@@ -76,7 +76,8 @@ static drumca_status check_friction(const char *name, double f,
   return DRUMCA_OK;
 }
 
-drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) {
+drumca_status drumca_params_validate(const drumca_params *p,
+                                     drumca_error *err) {
   if (p->nx < 2 || p->nx > DRUMCA_AXIS_MAX)
     return drumca_fail(err, DRUMCA_EINVAL, "nx = %d is out of range [2, %d]",
                        p->nx, DRUMCA_AXIS_MAX);
@@ -92,12 +93,12 @@ drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) 
     return drumca_fail(err, DRUMCA_EINVAL, "nz = %d is out of range [1, %d]",
                        p->nz, DRUMCA_AXIS_MAX);
   if (p->h0 < 0 && (!isfinite(p->fill) || p->fill < 0.0 || p->fill > 1.0))
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "fill = %g is out of range [0, 1]", p->fill);
+    return drumca_fail(err, DRUMCA_EINVAL, "fill = %g is out of range [0, 1]",
+                       p->fill);
   const int h0 = drumca_params_h0(p);
   if (h0 > p->nz)
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "h0 = %d is larger than nz = %d", h0, p->nz);
+    return drumca_fail(err, DRUMCA_EINVAL, "h0 = %d is larger than nz = %d", h0,
+                       p->nz);
   drumca_status st;
   if ((st = check_friction("faa", p->faa, err)) != DRUMCA_OK ||
       (st = check_friction("fab", p->fab, err)) != DRUMCA_OK ||
@@ -127,8 +128,8 @@ drumca_status drumca_params_validate(const drumca_params *p, drumca_error *err) 
                        p->relax_cap,
                        (double)p->relax_cap * (double)p->nx * (double)p->ny);
   if (!isfinite(p->lambda) || p->lambda < 0.0 || p->lambda > 1.0)
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "lambda = %g is out of range [0, 1]", p->lambda);
+    return drumca_fail(err, DRUMCA_EINVAL, "lambda = %g is out of range [0, 1]",
+                       p->lambda);
   if (p->end_wall > DRUMCA_WALL_PERIODIC)
     return drumca_fail(err, DRUMCA_EINVAL, "end-wall has an unknown value");
   if (p->x_wall > DRUMCA_WALL_B || p->floor > DRUMCA_WALL_B)

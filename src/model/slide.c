@@ -47,8 +47,8 @@ int64_t drumca_friction(const drumca_lattice *lat, const drumca_rules *rules,
       for (int ez = 0; ez >= -1; ez--) {
         if (!rules->self_term && ex == 0 && ey == 0 && ez == 0)
           continue;
-        const uint8_t m = drumca_rules_material(lat, rules, x + ex, y + ey,
-                                                z + ez);
+        const uint8_t m =
+            drumca_rules_material(lat, rules, x + ex, y + ey, z + ez);
         sum += rules->f_nano[s * m];
       }
     }

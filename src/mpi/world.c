@@ -40,8 +40,7 @@ int drumca_world_max_int(int value) {
 }
 
 drumca_status drumca_world_agree(drumca_status st, drumca_error *err) {
-  return drumca_world_active() ? drumca_mpi_agree(MPI_COMM_WORLD, st, err)
-                               : st;
+  return drumca_world_active() ? drumca_mpi_agree(MPI_COMM_WORLD, st, err) : st;
 }
 
 #else

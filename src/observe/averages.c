@@ -101,8 +101,9 @@ drumca_status drumca_averages_add(drumca_averages *avg,
       avg->gx_num[c] += difference(x, nx, false, hxm, h, hxp, &divisor);
       const int ym = y > 0 ? y - 1 : (wrap_y ? ny - 1 : y);
       const int yp = y < ny - 1 ? y + 1 : (wrap_y ? 0 : y);
-      avg->gy_num[c] += difference(y, ny, wrap_y, lat->h[drumca_col(lat, x, ym)],
-                                   h, lat->h[drumca_col(lat, x, yp)], &divisor);
+      avg->gy_num[c] +=
+          difference(y, ny, wrap_y, lat->h[drumca_col(lat, x, ym)], h,
+                     lat->h[drumca_col(lat, x, yp)], &divisor);
       int32_t nb = 0;
       const uint8_t *col = lat->sigma + c * (size_t)lat->nz;
       for (int32_t z = 0; z < h; z++)
@@ -168,8 +169,8 @@ drumca_status drumca_averages_import(drumca_averages *avg,
                                      const drumca_averages_state *in,
                                      drumca_error *err) {
   if (in->samples < 0)
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "averages: %ld samples is negative", in->samples);
+    return drumca_fail(err, DRUMCA_EINVAL, "averages: %ld samples is negative",
+                       in->samples);
   const size_t cols = (size_t)avg->nx * (size_t)avg->ny;
   memcpy(avg->h_sum, in->h_sum, cols * sizeof *avg->h_sum);
   memcpy(avg->gx_num, in->gx_num, cols * sizeof *avg->gx_num);

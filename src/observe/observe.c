@@ -37,7 +37,7 @@ struct drumca_observer {
   double *h_mean; /* nx: h_sum / n_profile, kept current so the const
                      accessor need not compute; NaN while n_profile == 0 */
   long n_profile;
-  uint64_t *h_x;  /* nx: the heights of one sample summed over y */
+  uint64_t *h_x; /* nx: the heights of one sample summed over y */
 };
 
 static int32_t column_b(const drumca_lattice *lat, size_t col) {
@@ -200,8 +200,7 @@ int drumca_count_bands(const double *rho, int ny, double phi, double delta) {
   return bands;
 }
 
-void drumca_mean_heights(const drumca_lattice *lat, double *high,
-                         double *low) {
+void drumca_mean_heights(const drumca_lattice *lat, double *high, double *low) {
   const drumca_tally t = whole(lat);
   drumca_tally_mean_heights(&t, lat->nx, lat->ny, high, low);
 }

@@ -52,12 +52,12 @@ enum {
   C_NCOL
 };
 
-static const PLINT pal_r[C_NCOL] = {255, 0,   214, 31,  44,  255, 148, 127, 225,
-                                    240, 92,  255, 198, 253, 80,  90,  175};
-static const PLINT pal_g[C_NCOL] = {255, 0,   39,  119, 160, 127, 103, 127, 225,
-                                    222, 52,  255, 222, 215, 80,  90,  190};
-static const PLINT pal_b[C_NCOL] = {255, 0,   40,  180, 44,  14,  189, 127, 225,
-                                    160, 22,  255, 244, 175, 80,  90,  225};
+static const PLINT pal_r[C_NCOL] = {255, 0,  214, 31,  44,  255, 148, 127, 225,
+                                    240, 92, 255, 198, 253, 80,  90,  175};
+static const PLINT pal_g[C_NCOL] = {255, 0,  39,  119, 160, 127, 103, 127, 225,
+                                    222, 52, 255, 222, 215, 80,  90,  190};
+static const PLINT pal_b[C_NCOL] = {255, 0,  40,  180, 44,  14, 189, 127, 225,
+                                    160, 22, 255, 244, 175, 80, 90,  225};
 
 /* cmap1 for a mixing ratio: 0 (all A) light straw .. 1 (all B) dark brown,
  * the colours of A and B in the other figures. */
@@ -196,8 +196,7 @@ static drumca_status figure_file(const figure_dest *dest, const char *name,
     return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
                        strerror(errno));
   fclose(f);
-  st = render(tmp, formats[dest->format].device, width, height, draw, ctx,
-              err);
+  st = render(tmp, formats[dest->format].device, width, height, draw, ctx, err);
   if (st == DRUMCA_OK && !starts_with(tmp, formats[dest->format].magic))
     st = drumca_fail(err, DRUMCA_EIO, "PLplot wrote no %s file into %s",
                      formats[dest->format].suffix + 1, tmp);
@@ -218,8 +217,7 @@ static drumca_status figure_file(const figure_dest *dest, const char *name,
 static void skip(drumca_plot_report report, void *rctx, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-static void skip(drumca_plot_report report, void *rctx, const char *fmt,
-                 ...) {
+static void skip(drumca_plot_report report, void *rctx, const char *fmt, ...) {
   char note[512];
   va_list ap;
   va_start(ap, fmt);
@@ -288,8 +286,8 @@ static void box_legend(int n, const PLINT *colors, PLCHAR_VECTOR *text,
   }
   PLFLT w, h;
   plschr(0.0, CH);
-  pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX |
-                       PL_LEGEND_ROW_MAJOR,
+  pllegend(&w, &h,
+           PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX | PL_LEGEND_ROW_MAJOR,
            PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT, 0.0,
            y_offset, 0.04, C_LGREY, C_FG, 1, 1, n, n, opt, 1.0, CH, 2.0, 0.0,
            tcol, text, colors, pat, scale, bw, lcol, lsty, lw, scol, ss, snum,
@@ -318,8 +316,8 @@ static void line_legend(int n, const PLINT *colors, const PLINT *styles,
   PLFLT w, h;
   plschr(0.0, 0.95 * CH);
   pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position,
-           0.02, 0.02, 0.08, C_BG, C_FG, 1, n, 1, n, opt, 1.0, 0.95 * CH, 2.0, 0.0,
-           tcol, text, bcol, pat, scale, bw, colors, styles, lw, scol, ss,
+           0.02, 0.02, 0.08, C_BG, C_FG, 1, n, 1, n, opt, 1.0, 0.95 * CH, 2.0,
+           0.0, tcol, text, bcol, pat, scale, bw, colors, styles, lw, scol, ss,
            snum, sym);
   plschr(0.0, CH);
 }
@@ -385,18 +383,18 @@ typedef struct snap_ctx {
   const uint8_t *sigma;
   long t;
   int width, height;
-  int *h;    /* nx * ny column heights */
-  mat zh;    /* fig1_core: ny x nx free surface */
-  mat zc;    /* fig1_core: ny x nx core top */
-  PLFLT *xs; /* ny node coordinates (y + 0.5) */
-  PLFLT *ys; /* nx node coordinates (x + 0.5) */
-  double core_frac; /* columns whose core reaches the surface */
+  int *h;              /* nx * ny column heights */
+  mat zh;              /* fig1_core: ny x nx free surface */
+  mat zc;              /* fig1_core: ny x nx core top */
+  PLFLT *xs;           /* ny node coordinates (y + 0.5) */
+  PLFLT *ys;           /* nx node coordinates (x + 0.5) */
+  double core_frac;    /* columns whose core reaches the surface */
   double top_a, top_b; /* fractions of columns with A, B on top */
   int hmax;
 } snap_ctx;
 
 #define SIG(c, x, y, z)                                                        \
-  ((c)->sigma[((size_t)(x) * (size_t)(c)->run->ny + (size_t)(y)) *            \
+  ((c)->sigma[((size_t)(x) * (size_t)(c)->run->ny + (size_t)(y)) *             \
                   (size_t)(c)->run->nz +                                       \
               (size_t)(z)])
 
@@ -427,8 +425,7 @@ static void draw_top(const void *p) {
   plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
   char title[160];
   snprintf(title, sizeof title,
-           "Surface seen from above: species of the top grain, t = %ld",
-           c->t);
+           "Surface seen from above: species of the top grain, t = %ld", c->t);
   titles("y (along the drum axis)", "x (across)", title, run->params,
          "x is stretched; x = 0 (the high side) at the top, the surface runs "
          "downhill down the page");
@@ -461,8 +458,8 @@ static void draw_front(const void *p) {
   plcol0(C_FG);
   plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
   char title[160];
-  snprintf(title, sizeof title,
-           "The front wall x = 0: σ(0, y, z) at t = %ld", c->t);
+  snprintf(title, sizeof title, "The front wall x = 0: σ(0, y, z) at t = %ld",
+           c->t);
   titles("y (along the drum axis)", "z (height)", title, run->params,
          "the face of the box on the high side (paper Fig. 1d: do the B "
          "bands reach the front wall?)");
@@ -579,8 +576,7 @@ static void snap_free(snap_ctx *c) {
   mat_free(&c->zc);
 }
 
-static drumca_status snap_prepare(snap_ctx *c, bool core,
-                                  drumca_error *err) {
+static drumca_status snap_prepare(snap_ctx *c, bool core, drumca_error *err) {
   const drumca_plot_run *run = c->run;
   const int nx = run->nx, ny = run->ny;
   c->h = malloc((size_t)nx * (size_t)ny * sizeof *c->h);
@@ -631,8 +627,10 @@ static drumca_status fig_snapshots(const drumca_plot_run *run,
                                    drumca_plot_report report, void *rctx,
                                    drumca_error *err) {
   if (run->nsnaps == 0) {
-    skip(report, rctx, "%s: no sigma_<t>.npy snapshot in %s (run with "
-         "--snapshot-at)", drumca_figure_name(fig), run->dir);
+    skip(report, rctx,
+         "%s: no sigma_<t>.npy snapshot in %s (run with "
+         "--snapshot-at)",
+         drumca_figure_name(fig), run->dir);
     return DRUMCA_OK;
   }
   for (size_t i = 0; i < run->nsnaps; i++) {
@@ -662,8 +660,8 @@ static drumca_status fig_snapshots(const drumca_plot_run *run,
         c.height = 820;
       }
       snprintf(name, sizeof name, "%s_%ld.png", stem, c.t);
-      st = figure_file(dest, name, c.width, c.height, draw, &c, report,
-                       rctx, err);
+      st = figure_file(dest, name, c.width, c.height, draw, &c, report, rctx,
+                       err);
     }
     snap_free(&c);
     free(sigma);
@@ -756,8 +754,9 @@ static void draw_profile(const void *p) {
   plschr(0.0, 0.95 * CH);
   pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
            PL_POSITION_LEFT | PL_POSITION_BOTTOM | PL_POSITION_INSIDE, 0.02,
-           0.02, 0.08, C_BG, C_FG, 1, 5, 1, 5, opt, 1.0, 0.95 * CH, 2.0, 0.0, tcol,
-           text, bcol, pat, bscale, bw, lcol, lsty, lw, scol, ss, snum, sym);
+           0.02, 0.08, C_BG, C_FG, 1, 5, 1, 5, opt, 1.0, 0.95 * CH, 2.0, 0.0,
+           tcol, text, bcol, pat, bscale, bw, lcol, lsty, lw, scol, ss, snum,
+           sym);
 }
 
 static drumca_status fig_profile(const drumca_plot_run *run,
@@ -770,7 +769,8 @@ static drumca_status fig_profile(const drumca_plot_run *run,
   }
   for (int x = 0; x < run->nx; x++)
     if (isnan(run->profile[x])) {
-      skip(report, rctx, "fig3_profile: profile_h.csv holds no averaged "
+      skip(report, rctx,
+           "fig3_profile: profile_h.csv holds no averaged "
            "sample (NaN)");
       return DRUMCA_OK;
     }
@@ -784,9 +784,8 @@ static drumca_status fig_profile(const drumca_plot_run *run,
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
   for (int x = 0; x < run->nx; x++)
     c.xs[x] = x;
-  const drumca_status st =
-      figure_file(dest, "fig3_profile.png", 1100, 760, draw_profile, &c,
-                  report, rctx, err);
+  const drumca_status st = figure_file(dest, "fig3_profile.png", 1100, 760,
+                                       draw_profile, &c, report, rctx, err);
   free(c.xs);
   return st;
 }
@@ -799,15 +798,15 @@ static drumca_status fig_profile(const drumca_plot_run *run,
 
 typedef struct field_ctx {
   const drumca_plot_run *run;
-  const char *what;     /* "grad h", "A flux", "B flux" */
-  mat rho;              /* ny+2 x nx+2, rho_xy padded with its border */
-  PLFLT *rx, *ry;       /* ny+2, nx+2 node positions of rho */
-  mat u, v;             /* nb x nx arrow components (plot x = y, plot y = x) */
-  PLFLT *xg, *yg;       /* nb, nx arrow positions */
+  const char *what; /* "grad h", "A flux", "B flux" */
+  mat rho;          /* ny+2 x nx+2, rho_xy padded with its border */
+  PLFLT *rx, *ry;   /* ny+2, nx+2 node positions of rho */
+  mat u, v;         /* nb x nx arrow components (plot x = y, plot y = x) */
+  PLFLT *xg, *yg;   /* nb, nx arrow positions */
   int nb, block;
-  double max_x, max_y;  /* largest |x|, |y| components (unmagnified) */
+  double max_x, max_y; /* largest |x|, |y| components (unmagnified) */
   double scale;
-  bool per_step;        /* fluxes: cells per step */
+  bool per_step; /* fluxes: cells per step */
   int width, height;
 } field_ctx;
 
@@ -847,8 +846,8 @@ static void draw_field(const void *p) {
   rgrid.nx = ny + 2;
   rgrid.ny = nx + 2;
   rgrid.nz = 0;
-  plshades(MAT(c->rho), ny + 2, nx + 2, NULL, 0.0, ny, 0.0, nx, clevel, 21,
-           1.0, 0, 0.0, plfill, 1, pltr1, &rgrid);
+  plshades(MAT(c->rho), ny + 2, nx + 2, NULL, 0.0, ny, 0.0, nx, clevel, 21, 1.0,
+           0, 0.0, plfill, 1, pltr1, &rgrid);
   PLcGrid grid;
   grid.xg = c->xg;
   grid.yg = c->yg;
@@ -894,8 +893,9 @@ static bool all_finite(const double *v, size_t n) {
 }
 
 static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
-                               const figure_dest *dest, drumca_plot_report report,
-                               void *rctx, drumca_error *err) {
+                               const figure_dest *dest,
+                               drumca_plot_report report, void *rctx,
+                               drumca_error *err) {
   const char *fname = fig == DRUMCA_FIG4_GRAD     ? "grad_h.npy"
                       : fig == DRUMCA_FIG4_FLUX_A ? "flux_a.npy"
                                                   : "flux_b.npy";
@@ -924,8 +924,10 @@ static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
     return st;
   }
   if (absent || !all_finite(rho, cols) || !all_finite(vec, 2 * cols)) {
-    skip(report, rctx, absent ? "%s: %s not found" :
-         "%s: %s or rho_xy.npy holds no time average (NaN)", name, fname);
+    skip(report, rctx,
+         absent ? "%s: %s not found"
+                : "%s: %s or rho_xy.npy holds no time average (NaN)",
+         name, fname);
     free(rho);
     free(vec);
     return DRUMCA_OK;
@@ -943,8 +945,7 @@ static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
   c.rx = malloc((size_t)(ny + 2) * sizeof *c.rx);
   c.ry = malloc((size_t)(nx + 2) * sizeof *c.ry);
   if (c.rx == NULL || c.ry == NULL || !mat_alloc(&c.rho, ny + 2, nx + 2) ||
-      !mat_alloc(&c.u, c.nb, nx) ||
-      !mat_alloc(&c.v, c.nb, nx) ||
+      !mat_alloc(&c.u, c.nb, nx) || !mat_alloc(&c.v, c.nb, nx) ||
       (c.xg = malloc((size_t)c.nb * sizeof *c.xg)) == NULL ||
       (c.yg = malloc((size_t)nx * sizeof *c.yg)) == NULL) {
     field_free(&c);
@@ -1000,8 +1001,8 @@ static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
   snprintf(file, sizeof file, "%s.png", name);
   c.width = 1500;
   c.height = 700;
-  st = figure_file(dest, file, c.width, c.height, draw_field, &c, report,
-                   rctx, err);
+  st = figure_file(dest, file, c.width, c.height, draw_field, &c, report, rctx,
+                   err);
   field_free(&c);
   return st;
 }
@@ -1011,12 +1012,12 @@ static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
 typedef struct rho_ctx {
   const drumca_plot_run *run;
   size_t i1, i2;
-  PLFLT *y;            /* ny positions */
-  PLFLT *r1, *r2;      /* rho(y) at the two samples */
-  PLFLT *k, *p1, *p2;  /* spectrum: nk wavenumbers, log10 power */
+  PLFLT *y;           /* ny positions */
+  PLFLT *r1, *r2;     /* rho(y) at the two samples */
+  PLFLT *k, *p1, *p2; /* spectrum: nk wavenumbers, log10 power */
   int nk;
-  double k1, k2;       /* k* of each */
-  double pmin, pmax;   /* log10 range */
+  double k1, k2;     /* k* of each */
+  double pmin, pmax; /* log10 range */
   /* fig5_kstar / bands / indices (ww: the axial index) */
   PLFLT *tt, *vv, *ww;
   int nv;
@@ -1091,7 +1092,8 @@ static void draw_spectrum(const void *p) {
   titles("wavenumber k = 2πm / n#dy#u (radians per cell)",
          "power P(k) of ρ(y) − mean",
          "Power spectrum of ρ(y) − mean; k* at its maximum (paper Fig. 5)",
-         run->params, "P(m) = |Σ (ρ(y) − mean) exp(−2πimy/n#dy#u)|#u2#d / n#dy#u, m ≥ 1");
+         run->params,
+         "P(m) = |Σ (ρ(y) − mean) exp(−2πimy/n#dy#u)|#u2#d / n#dy#u, m ≥ 1");
   char l1[96], l2[96], l3[96], l4[96];
   snprintf(l1, sizeof l1, "t = %ld", (long)run->t[c->i1]);
   snprintf(l2, sizeof l2, "t = %ld", (long)run->t[c->i2]);
@@ -1214,8 +1216,8 @@ static void draw_indices(const void *p) {
 
 static void draw_bands(const void *p) {
   draw_series(p, "number of bands", "Number of axial bands n#dbands#u(t)",
-              "runs of ρ(y) above or below the mean, hysteresis ±0.1",
-              false, C_RED);
+              "runs of ρ(y) above or below the mean, hysteresis ±0.1", false,
+              C_RED);
 }
 
 static void rho_free(rho_ctx *c) {
@@ -1255,7 +1257,8 @@ static double spectrum_row(drumca_spectrum *spec, const drumca_plot_run *run,
 }
 
 static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
-                             const figure_dest *dest, const drumca_plot_opts *opts,
+                             const figure_dest *dest,
+                             const drumca_plot_opts *opts,
                              drumca_plot_report report, void *rctx,
                              drumca_error *err) {
   const char *name = drumca_figure_name(fig);
@@ -1283,8 +1286,8 @@ static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
     c.r2[y] = run->rho_y[c.i2 * (size_t)ny + (size_t)y];
   }
   if (fig == DRUMCA_FIG5_RHO) {
-    st = figure_file(dest, "fig5_rho.png", 1200, 700, draw_rho, &c,
-                     report, rctx, err);
+    st = figure_file(dest, "fig5_rho.png", 1200, 700, draw_rho, &c, report,
+                     rctx, err);
     rho_free(&c);
     return st;
   }
@@ -1312,8 +1315,8 @@ static drumca_status fig_rho(const drumca_plot_run *run, drumca_figure fig,
     log_range(c.p2, c.nk, &lo2, &hi2);
     c.pmin = lo1 < lo2 ? lo1 : lo2;
     c.pmax = hi1 > hi2 ? hi1 : hi2;
-    st = figure_file(dest, "fig5_spectrum.png", 1200, 700, draw_spectrum,
-                     &c, report, rctx, err);
+    st = figure_file(dest, "fig5_spectrum.png", 1200, 700, draw_spectrum, &c,
+                     report, rctx, err);
   }
   drumca_spectrum_free(spec);
   free(buf);
@@ -1341,8 +1344,9 @@ static bool series_alloc(rho_ctx *c, const drumca_plot_run *run, size_t n,
 
 /* fig5_kstar and bands: a column of the time series against t. */
 static drumca_status fig_series(const drumca_plot_run *run, drumca_figure fig,
-                                const figure_dest *dest, drumca_plot_report report,
-                                void *rctx, drumca_error *err) {
+                                const figure_dest *dest,
+                                drumca_plot_report report, void *rctx,
+                                drumca_error *err) {
   const char *name = drumca_figure_name(fig);
   const char *col = fig == DRUMCA_FIG5_KSTAR ? "k_star" : "n_bands";
   const double *v = drumca_table_column(&run->ts, col);
@@ -1397,8 +1401,10 @@ static drumca_status fig_indices(const drumca_plot_run *run,
   const double *radial = drumca_table_column(&run->ts, "radial_index");
   const double *axial = drumca_table_column(&run->ts, "axial_index");
   if (radial == NULL || axial == NULL) {
-    skip(report, rctx, "%s: timeseries.csv has no radial_index or "
-                       "axial_index", name);
+    skip(report, rctx,
+         "%s: timeseries.csv has no radial_index or "
+         "axial_index",
+         name);
     return DRUMCA_OK;
   }
   const size_t n = run->ts.nrows;
@@ -1429,7 +1435,7 @@ typedef struct st_ctx {
   const drumca_plot_run *run;
   size_t *rows; /* the samples drawn, increasing */
   size_t nrows;
-  PLFLT t_end;  /* top edge of the last row */
+  PLFLT t_end;   /* top edge of the last row */
   double lo, hi; /* the colour range */
   int width, height;
 } st_ctx;
@@ -1451,7 +1457,7 @@ static void draw_spacetime(const void *p) {
     const PLFLT tb = r + 1 < c->nrows ? run->t[c->rows[r + 1]] : c->t_end;
     const double *row = run->rho_y + i * (size_t)ny;
     const double span = c->hi - c->lo;
-#define LEVEL(v) lround(fmin(fmax(((v) - c->lo) / span, 0.0), 1.0) * 255.0)
+#define LEVEL(v) lround(fmin(fmax(((v)-c->lo) / span, 0.0), 1.0) * 255.0)
     int y0 = 0;
     long lev0 = LEVEL(row[0]);
     for (int y = 1; y <= ny; y++) {
@@ -1528,9 +1534,8 @@ static drumca_status fig_spacetime(const drumca_plot_run *run,
   const double tl = run->t[c.rows[c.nrows - 1]];
   const double dt = c.nrows > 1 ? tl - run->t[c.rows[c.nrows - 2]] : 1.0;
   c.t_end = tl + dt;
-  const drumca_status st = figure_file(dest, "spacetime.png", c.width,
-                                       c.height, draw_spacetime, &c, report,
-                                       rctx, err);
+  const drumca_status st = figure_file(dest, "spacetime.png", c.width, c.height,
+                                       draw_spacetime, &c, report, rctx, err);
   free(c.rows);
   return st;
 }
@@ -1582,8 +1587,8 @@ static void draw_phase_panel(const phase_ctx *c, int k) {
   for (int i = 0; i < m->nfab; i++)
     for (int j = 0; j < m->nfbb; j++) {
       const double v = val[i * m->nfbb + j];
-      const double t = isfinite(v) ? fmin(fmax((v - c->lo[k]) / span, 0.0), 1.0)
-                                   : 0.0;
+      const double t =
+          isfinite(v) ? fmin(fmax((v - c->lo[k]) / span, 0.0), 1.0) : 0.0;
       if (isfinite(v))
         plcol1(t);
       else
@@ -1644,13 +1649,13 @@ static void draw_phase_panel(const phase_ctx *c, int k) {
     plmtex("lv", 0.6, (m->fbb[j] - c->ey[0]) / wy, 1.0, v);
   }
   char sub[160];
-  snprintf(sub, sizeof sub, "red line: f#dAB#u = f#dBB#u%s; grey: no "
+  snprintf(sub, sizeof sub,
+           "red line: f#dAB#u = f#dBB#u%s; grey: no "
            "finished run",
            isfinite(m->faa) ? "; orange line: f#dAB#u = f#dAA#u" : "");
-  titles("f#dAB#u (A–B friction)",
-         "f#dBB#u (B–B friction)",
-         k == 0 ? "Radial index (the B core)" : "Axial index (the bands)",
-         sub, NULL);
+  titles("f#dAB#u (A–B friction)", "f#dBB#u (B–B friction)",
+         k == 0 ? "Radial index (the B core)" : "Axial index (the bands)", sub,
+         NULL);
   /* The bar of colour_bar, with fixed-point labels: an exponent label
    * ("x10^-2") would collide with the panel's titles. */
   PLINT label_opts[1] = {PL_COLORBAR_LABEL_TOP};
@@ -1730,17 +1735,15 @@ drumca_status drumca_plot_phase(const drumca_phase_map *m, const char *out_dir,
   phase_range(m->radial, n, 0.1, &c.lo[0], &c.hi[0]);
   phase_range(m->axial, n, 0.01, &c.lo[1], &c.hi[1]);
   const figure_dest dest = {out_dir, DRUMCA_PLOT_PNG};
-  return figure_file(&dest, name, 1500, 720, draw_phase, &c, NULL, NULL,
-                     err);
+  return figure_file(&dest, name, 1500, 720, draw_phase, &c, NULL, NULL, err);
 }
 
 /* ------------------------------------------------------------- public -- */
 
 static const char *const fig_names[DRUMCA_FIG_COUNT] = {
-    "fig1_core",     "fig1_top",     "fig1_front", "fig3_profile",
-    "fig4_grad",     "fig4_flux_a",  "fig4_flux_b", "fig5_rho",
-    "fig5_spectrum", "fig5_kstar",   "spacetime",  "bands",
-    "indices"};
+    "fig1_core",   "fig1_top",    "fig1_front", "fig3_profile",  "fig4_grad",
+    "fig4_flux_a", "fig4_flux_b", "fig5_rho",   "fig5_spectrum", "fig5_kstar",
+    "spacetime",   "bands",       "indices"};
 
 const char *drumca_figure_name(drumca_figure fig) {
   return (unsigned)fig < DRUMCA_FIG_COUNT ? fig_names[fig] : "?";
@@ -1760,8 +1763,7 @@ drumca_status drumca_figure_select(const char *list,
     char name[64];
     if (len == 0 || len >= sizeof name)
       return drumca_fail(err, DRUMCA_EINVAL,
-                         "--only: empty or overlong figure name in '%s'",
-                         list);
+                         "--only: empty or overlong figure name in '%s'", list);
     memcpy(name, s, len);
     name[len] = '\0';
     /* Allow "fig3_profile.png". */
@@ -1793,9 +1795,8 @@ drumca_status drumca_figure_select(const char *list,
 }
 
 drumca_status drumca_plot_pick_samples(const drumca_plot_run *run,
-                                       const drumca_plot_opts *opts,
-                                       size_t *i1, size_t *i2,
-                                       drumca_error *err) {
+                                       const drumca_plot_opts *opts, size_t *i1,
+                                       size_t *i2, drumca_error *err) {
   if (run->ns == 0)
     return drumca_fail(err, DRUMCA_EINVAL, "the run has no sample");
   const long last = (long)run->t[run->ns - 1];

@@ -29,12 +29,12 @@ struct drumca_plot_run {
   long r;
   char params[256]; /* "10×200×40  f_AA = 0.4 ..." for subtitles */
 
-  drumca_table ts;      /* timeseries.csv */
-  size_t ns;            /* samples: rows of ts (and of rho_y when loaded) */
-  const double *t;      /* ns steps (a column of ts) */
-  double *rho_y;        /* ns * ny, row i = sample i; NULL if absent */
-  char rho_note[160];   /* why rho_y is NULL */
-  double *profile;      /* nx mean heights; NULL if absent */
+  drumca_table ts;    /* timeseries.csv */
+  size_t ns;          /* samples: rows of ts (and of rho_y when loaded) */
+  const double *t;    /* ns steps (a column of ts) */
+  double *rho_y;      /* ns * ny, row i = sample i; NULL if absent */
+  char rho_note[160]; /* why rho_y is NULL */
+  double *profile;    /* nx mean heights; NULL if absent */
   char profile_note[160];
 
   long *snaps; /* snapshot steps, increasing */
@@ -55,7 +55,7 @@ drumca_status plot_read_npy(const char *path, int ndim, const size_t *shape,
 /* Reads sigma_<t>.npy of run into a new nx*ny*nz uint8 array (the caller
  * frees), checking its shape, its values (0..2) and that every column is
  * packed. */
-drumca_status plot_read_sigma(const drumca_plot_run *run, long t,
-                              uint8_t **out, drumca_error *err);
+drumca_status plot_read_sigma(const drumca_plot_run *run, long t, uint8_t **out,
+                              drumca_error *err);
 
 #endif

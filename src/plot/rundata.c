@@ -40,9 +40,12 @@ static bool file_absent(const char *path) {
 
 static size_t dtype_size(drumca_npy_dtype dt) {
   switch (dt) {
-  case DRUMCA_NPY_U8: return 1;
-  case DRUMCA_NPY_F32: return 4;
-  case DRUMCA_NPY_F64: return 8;
+  case DRUMCA_NPY_U8:
+    return 1;
+  case DRUMCA_NPY_F32:
+    return 4;
+  case DRUMCA_NPY_F64:
+    return 8;
   }
   return 0;
 }
@@ -168,16 +171,15 @@ drumca_status plot_read_npy(const char *path, int ndim, const size_t *shape,
   return DRUMCA_OK;
 }
 
-drumca_status plot_read_sigma(const drumca_plot_run *run, long t,
-                              uint8_t **out, drumca_error *err) {
+drumca_status plot_read_sigma(const drumca_plot_run *run, long t, uint8_t **out,
+                              drumca_error *err) {
   *out = NULL;
   char name[64], path[PLOT_PATH_MAX];
   snprintf(name, sizeof name, "sigma_%ld.npy", t);
   drumca_status st = plot_path(path, sizeof path, run->dir, name, err);
   if (st != DRUMCA_OK)
     return st;
-  const size_t shape[3] = {(size_t)run->nx, (size_t)run->ny,
-                           (size_t)run->nz};
+  const size_t shape[3] = {(size_t)run->nx, (size_t)run->ny, (size_t)run->nz};
   drumca_npy_dtype dt;
   size_t got[4] = {0, 0, 0, 0}, offset = 0;
   st = check_header(path, 3, shape, &dt, got, &offset, err);
@@ -255,8 +257,7 @@ static drumca_status load_runjson(drumca_plot_run *run, drumca_error *err) {
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(root, "parameters");
   long nx = 0, ny = 0, nz = 0, steps = 0;
   if (!cJSON_IsObject(p))
-    st = drumca_fail(err, DRUMCA_EFORMAT, "%s: no \"parameters\" object",
-                     path);
+    st = drumca_fail(err, DRUMCA_EFORMAT, "%s: no \"parameters\" object", path);
   if (st == DRUMCA_OK)
     st = json_int(p, "nx", 2, PLOT_MAX_SIDE, &nx, path, err);
   if (st == DRUMCA_OK)
@@ -265,8 +266,8 @@ static drumca_status load_runjson(drumca_plot_run *run, drumca_error *err) {
     st = json_int(p, "nz", 1, PLOT_MAX_SIDE, &nz, path, err);
   if (st == DRUMCA_OK)
     st = json_int(p, "steps", 0, 1L << 52, &steps, path, err);
-  if (st == DRUMCA_OK && (double)nx * (double)ny * (double)nz >
-                             (double)PLOT_MAX_CELLS)
+  if (st == DRUMCA_OK &&
+      (double)nx * (double)ny * (double)nz > (double)PLOT_MAX_CELLS)
     st = drumca_fail(err, DRUMCA_EFORMAT, "%s: %ld x %ld x %ld is too large",
                      path, nx, ny, nz);
   if (st == DRUMCA_OK && nx % 2 != 0)

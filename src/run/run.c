@@ -39,18 +39,20 @@ static uint64_t run_bytes(const drumca_config *cfg) {
   const uint64_t cols = nx * ny;
   if (cols > UINT64_MAX / (nz + 200))
     return UINT64_MAX;
-  uint64_t n = cols * nz;   /* sigma */
-  n += cols * 4;            /* h */
-  n += cols * 32;           /* flux sums */
-  n += cols * 32;           /* averages sums */
-  n += cols * 32;           /* the averaged maps, when written */
+  uint64_t n = cols * nz; /* sigma */
+  n += cols * 4;          /* h */
+  n += cols * 32;         /* flux sums */
+  n += cols * 32;         /* averages sums */
+  n += cols * 32;         /* the averaged maps, when written */
   if (cfg->engine == DRUMCA_ENGINE_FAST)
     n += (nx + 2) * (ny + 2) * 4;
-  n += ny * 64 + nx * 16;   /* the observer and its spectrum */
+  n += ny * 64 + nx * 16; /* the observer and its spectrum */
   return n;
 }
 
-static double gib(uint64_t bytes) { return (double)bytes / (1024.0 * 1024.0 * 1024.0); }
+static double gib(uint64_t bytes) {
+  return (double)bytes / (1024.0 * 1024.0 * 1024.0);
+}
 
 /* Under MPI each rank holds about ny / ranks slices (and two ghost slices
  * at each inner edge), so the check is for one rank's share. */
@@ -146,7 +148,8 @@ static drumca_status snapshots_so_far(const drumca_config *cfg, long t,
 /* Samples and snapshots due at the current step. The listed snapshots
  * passed are counted by next_snapshot (a checkpoint keeps it); the
  * periodic ones need no count: the step says whether one is due. */
-static drumca_status observe_step(drumca_run *rs, bool last, drumca_error *err) {
+static drumca_status observe_step(drumca_run *rs, bool last,
+                                  drumca_error *err) {
   const drumca_config *cfg = rs->cfg;
   const long t = rs->sim->t;
   drumca_status st = DRUMCA_OK;
@@ -181,8 +184,8 @@ drumca_status run_write_info(drumca_run *rs, drumca_error *err) {
   drumca_observer_profile(rs->obs, &rs->info.profile_samples);
   drumca_status st = DRUMCA_OK;
   if (rs->rank == 0)
-    st = drumca_runinfo_write(run_path(rs, "run.json"), rs->cfg,
-                              &rs->info, err);
+    st =
+        drumca_runinfo_write(run_path(rs, "run.json"), rs->cfg, &rs->info, err);
   return run_part_agree(rs, st, err);
 }
 
@@ -270,8 +273,7 @@ static drumca_status write_checkpoint(drumca_run *rs, drumca_error *err) {
  * its step's samples before it stopped). */
 static drumca_status begin(drumca_run *rs, drumca_error *err) {
   rs->begun = true;
-  return rs->resumed ? DRUMCA_OK
-                     : observe_step(rs, rs->cfg->steps == 0, err);
+  return rs->resumed ? DRUMCA_OK : observe_step(rs, rs->cfg->steps == 0, err);
 }
 
 drumca_status drumca_run_step(drumca_run *rs, long n,
@@ -337,8 +339,7 @@ static drumca_status write_whole_files(drumca_run *rs, drumca_error *err) {
 }
 
 drumca_status drumca_run_finish(drumca_run *rs, drumca_status st,
-                                const drumca_error *st_err,
-                                drumca_error *err) {
+                                const drumca_error *st_err, drumca_error *err) {
   const drumca_config *cfg = rs->cfg;
   drumca_error run_err = {{0}};
   if (st != DRUMCA_OK && st_err != NULL)
@@ -362,10 +363,10 @@ drumca_status drumca_run_finish(drumca_run *rs, drumca_status st,
   /* Decided after every other output is written: "completed" only when all
    * of them are in place, so a run whose last files failed is "failed"
    * (and resume rebuilds them from its final checkpoint). */
-  rs->outcome = st == DRUMCA_EOVERFLOW          ? DRUMCA_RUN_OVERFLOW
+  rs->outcome = st == DRUMCA_EOVERFLOW               ? DRUMCA_RUN_OVERFLOW
                 : st != DRUMCA_OK || cs != DRUMCA_OK ? DRUMCA_RUN_FAILED
-                : stopped                          ? DRUMCA_RUN_STOPPED
-                                                   : DRUMCA_RUN_COMPLETED;
+                : stopped                            ? DRUMCA_RUN_STOPPED
+                                                     : DRUMCA_RUN_COMPLETED;
   static const char *const names[] = {"completed", "interrupted", "failed",
                                       "overflow"};
   rs->info.status = names[rs->outcome];
@@ -403,9 +404,7 @@ void drumca_run_free(drumca_run *rs) {
 
 /* ------------------------------------------------------------ queries -- */
 
-const drumca_config *drumca_run_config(const drumca_run *rs) {
-  return rs->cfg;
-}
+const drumca_config *drumca_run_config(const drumca_run *rs) { return rs->cfg; }
 const drumca_sim *drumca_run_sim(const drumca_run *rs) { return rs->sim; }
 long drumca_run_t(const drumca_run *rs) { return rs->sim->t; }
 long drumca_run_steps(const drumca_run *rs) { return rs->cfg->steps; }

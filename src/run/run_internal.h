@@ -26,7 +26,7 @@
 #include "drumca/timeseries.h"
 
 struct drumca_run {
-  drumca_config own; /* the run's settings, owned */
+  drumca_config own;  /* the run's settings, owned */
   drumca_config *cfg; /* &own */
   drumca_sim *sim;
   drumca_observer *obs;

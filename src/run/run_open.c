@@ -62,8 +62,8 @@ static drumca_status write_config_ini(drumca_run *rs, drumca_error *err) {
   if (rs->rank != 0)
     return DRUMCA_OK;
   drumca_atomic_file af;
-  drumca_status st = drumca_atomic_open(&af, run_path(rs, "config.ini"), "w",
-                                        err);
+  drumca_status st =
+      drumca_atomic_open(&af, run_path(rs, "config.ini"), "w", err);
   if (st != DRUMCA_OK)
     return st;
   st = drumca_config_write_ini(rs->cfg, af.f, err);
@@ -99,8 +99,7 @@ static drumca_status refuse_not_empty(const char *dir, drumca_error *err) {
 }
 
 /* The MPI layout: sectors shared over the ranks, each rank one at least. */
-static drumca_status check_layout(const drumca_config *cfg,
-                                  drumca_error *err) {
+static drumca_status check_layout(const drumca_config *cfg, drumca_error *err) {
   const int ranks = drumca_world_size();
   if (!drumca_world_active() || (ranks == 1 && cfg->sectors == 0) ||
       cfg->sectors >= ranks)
@@ -132,8 +131,8 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
                          "--out '%s' exists and is not a directory", dir);
     const int full = dir_has_files(dir);
     if (full < 0)
-      return drumca_fail(err, DRUMCA_EINVAL, "cannot open --out '%s': %s",
-                         dir, strerror(errno));
+      return drumca_fail(err, DRUMCA_EINVAL, "cannot open --out '%s': %s", dir,
+                         strerror(errno));
     if (full && !cfg->force)
       return refuse_not_empty(dir, err);
   } else if (drumca_make_dirs(dir, err) != DRUMCA_OK) {
@@ -141,8 +140,8 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
                        strerror(errno));
   }
   if (access(dir, W_OK) != 0)
-    return drumca_fail(err, DRUMCA_EIO, "cannot write into --out '%s': %s",
-                       dir, strerror(errno));
+    return drumca_fail(err, DRUMCA_EIO, "cannot write into --out '%s': %s", dir,
+                       strerror(errno));
   drumca_status st = drumca_rundir_lock(dir, lock_fd, err);
   if (st == DRUMCA_OK && !cfg->force && dir_has_files(dir) != 0)
     st = refuse_not_empty(dir, err);
@@ -289,8 +288,8 @@ static bool run_completed(const char *dir) {
     char path[DRUMCA_PATH_MAX + 64], status[32];
     snprintf(path, sizeof path, "%s/run.json", dir);
     drumca_error ignored;
-    done = drumca_runinfo_read_status(path, status, sizeof status,
-                                      &ignored) == DRUMCA_OK &&
+    done = drumca_runinfo_read_status(path, status, sizeof status, &ignored) ==
+               DRUMCA_OK &&
            strcmp(status, "completed") == 0;
   }
   return drumca_world_max_int(done) != 0;

@@ -158,11 +158,10 @@ drumca_status run_part_write_npy(drumca_run *rs, const char *name,
                                  drumca_error *err) {
 #ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
-    return drumca_dist_write_npy(rs->dist, run_path(rs, name), dtype,
-                                 data, shape, ndim, ndim - 1, err);
+    return drumca_dist_write_npy(rs->dist, run_path(rs, name), dtype, data,
+                                 shape, ndim, ndim - 1, err);
 #endif
-  return drumca_npy_write(run_path(rs, name), dtype, data, shape, ndim,
-                          err);
+  return drumca_npy_write(run_path(rs, name), dtype, data, shape, ndim, err);
 }
 
 drumca_status run_part_checkpoint(drumca_run *rs,

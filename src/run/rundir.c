@@ -71,8 +71,8 @@ drumca_status drumca_rundir_lock(const char *dir, int *fd_out,
                                  "wait for it to finish or stop it first",
                                  dir);
     } else {
-      st = drumca_fail(err, DRUMCA_EIO, "cannot lock %s: %s", path,
-                       strerror(e));
+      st =
+          drumca_fail(err, DRUMCA_EIO, "cannot lock %s: %s", path, strerror(e));
     }
     close(fd);
     return st;
@@ -102,11 +102,19 @@ bool drumca_rundir_busy(const char *dir) {
 /* ----------------------------------------------------------- run files -- */
 
 /* The fixed names: the whole-run files, the streams, the checkpoints. */
-static const char *const fixed[] = {
-    "run.json",   "timeseries.csv", "rho_y.npy",  "profile_h.csv",
-    "rho_xy.npy", "h_xy.npy",       "grad_h.npy", "flux_a.npy",
-    "flux_b.npy", "config.ini", "sigma.pvd", DRUMCA_CHECKPOINT_FILE,
-    DRUMCA_CHECKPOINT_PREV_FILE};
+static const char *const fixed[] = {"run.json",
+                                    "timeseries.csv",
+                                    "rho_y.npy",
+                                    "profile_h.csv",
+                                    "rho_xy.npy",
+                                    "h_xy.npy",
+                                    "grad_h.npy",
+                                    "flux_a.npy",
+                                    "flux_b.npy",
+                                    "config.ini",
+                                    "sigma.pvd",
+                                    DRUMCA_CHECKPOINT_FILE,
+                                    DRUMCA_CHECKPOINT_PREV_FILE};
 
 /* The number of decimal digits at the start of s (at least one needed). */
 static size_t digits(const char *s, size_t len) {
@@ -178,9 +186,8 @@ drumca_status drumca_rundir_clear(const char *dir, drumca_error *err) {
 /* Fails naming dir and the reason e, leaving errno = e for callers that
  * report it their own way. */
 static drumca_status make_failed(const char *dir, int e, drumca_error *err) {
-  const drumca_status st = drumca_fail(err, DRUMCA_EIO,
-                                       "cannot create '%s': %s", dir,
-                                       strerror(e));
+  const drumca_status st =
+      drumca_fail(err, DRUMCA_EIO, "cannot create '%s': %s", dir, strerror(e));
   errno = e;
   return st;
 }

@@ -44,11 +44,20 @@ static bool gomp_stacksize(const char *var, size_t *out) {
     end++;
   if (*end != '\0') {
     switch (tolower((unsigned char)*end)) {
-    case 'b': shift = 0; break;
-    case 'k': shift = 10; break;
-    case 'm': shift = 20; break;
-    case 'g': shift = 30; break;
-    default: return false;
+    case 'b':
+      shift = 0;
+      break;
+    case 'k':
+      shift = 10;
+      break;
+    case 'm':
+      shift = 20;
+      break;
+    case 'g':
+      shift = 30;
+      break;
+    default:
+      return false;
     }
     for (end++; isspace((unsigned char)*end);)
       end++;
@@ -85,8 +94,8 @@ static int probe(int extra, const pthread_attr_t *attr) {
     return ENOMEM;
   gate g = {PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, false};
   int made = 0, rc = 0;
-  while (made < extra && (rc = pthread_create(&ids[made], attr, wait_at_gate,
-                                              &g)) == 0)
+  while (made < extra &&
+         (rc = pthread_create(&ids[made], attr, wait_at_gate, &g)) == 0)
     made++;
   pthread_mutex_lock(&g.mutex);
   g.open = true;
@@ -122,11 +131,9 @@ drumca_status drumca_threads_check(int sectors, int threads,
                        "fewer --threads",
                        n, threads, threads > 0 ? "" : " (one per processor)",
                        strerror(rc));
-  /* libgomp keeps a region's threads for the next one of the same size:
-   * created here, the run's regions start none. */
+    /* libgomp keeps a region's threads for the next one of the same size:
+     * created here, the run's regions start none. */
 #pragma omp parallel num_threads(n)
-  {
-    (void)omp_get_thread_num();
-  }
+  { (void)omp_get_thread_num(); }
   return DRUMCA_OK;
 }

@@ -23,8 +23,7 @@ static void decode(const uint8_t *data, size_t size) {
   if (drumca_checkpoint_decode(data, size, "fuzz", 1, &ck, &err) == DRUMCA_OK) {
     /* A decoded state must run: one step (unless the step is legitimately
      * long: r may be anything up to LONG_MAX). */
-    if (ck.sim->t < ck.cfg.steps &&
-        ck.sim->params.r <= 64 &&
+    if (ck.sim->t < ck.cfg.steps && ck.sim->params.r <= 64 &&
         drumca_sim_attempts_per_step(ck.sim) <= (1u << 16))
       (void)drumca_sim_step(ck.sim, &err);
     drumca_checkpoint_free(&ck);
