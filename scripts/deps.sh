@@ -10,11 +10,12 @@ build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
   openmpi-bin)
 # Tests: numpy and VTK read the outputs back; valgrind runs the CLI tests
 # under memcheck; clang + libclang-rt-14-dev build the libFuzzer targets
-# (scripts/fuzz.sh); util-linux gives mount/unshare for the disk-fault cases;
+# (scripts/fuzz.sh); clang-format checks the sources' format (ctest format);
+# util-linux gives mount/unshare for the disk-fault cases;
 # strace injects a kill or ENOSPC at a chosen file (tests/safety_test.sh);
 # python3-dev and python3-pytest build and test the Python module (python/).
 # python3-matplotlib runs its example (examples/python, ctest python_example).
-test_pkgs=(python3-numpy python3-vtk9 valgrind clang libclang-rt-14-dev
+test_pkgs=(python3-numpy python3-vtk9 valgrind clang clang-format libclang-rt-14-dev
   libomp-dev util-linux strace python3-dev python3-pytest python3-matplotlib)
 want=("${build_pkgs[@]}")
 [ "${1:-build}" = test ] && want+=("${test_pkgs[@]}")

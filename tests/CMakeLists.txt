@@ -144,3 +144,8 @@ if(DRUMCA_SANITIZE)
   set_tests_properties(install PROPERTIES ENVIRONMENT
     "DRUMCA_SAN_FLAGS=-fsanitize=address,undefined -fno-omit-frame-pointer")
 endif()
+
+# Every C file as clang-format writes it (.clang-format at the root).
+add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
