@@ -38,9 +38,10 @@ drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
   const size_t hlen =
       drumca_npy_header(header, sizeof header, dtype, shape, ndim);
   char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
   drumca_status st = DRUMCA_OK;
-  if (hlen == 0 || ndim > 4)
+  if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+    st = drumca_fail(err, DRUMCA_EINVAL, "npy %s: path too long", path);
+  else if (hlen == 0 || ndim > 4)
     st = drumca_fail(err, DRUMCA_EINVAL, "npy %s: bad shape", path);
   st = drumca_dist_agree(d, st, err);
   if (st != DRUMCA_OK)
