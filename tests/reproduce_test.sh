@@ -71,7 +71,8 @@ grep -q '^</body></html>$' "$OUT/report.html" && ok "report.html complete" || ba
 # old report kept whole, no .tmp (the pair once went in by a bare rename).
 if command -v strace >/dev/null 2>&1; then
   cp "$OUT/report.md" md_before
-  strace -f -qq -o /dev/null -P "$OUT/report.md.tmp" -e trace=fsync \
+  # LeakSanitizer cannot run under ptrace (the ASan build's suite).
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" strace -f -qq -o /dev/null -P "$OUT/report.md.tmp" -e trace=fsync \
     -e inject=fsync:error=EIO \
     "$BIN" reproduce --tiny --seeds 2 --out "$OUT" --report-only >eio.txt 2>&1
   rc=$?
