@@ -21,6 +21,7 @@
 #include "engine/sim_internal.h"
 #include "drumca/rotation.h"
 #include "drumca/sim.h"
+#include "random_params.h"
 
 static void assert_same(const drumca_sim *a, const drumca_sim *b) {
   const drumca_lattice *la = a->lat, *lb = b->lat;
@@ -36,28 +37,6 @@ static void assert_same(const drumca_sim *a, const drumca_sim *b) {
   assert_true((a->flux == NULL) == (b->flux == NULL));
   if (a->flux != NULL)
     assert_memory_equal(a->flux, b->flux, 4 * cols * sizeof *a->flux);
-}
-
-static drumca_params random_params(drumca_rng *pick) {
-  drumca_params p = drumca_params_default();
-  p.nx = 2 * (1 + (int)drumca_rng_below(pick, 6));
-  p.ny = 1 + (int)drumca_rng_below(pick, 12);
-  p.nz = 4 + (int)drumca_rng_below(pick, 30);
-  p.h0 = (int)drumca_rng_below(pick, (uint64_t)p.nz / 2 + 1);
-  /* Frictions on a grid of 0.05 hit dh == F exactly now and then. */
-  p.faa = 0.05 * (double)drumca_rng_below(pick, 30);
-  p.fab = 0.05 * (double)drumca_rng_below(pick, 30);
-  p.fbb = 0.05 * (double)drumca_rng_below(pick, 30);
-  p.lambda = drumca_rng_uniform(pick);
-  p.r = 1 + (long)drumca_rng_below(pick, 4);
-  p.seed = drumca_rng_next(pick);
-  p.end_wall = (drumca_wall)drumca_rng_below(pick, 4);
-  p.x_wall = (drumca_wall)drumca_rng_below(pick, 3);
-  p.floor = (drumca_wall)drumca_rng_below(pick, 3);
-  p.slide_unit = (drumca_slide_unit)drumca_rng_below(pick, 2);
-  p.friction_side = (drumca_friction_side)drumca_rng_below(pick, 2);
-  p.self_term = drumca_rng_below(pick, 2) == 1;
-  return p;
 }
 
 static void test_random_parameters_bit_for_bit(void **state) {

@@ -22,7 +22,13 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "drumca/checkpoint.h"
+#include "drumca/config.h"
+#include "drumca/runinfo.h"
+#include "io/text_file.h"
 #include "parent_death.h"
+
+#include <cjson/cJSON.h>
 
 extern char **environ;
 
@@ -223,4 +229,53 @@ bool cli_run_children(size_t njobs, const size_t *queue, size_t n, int jobs,
   free(q);
   free(pid);
   return true;
+}
+
+/* ------------------------------------------------------------ planning -- */
+
+/* The parameters object of run.json without what does not change a run's
+ * result or belongs to where it lies: the thread count and the path. */
+static cJSON *comparable(cJSON *params) {
+  cJSON_DeleteItemFromObjectCaseSensitive(params, "threads");
+  cJSON_DeleteItemFromObjectCaseSensitive(params, "out");
+  return params;
+}
+
+cli_plan cli_plan_run(const char *dir, const drumca_config *cfg,
+                      bool *overflowed, const char **why) {
+  *why = NULL;
+  char path[DRUMCA_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/run.json", dir);
+  cJSON *info = NULL;
+  drumca_error ignored;
+  if (drumca_read_json_file(path, &info, &ignored) != DRUMCA_OK) {
+    if (access(path, F_OK) == 0)
+      *why = "its run.json cannot be read";
+    return CLI_PLAN_START;
+  }
+  char *text = drumca_runinfo_parameters_text(cfg);
+  cJSON *want = text != NULL ? cJSON_Parse(text) : NULL;
+  free(text);
+  cJSON *have = cJSON_GetObjectItemCaseSensitive(info, "parameters");
+  const cJSON *status = cJSON_GetObjectItemCaseSensitive(info, "status");
+  cli_plan plan = CLI_PLAN_START;
+  if (want == NULL || !cJSON_IsObject(have) ||
+      !cJSON_Compare(comparable(want), comparable(have), true)) {
+    *why = "its run.json holds other parameters";
+  } else if (cJSON_IsString(status) &&
+             (strcmp(status->valuestring, "completed") == 0 ||
+              strcmp(status->valuestring, "overflow") == 0)) {
+    plan = CLI_PLAN_KEEP;
+    if (overflowed != NULL)
+      *overflowed = strcmp(status->valuestring, "overflow") == 0;
+  } else {
+    snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
+    if (access(path, F_OK) == 0)
+      plan = CLI_PLAN_RESUME;
+    else
+      *why = "it stopped without a checkpoint";
+  }
+  cJSON_Delete(want);
+  cJSON_Delete(info);
+  return plan;
 }

@@ -67,4 +67,19 @@ const char *cli_signal_name(int sig);
  * ended it, or -1. */
 int cli_child_exit_code(int status);
 
+/* What a run directory needs for a run of cfg, in a sweep or a reproduce
+ * that continues: KEEP when its run.json says the run ended with a result
+ * (completed, or overflowed: *overflowed says which, if not NULL) with
+ * these parameters (the thread count and the path aside), RESUME when it
+ * stopped with a checkpoint, else START; *why (static text, or NULL for a
+ * directory that holds no run) says why a run there is started again. */
+typedef enum cli_plan {
+  CLI_PLAN_START,
+  CLI_PLAN_RESUME,
+  CLI_PLAN_KEEP
+} cli_plan;
+struct drumca_config;
+cli_plan cli_plan_run(const char *dir, const struct drumca_config *cfg,
+                      bool *overflowed, const char **why);
+
 #endif

@@ -196,7 +196,7 @@ typedef struct repro_scenario {
 /* What a seed's job does: its run started (again), its stopped run resumed
  * from the checkpoint, or its finished run kept (then plotted only when
  * seed 1's figures are missing). */
-typedef enum repro_act { ACT_RUN, ACT_RESUME, ACT_KEEP } repro_act;
+typedef cli_plan repro_act;
 
 /* One seed of one scenario on its way: its run, then (seed 1 only) its
  * plot. */
@@ -478,7 +478,7 @@ static void measure(repro *R, const repro_job *j, int done, int total) {
   print_prefix();
   printf("[%3d/%d] %-14s seed %-2d %s", done, total, s->name, j->seed, s->what);
   if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
-      u->plot_code == CLI_EXIT_OK && u->measured && j->act == ACT_KEEP)
+      u->plot_code == CLI_EXIT_OK && u->measured && j->act == CLI_PLAN_KEEP)
     printf(": %s before, kept and measured\n",
            u->run_code == CLI_EXIT_OVERFLOW ? "overflowed" : "done");
   else if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
@@ -526,7 +526,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
     /* The run changes: an older measurement of it would lie beside it. */
     crit_file(R, s, j->seed, crit, sizeof crit);
     remove(crit);
-    if (j->act == ACT_RESUME) {
+    if (j->act == CLI_PLAN_RESUME) {
       /* The log keeps the stopped part's lines; only the threads may be
        * given anew (the rest is the checkpoint's). */
       arg(&a, "drumca");
@@ -576,14 +576,14 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
    * another process took the directory after the plan looked. */
   char dir[REPRO_PATH];
   run_dir(R, s, j->seed, dir, sizeof dir);
-  if (!j->plotting && j->act == ACT_RESUME && code == CLI_EXIT_USAGE &&
+  if (!j->plotting && j->act == CLI_PLAN_RESUME && code == CLI_EXIT_USAGE &&
       cli_stop_count() == 0 && !drumca_rundir_busy(dir)) {
     print_prefix();
     printf("%s seed %d: its checkpoint cannot be resumed (see "
            "logs/%s_s%d.log); starting it again\n",
            s->name, j->seed, s->name, j->seed);
     fflush(stdout);
-    j->act = ACT_RUN;
+    j->act = CLI_PLAN_START;
     return CLI_CHILD_AGAIN;
   }
   if (j->plotting) {
@@ -628,7 +628,7 @@ static bool make_jobs(repro *R) {
   for (int i = 0; i < total; i++) {
     jobs[i].sc = i / R->seeds;
     jobs[i].seed = i % R->seeds + 1;
-    jobs[i].act = ACT_RUN;
+    jobs[i].act = CLI_PLAN_START;
   }
   /* Insertion sort, stable: equal costs keep scenario and seed order. */
   for (int i = 1; i < total; i++)
@@ -697,16 +697,7 @@ static bool have_figures(const repro *R, const repro_scenario *s) {
   return true;
 }
 
-/* The parameters object of run.json without what does not change a run's
- * result or belongs to where it lies: the thread count and the path (as
- * cmd_sweep.c's plan compares them). */
-static cJSON *comparable(cJSON *params) {
-  cJSON_DeleteItemFromObjectCaseSensitive(params, "threads");
-  cJSON_DeleteItemFromObjectCaseSensitive(params, "out");
-  return params;
-}
-
-/* What job j needs in a reproduce that continues (drumca sweep's plan_job
+/* What job j needs in a reproduce that continues (cli_plan_run, children.h,
  * for reproduce's runs): nothing when its run.json says it finished
  * (completed, or overflowed: a result) with the parameters this reproduce
  * gives it (*run_code then says which), a resume when it stopped with a
@@ -717,50 +708,23 @@ static repro_act plan_run(const repro *R, const repro_job *j, int *run_code,
                           const char **why) {
   *why = NULL;
   const repro_scenario *s = &R->sc[j->sc];
-  char dir[REPRO_PATH], path[REPRO_PATH + 32];
+  char dir[REPRO_PATH];
   run_dir(R, s, j->seed, dir, sizeof dir);
-  snprintf(path, sizeof path, "%s/run.json", dir);
-  cJSON *info = NULL;
-  drumca_error ignored;
-  if (drumca_read_json_file(path, &info, &ignored) != DRUMCA_OK) {
-    if (access(path, F_OK) == 0)
-      *why = "its run.json cannot be read";
-    return ACT_RUN;
-  }
   /* The parameters this reproduce's command line gives the run, read by
    * the same parser `drumca run` uses. */
   argv_buf a = {.used = 0, .argc = 0};
   run_args(R, s, j->seed, &a);
   drumca_config cfg;
   drumca_config_init(&cfg);
-  char *text = cli_parse_run_args(a.argc - 1, a.argv + 1, &cfg) < 0
-                   ? drumca_runinfo_parameters_text(&cfg)
-                   : NULL;
+  repro_act act = CLI_PLAN_START;
+  bool overflowed = false;
+  if (cli_parse_run_args(a.argc - 1, a.argv + 1, &cfg) < 0)
+    act = cli_plan_run(dir, &cfg, &overflowed, why);
+  else
+    *why = "its parameters cannot be read";
   drumca_config_free(&cfg);
-  cJSON *want = text != NULL ? cJSON_Parse(text) : NULL;
-  free(text);
-  cJSON *have = cJSON_GetObjectItemCaseSensitive(info, "parameters");
-  const cJSON *status = cJSON_GetObjectItemCaseSensitive(info, "status");
-  repro_act act = ACT_RUN;
-  if (want == NULL || !cJSON_IsObject(have) ||
-      !cJSON_Compare(comparable(want), comparable(have), true)) {
-    *why = "its run.json holds other parameters";
-  } else if (cJSON_IsString(status) &&
-             (strcmp(status->valuestring, "completed") == 0 ||
-              strcmp(status->valuestring, "overflow") == 0)) {
-    act = ACT_KEEP;
-    *run_code = strcmp(status->valuestring, "completed") == 0
-                    ? CLI_EXIT_OK
-                    : CLI_EXIT_OVERFLOW;
-  } else {
-    snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
-    if (access(path, F_OK) == 0)
-      act = ACT_RESUME;
-    else
-      *why = "it stopped without a checkpoint";
-  }
-  cJSON_Delete(want);
-  cJSON_Delete(info);
+  if (act == CLI_PLAN_KEEP)
+    *run_code = overflowed ? CLI_EXIT_OVERFLOW : CLI_EXIT_OK;
   return act;
 }
 
@@ -814,13 +778,13 @@ static int plan_jobs(repro *R) {
       continue;
     const char *why = NULL;
     j->act = plan_run(R, j, &u->run_code, &why);
-    if (j->act == ACT_KEEP) {
+    if (j->act == CLI_PLAN_KEEP) {
       nkeep++;
       u->plot_code = CLI_EXIT_OK;
       j->plotting = j->seed == 1 && plot_only(s) != NULL && !have_figures(R, s);
       nplot += j->plotting;
     }
-    nresume += j->act == ACT_RESUME;
+    nresume += j->act == CLI_PLAN_RESUME;
     if (why != NULL) {
       print_prefix();
       printf("%s seed %d: starting it again: %s\n", s->name, j->seed, why);
@@ -867,7 +831,7 @@ static int run_all(repro *R) {
       u->run_code = access(path, R_OK) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
       u->plot_code = u->run_code == CLI_EXIT_OK ? CLI_EXIT_OK : -1;
       measure(R, j, ++Q.done, Q.total);
-    } else if (j->act == ACT_KEEP && !j->plotting) {
+    } else if (j->act == CLI_PLAN_KEEP && !j->plotting) {
       measure(R, j, ++Q.done, Q.total);
     } else {
       queue[nq++] = R->mine[k];

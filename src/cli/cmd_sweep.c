@@ -245,61 +245,10 @@ static int prepare_sweep_dir(const char *spec, const char *out, int *lock) {
   return code >= 0 ? code : copy_spec(spec, out);
 }
 
-/* ------------------------------------------------------------ planning -- */
-
-typedef enum job_action { ACT_SKIP, ACT_RESUME, ACT_RUN } job_action;
-
-/* The parameters object of run.json without what does not change a run's
- * result or belongs to where it lies: the thread count and the path. */
-static cJSON *comparable(cJSON *params) {
-  cJSON_DeleteItemFromObjectCaseSensitive(params, "threads");
-  cJSON_DeleteItemFromObjectCaseSensitive(params, "out");
-  return params;
-}
-
-/* What job j needs: nothing when its run.json says it finished with these
- * parameters, a resume when it stopped with a checkpoint, else a (re)start;
- * *why says why a directory that holds a run is started again. */
-static job_action plan_job(const char *dir, const drumca_config *cfg,
-                           const char **why) {
-  *why = NULL;
-  char path[SWEEP_FILE_LEN];
-  snprintf(path, sizeof path, "%s/run.json", dir);
-  cJSON *info = sweep_read_json(path);
-  if (info == NULL) {
-    if (access(path, F_OK) == 0)
-      *why = "its run.json cannot be read";
-    return ACT_RUN;
-  }
-  char *text = drumca_runinfo_parameters_text(cfg);
-  cJSON *want = text != NULL ? cJSON_Parse(text) : NULL;
-  free(text);
-  cJSON *have = cJSON_GetObjectItemCaseSensitive(info, "parameters");
-  const cJSON *status = cJSON_GetObjectItemCaseSensitive(info, "status");
-  job_action act = ACT_RUN;
-  if (want == NULL || !cJSON_IsObject(have) ||
-      !cJSON_Compare(comparable(want), comparable(have), true)) {
-    *why = "its run.json holds other parameters";
-  } else if (cJSON_IsString(status) &&
-             (strcmp(status->valuestring, "completed") == 0 ||
-              strcmp(status->valuestring, "overflow") == 0)) {
-    act = ACT_SKIP;
-  } else {
-    snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
-    if (access(path, F_OK) == 0)
-      act = ACT_RESUME;
-    else
-      *why = "it stopped without a checkpoint";
-  }
-  cJSON_Delete(want);
-  cJSON_Delete(info);
-  return act;
-}
-
 /* ------------------------------------------------------------ children -- */
 
 typedef struct job_state {
-  job_action act;
+  cli_plan act;
   double started;
   int exit_code;
   bool done;   /* finished: completed or overflow */
@@ -333,7 +282,7 @@ static char *arg_text(const char *text, const char *value) {
 }
 
 /* The command line of job i's child; NULL when out of memory. */
-static char **job_argv(const sweep_spec *s, size_t i, job_action act,
+static char **job_argv(const sweep_spec *s, size_t i, cli_plan act,
                        const char *dir) {
   const sweep_job *j = &s->job[i];
   const size_t most = sweep_max_settings(s);
@@ -349,7 +298,7 @@ static char **job_argv(const sweep_spec *s, size_t i, job_action act,
   size_t n = 0;
   add_arg(&argv, &n, arg_text("drumca", NULL));
   const size_t ns = sweep_job_settings(s, j, keys, values);
-  if (act == ACT_RUN) {
+  if (act == CLI_PLAN_START) {
     add_arg(&argv, &n, arg_text("run", NULL));
     for (size_t k = 0; k < ns; k++)
       add_arg(&argv, &n, arg_text(keys[k], values[k]));
@@ -425,7 +374,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
   job_dir(s, i, dir, sizeof dir);
   snprintf(log, sizeof log, "%s/logs/%s.log", s->out, s->job[i].name);
   js->failed = true; /* until it has started */
-  if (js->act == ACT_RUN && clear_for_start(R, i, dir) >= 0)
+  if (js->act == CLI_PLAN_START && clear_for_start(R, i, dir) >= 0)
     return false;
   char **argv = job_argv(s, i, js->act, dir);
   if (argv == NULL) {
@@ -478,13 +427,13 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
     report_busy(R, i);
     return CLI_CHILD_DONE;
   }
-  if (js->act == ACT_RESUME && code == CLI_EXIT_USAGE &&
+  if (js->act == CLI_PLAN_RESUME && code == CLI_EXIT_USAGE &&
       cli_stop_count() == 0) {
     print_prefix(R);
     printf("%s: its checkpoint cannot be resumed (see %s/logs/%s.log); "
            "starting it again\n",
            name, R->s->out, name);
-    js->act = ACT_RUN;
+    js->act = CLI_PLAN_START;
     return CLI_CHILD_AGAIN;
   }
   const bool stopped =
@@ -575,14 +524,14 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
     drumca_config cfg;
     drumca_error err;
     sweep_job_config(s, &s->job[i], &cfg, &err); /* the spec validated it */
-    js[i].act = plan_job(dir, &cfg, &why);
+    js[i].act = cli_plan_run(dir, &cfg, NULL, &why);
     drumca_config_free(&cfg);
-    if (js[i].act == ACT_SKIP) {
+    if (js[i].act == CLI_PLAN_KEEP) {
       js[i].done = true;
       ndone++;
       continue;
     }
-    nresume += js[i].act == ACT_RESUME;
+    nresume += js[i].act == CLI_PLAN_RESUME;
     queue[nqueue++] = i;
     if (why != NULL) {
       print_prefix(&R);
