@@ -61,7 +61,7 @@ add_library(drumca STATIC
   src/model/lattice.c
   src/model/slide.c
   src/model/rotation.c
-  src/engine/rng.c
+  src/model/rng.c
   src/engine/sim.c
   src/engine/fast.c
   src/engine/barrier.c
@@ -147,7 +147,8 @@ add_library(drumca_analysis STATIC
   src/analysis/ensemble.c
 )
 target_compile_options(drumca_analysis PRIVATE ${DRUMCA_WARNINGS})
-target_include_directories(drumca_analysis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(drumca_analysis PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(drumca_analysis PUBLIC drumca)
 
 # The figures live in their own library, drumca_plot, so that libdrumca does
@@ -158,7 +159,8 @@ add_library(drumca_plot STATIC
   src/plot/figures.c
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
-target_include_directories(drumca_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(drumca_plot PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(drumca_plot PUBLIC drumca drumca_analysis PkgConfig::PLPLOT)
 
 add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c

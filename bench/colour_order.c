@@ -82,8 +82,9 @@ int main(int argc, char **argv) {
   p.seed = (uint64_t)strtoull(argv[6], NULL, 10);
   if (rule < 0)
     return 2;
-  drumca_sim *sim = drumca_sim_alloc(&p, &err);
-  if (sim == NULL || drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err) ||
+  drumca_sim *sim = NULL;
+  if (drumca_sim_new(&p, &sim, &err) != DRUMCA_OK ||
+      drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err) ||
       drumca_sim_set_sectors(sim, k, 1, &err)) {
     fprintf(stderr, "%s\n", err.msg);
     return 1;

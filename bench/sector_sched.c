@@ -196,8 +196,9 @@ static drumca_sim *make(int ny, int k, int threads) {
   drumca_params p = drumca_params_default();
   p.ny = ny;
   drumca_error err;
-  drumca_sim *sim = drumca_sim_alloc(&p, &err);
-  if (sim == NULL || drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err)) {
+  drumca_sim *sim = NULL;
+  if (drumca_sim_new(&p, &sim, &err) != DRUMCA_OK ||
+      drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err)) {
     fprintf(stderr, "alloc: %s\n", err.msg);
     exit(1);
   }

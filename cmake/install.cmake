@@ -4,9 +4,9 @@
 #   include/drumca/  the public headers and the generated version.h
 #   lib/pkgconfig/drumca.pc, lib/cmake/drumca/ (find_package(drumca))
 #   bin/drumca, share/man/man1/drumca.1, share/doc/drumca/
-# drumca_plot (PLplot figures, plot.h) and drumca_analysis (table.h,
-# derive.h, criteria.h, ensemble.h, growth_fit.h) are the program's own static
-# libraries and are not installed. Paths follow GNUInstallDirs.
+# drumca_plot (PLplot figures) and drumca_analysis (the claim criteria) are
+# the program's own static libraries; their headers live beside their code
+# in src/ and are not installed. Paths follow GNUInstallDirs.
 include(CMakePackageConfigHelpers)
 
 set(DRUMCA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/drumca)
@@ -17,18 +17,10 @@ install(TARGETS drumca_shared drumca EXPORT drumcaTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS drumca_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The public headers: every include/drumca/*.h but drumca_plot's (the MPI
-# parts' headers are internal, in src/: a program runs over MPI through
-# run.h).
+# The public headers: exactly include/drumca/*.h (the internal headers,
+# MPI's included, live in src/: a program runs over MPI through run.h).
 file(GLOB DRUMCA_PUBLIC_HEADERS CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/*.h)
-list(REMOVE_ITEM DRUMCA_PUBLIC_HEADERS
-     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/plot.h
-     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/criteria.h
-     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/table.h
-     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/derive.h
-     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/ensemble.h
-     ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/growth_fit.h)
 install(FILES ${DRUMCA_PUBLIC_HEADERS}
               ${CMAKE_CURRENT_BINARY_DIR}/include/drumca/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/drumca)

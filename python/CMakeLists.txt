@@ -23,7 +23,8 @@ if(DRUMCA_TESTS)
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_drumca.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(python PROPERTIES ENVIRONMENT
-    "PYTHONPATH=$<TARGET_FILE_DIR:drumca_python>;DRUMCA_BIN=$<TARGET_FILE:drumca_cli>;DRUMCA_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;PYTHONDONTWRITEBYTECODE=1")
+    "PYTHONPATH=$<TARGET_FILE_DIR:drumca_python>;DRUMCA_BIN=$<TARGET_FILE:drumca_cli>;DRUMCA_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;PYTHONDONTWRITEBYTECODE=1"
+    LABELS slow)
 endif()
 
 # The example examples/python/rho_yt.py (a short run of it, then a check
@@ -49,7 +50,8 @@ print("ok: %s is a PNG of %d bytes" % (out, size))
 ]=] ${CMAKE_BINARY_DIR}/rho_yt.png
                      ${PROJECT_SOURCE_DIR}/examples/python/rho_yt.py)
     set_tests_properties(python_example PROPERTIES ENVIRONMENT
-      "PYTHONPATH=$<TARGET_FILE_DIR:drumca_python>;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig;PYTHONDONTWRITEBYTECODE=1")
+      "PYTHONPATH=$<TARGET_FILE_DIR:drumca_python>;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig;PYTHONDONTWRITEBYTECODE=1"
+      LABELS cli)
   else()
     message(STATUS "drumca: test python_example OFF (matplotlib does not import)")
   endif()

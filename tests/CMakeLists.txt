@@ -9,6 +9,7 @@ function(drumca_unit_test name)
   # White-box tests reach the internal headers (engine/sim_internal.h).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS unit)
 endfunction()
 
 drumca_unit_test(test_rng)
@@ -149,3 +150,16 @@ endif()
 add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
+
+# Labels (docs/architecture.md): `ctest -L unit` is the inner loop (the
+# cmocka tests and the format check, under a minute); `cli` runs the
+# program on small drums (seconds each); `slow` is the rest (signals,
+# kills, valgrind, sweeps, reproduce, MPI, Python: minutes).
+set_tests_properties(test_plot test_criteria test_analysis npy_vti_readers
+                     format PROPERTIES LABELS unit)
+set_tests_properties(cli readers plot safety install PROPERTIES LABELS cli)
+foreach(t reliability cli_valgrind reproduce sweep mpi)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES LABELS slow)
+  endif()
+endforeach()

@@ -46,9 +46,18 @@ fi
 for f in sim.h observe.h params.h lattice.h status.h version.h; do
   [ -f "$P/include/drumca/$f" ] || fail "no include/drumca/$f"
 done
-for f in plot.h table.h derive.h criteria.h ensemble.h growth_fit.h; do
-  [ ! -e "$P/include/drumca/$f" ] ||
-    fail "include/drumca/$f installed (drumca_plot is internal)"
+# include/drumca/ of the install is exactly include/drumca/ of the source
+# (with the generated version.h): the folder shows the whole API.
+want=$( (cd "$SRC/include/drumca" && ls ./*.h; echo ./version.h) |
+  sed 's#^\./##' | sort)
+have=$( (cd "$P/include/drumca" && ls) | sort)
+[ "$want" = "$have" ] ||
+  fail "installed headers differ from include/drumca: $(echo "$have" | tr '\n' ' ')"
+# drumca.h includes every other installed header.
+for h in $want; do
+  [ "$h" = drumca.h ] && continue
+  grep -q "^#include \"drumca/$h\"" "$P/include/drumca/drumca.h" ||
+    fail "drumca/drumca.h does not include drumca/$h"
 done
 [ -z "$(find "$P" -name 'libdrumca_plot*')" ] ||
   fail "libdrumca_plot installed (it is internal to the program)"

@@ -16,8 +16,8 @@
 
 #include <math.h>
 
-#include "drumca/ensemble.h"
-#include "drumca/growth_fit.h"
+#include "analysis/ensemble.h"
+#include "analysis/growth_fit.h"
 
 #define PI 3.14159265358979323846
 

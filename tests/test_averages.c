@@ -29,7 +29,7 @@ static void test_linear_ramp(void **state) {
       col[h] = '\0';
       set_col(lat, x, y, col);
     }
-  drumca_averages *avg = drumca_averages_alloc(3, 4, false, NULL);
+  drumca_averages *avg = averages_or_null(3, 4, false, NULL);
   double h[12], rho[12], grad[24];
   drumca_averages_h(avg, h);
   assert_true(isnan(h[0]));
@@ -65,7 +65,7 @@ static void test_edges_and_periodic(void **state) {
     for (int y = 0; y < 4; y++)
       set_col(lat, x, y, cols[y]);
   double grad[16];
-  drumca_averages *avg = drumca_averages_alloc(2, 4, false, NULL);
+  drumca_averages *avg = averages_or_null(2, 4, false, NULL);
   drumca_averages_add(avg, lat, NULL);
   drumca_averages_grad(avg, grad);
   const double walls[4] = {4, 0.5, -1.5, 0};
@@ -74,7 +74,7 @@ static void test_edges_and_periodic(void **state) {
     assert_true(grad[y] == 0.0); /* equal heights across x */
   }
   drumca_averages_free(avg);
-  avg = drumca_averages_alloc(2, 4, true, NULL);
+  avg = averages_or_null(2, 4, true, NULL);
   drumca_averages_add(avg, lat, NULL);
   drumca_averages_grad(avg, grad);
   const double ring[4] = {1.5, 0.5, -1.5, -0.5};
@@ -88,11 +88,11 @@ static void test_shape_checked(void **state) {
   (void)state;
   drumca_lattice *lat;
   assert_int_equal(drumca_lattice_alloc(2, 4, 8, &lat, NULL), DRUMCA_OK);
-  drumca_averages *avg = drumca_averages_alloc(2, 5, false, NULL);
+  drumca_averages *avg = averages_or_null(2, 5, false, NULL);
   drumca_error err;
   assert_int_equal(drumca_averages_add(avg, lat, &err), DRUMCA_EINVAL);
   assert_int_equal(drumca_averages_samples(avg), 0);
-  assert_null(drumca_averages_alloc(0, 5, false, &err));
+  assert_null(averages_or_null(0, 5, false, &err));
   drumca_averages_free(avg);
   drumca_lattice_free(lat);
 }

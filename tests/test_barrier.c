@@ -20,6 +20,7 @@
 #include "engine/sim_internal.h"
 #include "engine/team.h"
 #include "drumca/sim.h"
+#include "testutil.h"
 
 /* Each thread adds to the round's counter, meets the others, then checks
  * that every thread's add of this round is in and none of the next. */
@@ -168,7 +169,7 @@ static void test_changing_sizes_change_nothing(void **state) {
   drumca_params p = drumca_params_default();
   p.ny = 64;
   p.r = 4;
-  drumca_sim *a = drumca_sim_alloc(&p, NULL), *b = drumca_sim_alloc(&p, NULL);
+  drumca_sim *a = sim_or_null(&p, NULL), *b = sim_or_null(&p, NULL);
   assert_non_null(a);
   assert_non_null(b);
   assert_int_equal(drumca_sim_set_engine(a, DRUMCA_ENGINE_FAST, NULL),

@@ -17,6 +17,7 @@
 #include "engine/sim_internal.h"
 #include "random_params.h"
 #include "straightforward.h"
+#include "testutil.h"
 
 static void assert_same(const drumca_sim *ref, const sf_sim *s) {
   const drumca_lattice *lat = ref->lat;
@@ -34,7 +35,7 @@ static void test_random_parameters_follow_the_reference(void **state) {
   int overflowed = 0;
   for (int run = 0; run < 400; run++) {
     const drumca_params p = random_params(&pick);
-    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+    drumca_sim *ref = sim_or_null(&p, NULL);
     assert_non_null(ref);
     sf_sim *s = sf_alloc(ref);
     assert_non_null(s);
@@ -64,7 +65,7 @@ static void test_bench_drum_follows_the_reference(void **state) {
       assert_int_equal(drumca_params_preset(&p, "literal", NULL), DRUMCA_OK);
     p.ny = 256;
     p.h0 = 14;
-    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+    drumca_sim *ref = sim_or_null(&p, NULL);
     assert_non_null(ref);
     sf_sim *s = sf_alloc(ref);
     assert_non_null(s);
@@ -83,7 +84,7 @@ static void test_relax_is_refused(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
   p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
-  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
+  drumca_sim *ref = sim_or_null(&p, NULL);
   assert_non_null(ref);
   assert_null(sf_alloc(ref));
   drumca_sim_free(ref);

@@ -23,6 +23,7 @@
 #include "engine/sim_internal.h"
 #include "drumca/checkpoint.h"
 #include "io/checkpoint_format.h"
+#include "testutil.h"
 
 typedef struct run {
   drumca_config cfg;
@@ -47,14 +48,14 @@ static void run_init_unit(run *r, drumca_engine engine, int sectors,
   r->cfg.threads = 1;
   r->cfg.steps = 30;
   r->cfg.average_from = 5;
-  r->sim = drumca_sim_alloc(&r->cfg.model, NULL);
+  r->sim = sim_or_null(&r->cfg.model, NULL);
   assert_non_null(r->sim);
   assert_int_equal(drumca_sim_set_engine(r->sim, engine, NULL), DRUMCA_OK);
   if (sectors > 0)
     assert_int_equal(drumca_sim_set_sectors(r->sim, sectors, 1, NULL),
                      DRUMCA_OK);
-  r->obs = drumca_observer_alloc(6, 16, NULL);
-  r->avg = drumca_averages_alloc(6, 16, false, NULL);
+  r->obs = observer_or_null(6, 16, NULL);
+  r->avg = averages_or_null(6, 16, false, NULL);
 }
 
 /* One step as the CLI makes it: flux from average-from on, a sample every
@@ -294,9 +295,9 @@ static void test_refusals(void **state) {
   a.cfg.model.r = 1;
   a.cfg.steps = 4;
   a.cfg.average_from = 1;
-  a.sim = drumca_sim_alloc(&a.cfg.model, NULL);
-  a.obs = drumca_observer_alloc(2, 4, NULL);
-  a.avg = drumca_averages_alloc(2, 4, false, NULL);
+  a.sim = sim_or_null(&a.cfg.model, NULL);
+  a.obs = observer_or_null(2, 4, NULL);
+  a.avg = averages_or_null(2, 4, false, NULL);
   for (int i = 0; i < 2; i++)
     run_step(&a.cfg, a.sim, a.obs, a.avg);
   const drumca_checkpoint_marks marks = {0, 0, 2, 100, 2};

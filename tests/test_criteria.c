@@ -18,7 +18,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "drumca/criteria.h"
+#include "analysis/criteria.h"
 
 /* ------------------------------------------------------------------ C2 -- */
 

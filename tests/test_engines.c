@@ -22,6 +22,7 @@
 #include "drumca/rotation.h"
 #include "drumca/sim.h"
 #include "random_params.h"
+#include "testutil.h"
 
 static void assert_same(const drumca_sim *a, const drumca_sim *b) {
   const drumca_lattice *la = a->lat, *lb = b->lat;
@@ -45,8 +46,8 @@ static void test_random_parameters_bit_for_bit(void **state) {
   drumca_rng_seed(&pick, 99, 0);
   for (int run = 0; run < 600; run++) {
     const drumca_params p = random_params(&pick);
-    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
-    drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+    drumca_sim *ref = sim_or_null(&p, NULL);
+    drumca_sim *fast = sim_or_null(&p, NULL);
     assert_non_null(ref);
     assert_non_null(fast);
     assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
@@ -75,7 +76,7 @@ static void test_caches_exact_between_attempts(void **state) {
   drumca_params p = drumca_params_default();
   p.ny = 16;
   p.end_wall = DRUMCA_WALL_PERIODIC;
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, NULL),
                    DRUMCA_OK);
   for (int t = 0; t < 30; t++) {
@@ -93,8 +94,8 @@ static void test_paper_drum(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
   p.ny = 64;
-  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
-  drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+  drumca_sim *ref = sim_or_null(&p, NULL);
+  drumca_sim *fast = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
                    DRUMCA_OK);
   for (int t = 0; t < 200; t++) {
@@ -124,8 +125,8 @@ static void test_relax_bit_for_bit(void **state) {
     drumca_params p = random_params(&pick);
     p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
     p.relax_cap = 1 + (int)drumca_rng_below(&pick, 30);
-    drumca_sim *ref = drumca_sim_alloc(&p, NULL);
-    drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+    drumca_sim *ref = sim_or_null(&p, NULL);
+    drumca_sim *fast = sim_or_null(&p, NULL);
     assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
                      DRUMCA_OK);
     assert_int_equal(drumca_sim_enable_flux(ref, NULL), DRUMCA_OK);
@@ -159,8 +160,8 @@ static void test_relax_paper_drum(void **state) {
   drumca_params p = drumca_params_default();
   p.ny = 64;
   p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
-  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
-  drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+  drumca_sim *ref = sim_or_null(&p, NULL);
+  drumca_sim *fast = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
                    DRUMCA_OK);
   for (int t = 0; t < 60; t++) {
@@ -188,8 +189,8 @@ static void test_long_axis(void **state) {
   p.h0 = 2;
   p.r = 1;
   p.faa = p.fab = p.fbb = 0.1; /* so that the ramp of one rotation slides */
-  drumca_sim *ref = drumca_sim_alloc(&p, NULL);
-  drumca_sim *fast = drumca_sim_alloc(&p, NULL);
+  drumca_sim *ref = sim_or_null(&p, NULL);
+  drumca_sim *fast = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
                    DRUMCA_OK);
   for (int t = 0; t < 2; t++) {
@@ -219,7 +220,7 @@ static void test_sectors_bit_for_bit_and_thread_independent(void **state) {
       k--;
     drumca_sim *sims[3];
     for (int i = 0; i < 3; i++) {
-      sims[i] = drumca_sim_alloc(&p, NULL);
+      sims[i] = sim_or_null(&p, NULL);
       assert_non_null(sims[i]);
       assert_int_equal(drumca_sim_enable_flux(sims[i], NULL), DRUMCA_OK);
     }
@@ -276,7 +277,7 @@ static void test_sector_rotation_is_rule_2(void **state) {
       k--;
     const int threads = 1 + run % 2;
     const drumca_engine engine = (drumca_engine)(run / 2 % 2);
-    drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+    drumca_sim *sim = sim_or_null(&p, NULL);
     assert_non_null(sim);
     assert_int_equal(drumca_sim_set_engine(sim, engine, NULL), DRUMCA_OK);
     const int warm = (int)drumca_rng_below(&pick, 4);
@@ -328,9 +329,8 @@ static void test_sectors_depend_on_k_not_threads(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
   p.ny = 64;
-  drumca_sim *a = drumca_sim_alloc(&p, NULL), *b = drumca_sim_alloc(&p, NULL);
-  drumca_sim *c = drumca_sim_alloc(&p, NULL),
-             *serial = drumca_sim_alloc(&p, NULL);
+  drumca_sim *a = sim_or_null(&p, NULL), *b = sim_or_null(&p, NULL);
+  drumca_sim *c = sim_or_null(&p, NULL), *serial = sim_or_null(&p, NULL);
   drumca_sim *all[4] = {a, b, c, serial};
   for (int i = 0; i < 4; i++)
     assert_int_equal(drumca_sim_set_engine(all[i], DRUMCA_ENGINE_FAST, NULL),
@@ -354,7 +354,7 @@ static void test_sector_validation(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
   p.ny = 20;
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   drumca_error err;
   assert_int_equal(drumca_sim_set_sectors(sim, 6, 1, &err), DRUMCA_EINVAL);
   assert_non_null(strstr(err.msg, "at most 5 sectors"));
@@ -366,14 +366,14 @@ static void test_sector_validation(void **state) {
   assert_int_equal(sim->n_sectors, 0);
   drumca_sim_free(sim);
   p.end_wall = DRUMCA_WALL_PERIODIC;
-  sim = drumca_sim_alloc(&p, NULL);
+  sim = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_set_sectors(sim, 3, 1, &err), DRUMCA_EINVAL);
   assert_non_null(strstr(err.msg, "odd"));
   assert_int_equal(drumca_sim_set_sectors(sim, 4, 1, NULL), DRUMCA_OK);
   drumca_sim_free(sim);
   p.end_wall = DRUMCA_WALL_B;
   p.slide_unit = DRUMCA_SLIDE_UNIT_ATTEMPT;
-  sim = drumca_sim_alloc(&p, NULL);
+  sim = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_set_sectors(sim, 2, 1, &err), DRUMCA_EINVAL);
   drumca_sim_free(sim);
 }

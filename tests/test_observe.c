@@ -16,6 +16,7 @@
 #include "drumca/observe.h"
 #include "drumca/rng.h"
 #include "drumca/status.h"
+#include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692528676655900577
 #define EPS 1e-12
@@ -404,7 +405,7 @@ static void test_spectrum_bad_ny(void **state) {
 static void test_profile(void **state) {
   (void)state;
   drumca_error err = {{0}};
-  drumca_observer *obs = drumca_observer_alloc(2, 3, &err);
+  drumca_observer *obs = observer_or_null(2, 3, &err);
   assert_non_null(obs);
   long n = -1;
   const double *prof = drumca_observer_profile(obs, &n);
@@ -450,7 +451,7 @@ static void test_profile(void **state) {
  * t and accepted alone, and keeps rho(y) as float32. */
 static drumca_sample observe_consistently(const drumca_lattice *lat) {
   drumca_error err = {{0}};
-  drumca_observer *obs = drumca_observer_alloc(lat->nx, lat->ny, &err);
+  drumca_observer *obs = observer_or_null(lat->nx, lat->ny, &err);
   assert_non_null(obs);
   drumca_spectrum *spec;
   assert_int_equal(drumca_spectrum_alloc(lat->ny, &spec, &err), DRUMCA_OK);
@@ -558,7 +559,7 @@ static void test_observe_shape_mismatch(void **state) {
   /* A lattice the observer was not made for poisons the sample rather than
    * overrunning its buffers. */
   drumca_error err = {{0}};
-  drumca_observer *obs = drumca_observer_alloc(4, 8, &err);
+  drumca_observer *obs = observer_or_null(4, 8, &err);
   assert_non_null(obs);
   drumca_lattice *lat = make(4, 16, 3);
   drumca_sample s;
@@ -578,9 +579,9 @@ static void test_observe_shape_mismatch(void **state) {
 static void test_observer_bad_shape(void **state) {
   (void)state;
   drumca_error err = {{0}};
-  assert_null(drumca_observer_alloc(0, 8, &err));
+  assert_null(observer_or_null(0, 8, &err));
   assert_true(strlen(err.msg) > 0);
-  assert_null(drumca_observer_alloc(4, 0, NULL));
+  assert_null(observer_or_null(4, 0, NULL));
   drumca_observer_free(NULL);
   drumca_spectrum_free(NULL);
 }

@@ -19,7 +19,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "drumca/plot.h"
+#include "plot/plot.h"
 #include "tempdir.h"
 
 typedef struct fixture {

@@ -54,7 +54,7 @@ static void test_invariants_on_random_parameters(void **state) {
     p.friction_side = (drumca_friction_side)drumca_rng_below(&pick, 2);
     p.self_term = drumca_rng_below(&pick, 2) == 1;
     drumca_error err;
-    drumca_sim *sim = drumca_sim_alloc(&p, &err);
+    drumca_sim *sim = sim_or_null(&p, &err);
     assert_non_null(sim);
     uint64_t start[3], now[3];
     drumca_lattice_count(sim->lat, start);
@@ -76,13 +76,13 @@ static void test_invariants_on_random_parameters(void **state) {
 static void test_attempts_per_step(void **state) {
   (void)state;
   drumca_params p = small_params();
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_attempts_per_step(sim), 3 * 6 * 8);
   assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
   assert_int_equal(sim->attempts, 3 * 6 * 8);
   drumca_sim_free(sim);
   p.slide_unit = DRUMCA_SLIDE_UNIT_ATTEMPT;
-  sim = drumca_sim_alloc(&p, NULL);
+  sim = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_attempts_per_step(sim), 3);
   drumca_sim_free(sim);
 }
@@ -96,10 +96,10 @@ static void test_determinism(void **state) {
   (void)state;
   drumca_params p = small_params();
   p.seed = 77;
-  drumca_sim *a = drumca_sim_alloc(&p, NULL);
-  drumca_sim *b = drumca_sim_alloc(&p, NULL);
+  drumca_sim *a = sim_or_null(&p, NULL);
+  drumca_sim *b = sim_or_null(&p, NULL);
   p.seed = 78;
-  drumca_sim *c = drumca_sim_alloc(&p, NULL);
+  drumca_sim *c = sim_or_null(&p, NULL);
   run_steps(a, 50);
   run_steps(b, 50);
   run_steps(c, 50);
@@ -119,7 +119,7 @@ static void test_invalid_parameters_refused(void **state) {
   drumca_params p = small_params();
   p.nx = 7;
   drumca_error err;
-  assert_null(drumca_sim_alloc(&p, &err));
+  assert_null(sim_or_null(&p, &err));
   assert_non_null(strstr(err.msg, "odd"));
   drumca_sim *sim = (drumca_sim *)&err; /* not left as it was */
   assert_int_equal(drumca_sim_new(&p, &sim, &err), DRUMCA_EINVAL);
@@ -153,7 +153,7 @@ static void test_overflow_reported(void **state) {
   (void)state;
   drumca_params p = small_params();
   p.h0 = p.nz;
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   drumca_error err;
   assert_int_equal(drumca_sim_step(sim, &err), DRUMCA_EOVERFLOW);
   assert_int_equal(sim->t, 0);
@@ -163,7 +163,7 @@ static void test_overflow_reported(void **state) {
 
 /* Mean radial index over the last `window` of `steps` steps. */
 static double mean_radial_index(drumca_params p, int steps, int window) {
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   assert_non_null(sim);
   double sum = 0;
   for (int t = 1; t <= steps; t++) {
@@ -224,7 +224,7 @@ static void test_flux_sums_are_displacements(void **state) {
   drumca_params p = small_params();
   p.faa = p.fab = p.fbb = 0.05;
   p.h0 = 9;
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_enable_flux(sim, NULL), DRUMCA_OK);
   int64_t ax0, ay0, bx0, by0, ax1, ay1, bx1, by1;
   /* Three rotations pile up the high side, so that slides happen. */
@@ -267,7 +267,7 @@ static drumca_sim *relax_sim(int nx, int ny, int nz, double f, int cap) {
   p.relax_cap = cap;
   if (f >= 0)
     p.faa = p.fab = p.fbb = f;
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   assert_non_null(sim);
   return sim;
 }
@@ -391,8 +391,8 @@ static void test_relax_rest_on_random_parameters(void **state) {
     p.self_term = drumca_rng_below(&pick, 2) == 1;
     p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
     p.relax_cap = 1 + (int)drumca_rng_below(&pick, 40);
-    drumca_sim *sim = drumca_sim_alloc(&p, NULL);
-    drumca_sim *twin = drumca_sim_alloc(&p, NULL);
+    drumca_sim *sim = sim_or_null(&p, NULL);
+    drumca_sim *twin = sim_or_null(&p, NULL);
     assert_non_null(sim);
     uint64_t start[3], now[3];
     drumca_lattice_count(sim->lat, start);
@@ -426,7 +426,7 @@ static void test_relax_overflow(void **state) {
   drumca_params p = small_params();
   p.h0 = p.nz;
   p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   drumca_error err;
   assert_int_equal(drumca_sim_step(sim, &err), DRUMCA_EOVERFLOW);
   assert_int_equal(sim->t, 0);
@@ -443,7 +443,7 @@ static void test_relax_refuses_sectors(void **state) {
   assert_int_equal(drumca_sectors_validate(&p, 2, 1, &err), DRUMCA_EINVAL);
   assert_non_null(strstr(err.msg, "relax"));
   assert_int_equal(drumca_sectors_validate(&p, 0, 1, &err), DRUMCA_OK);
-  drumca_sim *sim = drumca_sim_alloc(&p, NULL);
+  drumca_sim *sim = sim_or_null(&p, NULL);
   assert_int_equal(drumca_sim_set_sectors(sim, 2, 1, &err), DRUMCA_EINVAL);
   assert_int_equal(sim->n_sectors, 0);
   drumca_sim_free(sim);

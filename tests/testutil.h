@@ -1,13 +1,36 @@
 /*
  * testutil.h: helpers shared by the unit tests: building lattices by hand
- * column by column, and comparing them.
+ * column by column, comparing them, and the constructors in the form a
+ * test line wants (the object or NULL).
  */
 #ifndef DRUMCA_TESTUTIL_H
 #define DRUMCA_TESTUTIL_H
 
 #include <string.h>
 
+#include "drumca/averages.h"
 #include "drumca/lattice.h"
+#include "drumca/observe.h"
+#include "drumca/sim.h"
+
+/* drumca_sim_new, drumca_observer_new and drumca_averages_new giving the
+ * object, NULL on failure (err, which may be NULL, says why). */
+static inline drumca_sim *sim_or_null(const drumca_params *p,
+                                      drumca_error *err) {
+  drumca_sim *sim;
+  return drumca_sim_new(p, &sim, err) == DRUMCA_OK ? sim : NULL;
+}
+static inline drumca_observer *observer_or_null(int nx, int ny,
+                                                drumca_error *err) {
+  drumca_observer *obs;
+  return drumca_observer_new(nx, ny, &obs, err) == DRUMCA_OK ? obs : NULL;
+}
+static inline drumca_averages *averages_or_null(int nx, int ny, bool periodic_y,
+                                                drumca_error *err) {
+  drumca_averages *avg;
+  return drumca_averages_new(nx, ny, periodic_y, &avg, err) == DRUMCA_OK ? avg
+                                                                         : NULL;
+}
 
 /* Sets column (x, y) from a string read bottom to top: 'A', 'B'. */
 static inline void set_col(drumca_lattice *lat, int x, int y, const char *s) {

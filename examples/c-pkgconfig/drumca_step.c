@@ -13,9 +13,9 @@
 int main(void) {
   drumca_params p = drumca_params_default();
   drumca_error err;
-  drumca_sim *sim = drumca_sim_alloc(&p, &err);
-  if (sim == NULL) {
-    fprintf(stderr, "drumca_sim_alloc: %s\n", err.msg);
+  drumca_sim *sim;
+  if (drumca_sim_new(&p, &sim, &err) != DRUMCA_OK) {
+    fprintf(stderr, "drumca_sim_new: %s\n", err.msg);
     return 1;
   }
   int rc = 1;
@@ -25,8 +25,7 @@ int main(void) {
   for (int t = 0; t < 50; t++)
     if (drumca_sim_step(sim, &err) != DRUMCA_OK)
       goto done;
-  obs = drumca_observer_alloc(p.nx, p.ny, &err);
-  if (obs == NULL)
+  if (drumca_observer_new(p.nx, p.ny, &obs, &err) != DRUMCA_OK)
     goto done;
   drumca_sample s;
   drumca_observe(obs, drumca_sim_lattice(sim), &s);

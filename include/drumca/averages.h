@@ -24,11 +24,6 @@ typedef struct drumca_averages drumca_averages;
 drumca_status drumca_averages_new(int nx, int ny, bool periodic_y,
                                   drumca_averages **out, drumca_error *err);
 
-/* drumca_averages_new returning the workspace, NULL on failure (the status
- * lost: err says it in words). Kept for the callers not moved yet
- * (src/io/checkpoint.c); new code calls drumca_averages_new. */
-drumca_averages *drumca_averages_alloc(int nx, int ny, bool periodic_y,
-                                       drumca_error *err);
 void drumca_averages_free(drumca_averages *avg);
 
 /* Adds one sample. The lattice must be nx x ny (EINVAL otherwise, nothing

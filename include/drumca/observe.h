@@ -136,10 +136,6 @@ typedef struct drumca_observer drumca_observer;
 drumca_status drumca_observer_new(int nx, int ny, drumca_observer **out,
                                   drumca_error *err);
 
-/* drumca_observer_new returning the observer, NULL on failure (the status
- * lost: err says it in words). Kept for the callers not moved yet
- * (src/io/checkpoint.c); new code calls drumca_observer_new. */
-drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err);
 void drumca_observer_free(drumca_observer *obs);
 
 /* Computes every field of *out but t and accepted, and keeps rho(y) (as

@@ -89,13 +89,6 @@ drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
 drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
                                    drumca_error *err);
 
-/* drumca_sim_new and drumca_sim_new_blank returning the simulation, NULL on
- * failure (the status lost: err says it in words). Kept for the callers
- * not moved yet (src/cli/cmd_bench.c, bench/, src/io/checkpoint.c); new
- * code calls the drumca_sim_new forms. */
-drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err);
-drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err);
-
 void drumca_sim_free(drumca_sim *sim);
 
 /* Selects the engine for the following attempts; the trajectory does not

@@ -10,7 +10,7 @@
  * of guessing.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "drumca/criteria.h"
+#include "analysis/criteria.h"
 
 #include <cjson/cJSON.h>
 #include <dirent.h>
@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/table.h"
 #include "drumca/npy.h"
 #include "drumca/observe.h"
 

@@ -5,7 +5,7 @@
  *
  * Invariant: pure functions of their arguments; no allocation, no I/O.
  */
-#include "drumca/derive.h"
+#include "analysis/derive.h"
 
 #include <math.h>
 #include <stddef.h>

@@ -5,7 +5,7 @@
  * the one docs/criteria.md states, decided in integers so that "three
  * quarters of the seeds" has no rounding.
  */
-#include "drumca/ensemble.h"
+#include "analysis/ensemble.h"
 
 #include <math.h>
 

@@ -7,7 +7,7 @@
  * spectrum workspace on every path; a fit of fewer than
  * DRUMCA_FIT_MIN_POINTS points is n = 0 and all NaN.
  */
-#include "drumca/growth_fit.h"
+#include "analysis/growth_fit.h"
 
 #include <math.h>
 #include <stdbool.h>

@@ -134,8 +134,8 @@ static double cpu_seconds(void) {
 static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
                       run_report *rep, drumca_error *err) {
   const double cpu0 = cpu_seconds(), t0 = cli_now();
-  drumca_sim *sim = drumca_sim_alloc(p, err);
-  if (sim == NULL)
+  drumca_sim *sim;
+  if (drumca_sim_new(p, &sim, err) != DRUMCA_OK)
     return false;
   bool ok = true;
   uint64_t attempts = 0, accepted = 0;
@@ -193,8 +193,9 @@ static int serve_case(const drumca_params *p, const bench_case *c,
     }
     return 0;
   }
-  drumca_sim *sim = drumca_sim_alloc(p, &err);
-  if (sim == NULL || drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err)) {
+  drumca_sim *sim;
+  if (drumca_sim_new(p, &sim, &err) != DRUMCA_OK ||
+      drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err)) {
     fprintf(stderr, "drumca: error: %s\n", err.msg);
     return -1;
   }

@@ -18,7 +18,7 @@
 
 #include "cli.h"
 #include "drumca/config.h"
-#include "drumca/criteria.h"
+#include "analysis/criteria.h"
 
 static void criteria_usage(FILE *out) {
   fputs("usage: drumca criteria RUN_DIR [--json] [--t-early T] [--t-late T] "

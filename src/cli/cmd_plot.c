@@ -18,7 +18,7 @@
 
 #include "cli.h"
 #include "drumca/config.h"
-#include "drumca/plot.h"
+#include "plot/plot.h"
 
 enum { PLOT_PATH_LEN = 4096 };
 

@@ -57,8 +57,8 @@
 #include "io/text_file.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
-#include "drumca/criteria.h"
-#include "drumca/ensemble.h"
+#include "analysis/criteria.h"
+#include "analysis/ensemble.h"
 #include "drumca/run.h"
 #include "drumca/runinfo.h"
 

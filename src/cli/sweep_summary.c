@@ -23,7 +23,7 @@
 #include "cli.h"
 #include "io/atomic_file.h"
 #include "io/text_file.h"
-#include "drumca/plot.h"
+#include "plot/plot.h"
 #include "sweep.h"
 
 cJSON *sweep_read_json(const char *path) {

@@ -35,7 +35,6 @@
 #include <stdint.h>
 
 #include "drumca/averages.h"
-#include "drumca/npy.h"
 #include "drumca/observe.h"
 #include "drumca/sim.h"
 #include "drumca/status.h"

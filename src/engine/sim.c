@@ -66,18 +66,6 @@ drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
   return st;
 }
 
-drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err) {
-  drumca_sim *sim;
-  (void)drumca_sim_new_blank(p, &sim, err);
-  return sim;
-}
-
-drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
-  drumca_sim *sim;
-  (void)drumca_sim_new(p, &sim, err);
-  return sim;
-}
-
 void drumca_sim_free(drumca_sim *sim) {
   if (sim == NULL)
     return;

@@ -452,9 +452,9 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
     goto fail;
   const drumca_config *cfg = &out->cfg;
   drumca_error inner;
-  out->sim = drumca_sim_alloc_blank(&cfg->model, &inner);
-  if (out->sim == NULL) {
-    st = drumca_fail(err, DRUMCA_ENOMEM, "checkpoint %s: %s", name, inner.msg);
+  st = drumca_sim_new_blank(&cfg->model, &out->sim, &inner);
+  if (st != DRUMCA_OK) {
+    st = drumca_fail(err, st, "checkpoint %s: %s", name, inner.msg);
     goto fail;
   }
   drumca_sim *sim = out->sim;
@@ -544,13 +544,13 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
     st = drumca_fail(err, st, "checkpoint %s: %s", name, inner.msg);
     goto fail;
   }
-  out->obs = drumca_observer_alloc(h.nx, h.ny, err);
-  out->avg = drumca_averages_alloc(
-      h.nx, h.ny, cfg->model.end_wall == DRUMCA_WALL_PERIODIC, err);
-  if (out->obs == NULL || out->avg == NULL) {
-    st = DRUMCA_ENOMEM;
+  st = drumca_observer_new(h.nx, h.ny, &out->obs, err);
+  if (st == DRUMCA_OK)
+    st = drumca_averages_new(h.nx, h.ny,
+                             cfg->model.end_wall == DRUMCA_WALL_PERIODIC,
+                             &out->avg, err);
+  if (st != DRUMCA_OK)
     goto fail;
-  }
   const double *prof = (const double *)(const void *)profile;
   for (int x = 0; x < h.nx; x++)
     if (!(prof[x] >= 0) || prof[x] > (double)h.nz * (double)h.n_profile) {

@@ -58,13 +58,6 @@ drumca_status drumca_averages_new(int nx, int ny, bool periodic_y,
   return DRUMCA_OK;
 }
 
-drumca_averages *drumca_averages_alloc(int nx, int ny, bool periodic_y,
-                                       drumca_error *err) {
-  drumca_averages *avg;
-  (void)drumca_averages_new(nx, ny, periodic_y, &avg, err);
-  return avg;
-}
-
 /* Numerator and divisor of numpy.gradient along an axis of length n at
  * index i, given the values at i-1 (prev), i (here) and i+1 (next). */
 static int64_t difference(int i, int n, bool wrap, int32_t prev, int32_t here,

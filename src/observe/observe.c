@@ -358,12 +358,6 @@ drumca_status drumca_observer_new(int nx, int ny, drumca_observer **out,
   return DRUMCA_OK;
 }
 
-drumca_observer *drumca_observer_alloc(int nx, int ny, drumca_error *err) {
-  drumca_observer *obs;
-  (void)drumca_observer_new(nx, ny, &obs, err);
-  return obs;
-}
-
 /* A lattice of another shape than the observer's would overrun its buffers;
  * the API has no error path here, so the result is poisoned with NaN (and
  * n_bands = -1) where a caller will see it, instead. */

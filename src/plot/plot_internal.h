@@ -12,7 +12,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "drumca/plot.h"
+#include "plot/plot.h"
 
 /* Longest path the module builds. */
 #define PLOT_PATH_MAX 4096

@@ -9,14 +9,14 @@
  * verdict is not measured or not measurable supports no verdict but still
  * counts among the N seeds, so a failed run can only weaken a claim.
  *
- * Part of the drumca_plot library (with criteria.h); not installed.
+ * Part of the program's analysis library (with criteria.h); not installed.
  */
 #ifndef DRUMCA_ENSEMBLE_H
 #define DRUMCA_ENSEMBLE_H
 
 #include <stddef.h>
 
-#include "drumca/criteria.h"
+#include "analysis/criteria.h"
 
 /* Over the finite values of v[0..n-1]: their count, mean, and the standard
  * error of the mean, s / sqrt(count) with s the sample standard deviation

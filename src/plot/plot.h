@@ -22,9 +22,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "analysis/derive.h"
+#include "analysis/table.h"
 #include "drumca/status.h"
-#include "drumca/derive.h"
-#include "drumca/table.h"
 
 /* ------------------------------------------------------------- the run -- */
 

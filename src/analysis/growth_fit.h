@@ -14,8 +14,8 @@
  * DRUMCA_FIT_MIN_POINTS usable samples) has n = 0 and NaN everywhere, never
  * made-up numbers.
  *
- * Part of the drumca_plot library (with criteria.h, which uses it); not
- * installed.
+ * Part of the program's analysis library (with criteria.h, which uses it);
+ * not installed.
  */
 #ifndef DRUMCA_GROWTH_FIT_H
 #define DRUMCA_GROWTH_FIT_H

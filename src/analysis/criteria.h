@@ -11,8 +11,9 @@
  * that could not be measured (its input file absent, no sample, a NaN) is
  * reported as NaN or with `measured = false`, never made up.
  *
- * It lives in the drumca_plot library because the file readers share that
- * library's CSV table (plot.h) and plateau finder.
+ * Part of the program's analysis library (drumca_analysis, not installed),
+ * with the CSV table (table.h) and the plateau finder (derive.h) it reads
+ * runs with.
  */
 #ifndef DRUMCA_CRITERIA_H
 #define DRUMCA_CRITERIA_H
@@ -21,8 +22,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "drumca/growth_fit.h"
-#include "drumca/plot.h"
+#include "analysis/derive.h"
+#include "analysis/growth_fit.h"
 #include "drumca/status.h"
 
 /* ----------------------------------------------------------- thresholds -- */
