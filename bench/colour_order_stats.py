@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """colour_order_stats.py: a colour order of bench/colour_order.c against the
-serial runs and the sector runs of scripts/sector-study.sh.
+serial runs and the sector runs of studies/2026-12-12-sector-statistics/sector-study.sh.
 
     colour_order_stats.py STUDY_DIR MODE FILE
 

@@ -1,6 +1,6 @@
 /*
  * growth_fit.c: the band wavelength L(t) = 2 pi / <k> and its logarithmic
- * and power-law fits (growth_fit.h), matching scripts/coarsening_fit.py
+ * and power-law fits (growth_fit.h), matching studies/2026-12-16-coarsening/coarsening_fit.py
  * sample for sample.
  *
  * Invariant: no function keeps state; drumca_wavelengths frees its

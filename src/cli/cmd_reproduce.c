@@ -1628,7 +1628,7 @@ static void growth_fits(report *r, repro *R, const repro_scenario *s,
            "wavenumber of rho(y), which changes smoothly where k* jumps) "
            "against t from t = %ld to the end, thinned to %d samples a "
            "decade, fitted to a logarithm L = a + b ln t and to a power law "
-           "L = c t^alpha (docs/criteria.md, C6; scripts/coarsening_fit.py "
+           "L = c t^alpha (docs/criteria.md, C6; studies/2026-12-16-coarsening/coarsening_fit.py "
            "computes the same). AIC = n ln(RSS/n) + 4 for each, in the "
            "residuals of L itself; \"better\" is the lower AIC where the two "
            "differ by %.0f or more.",

@@ -316,7 +316,7 @@ static inline uint16_t relearn(drumca_fast *f, const drumca_sim *sim, size_t p,
  * A known threshold takes one step of its stencil state, rather than being
  * forgotten and its twelve cells counted again when next needed: nearly
  * every one is asked for again before it changes once more
- * (docs/notes/2026-12-16-speed.md). An unknown one stays unknown. The
+ * (docs/engines.md, the fast engine). An unknown one stays unknown. The
  * caller has forgotten the thresholds of (a, b) and the move's other
  * column, whose tops moved: their stencils shift as a whole. */
 static inline void refresh_around(drumca_fast *f, const drumca_rules *rules,
@@ -454,7 +454,7 @@ move(drumca_fast *f, drumca_sim *sim, uint64_t col, int x, int y, uint64_t d) {
   refresh_around(f, rules, x, y, hs - 1, a ? LOSE_A : LOSE_B);
   refresh_around(f, rules, tx, ty, ht, a ? GAIN_A : GAIN_B);
   /* Both tops changed, and nearly every such threshold is asked for again
-   * before it changes once more (docs/notes/2026-12-12-engine-speed.md):
+   * before it changes once more (docs/engines.md, the fast engine):
    * learn the two now, while their cells are in cache, rather than at the
    * next attempt there. Their stencils reach y - 2 .. y + 2 of the source,
    * within the reach the sectors and ghost slices are sized for (sim.h). */

@@ -305,7 +305,7 @@ int drumca_sector_rotate(drumca_sim *sim, drumca_barrier *team) {
  * share theirs); in a run each slab makes the run's attempts in one call:
  * the same moves as pass by pass, since slabs of one colour never
  * interact, with one barrier a run instead of one a pass (31 instead of 60
- * a step at r = 30, docs/notes/2026-12-12-engine-speed.md). Which thread
+ * a step at r = 30; docs/sectors.md). Which thread
  * takes which slab never changes a result. */
 static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
   const int k = sim->n_sectors;

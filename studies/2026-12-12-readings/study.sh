@@ -2,10 +2,10 @@
 # study.sh [DIR]: the interpretation study of docs/interpretation.md. Runs
 # every reading (friction side x self term) over a range of fills, three
 # seeds each, on the paper's drum (10 x 200 x Nz, 10^4 steps), then prints
-# the per-claim criteria table (scripts/study_table.py, through
+# the per-claim criteria table (studies/2026-12-12-readings/study_table.py, through
 # `drumca criteria --json`). Takes about 5 minutes on 2 cores.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 out=${1:-/tmp/drumca-study}
 bin=${DRUMCA:-build/drumca}
 mkdir -p "$out"
@@ -23,4 +23,4 @@ for side in uphill downhill; do
   done
 done
 printf '%s\n' "${jobs[@]}" | xargs -P "$(nproc)" -I{} sh -c '{} >/dev/null 2>&1 || true'
-/usr/bin/python3 scripts/study_table.py "$out" "$bin"
+/usr/bin/python3 studies/2026-12-12-readings/study_table.py "$out" "$bin"

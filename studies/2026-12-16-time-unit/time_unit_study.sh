@@ -4,12 +4,12 @@
 # sliding one rotation carries; this runs the paper's drum (10 x 200 x 40,
 # the default reading) at r = 30, 60, 100, 200, 300 and with the
 # relax-to-rest cycle (--slide-unit relax), SEEDS seeds each (default 8),
-# 10^4 steps, then prints the table of scripts/time_unit_table.py.
+# 10^4 steps, then prints the table of studies/2026-12-16-time-unit/time_unit_table.py.
 # JOBS runs in parallel (default 1, so that it can run beside other work);
 # runs already completed are kept. About 25 minutes of one core for the
 # five r values at 8 seeds.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 out=${1:-/tmp/drumca-time-unit}
 bin=${DRUMCA:-build/drumca}
 seeds=${SEEDS:-8}
@@ -31,4 +31,4 @@ done
 if [ ${#jobs[@]} -gt 0 ]; then
   printf '%s\n' "${jobs[@]}" | xargs -P "${JOBS:-1}" -I{} sh -c '{} >/dev/null 2>&1 || true'
 fi
-/usr/bin/python3 scripts/time_unit_table.py "$out" "$bin"
+/usr/bin/python3 studies/2026-12-16-time-unit/time_unit_table.py "$out" "$bin"

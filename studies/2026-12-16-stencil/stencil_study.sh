@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # stencil_study.sh RUN: what the stencil options can and cannot give for the
 # regime claim "no segregation when fAB > fBB" (issue 12, item 6;
-# docs/notes/2026-12-16-stencil.md). Then prints the table
-# (scripts/stencil_table.py RUN).
+# studies/2026-12-16-stencil/README.md). Then prints the table
+# (studies/2026-12-16-stencil/stencil_table.py RUN).
 #
 # fAB = 1.2 (and the paper's 0.44 as the reference), fAA = 0.4, fBB = 1.0,
 # r = 30, friction side {downhill, uphill} x self term {on, off}, fills h0
@@ -13,8 +13,8 @@
 # 3000 steps) to see whether t = 300 is representative.
 # One run at a time at nice 19; about 3 minutes of one core in all.
 set -uo pipefail
-cd "$(dirname "$0")/.."
-out=${1:?usage: scripts/stencil_study.sh RUN}
+cd "$(dirname "$0")/../.."
+out=${1:?usage: studies/2026-12-16-stencil/stencil_study.sh RUN}
 bin=${DRUMCA:-build/drumca}
 mkdir -p "$out"
 run() {  # name, flags...
@@ -62,4 +62,4 @@ for side in downhill uphill; do
       --nz 60 --h0 16 --steps 3000 --sample-every 10 --average-from 2500 --snapshot-at 300,3000
   done
 done
-/usr/bin/python3 scripts/stencil_table.py "$out"
+/usr/bin/python3 studies/2026-12-16-stencil/stencil_table.py "$out"

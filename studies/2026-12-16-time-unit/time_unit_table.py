@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """time_unit_table.py DIR [DRUMCA]: the table of the time-unit study.
 
-Reads the run directories that scripts/time_unit_study.sh makes under DIR,
+Reads the run directories that studies/2026-12-16-time-unit/time_unit_study.sh makes under DIR,
 named SETTING-sSEED (SETTING r30, r60, ... or relax; any subset of them),
 each a `drumca run` output, and prints per setting the mean +- standard
 error over the completed seeds, and their count n, of:

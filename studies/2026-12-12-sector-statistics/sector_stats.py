@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""sector_stats.py: the statistics of scripts/sector-study.sh.
+"""sector_stats.py: the statistics of studies/2026-12-12-sector-statistics/sector-study.sh.
 
     sector_stats.py [--early] DIR MODE [MODE ...]
 

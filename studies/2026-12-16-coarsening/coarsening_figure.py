@@ -2,7 +2,7 @@
 """coarsening_figure.py OUT.png RUN_DIR... [--from T]: the band wavelength
 L = 2 pi / <k> of several runs (seeds) against t, on a logarithmic t axis,
 with the seed mean over their common times and the logarithmic and power-law
-fits of that mean (scripts/coarsening_fit.py computes L and the fits the
+fits of that mean (studies/2026-12-16-coarsening/coarsening_fit.py computes L and the fits the
 same way: ten samples a decade, least squares, RSS of L itself, AIC).
 
 Prints, per run and for the mean, the fits over T_from <= t (default 2500,

@@ -4,11 +4,11 @@
 # the paper's frictions, the fill of the reading) for 3000 steps, 8 seeds,
 # serially and with --sectors 8 and --sectors 20 (--threads 2), then prints
 # mean +- standard deviation over the seeds of each observable and the
-# difference from serial (scripts/sector_stats.py). A second part repeats the
+# difference from serial (studies/2026-12-12-sector-statistics/sector_stats.py). A second part repeats the
 # first 100 steps with many more seeds (the early radial segregation, where 8
 # seeds resolve least). See docs/sectors.md for the reading.
 #
-#   scripts/sector-study.sh [DIR]      (default /tmp/sector-study)
+#   studies/2026-12-12-sector-statistics/sector-study.sh [DIR]      (default /tmp/sector-study)
 #
 # Environment: DRUMCA (the program; default build-sectors/drumca, else
 # build/drumca), READING (the reading of the paper, flags added to every run;
@@ -23,7 +23,7 @@
 set -eu
 
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(dirname "$here")
+root=$(dirname "$(dirname "$here")")
 dir=${1:-/tmp/sector-study}
 seeds=$(echo ${SEEDS:-1 2 3 4 5 6 7 8})  # one line, whatever the separators
 steps=${STEPS:-3000}
@@ -91,7 +91,7 @@ for f in timeseries.csv profile_h.csv rho_y.npy h_xy.npy rho_xy.npy \
 done
 
 {
-  echo "command: READING=\"$reading\" scripts/sector-study.sh $dir   (program: $program)"
+  echo "command: READING=\"$reading\" studies/2026-12-12-sector-statistics/sector-study.sh $dir   (program: $program)"
   echo "each run: drumca run $common --seed S [--sectors K --threads 2]"
   echo "seeds: $seeds"
   echo "sectors 8, seed $first: --threads 1 and --threads 2 byte-identical: $same"

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """mechanism.py RUN_DIR... [options]: the segregation mechanism, measured
-(issue 12, item 5; docs/notes/2026-12-16-mechanism.md).
+(issue 12, item 5; studies/2026-12-16-mechanism/README.md).
 
 Reads `drumca run` directories (one per seed) that hold timeseries.csv,
 rho_y.npy and lattice snapshots sigma_<t>.npy at a regular spacing
-(scripts/mechanism_runs.sh makes them), and prints:
+(studies/2026-12-16-mechanism/mechanism_runs.sh makes them), and prints:
 
 (i)  The dynamic angle against the local composition. The dynamic angle of
      slice y is the least-squares slope s(y) = -d h / d x of h(x, y) over the

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# mechanism_runs.sh RUN [SEEDS]: the runs of docs/notes/2026-12-16-mechanism.md
-# (issue 12, item 5), analysed by scripts/mechanism.py.
+# mechanism_runs.sh RUN [SEEDS]: the runs of studies/2026-12-16-mechanism/README.md
+# (issue 12, item 5), analysed by studies/2026-12-16-mechanism/mechanism.py.
 #
 # The paper's drum and frictions (10 x 200 x 40, h0 = 16, r = 30, drumca's
 # default downhill reading), one run per seed:
@@ -17,8 +17,8 @@
 #                segregates, so the estimator of D must give D > 0 there.
 # One run at a time, at nice 19: about 30 s a seed for both on one core.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-out=${1:?usage: scripts/mechanism_runs.sh RUN [SEEDS]}
+cd "$(dirname "$0")/../.."
+out=${1:?usage: studies/2026-12-16-mechanism/mechanism_runs.sh RUN [SEEDS]}
 seeds=${2:-"1 2 3 4 5 6 7 8"}
 bin=${DRUMCA:-build/drumca}
 mkdir -p "$out"

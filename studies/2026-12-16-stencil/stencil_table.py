@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""stencil_table.py RUN [--markdown]: the table of scripts/stencil_study.sh
-(docs/notes/2026-12-16-stencil.md).
+"""stencil_table.py RUN [--markdown]: the table of studies/2026-12-16-stencil/stencil_study.sh
+(studies/2026-12-16-stencil/README.md).
 
 Each run directory is named fab<F>-<side>-self<on|off>-ny<N>-nz<N>-h<N>-s<seed>;
 the seeds of one setting are pooled (mean +- s.e. over the seeds that

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """study_table.py DIR [DRUMCA]: the table of docs/interpretation.md.
 
-Reads every run directory under DIR (made by scripts/study.sh), scores each
+Reads every run directory under DIR (made by studies/2026-12-12-readings/study.sh), scores each
 with `drumca criteria --json` (the criteria of docs/criteria.md), and prints
 one row per reading (friction side, self term, h0, nz): the mean and the
 spread (min..max) over seeds of each criterion, and how many seeds satisfy
