@@ -1628,7 +1628,8 @@ static void growth_fits(report *r, repro *R, const repro_scenario *s,
            "wavenumber of rho(y), which changes smoothly where k* jumps) "
            "against t from t = %ld to the end, thinned to %d samples a "
            "decade, fitted to a logarithm L = a + b ln t and to a power law "
-           "L = c t^alpha (docs/criteria.md, C6; studies/2026-12-16-coarsening/coarsening_fit.py "
+           "L = c t^alpha (docs/criteria.md, C6; "
+           "studies/2026-12-16-coarsening/coarsening_fit.py "
            "computes the same). AIC = n ln(RSS/n) + 4 for each, in the "
            "residuals of L itself; \"better\" is the lower AIC where the two "
            "differ by %.0f or more.",
@@ -1886,7 +1887,11 @@ static void rep_runs(report *r, const repro *R) {
               "them. Each run's log (its command "
               "lines and output) is logs/<scenario>_sS.log, its measured "
               "criteria criteria/<scenario>_sS.json (the output of drumca "
-              "criteria --json). The figures are seed 1's.");
+              "criteria --json). The figures are seed 1's. A copy of "
+              "this report kept elsewhere (docs/reproduction/ in the "
+              "repository) keeps only the report and the figures it "
+              "shows: drumca reproduce with the mode and seeds named at "
+              "the top makes the runs, logs and criteria again.");
 }
 
 static int write_report(repro *R, double seconds) {
