@@ -13,7 +13,7 @@ option(DRUMCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DRUMCA_WERROR "Treat warnings as errors" ON)
 option(DRUMCA_TESTS "Build the test suite" ON)
 option(DRUMCA_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
-option(DRUMCA_MPI "Build the MPI parts (src/engine/dist.c, mpirun drumca run/sweep) when Open MPI is found" ON)
+option(DRUMCA_MPI "Build the MPI parts (src/mpi/dist.c, mpirun drumca run/sweep) when Open MPI is found" ON)
 
 set(DRUMCA_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion
     -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef)
@@ -75,7 +75,7 @@ add_library(drumca STATIC
   src/io/config.c
   src/io/runinfo.c
   src/io/timeseries.c
-  src/io/checkpoint.c
+  src/state/checkpoint.c
   src/mpi/world.c
   src/run/rundir.c
   src/run/threads.c
@@ -84,8 +84,8 @@ add_library(drumca STATIC
   src/run/run_open.c
 )
 if(DRUMCA_HAVE_MPI)
-  target_sources(drumca PRIVATE src/engine/dist.c src/io/dist_io.c
-                 src/io/dist_checkpoint.c)
+  target_sources(drumca PRIVATE src/mpi/dist.c src/mpi/dist_io.c
+                 src/mpi/dist_checkpoint.c)
   target_compile_definitions(drumca PUBLIC DRUMCA_HAVE_MPI=1)
   target_link_libraries(drumca PUBLIC MPI::MPI_C)
 endif()

@@ -25,7 +25,7 @@
  * slices y - DRUMCA_SLIDE_READ_REACH .. y + DRUMCA_SLIDE_READ_REACH and
  * writes y - DRUMCA_SLIDE_WRITE_REACH .. y + DRUMCA_SLIDE_WRITE_REACH. The
  * sector width and the MPI ghost depth are derived from them (sim.h,
- * engine/dist.h); a rule that reached further would change these two
+ * mpi/dist.h); a rule that reached further would change these two
  * numbers and nothing else by hand. */
 #define DRUMCA_SLIDE_READ_REACH 1
 #define DRUMCA_SLIDE_WRITE_REACH 1

@@ -9,7 +9,7 @@
 #include "drumca/world.h"
 
 #ifdef DRUMCA_HAVE_MPI
-#include "engine/dist.h"
+#include "mpi/dist.h"
 
 bool drumca_world_active(void) {
   int init = 0, done = 0;

@@ -17,9 +17,9 @@
 #include "run_internal.h"
 
 #ifdef DRUMCA_HAVE_MPI
-#include "engine/dist.h"
-#include "io/dist_checkpoint.h"
-#include "io/dist_io.h"
+#include "mpi/dist.h"
+#include "mpi/dist_checkpoint.h"
+#include "mpi/dist_io.h"
 #endif
 
 /* The part's observer and averages: the observer sees the whole drum (only

@@ -15,7 +15,7 @@
 
 #include "drumca/npy.h"
 #include "drumca/status.h"
-#include "engine/dist.h"
+#include "mpi/dist.h"
 
 /* Writes an .npy of the whole drum's array `shape` (ndim dims, shape[y_axis]
  * the whole ny) from each rank's part `local`, laid out alike but with the

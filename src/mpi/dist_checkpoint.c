@@ -13,7 +13,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "engine/sim_internal.h"
 #include "io/atomic_file.h"
-#include "io/dist_checkpoint.h"
+#include "mpi/dist_checkpoint.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -24,7 +24,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "checkpoint_format.h"
+#include "io/checkpoint_format.h"
 
 #define REFUSE(...) drumca_fail(err, DRUMCA_EFORMAT, __VA_ARGS__)
 

@@ -2,14 +2,14 @@
  * dist.c: the sector mode over MPI ranks (see dist.h): the layout, the
  * step with its ghost exchange, and the reductions that give the whole
  * drum's observables without any rank holding it (its parallel files are
- * src/io/dist_io.c's).
+ * src/mpi/dist_io.c's).
  *
  * Invariant: between passes every ghost slice equals its owner's slice,
  * and the fast engine's padded heights equal the part's lattice (received
  * slices are reloaded with drumca_fast_reload_columns).
  */
 #define _POSIX_C_SOURCE 200809L
-#include "engine/dist.h"
+#include "mpi/dist.h"
 
 #include <limits.h>
 #include <omp.h>
@@ -17,11 +17,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "barrier.h"
-#include "sim_internal.h"
+#include "engine/barrier.h"
+#include "engine/sim_internal.h"
 #include "drumca/rotation.h"
-#include "fast.h"
-#include "sectors.h"
+#include "engine/fast.h"
+#include "engine/sectors.h"
 
 /* ------------------------------------------------------------- layout -- */
 

@@ -19,7 +19,7 @@
 #include "drumca/averages.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
-#include "engine/dist.h"
+#include "mpi/dist.h"
 #include "drumca/observe.h"
 #include "drumca/status.h"
 

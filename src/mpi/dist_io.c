@@ -6,7 +6,7 @@
  * rename, the directory's fsync), whose every failure is the write's.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "io/dist_io.h"
+#include "mpi/dist_io.h"
 
 #include <errno.h>
 #include <fcntl.h>
