@@ -18,7 +18,8 @@
  * every 50 steps (drumca run's --sample-every 50 and its default
  * --average-from), odd slabs minus even slabs of the mean rho(y), of the
  * mean height, and of the mean height at each x, then the mean profile
- * h(x) (the quantities of studies/2026-12-12-sector-statistics/sector_stats.py).
+ * h(x) (the quantities of
+ * studies/2026-12-12-sector-statistics/sector_stats.py).
  */
 #include <stdio.h>
 #include <stdlib.h>

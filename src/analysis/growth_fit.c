@@ -1,7 +1,7 @@
 /*
  * growth_fit.c: the band wavelength L(t) = 2 pi / <k> and its logarithmic
- * and power-law fits (growth_fit.h), matching studies/2026-12-16-coarsening/coarsening_fit.py
- * sample for sample.
+ * and power-law fits (growth_fit.h), matching
+ * studies/2026-12-16-coarsening/coarsening_fit.py sample for sample.
  *
  * Invariant: no function keeps state; drumca_wavelengths frees its
  * spectrum workspace on every path; a fit of fewer than

@@ -6,8 +6,9 @@
  * merge. L(t) is fitted to a logarithm, L = a + b ln t (least squares in
  * L), and to a power law, L = c t^alpha (least squares in ln L), over the
  * samples of a window thinned to about ten a decade. This is the
- * computation of studies/2026-12-16-coarsening/coarsening_fit.py, ported so that `drumca
- * criteria` and `drumca reproduce` need no Python; docs/criteria.md, C6.
+ * computation of studies/2026-12-16-coarsening/coarsening_fit.py, ported so
+ * that `drumca criteria` and `drumca reproduce` need no Python;
+ * docs/criteria.md, C6.
  *
  * Invariant: the functions only read their arguments and write their
  * outputs; they never print or exit. A fit that cannot be made (fewer than
