@@ -90,11 +90,6 @@ double run_now(void) {
 
 /* ------------------------------------------------------------ outputs -- */
 
-const char *run_path(drumca_run *rs, const char *name) {
-  snprintf(rs->path, sizeof rs->path, "%s/%s", rs->cfg->out_dir, name);
-  return rs->path;
-}
-
 /* The streams live on rank 0; the averages in every part. */
 static drumca_status take_sample(drumca_run *rs, drumca_error *err) {
   drumca_sample s;

@@ -12,6 +12,7 @@
 
 #include <stdbool.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "engine/sim_internal.h"
 #include "drumca/averages.h"
@@ -59,8 +60,12 @@ drumca_status run_new(drumca_run **out, drumca_error *err);
 /* A monotonic clock in seconds. */
 double run_now(void);
 
-/* rs->cfg->out_dir/name, in rs->path (overwritten by the next call). */
-const char *run_path(drumca_run *rs, const char *name);
+/* rs->cfg->out_dir/name, in rs->path (overwritten by the next call).
+ * Inline so that run_part.c, which run.c calls, calls nothing of run.c. */
+static inline const char *run_path(drumca_run *rs, const char *name) {
+  snprintf(rs->path, sizeof rs->path, "%s/%s", rs->cfg->out_dir, name);
+  return rs->path;
+}
 
 /* Writes run.json as the run stands (agreed over the ranks). */
 drumca_status run_write_info(drumca_run *rs, drumca_error *err);

@@ -247,8 +247,15 @@ static drumca_status open_timeseries(drumca_run *rs,
     return drumca_fail(err, DRUMCA_EFORMAT, "cannot resume from %s: %s", path,
                        why);
   }
+  if ((size_t)snprintf(rs->ts.path, sizeof rs->ts.path, "%s", path) >=
+      sizeof rs->ts.path) {
+    fclose(f);
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "cannot resume from %s: the path "
+                       "is too long",
+                       path);
+  }
   rs->ts.f = f;
-  snprintf(rs->ts.path, sizeof rs->ts.path, "%s", path);
   return DRUMCA_OK;
 }
 
