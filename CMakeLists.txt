@@ -63,6 +63,8 @@ add_library(drumca STATIC
   src/model/rotation.c
   src/model/rng.c
   src/engine/sim.c
+  src/engine/reference.c
+  src/engine/sectors.c
   src/engine/fast.c
   src/engine/barrier.c
   src/engine/team.c

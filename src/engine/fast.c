@@ -651,3 +651,60 @@ drumca_status drumca_fast_check(const drumca_fast *f, const drumca_sim *sim,
   }
   return DRUMCA_OK;
 }
+
+/* ------------------------------------------------------ engine table -- */
+
+/* The fast engine's entries (fast.h) take its workspace first. */
+
+/* The workspace is made once, then re-read: the lattice may have changed
+ * under the reference since. */
+static drumca_status fast_prime(drumca_sim *sim, drumca_error *err) {
+  if (sim->fast == NULL) {
+    const drumca_status st = drumca_fast_alloc(sim, &sim->fast, err);
+    if (st != DRUMCA_OK)
+      return st;
+  }
+  drumca_fast_reload(sim->fast, sim);
+  return DRUMCA_OK;
+}
+static void fast_slides(drumca_sim *sim, uint64_t n) {
+  drumca_fast_slides(sim->fast, sim, n);
+}
+
+static void fast_sector_slides(drumca_sim *sim, drumca_sector *sec,
+                               uint64_t n) {
+  drumca_fast_sector_slides(sim->fast, sim, sec, n);
+}
+
+static bool fast_can_slide(drumca_sim *sim) {
+  return drumca_fast_can_slide(sim->fast, sim);
+}
+
+static drumca_status fast_rotate(drumca_sim *sim, drumca_error *err) {
+  return drumca_fast_rotate(sim->fast, sim, err);
+}
+
+static void fast_rotate_forget(drumca_sim *sim, int y_lo, int y_hi) {
+  drumca_fast_rotate_forget(sim->fast, sim, y_lo, y_hi);
+}
+
+static void fast_rotate_slices(drumca_sim *sim, int y_lo, int y_hi) {
+  drumca_fast_rotate_slices(sim->fast, sim, y_lo, y_hi);
+}
+
+static void fast_reload_columns(drumca_sim *sim, int y_lo, int y_hi) {
+  drumca_fast_reload_columns(sim->fast, sim, y_lo, y_hi);
+}
+
+const drumca_engine_ops drumca_fast_ops = {
+    .engine = DRUMCA_ENGINE_FAST,
+    .name = "fast",
+    .prime = fast_prime,
+    .slides = fast_slides,
+    .sector_slides = fast_sector_slides,
+    .can_slide = fast_can_slide,
+    .rotate = fast_rotate,
+    .rotate_forget = fast_rotate_forget,
+    .rotate_slices = fast_rotate_slices,
+    .reload_columns = fast_reload_columns,
+};

@@ -1,6 +1,7 @@
 /*
- * sectors.h (private to the engine): the slide loops of one sector, one per
- * engine, called by the sector mode's scheduler in sim.c.
+ * sectors.h (private to the engine): the sector mode's scheduler
+ * (sectors.c) and the slide loops of one sector, one per engine, which it
+ * calls.
  */
 #ifndef DRUMCA_ENGINE_SECTORS_H
 #define DRUMCA_ENGINE_SECTORS_H
@@ -25,7 +26,7 @@ static inline int drumca_sector_colour(long t, long r, long sweep, int pass) {
 
 /* How many passes, from pass h of step t (h = 2 * sweep + pass, r sweeps a
  * step), have the colour of pass h: a run of them can go as one, since
- * slabs of one colour never interact (sim.c, dist.c). */
+ * slabs of one colour never interact (sectors.c, dist.c). */
 static inline long drumca_sector_run(long t, long r, long h) {
   const int colour = drumca_sector_colour(t, r, h / 2, (int)(h % 2));
   long run = 1;
@@ -59,5 +60,11 @@ void drumca_fast_sector_slides(struct drumca_fast *fast, drumca_sim *sim,
  * overflow_x, overflow_y name the column drumca_rotate would name), with
  * nothing moved. */
 int drumca_sector_rotate(drumca_sim *sim, struct drumca_barrier *team);
+
+/* One step in the sector mode (drumca_sim_step with sectors): r sweeps of
+ * colour passes on the team's threads, then drumca_sector_rotate. The
+ * counters of sim are updated; DRUMCA_EOVERFLOW names the first column that
+ * would pass nz, with nothing of the rotation done. */
+drumca_status drumca_sector_step(drumca_sim *sim, drumca_error *err);
 
 #endif

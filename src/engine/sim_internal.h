@@ -18,8 +18,8 @@ struct drumca_fast;
 struct drumca_sector;
 
 /* What an engine does its own way, one table per engine, chosen once by
- * drumca_sim_set_engine (sim->ops): the drivers (sim.c, dist.c) call these
- * and never ask which engine runs. Every entry gives the reference's
+ * drumca_sim_set_engine (sim->ops): the drivers (sim.c, sectors.c, dist.c) call
+ * these and never ask which engine runs. Every entry gives the reference's
  * result bit for bit. */
 typedef struct drumca_engine_ops {
   drumca_engine engine;
@@ -45,6 +45,9 @@ typedef struct drumca_engine_ops {
    * (dist.c's exchange): read them again. */
   void (*reload_columns)(drumca_sim *sim, int y_lo, int y_hi);
 } drumca_engine_ops;
+
+/* The engines' tables (reference.c, fast.c). */
+extern const drumca_engine_ops drumca_reference_ops, drumca_fast_ops;
 
 /* One sector of the sector mode: the slab y0 <= y < y0 + width of the axis,
  * with its own random stream (stream 1 + its index). */

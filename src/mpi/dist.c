@@ -314,13 +314,13 @@ drumca_status drumca_dist_step(drumca_dist *d, drumca_error *err) {
   long long first_key = LLONG_MAX;
 #pragma omp parallel num_threads(sim->threads) if (sim->threads > 1)
   {
-    /* The team's own barrier, as in sim.c (barrier.h: it does not spin
+    /* The team's own barrier, as in sectors.c (barrier.h: it does not spin
      * away a core another process needs). */
 #pragma omp single
     drumca_barrier_init(&team, omp_get_num_threads());
     const int me = omp_get_thread_num();
     for (long h = 0; h < 2 * sweeps;) {
-      /* A run of passes of one colour goes as one, as in sim.c, with one
+      /* A run of passes of one colour goes as one, as in sectors.c, with one
        * exchange after it: the idle side of an edge stays idle all run. */
       const int colour =
           drumca_sector_colour(sim->t, sweeps, h / 2, (int)(h % 2));

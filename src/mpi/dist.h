@@ -3,7 +3,7 @@
  * axis: each rank holds the slabs of a contiguous range and two ghost
  * slices beyond each inner edge, copies of its neighbours' own.
  *
- * Invariant: after every run of passes of one colour (sim.c: the second
+ * Invariant: after every run of passes of one colour (sectors.c: the second
  * pass of a sweep and the first of the next share theirs), each ghost slice
  * equals the slice its owner holds, so the slabs of a pass read and write
  * exactly the cells they would in one process (within a run the idle side
