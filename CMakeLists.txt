@@ -77,12 +77,13 @@ add_library(drumca STATIC
   src/io/config.c
   src/io/runinfo.c
   src/io/timeseries.c
+  src/io/checkpoint_format.c
   src/state/checkpoint.c
   src/mpi/world.c
   src/run/rundir.c
   src/run/threads.c
   src/run/run_part.c
-  src/run/run.c
+  src/run/run_loop.c
   src/run/run_open.c
 )
 if(DRUMCA_HAVE_MPI)

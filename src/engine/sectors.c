@@ -175,7 +175,8 @@ drumca_status drumca_sector_step(drumca_sim *sim, drumca_error *err) {
   drumca_team_record(sim->team, omp_get_wtime() - started);
   for (int i = 0; i < k; i++)
     sim->accepted += sectors[i].accepted;
-  sim->attempts += drumca_sim_attempts_per_step(sim);
+  /* The sector mode runs the sweep unit only (drumca_sectors_validate). */
+  sim->attempts += (uint64_t)sweeps * nx * (uint64_t)sim->params.ny;
   if (overflowing >= 0)
     return drumca_rotation_overflow_error(err, sectors[overflowing].overflow_x,
                                           sectors[overflowing].overflow_y,

@@ -1,7 +1,7 @@
 /*
  * run_internal.h: the run's state (struct drumca_run, run.h) and what the
  * run does differently as one process and as one MPI rank's part of the
- * drum (run_part.c), shared by run.c, run_open.c and run_part.c.
+ * drum (run_part.c), shared by run_loop.c, run_open.c and run_part.c.
  *
  * Invariant: cfg points at the run's own copy of its settings; sim, obs
  * and avg are either all held or (before the start, after the free) all
@@ -61,7 +61,7 @@ drumca_status run_new(drumca_run **out, drumca_error *err);
 double run_now(void);
 
 /* rs->cfg->out_dir/name, in rs->path (overwritten by the next call).
- * Inline so that run_part.c, which run.c calls, calls nothing of run.c. */
+ * Inline so that run_part.c, which run_loop.c calls, calls nothing of it. */
 static inline const char *run_path(drumca_run *rs, const char *name) {
   snprintf(rs->path, sizeof rs->path, "%s/%s", rs->cfg->out_dir, name);
   return rs->path;

@@ -1,5 +1,5 @@
 /*
- * run.c: a run's time loop (run.h): the samples, snapshots and every
+ * run_loop.c: a run's time loop (run.h): the samples, snapshots and every
  * output file of a run (README.md "Outputs"), checkpoints and their marks,
  * the stop request, and the finish that writes the whole-run files.
  *
