@@ -182,7 +182,7 @@ target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 
 # cmake --install: the libraries, headers, drumca.pc, the CMake package,
-# the program and its man page (README, "Install and use as a library").
+# the program and its man page (docs/library.md, "Install and link").
 include(cmake/install.cmake)
 
 if(DRUMCA_TESTS)

@@ -481,7 +481,7 @@ static PyTypeObject SimType = {
 };
 
 /* drumca.load(run_dir) and drumca.load_snapshot(run_dir, t): the outputs of
- * a `drumca run` directory (README.md, "Outputs"), read back with numpy.load
+ * a `drumca run` directory (docs/drumca.1, FILES), read back with numpy.load
  * and json.loads called through the C API; the CSV files are parsed here.
  * A missing directory or required file raises OSError (from errno, naming
  * the path); a file that cannot be parsed raises ValueError naming it. */

@@ -475,17 +475,40 @@ EOF
 [ $? -eq 0 ] && ok "every default in run --help is the default used (run.json, config.ini)" ||
   bad "run --help defaults against a run without flags"
 
-# The README's flag table and the man page name every setting the help
-# lists (both are written by hand: this keeps them true).
+# The man page is the reference of the flags (README.md points to it) and
+# is written by hand: this keeps it true. Every setting the help lists has
+# an entry under RUN OPTIONS, a tagged paragraph (.TP) whose tag names the
+# flag whole (--r is not --relax-cap; --h0 and --fill share one, as do
+# --faa, --fab and --fbb), and where the help gives a default the entry
+# gives it too.
+man_entry() { # man_entry NAME: the text of NAME's entry, roff escapes out
+  FLAG="\\-\\-$(echo "$1" | sed 's/-/\\-/g')" awk '
+    /^\.SH/ { in_opts = ($0 == ".SH RUN OPTIONS"); on = 0 }
+    on && /^\.(TP|PP|SH)/ { on = 0 }
+    in_opts && prev == ".TP" && (i = index($0, ENVIRON["FLAG"])) &&
+      substr($0, i + length(ENVIRON["FLAG"]), 1) !~ /[a-z0-9\\]/ { on = 1 }
+    on { print }
+    { prev = $0 }' "$SRC/docs/drumca.1" | sed 's/\\f[RBIP]//g; s/\\-/-/g'
+}
 missing=
+n_flags=0
 for n in $(sed -n 's/^  --\([a-z0-9-]*\).*/\1/p' help.txt); do
   [ "$n" = help ] && continue
-  grep -qF -- "\`--$n" "$SRC/README.md" || missing="$missing README:$n"
-  grep -qF -- "\\-\\-$(echo "$n" | sed 's/-/\\-/g')" "$SRC/docs/drumca.1" ||
-    missing="$missing drumca.1:$n"
+  n_flags=$((n_flags + 1))
+  entry=$(man_entry "$n")
+  if [ -z "$entry" ]; then
+    missing="$missing $n"
+    continue
+  fi
+  default=$(sed -n "s/^  --$n .*(default \([^)]*\)).*/\1/p" help.txt)
+  if [ -n "$default" ]; then
+    { echo "$entry" | grep -q default && echo "$entry" | grep -qF -- "$default"; } ||
+      missing="$missing $n(default $default)"
+  fi
 done
-[ -z "$missing" ] && ok "README.md and drumca.1 name every setting" ||
-  bad "settings missing from the docs:$missing"
+[ -z "$missing" ] && [ "$n_flags" -ge 25 ] &&
+  ok "drumca.1 has an entry for every setting of run --help, with its default" ||
+  bad "settings without their entry in drumca.1 ($n_flags in the help):$missing"
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

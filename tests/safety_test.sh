@@ -5,11 +5,11 @@
 # a run killed or failing while it writes its final outputs is finished by
 # resume with the bytes of an uninterrupted run, "completed" only when every
 # output is in place, FIFOs in a run directory refused at once, SIGHUP,
-# SIGPIPE and SIGXFSZ handled, no NaN in profile_h.csv, and the README's
-# two commands in order. Faults are injected with strace (a SIGKILL at a
-# rename, ENOSPC at a write, EIO at the fsync of a figure, sweep.ini and
-# summary.csv) where strace is installed. A case that cannot
-# run here prints "skip: <reason>" and passes.
+# SIGPIPE and SIGXFSZ handled, no NaN in profile_h.csv. (The README's two
+# commands, in the order a user types them, are run by .ci/run.) Faults are
+# injected with strace (a SIGKILL at a rename, ENOSPC at a write, EIO at the
+# fsync of a figure, sweep.ini and summary.csv) where strace is installed.
+# A case that cannot run here prints "skip: <reason>" and passes.
 set -u
 BIN=$(realpath "$1")
 WORK=$2

@@ -1,7 +1,7 @@
 /*
  * run.h: a whole run, as `drumca run` and `drumca resume` make it: the
  * output directory and its lock, the time loop, every output file
- * (README.md "Outputs"), checkpoints and the marks that tie them to the
+ * (docs/drumca.1, FILES), checkpoints and the marks that tie them to the
  * streams, on one process or as one MPI rank's part of the drum.
  *
  * A run is opened (drumca_run_open) or resumed from its checkpoint

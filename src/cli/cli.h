@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* Exit codes of the program, documented in README.md. */
+/* Exit codes of the program, documented in docs/drumca.1 (EXIT STATUS). */
 enum {
   CLI_EXIT_OK = 0,
   CLI_EXIT_FAILURE = 1,  /* I/O error, out of memory */

@@ -55,7 +55,7 @@ long drumca_config_average_from(const drumca_config *cfg) {
 
 /* --------------------------------------------------------- value parsers -- */
 
-/* The one rule for numbers, flags and files alike (README, "Running"):
+/* The one rule for numbers, flags and files alike (docs/drumca.1):
  * decimal digits with an optional sign and nothing else around them; a
  * real may also have a decimal point and an exponent. strtol and strtod
  * alone would also take leading spaces, hex (0x10) and, for reals, inf,

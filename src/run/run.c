@@ -1,6 +1,6 @@
 /*
  * run.c: a run's time loop (run.h): the samples, snapshots and every
- * output file of a run (README.md "Outputs"), checkpoints and their marks,
+ * output file of a run (docs/drumca.1, FILES), checkpoints and their marks,
  * the stop request, and the finish that writes the whole-run files.
  *
  * Invariant: a checkpoint is written only at the end of a step whose
