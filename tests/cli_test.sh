@@ -185,6 +185,19 @@ expect_usage_error "inf in a config file" "inf.ini:1: fbb" run --config inf.ini 
 grep -q '"faa":[[:space:]]*0.4' u3/run.json 2>/dev/null && [ -s u3/sigma_20.npy ] &&
   ok "exponents, a plus sign and blanks around a list's commas" ||
   bad "numbers by the rule refused: $(head -c 300 err.txt)"
+# A nonzero real too small to hold is out of range, not 0; -0 is recorded
+# as 0 (issue 20).
+expect_usage_error "an underflowing real" "fab = 1e-400 is out of range" run --fab 1e-400 --out u2
+"$BIN" run "${small[@]}" --fab -0 --out u3z >/dev/null 2>err.txt
+grep -q '^fab = 0$' u3z/config.ini 2>/dev/null && grep -q '"fab":[[:space:]]*0,' u3z/run.json &&
+  ok "--fab -0 is recorded as 0" || bad "--fab -0: $(grep fab u3z/config.ini u3z/run.json)"
+# criteria's C2 compares t-early with a later t-late (issue 20).
+expect_usage_error "criteria: t-late at t-early" "t-late 10 is not after t-early 10" \
+  criteria u3 --t-early 10 --t-late 10
+expect_usage_error "criteria: t-late before the default t-early" \
+  "t-late 5 is not after t-early 1000 (the default)" criteria u3 --t-late 5
+"$BIN" criteria u3 --t-early 5 --t-late 10 >out.txt 2>err.txt &&
+  ok "criteria: t-late after t-early" || bad "criteria --t-early 5 --t-late 10: $(cat err.txt)"
 
 # A flag given twice is refused (it silently kept the last); a flag still
 # overrides the --config file (tested below), and a file says each key once.

@@ -128,6 +128,24 @@ rc=$?
   ok "absent inputs: notes, the rest drawn" ||
   bad "absent inputs (rc=$rc, $(head -c 300 out.txt) $(head -c 200 err.txt))"
 
+# Stray files named like snapshots but not as drumca names them (a leading
+# zero, a step past int64) are not snapshots (issue 20).
+cp -r run stray
+rm -rf stray/figures
+cp run/sigma_300.npy stray/sigma_007.npy
+cp run/sigma_300.npy stray/sigma_99999999999999999999.npy
+cp run/sigma_300.npy stray/sigma_0300.npy
+"$BIN" plot stray --only fig1_core >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && [ ! -s err.txt ] && [ "$(ls stray/figures | tr '\n' ' ')" = "fig1_core_0.png fig1_core_300.png " ] &&
+  ok "stray sigma_007.npy, sigma_<huge>.npy: not snapshots" ||
+  bad "stray snapshot names (rc=$rc, $(head -c 300 err.txt), $(ls stray/figures))"
+"$BIN" criteria stray --json >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 0 ] && grep -q '"last_snapshot":[[:space:]]*300' out.txt &&
+  ok "criteria skips the stray snapshot names" ||
+  bad "criteria with stray snapshot names (rc=$rc, $(head -c 300 err.txt))"
+
 # ---------------------------------------------------------- bad input --
 expect_error "missing RUN_DIR" 2 "not found" plot nowhere
 expect_error "no RUN_DIR" 2 "RUN_DIR" plot

@@ -353,8 +353,12 @@ else
   big=(--nx 10 --ny 200 --nz 40 --r 2 --steps 40 --sample-every 40 --checkpoint-every 10)
   "$BIN" run "${big[@]}" --out full_fs/c >out.txt 2>err.txt
   rc=$?
-  if [ $rc -eq 1 ] && one_error_line err.txt "previous checkpoint is kept" &&
-    [ ! -e full_fs/c/checkpoint.bin.tmp ]; then
+  # (The previous checkpoint is named only when there is one.)
+  kept=0
+  grep -q "previous checkpoint is kept" err.txt && kept=1
+  if [ $rc -eq 1 ] && one_error_line err.txt "cannot write checkpoint" &&
+    [ ! -e full_fs/c/checkpoint.bin.tmp ] && { { [ -s full_fs/c/checkpoint.bin ] && [ $kept = 1 ]; } ||
+      { [ ! -e full_fs/c/checkpoint.bin ] && [ $kept = 0 ]; }; }; then
     if [ -s full_fs/c/checkpoint.bin ]; then
       "$BIN" resume full_fs/c --prev >/dev/null 2>&1 # loads (or says complete)
       ok "full disk inside a checkpoint write: exit 1, the previous checkpoint kept, no temp file left"

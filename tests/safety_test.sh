@@ -142,6 +142,28 @@ else
   [ $rc -eq 2 ] && one_error_line err.txt "is complete" &&
     ok "a completed run is not resumed again" || bad "resume of a completed run (rc=$rc)"
 
+  # EIO at the last directory fsync (run.json's own, after its rename):
+  # exit 1, and run.json says "failed" with the error, not "completed"
+  # (issue 20); resume then finishes it. The directory's fsyncs are
+  # counted on a run without the fault first.
+  mkdir dsync_count dsync
+  ASAN_OPTIONS=$no_lsan strace -f -qq -o dsync.log -P "$PWD/dsync_count" -e trace=fsync \
+    "$BIN" run "${small[@]}" --out dsync_count >/dev/null 2>&1
+  n_sync=$(grep -c 'fsync(' dsync.log)
+  ASAN_OPTIONS=$no_lsan strace -f -qq -o /dev/null -P "$PWD/dsync" -e trace=fsync \
+    -e inject=fsync:error=EIO:when="$n_sync"+ "$BIN" run "${small[@]}" --out dsync >out.txt 2>err.txt
+  rc=$?
+  [ "$n_sync" -gt 1 ] && [ $rc -eq 1 ] &&
+    one_error_line err.txt "cannot sync directory dsync (for dsync/run.json): Input/output error" &&
+    [ "$(status_of dsync)" = failed ] && grep -q '"message":.*cannot sync directory' dsync/run.json &&
+    ok "EIO at the last directory fsync: exit 1, run.json \"failed\" with the error" ||
+    bad "EIO at the last directory fsync (rc=$rc, $n_sync fsyncs, status $(status_of dsync)): $(cat err.txt)"
+  "$BIN" resume dsync >out.txt 2>err.txt
+  rc=$?
+  [ $rc -eq 0 ] && [ "$(status_of dsync)" = completed ] && same_outputs ref dsync &&
+    ok "the run failed at its last fsync resumed: completed, the bytes of the run" ||
+    bad "resume after EIO at the last directory fsync (rc=$rc): $(cat err.txt)"
+
   # A failed fsync (EIO) of a replaced file's temp copy: exit 1, one error
   # line naming it, the old file kept, no .tmp left (atomic_file.h). The
   # figure (PLplot writes the temp file) and sweep.ini were once renamed
@@ -207,6 +229,30 @@ rc=$?
   [ "$(status_of fsz)" = failed ] && ! grep -qi nan fsz/profile_h.csv &&
   ok "a file-size limit: exit 1, no temp file, run.json \"failed\", no NaN" ||
   bad "file-size limit (rc=$rc, status $(status_of fsz)): $(cat err.txt); $(ls fsz | tr '\n' ' ')"
+# The first checkpoint failed: no previous one to speak of (issue 20).
+[ ! -e fsz/checkpoint.bin ] && ! grep -q "previous checkpoint" err.txt &&
+  ok "the first checkpoint failing: no \"previous checkpoint is kept\"" ||
+  bad "the first checkpoint failing said: $(cat err.txt)"
+# A later one (the fluxes from average-from 50 on make it larger): said.
+(ulimit -f 200 && exec "$BIN" run --ny 200 --steps 100 --checkpoint-every 20 --out fsz2) >out.txt 2>err.txt
+rc=$?
+[ $rc -eq 1 ] && one_error_line err.txt "File too large (the previous checkpoint is kept)" &&
+  [ -s fsz2/checkpoint.bin ] && [ ! -e fsz2/checkpoint.bin.tmp ] &&
+  ok "a later checkpoint failing: \"the previous checkpoint is kept\", and it is" ||
+  bad "a later checkpoint failing (rc=$rc): $(cat err.txt)"
+
+# Out of file descriptors, a new or empty --out cannot be listed: that
+# failed call is the error, not "not empty" (issue 20). (Descriptor 3 may
+# come open from the test's caller: closed, the lock file takes it, and
+# the listing finds none left.)
+mkdir nofd_empty
+for d in nofd_new nofd_empty; do
+  (exec 3>&- && ulimit -n 4 && exec "$BIN" run --ny 20 --steps 2 --out $d) >out.txt 2>err.txt
+  rc=$?
+  [ $rc -eq 1 ] && one_error_line err.txt "cannot read directory '$d': Too many open files" &&
+    ok "ulimit -n 4, --out $d: the failed listing reported, exit 1" ||
+    bad "ulimit -n 4, --out $d (rc=$rc): $(cat err.txt)"
+done
 
 # ------------------------------------- a killed reproduce leaves no run --
 "$BIN" reproduce --quick --out rq >/dev/null 2>&1 &

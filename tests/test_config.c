@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -224,8 +225,95 @@ static void test_number_rule(void **state) {
   drumca_config_free(&cfg);
 }
 
+/* A nonzero real must not silently become 0 or a subnormal (issue 20). */
+static void test_underflow(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  static const char *const underflows[] = {"1e-400", "-1e-400", "0.0001e-320",
+                                           "1e-310", "4.9e-324"};
+  for (size_t i = 0; i < sizeof underflows / sizeof *underflows; i++) {
+    expect_error(&cfg, "fbb", underflows[i], "out of range");
+    expect_error(&cfg, "lambda", underflows[i], "out of range");
+  }
+  double tiny = 1;
+  assert_int_equal(drumca_parse_real("--a", "1e-400", 0, 1, &tiny, NULL),
+                   DRUMCA_EINVAL);
+  assert_true(tiny == 1);
+  assert_int_equal(drumca_config_set(&cfg, "fbb", "2.3e-308", NULL),
+                   DRUMCA_OK); /* the smallest normal sizes are held */
+  assert_true(cfg.model.fbb == 2.3e-308);
+  drumca_config_free(&cfg);
+}
+
+/* -0 is recorded as 0, in config.ini and run.json alike (issue 20). */
+static void test_negative_zero(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  static const char *const zeros[] = {"-0", "-0.0", "-0e5", "+0", "0.000"};
+  char text[32];
+  for (size_t i = 0; i < sizeof zeros / sizeof *zeros; i++) {
+    assert_int_equal(drumca_config_set(&cfg, "fab", zeros[i], NULL), DRUMCA_OK);
+    assert_false(signbit(cfg.model.fab));
+    assert_true(drumca_config_get(&cfg, "fab", text, sizeof text));
+    assert_string_equal(text, "0");
+  }
+  drumca_config_free(&cfg);
+}
+
 static drumca_status load_text(drumca_config *cfg, const char *text,
                                drumca_error *err);
+
+/* Whether msg lists word as a whole word, ignoring case where msg says
+ * "any case". */
+static bool lists(const char *msg, const char *word) {
+  const bool any_case = strstr(msg, "any case") != NULL;
+  char m[DRUMCA_ERROR_LEN], w[32];
+  snprintf(m, sizeof m, "%s", msg);
+  snprintf(w, sizeof w, "%s", word);
+  for (char *p = m; any_case && *p != '\0'; p++)
+    *p = (char)tolower((unsigned char)*p);
+  for (char *p = w; any_case && *p != '\0'; p++)
+    *p = (char)tolower((unsigned char)*p);
+  const size_t len = strlen(w);
+  for (const char *p = m; (p = strstr(p, w)) != NULL; p++) {
+    const bool starts = p == m || strchr(" /(", p[-1]) != NULL;
+    if (starts && (p[len] == '\0' || strchr(" ,/)", p[len]) != NULL))
+      return true;
+  }
+  return false;
+}
+
+/* An enumerated setting's error lists every spelling it takes (issue 20:
+ * self-term took "yes" while the message said "on, off"). */
+static void test_choices_listed(void **state) {
+  (void)state;
+  static const char *const names[] = {
+      "self-term",     "end-wall", "x-wall", "floor", "slide-unit",
+      "friction-side", "engine",   "preset", "quiet", "progress"};
+  static const char *const spellings[] = {
+      "on",    "off",       "yes",      "no",      "true",     "false",
+      "1",     "0",         "ON",       "Yes",     "TRUE",     "Off",
+      "B",     "b",         "A",        "a",       "empty",    "EMPTY",
+      "Empty", "periodic",  "Periodic", "sweep",   "SWEEP",    "attempt",
+      "relax", "Relax",     "uphill",   "UPHILL",  "downhill", "fast",
+      "FAST",  "reference", "default",  "DEFAULT", "literal",  "Literal",
+      "none",  "auto",      "y",        "n",       "enable",   "2"};
+  for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
+    drumca_config cfg;
+    drumca_config_init(&cfg);
+    drumca_error err;
+    assert_int_equal(drumca_config_set(&cfg, names[i], "zzz", &err),
+                     DRUMCA_EINVAL);
+    for (size_t j = 0; j < sizeof spellings / sizeof *spellings; j++)
+      if (drumca_config_set(&cfg, names[i], spellings[j], NULL) == DRUMCA_OK &&
+          !lists(err.msg, spellings[j]))
+        fail_msg("%s takes '%s', but its error does not list it: %s", names[i],
+                 spellings[j], err.msg);
+    drumca_config_free(&cfg);
+  }
+}
 
 /* Comment lines of any length; any other line within inih's 199
  * characters, or refused naming its own line. */
@@ -559,6 +647,9 @@ int main(void) {
       cmocka_unit_test(test_snapshots_sorted_unique),
       cmocka_unit_test(test_ini),
       cmocka_unit_test(test_number_rule),
+      cmocka_unit_test(test_underflow),
+      cmocka_unit_test(test_negative_zero),
+      cmocka_unit_test(test_choices_listed),
       cmocka_unit_test(test_ini_long_lines),
       cmocka_unit_test(test_ini_repeats),
       cmocka_unit_test(test_escaped_messages),

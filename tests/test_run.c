@@ -13,6 +13,7 @@
 #include <cmocka.h>
 #include <dirent.h>
 #include <ftw.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -246,15 +247,46 @@ static void test_refusals_write_nothing(void **state) {
 
 static void test_run_files(void **state) {
   (void)state;
-  const char *yes[] = {"run.json",     "sigma_10.npy",        "sigma_3_1.vti",
-                       "sigma_0.pvti", "checkpoint.prev.bin", "flux_a.npy.tmp"};
-  const char *no[] = {"notes.txt", "sigma_.npy",   "sigma_1a.npy",
-                      "run.json~", ".drumca.lock", "sigma_1_.vti",
-                      "figures"};
+  const char *yes[] = {"run.json",
+                       "sigma_10.npy",
+                       "sigma_3_1.vti",
+                       "sigma_0.pvti",
+                       "checkpoint.prev.bin",
+                       "flux_a.npy.tmp",
+                       "sigma_0.npy",
+                       "sigma_9223372036854775807.npy"};
+  /* Not drumca's way to write a step or a rank (issue 20): a leading zero,
+   * a step past LONG_MAX. */
+  const char *no[] = {"notes.txt",
+                      "sigma_.npy",
+                      "sigma_1a.npy",
+                      "run.json~",
+                      ".drumca.lock",
+                      "sigma_1_.vti",
+                      "figures",
+                      "sigma_007.npy",
+                      "sigma_00.npy",
+                      "sigma_9223372036854775808.npy",
+                      "sigma_99999999999999999999.npy",
+                      "sigma_01_2.vti",
+                      "sigma_1_02.vti",
+                      "sigma_+1.npy"};
   for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++)
     assert_true(drumca_rundir_is_run_file(yes[i]));
   for (size_t i = 0; i < sizeof no / sizeof no[0]; i++)
-    assert_false(drumca_rundir_is_run_file(no[i]));
+    if (drumca_rundir_is_run_file(no[i]))
+      fail_msg("'%s' taken for a run file", no[i]);
+  /* The snapshots a reader lists: the same rule, .npy alone. */
+  long t = -1;
+  assert_true(drumca_rundir_snapshot_step("sigma_0.npy", &t));
+  assert_int_equal(t, 0);
+  assert_true(drumca_rundir_snapshot_step("sigma_9223372036854775807.npy", &t));
+  assert_true(t == LONG_MAX);
+  for (size_t i = 0; i < sizeof no / sizeof no[0]; i++)
+    assert_false(drumca_rundir_snapshot_step(no[i], &t));
+  assert_false(drumca_rundir_snapshot_step("sigma_5.vti", &t));
+  assert_false(drumca_rundir_snapshot_step("sigma_5.npy.tmp", &t));
+  assert_true(t == LONG_MAX);
 }
 
 static int remove_one(const char *path, const struct stat *sb, int flag,

@@ -314,7 +314,9 @@ typedef struct drumca_criteria {
  * unmeasured. DRUMCA_EINVAL when dir is not a run directory (no run.json
  * or timeseries.csv), DRUMCA_EFORMAT for a malformed file or a shape that
  * disagrees with run.json, DRUMCA_EIO when a file cannot be read,
- * DRUMCA_ENOMEM. opts may be NULL (all defaults). */
+ * DRUMCA_ENOMEM. DRUMCA_EINVAL too, before anything is read, when t_late
+ * (given or the default) is not after t_early. opts may be NULL (all
+ * defaults). */
 drumca_status drumca_criteria_load(const char *dir,
                                    const drumca_criteria_opts *opts,
                                    drumca_criteria *out, drumca_error *err);

@@ -166,6 +166,12 @@ bool drumca_rundir_busy(const char *dir);
  * sigma_<t>.pvti, sigma_<t>_<rank>.vti, or one of these plus ".tmp". */
 bool drumca_rundir_is_run_file(const char *name);
 
+/* Whether name (no directory part) is a snapshot drumca writes,
+ * sigma_<t>.npy with t as drumca prints it (decimal, no sign, no leading
+ * zero, at most LONG_MAX): true with t in *t (left alone otherwise), so a
+ * reader skips a stray sigma_007.npy rather than take it for sigma_7.npy. */
+bool drumca_rundir_snapshot_step(const char *name, long *t);
+
 /* Removes from dir every regular file drumca_rundir_is_run_file accepts,
  * and nothing else. The caller holds dir's lock. DRUMCA_OK (a missing dir
  * included) or DRUMCA_EIO with err naming the file. */

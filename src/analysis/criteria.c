@@ -22,6 +22,7 @@
 
 #include "drumca/npy.h"
 #include "drumca/observe.h"
+#include "drumca/run.h"
 
 #include "io/text_file.h"
 
@@ -621,20 +622,6 @@ static drumca_status load_runjson(const char *dir, drumca_criteria *c,
   return DRUMCA_OK;
 }
 
-static bool snapshot_step(const char *name, long *t) {
-  if (strncmp(name, "sigma_", 6) != 0)
-    return false;
-  const char *p = name + 6;
-  if (*p < '0' || *p > '9')
-    return false;
-  char *end = NULL;
-  const long v = strtol(p, &end, 10);
-  if (strcmp(end, ".npy") != 0)
-    return false;
-  *t = v;
-  return true;
-}
-
 /* The last snapshot step (-1: none) and whether one at exactly `want`
  * exists. */
 static drumca_status find_snapshots(const char *dir, long want, long *last,
@@ -647,7 +634,7 @@ static drumca_status find_snapshots(const char *dir, long want, long *last,
                        strerror(errno));
   for (struct dirent *e; (e = readdir(d)) != NULL;) {
     long t;
-    if (!snapshot_step(e->d_name, &t))
+    if (!drumca_rundir_snapshot_step(e->d_name, &t))
       continue;
     *last = t > *last ? t : *last;
     *has_want |= t == want;
@@ -923,6 +910,15 @@ drumca_status drumca_criteria_load(const char *dir,
     if (opts->t1 >= 0)
       o.t1 = opts->t1;
   }
+  /* C2 asks whether the bands coarsen from the first time to the second:
+   * the other way round it would read a merging as a splitting. */
+  if (o.t_late <= o.t_early)
+    return drumca_fail(
+        err, DRUMCA_EINVAL,
+        "t-late %ld%s is not after t-early %ld%s: C2 compares "
+        "the bands at t-early with those at t-late",
+        o.t_late, opts != NULL && opts->t_late >= 0 ? "" : " (the default)",
+        o.t_early, opts != NULL && opts->t_early >= 0 ? "" : " (the default)");
   drumca_criteria *c = out;
   memset(c, 0, sizeof *c);
   const drumca_sandwich none = {-1, NAN, NAN, NAN, NAN, false};

@@ -255,10 +255,13 @@ drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
   /* Everything on disk before the old checkpoint is touched: a full disk
    * shows here, with checkpoint.bin still the last good one. */
   if (w.failed || fflush(af.f) != 0 || fsync(fileno(af.f)) != 0) {
-    st = drumca_fail(err, DRUMCA_EIO,
-                     "cannot write checkpoint %s: %s (the previous "
-                     "checkpoint is kept)",
-                     af.tmp, strerror(errno));
+    const int e = errno;
+    /* The first checkpoint of a run has none before it to keep. */
+    struct stat sb;
+    st = drumca_fail(
+        err, DRUMCA_EIO, "cannot write checkpoint %s: %s%s", af.tmp,
+        strerror(e),
+        lstat(path, &sb) == 0 ? " (the previous checkpoint is kept)" : "");
     drumca_atomic_abort(&af);
     goto done;
   }

@@ -15,6 +15,7 @@
 #include <cjson/cJSON.h>
 
 #include <errno.h>
+#include <float.h>
 #include <ini.h>
 #include <inttypes.h>
 #include <limits.h>
@@ -111,6 +112,15 @@ static bool is_decimal_real(const char *text) {
   return *p == '\0';
 }
 
+/* Whether the digits of a decimal real's significand (before any
+ * exponent) are not all 0. */
+static bool has_nonzero_digit(const char *text) {
+  for (const char *p = text; *p != '\0' && *p != 'e' && *p != 'E'; p++)
+    if (*p >= '1' && *p <= '9')
+      return true;
+  return false;
+}
+
 static drumca_status parse_long(const char *name, const char *text, long lo,
                                 long hi, long *out, drumca_error *err) {
   bool negative = false, big = false;
@@ -138,12 +148,20 @@ static drumca_status parse_double(const char *name, const char *text, double lo,
                        "0.44 or 1e-3; no spaces)",
                        name, text);
   /* The text is a decimal number, so strtod reads all of it; only its
-   * size can fail (1e999). */
+   * size can fail: too large (1e999), or too small, where a nonzero text
+   * would silently become 0 or lose its precision in a subnormal
+   * (1e-400). */
   const double v = strtod(text, NULL);
   if (!isfinite(v) || v < lo || v > hi)
     return drumca_fail(err, DRUMCA_EINVAL, "%s = %s is out of range [%g, %g]",
                        name, text, lo, hi);
-  *out = v;
+  if (v != 0 ? fabs(v) < DBL_MIN : has_nonzero_digit(text))
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s = %s is out of range: too close to 0 to be held "
+                       "(give 0, or a size from %g)",
+                       name, text, DBL_MIN);
+  /* -0 is 0: config.ini and run.json would otherwise record "-0". */
+  *out = v == 0 ? 0.0 : v;
   return DRUMCA_OK;
 }
 
@@ -188,7 +206,9 @@ static drumca_status parse_bool(const char *name, const char *text, bool *out,
       return DRUMCA_OK;
     }
   }
-  return drumca_fail(err, DRUMCA_EINVAL, "%s: '%s' is not one of: on, off",
+  return drumca_fail(err, DRUMCA_EINVAL,
+                     "%s: '%s' is not one of: on, off (also yes/no, "
+                     "true/false, 1/0)",
                      name, text);
 }
 
@@ -285,10 +305,10 @@ typedef struct enum_codec {
 
 ENUM_CODEC(end_wall_codec, drumca_wall, drumca_wall_name,
            drumca_wall_parse(text, true, &v, NULL), DRUMCA_WALL_PERIODIC,
-           "B, A, empty, periodic")
+           "B, A, empty, periodic (any case)")
 ENUM_CODEC(wall_codec, drumca_wall, drumca_wall_name,
            drumca_wall_parse(text, false, &v, NULL), DRUMCA_WALL_B,
-           "empty, A, B")
+           "empty, A, B (any case)")
 ENUM_CODEC(slide_unit_codec, drumca_slide_unit, drumca_slide_unit_name,
            drumca_slide_unit_parse(text, &v, NULL), DRUMCA_SLIDE_UNIT_RELAX,
            "sweep, attempt, relax")

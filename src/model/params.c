@@ -180,8 +180,9 @@ drumca_status drumca_wall_parse(const char *name, bool allow_periodic,
       return DRUMCA_OK;
     }
   }
-  return drumca_fail(err, DRUMCA_EINVAL, "'%s' is not one of: B, A, empty%s",
-                     name, allow_periodic ? ", periodic" : "");
+  return drumca_fail(err, DRUMCA_EINVAL,
+                     "'%s' is not one of: B, A, empty%s (any case)", name,
+                     allow_periodic ? ", periodic" : "");
 }
 
 drumca_status drumca_slide_unit_parse(const char *name, drumca_slide_unit *out,

@@ -19,6 +19,7 @@
 #include <sys/stat.h>
 
 #include "drumca/npy.h"
+#include "drumca/run.h"
 #include "io/text_file.h"
 #include "plot_internal.h"
 
@@ -418,20 +419,10 @@ static int cmp_long(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* sigma_<digits>.npy -> t; -1 for any other name. */
+/* sigma_<t>.npy as drumca names it -> t; -1 for any other name. */
 static long snapshot_step(const char *name) {
-  if (strncmp(name, "sigma_", 6) != 0)
-    return -1;
-  const char *p = name + 6;
-  long t = 0;
-  if (*p < '0' || *p > '9')
-    return -1;
-  for (; *p >= '0' && *p <= '9'; p++) {
-    if (t > (1L << 52))
-      return -1;
-    t = t * 10 + (*p - '0');
-  }
-  return strcmp(p, ".npy") == 0 ? t : -1;
+  long t;
+  return drumca_rundir_snapshot_step(name, &t) ? t : -1;
 }
 
 static drumca_status list_snapshots(drumca_plot_run *run, drumca_error *err) {

@@ -7,7 +7,8 @@
  * samples and snapshots are all written, after timeseries.csv and rho_y.npy
  * are fsynced, so every row it counts is on disk and the rows after it are
  * exactly those a resumed run rewrites. run.json says "completed" only
- * after every other file is written.
+ * after every other file is written, and keeps saying it only when its own
+ * write, to its directory's fsync, succeeded.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -375,6 +376,17 @@ drumca_status drumca_run_finish(drumca_run *rs, drumca_status st,
                      : stopped         ? rs->stop_msg
                                        : NULL;
   const drumca_status ws = run_write_info(rs, &close_err);
+  /* run.json itself failed, perhaps only at its directory's fsync, after
+   * it was in place: it must not say "completed" (or "interrupted") while
+   * the run reports the failure, so it is written again as "failed" with
+   * that error (which stays the one returned). */
+  if (ws != DRUMCA_OK && rs->outcome != DRUMCA_RUN_FAILED) {
+    drumca_error again = {{0}};
+    rs->outcome = DRUMCA_RUN_FAILED;
+    rs->info.status = names[rs->outcome];
+    rs->info.message = close_err.msg;
+    (void)run_write_info(rs, &again);
+  }
   rs->info.message = NULL;
   if (cs == DRUMCA_OK)
     cs = ws;

@@ -83,12 +83,22 @@ static int dir_has_files(const char *dir) {
   if (d == NULL)
     return -1;
   int found = 0;
-  for (struct dirent *e; (e = readdir(d)) != NULL;)
+  errno = 0;
+  for (struct dirent *e; (e = readdir(d)) != NULL; errno = 0)
     if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0 &&
         strcmp(e->d_name, DRUMCA_RUN_LOCK_FILE) != 0)
       found = 1;
+  const int read_errno = errno;
   closedir(d);
-  return found;
+  errno = read_errno;
+  return read_errno != 0 ? -1 : found;
+}
+
+/* A directory that cannot be listed is not known to be empty: the failed
+ * call is the error (out of file descriptors, say), not "not empty". */
+static drumca_status unreadable(const char *dir, drumca_error *err) {
+  return drumca_fail(err, DRUMCA_EIO, "cannot read directory '%s': %s", dir,
+                     strerror(errno));
 }
 
 static drumca_status refuse_not_empty(const char *dir, drumca_error *err) {
@@ -131,8 +141,7 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
                          "--out '%s' exists and is not a directory", dir);
     const int full = dir_has_files(dir);
     if (full < 0)
-      return drumca_fail(err, DRUMCA_EINVAL, "cannot open --out '%s': %s", dir,
-                         strerror(errno));
+      return unreadable(dir, err);
     if (full && !cfg->force)
       return refuse_not_empty(dir, err);
   } else if (drumca_make_dirs(dir, err) != DRUMCA_OK) {
@@ -143,7 +152,10 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
     return drumca_fail(err, DRUMCA_EIO, "cannot write into --out '%s': %s", dir,
                        strerror(errno));
   drumca_status st = drumca_rundir_lock(dir, lock_fd, err);
-  if (st == DRUMCA_OK && !cfg->force && dir_has_files(dir) != 0)
+  const int full = st == DRUMCA_OK && !cfg->force ? dir_has_files(dir) : 0;
+  if (full < 0)
+    st = unreadable(dir, err);
+  else if (full)
     st = refuse_not_empty(dir, err);
   if (st == DRUMCA_OK && cfg->force)
     st = drumca_rundir_clear(dir, err);

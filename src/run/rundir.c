@@ -14,6 +14,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -116,18 +117,30 @@ static const char *const fixed[] = {"run.json",
                                     DRUMCA_CHECKPOINT_FILE,
                                     DRUMCA_CHECKPOINT_PREV_FILE};
 
-/* The number of decimal digits at the start of s (at least one needed). */
-static size_t digits(const char *s, size_t len) {
+/* The length of the number at the start of the len bytes of s as drumca
+ * prints a step or a rank (decimal, no sign, no leading zero, at most
+ * LONG_MAX), its value in *value; 0 when there is none: "sigma_007.npy" is
+ * not a name drumca writes. */
+static size_t digits(const char *s, size_t len, long *value) {
   size_t n = 0;
-  while (n < len && s[n] >= '0' && s[n] <= '9')
-    n++;
+  long v = 0;
+  for (; n < len && s[n] >= '0' && s[n] <= '9'; n++) {
+    const int d = s[n] - '0';
+    if (v > (LONG_MAX - d) / 10)
+      return 0;
+    v = v * 10 + d;
+  }
+  if (n > 1 && s[0] == '0')
+    return 0;
+  *value = v;
   return n;
 }
 
 /* Whether the len bytes of s are "<digits>", then ".npy", ".vti", ".pvti",
  * or "_<digits>.vti": a snapshot after its "sigma_". */
 static bool snapshot_tail(const char *s, size_t len) {
-  size_t n = digits(s, len);
+  long v;
+  size_t n = digits(s, len, &v);
   if (n == 0)
     return false;
   s += n;
@@ -137,8 +150,20 @@ static bool snapshot_tail(const char *s, size_t len) {
     return true;
   if (len < 2 || s[0] != '_')
     return false;
-  n = digits(s + 1, len - 1);
+  n = digits(s + 1, len - 1, &v);
   return n > 0 && len - 1 - n == 4 && memcmp(s + 1 + n, ".vti", 4) == 0;
+}
+
+bool drumca_rundir_snapshot_step(const char *name, long *t) {
+  if (strncmp(name, "sigma_", 6) != 0)
+    return false;
+  const size_t len = strlen(name + 6);
+  long v;
+  const size_t n = digits(name + 6, len, &v);
+  if (n == 0 || len - n != 4 || memcmp(name + 6 + n, ".npy", 4) != 0)
+    return false;
+  *t = v;
+  return true;
 }
 
 /* Whether the first len bytes of name are one of the names above. */
