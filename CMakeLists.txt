@@ -69,6 +69,7 @@ add_library(drumca STATIC
   src/observe/observe.c
   src/observe/averages.c
   src/io/atomic_file.c
+  src/io/out_file.c
   src/io/text_file.c
   src/io/npy.c
   src/io/vti.c

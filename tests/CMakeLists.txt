@@ -83,6 +83,12 @@ add_test(NAME safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/safety_test.sh
 set_tests_properties(safety PROPERTIES
   ENVIRONMENT "DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
 
+# No link followed (docs/reliability.md): run --force, resume, sweep and
+# reproduce refuse a link (or a directory, a FIFO) in place of an output or
+# a folder of theirs, at once and changing nothing.
+add_test(NAME links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/links_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/links_work)
+
 # The CLI tests again with the program under valgrind memcheck (any error
 # or leak fails them); only where valgrind is installed, and not in the
 # sanitizer build (ASan and valgrind do not mix).

@@ -3,7 +3,10 @@
  * handle (commit, abort) and drumca_atomic_install of a file another writer
  * made: success, a missing temp file, a rename into a missing directory.
  * Each failure must be reported naming the file, keep the old PATH and
- * leave no temp file. (Failed fsyncs are injected in tests/safety_test.sh.)
+ * leave no temp file. No link is followed (io/out_file.h): a link at
+ * PATH.tmp is refused, a stale temp replaced, and drumca_out_open writes
+ * through no link and opens no FIFO, nor do the streams that use it. (Failed
+ * fsyncs are injected in tests/safety_test.sh.)
  */
 #define _XOPEN_SOURCE 700
 
@@ -16,9 +19,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "drumca/npy.h"
+#include "drumca/timeseries.h"
 #include "io/atomic_file.h"
+#include "io/out_file.h"
 #include "tempdir.h"
 
 typedef tempdir_fixture fixture;
@@ -87,6 +94,122 @@ static void test_abort_keeps_old(void **state) {
   drumca_atomic_abort(&af); /* a second abort does nothing */
   assert_content(path, "old");
   assert_false(exists(tmp));
+}
+
+/* ------------------------------------------------- no link followed -- */
+
+/* A link at PATH.tmp (to a file, or dangling) is never written through: the
+ * open is refused naming it, and neither its target nor PATH changes. */
+static void test_open_refuses_linked_tmp(void **state) {
+  const fixture *fx = *state;
+  char path[128], tmp[136], victim[128], gone[128];
+  path_in(fx, "run.json", path, sizeof path);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  path_in(fx, "victim.txt", victim, sizeof victim);
+  path_in(fx, "created.txt", gone, sizeof gone);
+  put_file(path, "old");
+  put_file(victim, "my thesis");
+  drumca_error err;
+  drumca_atomic_file af;
+  const char *const targets[] = {victim, gone};
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(symlink(targets[k], tmp), 0);
+    assert_int_equal(drumca_atomic_open(&af, path, "wb", &err), DRUMCA_EIO);
+    assert_null(af.f);
+    assert_non_null(strstr(err.msg, tmp));
+    assert_non_null(strstr(err.msg, "symbolic link"));
+    assert_int_equal(unlink(tmp), 0); /* it was left in place */
+  }
+  assert_content(victim, "my thesis");
+  assert_false(exists(gone));
+  assert_content(path, "old");
+}
+
+/* A stale PATH.tmp of ours (a killed writer's) is replaced, not written
+ * into: a hard link to another file there leaves that file alone. */
+static void test_open_replaces_stale_tmp(void **state) {
+  const fixture *fx = *state;
+  char path[128], tmp[136], other[128];
+  path_in(fx, "stale.csv", path, sizeof path);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  path_in(fx, "other.txt", other, sizeof other);
+  put_file(other, "keep me");
+  assert_int_equal(link(other, tmp), 0);
+  drumca_error err;
+  drumca_atomic_file af;
+  assert_int_equal(drumca_atomic_open(&af, path, "w", &err), DRUMCA_OK);
+  fputs("new", af.f);
+  assert_int_equal(drumca_atomic_commit(&af, &err), DRUMCA_OK);
+  assert_content(path, "new");
+  assert_content(other, "keep me");
+  assert_false(exists(tmp));
+}
+
+/* drumca_out_open never truncates, appends to or updates a link's target,
+ * nor creates a dangling link's target, nor blocks on a FIFO. */
+static void test_out_open_refuses_links(void **state) {
+  const fixture *fx = *state;
+  char link_path[128], victim[128], gone[128], fifo[128];
+  path_in(fx, "timeseries.csv", link_path, sizeof link_path);
+  path_in(fx, "victim2.txt", victim, sizeof victim);
+  path_in(fx, "nowhere.txt", gone, sizeof gone);
+  path_in(fx, "fifo", fifo, sizeof fifo);
+  put_file(victim, "my thesis");
+  const drumca_out_how hows[] = {DRUMCA_OUT_TRUNC, DRUMCA_OUT_APPEND,
+                                 DRUMCA_OUT_UPDATE};
+  drumca_error err;
+  FILE *f;
+  for (int k = 0; k < 3; k++) {
+    const char *target = k == 1 ? gone : victim;
+    assert_int_equal(symlink(target, link_path), 0);
+    assert_int_equal(drumca_out_open(link_path, hows[k], &f, &err),
+                     hows[k] == DRUMCA_OUT_UPDATE ? DRUMCA_EFORMAT
+                                                  : DRUMCA_EIO);
+    assert_null(f);
+    assert_non_null(strstr(err.msg, "symbolic link"));
+    assert_int_equal(unlink(link_path), 0);
+  }
+  assert_content(victim, "my thesis");
+  assert_false(exists(gone));
+  assert_int_equal(mkfifo(fifo, 0666), 0);
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(drumca_out_open(fifo, hows[k], &f, &err),
+                     hows[k] == DRUMCA_OUT_UPDATE ? DRUMCA_EFORMAT
+                                                  : DRUMCA_EIO);
+    assert_non_null(strstr(err.msg, "not a regular file"));
+  }
+  /* A plain file: created, appended to, updated. */
+  path_in(fx, "plain.txt", link_path, sizeof link_path);
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(drumca_out_open(link_path, hows[k], &f, &err), DRUMCA_OK);
+    fputs("ab", f);
+    assert_int_equal(fclose(f), 0);
+  }
+  assert_content(link_path, "abab");
+}
+
+/* The streams a run writes in place (timeseries.csv, rho_y.npy) neither
+ * truncate nor reopen a link's target. */
+static void test_streams_refuse_links(void **state) {
+  const fixture *fx = *state;
+  char ts_path[128], npy_path[128], victim[128];
+  path_in(fx, "ts.csv", ts_path, sizeof ts_path);
+  path_in(fx, "rho.npy", npy_path, sizeof npy_path);
+  path_in(fx, "victim3.txt", victim, sizeof victim);
+  put_file(victim, "my thesis");
+  assert_int_equal(symlink(victim, ts_path), 0);
+  assert_int_equal(symlink(victim, npy_path), 0);
+  drumca_error err;
+  drumca_timeseries ts;
+  assert_int_equal(drumca_timeseries_open(&ts, ts_path, &err), DRUMCA_EIO);
+  assert_non_null(strstr(err.msg, "symbolic link"));
+  drumca_npy_stream *s = NULL;
+  assert_int_equal(drumca_npy_stream_open(npy_path, 3, &s, &err), DRUMCA_EIO);
+  assert_null(s);
+  assert_int_equal(drumca_npy_stream_open_append(npy_path, 3, 0, &s, &err),
+                   DRUMCA_EFORMAT);
+  assert_null(s);
+  assert_content(victim, "my thesis");
 }
 
 /* ----------------------------------------------------------- install -- */
@@ -161,6 +284,10 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_commit_replaces),
       cmocka_unit_test(test_abort_keeps_old),
+      cmocka_unit_test(test_open_refuses_linked_tmp),
+      cmocka_unit_test(test_open_replaces_stale_tmp),
+      cmocka_unit_test(test_out_open_refuses_links),
+      cmocka_unit_test(test_streams_refuse_links),
       cmocka_unit_test(test_install_replaces),
       cmocka_unit_test(test_install_in_cwd),
       cmocka_unit_test(test_install_missing_tmp),

@@ -42,7 +42,9 @@ size_t drumca_npy_itemsize(drumca_npy_dtype dtype);
 typedef struct drumca_npy_stream drumca_npy_stream;
 
 /* Creates (truncating) `path`, the stream in *out. DRUMCA_OK, or with
- * *out NULL and err set: DRUMCA_EINVAL, DRUMCA_ENOMEM, DRUMCA_EIO. */
+ * *out NULL and err set: DRUMCA_EINVAL, DRUMCA_ENOMEM, DRUMCA_EIO (also
+ * when path is a symbolic link, never followed, or not a regular file:
+ * nothing changed). */
 drumca_status drumca_npy_stream_open(const char *path, size_t ncols,
                                      drumca_npy_stream **out,
                                      drumca_error *err);
@@ -59,7 +61,8 @@ drumca_status drumca_npy_stream_append(drumca_npy_stream *s, const float *row,
  * columns with our header length and at least `rows` rows, cuts what lies
  * after them, and rewrites the header for `rows`; the stream into *out.
  * On failure *out is NULL and err set: DRUMCA_EIO (cannot open or write),
- * DRUMCA_EFORMAT (absent, not such a file, or too short: nothing changed). */
+ * DRUMCA_EFORMAT (absent, a symbolic link (never followed), not a regular
+ * file, not such a file, or too short: nothing changed). */
 drumca_status drumca_npy_stream_open_append(const char *path, size_t ncols,
                                             size_t rows,
                                             drumca_npy_stream **out,

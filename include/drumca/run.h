@@ -171,6 +171,17 @@ bool drumca_rundir_is_run_file(const char *name);
  * included) or DRUMCA_EIO with err naming the file. */
 drumca_status drumca_rundir_clear(const char *dir, drumca_error *err);
 
+/* Checks, before a run or resume writes anything, that every entry of dir
+ * whose name drumca_rundir_is_run_file accepts (an output it will write,
+ * the temp file of one, a checkpoint) is a regular file: a symbolic link
+ * (dangling or not) would be written through or left beside the outputs,
+ * and a directory or FIFO would fail the write, or block it, after every
+ * step. DRUMCA_OK (a missing dir included), DRUMCA_EINVAL "PATH is a
+ * symbolic link: drumca writes through no link; remove it first" (or "is a
+ * directory ...", "is not a regular file ...") naming the first found, or
+ * DRUMCA_EIO when dir cannot be listed. Looks only. */
+drumca_status drumca_rundir_check_outputs(const char *dir, drumca_error *err);
+
 /* Creates dir and its missing parents (mode 0777 before the umask).
  * DRUMCA_OK, or DRUMCA_EIO naming the path and the reason (errno left
  * set to it). */

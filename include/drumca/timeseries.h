@@ -23,7 +23,9 @@ typedef struct drumca_timeseries {
   char path[4096];
 } drumca_timeseries;
 
-/* Creates (truncating) path and writes the header. DRUMCA_EIO on failure. */
+/* Creates (truncating) path and writes the header. DRUMCA_EIO on failure,
+ * a symbolic link at path (never followed) or a file that is not regular
+ * included: nothing is changed then. */
 drumca_status drumca_timeseries_open(drumca_timeseries *ts, const char *path,
                                      drumca_error *err);
 

@@ -25,6 +25,7 @@
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
 #include "drumca/runinfo.h"
+#include "io/out_file.h"
 #include "io/text_file.h"
 #include "parent_death.h"
 
@@ -79,8 +80,10 @@ static void stop_set(sigset_t *set) {
 
 int cli_child_spawn(const char *log_path, char *const argv[], char *const env[],
                     pid_t *pid) {
-  FILE *lf = fopen(log_path, "a");
-  if (lf == NULL)
+  /* The log is appended to, never through a link (out_file.h). */
+  FILE *lf;
+  drumca_error ignored;
+  if (drumca_out_open(log_path, DRUMCA_OUT_APPEND, &lf, &ignored) != DRUMCA_OK)
     return errno;
   fputs("$", lf);
   for (size_t k = 0; argv[k] != NULL; k++)
@@ -93,8 +96,8 @@ int cli_child_spawn(const char *log_path, char *const argv[], char *const env[],
   posix_spawn_file_actions_init(&fa);
   posix_spawnattr_init(&attr);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log_path,
-                                   O_WRONLY | O_CREAT | O_APPEND, 0666);
+  posix_spawn_file_actions_addopen(
+      &fa, 1, log_path, O_WRONLY | O_CREAT | O_APPEND | O_NOFOLLOW, 0666);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
   sigset_t none, defaults;
   sigemptyset(&none);

@@ -29,7 +29,9 @@ char **cli_child_environment(void);
 /* Appends "$ ARGV..." to log_path, then starts this program (argv[0] is
  * only a label) with env, stdout and stderr appended to log_path, stdin
  * from /dev/null, in a process group of its own, the stop signals at their
- * default actions and none blocked. 0 with *pid set, else an errno value. */
+ * default actions and none blocked. The log is never opened through a
+ * link (out_file.h). 0 with *pid set, else an errno value (ELOOP for a
+ * link at log_path, EINVAL for a file there that is not regular). */
 int cli_child_spawn(const char *log_path, char *const argv[], char *const env[],
                     pid_t *pid);
 

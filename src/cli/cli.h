@@ -27,6 +27,13 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * it exists as something else, ENAMETOOLONG for 4096 bytes or more). */
 int cli_make_dirs(const char *path);
 
+/* A folder drumca makes inside its output (a sweep's job folder, a
+ * reproduce's run folders, their logs/): -1 when path is absent or a
+ * directory; otherwise, a symbolic link (which drumca would follow, wiping
+ * and rerunning or writing what it points at) or something else in the
+ * way, one error line naming it and CLI_EXIT_USAGE. Looks only (lstat). */
+int cli_check_own_dir(const char *path);
+
 /* Whether the directory path holds nothing but . and .. (true, too, when
  * it cannot be opened, as when it does not exist). */
 bool cli_dir_empty(const char *path);

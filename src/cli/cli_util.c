@@ -1,7 +1,7 @@
 /*
  * cli_util.c: the helpers every subcommand of the drumca program shares:
- * the one-line error, making output directories, whether one is empty,
- * refusing a repeated flag.
+ * the one-line error, making output directories, refusing a link in place
+ * of one, whether one is empty, refusing a repeated flag.
  * It calls no subcommand, so the subcommands and main.c depend on it and
  * never on each other.
  */
@@ -35,6 +35,19 @@ void cli_error(const char *fmt, ...) {
 int cli_make_dirs(const char *path) {
   drumca_error ignored;
   return drumca_make_dirs(path, &ignored) == DRUMCA_OK ? 0 : -1;
+}
+
+int cli_check_own_dir(const char *path) {
+  struct stat sb;
+  if (lstat(path, &sb) != 0 || S_ISDIR(sb.st_mode))
+    return -1;
+  if (S_ISLNK(sb.st_mode))
+    cli_error("'%s' is a symbolic link: drumca follows no link inside its "
+              "output; remove it first",
+              path);
+  else
+    cli_error("'%s' exists and is not a directory; remove it first", path);
+  return CLI_EXIT_USAGE;
 }
 
 bool cli_dir_empty(const char *path) {

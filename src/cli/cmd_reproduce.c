@@ -54,6 +54,7 @@
 #include "cli_mpi.h"
 #include "drive.h"
 #include "io/atomic_file.h"
+#include "io/out_file.h"
 #include "io/text_file.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
@@ -444,9 +445,10 @@ static bool load_criteria(const repro *R, const repro_scenario *s, int seed,
   const bool ok = drumca_criteria_load(dir, &o, crit, &err) == DRUMCA_OK;
   if (!write)
     return ok;
+  drumca_error ignored;
   if (!ok) {
-    FILE *f = fopen(log, "a");
-    if (f != NULL) {
+    FILE *f;
+    if (drumca_out_open(log, DRUMCA_OUT_APPEND, &f, &ignored) == DRUMCA_OK) {
       fprintf(f, "criteria: %s\n", err.msg);
       fclose(f);
     }
@@ -458,8 +460,9 @@ static bool load_criteria(const repro *R, const repro_scenario *s, int seed,
   char label[64];
   snprintf(label, sizeof label, "%s/s%d", s->name, seed);
   char *text = cli_criteria_json(label, crit);
-  FILE *f = text != NULL ? fopen(name, "w") : NULL;
-  if (f != NULL) {
+  FILE *f;
+  if (text != NULL &&
+      drumca_out_open(name, DRUMCA_OUT_TRUNC, &f, &ignored) == DRUMCA_OK) {
     fputs(text, f);
     fputc('\n', f);
     fclose(f);
@@ -525,7 +528,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
     j->t0 = cli_now();
     /* The run changes: an older measurement of it would lie beside it. */
     crit_file(R, s, j->seed, crit, sizeof crit);
-    remove(crit);
+    unlink(crit);
     if (j->act == CLI_PLAN_RESUME) {
       /* The log keeps the stopped part's lines; only the threads may be
        * given anew (the rest is the checkpoint's). */
@@ -535,7 +538,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
       if (sectors_for(ny_of(R, s)) > 0)
         arg(&a, "--threads=%d", R->threads);
     } else {
-      remove(log);
+      unlink(log);
       run_args(R, s, j->seed, &a);
     }
   }
@@ -2162,7 +2165,8 @@ static bool scan_out(const repro *R, char *foreign, size_t size,
  * started again, the user's files left). Otherwise DIR must be this same
  * reproduce's, stopped or done (its reproduce.json with the same mode and
  * seeds, nothing at its top reproduce does not write): then it continues
- * (R->continuing). --report-only measures what DIR holds. */
+ * (R->continuing). --report-only measures what DIR holds. In every case a
+ * link (or a file) in place of a folder reproduce makes is refused. */
 static int check_out(repro *R) {
   struct stat st;
   if (stat(R->out, &st) == 0 && !S_ISDIR(st.st_mode)) {
@@ -2174,6 +2178,26 @@ static int check_out(repro *R) {
               "still running?); wait for it to finish or stop it first",
               R->out);
     return CLI_EXIT_USAGE;
+  }
+  /* No folder of its own inside DIR may be a link: a run would follow it
+   * (with --force, wiping the run it points at), a log or criteria file be
+   * written where it points. */
+  char sub[REPRO_PATH];
+  static const char *const own[] = {"logs", "criteria"};
+  for (size_t i = 0; i < sizeof own / sizeof own[0]; i++) {
+    snprintf(sub, sizeof sub, "%s/%s", R->out, own[i]);
+    if (cli_check_own_dir(sub) >= 0)
+      return CLI_EXIT_USAGE;
+  }
+  for (int k = 0; k < R->n; k++) {
+    snprintf(sub, sizeof sub, "%s/%s", R->out, R->sc[k].name);
+    if (cli_check_own_dir(sub) >= 0)
+      return CLI_EXIT_USAGE;
+    for (int seed = 1; seed <= R->seeds; seed++) {
+      run_dir(R, &R->sc[k], seed, sub, sizeof sub);
+      if (cli_check_own_dir(sub) >= 0)
+        return CLI_EXIT_USAGE;
+    }
   }
   char foreign[256];
   bool anything = false;
@@ -2274,9 +2298,9 @@ static int make_out(repro *R) {
   if (!R->report_only) {
     if (R->force) {
       snprintf(sub, sizeof sub, "%s/report.md", R->out);
-      remove(sub);
+      unlink(sub);
       snprintf(sub, sizeof sub, "%s/report.html", R->out);
-      remove(sub);
+      unlink(sub);
     }
     const int code = write_mark(R, "running");
     if (code >= 0)

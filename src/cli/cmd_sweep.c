@@ -197,7 +197,7 @@ static int copy_spec(const char *spec, const char *out) {
 static int lock_sweep_dir(const char *out, int *fd) {
   char path[DRUMCA_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/sweep.lock", out);
-  *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (*fd < 0) {
     cli_error("cannot create %s: %s", path, strerror(errno));
     return CLI_EXIT_FAILURE;
@@ -611,7 +611,12 @@ int cli_sweep(int argc, char **argv) {
                    : s.jobs > 0 ? s.jobs
                                 : omp_get_num_procs();
   const int rank = drumca_world_rank(), size = drumca_world_size();
-  /* Before anything is written: every job fits this machine's memory. */
+  /* Before anything is written: every job fits this machine's memory, and
+   * no job folder (nor logs/) is a link, which the job's run would follow:
+   * a link to another run would have that run wiped and run again. */
+  char dir[SWEEP_DIR_LEN];
+  snprintf(dir, sizeof dir, "%s/logs", s.out);
+  code = cli_check_own_dir(dir);
   for (size_t i = 0; code < 0 && i < s.njobs; i++) {
     drumca_config cfg;
     sweep_job_config(&s, &s.job[i], &cfg, &err); /* the spec validated it */
@@ -620,6 +625,9 @@ int cli_sweep(int argc, char **argv) {
       code = CLI_EXIT_USAGE;
     }
     drumca_config_free(&cfg);
+    job_dir(&s, i, dir, sizeof dir);
+    if (code < 0)
+      code = cli_check_own_dir(dir);
   }
   int lock = -1;
   if (code < 0 && rank == 0)

@@ -11,16 +11,20 @@
  * is flushed, fsynced and closed before it is renamed over PATH; rename(2)
  * replaces PATH in one step. The containing directory is then fsynced so
  * that the rename survives a crash too. Whatever fails before the rename
- * removes PATH.tmp and leaves PATH alone.
+ * removes PATH.tmp and leaves PATH alone. No byte goes through a link:
+ * PATH.tmp is always a file this process created (out_file.h), and the
+ * rename replaces a link at PATH rather than writing to its target.
  */
 #define _POSIX_C_SOURCE 200809L
 
 #include "atomic_file.h"
+#include "out_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* Closes nothing and frees the temp name; leaves the handle inert, so a
@@ -58,17 +62,23 @@ static drumca_status sync_dir(const char *path, char *scratch,
   return st;
 }
 
-/* Creates (or truncates) PATH.tmp with fopen(3) MODE ("wb" or "w") and
- * fills *af: af->f is the stream to write the new content to, af->tmp the
- * temp file's name (for error messages), af->path is PATH itself, borrowed:
- * the caller keeps it alive until drumca_atomic_commit or
- * drumca_atomic_abort, one of which must follow every successful open.
+/* Creates PATH.tmp afresh (drumca_out_temp: a stale regular PATH.tmp is
+ * unlinked, then the name is created with O_EXCL | O_NOFOLLOW, so the
+ * content never goes through a link into another file) as a stream of
+ * fopen(3) MODE ("wb" or "w") and fills *af: af->f is the stream to write
+ * the new content to, af->tmp the temp file's name (for error messages),
+ * af->path is PATH itself, borrowed: the caller keeps it alive until
+ * drumca_atomic_commit or drumca_atomic_abort, one of which must follow
+ * every successful open.
  *
  * Returns DRUMCA_OK, or on failure DRUMCA_ENOMEM ("out of memory writing
- * PATH") or DRUMCA_EIO ("cannot create PATH.tmp: <strerror>") with err set
- * and nothing left to release (af->f and af->tmp are NULL). A PATH.tmp that
- * could not be opened is never removed: it is not ours (a directory in the
- * way, say). PATH is never touched here. */
+ * PATH") or DRUMCA_EIO ("cannot create PATH.tmp: <strerror>", or "...: it
+ * is a symbolic link ...", a directory, not a regular file) with err set
+ * and nothing left to release
+ * (af->f and af->tmp are NULL). A PATH.tmp that is not a regular file is
+ * never removed: it is not ours. PATH is never touched here; the rename of
+ * the commit replaces PATH itself, a link included, and never writes to
+ * what a link at PATH points at. */
 drumca_status drumca_atomic_open(drumca_atomic_file *af, const char *path,
                                  const char *mode, drumca_error *err) {
   af->f = NULL;
@@ -80,10 +90,17 @@ drumca_status drumca_atomic_open(drumca_atomic_file *af, const char *path,
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing %s", path);
   memcpy(tmp, path, n);
   memcpy(tmp + n, ".tmp", sizeof ".tmp");
-  FILE *f = fopen(tmp, mode);
-  if (f == NULL) {
-    const drumca_status st = drumca_fail(
-        err, DRUMCA_EIO, "cannot create %s: %s", tmp, strerror(errno));
+  int fd;
+  drumca_status st = drumca_out_temp(tmp, &fd, err);
+  FILE *f = st == DRUMCA_OK ? fdopen(fd, mode) : NULL;
+  if (st == DRUMCA_OK && f == NULL) {
+    const int e = errno;
+    st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s", tmp, strerror(e));
+    close(fd);
+    unlink(tmp);
+    errno = e;
+  }
+  if (st != DRUMCA_OK) {
     free(tmp);
     return st;
   }
@@ -122,7 +139,7 @@ drumca_status drumca_atomic_commit(drumca_atomic_file *af, drumca_error *err) {
                      af->path, strerror(errno));
   }
   if (st != DRUMCA_OK)
-    remove(af->tmp);
+    unlink(af->tmp);
   else
     /* PATH.tmp is gone: nothing to remove, and its name (which begins
      * with PATH) is scratch for the directory's. */
@@ -140,7 +157,7 @@ void drumca_atomic_abort(drumca_atomic_file *af) {
   if (af->f == NULL)
     return;
   fclose(af->f);
-  remove(af->tmp);
+  unlink(af->tmp);
   atomic_release(af);
 }
 
@@ -153,7 +170,8 @@ void drumca_atomic_abort(drumca_atomic_file *af) {
  *
  * Returns DRUMCA_OK, or with err set: DRUMCA_ENOMEM ("out of memory
  * installing PATH"); DRUMCA_EIO "cannot open TMP: <strerror>" (a missing
- * TMP, say), "cannot sync TMP: <strerror>", "cannot rename TMP to PATH:
+ * TMP, or a symbolic link: never followed), "cannot install TMP: it is not
+ * a regular file", "cannot sync TMP: <strerror>", "cannot rename TMP to PATH:
  * <strerror>" (PATH's directory missing, say). On each of these TMP is
  * removed (a TMP that could not be opened included: it is the caller's
  * unfinished file, and no one else's) and PATH keeps its old content. If
@@ -166,16 +184,24 @@ drumca_status drumca_atomic_install(const char *tmp, const char *path,
    * as it was rather than failing after the rename. */
   char *dir = malloc(strlen(path) + 1);
   if (dir == NULL) {
-    remove(tmp);
+    unlink(tmp);
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory installing %s", path);
   }
   drumca_status st = DRUMCA_OK;
-  const int fd = open(tmp, O_RDONLY | O_CLOEXEC);
+  /* Not through a link, and not blocking on a FIFO: what is installed is
+   * the regular file the writer made. */
+  const int fd = open(tmp, O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  struct stat sb;
   if (fd < 0) {
     st = drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", tmp,
                      strerror(errno));
   } else {
-    if (fsync(fd) != 0)
+    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode))
+      st = drumca_fail(err, DRUMCA_EIO,
+                       "cannot install %s: it is not a "
+                       "regular file",
+                       tmp);
+    else if (fsync(fd) != 0)
       st = drumca_fail(err, DRUMCA_EIO, "cannot sync %s: %s", tmp,
                        strerror(errno));
     close(fd);
@@ -184,7 +210,7 @@ drumca_status drumca_atomic_install(const char *tmp, const char *path,
     st = drumca_fail(err, DRUMCA_EIO, "cannot rename %s to %s: %s", tmp, path,
                      strerror(errno));
   if (st != DRUMCA_OK)
-    remove(tmp);
+    unlink(tmp);
   else
     st = sync_dir(path, dir, err);
   free(dir);

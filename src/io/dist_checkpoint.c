@@ -13,6 +13,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "engine/sim_internal.h"
 #include "io/atomic_file.h"
+#include "io/out_file.h"
 #include "io/dist_checkpoint.h"
 
 #include <errno.h>
@@ -292,14 +293,26 @@ drumca_status drumca_dist_checkpoint_write(
     st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing a checkpoint");
   st = drumca_dist_agree(d, st, err);
 
+  /* MPI_File_open cannot take O_NOFOLLOW: rank 0 creates tmp afresh
+   * (out_file.h), and the ranks open that file without creating one, so no
+   * rank writes through a link at tmp. */
+  bool made = false;
+  if (st == DRUMCA_OK && d->rank == 0) {
+    int fd;
+    st = drumca_out_temp(tmp, &fd, err);
+    made = st == DRUMCA_OK;
+    if (made)
+      close(fd);
+  }
+  st = drumca_dist_agree(d, st, err);
   MPI_File fh;
   bool opened = false;
   if (st == DRUMCA_OK) {
-    const int rc = MPI_File_open(
-        d->comm, tmp, MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &fh);
+    const int rc =
+        MPI_File_open(d->comm, tmp, MPI_MODE_WRONLY, MPI_INFO_NULL, &fh);
     opened = rc == MPI_SUCCESS;
     if (!opened)
-      st = io_fail(err, rc, "create", tmp);
+      st = io_fail(err, rc, "open", tmp);
     st = drumca_dist_agree(d, st, err);
     if (st != DRUMCA_OK && opened) {
       MPI_File_close(&fh);
@@ -360,7 +373,7 @@ drumca_status drumca_dist_checkpoint_write(
      * loses nothing. */
     if (st == DRUMCA_OK)
       st = drumca_atomic_install(tmp, path, err);
-    else
+    else if (made)
       unlink(tmp);
   }
   free(row_crc);

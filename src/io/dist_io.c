@@ -19,6 +19,7 @@
 #include "drumca/vti.h"
 #include "engine/sim_internal.h"
 #include "io/atomic_file.h"
+#include "io/out_file.h"
 
 /* ------------------------------------------------------ parallel files -- */
 
@@ -43,9 +44,23 @@ drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
     st = drumca_fail(err, DRUMCA_EINVAL, "npy %s: path too long", path);
   else if (hlen == 0 || ndim > 4)
     st = drumca_fail(err, DRUMCA_EINVAL, "npy %s: bad shape", path);
+  /* MPI_File_open cannot take O_NOFOLLOW: rank 0 creates tmp afresh
+   * (out_file.h), and the ranks open that file without creating one, so no
+   * rank writes through a link at tmp. */
+  bool made = false;
+  if (st == DRUMCA_OK && d->rank == 0) {
+    int fd;
+    st = drumca_out_temp(tmp, &fd, err);
+    made = st == DRUMCA_OK;
+    if (made)
+      close(fd);
+  }
   st = drumca_dist_agree(d, st, err);
-  if (st != DRUMCA_OK)
+  if (st != DRUMCA_OK) {
+    if (made)
+      unlink(tmp);
     return st;
+  }
   int file_sizes[4], mem_sizes[4], sub[4], file_start[4], mem_start[4];
   for (int i = 0; i < ndim; i++) {
     file_sizes[i] = mem_sizes[i] = sub[i] = (int)shape[i];
@@ -67,10 +82,9 @@ drumca_status drumca_dist_write_npy(const drumca_dist *d, const char *path,
   MPI_Type_commit(&mem_type);
 
   MPI_File fh;
-  int rc = MPI_File_open(d->comm, tmp, MPI_MODE_CREATE | MPI_MODE_WRONLY,
-                         MPI_INFO_NULL, &fh);
+  int rc = MPI_File_open(d->comm, tmp, MPI_MODE_WRONLY, MPI_INFO_NULL, &fh);
   if (rc != MPI_SUCCESS)
-    st = mpi_io_fail(err, rc, "create", tmp);
+    st = mpi_io_fail(err, rc, "open", tmp);
   st = drumca_dist_agree(d, st, err);
   if (st == DRUMCA_OK) {
     size_t total = drumca_npy_itemsize(dtype);

@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "out_file.h"
 
 /* The raw data is written as it lies in memory and labelled little-endian. */
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
@@ -234,10 +235,9 @@ drumca_status drumca_npy_stream_open(const char *path, size_t ncols,
     stream_free(s);
     return st;
   }
-  s->f = fopen(path, "wb");
-  if (s->f == NULL) {
-    st = drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s", path,
-                     strerror(errno));
+  /* Not through a link (out_file.h): rho_y.npy is written in place. */
+  st = drumca_out_open(path, DRUMCA_OUT_TRUNC, &s->f, err);
+  if (st != DRUMCA_OK) {
     stream_free(s);
     return st;
   }
@@ -336,18 +336,16 @@ drumca_status drumca_npy_stream_open_append(const char *path, size_t ncols,
                        ncols);
   }
   const size_t keep = s->header_len + rows * row_bytes;
-  s->f = fopen(path, "r+b");
-  if (s->f == NULL) {
-    const drumca_status st =
-        drumca_fail(err, errno == ENOENT ? DRUMCA_EFORMAT : DRUMCA_EIO,
-                    "cannot open %s for appending: %s", path, strerror(errno));
+  const drumca_status ost =
+      drumca_out_open(path, DRUMCA_OUT_UPDATE, &s->f, err);
+  if (ost != DRUMCA_OK) {
     stream_free(s);
-    return st;
+    return ost;
   }
   struct stat sb;
   const char *why = NULL;
-  if (fstat(fileno(s->f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
-    why = "it is not a regular file"; /* a FIFO's read would block */
+  if (fstat(fileno(s->f), &sb) != 0) {
+    why = "its size cannot be read";
   } else if (fread(have, 1, s->header_len, s->f) != s->header_len) {
     why = "cannot read its header";
   } else if (memcmp(have, want, NPY_PREFIX_LEN) != 0 ||

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "out_file.h"
 
 const char drumca_timeseries_header[] =
     "t,accepted,surface_b_fraction,radial_index,axial_index,k_star,n_bands,"
@@ -48,10 +49,11 @@ drumca_status drumca_timeseries_open(drumca_timeseries *ts, const char *path,
                        "timeseries: path longer than %zu bytes: %.200s...",
                        sizeof ts->path - 1, path);
   memcpy(ts->path, path, n + 1);
-  FILE *f = fopen(path, "w");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot create %s: %s", path,
-                       strerror(errno));
+  FILE *f;
+  /* Not through a link (out_file.h): the stream is written in place. */
+  const drumca_status st = drumca_out_open(path, DRUMCA_OUT_TRUNC, &f, err);
+  if (st != DRUMCA_OK)
+    return st;
   if (fprintf(f, "%s\n", drumca_timeseries_header) < 0 || fflush(f) != 0) {
     const int e = errno;
     fclose(f);

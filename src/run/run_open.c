@@ -22,6 +22,7 @@
 #include "drumca/checkpoint.h"
 #include "drumca/world.h"
 #include "io/atomic_file.h"
+#include "io/out_file.h"
 #include "run_internal.h"
 
 drumca_status run_new(drumca_run **out, drumca_error *err) {
@@ -135,6 +136,13 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
                          strerror(errno));
     if (full && !cfg->force)
       return refuse_not_empty(dir, err);
+    /* Before anything changes: a link or directory among the earlier
+     * run's files is not ours to remove, and would be written through, or
+     * fail, in its turn. */
+    const drumca_status cs =
+        full ? drumca_rundir_check_outputs(dir, err) : DRUMCA_OK;
+    if (cs != DRUMCA_OK)
+      return cs;
   } else if (drumca_make_dirs(dir, err) != DRUMCA_OK) {
     return drumca_fail(err, DRUMCA_EIO, "cannot create --out '%s': %s", dir,
                        strerror(errno));
@@ -217,17 +225,18 @@ static drumca_status open_timeseries(drumca_run *rs,
                                      const drumca_checkpoint_marks *m,
                                      drumca_error *err) {
   const char *path = run_path(rs, "timeseries.csv");
-  FILE *f = fopen(path, "r+");
-  if (f == NULL)
-    return drumca_fail(err, errno == ENOENT ? DRUMCA_EFORMAT : DRUMCA_EIO,
-                       "cannot open %s: %s", path, strerror(errno));
+  FILE *f;
+  /* Never through a link: the cut would shorten its target. */
+  const drumca_status st = drumca_out_open(path, DRUMCA_OUT_UPDATE, &f, err);
+  if (st != DRUMCA_OK)
+    return st;
   struct stat sb;
   const char *why = NULL;
   const size_t hlen = strlen(drumca_timeseries_header);
   uint64_t lines = 0, i = 0;
   int c = EOF, last = EOF;
-  if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode))
-    why = "it is not a regular file";
+  if (fstat(fileno(f), &sb) != 0)
+    why = "its size cannot be read";
   else if ((uint64_t)sb.st_size < m->timeseries_bytes)
     why = "it is shorter than the checkpoint recorded";
   for (; why == NULL && i < m->timeseries_bytes; i++) {
@@ -266,20 +275,6 @@ static drumca_status cut_timeseries(drumca_run *rs,
   return DRUMCA_OK;
 }
 
-/* Refuses a file in the run directory that is not a regular file before
- * anything opens it: a FIFO would block the first read forever. A missing
- * file is left to the reader that needs it. */
-static drumca_status check_regular(const char *dir, const char *name,
-                                   drumca_error *err) {
-  char path[DRUMCA_PATH_MAX + 64];
-  snprintf(path, sizeof path, "%s/%s", dir, name);
-  struct stat sb;
-  if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
-    return drumca_fail(err, DRUMCA_EFORMAT,
-                       "cannot resume from %s: it is not a regular file", path);
-  return DRUMCA_OK;
-}
-
 /* Whether the run's run.json says "completed" (rank 0 reads it; every
  * rank learns the answer). An unreadable run.json says no. */
 static bool run_completed(const char *dir) {
@@ -296,10 +291,10 @@ static bool run_completed(const char *dir) {
 }
 
 /* The checks that need no lock: the directory's name, the checkpoint's
- * presence, the files that must be regular; *ck_size the checkpoint's. */
+ * presence, every file of the run a regular file (a FIFO would block the
+ * first read, a link be cut and appended to); *ck_size the checkpoint's. */
 static drumca_status check_resumable(const char *dir, const char *ck_path,
-                                     bool prev, off_t *ck_size,
-                                     drumca_error *err) {
+                                     off_t *ck_size, drumca_error *err) {
   if (strlen(dir) >= DRUMCA_PATH_MAX - 64)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "resume: the directory name is too long");
@@ -311,13 +306,7 @@ static drumca_status check_resumable(const char *dir, const char *ck_path,
                        "SIGINT/SIGTERM)",
                        ck_path, strerror(errno));
   *ck_size = sb.st_size;
-  drumca_status st = check_regular(
-      dir, prev ? DRUMCA_CHECKPOINT_PREV_FILE : DRUMCA_CHECKPOINT_FILE, err);
-  if (st == DRUMCA_OK)
-    st = check_regular(dir, "timeseries.csv", err);
-  if (st == DRUMCA_OK)
-    st = check_regular(dir, "rho_y.npy", err);
-  return st;
+  return drumca_rundir_check_outputs(dir, err);
 }
 
 /* Reading holds the file and the state it decodes to at once (under MPI
@@ -416,7 +405,7 @@ drumca_status drumca_run_resume(const char *dir, const drumca_resume_opts *o,
   snprintf(path, sizeof path, "%s/%s", dir,
            o->prev ? DRUMCA_CHECKPOINT_PREV_FILE : DRUMCA_CHECKPOINT_FILE);
   off_t ck_size = 0;
-  drumca_status st = check_resumable(dir, path, o->prev, &ck_size, err);
+  drumca_status st = check_resumable(dir, path, &ck_size, err);
   drumca_run *rs = NULL;
   if (st == DRUMCA_OK)
     st = run_new(&rs, err);

@@ -8,7 +8,10 @@
  * that opened the old file and one that creates a new one both "hold" it).
  * drumca_rundir_is_run_file is true exactly for the names drumca writes,
  * so a clear that removes only those never removes a file drumca did not
- * write.
+ * write; and a run or resume starts only when each of those names in its
+ * directory is a regular file (drumca_rundir_check_outputs), so that no
+ * output of it goes through a link or stops at a directory after the
+ * steps.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -24,6 +27,7 @@
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
 #include "drumca/run.h"
+#include "io/out_file.h"
 
 /* ---------------------------------------------------------------- lock -- */
 
@@ -176,6 +180,24 @@ drumca_status drumca_rundir_clear(const char *dir, drumca_error *err) {
         errno != ENOENT)
       st = drumca_fail(err, DRUMCA_EIO, "cannot remove %s: %s", path,
                        strerror(errno));
+  }
+  closedir(d);
+  return st;
+}
+
+drumca_status drumca_rundir_check_outputs(const char *dir, drumca_error *err) {
+  DIR *d = opendir(dir);
+  if (d == NULL)
+    return errno == ENOENT ? DRUMCA_OK
+                           : drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s",
+                                         dir, strerror(errno));
+  drumca_status st = DRUMCA_OK;
+  char path[DRUMCA_PATH_MAX + 512];
+  for (struct dirent *e; st == DRUMCA_OK && (e = readdir(d)) != NULL;) {
+    if (!drumca_rundir_is_run_file(e->d_name))
+      continue;
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    st = drumca_out_check(path, err);
   }
   closedir(d);
   return st;
