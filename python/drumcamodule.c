@@ -5,9 +5,9 @@
  * A Sim is set up exactly as `drumca run` sets up one process
  * (src/cli/run_args.c, src/run/run_part.c run_part_start): every keyword is
  * given to drumca_config_set as text ("preset" first, then the others),
- * then drumca_config_validate, drumca_sim_new, drumca_sim_set_engine and
- * drumca_sim_set_sectors, so every value passes the library's own checks
- * and a failure carries the library's message.
+ * then drumca_config_validate, drumca_threads_check, drumca_sim_new,
+ * drumca_sim_set_engine and drumca_sim_set_sectors, so every value passes
+ * the library's own checks and a failure carries the library's message.
  *
  * Invariants: a live SimObject owns a valid sim and observer (both non-NULL
  * after a successful __init__, freed only in dealloc); the arrays that
@@ -262,9 +262,13 @@ static int Sim_init(SimObject *self, PyObject *args, PyObject *kwargs) {
   drumca_sim *sim = NULL;
   drumca_observer *obs = NULL;
   if (rc == 0) {
+    /* As drumca run: libgomp, unable to create a thread, would end the
+     * interpreter from inside the first step (threads.c). */
+    st = drumca_threads_check(cfg.sectors, cfg.threads, &err);
     if (cfg.threads == 0)
       cfg.threads = omp_get_num_procs();
-    st = drumca_sim_new(&cfg.model, &sim, &err);
+    if (st == DRUMCA_OK)
+      st = drumca_sim_new(&cfg.model, &sim, &err);
     if (st == DRUMCA_OK)
       st = drumca_sim_set_engine(sim, cfg.engine, &err);
     if (st == DRUMCA_OK && cfg.sectors > 0)

@@ -11,10 +11,12 @@ import gc
 import os
 import resource
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
 import threading
+import time
 import _thread
 
 import numpy as np
@@ -244,6 +246,91 @@ def test_no_leak():
     after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     # A Sim that leaked its lattice would grow it by about 5 MB here.
     assert after - before < 2048, (before, after)  # KiB
+
+
+def test_thread_creation_failure_raises():
+    # Under a memory limit too small for 1000 thread stacks, libgomp would
+    # print "Thread creation failed" and end the interpreter at the first
+    # step; Sim() checks the threads first, as drumca run does.
+    code = (
+        "import drumca\n"
+        "try:\n"
+        "    s = drumca.Sim(ny=200, sectors=8, threads=1000)\n"
+        "except MemoryError as e:\n"
+        "    print('raised:', e)\n"
+        "else:\n"
+        "    s.step(1)\n"
+        "    print('stepped')\n")
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (3000000 * 1024,) * 2)
+
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                       text=True, preexec_fn=limit, timeout=120)
+    assert r.returncode == 0 and "raised:" in r.stdout, (r.returncode, r.stdout,
+                                                         r.stderr)
+    assert "cannot create the 1000 threads" in r.stdout
+
+
+THREADED = dict(nx=10, ny=64, nz=40, sectors=4, seed=5)
+
+
+def sigma_after(steps, threads, **extra):
+    s = drumca.Sim(threads=threads, **THREADED, **extra)
+    s.step(steps)
+    return s.sigma.tobytes()
+
+
+def wait_child(pid, seconds):
+    """The child's exit status; it is killed (and None returned) when it
+    has not ended in time."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            return status
+        time.sleep(0.05)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    return None
+
+
+def test_fork_after_threaded_steps():
+    # libgomp's threads do not survive fork: a forked child steps on one
+    # thread (the results do not depend on the threads), never hangs.
+    sim = drumca.Sim(threads=2, **THREADED)
+    sim.step(3)
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        try:
+            os.close(r)
+            sim.step(4)
+            fresh = sigma_after(7, 2)
+            os.write(w, b"ok" if sim.sigma.tobytes() == fresh else b"differ")
+        finally:
+            os._exit(0)
+    os.close(w)
+    status = wait_child(pid, 30)
+    with os.fdopen(r, "rb") as f:
+        said = f.read()
+    assert status is not None, "the forked child's step() hung"
+    assert said == b"ok", said
+    sim.step(4)  # the parent keeps its threads
+    assert sim.sigma.tobytes() == sigma_after(7, 1)
+
+
+def pool_worker(seed):
+    return sigma_after(5, 2, r=3 + seed % 2)
+
+
+def test_fork_pool_of_threaded_sims():
+    import multiprocessing
+    sigma_after(2, 2)  # the parent's threads exist when the pool forks
+    want = [sigma_after(5, 1, r=3 + i % 2) for i in range(4)]
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        got = pool.map_async(pool_worker, range(4)).get(timeout=30)
+    assert got == want
 
 
 def test_import_from_build_dir():

@@ -330,7 +330,7 @@ static drumca_status sector_step(drumca_sim *sim, drumca_error *err) {
   for (int i = 0; i < k; i++)
     sectors[i].accepted = 0;
   /* The team's size follows the machine (team.h); the result does not. */
-  const int threads = drumca_team_size(sim->team);
+  const int threads = drumca_team_fork_safe(drumca_team_size(sim->team));
   const double started = omp_get_wtime();
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {

@@ -1,14 +1,18 @@
 /*
- * team.c: the sector mode's self-sizing team (team.h).
+ * team.c: the sector mode's self-sizing team, and the guard of its
+ * threads in a forked child (team.h).
  *
  * Invariant: every recorded step updates the mean of the level it ran at;
  * the current level changes only to a level whose mean is below the
  * current one's by the margin, so noise of a few per cent between steps
  * does not make the team flap between sizes.
  */
+#define _POSIX_C_SOURCE 200809L
 #include "team.h"
 
+#include <stdatomic.h>
 #include <stdbool.h>
+#include <unistd.h>
 
 /* Steps between two probes of a level at first, and at most: a probe at a
  * worse size costs up to its steps' time, so a losing level is probed less
@@ -119,4 +123,19 @@ void drumca_team_record(drumca_team *t, double seconds) {
   if (up >= 0 && t->backoff[up] < wait)
     wait = t->backoff[up];
   t->next_probe = t->steps + wait;
+}
+
+/* The process that started libgomp's threads for this library's regions;
+ * 0 before any region of several threads. A child of fork keeps the
+ * parent's pid here, and libgomp's record of threads it does not have. */
+static atomic_long threads_owner;
+
+int drumca_team_fork_safe(int n) {
+  if (n <= 1)
+    return n;
+  const long me = (long)getpid();
+  long owner = 0;
+  if (atomic_compare_exchange_strong(&threads_owner, &owner, me))
+    return n;
+  return owner == me ? n : 1;
 }

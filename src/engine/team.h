@@ -51,4 +51,13 @@ int drumca_team_size(drumca_team *t);
 /* Records the wall seconds of the step drumca_team_size sized. */
 void drumca_team_record(drumca_team *t, double seconds);
 
+/* The threads a parallel region of this library may have: n, or 1 in a
+ * process forked from one where the library had run a region of several
+ * threads. Why: libgomp keeps a region's threads for the next region, and
+ * fork copies only the calling thread, so in the child a region of
+ * several threads waits forever for threads that are not there (a region
+ * of one thread uses none of them). Results do not depend on the threads.
+ * Every region of several threads takes its count from here. */
+int drumca_team_fork_safe(int n);
+
 #endif

@@ -22,6 +22,7 @@
 #include <string.h>
 
 #include "drumca/run.h"
+#include "engine/team.h"
 
 /* libgomp's reading of OMP_STACKSIZE (its env.c, parse_stacksize): a size
  * in KiB, or with a suffix B, K, M, G; blanks around. False when unset or
@@ -131,9 +132,11 @@ drumca_status drumca_threads_check(int sectors, int threads,
                        "fewer --threads",
                        n, threads, threads > 0 ? "" : " (one per processor)",
                        strerror(rc));
-    /* libgomp keeps a region's threads for the next one of the same size:
-     * created here, the run's regions start none. */
-#pragma omp parallel num_threads(n)
+  /* libgomp keeps a region's threads for the next one of the same size:
+   * created here, the run's regions start none (none at all in a forked
+   * child, whose regions have one thread: team.h). */
+  const int team = drumca_team_fork_safe(n);
+#pragma omp parallel num_threads(team) if (team > 1)
   { (void)omp_get_thread_num(); }
   return DRUMCA_OK;
 }
