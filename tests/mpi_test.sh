@@ -5,7 +5,9 @@
 #   one-process sector run byte for byte (fast and reference engines, end
 #   walls and periodic ends, the literal reading, 2 threads a rank), and the
 #   .pvti snapshot reads back (VTK) as the one-process .vti, its cells
-#   the .npy and its FieldData the same;
+#   the .npy and its FieldData the same; sigma.pvd names the file each
+#   step wrote, also after a resume on another number of processes (both
+#   ways) and on one rank (a .vti);
 # - their checkpoints are byte for byte the one-process run's; a run
 #   resumes on another number of ranks (4 -> 1, 2, 3, and one process), and
 #   a one-process checkpoint resumes on 2 ranks, all to the same bytes;
@@ -125,6 +127,34 @@ if grep -q 'timestep="60" group="" part="0" file="sigma_60.pvti"' r0.4/sigma.pvd
    grep -q 'file="sigma_60.vti"' one0/sigma.pvd
 then ok "sigma.pvd names the .pvti of an MPI run, the .vti of one process"
 else bad "sigma.pvd of the MPI run"; fi
+# pvd_files DIR: the files DIR/sigma.pvd names, "t:file" a line.
+pvd_files() { sed -n 's/.*timestep="\([0-9]*\)".*file="\([^"]*\)".*/\1:\2/p' "$1/sigma.pvd"; }
+# pvd_ok DIR WANT: sigma.pvd names the files WANT ("t:file ..."), each there.
+pvd_ok() {
+  local f
+  [ "$(pvd_files "$1" | tr '\n' ' ')" = "$2 " ] || return 1
+  for f in $(pvd_files "$1"); do [ -s "$1/${f#*:}" ] || return 1; done
+}
+# A run resumed on another number of processes: every sigma.pvd entry names
+# the file its step wrote, the earlier steps' kind as found on disk.
+pv="--nx 10 --ny 64 --nz 40 --sectors 4 --threads 1 --steps 40
+    --checkpoint-every 10 --snapshot-every 20"
+# shellcheck disable=SC2086
+mpi 2 run $pv --out pv2 && "$BIN" resume pv2 --steps 60 >/dev/null 2>mpi.err
+if pvd_ok pv2 "0:sigma_0.pvti 20:sigma_20.pvti 40:sigma_40.pvti 60:sigma_60.vti"
+then ok "2 ranks resumed in one process: sigma.pvd names the .pvti and then the .vti written"
+else bad "sigma.pvd after 2 ranks -> one process: $(pvd_files pv2 | tr '\n' ' ') $(cat mpi.err)"; fi
+# shellcheck disable=SC2086
+"$BIN" run $pv --out pv1 >/dev/null && mpi 2 resume pv1 --steps 60
+if pvd_ok pv1 "0:sigma_0.vti 20:sigma_20.vti 40:sigma_40.vti 60:sigma_60.pvti"
+then ok "one process resumed on 2 ranks: sigma.pvd names the .vti and then the .pvti written"
+else bad "sigma.pvd after one process -> 2 ranks: $(pvd_files pv1 | tr '\n' ' ') $(cat mpi.err)"; fi
+# One rank writes the whole .vti itself.
+# shellcheck disable=SC2086
+mpi 1 run $pv --out pvr1
+if pvd_ok pvr1 "0:sigma_0.vti 20:sigma_20.vti 40:sigma_40.vti"
+then ok "1 rank: sigma.pvd names the .vti it wrote"
+else bad "sigma.pvd of 1 rank: $(pvd_files pvr1 | tr '\n' ' ')"; fi
 
 # ------------------------------------------------------- checkpoints -- #
 ck="$base --sectors 8 --checkpoint-every 20"

@@ -63,11 +63,12 @@ drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
                                 drumca_error *err);
 
 /* A ParaView time series (.pvd collection) of the snapshots taken at the n
- * steps `steps` (ascending): each the file sigma_<t><suffix> (".vti", or
- * ".pvti" for an MPI run's index) beside the collection, with the step
- * number as its timestep, so ParaView's time axis counts steps. Written
- * atomically. DRUMCA_OK, or DRUMCA_EIO naming the path. */
+ * steps `steps` (ascending): step i the file sigma_<t><suffixes[i]>
+ * (".vti", or ".pvti" for the index of an MPI run's pieces: a run resumed
+ * on another number of ranks has both kinds) beside the collection, with
+ * the step number as its timestep, so ParaView's time axis counts steps.
+ * Written atomically. DRUMCA_OK, or DRUMCA_EIO naming the path. */
 drumca_status drumca_pvd_write(const char *path, const long *steps, size_t n,
-                               const char *suffix, drumca_error *err);
+                               const char *const *suffixes, drumca_error *err);
 
 #endif

@@ -299,7 +299,7 @@ drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
 /* --------------------------------------------------------- time series -- */
 
 drumca_status drumca_pvd_write(const char *path, const long *steps, size_t n,
-                               const char *suffix, drumca_error *err) {
+                               const char *const *suffixes, drumca_error *err) {
   drumca_atomic_file af;
   drumca_status st = drumca_atomic_open(&af, path, "w", err);
   if (st != DRUMCA_OK)
@@ -312,7 +312,7 @@ drumca_status drumca_pvd_write(const char *path, const long *steps, size_t n,
     bad = fprintf(af.f,
                   "    <DataSet timestep=\"%ld\" group=\"\" part=\"0\" "
                   "file=\"sigma_%ld%s\"/>\n",
-                  steps[i], steps[i], suffix) < 0;
+                  steps[i], steps[i], suffixes[i]) < 0;
   bad = bad || fputs("  </Collection>\n</VTKFile>\n", af.f) < 0;
   if (bad) {
     st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", af.tmp,

@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -145,6 +146,54 @@ static drumca_status snapshots_so_far(const drumca_config *cfg, long t,
   return DRUMCA_OK;
 }
 
+/* Whether a was modified after b. */
+static bool newer(const struct stat *a, const struct stat *b) {
+  return a->st_mtim.tv_sec != b->st_mtim.tv_sec
+             ? a->st_mtim.tv_sec > b->st_mtim.tv_sec
+             : a->st_mtim.tv_nsec > b->st_mtim.tv_nsec;
+}
+
+/* The extension of snapshot t's VTK view, for sigma.pvd. A step after this
+ * process's start is its own kind; one before a resume was written by an
+ * earlier process, maybe on another number of ranks (a .pvti where this
+ * one writes a .vti, or the reverse), so it is the kind on disk: the newer
+ * when both are (a resume on another count wrote the step again), this
+ * process's when neither is. */
+static const char *vti_suffix(drumca_run *rs, long t, const char *own) {
+  if (rs->info.resumed_from < 0 || t > rs->info.resumed_from)
+    return own;
+  char name[64];
+  struct stat v, p;
+  snprintf(name, sizeof name, "sigma_%ld.vti", t);
+  const bool has_v = lstat(run_path(rs, name), &v) == 0 && S_ISREG(v.st_mode);
+  snprintf(name, sizeof name, "sigma_%ld.pvti", t);
+  const bool has_p = lstat(run_path(rs, name), &p) == 0 && S_ISREG(p.st_mode);
+  if (has_v && has_p)
+    return newer(&v, &p) ? ".vti" : newer(&p, &v) ? ".pvti" : own;
+  return has_v ? ".vti" : has_p ? ".pvti" : own;
+}
+
+/* sigma.pvd: every snapshot up to step t, each by the file it has. */
+static drumca_status write_pvd(drumca_run *rs, long t, drumca_error *err) {
+  long *steps = NULL;
+  size_t n = 0;
+  drumca_status st = snapshots_so_far(rs->cfg, t, &steps, &n, err);
+  if (st != DRUMCA_OK)
+    return st;
+  const char **suffixes = malloc((n > 0 ? n : 1) * sizeof *suffixes);
+  if (suffixes == NULL) {
+    free(steps);
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory writing sigma.pvd");
+  }
+  const char *own = run_part_vti_suffix(rs);
+  for (size_t i = 0; i < n; i++)
+    suffixes[i] = vti_suffix(rs, steps[i], own);
+  st = drumca_pvd_write(run_path(rs, "sigma.pvd"), steps, n, suffixes, err);
+  free(suffixes);
+  free(steps);
+  return st;
+}
+
 /* Samples and snapshots due at the current step. The listed snapshots
  * passed are counted by next_snapshot (a checkpoint keeps it); the
  * periodic ones need no count: the step says whether one is due. */
@@ -165,15 +214,8 @@ static drumca_status observe_step(drumca_run *rs, bool last,
   st = run_part_snapshot(rs, err);
   /* The time series of every snapshot so far, at once: ParaView can open
    * it while the run goes on. */
-  if (st == DRUMCA_OK && rs->rank == 0) {
-    long *steps = NULL;
-    size_t n = 0;
-    st = snapshots_so_far(cfg, t, &steps, &n, err);
-    if (st == DRUMCA_OK)
-      st = drumca_pvd_write(run_path(rs, "sigma.pvd"), steps, n,
-                            rs->dist != NULL ? ".pvti" : ".vti", err);
-    free(steps);
-  }
+  if (st == DRUMCA_OK && rs->rank == 0)
+    st = write_pvd(rs, t, err);
   return run_part_agree(rs, st, err);
 }
 

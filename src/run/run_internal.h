@@ -95,6 +95,9 @@ drumca_status run_part_agree(drumca_run *rs, drumca_status st,
 int run_part_stop(drumca_run *rs, int sig);
 /* The snapshot of step t: sigma_<t>.npy and its VTK view. */
 drumca_status run_part_snapshot(drumca_run *rs, drumca_error *err);
+/* The extension of the VTK view run_part_snapshot writes: ".pvti" when
+ * several ranks write a piece each, ".vti" otherwise. */
+const char *run_part_vti_suffix(const drumca_run *rs);
 /* OUT/name, an .npy of a whole-drum array whose last axis is y: `data` is
  * this process's array of that shape, with the part's ny along y. */
 drumca_status run_part_write_npy(drumca_run *rs, const char *name,

@@ -152,6 +152,16 @@ drumca_status run_part_snapshot(drumca_run *rs, drumca_error *err) {
   return drumca_vti_write(run_path(rs, name), lat, &meta, err);
 }
 
+const char *run_part_vti_suffix(const drumca_run *rs) {
+#ifdef DRUMCA_HAVE_MPI
+  /* One rank writes the whole .vti itself (drumca_dist_write_snapshot). */
+  if (rs->dist != NULL && rs->dist->size > 1)
+    return ".pvti";
+#endif
+  (void)rs;
+  return ".vti";
+}
+
 drumca_status run_part_write_npy(drumca_run *rs, const char *name,
                                  drumca_npy_dtype dtype, const void *data,
                                  const size_t *shape, int ndim,
