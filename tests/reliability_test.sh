@@ -5,7 +5,8 @@
 # exit 4 and a checkpoint, a second SIGINT exits at once, kill -9 at
 # several moments followed by resume, refused checkpoints (truncated, bit
 # flip, wrong version, byte order, wrong parameters, garbage), refused
-# resume flags, lattices too large for memory, and, where this process may
+# resume flags, a finished run refused whatever its checkpoint, a resume's
+# rate its own, lattices too large for memory, and, where this process may
 # mount (root), a full disk and a read-only directory. A case that cannot
 # run here prints "skip: <reason>" and passes.
 set -u
@@ -40,11 +41,27 @@ small=(--nx 6 --ny 24 --nz 16 --h0 5 --r 3 --steps 60 --sample-every 7
   same_outputs full ck && ok "checkpoints leave the outputs unchanged" ||
   bad "checkpointing run differs"
 cp -r ck ckr
-"$BIN" resume ckr --prev >/dev/null 2>err.txt
+"$BIN" resume ckr --prev >ckr.out 2>err.txt
 rc=$?
 [ $rc -eq 0 ] && same_outputs full ckr && cmp -s ck/checkpoint.bin ckr/checkpoint.bin &&
   ok "resume from step 50 gives the same bytes (and the same final checkpoint)" ||
   bad "resume from prev (rc=$rc): $(cat err.txt)"
+# The resume's rate is its own work: the attempts of its 10 steps over its
+# time, in run.json and in the summary line alike.
+if $PY - ckr/run.json ckr.out <<'EOF'
+import json, re, sys
+r = json.load(open(sys.argv[1]))
+done = r["attempts_per_second"] * r["wall_seconds"]
+want = r["attempts_per_step"] * (r["steps_done"] - r["resumed_from"])
+said = re.search(r"\(([0-9.e+-]+) attempts/s\)", open(sys.argv[2]).read())
+ok = (r["resumed_from"] == 50 and abs(done - want) <= 1e-6 * want and
+      said is not None and said.group(1) == "%.3g" % r["attempts_per_second"])
+if not ok:
+    print("  ", done, want, said and said.group(0), r["attempts_per_second"])
+sys.exit(0 if ok else 1)
+EOF
+then ok "a resume's attempts/s counts its own steps only (run.json and the summary)"
+else bad "the rate after a resume"; fi
 
 for engine in reference fast; do
   "$BIN" run "${small[@]}" --engine $engine --out "e_$engine" >/dev/null 2>&1
@@ -98,6 +115,16 @@ expect_refusal() {
 }
 cp -r ckr done
 expect_refusal "resume of a finished run" "is complete" resume done
+# A completed run whose checkpoint.bin is older than its end (a stop's,
+# when the run had no --checkpoint-every and a resume finished it): still
+# complete, refused, every file as it was.
+cp -r pristine stale && cp pristine/checkpoint.prev.bin stale/checkpoint.bin
+before=$(cd stale && cat $(ls | sort) | md5sum)
+expect_refusal "resume of a finished run with an older checkpoint" "is complete" resume stale
+expect_refusal "resume --steps N of a finished run of N steps" "is complete" resume stale --steps 60
+[ "$(cd stale && cat $(ls | sort) | md5sum)" = "$before" ] &&
+  ok "the refused resumes of a finished run changed nothing" ||
+  bad "a refused resume of a finished run changed its files"
 expect_refusal "resume changing a parameter" "--fbb cannot be given" resume done --fbb 0.5
 expect_refusal "resume shortening" "only extend" resume done --steps 30
 expect_refusal "resume of no checkpoint" "no checkpoint" resume full
@@ -105,8 +132,11 @@ expect_refusal "resume without a directory" "directory" resume
 expect_refusal "resume with an unknown flag" "unknown option" resume done --colour red
 
 # ------------------------------------------------- refused checkpoints --
+# v: as a run stopped at step 50 (a completed one is refused whatever its
+# checkpoint holds).
 mk_victim() {
-  rm -rf v && cp -r pristine v && cp pristine/checkpoint.prev.bin v/checkpoint.bin
+  rm -rf v && cp -r pristine v && cp pristine/checkpoint.prev.bin v/checkpoint.bin &&
+    sed -i 's/"status":\([[:space:]]*\)"completed"/"status":\1"interrupted"/' v/run.json
 }
 sum_of() { (cd "$1" && cat $(ls | sort) | md5sum); }
 expect_bad_ckpt() {

@@ -2,8 +2,10 @@
  * test_run.c: the run driver (run.h): the files of a run do not depend on
  * how its steps are cut into drumca_run_step calls, a stop hook ends the
  * run at a checkpoint that drumca_run_resume continues to the same bytes,
- * and every refusal (a directory not empty or locked, bad settings, a
- * resume with nothing to resume) writes nothing.
+ * a completed run is not resumed again whatever its checkpoint (but may be
+ * extended), a resume's rate counts its own attempts, and every refusal (a
+ * directory not empty or locked, bad settings, a resume with nothing to resume)
+ * writes nothing.
  */
 #define _XOPEN_SOURCE 700
 #include <stdarg.h>
@@ -13,6 +15,7 @@
 #include <cmocka.h>
 #include <dirent.h>
 #include <ftw.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -201,6 +204,88 @@ static void test_stop_then_resume(void **state) {
   free(after);
 }
 
+/* The number `key` of dir/run.json. */
+static double run_json_number(const char *dir, const char *key) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/run.json", dir);
+  cJSON *root = NULL;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_read_json_file(path, &root, &err), DRUMCA_OK);
+  const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, key);
+  assert_true(cJSON_IsNumber(v));
+  const double x = v->valuedouble;
+  cJSON_Delete(root);
+  return x;
+}
+
+/* A run stopped without --checkpoint-every keeps the stop's checkpoint
+ * after a resume completed it: resuming it again is refused as complete
+ * (it would redo every step since), leaving every file as it was, while
+ * --steps beyond the run's still extends it. The resume's rate counts
+ * only its own steps' attempts. */
+static void test_completed_run_stays_complete(void **state) {
+  (void)state;
+  char dir[256];
+  scratch(dir, sizeof dir, "stale");
+  drumca_config cfg;
+  small_config(&cfg, dir);
+  cfg.checkpoint_every = 0;
+  drumca_run *run = NULL;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_run_open(&cfg, &run, &err), DRUMCA_OK);
+  const drumca_run_hooks hooks = {stop_at_25, NULL, run};
+  assert_int_equal(drumca_run_step(run, 1000, &hooks, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_finish(run, DRUMCA_OK, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_STOPPED);
+  drumca_run_free(run);
+  drumca_config_free(&cfg);
+
+  assert_int_equal(drumca_run_resume(dir, NULL, &run, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_step(run, 1000, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_finish(run, DRUMCA_OK, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_COMPLETED);
+  const double rate = drumca_run_rate(run);
+  drumca_run_free(run);
+  const double per_step = run_json_number(dir, "attempts_per_step");
+  const double done = run_json_number(dir, "attempts_per_second") *
+                      run_json_number(dir, "wall_seconds");
+  assert_true(fabs(done - per_step * (60 - 25)) <= 1e-6 * done);
+  assert_true(rate == run_json_number(dir, "attempts_per_second"));
+
+  static const char *const names[] = {"run.json", "timeseries.csv", "rho_y.npy",
+                                      "profile_h.csv", "checkpoint.bin"};
+  enum { N = sizeof names / sizeof names[0] };
+  char *before[N];
+  size_t before_len[N];
+  for (int i = 0; i < N; i++)
+    assert_non_null(before[i] = slurp(dir, names[i], &before_len[i]));
+  const drumca_resume_opts same = {60, 0, false};
+  const drumca_resume_opts *refused[] = {NULL, &same};
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(drumca_run_resume(dir, refused[k], &run, &err),
+                     DRUMCA_EINVAL);
+    assert_null(run);
+    assert_non_null(strstr(err.msg, "is complete"));
+  }
+  for (int i = 0; i < N; i++) {
+    size_t len = 0;
+    char *after = slurp(dir, names[i], &len);
+    assert_non_null(after);
+    assert_int_equal(len, before_len[i]);
+    assert_memory_equal(before[i], after, len);
+    free(after);
+    free(before[i]);
+  }
+
+  const drumca_resume_opts longer = {90, 0, false};
+  assert_int_equal(drumca_run_resume(dir, &longer, &run, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_step(run, 1000, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_finish(run, DRUMCA_OK, NULL, &err), DRUMCA_OK);
+  assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_COMPLETED);
+  assert_int_equal(drumca_run_t(run), 90);
+  drumca_run_free(run);
+}
+
 static void test_refusals_write_nothing(void **state) {
   (void)state;
   char dir[256];
@@ -300,6 +385,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_chunks_give_the_same_bytes),
       cmocka_unit_test(test_stop_then_resume),
+      cmocka_unit_test(test_completed_run_stays_complete),
       cmocka_unit_test(test_refusals_write_nothing),
       cmocka_unit_test(test_run_files),
       cmocka_unit_test(test_json_reader),

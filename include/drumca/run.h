@@ -91,9 +91,10 @@ drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **run,
  *
  * Returns DRUMCA_OK with *run set, or NULL with err set and no file
  * changed: DRUMCA_EINVAL (no checkpoint, the directory in use, --steps
- * below the run's, a completed run, too large for this machine),
- * DRUMCA_EFORMAT (a checkpoint or stream that does not check out, a file
- * that is not a regular file), DRUMCA_EIO, DRUMCA_ENOMEM. */
+ * below the run's, a completed run (whatever step its checkpoint holds,
+ * unless o->steps goes beyond the run's or o->prev), too large for this
+ * machine), DRUMCA_EFORMAT (a checkpoint or stream that does not check
+ * out, a file that is not a regular file), DRUMCA_EIO, DRUMCA_ENOMEM. */
 drumca_status drumca_run_resume(const char *dir, const drumca_resume_opts *o,
                                 drumca_run **run, drumca_error *err);
 
@@ -136,6 +137,11 @@ long drumca_run_steps(const drumca_run *run);
 uint64_t drumca_run_attempts(const drumca_run *run);
 /* Seconds the run has taken since it was opened or resumed. */
 double drumca_run_seconds(const drumca_run *run);
+/* This process's slide attempts per second, as the last run.json says
+ * ("attempts_per_second"; after drumca_run_finish, the final one): the
+ * attempts made since the run was opened or resumed over the time since,
+ * not those a resumed checkpoint already counted. */
+double drumca_run_rate(const drumca_run *run);
 /* The stop reason that ended the last drumca_run_step early, 0 if none. */
 int drumca_run_stop_reason(const drumca_run *run);
 /* After drumca_run_finish: how the run ended, and for a stopped run the

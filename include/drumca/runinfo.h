@@ -18,7 +18,10 @@ typedef struct drumca_runinfo {
   long steps_done;
   uint64_t attempts;
   uint64_t accepted;
-  double wall_seconds;
+  /* The attempts made before this process took the run over (those a
+   * resume's checkpoint counts): not its work, so not in its rate. */
+  uint64_t attempts_before;
+  double wall_seconds;  /* this process's */
   long profile_samples; /* samples averaged into profile_h.csv */
   long resumed_from;    /* the step the last resume started from; < 0: none */
   const char *status;   /* "running", "completed" (written last, once every
@@ -46,6 +49,10 @@ drumca_status drumca_runinfo_read_status(const char *path, char *status,
  * these settings (drumca sweep). malloc'd, the caller frees; NULL when out
  * of memory. */
 char *drumca_runinfo_parameters_text(const drumca_config *cfg);
+
+/* This process's slide attempts per wall second: (attempts -
+ * attempts_before) / wall_seconds, 0 while no time has passed. */
+double drumca_runinfo_rate(const drumca_runinfo *info);
 
 /* Fills buf (>= 32 bytes) with the current UTC time as ISO 8601. */
 void drumca_utc_now(char *buf, size_t size);

@@ -81,12 +81,12 @@ static void report(const drumca_run *run, drumca_status st,
   if (quiet)
     return;
   const drumca_config *cfg = drumca_run_config(run);
-  const double secs = drumca_run_seconds(run);
+  /* The rate run.json records: this process's work only, so that after a
+   * resume the steps before it are not counted in its seconds. */
   printf("drumca: %ld steps of %d x %d x %d in %.2f s (%.3g attempts/s); "
          "output in %s/\n",
-         drumca_run_t(run), cfg->model.nx, cfg->model.ny, cfg->model.nz, secs,
-         secs > 0 ? (double)drumca_run_attempts(run) / secs : 0.0,
-         cfg->out_dir);
+         drumca_run_t(run), cfg->model.nx, cfg->model.ny, cfg->model.nz,
+         drumca_run_seconds(run), drumca_run_rate(run), cfg->out_dir);
 }
 
 int cli_drive(drumca_run *run, bool progress, bool quiet) {

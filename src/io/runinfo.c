@@ -43,6 +43,15 @@ char *drumca_runinfo_parameters_text(const drumca_config *cfg) {
   return text;
 }
 
+double drumca_runinfo_rate(const drumca_runinfo *info) {
+  /* A resume continues the counts its checkpoint held; its wall time is
+   * its own, and so must the attempts be. */
+  const uint64_t done = info->attempts >= info->attempts_before
+                            ? info->attempts - info->attempts_before
+                            : 0;
+  return info->wall_seconds > 0 ? (double)done / info->wall_seconds : 0.0;
+}
+
 drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
                                    const drumca_runinfo *info,
                                    drumca_error *err) {
@@ -74,9 +83,7 @@ drumca_status drumca_runinfo_write(const char *path, const drumca_config *cfg,
     cJSON_AddNullToObject(root, "attempts_per_step");
   cJSON_AddNumberToObject(root, "wall_seconds", info->wall_seconds);
   cJSON_AddNumberToObject(root, "attempts_per_second",
-                          info->wall_seconds > 0
-                              ? (double)info->attempts / info->wall_seconds
-                              : 0.0);
+                          drumca_runinfo_rate(info));
   cJSON_AddNumberToObject(root, "profile_samples",
                           (double)info->profile_samples);
   if (info->resumed_from >= 0)

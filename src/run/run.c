@@ -458,6 +458,9 @@ uint64_t drumca_run_attempts(const drumca_run *rs) {
 double drumca_run_seconds(const drumca_run *rs) {
   return run_now() - rs->started;
 }
+double drumca_run_rate(const drumca_run *rs) {
+  return drumca_runinfo_rate(&rs->info);
+}
 int drumca_run_stop_reason(const drumca_run *rs) { return rs->stop_reason; }
 drumca_run_outcome drumca_run_outcome_of(const drumca_run *rs) {
   return rs->outcome;

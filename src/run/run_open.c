@@ -356,17 +356,21 @@ static drumca_status resume_locked(drumca_run *rs, const char *dir,
   /* A checkpoint at the last step of a run whose run.json does not say
    * "completed" is a run that stopped while writing its final outputs
    * (killed, or a write failed): no step is left, and the finish rebuilds
-   * them from the checkpoint's state, byte for byte. */
+   * them from the checkpoint's state, byte for byte. A completed run is
+   * refused whatever step checkpoint.bin holds: one left by a stop before
+   * the resume that completed the run (no --checkpoint-every) is older
+   * than its outputs, and resuming it would only redo those steps. Only
+   * --steps beyond the run's or an explicit --prev asks for steps again. */
   if (o->steps >= 0 && o->steps < cfg->steps)
     st = drumca_fail(err, DRUMCA_EINVAL,
                      "--steps %ld is below the run's %ld steps: resume can "
                      "only extend a run",
                      o->steps, cfg->steps);
-  else if (o->steps < 0 && t >= cfg->steps && run_completed(dir))
+  else if (o->steps <= cfg->steps && !o->prev && run_completed(dir))
     st = drumca_fail(err, DRUMCA_EINVAL,
-                     "the run in %s is complete (step %ld of %ld); give "
-                     "--steps N to extend it",
-                     dir, t, cfg->steps);
+                     "the run in %s is complete (%ld steps); give --steps N "
+                     "to extend it",
+                     dir, cfg->steps);
   const bool extended = o->steps >= 0 && o->steps != cfg->steps;
   if (o->steps >= 0)
     cfg->steps = o->steps;
@@ -377,6 +381,8 @@ static drumca_status resume_locked(drumca_run *rs, const char *dir,
   st = drumca_world_agree(st, err);
   if (st != DRUMCA_OK)
     return st;
+  uint64_t accepted;
+  run_part_counters(rs, &rs->info.attempts_before, &accepted);
   rs->accepted_at_last_sample = marks.accepted_at_last_sample;
   rs->next_snapshot = (size_t)marks.next_snapshot;
   rs->ts_rows = marks.timeseries_rows;
