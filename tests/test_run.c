@@ -250,7 +250,9 @@ static void test_completed_run_stays_complete(void **state) {
   const double done = run_json_number(dir, "attempts_per_second") *
                       run_json_number(dir, "wall_seconds");
   assert_true(fabs(done - per_step * (60 - 25)) <= 1e-6 * done);
-  assert_true(rate == run_json_number(dir, "attempts_per_second"));
+  /* (cJSON prints 15 digits when they read back within an epsilon.) */
+  assert_true(fabs(rate - run_json_number(dir, "attempts_per_second")) <=
+              1e-12 * rate);
 
   static const char *const names[] = {"run.json", "timeseries.csv", "rho_y.npy",
                                       "profile_h.csv", "checkpoint.bin"};
