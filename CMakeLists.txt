@@ -77,6 +77,8 @@ add_library(drumca STATIC
   src/io/config.c
   src/io/runinfo.c
   src/io/timeseries.c
+  src/io/table.c
+  src/io/rundir_read.c
   src/io/checkpoint_format.c
   src/state/checkpoint.c
   src/mpi/world.c
@@ -139,11 +141,10 @@ if(NOT DRUMCA_SANITIZE AND NOT DRUMCA_FUZZ)
   target_link_options(drumca_shared PRIVATE LINKER:--no-undefined)
 endif()
 
-# The CSV table reader, the claim criteria of docs/criteria.md, the seed
-# ensembles and the growth fits: the program's own analysis of run directories, on libdrumca
-# alone (not installed).
+# The claim criteria of docs/criteria.md, the seed ensembles and the growth
+# fits: the program's own analysis of run directories (read through
+# libdrumca's src/io/rundir_read.h), on libdrumca alone (not installed).
 add_library(drumca_analysis STATIC
-  src/analysis/table.c
   src/analysis/derive.c
   src/analysis/criteria.c
   src/analysis/growth_fit.c

@@ -1,32 +1,25 @@
 /*
  * criteria.c: the paper's claims as measured criteria (criteria.h,
- * docs/criteria.md): pure functions on arrays, and the reader that applies
- * them to a finished run directory.
+ * docs/criteria.md): pure functions on arrays, and the glue that applies
+ * them to a finished run directory read through io/rundir_read.h.
  *
  * Invariant: the pure functions allocate nothing and read only their
- * arguments; drumca_criteria_load checks every array's shape against
- * run.json before it reads a value, frees everything it allocated on every
+ * arguments; drumca_criteria_load takes every array from the reader, which
+ * checked its shape against run.json, frees everything it allocated on every
  * path, and marks what it could not measure (NaN, -1, NOT_MEASURED) instead
  * of guessing.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "analysis/criteria.h"
 
-#include <cjson/cJSON.h>
-#include <dirent.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "analysis/table.h"
-#include "drumca/npy.h"
 #include "drumca/observe.h"
+#include "io/rundir_read.h"
 
-#include "io/text_file.h"
-
-#define CRIT_PATH_MAX 4096
 #define CRIT_TWO_PI 6.283185307179586476925286766559
 
 const char *drumca_verdict_name(drumca_verdict v) {
@@ -457,203 +450,35 @@ drumca_regimes drumca_crit_regimes_se(const drumca_regime_point *fab_pts,
   return g;
 }
 
-/* ------------------------------------------------------------- readers -- */
+/* ----------------------------------------------------------- one run -- */
 
-static drumca_status join(char *buf, const char *dir, const char *name,
-                          drumca_error *err) {
-  if (snprintf(buf, CRIT_PATH_MAX, "%s/%s", dir, name) >= CRIT_PATH_MAX)
-    return drumca_fail(err, DRUMCA_EINVAL, "path too long: %s/%s", dir, name);
-  return DRUMCA_OK;
-}
-
-static bool exists(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return false;
-  fclose(f);
-  return true;
-}
-
-/* Reads an .npy of exactly ndim dims of the given shape into doubles. */
-static drumca_status read_npy(const char *path, int ndim, const size_t *shape,
-                              double **out, drumca_error *err) {
-  *out = NULL;
-  drumca_npy_dtype dt;
-  size_t got[4] = {0, 0, 0, 0}, offset = 0;
-  int nd = 0;
-  drumca_status st = drumca_npy_read_header(path, &dt, got, &nd, &offset, err);
-  if (st != DRUMCA_OK)
-    return st;
-  size_t n = 1;
-  bool same = nd == ndim;
-  for (int i = 0; i < ndim && same; i++) {
-    same = got[i] == shape[i];
-    n *= shape[i];
-  }
-  if (!same)
-    return drumca_fail(err, DRUMCA_EFORMAT, "%s: shape does not match run.json",
-                       path);
-  const size_t width = dt == DRUMCA_NPY_U8 ? 1 : dt == DRUMCA_NPY_F32 ? 4 : 8;
-  unsigned char *raw = malloc(n * width + 1);
-  double *v = malloc(n * sizeof *v + 1);
-  if (raw == NULL || v == NULL) {
-    free(raw);
-    free(v);
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
-  }
-  FILE *f = fopen(path, "rb");
-  size_t r = 0;
-  if (f != NULL) {
-    if (fseek(f, (long)offset, SEEK_SET) == 0)
-      r = fread(raw, width, n, f);
-    fclose(f);
-  }
-  if (f == NULL || r != n) {
-    free(raw);
-    free(v);
-    return drumca_fail(err, f == NULL ? DRUMCA_EIO : DRUMCA_EFORMAT, "%s: %s",
-                       path, f == NULL ? strerror(errno) : "truncated data");
-  }
-  for (size_t i = 0; i < n; i++) {
-    const unsigned char *p = raw + i * width;
-    if (dt == DRUMCA_NPY_U8) {
-      v[i] = p[0];
-    } else if (dt == DRUMCA_NPY_F32) {
-      uint32_t u = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
-                   (uint32_t)p[3] << 24;
-      float fl;
-      memcpy(&fl, &u, sizeof fl);
-      v[i] = fl;
-    } else {
-      uint64_t u = 0;
-      for (int b = 7; b >= 0; b--)
-        u = u << 8 | p[b];
-      memcpy(&v[i], &u, sizeof v[i]);
-    }
-  }
-  free(raw);
-  *out = v;
-  return DRUMCA_OK;
-}
-
-/* Reads sigma_<t>.npy (nx, ny, nz) into bytes, checking the cell values. */
-static drumca_status read_sigma(const char *dir, long t, int nx, int ny, int nz,
-                                uint8_t **out, drumca_error *err) {
-  *out = NULL;
-  char name[64], path[CRIT_PATH_MAX];
-  snprintf(name, sizeof name, "sigma_%ld.npy", t);
-  drumca_status st = join(path, dir, name, err);
-  if (st != DRUMCA_OK)
-    return st;
-  const size_t shape[3] = {(size_t)nx, (size_t)ny, (size_t)nz};
-  double *v = NULL;
-  st = read_npy(path, 3, shape, &v, err);
-  if (st != DRUMCA_OK)
-    return st;
-  const size_t n = shape[0] * shape[1] * shape[2];
-  uint8_t *s = malloc(n);
-  if (s == NULL) {
-    free(v);
-    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
-  }
-  for (size_t i = 0; i < n; i++) {
-    if (!(v[i] == 0.0 || v[i] == 1.0 || v[i] == 2.0)) {
-      free(v);
-      free(s);
-      return drumca_fail(err, DRUMCA_EFORMAT, "%s: a cell is not 0, 1 or 2",
-                         path);
-    }
-    s[i] = (uint8_t)v[i];
-  }
-  free(v);
-  *out = s;
-  return DRUMCA_OK;
-}
-
-static double jnum(const cJSON *o, const char *name) {
-  const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, name);
-  return cJSON_IsNumber(v) ? v->valuedouble : NAN;
-}
-
+/* run.json through the reader; the widths this module's arrays hold
+ * (DRUMCA_CRIT_MAX_NX slabs) are its own limit. */
 static drumca_status load_runjson(const char *dir, drumca_criteria *c,
                                   drumca_error *err) {
-  char path[CRIT_PATH_MAX];
-  drumca_status st = join(path, dir, "run.json", err);
+  drumca_rundir_info info;
+  drumca_status st = drumca_rundir_read_info(dir, &info, err);
   if (st != DRUMCA_OK)
     return st;
-  if (!exists(path))
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "'%s' is not a drumca run directory (no run.json)", dir);
-  cJSON *root = NULL;
-  st = drumca_read_json_file(path, &root, err);
-  if (st == DRUMCA_EIO || st == DRUMCA_ENOMEM)
-    return st;
-  const cJSON *p = cJSON_GetObjectItemCaseSensitive(root, "parameters");
-  if (root == NULL || !cJSON_IsObject(p)) {
-    cJSON_Delete(root);
-    return drumca_fail(err, DRUMCA_EFORMAT,
-                       "%s: not JSON with a \"parameters\" object", path);
-  }
-  const double nx = jnum(p, "nx"), ny = jnum(p, "ny"), nz = jnum(p, "nz");
-  if (!(nx >= 2 && nx <= DRUMCA_CRIT_MAX_NX) || !(ny >= 1 && ny <= 1 << 20) ||
-      !(nz >= 1 && nz <= 1 << 16)) {
-    cJSON_Delete(root);
+  if (info.nx > DRUMCA_CRIT_MAX_NX || info.nz > 1 << 16) {
+    char path[DRUMCA_RUNDIR_PATH_MAX];
+    drumca_rundir_path(path, sizeof path, dir, "run.json", err);
     return drumca_fail(err, DRUMCA_EFORMAT,
                        "%s: nx, ny, nz missing or out of range (nx <= %d)",
                        path, DRUMCA_CRIT_MAX_NX);
   }
-  c->nx = (int)nx;
-  c->ny = (int)ny;
-  c->nz = (int)nz;
-  c->faa = jnum(p, "faa");
-  c->fab = jnum(p, "fab");
-  c->fbb = jnum(p, "fbb");
-  c->lambda = jnum(p, "lambda");
-  c->fill = jnum(p, "fill");
-  const double r = jnum(p, "r"), h0 = jnum(p, "h0");
-  c->r = isnan(r) ? -1 : (long)r;
-  c->h0 = isnan(h0) ? -1 : (long)h0;
-  const double sd = jnum(root, "steps_done");
-  c->steps_done = isnan(sd) ? -1 : (long)sd;
-  const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "status");
-  snprintf(c->status, sizeof c->status, "%s",
-           cJSON_IsString(s) ? s->valuestring : "unknown");
-  cJSON_Delete(root);
-  return DRUMCA_OK;
-}
-
-static bool snapshot_step(const char *name, long *t) {
-  if (strncmp(name, "sigma_", 6) != 0)
-    return false;
-  const char *p = name + 6;
-  if (*p < '0' || *p > '9')
-    return false;
-  char *end = NULL;
-  const long v = strtol(p, &end, 10);
-  if (strcmp(end, ".npy") != 0)
-    return false;
-  *t = v;
-  return true;
-}
-
-/* The last snapshot step (-1: none) and whether one at exactly `want`
- * exists. */
-static drumca_status find_snapshots(const char *dir, long want, long *last,
-                                    bool *has_want, drumca_error *err) {
-  *last = -1;
-  *has_want = false;
-  DIR *d = opendir(dir);
-  if (d == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot list %s: %s", dir,
-                       strerror(errno));
-  for (struct dirent *e; (e = readdir(d)) != NULL;) {
-    long t;
-    if (!snapshot_step(e->d_name, &t))
-      continue;
-    *last = t > *last ? t : *last;
-    *has_want |= t == want;
-  }
-  closedir(d);
+  c->nx = info.nx;
+  c->ny = info.ny;
+  c->nz = info.nz;
+  c->faa = info.faa;
+  c->fab = info.fab;
+  c->fbb = info.fbb;
+  c->lambda = info.lambda;
+  c->fill = info.fill;
+  c->r = info.r;
+  c->h0 = info.h0;
+  c->steps_done = info.steps_done;
+  snprintf(c->status, sizeof c->status, "%s", info.status);
   return DRUMCA_OK;
 }
 
@@ -727,29 +552,20 @@ static drumca_status load_growth(drumca_criteria *c, const double *t,
 static drumca_status load_series(const char *dir, drumca_criteria *c,
                                  const drumca_criteria_opts *o,
                                  drumca_error *err) {
-  char path[CRIT_PATH_MAX];
-  drumca_status st = join(path, dir, "timeseries.csv", err);
+  drumca_table ts;
+  drumca_status st = drumca_rundir_read_timeseries(dir, &ts, NULL, err);
   if (st != DRUMCA_OK)
     return st;
-  if (!exists(path))
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "'%s' is not a drumca run directory (no "
-                       "timeseries.csv)",
-                       dir);
-  drumca_table ts = {0};
-  st = drumca_table_read_csv(path, &ts, err);
-  if (st != DRUMCA_OK) {
-    drumca_table_free(&ts);
-    return st;
-  }
   const double *t = drumca_table_column(&ts, "t");
   const double *radial = drumca_table_column(&ts, "radial_index");
   const double *axial = drumca_table_column(&ts, "axial_index");
   const double *kstar = drumca_table_column(&ts, "k_star");
   const double *bands = drumca_table_column(&ts, "n_bands");
-  if (t == NULL || radial == NULL || axial == NULL || kstar == NULL ||
-      bands == NULL || ts.nrows == 0) {
+  char path[DRUMCA_RUNDIR_PATH_MAX];
+  if (radial == NULL || axial == NULL || kstar == NULL || bands == NULL ||
+      ts.nrows == 0) {
     drumca_table_free(&ts);
+    drumca_rundir_path(path, sizeof path, dir, "timeseries.csv", err);
     return drumca_fail(err, DRUMCA_EFORMAT,
                        "%s: no samples, or a column of t, radial_index, "
                        "axial_index, k_star, n_bands is missing",
@@ -759,14 +575,19 @@ static drumca_status load_series(const char *dir, drumca_criteria *c,
   c->n_samples = n;
   c->t_end = (long)t[n - 1];
 
-  /* rho_y.npy: optional (a killed run may lack it). */
+  /* rho_y.npy: optional (a killed run may lack it), but when it is there
+   * it holds one row per sample. */
   double *rho = NULL;
-  st = join(path, dir, "rho_y.npy", err);
-  if (st == DRUMCA_OK && exists(path)) {
-    const size_t shape[2] = {n, (size_t)c->ny};
-    st = read_npy(path, 2, shape, &rho, err);
+  size_t rows = 0;
+  bool absent = false;
+  st = drumca_rundir_read_rho(dir, c->ny, &rho, &rows, &absent, err);
+  if (st == DRUMCA_OK && !absent && rows != n) {
+    drumca_rundir_path(path, sizeof path, dir, "rho_y.npy", err);
+    st = drumca_fail(err, DRUMCA_EFORMAT,
+                     "%s: %zu rows, timeseries.csv has %zu", path, rows, n);
   }
   if (st != DRUMCA_OK) {
+    free(rho);
     drumca_table_free(&ts);
     return st;
   }
@@ -808,25 +629,39 @@ static drumca_status load_series(const char *dir, drumca_criteria *c,
   return st;
 }
 
+static drumca_status read_sigma(const char *dir, const drumca_criteria *c,
+                                long t, uint8_t **sigma, drumca_error *err) {
+  const size_t want[3] = {(size_t)c->nx, (size_t)c->ny, (size_t)c->nz};
+  size_t shape[3];
+  return drumca_rundir_read_snapshot(dir, t, want, sigma, shape, NULL, err);
+}
+
 static drumca_status load_snapshots(const char *dir, drumca_criteria *c,
                                     drumca_error *err) {
-  bool has100 = false;
-  drumca_status st = find_snapshots(dir, DRUMCA_CRIT_RADIAL_T,
-                                    &c->last_snapshot, &has100, err);
-  c->c1_snapshot = has100 ? DRUMCA_CRIT_RADIAL_T : c->last_snapshot;
-  if (st != DRUMCA_OK || c->last_snapshot < 0)
+  long *steps = NULL;
+  size_t nsnaps = 0;
+  drumca_status st = drumca_rundir_snapshots(dir, &steps, &nsnaps, err);
+  if (st != DRUMCA_OK)
     return st;
+  bool has100 = false;
+  for (size_t i = 0; i < nsnaps; i++)
+    has100 |= steps[i] == DRUMCA_CRIT_RADIAL_T;
+  c->last_snapshot = nsnaps > 0 ? steps[nsnaps - 1] : -1;
+  free(steps);
+  c->c1_snapshot = has100 ? DRUMCA_CRIT_RADIAL_T : c->last_snapshot;
+  if (c->last_snapshot < 0)
+    return DRUMCA_OK;
   long count[DRUMCA_CRIT_MAX_NX];
   double phi[DRUMCA_CRIT_MAX_NX];
   uint8_t *sigma = NULL;
-  st = read_sigma(dir, c->c1_snapshot, c->nx, c->ny, c->nz, &sigma, err);
+  st = read_sigma(dir, c, c->c1_snapshot, &sigma, err);
   if (st != DRUMCA_OK)
     return st;
   drumca_crit_slab_phi(sigma, c->nx, c->ny, c->nz, c->slab_phi, count);
   c->sandwich = drumca_crit_sandwich(c->slab_phi, count, c->nx, c->ny);
   if (c->c1_snapshot != c->last_snapshot) {
     free(sigma);
-    st = read_sigma(dir, c->last_snapshot, c->nx, c->ny, c->nz, &sigma, err);
+    st = read_sigma(dir, c, c->last_snapshot, &sigma, err);
     if (st != DRUMCA_OK)
       return st;
     drumca_crit_slab_phi(sigma, c->nx, c->ny, c->nz, phi, count);
@@ -842,35 +677,24 @@ static drumca_status load_snapshots(const char *dir, drumca_criteria *c,
   return DRUMCA_OK;
 }
 
+/* C4 on the mean profile; a file with only its header (a run that ended
+ * before its first profile sample) leaves it unmeasured, as an absent one. */
 static drumca_status load_profile(const char *dir, drumca_criteria *c,
                                   drumca_error *err) {
-  char path[CRIT_PATH_MAX];
-  drumca_status st = join(path, dir, "profile_h.csv", err);
-  if (st != DRUMCA_OK || !exists(path))
+  double *h = NULL;
+  bool absent = false;
+  const drumca_status st =
+      drumca_rundir_read_profile(dir, c->nx, c->nz, &h, &absent, err);
+  if (st != DRUMCA_OK || h == NULL)
     return st;
-  drumca_table tab = {0};
-  st = drumca_table_read_csv(path, &tab, err);
-  if (st == DRUMCA_OK) {
-    const double *h = drumca_table_column(&tab, "h_mean");
-    /* A header without rows is a run that ended (overflowed) before its
-     * first profile sample: no profile, as when the file is absent. */
-    if (h != NULL && tab.nrows == 0) {
-      c->c4_measured = false;
-    } else if (h == NULL || tab.nrows != (size_t)c->nx) {
-      st = drumca_fail(err, DRUMCA_EFORMAT,
-                       "%s: needs an h_mean column of nx = %d rows", path,
-                       c->nx);
-    } else {
-      bool nan = false;
-      for (int x = 0; x < c->nx; x++)
-        nan |= isnan(h[x]);
-      c->c4_measured = !nan;
-      if (!nan)
-        c->shape = drumca_crit_profile_shape(h, c->nx);
-    }
-  }
-  drumca_table_free(&tab);
-  return st;
+  bool nan = false;
+  for (int x = 0; x < c->nx; x++)
+    nan |= isnan(h[x]);
+  c->c4_measured = !nan;
+  if (!nan)
+    c->shape = drumca_crit_profile_shape(h, c->nx);
+  free(h);
+  return DRUMCA_OK;
 }
 
 static bool any_nan(const double *v, size_t n) {
@@ -880,26 +704,23 @@ static bool any_nan(const double *v, size_t n) {
   return false;
 }
 
+/* C5 from grad_h, flux_a, flux_b and h_xy, when all four are there. */
 static drumca_status load_fig4(const char *dir, drumca_criteria *c,
                                drumca_error *err) {
-  static const char *const names[4] = {"grad_h.npy", "flux_a.npy", "flux_b.npy",
-                                       "h_xy.npy"};
+  static const drumca_rundir_map maps[4] = {
+      DRUMCA_MAP_GRAD_H, DRUMCA_MAP_FLUX_A, DRUMCA_MAP_FLUX_B, DRUMCA_MAP_H_XY};
   double *arr[4] = {NULL, NULL, NULL, NULL};
   const size_t cols = (size_t)c->nx * (size_t)c->ny;
-  const size_t field[3] = {2, (size_t)c->nx, (size_t)c->ny};
   drumca_status st = DRUMCA_OK;
   bool all = true;
   for (int i = 0; i < 4 && st == DRUMCA_OK; i++) {
-    char path[CRIT_PATH_MAX];
-    st = join(path, dir, names[i], err);
-    if (st != DRUMCA_OK)
-      break;
-    if (!exists(path)) {
+    bool absent = false;
+    st = drumca_rundir_read_map(dir, maps[i], c->nx, c->ny, &arr[i], &absent,
+                                err);
+    if (absent) {
       all = false;
       break;
     }
-    st = i < 3 ? read_npy(path, 3, field, &arr[i], err)
-               : read_npy(path, 2, field + 1, &arr[i], err);
     if (st == DRUMCA_OK && any_nan(arr[i], i < 3 ? 2 * cols : cols))
       all = false;
   }

@@ -11,9 +11,9 @@
  * that could not be measured (its input file absent, no sample, a NaN) is
  * reported as NaN or with `measured = false`, never made up.
  *
- * Part of the program's analysis library (drumca_analysis, not installed),
- * with the CSV table (table.h) and the plateau finder (derive.h) it reads
- * runs with.
+ * Part of the program's analysis library (drumca_analysis, not installed);
+ * it reads a run directory through libdrumca's reader (io/rundir_read.h)
+ * and finds plateaus with derive.h.
  */
 #ifndef DRUMCA_CRITERIA_H
 #define DRUMCA_CRITERIA_H

@@ -896,29 +896,24 @@ static drumca_status fig_field(const drumca_plot_run *run, drumca_figure fig,
                                const figure_dest *dest,
                                drumca_plot_report report, void *rctx,
                                drumca_error *err) {
-  const char *fname = fig == DRUMCA_FIG4_GRAD     ? "grad_h.npy"
-                      : fig == DRUMCA_FIG4_FLUX_A ? "flux_a.npy"
-                                                  : "flux_b.npy";
+  const drumca_rundir_map map = fig == DRUMCA_FIG4_GRAD     ? DRUMCA_MAP_GRAD_H
+                                : fig == DRUMCA_FIG4_FLUX_A ? DRUMCA_MAP_FLUX_A
+                                                            : DRUMCA_MAP_FLUX_B;
+  const char *fname = drumca_rundir_map_file(map);
   const char *name = drumca_figure_name(fig);
   const int nx = run->nx, ny = run->ny;
   const size_t cols = (size_t)nx * (size_t)ny;
-  char path[PLOT_PATH_MAX];
   double *rho = NULL, *vec = NULL;
   bool absent = false;
-  drumca_status st = plot_path(path, sizeof path, run->dir, "rho_xy.npy", err);
-  const size_t map_shape[2] = {(size_t)nx, (size_t)ny};
-  if (st == DRUMCA_OK)
-    st = plot_read_npy(path, 2, map_shape, &rho, &absent, err);
+  drumca_status st = drumca_rundir_read_map(run->dir, DRUMCA_MAP_RHO_XY, nx, ny,
+                                            &rho, &absent, err);
   if (st != DRUMCA_OK)
     return st;
   if (absent) {
     skip(report, rctx, "%s: rho_xy.npy not found in %s", name, run->dir);
     return DRUMCA_OK;
   }
-  const size_t vec_shape[3] = {2, (size_t)nx, (size_t)ny};
-  st = plot_path(path, sizeof path, run->dir, fname, err);
-  if (st == DRUMCA_OK)
-    st = plot_read_npy(path, 3, vec_shape, &vec, &absent, err);
+  st = drumca_rundir_read_map(run->dir, map, nx, ny, &vec, &absent, err);
   if (st != DRUMCA_OK) {
     free(rho);
     return st;

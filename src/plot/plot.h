@@ -1,8 +1,8 @@
 /*
  * plot.h: the figures of a finished run (`drumca plot`) and the phase
  * diagram of a sweep (`drumca sweep`), drawn with PLplot's cairo driver
- * into PNG files (the CSV tables they read are table.h's, the derived
- * quantities derive.h's). docs/figures.md describes every
+ * into PNG files (a run directory is read through io/rundir_read.h, the
+ * derived quantities are derive.h's). docs/figures.md describes every
  * figure and every definition used here.
  *
  * Invariant: like the rest of libdrumca this module never prints and never
@@ -23,7 +23,7 @@
 #include <stdint.h>
 
 #include "analysis/derive.h"
-#include "analysis/table.h"
+#include "io/table.h"
 #include "drumca/status.h"
 
 /* ------------------------------------------------------------- the run -- */

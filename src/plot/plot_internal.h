@@ -1,6 +1,7 @@
 /*
  * plot_internal.h: what the plot module's files share and nobody else sees:
- * the loaded run (struct drumca_plot_run) and the .npy array readers.
+ * the loaded run (struct drumca_plot_run) and its snapshot reader, over the
+ * reader of a run directory (io/rundir_read.h).
  *
  * Invariant: every array in a drumca_plot_run has the shape run.json gives
  * (nx, ny, nz) or was not loaded (NULL, with a note saying why).
@@ -12,14 +13,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "io/rundir_read.h"
 #include "plot/plot.h"
 
 /* Longest path the module builds. */
-#define PLOT_PATH_MAX 4096
-
-/* Largest lattice side accepted from run.json (and cells in all). */
-#define PLOT_MAX_SIDE (1L << 20)
-#define PLOT_MAX_CELLS (1L << 31)
+#define PLOT_PATH_MAX DRUMCA_RUNDIR_PATH_MAX
 
 struct drumca_plot_run {
   char dir[PLOT_PATH_MAX];
@@ -45,16 +43,9 @@ struct drumca_plot_run {
 drumca_status plot_path(char *buf, size_t size, const char *dir,
                         const char *name, drumca_error *err);
 
-/* Reads an .npy array of ndim dimensions and exactly the given shape, of
- * dtype u1, f4 or f8, into a new array of doubles (*out, the caller frees).
- * When absent is non-NULL, a missing file is not an error: *absent is set
- * and *out is NULL. Otherwise DRUMCA_EIO / DRUMCA_EFORMAT / DRUMCA_ENOMEM. */
-drumca_status plot_read_npy(const char *path, int ndim, const size_t *shape,
-                            double **out, bool *absent, drumca_error *err);
-
 /* Reads sigma_<t>.npy of run into a new nx*ny*nz uint8 array (the caller
- * frees), checking its shape, its values (0..2) and that every column is
- * packed. */
+ * frees), checked as drumca_rundir_read_snapshot does: its shape, its values
+ * (0..2) and that every column is packed. */
 drumca_status plot_read_sigma(const drumca_plot_run *run, long t, uint8_t **out,
                               drumca_error *err);
 

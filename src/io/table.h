@@ -1,13 +1,13 @@
 /*
- * table.h: a CSV file of numbers keyed by column name (timeseries.csv,
- * profile_h.csv), read whole; for the claim criteria, the figures and the
- * sweep's summary. Part of the program's analysis library (not installed).
+ * table.h (private to drumca's libraries): a CSV file of numbers keyed by
+ * column name (timeseries.csv, profile_h.csv), read whole; for the reader of
+ * a run directory (rundir_read.h) and the sweep's summary.
  *
  * Invariant: a table that was read holds ncols x nrows finite-or-not
  * doubles and ncols distinct, non-empty names.
  */
-#ifndef DRUMCA_TABLE_H
-#define DRUMCA_TABLE_H
+#ifndef DRUMCA_IO_TABLE_H
+#define DRUMCA_IO_TABLE_H
 
 #include <stddef.h>
 

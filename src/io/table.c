@@ -8,7 +8,7 @@
  * non-empty and distinct, so a column looked up by name is the column meant.
  */
 #define _POSIX_C_SOURCE 200809L
-#include "analysis/table.h"
+#include "io/table.h"
 
 #include <errno.h>
 #include <stdbool.h>
