@@ -1,6 +1,7 @@
 /*
  * drumcamodule.c: the Python module `drumca` (python/README.md), a thin
- * layer over libdrumca's C API (sim.h, config.h, observe.h).
+ * layer over libdrumca's C API (sim.h, config.h, observe.h) and its reader
+ * of a run directory (src/io/rundir_read.h).
  *
  * A Sim is set up exactly as `drumca run` sets up one process
  * (src/cli/run_args.c, src/run/run_part.c run_part_start): every keyword is
@@ -23,7 +24,6 @@
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
 #include <numpy/arrayobject.h>
 
-#include <dirent.h>
 #include <errno.h>
 #include <omp.h>
 #include <signal.h>
@@ -38,6 +38,7 @@
 #include "drumca/run.h"
 #include "drumca/sim.h"
 #include "drumca/status.h"
+#include "io/rundir_read.h"
 
 static PyObject *drumca_overflow_error; /* drumca.OverflowError */
 
@@ -481,10 +482,15 @@ static PyTypeObject SimType = {
 };
 
 /* drumca.load(run_dir) and drumca.load_snapshot(run_dir, t): the outputs of
- * a `drumca run` directory (README.md, "Outputs"), read back with numpy.load
- * and json.loads called through the C API; the CSV files are parsed here.
- * A missing directory or required file raises OSError (from errno, naming
- * the path); a file that cannot be parsed raises ValueError naming it. */
+ * a `drumca run` directory (README.md, "Outputs"), read by libdrumca's
+ * reader of a run directory (src/io/rundir_read.h), as `drumca plot` and
+ * `drumca criteria` read them; here only the Python objects are built: numpy
+ * arrays of the dtype and shape read, dicts of the tables' columns, and
+ * run.json's text given to json.loads (which keeps 64-bit integers such as
+ * the seed exact). A missing directory or required file raises
+ * FileNotFoundError naming the path; the reader's failures raise as
+ * raise_status says (a malformed file: ValueError, starting with its
+ * path). */
 
 /* os.path.join(dir, name) as a str; NULL with an exception on failure. */
 static PyObject *run_file(PyObject *dir, const char *name) {
@@ -496,335 +502,19 @@ static PyObject *run_file(PyObject *dir, const char *name) {
   return p;
 }
 
-/* stat(path): 1 when it exists, 0 when it does not (ENOENT), -1 with
- * OSError otherwise. */
-static int path_stat(PyObject *path, struct stat *st) {
-  PyObject *b = PyUnicode_EncodeFSDefault(path);
-  if (b == NULL)
-    return -1;
-  int rc = stat(PyBytes_AS_STRING(b), st);
-  int err = errno;
-  Py_DECREF(b);
-  if (rc == 0)
-    return 1;
-  if (err == ENOENT)
-    return 0;
-  errno = err;
-  PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-  return -1;
-}
-
-/* The regular file `path`, which must exist: 0, or -1 with OSError. */
-static int require_file(PyObject *path) {
-  struct stat st;
-  int e = path_stat(path, &st);
-  if (e < 0)
-    return -1;
-  if (e == 0) {
+/* Raises FileNotFoundError for dir/name; returns NULL. */
+static PyObject *missing(PyObject *dir, const char *name) {
+  PyObject *path = run_file(dir, name);
+  if (path != NULL) {
     errno = ENOENT;
     PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-    return -1;
+    Py_DECREF(path);
   }
-  if (S_ISDIR(st.st_mode)) {
-    errno = EISDIR;
-    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-    return -1;
-  }
-  return 0;
-}
-
-/* The whole file as a malloc'd NUL-terminated buffer (*len bytes before the
- * NUL); NULL with OSError or MemoryError. */
-static char *read_whole(PyObject *path, size_t *len) {
-  PyObject *b = PyUnicode_EncodeFSDefault(path);
-  if (b == NULL)
-    return NULL;
-  FILE *f = fopen(PyBytes_AS_STRING(b), "rb");
-  Py_DECREF(b);
-  if (f == NULL) {
-    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-    return NULL;
-  }
-  size_t cap = 4096, n = 0;
-  char *buf = malloc(cap);
-  for (;;) {
-    if (buf == NULL) {
-      fclose(f);
-      PyErr_NoMemory();
-      return NULL;
-    }
-    n += fread(buf + n, 1, cap - n - 1, f);
-    if (n < cap - 1)
-      break;
-    char *nb = realloc(buf, cap * 2);
-    if (nb == NULL)
-      free(buf);
-    buf = nb;
-    cap *= 2;
-  }
-  if (ferror(f)) {
-    int err = errno;
-    fclose(f);
-    free(buf);
-    errno = err != 0 ? err : EIO;
-    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-    return NULL;
-  }
-  fclose(f);
-  buf[n] = '\0';
-  *len = n;
-  return buf;
-}
-
-/* Replaces the pending exception with ValueError("<path>: <what> (<the
- * original message>)"), one line, the original as __cause__. */
-static void malformed(PyObject *path, const char *what) {
-  PyObject *type, *value, *tb;
-  PyErr_Fetch(&type, &value, &tb);
-  PyErr_NormalizeException(&type, &value, &tb);
-  PyObject *msg = value != NULL ? PyObject_Str(value) : NULL;
-  if (msg == NULL)
-    PyErr_Clear();
-  PyObject *line = NULL;
-  if (msg != NULL) {
-    PyObject *nl = PyUnicode_FromString("\n"), *sp = PyUnicode_FromString(" ");
-    if (nl != NULL && sp != NULL)
-      line = PyUnicode_Replace(msg, nl, sp, -1);
-    Py_XDECREF(nl);
-    Py_XDECREF(sp);
-    if (line == NULL)
-      PyErr_Clear();
-  }
-  Py_XDECREF(msg);
-  if (line != NULL)
-    PyErr_Format(PyExc_ValueError, "%U: %s (%U)", path, what, line);
-  else
-    PyErr_Format(PyExc_ValueError, "%U: %s", path, what);
-  Py_XDECREF(line);
-  if (value != NULL) {
-    PyObject *t2, *v2, *tb2;
-    PyErr_Fetch(&t2, &v2, &tb2);
-    PyErr_NormalizeException(&t2, &v2, &tb2);
-    PyException_SetCause(v2, value); /* steals value */
-    PyErr_Restore(t2, v2, tb2);
-  }
-  Py_XDECREF(type);
-  Py_XDECREF(tb);
-}
-
-/* numpy.load(path, allow_pickle=False), which must give an ndarray: a
- * missing file is OSError, anything numpy cannot read is ValueError. */
-static PyObject *load_npy(PyObject *path) {
-  if (require_file(path) < 0)
-    return NULL;
-  PyObject *np = PyImport_ImportModule("numpy");
-  if (np == NULL)
-    return NULL;
-  PyObject *load = PyObject_GetAttrString(np, "load");
-  Py_DECREF(np);
-  if (load == NULL)
-    return NULL;
-  PyObject *args = PyTuple_Pack(1, path);
-  PyObject *kw = Py_BuildValue("{s:O}", "allow_pickle", Py_False);
-  PyObject *a = NULL;
-  if (args != NULL && kw != NULL)
-    a = PyObject_Call(load, args, kw);
-  Py_XDECREF(args);
-  Py_XDECREF(kw);
-  Py_DECREF(load);
-  if (a == NULL) {
-    if (PyErr_ExceptionMatches(PyExc_MemoryError) ||
-        PyErr_ExceptionMatches(PyExc_KeyboardInterrupt))
-      return NULL;
-    malformed(path, "not a valid .npy file");
-    return NULL;
-  }
-  if (!PyArray_Check(a)) {
-    Py_DECREF(a);
-    PyErr_Format(PyExc_ValueError, "%U: not a valid .npy file (not an array)",
-                 path);
-    return NULL;
-  }
-  return a;
-}
-
-/* run.json parsed by json.loads; it must hold a JSON object. */
-static PyObject *load_json(PyObject *path) {
-  if (require_file(path) < 0)
-    return NULL;
-  size_t len;
-  char *buf = read_whole(path, &len);
-  if (buf == NULL)
-    return NULL;
-  PyObject *json = PyImport_ImportModule("json");
-  if (json == NULL) {
-    free(buf);
-    return NULL;
-  }
-  PyObject *r = PyObject_CallMethod(json, "loads", "y#", buf, (Py_ssize_t)len);
-  free(buf);
-  Py_DECREF(json);
-  if (r == NULL) {
-    if (PyErr_ExceptionMatches(PyExc_ValueError) ||
-        PyErr_ExceptionMatches(PyExc_RecursionError))
-      malformed(path, "malformed JSON");
-    return NULL;
-  }
-  if (!PyDict_Check(r)) {
-    Py_DECREF(r);
-    PyErr_Format(PyExc_ValueError, "%U: malformed JSON (not an object)", path);
-    return NULL;
-  }
-  return r;
-}
-
-/* The field [s, e) of a CSV line, with blanks and '\r' trimmed, made a
- * NUL-terminated string in place. */
-static char *trim_field(char *s, char *e) {
-  while (s < e && (*s == ' ' || *s == '\t'))
-    s++;
-  while (e > s && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r'))
-    e--;
-  *e = '\0';
-  return s;
-}
-
-/* Splits `line` (NUL-terminated, modified) at commas into at most `max`
- * trimmed fields; returns their count, or max + 1 when there are more. */
-static size_t split_csv(char *line, char **fields, size_t max) {
-  size_t n = 0;
-  char *s = line;
-  for (;;) {
-    char *c = strchr(s, ',');
-    char *e = c != NULL ? c : s + strlen(s);
-    if (n == max)
-      return max + 1;
-    fields[n++] = trim_field(s, e);
-    if (c == NULL)
-      return n;
-    s = c + 1;
-  }
-}
-
-/* A CSV file whose header names its columns and whose rows are numbers, as
- * a dict name -> float64 array (length 0 when only the header is there). */
-static PyObject *load_csv(PyObject *path) {
-  enum { MAX_COLS = 64 };
-  if (require_file(path) < 0)
-    return NULL;
-  size_t len;
-  char *buf = read_whole(path, &len);
-  if (buf == NULL)
-    return NULL;
-  PyObject *result = NULL;
-  double *vals = NULL;
-  size_t nrows = 0, cap = 0, ncols = 0;
-  char *fields[MAX_COLS + 1];
-  char *names[MAX_COLS];
-  if (strlen(buf) != len) {
-    PyErr_Format(PyExc_ValueError, "%U: malformed CSV (a NUL byte)", path);
-    goto done;
-  }
-  char *line = buf;
-  size_t lineno = 0;
-  while (line != NULL && *line != '\0') {
-    char *nl = strchr(line, '\n');
-    if (nl != NULL)
-      *nl = '\0';
-    char *next = nl != NULL ? nl + 1 : NULL;
-    lineno++;
-    if (lineno == 1) {
-      ncols = split_csv(line, names, MAX_COLS);
-      if (ncols > MAX_COLS) {
-        PyErr_Format(PyExc_ValueError,
-                     "%U: malformed CSV (more than %d columns)", path,
-                     MAX_COLS);
-        goto done;
-      }
-      for (size_t i = 0; i < ncols; i++) {
-        if (names[i][0] == '\0') {
-          PyErr_Format(PyExc_ValueError,
-                       "%U: malformed CSV (an empty column name in the "
-                       "header)",
-                       path);
-          goto done;
-        }
-        for (size_t j = 0; j < i; j++)
-          if (strcmp(names[i], names[j]) == 0) {
-            PyErr_Format(PyExc_ValueError,
-                         "%U: malformed CSV (column '%s' twice)", path,
-                         names[i]);
-            goto done;
-          }
-      }
-    } else if (trim_field(line, line + strlen(line))[0] != '\0') {
-      size_t n = split_csv(line, fields, ncols);
-      if (n != ncols) {
-        PyErr_Format(PyExc_ValueError,
-                     "%U: line %zu: malformed CSV (%s fields, the header "
-                     "has %zu)",
-                     path, lineno, n > ncols ? "more" : "fewer", ncols);
-        goto done;
-      }
-      if (nrows == cap) {
-        size_t ncap = cap == 0 ? 64 : cap * 2;
-        double *nv = realloc(vals, ncap * ncols * sizeof *vals);
-        if (nv == NULL) {
-          PyErr_NoMemory();
-          goto done;
-        }
-        vals = nv;
-        cap = ncap;
-      }
-      for (size_t i = 0; i < ncols; i++) {
-        char *end;
-        double v = PyOS_string_to_double(fields[i], &end, NULL);
-        if (PyErr_Occurred() || fields[i][0] == '\0' || *end != '\0') {
-          PyErr_Clear();
-          PyErr_Format(PyExc_ValueError,
-                       "%U: line %zu: malformed CSV ('%s' in column %s is "
-                       "not a number)",
-                       path, lineno, fields[i], names[i]);
-          goto done;
-        }
-        vals[nrows * ncols + i] = v;
-      }
-      nrows++;
-    }
-    line = next;
-  }
-  if (lineno == 0) {
-    PyErr_Format(PyExc_ValueError, "%U: malformed CSV (no header)", path);
-    goto done;
-  }
-  result = PyDict_New();
-  if (result == NULL)
-    goto done;
-  for (size_t i = 0; i < ncols; i++) {
-    npy_intp dim = (npy_intp)nrows;
-    PyObject *a = PyArray_SimpleNew(1, &dim, NPY_FLOAT64);
-    if (a == NULL) {
-      Py_CLEAR(result);
-      goto done;
-    }
-    double *d = PyArray_DATA((PyArrayObject *)a);
-    for (size_t r = 0; r < nrows; r++)
-      d[r] = vals[r * ncols + i];
-    int rc = PyDict_SetItemString(result, names[i], a);
-    Py_DECREF(a);
-    if (rc < 0) {
-      Py_CLEAR(result);
-      goto done;
-    }
-  }
-done:
-  free(vals);
-  free(buf);
-  return result;
+  return NULL;
 }
 
 /* The run directory argument: a str path (os.fspath), which must be a
- * directory with run.json (OSError otherwise). New reference. */
+ * directory (OSError otherwise). New reference. */
 static PyObject *run_dir_arg(PyObject *arg) {
   PyObject *dir = PyOS_FSPath(arg);
   if (dir == NULL)
@@ -837,171 +527,196 @@ static PyObject *run_dir_arg(PyObject *arg) {
     if (dir == NULL)
       return NULL;
   }
+  PyObject *b = PyUnicode_EncodeFSDefault(dir);
+  if (b == NULL) {
+    Py_DECREF(dir);
+    return NULL;
+  }
   struct stat st;
-  int e = path_stat(dir, &st);
-  if (e <= 0 || !S_ISDIR(st.st_mode)) {
-    if (e >= 0) {
-      errno = e == 0 ? ENOENT : ENOTDIR;
-      PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, dir);
-    }
+  const int rc = stat(PyBytes_AS_STRING(b), &st);
+  const int e = rc == 0 ? ENOTDIR : errno;
+  Py_DECREF(b);
+  if (rc != 0 || !S_ISDIR(st.st_mode)) {
+    errno = e;
+    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, dir);
     Py_DECREF(dir);
     return NULL;
   }
   return dir;
 }
 
-typedef struct {
-  unsigned long long t;
-  PyObject *path;
-} snapshot_entry;
-
-static int snapshot_cmp(const void *a, const void *b) {
-  unsigned long long x = ((const snapshot_entry *)a)->t;
-  unsigned long long y = ((const snapshot_entry *)b)->t;
-  return (x > y) - (x < y);
+/* The numpy array of what the reader read (a copy). */
+static PyObject *array_of(const drumca_rundir_array *a) {
+  npy_intp dims[4];
+  for (int i = 0; i < a->ndim; i++)
+    dims[i] = (npy_intp)a->shape[i];
+  const int type = a->dtype == DRUMCA_NPY_U8    ? NPY_UINT8
+                   : a->dtype == DRUMCA_NPY_F32 ? NPY_FLOAT32
+                                                : NPY_FLOAT64;
+  PyObject *r = PyArray_SimpleNew(a->ndim, dims, type);
+  if (r != NULL && a->count > 0)
+    memcpy(PyArray_DATA((PyArrayObject *)r), a->data,
+           a->count * drumca_npy_itemsize(a->dtype));
+  return r;
 }
 
-/* "sigma_<t>.npy" with t decimal digits (no sign, no leading zero but
- * "0"): 1 and *t, else 0. */
-static int snapshot_name(const char *name, unsigned long long *t) {
-  size_t n = strlen(name);
-  if (n < 11 || strncmp(name, "sigma_", 6) != 0 ||
-      strcmp(name + n - 4, ".npy") != 0)
-    return 0;
-  const char *d = name + 6;
-  size_t nd = n - 10;
-  if (nd > 19 || (nd > 1 && d[0] == '0'))
-    return 0;
-  unsigned long long v = 0;
-  for (size_t i = 0; i < nd; i++) {
-    if (d[i] < '0' || d[i] > '9')
-      return 0;
-    v = v * 10 + (unsigned long long)(d[i] - '0');
-  }
-  *t = v;
-  return 1;
-}
-
-/* {t: path of sigma_<t>.npy} for every snapshot in dir, in order of t. */
-static PyObject *list_snapshots(PyObject *dir) {
-  PyObject *b = PyUnicode_EncodeFSDefault(dir);
-  if (b == NULL)
-    return NULL;
-  DIR *d = opendir(PyBytes_AS_STRING(b));
-  Py_DECREF(b);
-  if (d == NULL) {
-    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, dir);
-    return NULL;
-  }
-  snapshot_entry *es = NULL;
-  size_t n = 0, cap = 0;
-  PyObject *result = NULL;
-  struct dirent *de;
-  errno = 0;
-  while ((de = readdir(d)) != NULL) {
-    unsigned long long t;
-    if (!snapshot_name(de->d_name, &t))
-      continue;
-    if (n == cap) {
-      size_t ncap = cap == 0 ? 16 : cap * 2;
-      snapshot_entry *ne = realloc(es, ncap * sizeof *es);
-      if (ne == NULL) {
-        PyErr_NoMemory();
-        goto done;
-      }
-      es = ne;
-      cap = ncap;
-    }
-    es[n].t = t;
-    es[n].path = run_file(dir, de->d_name);
-    if (es[n].path == NULL)
-      goto done;
-    n++;
-    errno = 0;
-  }
-  if (errno != 0) {
-    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, dir);
-    goto done;
-  }
-  if (n > 0)
-    qsort(es, n, sizeof *es, snapshot_cmp);
-  result = PyDict_New();
-  if (result == NULL)
-    goto done;
-  for (size_t i = 0; i < n; i++) {
-    PyObject *k = PyLong_FromUnsignedLongLong(es[i].t);
-    int rc = k != NULL ? PyDict_SetItem(result, k, es[i].path) : -1;
-    Py_XDECREF(k);
-    if (rc < 0) {
+/* A table as a dict: column name -> float64 array, in the header's order. */
+static PyObject *table_dict(const drumca_table *t) {
+  PyObject *result = PyDict_New();
+  for (size_t c = 0; result != NULL && c < t->ncols; c++) {
+    npy_intp dim = (npy_intp)t->nrows;
+    PyObject *a = PyArray_SimpleNew(1, &dim, NPY_FLOAT64);
+    if (a != NULL && t->nrows > 0)
+      memcpy(PyArray_DATA((PyArrayObject *)a), t->data + c * t->nrows,
+             t->nrows * sizeof *t->data);
+    if (a == NULL || PyDict_SetItemString(result, t->names[c], a) < 0)
       Py_CLEAR(result);
-      goto done;
-    }
+    Py_XDECREF(a);
   }
-done:
-  closedir(d);
-  for (size_t i = 0; i < n; i++)
-    Py_DECREF(es[i].path);
-  free(es);
   return result;
 }
 
-/* result[key] = loader(dir/name); when `optional`, a missing file is left
- * out. 0, or -1 with an exception. */
-static int load_into(PyObject *result, const char *key, PyObject *dir,
-                     const char *name, PyObject *(*loader)(PyObject *),
-                     bool optional) {
-  PyObject *path = run_file(dir, name);
-  if (path == NULL)
-    return -1;
-  if (optional) {
-    struct stat st;
-    int e = path_stat(path, &st);
-    if (e <= 0) {
-      Py_DECREF(path);
-      return e;
-    }
-  }
-  PyObject *v = loader(path);
-  Py_DECREF(path);
+/* result[key] = v, stealing v; 0, or -1 with an exception. */
+static int put(PyObject *result, const char *key, PyObject *v) {
   if (v == NULL)
     return -1;
-  int rc = PyDict_SetItemString(result, key, v);
+  const int rc = PyDict_SetItemString(result, key, v);
   Py_DECREF(v);
   return rc;
+}
+
+/* run.json as a dict. */
+static PyObject *load_run_json(PyObject *dir, const char *d) {
+  drumca_error err = {{0}};
+  char *text = NULL;
+  size_t len = 0;
+  bool absent = false;
+  const drumca_status st =
+      drumca_rundir_read_json(d, &text, &len, &absent, &err);
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return NULL;
+  }
+  if (absent)
+    return missing(dir, "run.json");
+  PyObject *json = PyImport_ImportModule("json");
+  PyObject *r = json != NULL ? PyObject_CallMethod(json, "loads", "y#", text,
+                                                   (Py_ssize_t)len)
+                             : NULL;
+  free(text);
+  Py_XDECREF(json);
+  if (r == NULL && (PyErr_ExceptionMatches(PyExc_ValueError) ||
+                    PyErr_ExceptionMatches(PyExc_RecursionError))) {
+    /* What cJSON takes and json does not (a string that is not UTF-8). */
+    PyErr_Clear();
+    PyObject *path = run_file(dir, "run.json");
+    if (path != NULL)
+      PyErr_Format(PyExc_ValueError, "%U: not valid JSON", path);
+    Py_XDECREF(path);
+  }
+  return r;
+}
+
+/* A table of the run as a dict; timeseries.csv is checked as a time
+ * series. */
+static PyObject *load_table(PyObject *dir, const char *d, const char *name) {
+  drumca_error err = {{0}};
+  drumca_table t;
+  bool absent = false;
+  const drumca_status st =
+      strcmp(name, "timeseries.csv") == 0
+          ? drumca_rundir_read_timeseries(d, &t, &absent, &err)
+          : drumca_rundir_read_table(d, name, &t, &absent, &err);
+  PyObject *r = NULL;
+  if (st != DRUMCA_OK)
+    raise_status(st, &err);
+  else if (absent)
+    missing(dir, name);
+  else
+    r = table_dict(&t);
+  drumca_table_free(&t);
+  return r;
+}
+
+/* An .npy array of the run, any shape; *absent (when not NULL) takes a
+ * missing file, which is FileNotFoundError otherwise. NULL with an
+ * exception, or NULL with *absent set. */
+static PyObject *load_array(PyObject *dir, const char *d, const char *name,
+                            bool *absent) {
+  drumca_error err = {{0}};
+  drumca_rundir_array a;
+  bool gone = false;
+  const drumca_status st =
+      drumca_rundir_read_array(d, name, 0, NULL, &a, &gone, &err);
+  PyObject *r = NULL;
+  if (st != DRUMCA_OK)
+    raise_status(st, &err);
+  else if (gone && absent != NULL)
+    *absent = true;
+  else if (gone)
+    missing(dir, name);
+  else
+    r = array_of(&a);
+  drumca_rundir_array_free(&a);
+  return r;
+}
+
+/* {t: path of sigma_<t>.npy} for every snapshot, in order of t. */
+static PyObject *load_snapshot_list(PyObject *dir, const char *d) {
+  drumca_error err = {{0}};
+  long *steps = NULL;
+  size_t n = 0;
+  const drumca_status st = drumca_rundir_snapshots(d, &steps, &n, &err);
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return NULL;
+  }
+  PyObject *result = PyDict_New();
+  for (size_t i = 0; result != NULL && i < n; i++) {
+    char name[48];
+    snprintf(name, sizeof name, "sigma_%ld.npy", steps[i]);
+    PyObject *k = PyLong_FromLong(steps[i]);
+    PyObject *v = k != NULL ? run_file(dir, name) : NULL;
+    if (v == NULL || PyDict_SetItem(result, k, v) < 0)
+      Py_CLEAR(result);
+    Py_XDECREF(k);
+    Py_XDECREF(v);
+  }
+  free(steps);
+  return result;
 }
 
 static PyObject *drumca_load(PyObject *Py_UNUSED(mod), PyObject *arg) {
   PyObject *dir = run_dir_arg(arg);
   if (dir == NULL)
     return NULL;
-  PyObject *result = PyDict_New();
+  PyObject *db = PyUnicode_EncodeFSDefault(dir);
+  PyObject *result = db != NULL ? PyDict_New() : NULL;
   if (result == NULL)
     goto fail;
-  if (load_into(result, "run", dir, "run.json", load_json, false) < 0 ||
-      load_into(result, "timeseries", dir, "timeseries.csv", load_csv, false) <
-          0 ||
-      load_into(result, "rho_y", dir, "rho_y.npy", load_npy, false) < 0 ||
-      load_into(result, "profile_h", dir, "profile_h.csv", load_csv, false) < 0)
+  const char *d = PyBytes_AS_STRING(db);
+  if (put(result, "run", load_run_json(dir, d)) < 0 ||
+      put(result, "timeseries", load_table(dir, d, "timeseries.csv")) < 0 ||
+      put(result, "rho_y", load_array(dir, d, "rho_y.npy", NULL)) < 0 ||
+      put(result, "profile_h", load_table(dir, d, "profile_h.csv")) < 0)
     goto fail;
-  static const char *const optional[] = {"rho_xy", "h_xy", "grad_h", "flux_a",
-                                         "flux_b"};
-  for (size_t i = 0; i < sizeof optional / sizeof optional[0]; i++) {
-    char name[32];
-    snprintf(name, sizeof name, "%s.npy", optional[i]);
-    if (load_into(result, optional[i], dir, name, load_npy, true) < 0)
+  for (int m = 0; m < DRUMCA_MAP_COUNT; m++) {
+    const char *name = drumca_rundir_map_file((drumca_rundir_map)m);
+    char key[32];
+    snprintf(key, sizeof key, "%.*s", (int)(strlen(name) - 4), name);
+    bool absent = false;
+    PyObject *a = load_array(dir, d, name, &absent);
+    if (!absent && put(result, key, a) < 0)
       goto fail;
   }
-  PyObject *snaps = list_snapshots(dir);
-  if (snaps == NULL)
+  if (put(result, "snapshots", load_snapshot_list(dir, d)) < 0)
     goto fail;
-  int rc = PyDict_SetItemString(result, "snapshots", snaps);
-  Py_DECREF(snaps);
-  if (rc < 0)
-    goto fail;
+  Py_DECREF(db);
   Py_DECREF(dir);
   return result;
 fail:
   Py_XDECREF(result);
+  Py_XDECREF(db);
   Py_DECREF(dir);
   return NULL;
 }
@@ -1018,26 +733,47 @@ static PyObject *drumca_load_snapshot(PyObject *Py_UNUSED(mod),
   PyObject *tv = PyNumber_Index(targ);
   if (tv == NULL)
     return NULL;
-  unsigned long long t = PyLong_AsUnsignedLongLong(tv);
+  const long t = PyLong_AsLong(tv);
   Py_DECREF(tv);
-  if (PyErr_Occurred()) {
+  if (PyErr_Occurred() || t < 0) {
     PyErr_Clear();
     PyErr_SetString(PyExc_ValueError,
-                    "load_snapshot: t must be a step >= 0 (below 2**64)");
+                    "load_snapshot: t must be a step >= 0 (below 2**63)");
     return NULL;
   }
   PyObject *dir = run_dir_arg(arg);
   if (dir == NULL)
     return NULL;
-  char name[48];
-  snprintf(name, sizeof name, "sigma_%llu.npy", t);
-  PyObject *path = run_file(dir, name);
-  Py_DECREF(dir);
-  if (path == NULL)
+  PyObject *db = PyUnicode_EncodeFSDefault(dir);
+  if (db == NULL) {
+    Py_DECREF(dir);
     return NULL;
-  PyObject *a = load_npy(path);
-  Py_DECREF(path);
-  return a;
+  }
+  drumca_error err = {{0}};
+  uint8_t *sigma = NULL;
+  size_t shape[3];
+  bool absent = false;
+  const drumca_status st = drumca_rundir_read_snapshot(
+      PyBytes_AS_STRING(db), t, NULL, &sigma, shape, &absent, &err);
+  Py_DECREF(db);
+  PyObject *r = NULL;
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+  } else if (absent) {
+    char name[48];
+    snprintf(name, sizeof name, "sigma_%ld.npy", t);
+    missing(dir, name);
+  } else {
+    const drumca_rundir_array a = {DRUMCA_NPY_U8,
+                                   3,
+                                   {shape[0], shape[1], shape[2], 0},
+                                   shape[0] * shape[1] * shape[2],
+                                   sigma};
+    r = array_of(&a);
+  }
+  free(sigma);
+  Py_DECREF(dir);
+  return r;
 }
 
 /* ---------------------------------------------------------------- run -- */
@@ -1117,13 +853,13 @@ static PyMethodDef drumca_functions[] = {
     {"load", (PyCFunction)drumca_load, METH_O,
      "load(run_dir)\n--\n\nThe outputs of a `drumca run` directory as a dict: "
      "'run' (run.json as a dict), 'timeseries' (column -> float64 array), "
-     "'rho_y' (numpy.load of rho_y.npy), 'profile_h' (x, h_mean arrays), "
+     "'rho_y' (rho_y.npy as an array), 'profile_h' (x, h_mean arrays), "
      "each of 'rho_xy', 'h_xy', 'grad_h', 'flux_a', 'flux_b' whose .npy "
      "exists, and 'snapshots' ({t: path of sigma_<t>.npy}, not read; see "
      "load_snapshot). OSError for a missing directory or file, ValueError "
      "for a malformed one."},
     {"load_snapshot", (PyCFunction)drumca_load_snapshot, METH_VARARGS,
-     "load_snapshot(run_dir, t)\n--\n\nnumpy.load of run_dir/sigma_<t>.npy "
+     "load_snapshot(run_dir, t)\n--\n\nrun_dir/sigma_<t>.npy as an array "
      "(uint8 (nx, ny, nz)). OSError when it is missing, ValueError when it "
      "is malformed."},
     {NULL, NULL, 0, NULL}};

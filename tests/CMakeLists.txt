@@ -29,6 +29,7 @@ drumca_unit_test(test_engines)
 drumca_unit_test(test_barrier)
 drumca_unit_test(test_checkpoint)
 drumca_unit_test(test_run)
+drumca_unit_test(test_rundir)
 # The yardstick of drumca bench's whole-run rows (bench/straightforward.c).
 drumca_unit_test(test_bench ${PROJECT_SOURCE_DIR}/bench/straightforward.c)
 target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)

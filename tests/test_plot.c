@@ -295,6 +295,36 @@ static void test_run_missing(void **state) {
   drumca_plot_run_free(NULL);
 }
 
+/* Names that only look like snapshots are not snapshots (sigma_05.npy used
+ * to be listed as step 5, and loading then failed on the sigma_5.npy that
+ * is not there), and a profile_h.csv with only its header (a run that
+ * ended before its first profile sample) is no profile, not an error. */
+static void test_run_not_snapshots(void **state) {
+  fixture *fx = *state;
+  char p[160];
+  snprintf(p, sizeof p, "%s/run.json", fx->dir);
+  write_text(p, "{\"parameters\": {\"nx\": 4, \"ny\": 8, \"nz\": 5, "
+                "\"steps\": 1}}");
+  snprintf(p, sizeof p, "%s/timeseries.csv", fx->dir);
+  write_text(p, "t,k_star\n0,0\n");
+  snprintf(p, sizeof p, "%s/profile_h.csv", fx->dir);
+  write_text(p, "x,h_mean\n");
+  static const char *const names[] = {"sigma_05.npy", "sigma_.npy",
+                                      "sigma_x.npy", "sigma_1.vti",
+                                      "sigma_99999999999999999999.npy"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+    snprintf(p, sizeof p, "%s/%s", fx->dir, names[i]);
+    write_text(p, "junk");
+  }
+  drumca_plot_run *run = NULL;
+  drumca_error err = {{0}};
+  assert_int_equal(drumca_plot_run_load(fx->dir, &run, &err), DRUMCA_OK);
+  size_t n = 99;
+  drumca_plot_run_snapshots(run, &n);
+  assert_int_equal(n, 0);
+  drumca_plot_run_free(run);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_table_by_name, setup, teardown),
@@ -305,6 +335,7 @@ int main(void) {
       cmocka_unit_test(test_plateaus),
       cmocka_unit_test(test_select),
       cmocka_unit_test_setup_teardown(test_run_missing, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_run_not_snapshots, setup, teardown),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
