@@ -161,6 +161,12 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 add_library(drumca_plot STATIC
   src/plot/rundata.c
   src/plot/figures.c
+  src/plot/fig_snapshots.c
+  src/plot/fig_profile.c
+  src/plot/fig_field.c
+  src/plot/fig_series.c
+  src/plot/fig_spacetime.c
+  src/plot/fig_phase.c
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
 target_include_directories(drumca_plot PUBLIC
