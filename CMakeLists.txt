@@ -78,6 +78,8 @@ add_library(drumca STATIC
   src/io/config.c
   src/io/runinfo.c
   src/io/timeseries.c
+  src/io/table.c
+  src/io/rundir_read.c
   src/io/checkpoint_format.c
   src/state/checkpoint.c
   src/mpi/world.c
@@ -140,11 +142,10 @@ if(NOT DRUMCA_SANITIZE AND NOT DRUMCA_FUZZ)
   target_link_options(drumca_shared PRIVATE LINKER:--no-undefined)
 endif()
 
-# The CSV table reader, the claim criteria of docs/criteria.md, the seed
-# ensembles and the growth fits: the program's own analysis of run directories, on libdrumca
-# alone (not installed).
+# The claim criteria of docs/criteria.md, the seed ensembles and the growth
+# fits: the program's own analysis of run directories (read through
+# libdrumca's src/io/rundir_read.h), on libdrumca alone (not installed).
 add_library(drumca_analysis STATIC
-  src/analysis/table.c
   src/analysis/derive.c
   src/analysis/criteria.c
   src/analysis/growth_fit.c
@@ -161,6 +162,12 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 add_library(drumca_plot STATIC
   src/plot/rundata.c
   src/plot/figures.c
+  src/plot/fig_snapshots.c
+  src/plot/fig_profile.c
+  src/plot/fig_field.c
+  src/plot/fig_series.c
+  src/plot/fig_spacetime.c
+  src/plot/fig_phase.c
 )
 target_compile_options(drumca_plot PRIVATE ${DRUMCA_WARNINGS})
 target_include_directories(drumca_plot PUBLIC

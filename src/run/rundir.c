@@ -29,6 +29,7 @@
 #include "drumca/config.h"
 #include "drumca/run.h"
 #include "io/out_file.h"
+#include "io/rundir_read.h"
 
 /* ---------------------------------------------------------------- lock -- */
 
@@ -159,12 +160,8 @@ static bool snapshot_tail(const char *s, size_t len) {
 }
 
 bool drumca_rundir_snapshot_step(const char *name, long *t) {
-  if (strncmp(name, "sigma_", 6) != 0)
-    return false;
-  const size_t len = strlen(name + 6);
-  long v;
-  const size_t n = digits(name + 6, len, &v);
-  if (n == 0 || len - n != 4 || memcmp(name + 6 + n, ".npy", 4) != 0)
+  const long v = drumca_snapshot_name_step(name);
+  if (v < 0)
     return false;
   *t = v;
   return true;
