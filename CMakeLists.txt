@@ -143,6 +143,7 @@ add_library(drumca_analysis STATIC
   src/analysis/table.c
   src/analysis/derive.c
   src/analysis/criteria.c
+  src/analysis/criteria_json.c
   src/analysis/growth_fit.c
   src/analysis/ensemble.c
 )
@@ -163,6 +164,18 @@ target_include_directories(drumca_plot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(drumca_plot PUBLIC drumca drumca_analysis PkgConfig::PLPLOT)
 
+# The batch room (src/batch/): the child drumca processes, the job planning
+# and the share of the jobs on each MPI rank that drumca sweep and drumca
+# reproduce run; below the CLI, it never prints or exits (not installed).
+add_library(drumca_batch STATIC
+  src/batch/children.c
+  src/batch/plan.c
+)
+target_compile_options(drumca_batch PRIVATE ${DRUMCA_WARNINGS})
+target_include_directories(drumca_batch PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(drumca_batch PUBLIC drumca)
+
 add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/drive.c src/cli/cmd_resume.c src/cli/cmd_plot.c
                src/cli/cmd_bench.c src/cli/progress.c
@@ -170,12 +183,12 @@ add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c sr
                src/cli/cli_mpi.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
-               src/cli/sweep_summary.c src/cli/parent_death.c
-               src/cli/children.c)
+               src/cli/sweep_summary.c src/cli/parent_death.c)
 # drumca bench's yardstick, a straightforward engine kept out of the library.
 target_sources(drumca_cli PRIVATE bench/straightforward.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
-target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot)
+target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot
+                      drumca_batch)
 # The program reaches the library's one whole-file and JSON reader
 # (src/io/text_file.h).
 target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src

@@ -9,15 +9,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* Exit codes of the program, documented in README.md. */
-enum {
-  CLI_EXIT_OK = 0,
-  CLI_EXIT_FAILURE = 1,  /* I/O error, out of memory */
-  CLI_EXIT_USAGE = 2,    /* a bad flag, value or file given by the user */
-  CLI_EXIT_OVERFLOW = 3, /* the box overflowed (docs/model.md, Rule 2) */
-  CLI_EXIT_STOPPED = 4   /* stopped by SIGINT/SIGTERM, checkpoint written */
-};
-/* A second SIGINT/SIGTERM exits at once with 128 + the signal's number. */
+/* The exit codes, CLI_EXIT_*. */
+#include "batch/exit_code.h"
 
 /* Prints "drumca: error: <msg>" as one line on stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -50,14 +43,6 @@ int cli_bench(int argc, char **argv);
 int cli_criteria(int argc, char **argv);
 int cli_reproduce(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
-
-/* ------------------------------------------------------------- criteria -- */
-
-struct drumca_criteria;
-
-/* The criteria of one run as a JSON text (the output of `drumca criteria
- * --json`); malloc'd, the caller frees; NULL when out of memory. */
-char *cli_criteria_json(const char *dir, const struct drumca_criteria *c);
 
 /* ------------------------------------------------------- run arguments -- */
 

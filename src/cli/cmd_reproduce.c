@@ -49,7 +49,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "children.h"
+#include "batch/children.h"
+#include "batch/plan.h"
 #include "cli.h"
 #include "cli_mpi.h"
 #include "drive.h"
@@ -58,6 +59,7 @@
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
 #include "analysis/criteria.h"
+#include "analysis/criteria_json.h"
 #include "analysis/ensemble.h"
 #include "drumca/run.h"
 #include "drumca/runinfo.h"
@@ -196,7 +198,7 @@ typedef struct repro_scenario {
 /* What a seed's job does: its run started (again), its stopped run resumed
  * from the checkpoint, or its finished run kept (then plotted only when
  * seed 1's figures are missing). */
-typedef cli_plan repro_act;
+typedef batch_plan repro_act;
 
 /* One seed of one scenario on its way: its run, then (seed 1 only) its
  * plot. */
@@ -414,7 +416,7 @@ static drumca_criteria_opts crit_opts(const repro *R, const repro_scenario *s) {
 
 /* ----------------------------------------------------------------- jobs -- */
 
-/* This rank's share of the jobs while they run (the cli_child_ops
+/* This rank's share of the jobs while they run (the batch_child_ops
  * context). */
 typedef struct repro_queue {
   repro *R;
@@ -457,7 +459,7 @@ static bool load_criteria(const repro *R, const repro_scenario *s, int seed,
   /* The run named as the report names it, not by this machine's path. */
   char label[64];
   snprintf(label, sizeof label, "%s/s%d", s->name, seed);
-  char *text = cli_criteria_json(label, crit);
+  char *text = drumca_criteria_json(label, crit);
   FILE *f = text != NULL ? fopen(name, "w") : NULL;
   if (f != NULL) {
     fputs(text, f);
@@ -478,7 +480,7 @@ static void measure(repro *R, const repro_job *j, int done, int total) {
   print_prefix();
   printf("[%3d/%d] %-14s seed %-2d %s", done, total, s->name, j->seed, s->what);
   if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
-      u->plot_code == CLI_EXIT_OK && u->measured && j->act == CLI_PLAN_KEEP)
+      u->plot_code == CLI_EXIT_OK && u->measured && j->act == BATCH_PLAN_KEEP)
     printf(": %s before, kept and measured\n",
            u->run_code == CLI_EXIT_OVERFLOW ? "overflowed" : "done");
   else if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
@@ -502,7 +504,7 @@ static void crit_file(const repro *R, const repro_scenario *s, int seed,
 }
 
 /* Starts job i's run (or its resume), or its plot once the run has ended (a
- * cli_child_ops start); when it cannot, the job is over and measured as
+ * batch_child_ops start); when it cannot, the job is over and measured as
  * failed. */
 static bool start_job(void *ctx, size_t i, pid_t *pid) {
   repro_queue *Q = ctx;
@@ -526,7 +528,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
     /* The run changes: an older measurement of it would lie beside it. */
     crit_file(R, s, j->seed, crit, sizeof crit);
     remove(crit);
-    if (j->act == CLI_PLAN_RESUME) {
+    if (j->act == BATCH_PLAN_RESUME) {
       /* The log keeps the stopped part's lines; only the threads may be
        * given anew (the rest is the checkpoint's). */
       arg(&a, "drumca");
@@ -539,7 +541,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
       run_args(R, s, j->seed, &a);
     }
   }
-  const int rc = cli_child_spawn(log, a.argv, Q->env, pid);
+  const int rc = batch_child_spawn(log, a.argv, Q->env, pid);
   if (rc == 0)
     return true;
   print_prefix();
@@ -553,38 +555,38 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
   return false;
 }
 
-/* Ends job i's child that exited with `status` (a cli_child_ops ended):
+/* Ends job i's child that exited with `status` (a batch_child_ops ended):
  * asks for its plot when its run succeeded and it is seed 1 of a scenario
  * with figures, else measures it. A child stopped by a signal is left
  * unmeasured: the whole reproduce stops. */
-static cli_child_next job_ended(void *ctx, size_t i, int status) {
+static batch_child_next job_ended(void *ctx, size_t i, int status) {
   repro_queue *Q = ctx;
   repro *R = Q->R;
   repro_job *j = &Q->jobs[i];
   const repro_scenario *s = &R->sc[j->sc];
   repro_run *u = &R->sc[j->sc].run[j->seed - 1];
-  const int code = cli_child_exit_code(status);
-  if (code == CLI_EXIT_STOPPED || (cli_stop_count() > 0 && code > 128)) {
+  const int code = batch_child_exit_code(status);
+  if (code == CLI_EXIT_STOPPED || (batch_stop_count() > 0 && code > 128)) {
     print_prefix();
     printf("%s seed %d: stopped (%.1f s)\n", s->name, j->seed,
            cli_now() - j->t0);
     fflush(stdout);
-    return CLI_CHILD_DONE;
+    return BATCH_CHILD_DONE;
   }
   /* A checkpoint that resume refuses (exit 2: one that does not check out)
    * is started again from the beginning, as drumca sweep does; not when
    * another process took the directory after the plan looked. */
   char dir[REPRO_PATH];
   run_dir(R, s, j->seed, dir, sizeof dir);
-  if (!j->plotting && j->act == CLI_PLAN_RESUME && code == CLI_EXIT_USAGE &&
-      cli_stop_count() == 0 && !drumca_rundir_busy(dir)) {
+  if (!j->plotting && j->act == BATCH_PLAN_RESUME && code == CLI_EXIT_USAGE &&
+      batch_stop_count() == 0 && !drumca_rundir_busy(dir)) {
     print_prefix();
     printf("%s seed %d: its checkpoint cannot be resumed (see "
            "logs/%s_s%d.log); starting it again\n",
            s->name, j->seed, s->name, j->seed);
     fflush(stdout);
-    j->act = CLI_PLAN_START;
-    return CLI_CHILD_AGAIN;
+    j->act = BATCH_PLAN_START;
+    return BATCH_CHILD_AGAIN;
   }
   if (j->plotting) {
     u->plot_code = code;
@@ -594,12 +596,12 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
     const bool ran = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
     if (ran && j->seed == 1 && plot_only(s) != NULL) {
       j->plotting = true;
-      return CLI_CHILD_NEXT;
+      return BATCH_CHILD_NEXT;
     }
     u->plot_code = ran ? CLI_EXIT_OK : -1;
   }
   measure(R, j, ++Q->done, Q->total);
-  return CLI_CHILD_DONE;
+  return BATCH_CHILD_DONE;
 }
 
 /* The work of a run, to start the longest first: slices x steps. */
@@ -628,7 +630,7 @@ static bool make_jobs(repro *R) {
   for (int i = 0; i < total; i++) {
     jobs[i].sc = i / R->seeds;
     jobs[i].seed = i % R->seeds + 1;
-    jobs[i].act = CLI_PLAN_START;
+    jobs[i].act = BATCH_PLAN_START;
   }
   /* Insertion sort, stable: equal costs keep scenario and seed order. */
   for (int i = 1; i < total; i++)
@@ -697,7 +699,7 @@ static bool have_figures(const repro *R, const repro_scenario *s) {
   return true;
 }
 
-/* What job j needs in a reproduce that continues (cli_plan_run, children.h,
+/* What job j needs in a reproduce that continues (batch_plan_run, children.h,
  * for reproduce's runs): nothing when its run.json says it finished
  * (completed, or overflowed: a result) with the parameters this reproduce
  * gives it (*run_code then says which), a resume when it stopped with a
@@ -716,14 +718,14 @@ static repro_act plan_run(const repro *R, const repro_job *j, int *run_code,
   run_args(R, s, j->seed, &a);
   drumca_config cfg;
   drumca_config_init(&cfg);
-  repro_act act = CLI_PLAN_START;
+  repro_act act = BATCH_PLAN_START;
   bool overflowed = false;
   if (cli_parse_run_args(a.argc - 1, a.argv + 1, &cfg) < 0)
-    act = cli_plan_run(dir, &cfg, &overflowed, why);
+    act = batch_plan_run(dir, &cfg, &overflowed, why);
   else
     *why = "its parameters cannot be read";
   drumca_config_free(&cfg);
-  if (act == CLI_PLAN_KEEP)
+  if (act == BATCH_PLAN_KEEP)
     *run_code = overflowed ? CLI_EXIT_OVERFLOW : CLI_EXIT_OK;
   return act;
 }
@@ -778,13 +780,13 @@ static int plan_jobs(repro *R) {
       continue;
     const char *why = NULL;
     j->act = plan_run(R, j, &u->run_code, &why);
-    if (j->act == CLI_PLAN_KEEP) {
+    if (j->act == BATCH_PLAN_KEEP) {
       nkeep++;
       u->plot_code = CLI_EXIT_OK;
       j->plotting = j->seed == 1 && plot_only(s) != NULL && !have_figures(R, s);
       nplot += j->plotting;
     }
-    nresume += j->act == CLI_PLAN_RESUME;
+    nresume += j->act == BATCH_PLAN_RESUME;
     if (why != NULL) {
       print_prefix();
       printf("%s seed %d: starting it again: %s\n", s->name, j->seed, why);
@@ -813,7 +815,7 @@ static int run_all(repro *R) {
   size_t *queue = calloc(R->nmine + 1, sizeof *queue);
   repro_queue Q = {R, R->list, NULL, 0, (int)R->nmine};
   if (queue == NULL ||
-      (!R->report_only && (Q.env = cli_child_environment()) == NULL)) {
+      (!R->report_only && (Q.env = batch_child_environment()) == NULL)) {
     print_prefix();
     printf("out of memory\n");
     free(queue);
@@ -831,7 +833,7 @@ static int run_all(repro *R) {
       u->run_code = access(path, R_OK) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
       u->plot_code = u->run_code == CLI_EXIT_OK ? CLI_EXIT_OK : -1;
       measure(R, j, ++Q.done, Q.total);
-    } else if (j->act == CLI_PLAN_KEEP && !j->plotting) {
+    } else if (j->act == BATCH_PLAN_KEEP && !j->plotting) {
       measure(R, j, ++Q.done, Q.total);
     } else {
       queue[nq++] = R->mine[k];
@@ -839,16 +841,16 @@ static int run_all(repro *R) {
   }
   int code = CLI_EXIT_OK;
   if (nq > 0) {
-    const cli_child_ops ops = {&Q, start_job, job_ended};
-    if (!cli_run_children((size_t)total, queue, nq, R->jobs, &ops)) {
+    const batch_child_ops ops = {&Q, start_job, job_ended};
+    if (!batch_run_children((size_t)total, queue, nq, R->jobs, &ops)) {
       print_prefix();
       printf("out of memory\n");
       code = CLI_EXIT_FAILURE;
-    } else if (Q.done < Q.total && cli_stop_count() > 0) {
+    } else if (Q.done < Q.total && batch_stop_count() > 0) {
       print_prefix();
       printf("stopped by %s with %d run(s) not finished\n",
-             cli_signal_name(cli_stop_last()), Q.total - Q.done);
-      code = cli_stop_count() > 1 ? 128 + cli_stop_last() : CLI_EXIT_STOPPED;
+             batch_signal_name(batch_stop_last()), Q.total - Q.done);
+      code = batch_stop_count() > 1 ? 128 + batch_stop_last() : CLI_EXIT_STOPPED;
     }
   }
   fflush(stdout);

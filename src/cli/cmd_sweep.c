@@ -38,7 +38,8 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "children.h"
+#include "batch/children.h"
+#include "batch/plan.h"
 #include "cli_mpi.h"
 #include "drumca/checkpoint.h"
 #include "drumca/runinfo.h"
@@ -248,7 +249,7 @@ static int prepare_sweep_dir(const char *spec, const char *out, int *lock) {
 /* ------------------------------------------------------------ children -- */
 
 typedef struct job_state {
-  cli_plan act;
+  batch_plan act;
   double started;
   int exit_code;
   bool done;   /* finished: completed or overflow */
@@ -282,7 +283,7 @@ static char *arg_text(const char *text, const char *value) {
 }
 
 /* The command line of job i's child; NULL when out of memory. */
-static char **job_argv(const sweep_spec *s, size_t i, cli_plan act,
+static char **job_argv(const sweep_spec *s, size_t i, batch_plan act,
                        const char *dir) {
   const sweep_job *j = &s->job[i];
   const size_t most = sweep_max_settings(s);
@@ -298,7 +299,7 @@ static char **job_argv(const sweep_spec *s, size_t i, cli_plan act,
   size_t n = 0;
   add_arg(&argv, &n, arg_text("drumca", NULL));
   const size_t ns = sweep_job_settings(s, j, keys, values);
-  if (act == CLI_PLAN_START) {
+  if (act == BATCH_PLAN_START) {
     add_arg(&argv, &n, arg_text("run", NULL));
     for (size_t k = 0; k < ns; k++)
       add_arg(&argv, &n, arg_text(keys[k], values[k]));
@@ -363,7 +364,7 @@ static int clear_for_start(sweep_run_ctx *R, size_t i, const char *dir) {
   return cli_exit_code(st);
 }
 
-/* Starts job i (a cli_child_ops start): its command appended to
+/* Starts job i (a batch_child_ops start): its command appended to
  * OUT/logs/<name>.log, its output into the same file (children.h). */
 static bool start_job(void *ctx, size_t i, pid_t *pid) {
   sweep_run_ctx *R = ctx;
@@ -374,14 +375,14 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
   job_dir(s, i, dir, sizeof dir);
   snprintf(log, sizeof log, "%s/logs/%s.log", s->out, s->job[i].name);
   js->failed = true; /* until it has started */
-  if (js->act == CLI_PLAN_START && clear_for_start(R, i, dir) >= 0)
+  if (js->act == BATCH_PLAN_START && clear_for_start(R, i, dir) >= 0)
     return false;
   char **argv = job_argv(s, i, js->act, dir);
   if (argv == NULL) {
     cli_error("out of memory starting %s", s->job[i].name);
     return false;
   }
-  const int rc = cli_child_spawn(log, argv, R->env, pid);
+  const int rc = batch_child_spawn(log, argv, R->env, pid);
   free_argv(argv);
   if (rc != 0) {
     cli_error("cannot start job %s (log %s): %s", s->job[i].name, log,
@@ -409,13 +410,13 @@ static void report_busy(sweep_run_ctx *R, size_t i) {
   fflush(stdout);
 }
 
-/* Records how job i's child ended (a cli_child_ops ended); a resume whose
+/* Records how job i's child ended (a batch_child_ops ended); a resume whose
  * checkpoint was refused (exit 2) is queued again, to start from the
  * beginning. */
-static cli_child_next job_ended(void *ctx, size_t i, int status) {
+static batch_child_next job_ended(void *ctx, size_t i, int status) {
   sweep_run_ctx *R = ctx;
   job_state *js = &R->js[i];
-  const int code = cli_child_exit_code(status);
+  const int code = batch_child_exit_code(status);
   js->exit_code = code;
   const double secs = cli_now() - js->started;
   const char *name = R->s->job[i].name;
@@ -425,19 +426,19 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
    * looked (its log says by whom): busy, not a bad checkpoint. */
   if (code == CLI_EXIT_USAGE && drumca_rundir_busy(dir)) {
     report_busy(R, i);
-    return CLI_CHILD_DONE;
+    return BATCH_CHILD_DONE;
   }
-  if (js->act == CLI_PLAN_RESUME && code == CLI_EXIT_USAGE &&
-      cli_stop_count() == 0) {
+  if (js->act == BATCH_PLAN_RESUME && code == CLI_EXIT_USAGE &&
+      batch_stop_count() == 0) {
     print_prefix(R);
     printf("%s: its checkpoint cannot be resumed (see %s/logs/%s.log); "
            "starting it again\n",
            name, R->s->out, name);
-    js->act = CLI_PLAN_START;
-    return CLI_CHILD_AGAIN;
+    js->act = BATCH_PLAN_START;
+    return BATCH_CHILD_AGAIN;
   }
   const bool stopped =
-      code == CLI_EXIT_STOPPED || (cli_stop_count() > 0 && code > 128);
+      code == CLI_EXIT_STOPPED || (batch_stop_count() > 0 && code > 128);
   js->done = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
   js->failed = !js->done && !stopped;
   if (js->done)
@@ -452,7 +453,7 @@ static cli_child_next job_ended(void *ctx, size_t i, int status) {
     printf("%s: failed with exit code %d (%.1f s); see %s/logs/%s.log\n", name,
            code, secs, R->s->out, name);
   fflush(stdout);
-  return CLI_CHILD_DONE;
+  return BATCH_CHILD_DONE;
 }
 
 /* ------------------------------------------------------------ the jobs -- */
@@ -471,25 +472,20 @@ static double lock_wait_seconds(void) {
                                                                          : w;
 }
 
-/* Waits, polling, until no other process holds dir's lock or the deadline
- * passes; true when it is free. */
-static bool wait_for_dir(const sweep_run_ctx *R, size_t i, const char *dir,
-                         double deadline) {
-  if (!drumca_rundir_busy(dir))
-    return true;
-  print_prefix(R);
+/* Job i's directory is busy (a batch_wait_free callback): says so. */
+typedef struct busy_note {
+  const sweep_run_ctx *R;
+  size_t i;
+  const char *dir;
+} busy_note;
+
+static void say_waiting(void *ctx, double left) {
+  const busy_note *b = ctx;
+  print_prefix(b->R);
   printf("%s: %s is in use by another drumca process; waiting for it (up "
          "to %.0f s)\n",
-         R->s->job[i].name, dir,
-         deadline > cli_now() ? deadline - cli_now() : 0.0);
+         b->R->s->job[b->i].name, b->dir, left);
   fflush(stdout);
-  const struct timespec poll = {0, 100000000}; /* 0.1 s */
-  while (drumca_rundir_busy(dir)) {
-    if (cli_now() >= deadline)
-      return false;
-    nanosleep(&poll, NULL);
-  }
-  return true;
 }
 
 /* Plans this rank's jobs (job i is rank i % size's), runs those left to do
@@ -500,22 +496,27 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
                     const char *spec) {
   job_state *js = calloc(s->njobs, sizeof *js);
   size_t *queue = calloc(s->njobs, sizeof *queue);
-  sweep_run_ctx R = {s, js, cli_child_environment(), rank, size, 0, 0};
-  if (js == NULL || queue == NULL || R.env == NULL) {
+  size_t *mine = calloc(s->njobs + 1, sizeof *mine);
+  sweep_run_ctx R = {s, js, batch_child_environment(), rank, size, 0, 0};
+  if (js == NULL || queue == NULL || mine == NULL || R.env == NULL) {
     cli_error("out of memory");
     free(js);
     free(queue);
+    free(mine);
     free(R.env);
     return CLI_EXIT_FAILURE;
   }
+  const size_t nmine = batch_share(s->njobs, rank, size, mine);
   size_t nqueue = 0, ndone = 0, nresume = 0, nbusy = 0;
-  const double deadline = cli_now() + lock_wait_seconds();
-  for (size_t i = (size_t)rank; i < s->njobs; i += (size_t)size) {
+  const double deadline = batch_now() + lock_wait_seconds();
+  for (size_t k = 0; k < nmine; k++) {
+    const size_t i = mine[k];
     char dir[SWEEP_DIR_LEN];
     job_dir(s, i, dir, sizeof dir);
     /* A directory in use is looked at only once it is free: its run.json
      * and checkpoint are those of a process still writing them. */
-    if (!wait_for_dir(&R, i, dir, deadline)) {
+    busy_note note = {&R, i, dir};
+    if (!batch_wait_free(dir, deadline, say_waiting, &note)) {
       report_busy(&R, i);
       nbusy++;
       continue;
@@ -524,14 +525,14 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
     drumca_config cfg;
     drumca_error err;
     sweep_job_config(s, &s->job[i], &cfg, &err); /* the spec validated it */
-    js[i].act = cli_plan_run(dir, &cfg, NULL, &why);
+    js[i].act = batch_plan_run(dir, &cfg, NULL, &why);
     drumca_config_free(&cfg);
-    if (js[i].act == CLI_PLAN_KEEP) {
+    if (js[i].act == BATCH_PLAN_KEEP) {
       js[i].done = true;
       ndone++;
       continue;
     }
-    nresume += js[i].act == CLI_PLAN_RESUME;
+    nresume += js[i].act == BATCH_PLAN_RESUME;
     queue[nqueue++] = i;
     if (why != NULL) {
       print_prefix(&R);
@@ -549,8 +550,8 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
          jobs);
   fflush(stdout);
 
-  const cli_child_ops ops = {&R, start_job, job_ended};
-  if (!cli_run_children(s->njobs, queue, nqueue, jobs, &ops)) {
+  const batch_child_ops ops = {&R, start_job, job_ended};
+  if (!batch_run_children(s->njobs, queue, nqueue, jobs, &ops)) {
     cli_error("out of memory");
     for (size_t k = 0; k < nqueue; k++)
       js[queue[k]].failed = true;
@@ -558,7 +559,8 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
 
   size_t left = 0, failed = 0;
   nbusy = 0;
-  for (size_t i = (size_t)rank; i < s->njobs; i += (size_t)size) {
+  for (size_t k = 0; k < nmine; k++) {
+    const size_t i = mine[k];
     left += !js[i].done && !js[i].failed;
     failed += js[i].failed && !js[i].busy;
     nbusy += js[i].busy;
@@ -568,8 +570,8 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
     print_prefix(&R);
     printf("stopped by %s with %zu job(s) not finished; run 'drumca sweep "
            "%s' again to resume\n",
-           cli_signal_name(cli_stop_last()), left, spec);
-    code = cli_stop_count() > 1 ? 128 + cli_stop_last() : CLI_EXIT_STOPPED;
+           batch_signal_name(batch_stop_last()), left, spec);
+    code = batch_stop_code();
   } else if (failed > 0 || nbusy > 0) {
     if (failed > 0) {
       print_prefix(&R);
@@ -587,6 +589,7 @@ static int run_jobs(const sweep_spec *s, int jobs, int rank, int size,
   free(R.env);
   free(js);
   free(queue);
+  free(mine);
   return code;
 }
 

@@ -29,9 +29,9 @@
 #ifdef __linux__
 #include <sys/prctl.h>
 
-/* The pid in CLI_PARENT_PID_ENV, or 0 when it is unset or not a pid. */
+/* The pid in BATCH_PARENT_PID_ENV, or 0 when it is unset or not a pid. */
 static pid_t named_parent(void) {
-  const char *v = getenv(CLI_PARENT_PID_ENV);
+  const char *v = getenv(BATCH_PARENT_PID_ENV);
   if (v == NULL || *v == '\0')
     return 0;
   char *end = NULL;
@@ -102,7 +102,7 @@ static void arm_rank(void) {
 
 void cli_parent_death_arm(void) {
   const pid_t parent = named_parent();
-  unsetenv(CLI_PARENT_PID_ENV);
+  unsetenv(BATCH_PARENT_PID_ENV);
   if (parent != 0)
     arm_job(parent);
   else if (getenv("OMPI_COMM_WORLD_SIZE") != NULL)

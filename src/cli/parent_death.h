@@ -5,7 +5,7 @@
  * that writes into the directory a rerun of the parent works in.
  *
  * Invariant: the death signal is asked for only when the environment says
- * who the managing parent is (CLI_PARENT_PID_ENV set by the sweep in its
+ * who the managing parent is (BATCH_PARENT_PID_ENV set by the sweep in its
  * child's environment alone, or an Open MPI launcher's variables); a
  * `drumca run` a user typed, nohup'd or not, keeps running when its shell
  * goes away.
@@ -13,12 +13,11 @@
 #ifndef DRUMCA_CLI_PARENT_DEATH_H
 #define DRUMCA_CLI_PARENT_DEATH_H
 
-/* The environment variable through which a sweep gives its child the
- * sweep's pid (decimal). */
-#define CLI_PARENT_PID_ENV "DRUMCA_PARENT_PID"
+/* BATCH_PARENT_PID_ENV: the child's side of batch/children.h's contract. */
+#include "batch/children.h"
 
 /* Called first thing in main, before any handler is installed or any file
- * is touched. A sweep's job (CLI_PARENT_PID_ENV) gets one SIGTERM when the
+ * is touched. A sweep's job (BATCH_PARENT_PID_ENV) gets one SIGTERM when the
  * sweep dies, even by SIGKILL: the runner's stop, which finishes the step,
  * writes a checkpoint and exits 4, so the sweep run again resumes it (the
  * kernel's death signal is a real-time one, whose handler passes the

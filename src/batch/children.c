@@ -21,15 +21,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "drumca/checkpoint.h"
-#include "drumca/config.h"
-#include "drumca/runinfo.h"
-#include "io/text_file.h"
-#include "parent_death.h"
-
-#include <cjson/cJSON.h>
-
 extern char **environ;
 
 /* The environment of a child: this one without the variables through which
@@ -38,13 +29,15 @@ extern char **environ;
  * as a copy of this rank), and with passive OpenMP waiting unless the user
  * chose (spinning threads of concurrent sector-mode runs would steal each
  * other's cores: many times slower on a busy machine, no cost on an idle
- * one), and with this process's pid in CLI_PARENT_PID_ENV, so that the
+ * one), and with this process's pid in BATCH_PARENT_PID_ENV, so that the
  * child ends with it even when it is killed (parent_death.h). */
-char **cli_child_environment(void) {
-  static const char *const drop[] = {
-      "OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL", CLI_PARENT_PID_ENV "="};
+char **batch_child_environment(void) {
+  static const char *const drop[] = {"OMPI_",     "PMIX_",
+                                     "PMI_",      "HYDRA_",
+                                     "MPI_LOCAL", BATCH_PARENT_PID_ENV "="};
   static char parent[64];
-  snprintf(parent, sizeof parent, "%s=%ld", CLI_PARENT_PID_ENV, (long)getpid());
+  snprintf(parent, sizeof parent, "%s=%ld", BATCH_PARENT_PID_ENV,
+           (long)getpid());
   size_t n = 0;
   while (environ != NULL && environ[n] != NULL)
     n++;
@@ -77,8 +70,8 @@ static void stop_set(sigset_t *set) {
   sigaddset(set, SIGUSR1);
 }
 
-int cli_child_spawn(const char *log_path, char *const argv[], char *const env[],
-                    pid_t *pid) {
+int batch_child_spawn(const char *log_path, char *const argv[],
+                      char *const env[], pid_t *pid) {
   FILE *lf = fopen(log_path, "a");
   if (lf == NULL)
     return errno;
@@ -113,7 +106,7 @@ int cli_child_spawn(const char *log_path, char *const argv[], char *const env[],
   return rc;
 }
 
-int cli_child_exit_code(int status) {
+int batch_child_exit_code(int status) {
   if (WIFEXITED(status))
     return WEXITSTATUS(status);
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
@@ -134,10 +127,10 @@ static void on_stop(int sig) {
 /* SIGCHLD only has to end sigsuspend. */
 static void on_child(int sig) { (void)sig; }
 
-int cli_stop_count(void) { return (int)g_signals; }
-int cli_stop_last(void) { return (int)g_last_signal; }
+int batch_stop_count(void) { return (int)g_signals; }
+int batch_stop_last(void) { return (int)g_last_signal; }
 
-const char *cli_signal_name(int sig) {
+const char *batch_signal_name(int sig) {
   return sig == SIGTERM   ? "SIGTERM"
          : sig == SIGINT  ? "SIGINT"
          : sig == SIGUSR1 ? "SIGUSR1"
@@ -149,7 +142,7 @@ const char *cli_signal_name(int sig) {
  * child goes back in front of the head, where the slot it was taken from
  * is free. */
 static void run_queue(size_t *q, size_t head, size_t tail, pid_t *pid,
-                      size_t njobs, int jobs, const cli_child_ops *ops,
+                      size_t njobs, int jobs, const batch_child_ops *ops,
                       const sigset_t *wait_mask) {
   int running = 0, forwarded = 0;
   for (;;) {
@@ -160,10 +153,10 @@ static void run_queue(size_t *q, size_t head, size_t tail, pid_t *pid,
         if (pid[i] == p) {
           pid[i] = 0;
           running--;
-          const cli_child_next next = ops->ended(ops->ctx, i, status);
-          if (next == CLI_CHILD_AGAIN)
+          const batch_child_next next = ops->ended(ops->ctx, i, status);
+          if (next == BATCH_CHILD_AGAIN)
             q[tail++] = i;
-          else if (next == CLI_CHILD_NEXT)
+          else if (next == BATCH_CHILD_NEXT)
             q[--head] = i;
           break;
         }
@@ -184,8 +177,8 @@ static void run_queue(size_t *q, size_t head, size_t tail, pid_t *pid,
   }
 }
 
-bool cli_run_children(size_t njobs, const size_t *queue, size_t n, int jobs,
-                      const cli_child_ops *ops) {
+bool batch_run_children(size_t njobs, const size_t *queue, size_t n, int jobs,
+                        const batch_child_ops *ops) {
   /* Each job can be queued twice (AGAIN). */
   size_t *q = malloc((2 * n + 1) * sizeof *q);
   pid_t *pid = calloc(njobs + 1, sizeof *pid);
@@ -229,53 +222,4 @@ bool cli_run_children(size_t njobs, const size_t *queue, size_t n, int jobs,
   free(q);
   free(pid);
   return true;
-}
-
-/* ------------------------------------------------------------ planning -- */
-
-/* The parameters object of run.json without what does not change a run's
- * result or belongs to where it lies: the thread count and the path. */
-static cJSON *comparable(cJSON *params) {
-  cJSON_DeleteItemFromObjectCaseSensitive(params, "threads");
-  cJSON_DeleteItemFromObjectCaseSensitive(params, "out");
-  return params;
-}
-
-cli_plan cli_plan_run(const char *dir, const drumca_config *cfg,
-                      bool *overflowed, const char **why) {
-  *why = NULL;
-  char path[DRUMCA_PATH_MAX + 32];
-  snprintf(path, sizeof path, "%s/run.json", dir);
-  cJSON *info = NULL;
-  drumca_error ignored;
-  if (drumca_read_json_file(path, &info, &ignored) != DRUMCA_OK) {
-    if (access(path, F_OK) == 0)
-      *why = "its run.json cannot be read";
-    return CLI_PLAN_START;
-  }
-  char *text = drumca_runinfo_parameters_text(cfg);
-  cJSON *want = text != NULL ? cJSON_Parse(text) : NULL;
-  free(text);
-  cJSON *have = cJSON_GetObjectItemCaseSensitive(info, "parameters");
-  const cJSON *status = cJSON_GetObjectItemCaseSensitive(info, "status");
-  cli_plan plan = CLI_PLAN_START;
-  if (want == NULL || !cJSON_IsObject(have) ||
-      !cJSON_Compare(comparable(want), comparable(have), true)) {
-    *why = "its run.json holds other parameters";
-  } else if (cJSON_IsString(status) &&
-             (strcmp(status->valuestring, "completed") == 0 ||
-              strcmp(status->valuestring, "overflow") == 0)) {
-    plan = CLI_PLAN_KEEP;
-    if (overflowed != NULL)
-      *overflowed = strcmp(status->valuestring, "overflow") == 0;
-  } else {
-    snprintf(path, sizeof path, "%s/%s", dir, DRUMCA_CHECKPOINT_FILE);
-    if (access(path, F_OK) == 0)
-      plan = CLI_PLAN_RESUME;
-    else
-      *why = "it stopped without a checkpoint";
-  }
-  cJSON_Delete(want);
-  cJSON_Delete(info);
-  return plan;
 }
