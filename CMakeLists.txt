@@ -176,6 +176,22 @@ target_include_directories(drumca_batch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(drumca_batch PUBLIC drumca)
 
+# The reproduction room (src/reproduce/): drumca reproduce's scenarios,
+# jobs, claims and its one Markdown/HTML report writer, on the batch room
+# and the analysis; below the CLI, it never prints or exits (not installed).
+add_library(drumca_reproduce STATIC
+  src/reproduce/scenarios.c
+  src/reproduce/jobs.c
+  src/reproduce/claims.c
+  src/reproduce/report.c
+  src/reproduce/outdir.c
+)
+target_compile_options(drumca_reproduce PRIVATE ${DRUMCA_WARNINGS})
+target_include_directories(drumca_reproduce PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(drumca_reproduce PUBLIC drumca_batch drumca_analysis
+                      drumca)
+
 add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/drive.c src/cli/cmd_resume.c src/cli/cmd_plot.c
                src/cli/cmd_bench.c src/cli/progress.c
@@ -188,7 +204,7 @@ target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
 target_sources(drumca_cli PRIVATE bench/straightforward.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot
-                      drumca_batch)
+                      drumca_reproduce drumca_batch)
 # The program reaches the library's one whole-file and JSON reader
 # (src/io/text_file.h).
 target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src

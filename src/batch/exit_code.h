@@ -9,6 +9,8 @@
 #ifndef DRUMCA_BATCH_EXIT_CODE_H
 #define DRUMCA_BATCH_EXIT_CODE_H
 
+#include "drumca/status.h"
+
 /* The names keep the CLI_ prefix: they are the program's codes. */
 enum {
   CLI_EXIT_OK = 0,
@@ -18,5 +20,15 @@ enum {
   CLI_EXIT_STOPPED = 4   /* stopped by SIGINT/SIGTERM, checkpoint written */
 };
 /* A second SIGINT/SIGTERM exits at once with 128 + the signal's number. */
+
+/* The exit code of a library failure: 2 for what the user can change
+ * (DRUMCA_EINVAL, DRUMCA_EFORMAT), 3 for an overflow, 1 otherwise (0 for
+ * DRUMCA_OK). */
+static inline int cli_exit_code(drumca_status st) {
+  return st == DRUMCA_OK                               ? CLI_EXIT_OK
+         : st == DRUMCA_EINVAL || st == DRUMCA_EFORMAT ? CLI_EXIT_USAGE
+         : st == DRUMCA_EOVERFLOW                      ? CLI_EXIT_OVERFLOW
+                                                       : CLI_EXIT_FAILURE;
+}
 
 #endif

@@ -87,6 +87,10 @@ size_t batch_share(size_t total, int rank, int size, size_t *mine) {
   return n;
 }
 
+bool batch_stopped(int code) {
+  return code == CLI_EXIT_STOPPED || (batch_stop_count() > 0 && code > 128);
+}
+
 int batch_stop_code(void) {
   return batch_stop_count() > 1 ? 128 + batch_stop_last() : CLI_EXIT_STOPPED;
 }

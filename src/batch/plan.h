@@ -42,6 +42,10 @@ bool batch_wait_free(const char *dir, double deadline,
  * returns their count. */
 size_t batch_share(size_t total, int rank, int size, size_t *mine);
 
+/* Whether a child's exit code says a stop signal stopped it: exit 4 (its
+ * checkpoint written), or killed by a signal after a stop signal came. */
+bool batch_stopped(int code);
+
 /* The exit code of a batch that a stop signal ended (batch_stop_count() >
  * 0): CLI_EXIT_STOPPED, or 128 + the last signal after a second one. */
 int batch_stop_code(void);

@@ -437,8 +437,7 @@ static batch_child_next job_ended(void *ctx, size_t i, int status) {
     js->act = BATCH_PLAN_START;
     return BATCH_CHILD_AGAIN;
   }
-  const bool stopped =
-      code == CLI_EXIT_STOPPED || (batch_stop_count() > 0 && code > 128);
+  const bool stopped = batch_stopped(code);
   js->done = code == CLI_EXIT_OK || code == CLI_EXIT_OVERFLOW;
   js->failed = !js->done && !stopped;
   if (js->done)

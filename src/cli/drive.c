@@ -50,13 +50,6 @@ void cli_install_stop_signals(void) {
   sigaction(SIGXFSZ, &sa, NULL);
 }
 
-int cli_exit_code(drumca_status st) {
-  return st == DRUMCA_OK                               ? CLI_EXIT_OK
-         : st == DRUMCA_EINVAL || st == DRUMCA_EFORMAT ? CLI_EXIT_USAGE
-         : st == DRUMCA_EOVERFLOW                      ? CLI_EXIT_OVERFLOW
-                                                       : CLI_EXIT_FAILURE;
-}
-
 static int poll_stop(void *ctx) {
   (void)ctx;
   return (int)stop_requested;

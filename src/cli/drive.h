@@ -15,9 +15,8 @@
 #include "drumca/run.h"
 #include "drumca/status.h"
 
-/* The exit code of a library failure: 2 for what the user can change
- * (DRUMCA_EINVAL, DRUMCA_EFORMAT), 3 for an overflow, 1 otherwise. */
-int cli_exit_code(drumca_status st);
+/* cli_exit_code: batch/exit_code.h. */
+#include "batch/exit_code.h"
 
 /* Installs the handlers of SIGINT, SIGTERM, SIGHUP and SIGUSR1 (the first
  * asks the run to stop after its step, a second exits at once) and ignores

@@ -164,16 +164,22 @@ void repro_arg(repro_argv *a, const char *fmt, ...)
 int repro_sectors_for(int ny);
 int repro_ny_of(const repro *R, const repro_scenario *s);
 /* A run's directory, log and criteria file, into buf. */
-void repro_run_dir(const repro *R, const repro_scenario *s, int seed,
-                   char *buf, size_t size);
-void repro_run_log(const repro *R, const repro_scenario *s, int seed,
-                   char *buf, size_t size);
+void repro_run_dir(const repro *R, const repro_scenario *s, int seed, char *buf,
+                   size_t size);
+void repro_run_log(const repro *R, const repro_scenario *s, int seed, char *buf,
+                   size_t size);
 void repro_crit_file(const repro *R, const repro_scenario *s, int seed,
                      char *buf, size_t size);
 /* The `drumca run` command line of a scenario's seed: only what the
  * scenario sets, and the seed. */
 void repro_run_args(const repro *R, const repro_scenario *s, int seed,
                     repro_argv *a);
+/* cfg (initialised by the caller) set from repro_run_args's command line,
+ * read as `drumca run` reads it (drumca_config_set for each flag, then
+ * drumca_config_validate); false when it cannot be. */
+struct drumca_config;
+bool repro_run_config(const repro *R, const repro_scenario *s, int seed,
+                      struct drumca_config *cfg);
 /* The figure families a scenario's seed 1 draws (drumca plot --only), or
  * NULL for none. */
 const char *repro_plot_only(const repro_scenario *s);
@@ -181,6 +187,10 @@ const char *repro_plot_only(const repro_scenario *s);
 drumca_criteria_opts repro_crit_opts(const repro *R, const repro_scenario *s);
 /* The work of a job's run, to start the longest first: slices x steps. */
 double repro_job_cost(const repro *R, const repro_job *j);
+
+/* claims.c. Whether the figures of seed 1 that the report's claims show
+ * (claims.h) are all in its figures/. */
+bool repro_have_figures(const repro *R, const repro_scenario *s);
 
 /* jobs.c. Lists every seed's job, the costliest first, and this rank's
  * share (batch_share); false when out of memory. */
