@@ -91,6 +91,11 @@ bool batch_stopped(int code) {
   return code == CLI_EXIT_STOPPED || (batch_stop_count() > 0 && code > 128);
 }
 
+bool batch_resume_refused(batch_plan act, int code, const char *dir) {
+  return act == BATCH_PLAN_RESUME && code == CLI_EXIT_USAGE &&
+         batch_stop_count() == 0 && !drumca_rundir_busy(dir);
+}
+
 int batch_stop_code(void) {
   return batch_stop_count() > 1 ? 128 + batch_stop_last() : CLI_EXIT_STOPPED;
 }

@@ -46,6 +46,13 @@ size_t batch_share(size_t total, int rank, int size, size_t *mine);
  * checkpoint written), or killed by a signal after a stop signal came. */
 bool batch_stopped(int code);
 
+/* Whether a job's child that resumed a checkpoint (act) and exited with
+ * `code` was refused the checkpoint (exit 2: one that does not check out),
+ * so that the job is to start again from the beginning: not after a stop
+ * signal, nor when another process took dir after the plan looked (that
+ * refusal is a busy directory, not a bad checkpoint). */
+bool batch_resume_refused(batch_plan act, int code, const char *dir);
+
 /* The exit code of a batch that a stop signal ended (batch_stop_count() >
  * 0): CLI_EXIT_STOPPED, or 128 + the last signal after a second one. */
 int batch_stop_code(void);

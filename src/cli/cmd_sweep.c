@@ -428,8 +428,7 @@ static batch_child_next job_ended(void *ctx, size_t i, int status) {
     report_busy(R, i);
     return BATCH_CHILD_DONE;
   }
-  if (js->act == BATCH_PLAN_RESUME && code == CLI_EXIT_USAGE &&
-      batch_stop_count() == 0) {
+  if (batch_resume_refused(js->act, code, dir)) {
     print_prefix(R);
     printf("%s: its checkpoint cannot be resumed (see %s/logs/%s.log); "
            "starting it again\n",

@@ -192,13 +192,11 @@ static batch_child_next job_ended(void *ctx, size_t i, int status) {
               batch_now() - j->t0);
     return BATCH_CHILD_DONE;
   }
-  /* A checkpoint that resume refuses (exit 2: one that does not check out)
-   * is started again from the beginning, as drumca sweep does; not when
-   * another process took the directory after the plan looked. */
+  /* A checkpoint that resume refuses is started again from the beginning,
+   * as drumca sweep does. */
   char dir[REPRO_PATH];
   repro_run_dir(R, s, j->seed, dir, sizeof dir);
-  if (!j->plotting && j->act == BATCH_PLAN_RESUME && code == CLI_EXIT_USAGE &&
-      batch_stop_count() == 0 && !drumca_rundir_busy(dir)) {
+  if (!j->plotting && batch_resume_refused(j->act, code, dir)) {
     repro_say(R,
               "%s seed %d: its checkpoint cannot be resumed (see "
               "logs/%s_s%d.log); starting it again",
