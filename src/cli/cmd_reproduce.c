@@ -238,7 +238,7 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
  * wait to learn whether it refused (every rank then exits with its code);
  * every rank plans its own jobs from the files (the same plan on any
  * number of ranks, as each run's files are its own); rank 0 prepares DIR;
- * the runs are shared out (run_all); rank 0 writes the report once every
+ * the runs are shared out (repro_run_all); rank 0 writes the report once every
  * rank's runs are over, then reproduce.json's status, and every rank exits
  * with its code. */
 static int reproduce(repro *R, int argc, char **argv) {
