@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "batch/plan.h"
 #include "cli.h"
 #include "cli_mpi.h"
 #include "drumca/run.h"
@@ -38,15 +39,10 @@ int cli_make_dirs(const char *path) {
 }
 
 int cli_check_own_dir(const char *path) {
-  struct stat sb;
-  if (lstat(path, &sb) != 0 || S_ISDIR(sb.st_mode))
+  drumca_error err;
+  if (batch_check_own_dir(path, &err) == DRUMCA_OK)
     return -1;
-  if (S_ISLNK(sb.st_mode))
-    cli_error("'%s' is a symbolic link: drumca follows no link inside its "
-              "output; remove it first",
-              path);
-  else
-    cli_error("'%s' exists and is not a directory; remove it first", path);
+  cli_error("%s", err.msg);
   return CLI_EXIT_USAGE;
 }
 
