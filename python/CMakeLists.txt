@@ -5,6 +5,9 @@ Python3_add_library(drumca_python MODULE WITH_SOABI drumcamodule.c)
 set_target_properties(drumca_python PROPERTIES OUTPUT_NAME drumca
   C_VISIBILITY_PRESET hidden)
 target_link_libraries(drumca_python PRIVATE drumca Python3::NumPy)
+# The loaders open files as the library's readers do (io/text_file.h's
+# drumca_open_regular), an internal header of the static library.
+target_include_directories(drumca_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The project's warnings, all of them: Python's and numpy's headers are
 # system headers (-isystem), so their own code does not warn.
 target_compile_options(drumca_python PRIVATE ${DRUMCA_WARNINGS})

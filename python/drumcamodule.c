@@ -25,6 +25,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <omp.h>
 #include <signal.h>
 #include <stdbool.h>
@@ -32,12 +33,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "drumca/config.h"
 #include "drumca/observe.h"
 #include "drumca/run.h"
 #include "drumca/sim.h"
 #include "drumca/status.h"
+#include "io/text_file.h"
 
 static PyObject *drumca_overflow_error; /* drumca.OverflowError */
 
@@ -514,37 +517,33 @@ static int path_stat(PyObject *path, struct stat *st) {
   return -1;
 }
 
-/* The regular file `path`, which must exist: 0, or -1 with OSError. */
-static int require_file(PyObject *path) {
-  struct stat st;
-  int e = path_stat(path, &st);
-  if (e < 0)
-    return -1;
-  if (e == 0) {
-    errno = ENOENT;
+/* The regular file `path` opened for reading as the library opens every
+ * file it reads (drumca_open_regular: a FIFO or a device is refused at
+ * once, never waited on); the caller fcloses it. NULL with OSError: from
+ * errno naming the path when it cannot be opened, the library's line when
+ * it is not a regular file. */
+static FILE *open_file(PyObject *path) {
+  PyObject *b = PyUnicode_EncodeFSDefault(path);
+  if (b == NULL)
+    return NULL;
+  FILE *f = NULL;
+  drumca_error err;
+  const drumca_status st =
+      drumca_open_regular(PyBytes_AS_STRING(b), NULL, &f, &err);
+  Py_DECREF(b);
+  if (st == DRUMCA_EIO)
     PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-    return -1;
-  }
-  if (S_ISDIR(st.st_mode)) {
-    errno = EISDIR;
-    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-    return -1;
-  }
-  return 0;
+  else if (st != DRUMCA_OK)
+    PyErr_SetString(PyExc_OSError, err.msg);
+  return f;
 }
 
 /* The whole file as a malloc'd NUL-terminated buffer (*len bytes before the
  * NUL); NULL with OSError or MemoryError. */
 static char *read_whole(PyObject *path, size_t *len) {
-  PyObject *b = PyUnicode_EncodeFSDefault(path);
-  if (b == NULL)
+  FILE *f = open_file(path);
+  if (f == NULL)
     return NULL;
-  FILE *f = fopen(PyBytes_AS_STRING(b), "rb");
-  Py_DECREF(b);
-  if (f == NULL) {
-    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
-    return NULL;
-  }
   size_t cap = 4096, n = 0;
   char *buf = malloc(cap);
   for (;;) {
@@ -613,25 +612,43 @@ static void malformed(PyObject *path, const char *what) {
 }
 
 /* numpy.load(path, allow_pickle=False), which must give an ndarray: a
- * missing file is OSError, anything numpy cannot read is ValueError. */
+ * missing file is OSError, anything numpy cannot read is ValueError.
+ * numpy reads the file open_file opened (its own open would wait on a
+ * FIFO). */
 static PyObject *load_npy(PyObject *path) {
-  if (require_file(path) < 0)
+  FILE *f = open_file(path);
+  if (f == NULL)
     return NULL;
+  const int fd = fcntl(fileno(f), F_DUPFD_CLOEXEC, 0);
+  fclose(f);
+  if (fd < 0) {
+    PyErr_SetFromErrnoWithFilenameObject(PyExc_OSError, path);
+    return NULL;
+  }
+  PyObject *file = PyFile_FromFd(fd, NULL, "rb", -1, NULL, NULL, NULL, 1);
+  if (file == NULL) {
+    close(fd);
+    return NULL;
+  }
   PyObject *np = PyImport_ImportModule("numpy");
-  if (np == NULL)
-    return NULL;
-  PyObject *load = PyObject_GetAttrString(np, "load");
-  Py_DECREF(np);
-  if (load == NULL)
-    return NULL;
-  PyObject *args = PyTuple_Pack(1, path);
+  PyObject *load = np != NULL ? PyObject_GetAttrString(np, "load") : NULL;
+  Py_XDECREF(np);
+  PyObject *args = PyTuple_Pack(1, file);
   PyObject *kw = Py_BuildValue("{s:O}", "allow_pickle", Py_False);
   PyObject *a = NULL;
-  if (args != NULL && kw != NULL)
+  if (load != NULL && args != NULL && kw != NULL)
     a = PyObject_Call(load, args, kw);
   Py_XDECREF(args);
   Py_XDECREF(kw);
-  Py_DECREF(load);
+  Py_XDECREF(load);
+  /* Closed whatever numpy did; close() must not run with numpy's exception
+   * pending, and a read-only file's close loses nothing when it fails. */
+  PyObject *type, *value, *tb;
+  PyErr_Fetch(&type, &value, &tb);
+  Py_XDECREF(PyObject_CallMethod(file, "close", NULL));
+  Py_DECREF(file);
+  PyErr_Clear();
+  PyErr_Restore(type, value, tb);
   if (a == NULL) {
     if (PyErr_ExceptionMatches(PyExc_MemoryError) ||
         PyErr_ExceptionMatches(PyExc_KeyboardInterrupt))
@@ -650,8 +667,6 @@ static PyObject *load_npy(PyObject *path) {
 
 /* run.json parsed by json.loads; it must hold a JSON object. */
 static PyObject *load_json(PyObject *path) {
-  if (require_file(path) < 0)
-    return NULL;
   size_t len;
   char *buf = read_whole(path, &len);
   if (buf == NULL)
@@ -710,8 +725,6 @@ static size_t split_csv(char *line, char **fields, size_t max) {
  * a dict name -> float64 array (length 0 when only the header is there). */
 static PyObject *load_csv(PyObject *path) {
   enum { MAX_COLS = 64 };
-  if (require_file(path) < 0)
-    return NULL;
   size_t len;
   char *buf = read_whole(path, &len);
   if (buf == NULL)

@@ -422,6 +422,34 @@ def assert_same_run(a, b):
     assert ja == jb
 
 
+def test_load_fifo(workdir):
+    """A FIFO in a run directory is refused at once (OSError, one line
+    naming it), never waited on: each load runs in a child with a timeout,
+    so that a loader that blocks fails instead of hanging."""
+    out = load_run(workdir, "load_fifo")
+    for name, call in [("run.json", "drumca.load(d)"),
+                       ("timeseries.csv", "drumca.load(d)"),
+                       ("rho_y.npy", "drumca.load(d)"),
+                       ("grad_h.npy", "drumca.load(d)"),
+                       ("sigma_10.npy", "drumca.load_snapshot(d, 10)")]:
+        bad = os.path.join(workdir, "load_fifo_bad")
+        shutil.rmtree(bad, ignore_errors=True)
+        shutil.copytree(out, bad)
+        path = os.path.join(bad, name)
+        os.remove(path)
+        os.mkfifo(path)
+        code = ("import drumca, sys\nd = sys.argv[1]\ntry:\n    " + call +
+                "\nexcept OSError as e:\n    print(e)\n")
+        try:
+            r = subprocess.run([sys.executable, "-c", code, bad],
+                               capture_output=True, text=True, timeout=20,
+                               stdin=subprocess.DEVNULL)
+        except subprocess.TimeoutExpired:
+            pytest.fail(f"a FIFO as {name}: the loader blocked")
+        assert r.returncode == 0, r.stderr
+        assert r.stdout == f"{path} is not a regular file (a FIFO)\n", r.stdout
+
+
 def test_run_matches_cli(workdir):
     if not DRUMCA_BIN:
         pytest.skip("DRUMCA_BIN is not set (run through ctest)")

@@ -59,6 +59,7 @@ target_link_libraries(write_fixtures PRIVATE drumca)
 add_executable(test_plot test_plot.c)
 target_compile_options(test_plot PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(test_plot PRIVATE drumca_plot PkgConfig::CMOCKA)
+target_include_directories(test_plot PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME test_plot COMMAND test_plot)
 add_test(NAME plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/plot_work)
@@ -82,6 +83,12 @@ add_test(NAME safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/safety_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/safety_work)
 set_tests_properties(safety PROPERTIES
   ENVIRONMENT "DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
+# No reader blocks (a FIFO, a directory, a device in a run directory, as
+# --config or a sweep spec), no figure reported written that is not whole
+# (a full disk, as root), no figure written through a temp-file link.
+add_test(NAME readers_nonblocking
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readers_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/readers_nb_work)
 
 # The CLI tests again with the program under valgrind memcheck (any error
 # or leak fails them); only where valgrind is installed, and not in the

@@ -86,7 +86,7 @@ expect_usage_error "relax with sectors" "not relax" run --slide-unit relax --sec
 printf 'slide-unit = relax\nrelax-cap = -3\n' >cap.ini
 expect_usage_error "relax cap in a config file" "cap.ini:2: relax-cap" run --config cap.ini
 mkdir -p adir.ini
-expect_usage_error "directory as config" "Is a directory" run --config adir.ini
+expect_usage_error "directory as config" "is not a regular file (a directory)" run --config adir.ini
 printf 'nx = 10\nthis line is wrong\n' >broken.ini
 expect_usage_error "corrupt config" "broken.ini:2" run --config broken.ini
 printf 'nx = 11\n' >odd.ini

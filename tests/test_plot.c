@@ -2,7 +2,8 @@
  * test_plot.c: the plot module's readers and derived quantities, without
  * drawing: the CSV table keyed by column name (good files and every kind of
  * bad one), the B-core height of a column, the plateaus of a profile, the
- * --only parser, and run loading on a missing or foreign directory.
+ * --only parser, run loading on a missing or foreign directory, and the
+ * check that a figure's file is whole (PNG, SVG, PDF, good and cut short).
  * (tests/plot_test.sh draws every figure of a real run.)
  */
 #define _XOPEN_SOURCE 700
@@ -18,8 +19,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <zlib.h>
 
 #include "drumca/plot.h"
+#include "plot/plot_internal.h"
 #include "tempdir.h"
 
 typedef struct fixture {
@@ -295,6 +298,83 @@ static void test_run_missing(void **state) {
   drumca_plot_run_free(NULL);
 }
 
+/* ------------------------------------------------------ whole figures -- */
+
+/* Appends a PNG chunk (length, type, data, CRC) at buf + *n. */
+static void png_chunk(unsigned char *buf, size_t *n, const char *type,
+                      const unsigned char *data, uint32_t len) {
+  unsigned char *p = buf + *n;
+  p[0] = (unsigned char)(len >> 24);
+  p[1] = (unsigned char)(len >> 16);
+  p[2] = (unsigned char)(len >> 8);
+  p[3] = (unsigned char)len;
+  memcpy(p + 4, type, 4);
+  if (len > 0)
+    memcpy(p + 8, data, len);
+  const uint32_t crc = (uint32_t)crc32(0L, p + 4, len + 4);
+  p[8 + len] = (unsigned char)(crc >> 24);
+  p[9 + len] = (unsigned char)(crc >> 16);
+  p[10 + len] = (unsigned char)(crc >> 8);
+  p[11 + len] = (unsigned char)crc;
+  *n += 12 + len;
+}
+
+/* Whole, and not whole cut at any length (or a byte changed, or bytes
+ * after the end that are not white space). */
+static void expect_whole_only_at(const unsigned char *buf, size_t n,
+                                 drumca_plot_format fmt) {
+  assert_true(plot_file_whole(buf, n, fmt));
+  for (size_t k = 0; k < n; k++)
+    assert_false(plot_file_whole(buf, k, fmt));
+  unsigned char more[512];
+  assert_true(n + 2 <= sizeof more);
+  memcpy(more, buf, n);
+  more[n] = 'x';
+  assert_false(plot_file_whole(more, n + 1, fmt));
+}
+
+static void test_file_whole(void **state) {
+  (void)state;
+  unsigned char png[256];
+  size_t n = 0;
+  memcpy(png, "\x89PNG\r\n\x1a\n", 8);
+  n = 8;
+  const unsigned char ihdr[13] = {0, 0, 0, 1, 0, 0, 0, 1, 8, 2, 0, 0, 0};
+  const unsigned char idat[12] = {0x78, 0x9c, 0x63, 0xf8, 0xcf, 0xc0,
+                                  0,    0,    0x03, 0x01, 0x01, 0};
+  png_chunk(png, &n, "IHDR", ihdr, sizeof ihdr);
+  png_chunk(png, &n, "IDAT", idat, sizeof idat);
+  png_chunk(png, &n, "IEND", NULL, 0);
+  /* The IEND chunk every PNG ends with: length 0, "IEND", its CRC. */
+  assert_memory_equal(png + n - 12, "\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  expect_whole_only_at(png, n, DRUMCA_PLOT_PNG);
+  assert_false(plot_file_whole(png, n, DRUMCA_PLOT_SVG));
+  /* A byte lost in the middle: the IDAT chunk's CRC no longer holds. */
+  png[8 + 25 + 9] ^= 1;
+  assert_false(plot_file_whole(png, n, DRUMCA_PLOT_PNG));
+  png[8 + 25 + 9] ^= 1;
+  /* IEND where IHDR must be. */
+  unsigned char bare[20];
+  size_t m = 8;
+  memcpy(bare, png, 8);
+  png_chunk(bare, &m, "IEND", NULL, 0);
+  assert_false(plot_file_whole(bare, m, DRUMCA_PLOT_PNG));
+
+  const char *svg = "<?xml version=\"1.0\"?>\n<svg width=\"1\">\n</svg>\n";
+  expect_whole_only_at((const unsigned char *)svg, strlen(svg) - 1,
+                       DRUMCA_PLOT_SVG);
+  assert_true(plot_file_whole((const unsigned char *)svg, strlen(svg),
+                              DRUMCA_PLOT_SVG));
+  const char *pdf = "%PDF-1.5\n%\xb5\xed\n1 0 obj\nendobj\n%%EOF";
+  expect_whole_only_at((const unsigned char *)pdf, strlen(pdf),
+                       DRUMCA_PLOT_PDF);
+  const char *pdf_crlf = "%PDF-1.5\nstartxref\n9\n%%EOF\r\n";
+  assert_true(plot_file_whole((const unsigned char *)pdf_crlf, strlen(pdf_crlf),
+                              DRUMCA_PLOT_PDF));
+  assert_false(plot_file_whole((const unsigned char *)pdf_crlf,
+                               strlen(pdf_crlf), DRUMCA_PLOT_PNG));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_table_by_name, setup, teardown),
@@ -305,6 +385,7 @@ int main(void) {
       cmocka_unit_test(test_plateaus),
       cmocka_unit_test(test_select),
       cmocka_unit_test_setup_teardown(test_run_missing, setup, teardown),
+      cmocka_unit_test(test_file_whole),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "drumca/npy.h"
 #include "drumca/observe.h"
@@ -465,12 +466,11 @@ static drumca_status join(char *buf, const char *dir, const char *name,
   return DRUMCA_OK;
 }
 
+/* Whether path names anything: what is not a regular file is then refused
+ * by its reader (an open here would block on a FIFO). */
 static bool exists(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return false;
-  fclose(f);
-  return true;
+  struct stat sb;
+  return stat(path, &sb) == 0;
 }
 
 /* Reads an .npy of exactly ndim dims of the given shape into doubles. */
@@ -500,18 +500,20 @@ static drumca_status read_npy(const char *path, int ndim, const size_t *shape,
     free(v);
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
   }
-  FILE *f = fopen(path, "rb");
+  FILE *f = NULL;
+  st = drumca_open_regular(path, NULL, &f, err);
   size_t r = 0;
   if (f != NULL) {
     if (fseek(f, (long)offset, SEEK_SET) == 0)
       r = fread(raw, width, n, f);
     fclose(f);
+    if (r != n)
+      st = drumca_fail(err, DRUMCA_EFORMAT, "%s: truncated data", path);
   }
-  if (f == NULL || r != n) {
+  if (st != DRUMCA_OK) {
     free(raw);
     free(v);
-    return drumca_fail(err, f == NULL ? DRUMCA_EIO : DRUMCA_EFORMAT, "%s: %s",
-                       path, f == NULL ? strerror(errno) : "truncated data");
+    return st;
   }
   for (size_t i = 0; i < n; i++) {
     const unsigned char *p = raw + i * width;
@@ -585,10 +587,10 @@ static drumca_status load_runjson(const char *dir, drumca_criteria *c,
                        "'%s' is not a drumca run directory (no run.json)", dir);
   cJSON *root = NULL;
   st = drumca_read_json_file(path, &root, err);
-  if (st == DRUMCA_EIO || st == DRUMCA_ENOMEM)
-    return st;
+  if (st != DRUMCA_OK)
+    return st; /* its message says why: unreadable, not a file, not JSON */
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(root, "parameters");
-  if (root == NULL || !cJSON_IsObject(p)) {
+  if (!cJSON_IsObject(p)) {
     cJSON_Delete(root);
     return drumca_fail(err, DRUMCA_EFORMAT,
                        "%s: not JSON with a \"parameters\" object", path);

@@ -43,6 +43,7 @@
 #include "drumca/checkpoint.h"
 #include "drumca/runinfo.h"
 #include "io/atomic_file.h"
+#include "io/text_file.h"
 #include "parent_death.h"
 #include "drive.h"
 #include "drumca/run.h"
@@ -164,13 +165,14 @@ static int copy_spec(const char *spec, const char *out) {
   char path[DRUMCA_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/%s", out, SWEEP_MARK);
   drumca_error err;
-  FILE *in = fopen(spec, "rb");
-  if (in == NULL) {
-    cli_error("cannot read %s: %s", spec, strerror(errno));
-    return CLI_EXIT_FAILURE;
+  FILE *in = NULL;
+  drumca_status st = drumca_open_regular(spec, "sweep spec", &in, &err);
+  if (st != DRUMCA_OK) {
+    cli_error("%s", err.msg);
+    return cli_exit_code(st);
   }
   drumca_atomic_file af;
-  drumca_status st = drumca_atomic_open(&af, path, "wb", &err);
+  st = drumca_atomic_open(&af, path, "wb", &err);
   char buf[8192];
   size_t n;
   while (st == DRUMCA_OK && (n = fread(buf, 1, sizeof buf, in)) > 0)

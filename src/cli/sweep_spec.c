@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "drumca/runinfo.h"
+#include "io/text_file.h"
 
 /* ------------------------------------------------------------ helpers -- */
 
@@ -713,10 +714,10 @@ drumca_status sweep_spec_load(const char *path, sweep_spec *s,
   snprintf(s->out, sizeof s->out, "%s", "drumca-sweep");
   if ((s->path = dup_str(path)) == NULL)
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
-  FILE *f = fopen(path, "r");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot read sweep spec '%s': %s", path,
-                       strerror(errno));
+  FILE *f = NULL;
+  const drumca_status opened = drumca_open_regular(path, "sweep spec", &f, err);
+  if (opened != DRUMCA_OK)
+    return opened;
   spec_ctx c;
   memset(&c, 0, sizeof c);
   c.s = s;
@@ -733,8 +734,8 @@ drumca_status sweep_spec_load(const char *path, sweep_spec *s,
   for (size_t i = 0; i < s->nruns; i++)
     free(c.raw_runs[i]);
   free(c.raw_runs);
-  /* A directory given as the file ends its lines as EOF would (EISDIR);
-   * it must not pass for an empty spec. */
+  /* A read error ends the lines as EOF would; it must not pass for the end
+   * of the spec. */
   if (c.status == DRUMCA_OK && read_error)
     return drumca_fail(err, DRUMCA_EIO, "cannot read sweep spec '%s': %s", path,
                        strerror(read_errno != 0 ? read_errno : EIO));

@@ -32,6 +32,7 @@
 
 #include "atomic_file.h"
 #include "checkpoint_format.h"
+#include "text_file.h"
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
 #if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -620,28 +621,17 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
                                      drumca_checkpoint *out,
                                      drumca_error *err) {
   memset(out, 0, sizeof *out);
-  /* Opened without blocking and checked before the first read: a FIFO in
-   * the checkpoint's place would otherwise wait forever for a writer. */
-  const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open checkpoint %s: %s", path,
-                       strerror(errno));
-  struct stat sb;
-  if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
-    close(fd);
-    return drumca_fail(err, DRUMCA_EFORMAT,
-                       "checkpoint %s is not a regular file", path);
-  }
   FILE *f = NULL;
-  if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 ||
-      (f = fdopen(fd, "rb")) == NULL) {
-    const drumca_status failed =
-        drumca_fail(err, DRUMCA_EIO, "cannot open checkpoint %s: %s", path,
-                    strerror(errno));
-    close(fd);
-    return failed;
+  drumca_status st = drumca_open_regular(path, "checkpoint", &f, err);
+  if (st != DRUMCA_OK)
+    return st;
+  struct stat sb;
+  if (fstat(fileno(f), &sb) != 0) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot read checkpoint '%s': %s", path,
+                     strerror(errno));
+    fclose(f);
+    return st;
   }
-  drumca_status st = DRUMCA_OK;
   uint8_t prefix[CK_PREFIX];
   uint8_t *buf = NULL;
   /* The header's length must be the file's before its size is trusted for

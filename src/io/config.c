@@ -26,6 +26,7 @@
 
 #include "checkpoint_format.h"
 #include "settings.h"
+#include "text_file.h"
 
 static int compare_long(const void *a, const void *b) {
   const long x = *(const long *)a, y = *(const long *)b;
@@ -1028,11 +1029,11 @@ drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
 
 drumca_status drumca_config_load_ini(drumca_config *cfg, const char *path,
                                      drumca_error *err) {
-  FILE *f = fopen(path, "r");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot read config file '%s': %s",
-                       path, strerror(errno));
-  const drumca_status st = drumca_config_load_ini_file(cfg, f, path, err);
+  FILE *f = NULL;
+  drumca_status st = drumca_open_regular(path, "config file", &f, err);
+  if (st != DRUMCA_OK)
+    return st;
+  st = drumca_config_load_ini_file(cfg, f, path, err);
   fclose(f);
   return st;
 }

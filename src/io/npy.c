@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "text_file.h"
 
 /* The raw data is written as it lies in memory and labelled little-endian. */
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
@@ -585,11 +586,10 @@ drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
                                      size_t *data_offset, drumca_error *err) {
   if (path == NULL)
     return drumca_fail(err, DRUMCA_EINVAL, "npy: no path given");
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
-  drumca_status st = DRUMCA_OK;
+  FILE *f = NULL;
+  drumca_status st = drumca_open_regular(path, NULL, &f, err);
+  if (st != DRUMCA_OK)
+    return st;
   char *text = NULL;
   unsigned char prefix[NPY_PREFIX_LEN];
   if (fread(prefix, 1, sizeof prefix, f) != sizeof prefix) {

@@ -9,18 +9,69 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* What a file that is not regular is, for the message. */
+static const char *file_kind(mode_t mode) {
+  return S_ISDIR(mode)    ? "a directory"
+         : S_ISFIFO(mode) ? "a FIFO"
+         : S_ISSOCK(mode) ? "a socket"
+         : S_ISCHR(mode)  ? "a character device"
+         : S_ISBLK(mode)  ? "a block device"
+                          : "not a file";
+}
+
+drumca_status drumca_open_regular(const char *path, const char *what,
+                                  FILE **out, drumca_error *err) {
+  *out = NULL;
+  /* O_NONBLOCK: the open of a FIFO with no writer returns at once instead
+   * of waiting; the type is then checked on what was opened, not on a
+   * name that could change in between. */
+  const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  struct stat sb;
+  int failed = 0;
+  if (fd < 0 || fstat(fd, &sb) != 0)
+    failed = errno;
+  else if (!S_ISREG(sb.st_mode)) {
+    close(fd);
+    return what != NULL ? drumca_fail(err, DRUMCA_EFORMAT,
+                                      "%s '%s' is not a regular file (%s)",
+                                      what, path, file_kind(sb.st_mode))
+                        : drumca_fail(err, DRUMCA_EFORMAT,
+                                      "%s is not a regular file (%s)", path,
+                                      file_kind(sb.st_mode));
+  } else {
+    const int fl = fcntl(fd, F_GETFL);
+    if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) != 0 ||
+        (*out = fdopen(fd, "rb")) == NULL)
+      failed = errno;
+  }
+  if (failed == 0)
+    return DRUMCA_OK;
+  if (fd >= 0)
+    close(fd);
+  const drumca_status st =
+      what != NULL ? drumca_fail(err, DRUMCA_EIO, "cannot read %s '%s': %s",
+                                 what, path, strerror(failed))
+                   : drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
+                                 strerror(failed));
+  errno = failed;
+  return st;
+}
 
 drumca_status drumca_read_text_file(const char *path, char **out, size_t *len,
                                     drumca_error *err) {
   *out = NULL;
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
+  FILE *f = NULL;
+  const drumca_status opened = drumca_open_regular(path, NULL, &f, err);
+  if (opened != DRUMCA_OK)
+    return opened;
   size_t cap = 4096, n = 0;
   char *buf = malloc(cap);
   drumca_status st = DRUMCA_OK;

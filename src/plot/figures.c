@@ -6,11 +6,13 @@
  * Invariant: the data of a figure are read, checked and derived before
  * PLplot is started, so that drawing allocates nothing of ours and a PLplot
  * failure (plexit, caught by longjmp) leaks nothing; PLplot's own messages
- * go to a buffer (plsError), never to stderr; a PNG appears at its final
- * name only when PLplot finished it and it starts with the PNG signature.
+ * go to a buffer (plsError), never to stderr; a figure appears at its
+ * final name only when PLplot finished it, no write of it failed and the
+ * file is whole (plot_file_whole), else the old one is kept.
  */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* fopencookie */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <plplot.h>
 #include <setjmp.h>
@@ -18,6 +20,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
 
 #include "drumca/observe.h"
 #include "io/atomic_file.h"
@@ -95,14 +100,95 @@ typedef struct figure_dest {
   drumca_plot_format format;
 } figure_dest;
 
-/* Each format's PLplot device, file suffix and first bytes. */
+/* Each format's PLplot device and file suffix. */
 static const struct {
-  const char *device, *suffix, *magic;
+  const char *device, *suffix;
 } formats[] = {
-    [DRUMCA_PLOT_PNG] = {"pngcairo", ".png", "\x89PNG\r\n\x1a\n"},
-    [DRUMCA_PLOT_SVG] = {"svgcairo", ".svg", "<?xml"},
-    [DRUMCA_PLOT_PDF] = {"pdfcairo", ".pdf", "%PDF-"},
+    [DRUMCA_PLOT_PNG] = {"pngcairo", ".png"},
+    [DRUMCA_PLOT_SVG] = {"svgcairo", ".svg"},
+    [DRUMCA_PLOT_PDF] = {"pdfcairo", ".pdf"},
 };
+
+static uint32_t be32(const unsigned char *p) {
+  return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 |
+         p[3];
+}
+
+/* Whether buf[0..n) ends in text after stripping trailing white space. */
+static bool ends_with(const unsigned char *buf, size_t n, const char *text) {
+  while (n > 0 && (buf[n - 1] == '\n' || buf[n - 1] == '\r' ||
+                   buf[n - 1] == ' ' || buf[n - 1] == '\t'))
+    n--;
+  const size_t k = strlen(text);
+  return n >= k && memcmp(buf + n - k, text, k) == 0;
+}
+
+bool plot_file_whole(const unsigned char *buf, size_t n,
+                     drumca_plot_format format) {
+  switch (format) {
+  case DRUMCA_PLOT_PNG: {
+    static const unsigned char sig[8] = {0x89, 'P',  'N',  'G',
+                                         '\r', '\n', 0x1a, '\n'};
+    if (n < sizeof sig || memcmp(buf, sig, sizeof sig) != 0)
+      return false;
+    /* Every chunk, IHDR first, each with its CRC, to an IEND that ends the
+     * file: a write lost anywhere breaks one of them. */
+    for (size_t off = sizeof sig; n - off >= 12;) {
+      const uint32_t len = be32(buf + off);
+      if (len > n - off - 12)
+        return false;
+      const unsigned char *type = buf + off + 4;
+      if (off == sizeof sig && memcmp(type, "IHDR", 4) != 0)
+        return false;
+      const uLong crc = crc32(0L, type, (uInt)len + 4);
+      if (be32(type + 4 + len) != (uint32_t)crc)
+        return false;
+      off += 12 + (size_t)len;
+      if (memcmp(type, "IEND", 4) == 0)
+        return len == 0 && off == n;
+    }
+    return false;
+  }
+  case DRUMCA_PLOT_SVG:
+    return n >= 5 && memcmp(buf, "<?xml", 5) == 0 &&
+           ends_with(buf, n, "</svg>");
+  case DRUMCA_PLOT_PDF:
+    return n >= 5 && memcmp(buf, "%PDF-", 5) == 0 && ends_with(buf, n, "%%EOF");
+  }
+  return false;
+}
+
+/* The stream PLplot writes a figure through (plsfile): its writes go to
+ * fd and the first failed one is kept in error, since PLplot's cairo
+ * devices neither check a write nor the fclose of their file. Static, as
+ * PLplot may hold the stream past a failed session. */
+static struct {
+  int fd, error;
+  bool closed;
+} g_sink;
+
+static ssize_t sink_write(void *cookie, const char *buf, size_t n) {
+  (void)cookie;
+  for (size_t done = 0; done < n;) {
+    const ssize_t w = write(g_sink.fd, buf + done, n - done);
+    if (w < 0 && errno == EINTR)
+      continue;
+    if (w <= 0) {
+      if (g_sink.error == 0)
+        g_sink.error = w < 0 ? errno : EIO;
+      return -1;
+    }
+    done += (size_t)w;
+  }
+  return (ssize_t)n;
+}
+
+/* The descriptor stays ours: it is read back and closed by figure_file. */
+static int sink_close(void *cookie) {
+  (void)cookie;
+  g_sink.closed = true;
+  return 0;
+}
 
 /* Whether this PLplot has device `name` (the cairo ones come with the
  * Debian package plplot-driver-cairo). */
@@ -119,8 +205,8 @@ static bool have_device(const char *name) {
 
 typedef void (*draw_fn)(const void *ctx);
 
-/* One PLplot session drawing into file (which exists and is writable). */
-static drumca_status render(const char *file, const char *device, int width,
+/* One PLplot session drawing into the stream file (which PLplot closes). */
+static drumca_status render(FILE *file, const char *device, int width,
                             int height, draw_fn draw, const void *ctx,
                             drumca_error *err) {
   if (g_poisoned)
@@ -141,7 +227,7 @@ static drumca_status render(const char *file, const char *device, int width,
   }
   g_armed = true;
   plsdev(device);
-  plsfnam(file);
+  plsfile(file);
   plspage(0.0, 0.0, width, height, 0, 0);
   plscmap0(pal_r, pal_g, pal_b, C_NCOL);
   plscolbg(255, 255, 255);
@@ -163,16 +249,39 @@ static drumca_status render(const char *file, const char *device, int width,
   return DRUMCA_OK;
 }
 
-/* Whether the file at path starts with magic. */
-static bool starts_with(const char *path, const char *magic) {
-  const size_t n = strlen(magic);
-  char buf[16];
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return false;
-  const bool ok = fread(buf, 1, n, f) == n && memcmp(buf, magic, n) == 0;
-  fclose(f);
-  return ok;
+/* Reads the file at fd back whole and checks it (plot_file_whole):
+ * DRUMCA_OK, or DRUMCA_EIO naming tmp when it cannot be read or is cut
+ * short, DRUMCA_ENOMEM. */
+static drumca_status check_whole(int fd, const char *tmp,
+                                 drumca_plot_format format, drumca_error *err) {
+  struct stat sb;
+  if (fstat(fd, &sb) != 0)
+    return drumca_fail(err, DRUMCA_EIO, "cannot read back %s: %s", tmp,
+                       strerror(errno));
+  const size_t n = (size_t)sb.st_size;
+  unsigned char *buf = malloc(n > 0 ? n : 1);
+  if (buf == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading back %s",
+                       tmp);
+  size_t got = 0;
+  while (got < n) {
+    const ssize_t r = pread(fd, buf + got, n - got, (off_t)got);
+    if (r < 0 && errno == EINTR)
+      continue;
+    if (r <= 0)
+      break;
+    got += (size_t)r;
+  }
+  drumca_status st = DRUMCA_OK;
+  if (got != n)
+    st = drumca_fail(err, DRUMCA_EIO, "cannot read back %s: %s", tmp,
+                     strerror(errno));
+  else if (!plot_file_whole(buf, n, format))
+    st = drumca_fail(err, DRUMCA_EIO,
+                     "PLplot left %s incomplete (%zu bytes, no whole %s file)",
+                     tmp, n, formats[format].suffix + 1);
+  free(buf);
+  return st;
 }
 
 /* Draws name (e.g. "fig3_profile.png"; its ".png" becomes the format's
@@ -189,19 +298,43 @@ static drumca_status figure_file(const figure_dest *dest, const char *name,
   if (st != DRUMCA_OK)
     return st;
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  /* Create the file ourselves: PLplot would prompt on stdin for another
-   * name if it could not open it. */
-  FILE *f = fopen(tmp, "wb");
-  if (f == NULL)
+  /* The file is ours, created new: a stale temp file is removed (a link
+   * there is removed, never followed), and PLplot is given the stream, so
+   * it neither opens a name (it would prompt on stdin for another when it
+   * cannot) nor writes unchecked. */
+  if (unlink(tmp) != 0 && errno != ENOENT)
+    return drumca_fail(err, DRUMCA_EIO, "cannot remove the stale %s: %s", tmp,
+                       strerror(errno));
+  g_sink.fd =
+      open(tmp, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (g_sink.fd < 0)
     return drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
                        strerror(errno));
-  fclose(f);
-  st = render(tmp, formats[dest->format].device, width, height, draw, ctx, err);
-  if (st == DRUMCA_OK && !starts_with(tmp, formats[dest->format].magic))
-    st = drumca_fail(err, DRUMCA_EIO, "PLplot wrote no %s file into %s",
-                     formats[dest->format].suffix + 1, tmp);
+  g_sink.error = 0;
+  g_sink.closed = false;
+  FILE *f = fopencookie(
+      NULL, "wb",
+      (cookie_io_functions_t){.write = sink_write, .close = sink_close});
+  if (f == NULL) {
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(errno));
+  } else {
+    const bool poisoned = g_poisoned;
+    st = render(f, formats[dest->format].device, width, height, draw, ctx, err);
+    /* A session that PLplot aborted (plexit) may still hold the stream: it
+     * is left to it. */
+    if (!g_sink.closed && g_poisoned == poisoned)
+      fclose(f);
+  }
+  if (st == DRUMCA_OK && g_sink.error != 0)
+    st = drumca_fail(err, DRUMCA_EIO, "cannot write %s: %s", tmp,
+                     strerror(g_sink.error));
+  if (st == DRUMCA_OK)
+    st = check_whole(g_sink.fd, tmp, dest->format, err);
+  close(g_sink.fd);
+  g_sink.fd = -1;
   if (st != DRUMCA_OK) {
-    remove(tmp);
+    unlink(tmp);
     return st;
   }
   /* PLplot closed tmp without an fsync: install syncs it, renames it over

@@ -41,6 +41,13 @@ struct drumca_plot_run {
   size_t nsnaps;
 };
 
+/* Whether buf[0..n) is a whole file of the format, not one cut short: a
+ * PNG's signature, then chunks each with its CRC, IHDR first, to an IEND
+ * that ends it; an SVG from "<?xml" to its closing "</svg>"; a PDF from
+ * "%PDF-" to its "%%EOF" (white space may follow either). */
+bool plot_file_whole(const unsigned char *buf, size_t n,
+                     drumca_plot_format format);
+
 /* Joins dir and name into buf; DRUMCA_EINVAL if it does not fit. */
 drumca_status plot_path(char *buf, size_t size, const char *dir,
                         const char *name, drumca_error *err);

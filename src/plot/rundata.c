@@ -85,12 +85,11 @@ static void shape_text(char *buf, size_t size, const size_t *shape, int ndim) {
 static drumca_status read_raw(const char *path, size_t offset, size_t nbytes,
                               unsigned char **out, drumca_error *err) {
   *out = NULL;
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
+  FILE *f = NULL;
+  drumca_status st = drumca_open_regular(path, NULL, &f, err);
+  if (st != DRUMCA_OK)
+    return st;
   unsigned char *buf = malloc(nbytes > 0 ? nbytes : 1);
-  drumca_status st = DRUMCA_OK;
   if (buf == NULL)
     st = drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", path);
   else if (fseek(f, (long)offset, SEEK_SET) != 0)

@@ -91,7 +91,9 @@ bool drumca_rundir_busy(const char *dir) {
   char path[DRUMCA_PATH_MAX + 64];
   if (lock_path(dir, path, sizeof path) != 0)
     return false;
-  const int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  /* O_NONBLOCK: a FIFO put there must not stop the caller (an open of it
+   * for reading waits for a writer). */
+  const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0)
     return false;
   const bool busy = flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
