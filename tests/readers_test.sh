@@ -56,10 +56,13 @@ rm -rf f && cp -r run f && rm f/timeseries.csv && mkdir f/timeseries.csv
 refused "criteria: a directory as timeseries.csv refused" "is not a regular file (a directory)" \
   "$BIN" criteria f
 # A device reads forever: a link to /dev/zero (followed for reading) is
-# refused before the first byte (the limit stops a regression's memory).
+# refused before the first byte (the limit stops a regression's memory;
+# AddressSanitizer's shadow memory needs more, so none for it).
+vlimit=4000000
+ldd "$BIN" 2>/dev/null | grep -q libasan && vlimit=unlimited
 rm -rf f && cp -r run f && rm f/timeseries.csv && ln -s /dev/zero f/timeseries.csv
 refused "plot: timeseries.csv a link to /dev/zero refused" "is not a regular file (a character device)" \
-  bash -c 'ulimit -v 4000000; exec "$0" plot f --out figs' "$BIN"
+  bash -c 'ulimit -v "$1"; exec "$0" plot f --out figs' "$BIN" "$vlimit"
 
 mkfifo cfg.ini
 refused "--config FIFO refused at once" "config file 'cfg.ini' is not a regular file (a FIFO)" \
