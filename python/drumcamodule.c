@@ -25,6 +25,7 @@
 #include <numpy/arrayobject.h>
 
 #include <errno.h>
+#include <fcntl.h>
 #include <omp.h>
 #include <signal.h>
 #include <stdbool.h>
@@ -32,6 +33,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "drumca/config.h"
 #include "drumca/observe.h"

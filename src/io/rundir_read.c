@@ -33,11 +33,7 @@ drumca_status drumca_rundir_path(char *buf, size_t size, const char *dir,
 /* The one place this reader opens a file. */
 static drumca_status open_for_read(const char *path, FILE **out,
                                    drumca_error *err) {
-  *out = fopen(path, "rb");
-  if (*out == NULL)
-    return drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s", path,
-                       strerror(errno));
-  return DRUMCA_OK;
+  return drumca_open_regular(path, NULL, out, err);
 }
 
 static bool file_absent(const char *path) {
