@@ -171,7 +171,8 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 # kills, valgrind, sweeps, reproduce, MPI, Python: minutes).
 set_tests_properties(test_plot test_criteria test_analysis npy_vti_readers
                      format PROPERTIES LABELS unit)
-set_tests_properties(cli readers plot safety links install PROPERTIES LABELS cli)
+set_tests_properties(cli readers readers_nonblocking plot safety links install
+                     PROPERTIES LABELS cli)
 foreach(t reliability cli_valgrind reproduce sweep mpi)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS slow)
