@@ -64,6 +64,7 @@ add_library(drumca STATIC
   src/engine/rng.c
   src/engine/sim.c
   src/engine/fast.c
+  src/engine/event.c
   src/engine/barrier.c
   src/engine/team.c
   src/observe/observe.c

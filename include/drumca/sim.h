@@ -31,17 +31,25 @@
 #include "drumca/slide.h"
 #include "drumca/status.h"
 
-/* How slide attempts are carried out. Both make the same moves from the same
- * draws: the reference follows docs/model.md line by line; fast caches
- * friction thresholds and pads the heights (src/engine/fast.c). */
+/* How slide attempts are carried out. The reference and fast make the same
+ * moves from the same draws: the reference follows docs/model.md line by
+ * line; fast caches friction thresholds and pads the heights
+ * (src/engine/fast.c). event runs the same Markov chain without its
+ * rejected attempts (src/engine/event.c): the same law, another trajectory
+ * (its own draws from the same stream), serial only. */
 typedef enum drumca_engine {
   DRUMCA_ENGINE_REFERENCE = 0,
-  DRUMCA_ENGINE_FAST = 1
+  DRUMCA_ENGINE_FAST = 1,
+  DRUMCA_ENGINE_EVENT = 2
 } drumca_engine;
 
 const char *drumca_engine_name(drumca_engine e);
 drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
                                   drumca_error *err);
+
+/* Whether the engine can run with k sectors (0: serial): DRUMCA_OK, or
+ * DRUMCA_EINVAL with err saying why (the event engine is serial only). */
+drumca_status drumca_engine_validate(drumca_engine e, int k, drumca_error *err);
 
 /* The reach of one slide attempt along y, which sizes the sectors: the rule
  * reads and writes DRUMCA_SLIDE_READ_REACH and DRUMCA_SLIDE_WRITE_REACH
@@ -99,8 +107,10 @@ drumca_sim *drumca_sim_alloc_blank(const drumca_params *p, drumca_error *err);
 void drumca_sim_free(drumca_sim *sim);
 
 /* Selects the engine for the following attempts; the trajectory does not
- * depend on it. DRUMCA_ENOMEM or DRUMCA_EINVAL (fast: nz > 16383) with err
- * set on failure, the engine then unchanged. */
+ * depend on it among reference and fast, its law does not with event.
+ * DRUMCA_ENOMEM or DRUMCA_EINVAL (fast, event: nz > 16383; event: in the
+ * sector mode, or more than 2^32 - 1 columns) with err set on failure, the
+ * engine then unchanged. */
 drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
                                     drumca_error *err);
 
@@ -118,7 +128,8 @@ drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
  * DRUMCA_EINVAL with err set (nothing changed) when a slab would be
  * narrower than DRUMCA_SECTOR_MIN_WIDTH, when k is odd and > 1 with periodic
  * ends (the last slab would touch the first), when slide-unit is attempt
- * or relax, or threads < 1; DRUMCA_ENOMEM on allocation failure. */
+ * or relax, when the engine is event, or threads < 1; DRUMCA_ENOMEM on
+ * allocation failure. */
 drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
                                      drumca_error *err);
 

@@ -41,10 +41,7 @@
 #define GHOST_HEIGHT INT16_MAX
 #define FAST_NZ_MAX 16383
 
-typedef struct fast_cell {
-  int16_t h;    /* the column's height, or a ghost's */
-  uint16_t thr; /* smallest dh that moves the top particle; 0 = unknown */
-} fast_cell;
+typedef drumca_fast_cell fast_cell;
 
 /* What a column's threshold is a function of, as one byte: the species
  * of its top particle and the A and B counts of its stencil (na + nb <= 12:
@@ -472,6 +469,17 @@ __attribute__((noinline)) static uint16_t
 learn_threshold(drumca_fast *f, const drumca_sim *sim, size_t p, int x, int y) {
   return relearn(f, sim, p, x, y);
 }
+
+void drumca_fast_move(drumca_fast *f, drumca_sim *sim, int x, int y, int d) {
+  move(f, sim, drumca_col(sim->lat, x, y), x, y, (uint64_t)d);
+}
+
+uint16_t drumca_fast_learn(drumca_fast *f, const drumca_sim *sim, int x,
+                           int y) {
+  return relearn(f, sim, padded(f, x, y), x, y);
+}
+
+drumca_fast_cell *drumca_fast_cells(drumca_fast *f) { return f->cells; }
 
 bool drumca_fast_can_slide(drumca_fast *f, const drumca_sim *sim) {
   fast_cell *cells = f->cells;

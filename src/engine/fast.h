@@ -62,6 +62,34 @@ void drumca_fast_reload(drumca_fast *fast, const drumca_sim *sim);
 void drumca_fast_reload_columns(drumca_fast *fast, const drumca_sim *sim,
                                 int y_lo, int y_hi);
 
+/* ------------------------------------- what the event engine builds on -- */
+
+/* A column's entry in the padded array: its height (a ghost's: INT16_MAX,
+ * or the mirrored column's with periodic ends) and its cached threshold,
+ * the smallest dh that moves its top particle (0: not known; nz + 1 for
+ * an empty column). */
+typedef struct drumca_fast_cell {
+  int16_t h;
+  uint16_t thr;
+} drumca_fast_cell;
+
+/* The padded array, owned by the workspace: column (x, y) at index
+ * (x + 1) * (ny + 2) + y + 1, for -1 <= x <= nx and -1 <= y <= ny; the
+ * target of direction d lies (d / 3) * (ny + 2) + d % 3 - 1 entries away.
+ * Valid until drumca_fast_free. */
+drumca_fast_cell *drumca_fast_cells(drumca_fast *fast);
+
+/* Learns the threshold of column (x, y) from its stencil and returns it. */
+uint16_t drumca_fast_learn(drumca_fast *fast, const drumca_sim *sim, int x,
+                           int y);
+
+/* The accepted move of the top of column (x, y) in direction d (whose
+ * target lies in the box and whose threshold is known): the lattice, the
+ * flux sums and the cache, as an accepted attempt of the fast engine makes
+ * it. Afterwards the source's and the target's thresholds are known, and
+ * every threshold that was known is still known and exact. */
+void drumca_fast_move(drumca_fast *fast, drumca_sim *sim, int x, int y, int d);
+
 /* Compares every cached threshold and padded height with a recomputation
  * from the lattice. DRUMCA_OK, or DRUMCA_EFORMAT naming the first stale
  * entry (for tests). */

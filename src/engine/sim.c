@@ -12,6 +12,7 @@
 #include "sim_internal.h"
 #include "drumca/rotation.h"
 #include "team.h"
+#include "event.h"
 #include "fast.h"
 #include "sectors.h"
 
@@ -24,7 +25,8 @@ _Static_assert(DRUMCA_SECTOR_MIN_WIDTH == 4,
 static const drumca_engine_ops reference_ops, fast_ops;
 static const drumca_engine_ops *const engines[] = {
     [DRUMCA_ENGINE_REFERENCE] = &reference_ops,
-    [DRUMCA_ENGINE_FAST] = &fast_ops};
+    [DRUMCA_ENGINE_FAST] = &fast_ops,
+    [DRUMCA_ENGINE_EVENT] = &drumca_event_ops};
 #define N_ENGINES (sizeof engines / sizeof engines[0])
 
 /* An out-of-range engine (a caller's bug) falls back to the reference, as
@@ -81,6 +83,7 @@ drumca_sim *drumca_sim_alloc(const drumca_params *p, drumca_error *err) {
 void drumca_sim_free(drumca_sim *sim) {
   if (sim == NULL)
     return;
+  drumca_event_free(sim->event);
   drumca_fast_free(sim->fast);
   free(sim->sectors);
   free(sim->team);
@@ -101,13 +104,29 @@ drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
       return DRUMCA_OK;
     }
   return drumca_fail(err, DRUMCA_EINVAL,
-                     "engine: '%s' is not one of: fast, reference", name);
+                     "engine: '%s' is not one of: fast, reference, event",
+                     name);
+}
+
+drumca_status drumca_engine_validate(drumca_engine e, int k,
+                                     drumca_error *err) {
+  if (e == DRUMCA_ENGINE_EVENT && k > 0)
+    return drumca_fail(
+        err, DRUMCA_EINVAL,
+        "engine = event runs serially, not with sectors = %d (its skip over "
+        "rejected attempts needs the whole drum's set of possible moves); "
+        "use --engine fast with --sectors, or --engine event without",
+        k);
+  return DRUMCA_OK;
 }
 
 drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
                                     drumca_error *err) {
   const drumca_engine_ops *ops = engine_ops_of(engine);
-  const drumca_status st = ops->prime(sim, err);
+  drumca_status st = drumca_engine_validate(engine, sim->n_sectors, err);
+  if (st != DRUMCA_OK)
+    return st;
+  st = ops->prime(sim, err);
   if (st != DRUMCA_OK)
     return st;
   sim->engine = engine;
@@ -245,8 +264,9 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
   if (threads < 1)
     return drumca_fail(err, DRUMCA_EINVAL, "threads = %d must be >= 1",
                        threads);
-  const drumca_status st =
-      drumca_sectors_validate(&sim->params, k, threads, err);
+  drumca_status st = drumca_sectors_validate(&sim->params, k, threads, err);
+  if (st == DRUMCA_OK)
+    st = drumca_engine_validate(sim->engine, k, err);
   if (st != DRUMCA_OK)
     return st;
   drumca_sector *sectors = NULL;

@@ -6,8 +6,9 @@
  *
  * Invariant: lat, rules and params agree (drumca_sim_new made them from
  * the same validated parameters); ops is the table of engine; fast is
- * non-NULL when engine is DRUMCA_ENGINE_FAST; sectors holds n_sectors
- * slabs, none when serial.
+ * non-NULL when engine is DRUMCA_ENGINE_FAST, fast and event when it is
+ * DRUMCA_ENGINE_EVENT (which is never in the sector mode); sectors holds
+ * n_sectors slabs, none when serial.
  */
 #ifndef DRUMCA_SIM_INTERNAL_H
 #define DRUMCA_SIM_INTERNAL_H
@@ -15,6 +16,7 @@
 #include "drumca/sim.h"
 
 struct drumca_fast;
+struct drumca_event;
 struct drumca_sector;
 
 /* What an engine does its own way, one table per engine, chosen once by
@@ -46,6 +48,9 @@ typedef struct drumca_engine_ops {
   void (*reload_columns)(drumca_sim *sim, int y_lo, int y_hi);
 } drumca_engine_ops;
 
+/* The event engine's table (event.c). */
+extern const drumca_engine_ops drumca_event_ops;
+
 /* One sector of the sector mode: the slab y0 <= y < y0 + width of the axis,
  * with its own random stream (stream 1 + its index). */
 typedef struct drumca_sector {
@@ -73,6 +78,7 @@ struct drumca_sim {
   drumca_engine engine;
   const drumca_engine_ops *ops; /* engine's table */
   struct drumca_fast *fast;     /* the fast engine's workspace, or NULL */
+  struct drumca_event *event;   /* the event engine's, or NULL */
   int n_sectors;                /* 0: serial random-sequential updating */
   drumca_sector *sectors;
   int threads;              /* OpenMP threads of the sector mode, at most */

@@ -296,8 +296,8 @@ ENUM_CODEC(friction_side_codec, drumca_friction_side, drumca_friction_side_name,
            drumca_friction_side_parse(text, &v, NULL), DRUMCA_FRICTION_DOWNHILL,
            "uphill, downhill")
 ENUM_CODEC(engine_codec, drumca_engine, drumca_engine_name,
-           drumca_engine_parse(text, &v, NULL), DRUMCA_ENGINE_FAST,
-           "fast, reference")
+           drumca_engine_parse(text, &v, NULL), DRUMCA_ENGINE_EVENT,
+           "fast, reference, event")
 
 /* An enum field is read and written as an int: these enums are. */
 _Static_assert(sizeof(drumca_wall) == sizeof(int) &&
@@ -472,8 +472,8 @@ static const setting settings[] = {
          model.friction_side, friction_side_codec, MODEL, CK(friction_side, 1)),
     OF_KIND("self-term", "on|off", "the particle's own cell in the friction",
             K_BOOL, model.self_term, MODEL, CK(self_term, 1)),
-    ENUM("engine", "E", "fast or reference: the same trajectory", engine,
-         engine_codec, MODEL, CK(engine, 1)),
+    ENUM("engine", "E", "fast, reference (same trajectory), event (same law)",
+         engine, engine_codec, MODEL, CK(engine, 1)),
     INT("sectors", "K", "update K slabs of the axis in parallel (0: serial)",
         sectors, 0, MODEL, CK(n_sectors, 1)),
     /* Not saved: the trajectory does not depend on it (resume takes it
@@ -1044,6 +1044,8 @@ drumca_status drumca_config_validate(const drumca_config *cfg,
   drumca_status st = drumca_params_validate(&cfg->model, err);
   if (st == DRUMCA_OK)
     st = drumca_sectors_validate(&cfg->model, cfg->sectors, cfg->threads, err);
+  if (st == DRUMCA_OK)
+    st = drumca_engine_validate(cfg->engine, cfg->sectors, err);
   if (st != DRUMCA_OK)
     return st;
   if (cfg->steps < 0)

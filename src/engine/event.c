@@ -1,0 +1,339 @@
+/*
+ * event.c: the event-driven engine (event.h, docs/engines.md). It builds
+ * on the fast engine's workspace (fast.h): the padded heights with their
+ * ghosts, the cached thresholds and the move with its upkeep, all of it
+ * kept known here, so that a pair (c, d) is in S exactly when
+ * h(c) - h(target) >= thr(c) in the padded array (a ghost target gives
+ * dh < 0; an empty column's threshold, nz + 1, exceeds every dh).
+ *
+ * The random stream is the sim's stream 0. A move takes two draws: one
+ * 64-bit value for the geometric skip, by inversion, G - 1 =
+ * floor(log(U) / log(1 - p)) with U = (v >> 11 + 1) 2^-53 in (0, 1] and
+ * p = |S| / P (exact but for the rounding of two logarithms; no draw when
+ * p = 1), then drumca_rng_below(|S|) for the move, which picks the bucket
+ * of k-pair columns by its weight k n_k, the column in it and the k-th
+ * pair of the column at once.
+ */
+#include "event.h"
+#include "fast.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "drumca/slide.h"
+
+enum { MAX_PAIRS = 6 }; /* pairs a column has: its directions */
+
+struct drumca_event {
+  drumca_fast_cell *cells; /* sim->fast's padded array */
+  int nx, ny;
+  size_t stride;   /* ny + 2 */
+  int64_t off[6];  /* index offset of the target of direction d */
+  uint8_t *mask;   /* by column (x ny + y): bit d set when (c, d) in S */
+  uint32_t *order; /* the columns, bucket k at [start[k], start[k+1]) */
+  uint32_t *pos;   /* index of each column in order */
+  uint32_t start[MAX_PAIRS + 2];
+  uint64_t total; /* |S| */
+  uint64_t all;   /* P = 6 nx ny */
+};
+
+void drumca_event_free(drumca_event *e) {
+  if (e == NULL)
+    return;
+  free(e->mask);
+  free(e->order);
+  free(e->pos);
+  free(e);
+}
+
+static size_t padded(const drumca_event *e, int x, int y) {
+  return (size_t)(x + 1) * e->stride + (size_t)(y + 1);
+}
+
+/* Column (x, y)'s pairs in S, from its padded index p. */
+static inline unsigned mask_at(const drumca_event *e, size_t p) {
+  const drumca_fast_cell *c = e->cells;
+  const int32_t h = c[p].h, t = c[p].thr;
+  unsigned m = 0;
+  for (int d = 0; d < 6; d++)
+    m |= (unsigned)(h - c[(int64_t)p + e->off[d]].h >= t) << d;
+  return m;
+}
+
+/* Sets column col's mask to m, moving it between buckets one boundary at a
+ * time: a swap with the bucket's end and a shift of the boundary. */
+static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
+  const int k0 = __builtin_popcount(e->mask[col]), k1 = __builtin_popcount(m);
+  e->mask[col] = (uint8_t)m;
+  if (k0 == k1)
+    return;
+  uint32_t *order = e->order, *pos = e->pos;
+  uint32_t i = pos[col];
+  if (k1 > k0) {
+    for (int k = k0; k < k1; k++) {
+      const uint32_t last = --e->start[k + 1];
+      const uint32_t other = order[last];
+      order[i] = other;
+      pos[other] = i;
+      i = last;
+    }
+  } else {
+    for (int k = k0; k > k1; k--) {
+      const uint32_t first = e->start[k]++;
+      const uint32_t other = order[first];
+      order[i] = other;
+      pos[other] = i;
+      i = first;
+    }
+  }
+  order[i] = col;
+  pos[col] = i;
+  e->total = e->total + (uint64_t)k1 - (uint64_t)k0;
+}
+
+/* Learns every threshold the workspace lacks, computes every mask and
+ * lays the buckets out in column order (a counting sort): the same
+ * workspace for the same lattice, however it was reached. */
+static void rebuild(drumca_event *e, drumca_sim *sim) {
+  uint32_t count[MAX_PAIRS + 1] = {0};
+  for (int x = 0; x < e->nx; x++)
+    for (int y = 0; y < e->ny; y++) {
+      const size_t p = padded(e, x, y);
+      if (e->cells[p].thr == 0)
+        (void)drumca_fast_learn(sim->fast, sim, x, y);
+      const unsigned m = mask_at(e, p);
+      e->mask[drumca_col(sim->lat, x, y)] = (uint8_t)m;
+      count[__builtin_popcount(m)]++;
+    }
+  uint32_t next[MAX_PAIRS + 1];
+  e->start[0] = 0;
+  e->total = 0;
+  for (int k = 0; k <= MAX_PAIRS; k++) {
+    next[k] = e->start[k];
+    e->start[k + 1] = e->start[k] + count[k];
+    e->total += (uint64_t)k * count[k];
+  }
+  const uint32_t cols = e->start[MAX_PAIRS + 1];
+  for (uint32_t c = 0; c < cols; c++) {
+    const int k = __builtin_popcount(e->mask[c]);
+    e->order[next[k]] = c;
+    e->pos[c] = next[k]++;
+  }
+}
+
+/* After a move changed the top of column (a, b): the masks that can have
+ * changed are those of the columns whose targets include (a, b), (a - dx,
+ * b - dy), and of those whose threshold the move stepped, whose stencil
+ * holds (a, b): (a, b + ey) and (a - ex, b + ey). */
+static void refresh_near(drumca_event *e, const drumca_sim *sim, int a, int b) {
+  const bool periodic = sim->rules.periodic_y;
+  const int x_lo = a > 0 ? a - 1 : 0;
+  const int x_hi =
+      a + (sim->rules.ex < 0) < e->nx ? a + (sim->rules.ex < 0) : e->nx - 1;
+  for (int xq = x_lo; xq <= x_hi; xq++)
+    for (int ey = -1; ey <= 1; ey++) {
+      int yq = b + ey;
+      if (yq < 0 || yq >= e->ny) {
+        if (!periodic)
+          continue;
+        yq = yq < 0 ? yq + e->ny : yq - e->ny;
+      }
+      set_mask(e, (uint32_t)drumca_col(sim->lat, xq, yq),
+               mask_at(e, padded(e, xq, yq)));
+    }
+}
+
+/* The rejected attempts before the next move (S not empty). */
+static inline double draw_failures(const drumca_event *e, drumca_rng *rng) {
+  if (e->total == e->all)
+    return 0;
+  const double u = (double)((drumca_rng_next(rng) >> 11) + 1) * 0x1.0p-53;
+  return floor(log(u) / log1p(-(double)e->total / (double)e->all));
+}
+
+/* The move, uniform over S (S not empty): column col, direction *d. */
+static inline uint32_t draw_move(const drumca_event *e, drumca_rng *rng,
+                                 int *d) {
+  uint64_t u = drumca_rng_below(rng, e->total);
+  unsigned k = 1;
+  for (;; k++) {
+    const uint64_t w = (uint64_t)k * (e->start[k + 1] - e->start[k]);
+    if (u < w)
+      break;
+    u -= w;
+  }
+  const uint64_t i = u / k;
+  const uint32_t col = e->order[e->start[k] + i];
+  unsigned m = e->mask[col];
+  for (uint64_t j = u - i * k; j > 0; j--)
+    m &= m - 1; /* drops the lowest pair: the (u mod k)-th remains lowest */
+  *d = __builtin_ctz(m);
+  return col;
+}
+
+uint64_t drumca_event_pairs(const drumca_sim *sim) { return sim->event->total; }
+
+bool drumca_event_next(const drumca_sim *sim, drumca_rng *rng, double *failures,
+                       int *x, int *y, int *d) {
+  const drumca_event *e = sim->event;
+  if (e->total == 0)
+    return false;
+  *failures = draw_failures(e, rng);
+  const uint32_t col = draw_move(e, rng, d);
+  *x = (int)(col / (uint32_t)e->ny);
+  *y = (int)(col % (uint32_t)e->ny);
+  return true;
+}
+
+/* n attempts: skips and moves until a skip passes the budget (or S is
+ * empty, when the rest are rejections); the attempts counted are n. */
+static void event_slides(drumca_sim *sim, uint64_t n) {
+  drumca_event *e = sim->event;
+  const uint32_t ny = (uint32_t)e->ny;
+  drumca_rng rng = sim->rng;
+  uint64_t left = n, accepted = 0;
+  while (left > 0 && e->total > 0) {
+    const double q = draw_failures(e, &rng);
+    if (q >= (double)left)
+      break;
+    left -= (uint64_t)q + 1;
+    int d;
+    const uint32_t col = draw_move(e, &rng, &d);
+    const int x = (int)(col / ny), y = (int)(col % ny);
+    drumca_fast_move(sim->fast, sim, x, y, d);
+    int ty = y + d % 3 - 1;
+    if (sim->rules.periodic_y)
+      ty = ty < 0 ? ty + e->ny : (ty >= e->ny ? ty - e->ny : ty);
+    refresh_near(e, sim, x, y);
+    refresh_near(e, sim, x + d / 3, ty);
+    accepted++;
+  }
+  sim->rng = rng;
+  sim->attempts += n;
+  sim->accepted += accepted;
+}
+
+static bool event_can_slide(drumca_sim *sim) { return sim->event->total > 0; }
+
+/* The fast engine's rotation keeps the thresholds it can; rebuild learns
+ * the rest. On an overflow nothing moved, and the rebuild gives the same
+ * workspace in column order. */
+static drumca_status event_rotate(drumca_sim *sim, drumca_error *err) {
+  const drumca_status st = drumca_fast_rotate(sim->fast, sim, err);
+  rebuild(sim->event, sim);
+  return st;
+}
+
+static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
+  const uint64_t cols = (uint64_t)sim->lat->nx * (uint64_t)sim->lat->ny;
+  if (cols > UINT32_MAX)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "the event engine supports at most %u columns, not "
+                       "%llu; use --engine fast",
+                       (unsigned)UINT32_MAX, (unsigned long long)cols);
+  if (sim->fast == NULL) {
+    const drumca_status st = drumca_fast_alloc(sim, &sim->fast, err);
+    if (st != DRUMCA_OK)
+      return st;
+  }
+  drumca_event *e = sim->event;
+  if (e == NULL) {
+    e = calloc(1, sizeof *e);
+    if (e != NULL) {
+      e->mask = calloc((size_t)cols, sizeof *e->mask);
+      e->order = calloc((size_t)cols, sizeof *e->order);
+      e->pos = calloc((size_t)cols, sizeof *e->pos);
+    }
+    if (e == NULL || e->mask == NULL || e->order == NULL || e->pos == NULL) {
+      drumca_event_free(e);
+      return drumca_fail(err, DRUMCA_ENOMEM,
+                         "out of memory for the event engine's %llu columns",
+                         (unsigned long long)cols);
+    }
+    e->nx = sim->lat->nx;
+    e->ny = sim->lat->ny;
+    e->stride = (size_t)e->ny + 2;
+    for (int d = 0; d < 6; d++)
+      e->off[d] = (d / 3) * (int64_t)e->stride + (d % 3) - 1;
+    e->all = 6 * cols;
+    sim->event = e;
+  }
+  /* The lattice may have changed under another engine since. */
+  drumca_fast_reload(sim->fast, sim);
+  e->cells = drumca_fast_cells(sim->fast);
+  rebuild(e, sim);
+  return DRUMCA_OK;
+}
+
+/* --------------------------------------------------------------- check -- */
+
+/* Column (x, y)'s pairs in S by the reference rule (slide.c). */
+static unsigned reference_mask(const drumca_sim *sim, int x, int y) {
+  const drumca_lattice *lat = sim->lat;
+  const int32_t h = lat->h[drumca_col(lat, x, y)];
+  if (h == 0)
+    return 0;
+  const int64_t friction = drumca_friction(lat, &sim->rules, x, y, h - 1,
+                                           drumca_cell(lat, x, y, h - 1));
+  unsigned m = 0;
+  for (int d = 0; d < 6; d++) {
+    const int tx = x + d / 3;
+    int ty = y + d % 3 - 1;
+    if (sim->rules.periodic_y)
+      ty = (ty + lat->ny) % lat->ny;
+    if (tx >= lat->nx || ty < 0 || ty >= lat->ny)
+      continue;
+    const int64_t dh = h - lat->h[drumca_col(lat, tx, ty)];
+    m |= (unsigned)(dh > 0 && dh * DRUMCA_FRICTION_SCALE > friction) << d;
+  }
+  return m;
+}
+
+drumca_status drumca_event_check(const drumca_sim *sim, drumca_error *err) {
+  const drumca_event *e = sim->event;
+  drumca_status st = drumca_fast_check(sim->fast, sim, err);
+  if (st != DRUMCA_OK)
+    return st;
+  uint64_t total = 0;
+  for (int x = 0; x < e->nx; x++)
+    for (int y = 0; y < e->ny; y++) {
+      const uint32_t col = (uint32_t)drumca_col(sim->lat, x, y);
+      if (e->cells[padded(e, x, y)].thr == 0)
+        return drumca_fail(err, DRUMCA_EFORMAT,
+                           "event engine: threshold of (%d, %d) not known", x,
+                           y);
+      const unsigned want = reference_mask(sim, x, y);
+      if (e->mask[col] != want)
+        return drumca_fail(err, DRUMCA_EFORMAT,
+                           "event engine: pairs of (%d, %d) are %#x, the "
+                           "rules say %#x",
+                           x, y, (unsigned)e->mask[col], want);
+      const int k = __builtin_popcount(want);
+      const uint32_t i = e->pos[col];
+      if (e->order[i] != col || i < e->start[k] || i >= e->start[k + 1])
+        return drumca_fail(err, DRUMCA_EFORMAT,
+                           "event engine: column (%d, %d) is not in bucket %d",
+                           x, y, k);
+      total += (uint64_t)k;
+    }
+  if (total != e->total || e->start[0] != 0)
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "event engine: |S| = %llu, the pairs say %llu",
+                       (unsigned long long)e->total, (unsigned long long)total);
+  return DRUMCA_OK;
+}
+
+/* The sector mode refuses this engine (drumca_engine_validate), so the
+ * sector and MPI entries are never called. */
+const drumca_engine_ops drumca_event_ops = {
+    .engine = DRUMCA_ENGINE_EVENT,
+    .name = "event",
+    .prime = event_prime,
+    .slides = event_slides,
+    .sector_slides = NULL,
+    .can_slide = event_can_slide,
+    .rotate = event_rotate,
+    .rotate_forget = NULL,
+    .rotate_slices = NULL,
+    .reload_columns = NULL,
+};

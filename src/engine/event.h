@@ -1,0 +1,59 @@
+/*
+ * event.h (private to the engine): the event-driven engine, the
+ * rejection-free (n-fold way, Bortz-Kalos-Lebowitz) form of the chain of
+ * Rule 1 (docs/engines.md, "The event engine").
+ *
+ * An attempt of the rules picks one of the P = 6 nx ny (column, direction)
+ * pairs uniformly and moves exactly when the pair lies in S, the set of
+ * pairs whose height difference beats the column's friction threshold; S
+ * is a function of the state. So the attempts up to and including the
+ * next move number G ~ Geometric(|S| / P), and the move is uniform over S.
+ * The engine keeps S and draws G and the move instead of the attempts; a
+ * budget of n attempts ends when G passes it (memorylessness: the
+ * remaining attempts are all rejections, and nothing carries over).
+ *
+ * The trajectory is not the reference's (the draws differ), its law is.
+ * Serial only: the sector mode and MPI refuse it (drumca_engine_validate).
+ *
+ * Invariant (drumca_event_check): every threshold of the fast workspace it
+ * builds on (sim->fast) is known and exact; mask[c] holds, bit d, whether
+ * (c, d) is in S; the columns are partitioned in order[] by the number of
+ * their pairs in S, the k-pair ones at [start[k], start[k + 1]), pos[]
+ * inverting order[]; total = |S|. After every rotation and every
+ * drumca_sim_set_engine the partition is rebuilt in column order, so at a
+ * step's end the whole workspace is a function of the lattice alone, and
+ * a run resumed from a checkpoint continues bit for bit.
+ */
+#ifndef DRUMCA_ENGINE_EVENT_H
+#define DRUMCA_ENGINE_EVENT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "drumca/rng.h"
+#include "drumca/sim.h"
+#include "drumca/status.h"
+#include "sim_internal.h"
+
+typedef struct drumca_event drumca_event;
+
+void drumca_event_free(drumca_event *event);
+
+/* |S| of sim, whose engine is event: the pairs that would move now. */
+uint64_t drumca_event_pairs(const drumca_sim *sim);
+
+/* Draws the next move of sim (engine event) from rng exactly as the
+ * engine's slides do, without making it: into *failures the rejected
+ * attempts before it (an integer-valued double, from the geometric law),
+ * into *x, *y, *d its column and direction. False, drawing nothing, when S
+ * is empty. For the tests of the sampler. */
+bool drumca_event_next(const drumca_sim *sim, drumca_rng *rng, double *failures,
+                       int *x, int *y, int *d);
+
+/* Checks the invariant above against a recomputation of S by the
+ * reference rule (drumca_friction) and of the thresholds
+ * (drumca_fast_check). DRUMCA_OK, or DRUMCA_EFORMAT naming the first
+ * discrepancy (for tests). */
+drumca_status drumca_event_check(const drumca_sim *sim, drumca_error *err);
+
+#endif
