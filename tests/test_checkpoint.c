@@ -176,6 +176,14 @@ static void test_resume_sectors(void **state) {
   check_resume(DRUMCA_ENGINE_REFERENCE, 4);
 }
 
+/* The event engine rebuilds its set of moves from the lattice on load and
+ * continues bit for bit (issue 23). */
+static void test_resume_event(void **state) {
+  (void)state;
+  check_resume(DRUMCA_ENGINE_EVENT, 0);
+  check_resume_unit(DRUMCA_ENGINE_EVENT, 0, DRUMCA_SLIDE_UNIT_RELAX, 5);
+}
+
 /* slide-unit = relax (code 2) and its cap survive the round trip, and the
  * restored run continues bit for bit, with a small cap and the default;
  * the cap is saved whatever the slide unit. */
@@ -360,6 +368,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_resume_reference),
       cmocka_unit_test(test_resume_fast),
+      cmocka_unit_test(test_resume_event),
       cmocka_unit_test(test_resume_sectors),
       cmocka_unit_test(test_resume_relax),
       cmocka_unit_test(test_version_1_read),

@@ -60,34 +60,26 @@ static inline unsigned mask_at(const drumca_event *e, size_t p) {
   return m;
 }
 
+/* Puts column col, now at index i, at index j of order[], and the column
+ * there at i. */
+static inline void swap_to(drumca_event *e, uint32_t col, uint32_t i,
+                           uint32_t j) {
+  const uint32_t other = e->order[j];
+  e->order[i] = other;
+  e->pos[other] = i;
+  e->order[j] = col;
+  e->pos[col] = j;
+}
+
 /* Sets column col's mask to m, moving it between buckets one boundary at a
- * time: a swap with the bucket's end and a shift of the boundary. */
+ * time: a swap with the end of its bucket, which the boundary then passes. */
 static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
   const int k0 = __builtin_popcount(e->mask[col]), k1 = __builtin_popcount(m);
   e->mask[col] = (uint8_t)m;
-  if (k0 == k1)
-    return;
-  uint32_t *order = e->order, *pos = e->pos;
-  uint32_t i = pos[col];
-  if (k1 > k0) {
-    for (int k = k0; k < k1; k++) {
-      const uint32_t last = --e->start[k + 1];
-      const uint32_t other = order[last];
-      order[i] = other;
-      pos[other] = i;
-      i = last;
-    }
-  } else {
-    for (int k = k0; k > k1; k--) {
-      const uint32_t first = e->start[k]++;
-      const uint32_t other = order[first];
-      order[i] = other;
-      pos[other] = i;
-      i = first;
-    }
-  }
-  order[i] = col;
-  pos[col] = i;
+  for (int k = k0; k < k1; k++)
+    swap_to(e, col, e->pos[col], --e->start[k + 1]);
+  for (int k = k0; k > k1; k--)
+    swap_to(e, col, e->pos[col], e->start[k]++);
   e->total = e->total + (uint64_t)k1 - (uint64_t)k0;
 }
 

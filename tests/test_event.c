@@ -1,0 +1,522 @@
+/*
+ * test_event.c: the event engine (src/engine/event.c) makes the chain of
+ * Rule 1 without its rejected attempts. Its trajectory is not the
+ * reference's, so what is tested is its law:
+ *
+ * 1. the sampler: on fixed hand-made states (walls of each kind, empty
+ *    columns, species patterns, ties dh == F) the next move's (column,
+ *    direction) is uniform over the set S that the reference rule
+ *    (drumca_slide, tried pair by pair) says would move, and the attempts
+ *    it takes follow Geometric(|S| / 6 nx ny): chi-square tests over 10^6
+ *    draws each, and the geometric law's mean and variance;
+ * 2. small-drum ensembles, 32 seeds per engine, event against fast, in
+ *    the default and literal readings at r = 100, relaxed, and with B
+ *    walls: Welch two-sample tests of the radial index and the H side's
+ *    mean height at the last step, and of the moves per step;
+ * 3. invariants: S and the thresholds equal a recomputation between
+ *    moves, grains are conserved and columns packed, and a run rebuilt
+ *    from its lattice, stream and counters (what a checkpoint holds)
+ *    continues bit for bit;
+ * 4. the sector mode refuses the engine, from either side.
+ *
+ * Every test is deterministic (fixed seeds); the thresholds are 4.5
+ * standard deviations (chi-square: the Wilson-Hilferty quantile at
+ * z = 4.5), so a correct engine fails none of them by chance and a wrong
+ * law of the size the power statements below give fails them.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drumca/observe.h"
+#include "drumca/sim.h"
+#include "drumca/slide.h"
+#include "engine/event.h"
+#include "engine/sim_internal.h"
+#include "random_params.h"
+
+enum { DRAWS = 1000000 };
+static const double Z = 4.5;
+
+/* The chi-square value a statistic of df degrees of freedom exceeds with
+ * the probability a normal one exceeds Z (Wilson-Hilferty). */
+static double chi2_limit(double df) {
+  const double a = 2.0 / (9.0 * df);
+  return df * pow(1.0 - a + Z * sqrt(a), 3);
+}
+
+/* A hand-made state: the lattice of sim filled column by column from
+ * pick, heights 0 .. nz - 1 (about one column in four empty), species A
+ * with probability lambda; then the event engine is set. */
+static drumca_sim *hand_made(const drumca_params *p, uint64_t seed) {
+  drumca_sim *sim = NULL;
+  assert_int_equal(drumca_sim_new_blank(p, &sim, NULL), DRUMCA_OK);
+  drumca_rng pick;
+  drumca_rng_seed(&pick, seed, 0);
+  drumca_lattice *lat = sim->lat;
+  for (int x = 0; x < lat->nx; x++)
+    for (int y = 0; y < lat->ny; y++) {
+      const size_t c = drumca_col(lat, x, y);
+      const int h = drumca_rng_below(&pick, 4) == 0
+                        ? 0
+                        : (int)drumca_rng_below(&pick, (uint64_t)lat->nz);
+      lat->h[c] = h;
+      for (int z = 0; z < h; z++)
+        lat->sigma[c * (size_t)lat->nz + (size_t)z] =
+            drumca_rng_uniform(&pick) < p->lambda ? DRUMCA_A : DRUMCA_B;
+    }
+  assert_int_equal(drumca_lattice_check(lat, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
+                   DRUMCA_OK);
+  return sim;
+}
+
+/* Bit d of in_s[col]: whether the reference moves (col, d) now, tried on a
+ * copy of the lattice. Returns |S|. */
+static uint64_t reference_set(const drumca_sim *sim, uint8_t *in_s) {
+  const drumca_lattice *lat = sim->lat;
+  const size_t cols = (size_t)lat->nx * (size_t)lat->ny;
+  drumca_lattice *copy = NULL;
+  assert_int_equal(drumca_lattice_alloc(lat->nx, lat->ny, lat->nz, &copy, NULL),
+                   DRUMCA_OK);
+  uint64_t n = 0;
+  for (int x = 0; x < lat->nx; x++)
+    for (int y = 0; y < lat->ny; y++) {
+      const size_t c = drumca_col(lat, x, y);
+      in_s[c] = 0;
+      for (int d = 0; d < 6; d++) {
+        memcpy(copy->sigma, lat->sigma, cols * (size_t)lat->nz);
+        memcpy(copy->h, lat->h, cols * sizeof *lat->h);
+        if (drumca_slide(copy, &sim->rules, x, y, d / 3, d % 3 - 1, NULL)) {
+          in_s[c] |= (uint8_t)(1u << d);
+          n++;
+        }
+      }
+    }
+  drumca_lattice_free(copy);
+  return n;
+}
+
+/* Draws DRAWS next moves of sim's state (engine event) and tests their
+ * law against the reference's set; returns |S|. Frees sim. */
+static uint64_t check_sampler_sim(drumca_sim *sim, uint64_t seed) {
+  const size_t cols = (size_t)sim->lat->nx * (size_t)sim->lat->ny;
+  uint8_t *in_s = malloc(cols);
+  uint64_t *count = calloc(6 * cols, sizeof *count);
+  assert_non_null(in_s);
+  assert_non_null(count);
+  const uint64_t s = reference_set(sim, in_s);
+  assert_int_equal(drumca_event_pairs(sim), s);
+  assert_int_equal(drumca_event_check(sim, NULL), DRUMCA_OK);
+  const double prob = (double)s / (6.0 * (double)cols);
+  /* Attempts per move, binned: 1 .. BINS - 1 and a tail. */
+  enum { BINS = 64 };
+  uint64_t g_count[BINS] = {0};
+  double sum = 0, sum2 = 0;
+  drumca_rng rng;
+  drumca_rng_seed(&rng, seed + 1000, 0);
+  for (int i = 0; i < DRAWS; i++) {
+    double failures;
+    int x, y, d;
+    assert_true(drumca_event_next(sim, &rng, &failures, &x, &y, &d));
+    const size_t c = drumca_col(sim->lat, x, y);
+    if (!(in_s[c] >> d & 1))
+      fail_msg("drew (%d, %d) d %d, which the reference does not move", x, y,
+               d);
+    count[6 * c + (size_t)d]++;
+    const double g = failures + 1;
+    sum += g;
+    sum2 += g * g;
+    g_count[g < BINS - 1 ? (int)g : BINS - 1]++;
+  }
+  /* The move: uniform over S. */
+  double chi2 = 0;
+  const double want = (double)DRAWS / (double)s;
+  for (size_t k = 0; k < 6 * cols; k++)
+    if (in_s[k / 6] >> (k % 6) & 1)
+      chi2 += ((double)count[k] - want) * ((double)count[k] - want) / want;
+  if (s > 1 && chi2 > chi2_limit((double)s - 1))
+    fail_msg("moves: chi2 = %.1f over %llu pairs (limit %.1f)", chi2,
+             (unsigned long long)s, chi2_limit((double)s - 1));
+  /* The attempts: Geometric(prob), bins of at least 20 expected. */
+  double chi2_g = 0, tail = 1;
+  int bins = 0;
+  uint64_t rest = DRAWS;
+  for (int g = 1; g < BINS - 1; g++) {
+    const double e = DRAWS * prob * pow(1 - prob, g - 1);
+    if (e < 20 || DRAWS * (tail - prob * pow(1 - prob, g - 1)) < 20)
+      break;
+    chi2_g += ((double)g_count[g] - e) * ((double)g_count[g] - e) / e;
+    tail -= prob * pow(1 - prob, g - 1);
+    rest -= g_count[g];
+    bins++;
+  }
+  const double e_tail = DRAWS * tail;
+  chi2_g += ((double)rest - e_tail) * ((double)rest - e_tail) / e_tail;
+  if (bins >= 1 && chi2_g > chi2_limit(bins))
+    fail_msg("attempts: chi2 = %.1f over %d bins (limit %.1f)", chi2_g,
+             bins + 1, chi2_limit(bins));
+  /* Mean 1 / p, variance (1 - p) / p^2; the variance's estimate has
+   * variance sigma^4 (2 + excess kurtosis) / n, the excess being
+   * 6 + p^2 / (1 - p). */
+  const double mean = sum / DRAWS, var = sum2 / DRAWS - mean * mean;
+  const double mu = 1 / prob, sigma2 = (1 - prob) / (prob * prob);
+  if (fabs(mean - mu) > Z * sqrt(sigma2 / DRAWS))
+    fail_msg("mean attempts %.5f, the law's %.5f", mean, mu);
+  const double kurt = 6 + prob * prob / (1 - prob);
+  if (fabs(var - sigma2) > Z * sigma2 * sqrt((2 + kurt) / DRAWS))
+    fail_msg("variance of the attempts %.4f, the law's %.4f", var, sigma2);
+  free(count);
+  free(in_s);
+  drumca_sim_free(sim);
+  return s;
+}
+
+static uint64_t check_sampler(const drumca_params *p, uint64_t seed) {
+  return check_sampler_sim(hand_made(p, seed), seed);
+}
+
+static void test_sampler_walls_and_patterns(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.nx = 4;
+  p.ny = 5;
+  p.nz = 8;
+  /* B walls everywhere, the default frictions. */
+  p.x_wall = DRUMCA_WALL_B;
+  p.floor = DRUMCA_WALL_B;
+  const uint64_t s1 = check_sampler(&p, 1);
+  /* Periodic ends, the uphill stencil without the own cell, A x-wall,
+   * frictions on a 0.05 grid with ties, mostly B grains. */
+  p.end_wall = DRUMCA_WALL_PERIODIC;
+  p.ny = 3;
+  p.friction_side = DRUMCA_FRICTION_UPHILL;
+  p.self_term = false;
+  p.x_wall = DRUMCA_WALL_A;
+  p.floor = DRUMCA_WALL_EMPTY;
+  p.faa = 0.25;
+  p.fab = 0.5;
+  p.fbb = 0.75;
+  p.lambda = 0.2;
+  const uint64_t s2 = check_sampler(&p, 2);
+  /* Empty walls, all grains A, no friction: every downhill pair moves. */
+  p = drumca_params_default();
+  p.nx = 6;
+  p.ny = 4;
+  p.nz = 10;
+  p.end_wall = DRUMCA_WALL_EMPTY;
+  p.faa = p.fab = p.fbb = 0;
+  p.lambda = 1;
+  const uint64_t s3 = check_sampler(&p, 3);
+  /* All B, high friction: few pairs, long skips. */
+  p.lambda = 0;
+  p.fbb = 0.6;
+  p.end_wall = DRUMCA_WALL_A;
+  const uint64_t s4 = check_sampler(&p, 4);
+  print_message("sampler: |S| = %llu, %llu, %llu, %llu\n",
+                (unsigned long long)s1, (unsigned long long)s2,
+                (unsigned long long)s3, (unsigned long long)s4);
+  assert_true(s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0);
+}
+
+/* A lone A grain at (0, 10) of an otherwise empty 10 x 20 drum, away from
+ * the end walls: five pairs of 1200, p = 1 / 240, the long skips of a drum
+ * near rest. */
+static void test_sampler_lone_grain(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 20;
+  p.nz = 6;
+  drumca_sim *sim = NULL;
+  assert_int_equal(drumca_sim_new_blank(&p, &sim, NULL), DRUMCA_OK);
+  sim->lat->h[10] = 1;
+  sim->lat->sigma[10 * 6] = DRUMCA_A;
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(check_sampler_sim(sim, 5), 5);
+}
+
+/* ------------------------------------------------------------ ensembles -- */
+
+typedef struct reading {
+  const char *name;
+  drumca_params p;
+  int steps;
+} reading;
+
+enum { SEEDS = 32, OBSERVABLES = 5 };
+static const char *const observable_name[OBSERVABLES] = {
+    "radial index", "H side mean height", "moves, steps 1-10",
+    "moves per step", "attempts per step"};
+
+/* One run's observables at its last step. */
+static void observe_run(const drumca_params *p, drumca_engine engine, int steps,
+                        double out[OBSERVABLES]) {
+  drumca_sim *sim = NULL;
+  assert_int_equal(drumca_sim_new(p, &sim, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(sim, engine, NULL), DRUMCA_OK);
+  drumca_error err;
+  for (int t = 0; t < steps; t++) {
+    if (drumca_sim_step(sim, &err) != DRUMCA_OK)
+      fail_msg("%s, seed %llu: %s", drumca_engine_name(engine),
+               (unsigned long long)p->seed, err.msg);
+    if (t == 9)
+      out[2] = (double)sim->accepted / 10;
+  }
+  const drumca_lattice *lat = sim->lat;
+  double h_high = 0;
+  for (int x = 0; x < lat->nx / 2; x++)
+    for (int y = 0; y < lat->ny; y++)
+      h_high += lat->h[drumca_col(lat, x, y)];
+  out[0] = drumca_radial_index(lat);
+  out[1] = h_high / (lat->nx / 2 * lat->ny);
+  out[3] = (double)sim->accepted / steps;
+  out[4] = (double)sim->attempts / steps;
+  drumca_sim_free(sim);
+}
+
+static void test_ensembles_event_vs_fast(void **state) {
+  (void)state;
+  reading readings[4];
+  drumca_params p = drumca_params_default();
+  p.nx = 10;
+  p.ny = 12;
+  p.nz = 20;
+  p.h0 = 5;
+  p.r = 100;
+  readings[0] = (reading){"default r = 100", p, 100};
+  drumca_params lit = p;
+  assert_int_equal(drumca_params_preset(&lit, "literal", NULL), DRUMCA_OK);
+  lit.h0 = 5;
+  readings[1] = (reading){"literal r = 100", lit, 100};
+  drumca_params relax = p;
+  relax.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  relax.relax_cap = 100;
+  readings[2] = (reading){"relax, cap 100", relax, 60};
+  drumca_params walls = p;
+  walls.x_wall = DRUMCA_WALL_B;
+  walls.floor = DRUMCA_WALL_B;
+  readings[3] = (reading){"B walls r = 100", walls, 100};
+  for (int k = 0; k < 4; k++) {
+    double v[2][OBSERVABLES][SEEDS];
+    for (int e = 0; e < 2; e++)
+      for (int s = 0; s < SEEDS; s++) {
+        drumca_params q = readings[k].p;
+        q.seed = (uint64_t)(1 + s + 1000 * e);
+        double o[OBSERVABLES];
+        observe_run(&q, e == 0 ? DRUMCA_ENGINE_FAST : DRUMCA_ENGINE_EVENT,
+                    readings[k].steps, o);
+        for (int i = 0; i < OBSERVABLES; i++)
+          v[e][i][s] = o[i];
+      }
+    for (int i = 0; i < OBSERVABLES; i++) {
+      double m[2], var[2];
+      for (int e = 0; e < 2; e++) {
+        m[e] = var[e] = 0;
+        for (int s = 0; s < SEEDS; s++)
+          m[e] += v[e][i][s] / SEEDS;
+        for (int s = 0; s < SEEDS; s++)
+          var[e] += (v[e][i][s] - m[e]) * (v[e][i][s] - m[e]) / (SEEDS - 1);
+      }
+      const double se = sqrt(var[0] / SEEDS + var[1] / SEEDS);
+      if (se == 0) {
+        assert_true(m[0] == m[1]); /* the attempts of a fixed budget */
+        continue;
+      }
+      const double t = (m[1] - m[0]) / se;
+      /* A shift of (Z + 0.84) se is detected with power 0.8. */
+      print_message("%-16s %-18s fast %9.4f event %9.4f  t = %+5.2f  "
+                    "detects %.1f %%\n",
+                    readings[k].name, observable_name[i], m[0], m[1], t,
+                    100 * (Z + 0.84) * se / fabs(m[0]));
+      if (fabs(t) > Z)
+        fail_msg("%s, %s: fast %.5f, event %.5f, t = %.2f", readings[k].name,
+                 observable_name[i], m[0], m[1], t);
+    }
+  }
+}
+
+/* ----------------------------------------------------------- invariants -- */
+
+/* Over random parameter sets (every option, relax included): S and the
+ * thresholds stay exact between moves, no grain is lost, columns stay
+ * packed. */
+static void test_invariants_random_parameters(void **state) {
+  (void)state;
+  drumca_rng pick;
+  drumca_rng_seed(&pick, 2323, 0);
+  for (int run = 0; run < 150; run++) {
+    drumca_params p = random_params(&pick);
+    if (run % 3 == 0) {
+      p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+      p.relax_cap = 1 + (int)drumca_rng_below(&pick, 20);
+    }
+    drumca_sim *sim = NULL;
+    assert_int_equal(drumca_sim_new(&p, &sim, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
+                     DRUMCA_OK);
+    assert_int_equal(drumca_sim_enable_flux(sim, NULL), DRUMCA_OK);
+    uint64_t before[3], after[3];
+    drumca_lattice_count(sim->lat, before);
+    const uint64_t sweep = (uint64_t)p.nx * (uint64_t)p.ny;
+    drumca_error err;
+    for (int t = 0; t < 20; t++) {
+      /* Moves one at a time (a budget of one attempt may hold one). */
+      for (int k = 0; k < 20; k++) {
+        drumca_sim_slides(sim, 1 + drumca_rng_below(&pick, sweep));
+        if (drumca_event_check(sim, &err) != DRUMCA_OK)
+          fail_msg("run %d step %d: %s", run, t, err.msg);
+      }
+      const drumca_status st = drumca_sim_step(sim, NULL);
+      if (drumca_event_check(sim, &err) != DRUMCA_OK)
+        fail_msg("run %d step %d: %s", run, t, err.msg);
+      assert_int_equal(drumca_lattice_check(sim->lat, NULL), DRUMCA_OK);
+      drumca_lattice_count(sim->lat, after);
+      assert_int_equal(before[1], after[1]);
+      assert_int_equal(before[2], after[2]);
+      if (st != DRUMCA_OK)
+        break;
+    }
+    drumca_sim_free(sim);
+  }
+}
+
+/* The counters follow the other engines' definitions: a step counts its
+ * whole budget of attempts (a relax step its sweeps), and the flux sums
+ * add up to the moves. */
+static void test_counters(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 16;
+  drumca_sim *sim = NULL;
+  assert_int_equal(drumca_sim_new(&p, &sim, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_sim_enable_flux(sim, NULL), DRUMCA_OK);
+  for (int t = 0; t < 10; t++)
+    assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+  assert_int_equal(sim->attempts, 10 * drumca_sim_attempts_per_step(sim));
+  assert_true(sim->accepted > 0);
+  /* Every move adds dx = 0 or 1 to the x sums; there are moves of both. */
+  const size_t cols = 10 * 16;
+  int64_t dx = 0;
+  for (size_t c = 0; c < cols; c++)
+    dx += sim->flux[c] + sim->flux[2 * cols + c];
+  assert_true(dx > 0 && (uint64_t)dx < sim->accepted);
+  drumca_sim_free(sim);
+  /* Relax: whole sweeps, and at rest after a step below the cap. */
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  p.relax_cap = 50;
+  assert_int_equal(drumca_sim_new(&p, &sim, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
+                   DRUMCA_OK);
+  for (int t = 0; t < 10; t++) {
+    const int k = drumca_sim_relax(sim);
+    assert_int_equal(sim->step_attempts, 0); /* relax alone: no step */
+    if (k < p.relax_cap)
+      assert_false(drumca_sim_can_slide(sim));
+    assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+    assert_int_equal(sim->step_attempts % cols, 0);
+  }
+  drumca_sim_free(sim);
+}
+
+/* What a checkpoint holds (lattice, stream, t, counters, flux) put into a
+ * blank simulation, which then takes the engine: it continues exactly as
+ * the run it came from, in the sweep and the relax units. */
+static void check_rebuilt(drumca_slide_unit unit) {
+  drumca_params p = drumca_params_default();
+  p.ny = 24;
+  p.slide_unit = unit;
+  p.relax_cap = 30;
+  drumca_sim *a = NULL, *b = NULL;
+  assert_int_equal(drumca_sim_new(&p, &a, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(a, DRUMCA_ENGINE_EVENT, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_sim_enable_flux(a, NULL), DRUMCA_OK);
+  for (int t = 0; t < 15; t++)
+    assert_int_equal(drumca_sim_step(a, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_new_blank(&p, &b, NULL), DRUMCA_OK);
+  const size_t cols = (size_t)p.nx * (size_t)p.ny;
+  memcpy(b->lat->sigma, a->lat->sigma, cols * (size_t)p.nz);
+  memcpy(b->lat->h, a->lat->h, cols * sizeof *a->lat->h);
+  b->rng = a->rng;
+  b->t = a->t;
+  b->attempts = a->attempts;
+  b->accepted = a->accepted;
+  assert_int_equal(drumca_sim_enable_flux(b, NULL), DRUMCA_OK);
+  memcpy(b->flux, a->flux, 4 * cols * sizeof *a->flux);
+  b->flux_steps = a->flux_steps;
+  assert_int_equal(drumca_sim_set_engine(b, DRUMCA_ENGINE_EVENT, NULL),
+                   DRUMCA_OK);
+  for (int t = 0; t < 15; t++) {
+    assert_int_equal(drumca_sim_step(a, NULL), DRUMCA_OK);
+    assert_int_equal(drumca_sim_step(b, NULL), DRUMCA_OK);
+  }
+  assert_memory_equal(a->lat->sigma, b->lat->sigma, cols * (size_t)p.nz);
+  assert_memory_equal(a->lat->h, b->lat->h, cols * sizeof *a->lat->h);
+  assert_memory_equal(a->rng.s, b->rng.s, sizeof a->rng.s);
+  assert_memory_equal(a->flux, b->flux, 4 * cols * sizeof *a->flux);
+  assert_int_equal(a->attempts, b->attempts);
+  assert_int_equal(a->accepted, b->accepted);
+  drumca_sim_free(a);
+  drumca_sim_free(b);
+}
+
+static void test_rebuilt_continues_bit_for_bit(void **state) {
+  (void)state;
+  check_rebuilt(DRUMCA_SLIDE_UNIT_SWEEP);
+  check_rebuilt(DRUMCA_SLIDE_UNIT_RELAX);
+}
+
+/* --------------------------------------------------------- the sectors -- */
+
+static void test_sectors_refused(void **state) {
+  (void)state;
+  drumca_params p = drumca_params_default();
+  p.ny = 32;
+  drumca_sim *sim = NULL;
+  drumca_error err;
+  assert_int_equal(drumca_sim_new(&p, &sim, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_sectors(sim, 2, 1, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "engine = event runs serially"));
+  assert_int_equal(sim->n_sectors, 0);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_sectors(sim, 2, 1, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, &err),
+                   DRUMCA_EINVAL);
+  assert_int_equal(drumca_sim_engine(sim), DRUMCA_ENGINE_FAST);
+  assert_int_equal(drumca_engine_validate(DRUMCA_ENGINE_EVENT, 0, NULL),
+                   DRUMCA_OK);
+  drumca_sim_free(sim);
+}
+
+static void test_name(void **state) {
+  (void)state;
+  drumca_engine e;
+  assert_int_equal(drumca_engine_parse("event", &e, NULL), DRUMCA_OK);
+  assert_int_equal(e, DRUMCA_ENGINE_EVENT);
+  assert_string_equal(drumca_engine_name(DRUMCA_ENGINE_EVENT), "event");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_sampler_walls_and_patterns),
+      cmocka_unit_test(test_sampler_lone_grain),
+      cmocka_unit_test(test_ensembles_event_vs_fast),
+      cmocka_unit_test(test_invariants_random_parameters),
+      cmocka_unit_test(test_counters),
+      cmocka_unit_test(test_rebuilt_continues_bit_for_bit),
+      cmocka_unit_test(test_sectors_refused),
+      cmocka_unit_test(test_name),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
