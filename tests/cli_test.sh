@@ -83,6 +83,10 @@ expect_usage_error "zero relax cap" "relax-cap = 0 is out of range" run --slide-
 expect_usage_error "relax cap not an integer" "relax-cap: 'many'" run --relax-cap many
 expect_usage_error "relax cap too large" "relax-cap = 2147483648 is out of range" run --relax-cap 2147483648
 expect_usage_error "relax with sectors" "not relax" run --slide-unit relax --sectors 2
+expect_usage_error "event engine with sectors" "engine = event runs serially" run --engine event --sectors 2
+printf 'engine = event\nsectors = 2\n' >event.ini
+expect_usage_error "event engine with sectors in a config file" "engine = event runs serially" run --config event.ini
+expect_usage_error "reproduce takes fast or event" "--engine: 'reference' is not one of: fast, event" reproduce --engine reference --out rpe
 printf 'slide-unit = relax\nrelax-cap = -3\n' >cap.ini
 expect_usage_error "relax cap in a config file" "cap.ini:2: relax-cap" run --config cap.ini
 mkdir -p adir.ini

@@ -46,7 +46,7 @@ rc=$?
   ok "resume from step 50 gives the same bytes (and the same final checkpoint)" ||
   bad "resume from prev (rc=$rc): $(cat err.txt)"
 
-for engine in reference fast; do
+for engine in reference fast event; do
   "$BIN" run "${small[@]}" --engine $engine --out "e_$engine" >/dev/null 2>&1
   "$BIN" run "${small[@]}" --engine $engine --checkpoint-every 7 --out "ec_$engine" >/dev/null 2>&1
   "$BIN" resume "ec_$engine" --prev >/dev/null 2>&1
@@ -58,7 +58,7 @@ cmp -s e_reference/timeseries.csv e_fast/timeseries.csv || bad "engines differ"
 # Relax steps (slide-unit = relax, a cap some steps reach): resume gives
 # the bytes of the whole run, on both engines.
 relax=(--nx 6 --ny 24 --nz 16 --h0 5 --steps 40 --sample-every 3 --slide-unit relax --relax-cap 40)
-for engine in reference fast; do
+for engine in reference fast event; do
   "$BIN" run "${relax[@]}" --engine $engine --out "x_$engine" >/dev/null 2>&1
   "$BIN" run "${relax[@]}" --engine $engine --checkpoint-every 13 --out "xc_$engine" >/dev/null 2>&1
   "$BIN" resume "xc_$engine" --prev >/dev/null 2>err.txt

@@ -76,7 +76,8 @@ static void reproduce_usage(FILE *out) {
   fputs(
       "usage: drumca reproduce [--quick] [--seeds N] [--jobs J] "
       "[--threads T]\n"
-      "                        [--out DIR] [--force] [--report-only]\n"
+      "                        [--engine E] [--out DIR] [--force]\n"
+      "                        [--report-only]\n"
       "\n"
       "Runs the scenarios of the paper's figures (Fig. 1a-d, 3, 4, 5) and\n"
       "its regime sweeps with drumca's current defaults, each for the seeds\n"
@@ -100,6 +101,9 @@ static void reproduce_usage(FILE *out) {
       "                processors / J, at least 1. The Fig. 5 seeds start\n"
       "                first and may all run together, so J x T may not\n"
       "                exceed the processors when T > 1\n"
+      "  --engine E    the engine of every run: fast (default) or event\n"
+      "                (the same law without the rejected attempts;\n"
+      "                serial, so the Fig. 5 drum runs without sectors)\n"
       "  --out DIR     where to write (default drumca-reproduce; created)\n"
       "  --force       start over: run every run again, even in a DIR that\n"
       "                is not empty (drumca's own files are replaced, the\n"
@@ -120,7 +124,8 @@ static void reproduce_usage(FILE *out) {
       "checkpoint, and writes no report.\n"
       "\n"
       "The same command run again into the same DIR (the same mode and\n"
-      "--seeds; --jobs and --threads may differ; no --force) continues a\n"
+      "--seeds and --engine; --jobs and --threads may differ; no --force)\n"
+      "continues a\n"
       "stopped, killed or finished reproduce: the runs whose run.json says\n"
       "completed are kept, those stopped with a checkpoint resumed, the\n"
       "others started; then the report. DIR/reproduce.json holds the\n"
@@ -211,10 +216,11 @@ typedef struct repro {
   const repro_mode *mode;
   char out[REPRO_OUT];
   int seeds, jobs, threads;
-  bool report_only; /* measure the runs already in out, run nothing */
-  bool force;       /* start every run again */
-  bool continuing;  /* out holds this same reproduce, stopped or done */
-  int lock;         /* rank 0: out's lock (drumca_rundir_lock), or -1 */
+  drumca_engine engine; /* of every run: fast, or event (serial only) */
+  bool report_only;     /* measure the runs already in out, run nothing */
+  bool force;           /* start every run again */
+  bool continuing;      /* out holds this same reproduce, stopped or done */
+  int lock;             /* rank 0: out's lock (drumca_rundir_lock), or -1 */
   repro_scenario sc[MAX_SCENARIOS];
   int n;
   /* Every job, the costliest first, and this rank's share of them. */
@@ -301,6 +307,12 @@ static void arg(argv_buf *a, const char *fmt, ...) {
  * least 4 (two slabs of each colour to share out), else serial updating. */
 static int sectors_for(int ny) { return ny / 128 >= 4 ? ny / 128 : 0; }
 
+/* The sectors of a scenario's drum: none with the event engine, which runs
+ * serially (drumca_engine_validate). */
+static int run_sectors(const repro *R, int ny) {
+  return R->engine == DRUMCA_ENGINE_EVENT ? 0 : sectors_for(ny);
+}
+
 static int ny_of(const repro *R, const repro_scenario *s) {
   return s->kind == SC_FIG5 ? R->mode->ny5 : R->mode->ny;
 }
@@ -369,11 +381,14 @@ static void run_args(const repro *R, const repro_scenario *s, int seed,
     arg(a, "--sample-every=%ld", m->sample);
     break;
   }
-  const int k = sectors_for(ny);
+  const int k = run_sectors(R, ny);
   if (k > 0) {
     arg(a, "--sectors=%d", k);
     arg(a, "--threads=%d", R->threads);
   }
+  /* The default engine is not named: the runs' logs stay as they were. */
+  if (R->engine != DRUMCA_ENGINE_FAST)
+    arg(a, "--engine=%s", drumca_engine_name(R->engine));
   arg(a, "--seed=%d", seed);
   char dir[REPRO_PATH];
   run_dir(R, s, seed, dir, sizeof dir);
@@ -532,7 +547,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
       arg(&a, "drumca");
       arg(&a, "resume");
       arg(&a, "%s", dir);
-      if (sectors_for(ny_of(R, s)) > 0)
+      if (run_sectors(R, ny_of(R, s)) > 0)
         arg(&a, "--threads=%d", R->threads);
     } else {
       remove(log);
@@ -2046,13 +2061,15 @@ static int finish(repro *R, double t0) {
  * the exit code to stop with (0 after --help). Touches no file. */
 static int parse_args(repro *R, int argc, char **argv, bool *force) {
   R->mode = &MODE_FULL;
+  R->engine = DRUMCA_ENGINE_FAST;
   snprintf(R->out, sizeof R->out, "drumca-reproduce");
   cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     const bool valued = strcmp(a, "--out") == 0 ||
                         strcmp(a, "--threads") == 0 ||
-                        strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0;
+                        strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0 ||
+                        strcmp(a, "--engine") == 0;
     const bool known =
         valued || strcmp(a, "--quick") == 0 || strcmp(a, "--tiny") == 0 ||
         strcmp(a, "--report-only") == 0 || strcmp(a, "--force") == 0;
@@ -2076,7 +2093,14 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
         return CLI_EXIT_USAGE;
       }
       const char *v = argv[++i];
-      if (strcmp(a, "--out") == 0) {
+      drumca_error err;
+      if (strcmp(a, "--engine") == 0) {
+        if (drumca_engine_parse(v, &R->engine, &err) != DRUMCA_OK ||
+            R->engine == DRUMCA_ENGINE_REFERENCE) {
+          cli_error("--engine: '%s' is not one of: fast, event", v);
+          return CLI_EXIT_USAGE;
+        }
+      } else if (strcmp(a, "--out") == 0) {
         if (snprintf(R->out, sizeof R->out, "%s", v) >= (int)sizeof R->out) {
           cli_error("--out path too long");
           return CLI_EXIT_USAGE;
@@ -2193,17 +2217,23 @@ static int check_out(repro *R) {
   }
   const cJSON *mode = cJSON_GetObjectItemCaseSensitive(mark, "mode");
   const cJSON *seeds = cJSON_GetObjectItemCaseSensitive(mark, "seeds");
+  /* Absent: the default engine (a reproduce.json from before --engine). */
+  const cJSON *engine = cJSON_GetObjectItemCaseSensitive(mark, "engine");
+  const char *engine_name = cJSON_IsString(engine)
+                                ? engine->valuestring
+                                : drumca_engine_name(DRUMCA_ENGINE_FAST);
   const bool same = cJSON_IsString(mode) && cJSON_IsNumber(seeds) &&
                     strcmp(mode->valuestring, R->mode->name) == 0 &&
-                    seeds->valueint == R->seeds;
+                    seeds->valueint == R->seeds &&
+                    strcmp(engine_name, drumca_engine_name(R->engine)) == 0;
   if (!same) {
     cli_error("--out '%s' holds a drumca reproduce in %s mode with %d "
-              "seed(s), not %s mode with %d; run it with its own settings "
-              "to continue it, choose another directory, or add --force to "
-              "start over",
+              "seed(s) and engine %s, not %s mode with %d and engine %s; run "
+              "it with its own settings to continue it, choose another "
+              "directory, or add --force to start over",
               R->out, cJSON_IsString(mode) ? mode->valuestring : "another",
-              cJSON_IsNumber(seeds) ? seeds->valueint : 0, R->mode->name,
-              R->seeds);
+              cJSON_IsNumber(seeds) ? seeds->valueint : 0, engine_name,
+              R->mode->name, R->seeds, drumca_engine_name(R->engine));
     cJSON_Delete(mark);
     return CLI_EXIT_USAGE;
   }
@@ -2229,6 +2259,8 @@ static int write_mark(const repro *R, const char *status) {
   if (o != NULL && cJSON_AddStringToObject(o, "program", "drumca reproduce") &&
       cJSON_AddStringToObject(o, "mode", R->mode->name) &&
       cJSON_AddNumberToObject(o, "seeds", R->seeds) &&
+      (R->engine == DRUMCA_ENGINE_FAST ||
+       cJSON_AddStringToObject(o, "engine", drumca_engine_name(R->engine))) &&
       cJSON_AddStringToObject(o, "status", status))
     text = cJSON_Print(o);
   cJSON_Delete(o);
