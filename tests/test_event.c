@@ -251,8 +251,8 @@ typedef struct reading {
 
 enum { SEEDS = 32, OBSERVABLES = 5 };
 static const char *const observable_name[OBSERVABLES] = {
-    "radial index", "H side mean height", "moves, steps 1-10",
-    "moves per step", "attempts per step"};
+    "radial index", "H side mean height", "moves, steps 1-10", "moves per step",
+    "attempts per step"};
 
 /* One run's observables at its last step. */
 static void observe_run(const drumca_params *p, drumca_engine engine, int steps,
@@ -286,7 +286,7 @@ static void test_ensembles_event_vs_fast(void **state) {
   drumca_params p = drumca_params_default();
   p.nx = 10;
   p.ny = 12;
-  p.nz = 20;
+  p.nz = 24;
   p.h0 = 5;
   p.r = 100;
   readings[0] = (reading){"default r = 100", p, 100};
@@ -416,8 +416,9 @@ static void test_counters(void **state) {
   assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
                    DRUMCA_OK);
   for (int t = 0; t < 10; t++) {
+    const uint64_t before = sim->attempts;
     const int k = drumca_sim_relax(sim);
-    assert_int_equal(sim->step_attempts, 0); /* relax alone: no step */
+    assert_int_equal(sim->attempts - before, (uint64_t)k * cols);
     if (k < p.relax_cap)
       assert_false(drumca_sim_can_slide(sim));
     assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);

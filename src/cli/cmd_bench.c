@@ -40,7 +40,8 @@ typedef struct bench_options {
   int sectors;        /* K of the 10 x 1024 table (0: 8) */
   long whole_steps;   /* steps of a whole run from step 0 (0: no such rows) */
   int whole_runs;     /* timed whole runs per case */
-  bool whole_only;    /* the whole-run table alone */
+  bool whole_only;    /* the whole-run tables alone */
+  bool event_only;    /* the event engine's table alone */
 } bench_options;
 
 typedef struct bench_case {
@@ -58,6 +59,8 @@ typedef struct bench_result {
   long peak_kb;
   double other;    /* CPUs used by other processes meanwhile (-1: unknown) */
   double accepted; /* accepted slides / attempts in the timed runs */
+  double median_s; /* seconds a timed run, the median */
+  double moves;    /* accepted slides a timed run, the mean */
   int ok;
 } bench_result;
 
@@ -119,6 +122,8 @@ typedef struct run_report {
   double ns;       /* ns per attempt */
   double cpu;      /* the child's own CPU seconds (all its threads) */
   double accepted; /* accepted slides / attempts */
+  double seconds;  /* the run's wall time */
+  double moves;    /* its accepted slides */
 } run_report;
 
 static double cpu_seconds(void) {
@@ -165,7 +170,8 @@ static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
   if (ok && c->straightforward && attempts == 0)
     ok = false;
   *rep = (run_report){(t1 - t0) * 1e9 / (double)attempts, cpu_seconds() - cpu0,
-                      (double)accepted / (double)attempts};
+                      (double)accepted / (double)attempts, t1 - t0,
+                      (double)accepted};
   return ok;
 }
 
@@ -227,8 +233,9 @@ static int serve_case(const drumca_params *p, const bench_case *c,
         goto fail;
     const double t1 = cli_now();
     const double n = (double)(drumca_sim_attempts(sim) - a0);
+    const double moves = (double)(drumca_sim_accepted(sim) - k0);
     const run_report rep = {(t1 - t0) * 1e9 / n, cpu_seconds() - cpu0,
-                            (double)(drumca_sim_accepted(sim) - k0) / n};
+                            moves / n, t1 - t0, moves};
     if (write_all(out, &rep, sizeof rep) != 0)
       goto quiet;
   }
@@ -254,7 +261,7 @@ static void measure_cases(const drumca_params *p, const bench_case *cases,
                           int n, const bench_options *o, bench_result *res) {
   int go[MAX_CASES], back[MAX_CASES];
   pid_t pid[MAX_CASES];
-  double times[MAX_CASES][MAX_RUNS];
+  double times[MAX_CASES][MAX_RUNS], secs[MAX_CASES][MAX_RUNS];
   double other[MAX_CASES], wall[MAX_CASES], accepted[MAX_CASES];
   bool known[MAX_CASES]; /* whether /proc/stat gave every busy time */
   memset(res, 0, sizeof *res * (size_t)n);
@@ -317,7 +324,9 @@ static void measure_cases(const drumca_params *p, const bench_case *cases,
       }
       const double busy1 = busy_seconds(), wall1 = cli_now();
       times[i][r] = rep.ns;
+      secs[i][r] = rep.seconds;
       accepted[i] += rep.accepted / o->runs;
+      res[i].moves += rep.moves / o->runs;
       known[i] = known[i] && busy0 >= 0 && busy1 >= 0;
       other[i] += busy1 - busy0 - rep.cpu;
       wall[i] += wall1 - wall0;
@@ -345,6 +354,10 @@ static void measure_cases(const drumca_params *p, const bench_case *cases,
     res[i].median_ns =
         o->runs % 2 ? times[i][o->runs / 2]
                     : 0.5 * (times[i][o->runs / 2 - 1] + times[i][o->runs / 2]);
+    qsort(secs[i], (size_t)o->runs, sizeof secs[i][0], compare_double);
+    res[i].median_s =
+        o->runs % 2 ? secs[i][o->runs / 2]
+                    : 0.5 * (secs[i][o->runs / 2 - 1] + secs[i][o->runs / 2]);
     res[i].min_ns = times[i][0];
     res[i].max_ns = times[i][o->runs - 1];
     res[i].peak_kb = usage.ru_maxrss;
@@ -532,6 +545,44 @@ static void whole_run_table(int sectors, const bench_options *o) {
            r[3].median_ns / r[4].median_ns);
 }
 
+/* The event engine beside the fast one in whole runs from step 0 on the
+ * drum of the speed targets (10 x 1024 x 40, h0 = 14) in three time units:
+ * r = 30 and r = 100 sweeps, and the relax cycle (issue 23). The two of a
+ * unit are timed side by side, their runs alternating (measure_cases), so
+ * the ratio holds on a loaded machine too; the seconds are medians. */
+static void event_table(const bench_options *o) {
+  bench_options whole = *o;
+  whole.runs = o->whole_runs;
+  const long n = o->whole_steps;
+  printf("\nevent engine: whole runs, 10 x 1024 x 40, h0 = 14, %s reading, "
+         "steps 0 to %ld: median of %d alternating runs\n",
+         o->preset != NULL ? o->preset : "default", n, whole.runs);
+  printf("  %-10s  %12s  %12s  %10s  %12s  %12s  %8s\n", "unit", "fast s",
+         "event s", "fast/event", "moves fast", "moves event", "ns/move");
+  static const char *const units[] = {"r = 30", "r = 100", "relax"};
+  for (int u = 0; u < 3; u++) {
+    drumca_params p = drum(1024, 40);
+    p.h0 = 14;
+    p.r = u == 0 ? 30 : 100;
+    if (u == 2)
+      p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+    const bench_case cases[] = {
+        {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, n},
+        {"event", DRUMCA_ENGINE_EVENT, 0, 1, false, n},
+    };
+    bench_result r[2];
+    measure_cases(&p, cases, 2, &whole, r);
+    const bool ok = r[0].ok && r[1].ok;
+    printf("  %-10s  %12.2f  %12.2f  %9.2fx  %12.4g  %12.4g  %8.1f\n", units[u],
+           r[0].ok ? r[0].median_s : NAN, r[1].ok ? r[1].median_s : NAN,
+           ok ? r[0].median_s / r[1].median_s : NAN, r[0].moves, r[1].moves,
+           r[1].ok ? r[1].median_s * 1e9 / r[1].moves : NAN);
+    fflush(stdout);
+  }
+  printf("  ns/move: the event run's time over its moves (set-up, "
+         "rotations and skips included)\n");
+}
+
 /* A process that keeps one processor busy until killed: the other work of
  * a shared workstation or cluster node. */
 static pid_t start_busy_process(void) {
@@ -610,7 +661,10 @@ static void bench_usage(FILE *out) {
         "  --whole-steps N steps of each whole run (default 1000, --quick\n"
         "                  100; 0 skips the whole-run rows)\n"
         "  --whole-runs N  timed whole runs per case (default 3)\n"
-        "  --whole-only    the whole-run rows alone\n"
+        "  --whole-only    the whole-run rows alone (the event engine's\n"
+        "                  included)\n"
+        "  --event-only    the event engine beside fast alone: whole runs\n"
+        "                  at r = 30, r = 100 and relax\n"
         "  --preset NAME   the reading of every drum (default, literal;\n"
         "                  default: drumca's default reading)\n"
         "  --sectors K     sectors of the 10 x 1024 x 40 table (default 8;\n"
@@ -623,7 +677,7 @@ static void bench_usage(FILE *out) {
 }
 
 int cli_bench(int argc, char **argv) {
-  bench_options o = {5, 6e7, false, true, NULL, 0, 1000, 3, false};
+  bench_options o = {5, 6e7, false, true, NULL, 0, 1000, 3, false, false};
   cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -636,7 +690,8 @@ int cli_bench(int argc, char **argv) {
       return CLI_EXIT_USAGE;
     }
     if ((takes_value || strcmp(a, "--quick") == 0 ||
-         strcmp(a, "--no-scaling") == 0 || strcmp(a, "--whole-only") == 0) &&
+         strcmp(a, "--no-scaling") == 0 || strcmp(a, "--whole-only") == 0 ||
+         strcmp(a, "--event-only") == 0) &&
         !cli_once(&seen, a))
       return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -652,6 +707,8 @@ int cli_bench(int argc, char **argv) {
       o.scaling = false;
     } else if (strcmp(a, "--whole-only") == 0) {
       o.whole_only = true;
+    } else if (strcmp(a, "--event-only") == 0) {
+      o.event_only = true;
     } else if ((strcmp(a, "--whole-steps") == 0 ||
                 strcmp(a, "--whole-runs") == 0) &&
                i + 1 < argc) {
@@ -718,9 +775,11 @@ int cli_bench(int argc, char **argv) {
          "OMP_WAIT_POLICY %s, OMP_PROC_BIND %s\n",
          omp_get_num_procs(), omp_get_max_threads(),
          wait != NULL ? wait : "(unset)", bind != NULL ? bind : "(unset)");
-  if (o.whole_steps > 0)
+  if (o.whole_steps > 0 && !o.event_only)
     whole_run_table(o.sectors > 0 ? o.sectors : 8, &o);
-  if (o.whole_only)
+  if (o.whole_steps > 0)
+    event_table(&o);
+  if (o.whole_only || o.event_only)
     return CLI_EXIT_OK;
   size_table(1024, o.sectors > 0 ? o.sectors : 8, &o);
   shared_machine_table(o.sectors > 0 ? o.sectors : 8, &o);

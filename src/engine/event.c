@@ -46,6 +46,13 @@ void drumca_event_free(drumca_event *e) {
   free(e);
 }
 
+/* Pairs in S of a mask: a table, since the target may lack a popcount
+ * instruction (the library's call costs more than the whole table). */
+static const uint8_t pairs_in[64] = {
+    0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 1, 2, 2, 3, 2, 3,
+    3, 4, 2, 3, 3, 4, 3, 4, 4, 5, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4,
+    3, 4, 4, 5, 2, 3, 3, 4, 3, 4, 4, 5, 3, 4, 4, 5, 4, 5, 5, 6};
+
 static size_t padded(const drumca_event *e, int x, int y) {
   return (size_t)(x + 1) * e->stride + (size_t)(y + 1);
 }
@@ -74,7 +81,7 @@ static inline void swap_to(drumca_event *e, uint32_t col, uint32_t i,
 /* Sets column col's mask to m, moving it between buckets one boundary at a
  * time: a swap with the end of its bucket, which the boundary then passes. */
 static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
-  const int k0 = __builtin_popcount(e->mask[col]), k1 = __builtin_popcount(m);
+  const int k0 = pairs_in[e->mask[col]], k1 = pairs_in[m];
   e->mask[col] = (uint8_t)m;
   for (int k = k0; k < k1; k++)
     swap_to(e, col, e->pos[col], --e->start[k + 1]);
@@ -95,7 +102,7 @@ static void rebuild(drumca_event *e, drumca_sim *sim) {
         (void)drumca_fast_learn(sim->fast, sim, x, y);
       const unsigned m = mask_at(e, p);
       e->mask[drumca_col(sim->lat, x, y)] = (uint8_t)m;
-      count[__builtin_popcount(m)]++;
+      count[pairs_in[m]]++;
     }
   uint32_t next[MAX_PAIRS + 1];
   e->start[0] = 0;
@@ -107,32 +114,39 @@ static void rebuild(drumca_event *e, drumca_sim *sim) {
   }
   const uint32_t cols = e->start[MAX_PAIRS + 1];
   for (uint32_t c = 0; c < cols; c++) {
-    const int k = __builtin_popcount(e->mask[c]);
+    const int k = pairs_in[e->mask[c]];
     e->order[next[k]] = c;
     e->pos[c] = next[k]++;
   }
 }
 
-/* After a move changed the top of column (a, b): the masks that can have
- * changed are those of the columns whose targets include (a, b), (a - dx,
- * b - dy), and of those whose threshold the move stepped, whose stencil
- * holds (a, b): (a, b + ey) and (a - ex, b + ey). */
-static void refresh_near(drumca_event *e, const drumca_sim *sim, int a, int b) {
+/* After the move of the top of (x, y) in direction d: the masks that can
+ * have changed are those of the columns whose targets include the source
+ * or the target (a, b), (a - dx', b - dy'), and of those whose threshold
+ * the move stepped, whose stencil holds (a, b): (a, b + ey) and
+ * (a - ex, b + ey). One box covers both ends: x - 1 .. x + dx (+ 1 with
+ * the uphill stencil), and y - 1 .. y + 1 widened by dy. */
+static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
+                         int d) {
   const bool periodic = sim->rules.periodic_y;
-  const int x_lo = a > 0 ? a - 1 : 0;
-  const int x_hi =
-      a + (sim->rules.ex < 0) < e->nx ? a + (sim->rules.ex < 0) : e->nx - 1;
-  for (int xq = x_lo; xq <= x_hi; xq++)
-    for (int ey = -1; ey <= 1; ey++) {
-      int yq = b + ey;
-      if (yq < 0 || yq >= e->ny) {
+  const int dx = d / 3, dy = d % 3 - 1;
+  const int x_lo = x > 0 ? x - 1 : 0;
+  int x_hi = x + dx + (sim->rules.ex < 0);
+  x_hi = x_hi < e->nx ? x_hi : e->nx - 1;
+  const int y_lo = y - 1 + (dy < 0 ? dy : 0), y_hi = y + 1 + (dy > 0 ? dy : 0);
+  for (int xq = x_lo; xq <= x_hi; xq++) {
+    const size_t row = padded(e, xq, 0);
+    const uint32_t base = (uint32_t)xq * (uint32_t)e->ny;
+    for (int yq = y_lo; yq <= y_hi; yq++) {
+      int yw = yq;
+      if (yw < 0 || yw >= e->ny) {
         if (!periodic)
           continue;
-        yq = yq < 0 ? yq + e->ny : yq - e->ny;
+        yw = (yw % e->ny + e->ny) % e->ny; /* ny may be below the reach */
       }
-      set_mask(e, (uint32_t)drumca_col(sim->lat, xq, yq),
-               mask_at(e, padded(e, xq, yq)));
+      set_mask(e, base + (uint32_t)yw, mask_at(e, row + (size_t)yw));
     }
+  }
 }
 
 /* The rejected attempts before the next move (S not empty). */
@@ -193,11 +207,7 @@ static void event_slides(drumca_sim *sim, uint64_t n) {
     const uint32_t col = draw_move(e, &rng, &d);
     const int x = (int)(col / ny), y = (int)(col % ny);
     drumca_fast_move(sim->fast, sim, x, y, d);
-    int ty = y + d % 3 - 1;
-    if (sim->rules.periodic_y)
-      ty = ty < 0 ? ty + e->ny : (ty >= e->ny ? ty - e->ny : ty);
-    refresh_near(e, sim, x, y);
-    refresh_near(e, sim, x + d / 3, ty);
+    refresh_near(e, sim, x, y, d);
     accepted++;
   }
   sim->rng = rng;
@@ -300,7 +310,7 @@ drumca_status drumca_event_check(const drumca_sim *sim, drumca_error *err) {
                            "event engine: pairs of (%d, %d) are %#x, the "
                            "rules say %#x",
                            x, y, (unsigned)e->mask[col], want);
-      const int k = __builtin_popcount(want);
+      const int k = pairs_in[want];
       const uint32_t i = e->pos[col];
       if (e->order[i] != col || i < e->start[k] || i >= e->start[k + 1])
         return drumca_fail(err, DRUMCA_EFORMAT,
