@@ -22,19 +22,26 @@
 
 #include "drumca/slide.h"
 
-enum { MAX_PAIRS = 6 }; /* pairs a column has: its directions */
+enum {
+  MAX_PAIRS = 6, /* pairs a column has: its directions */
+  LOG_CACHE = 1024
+};
 
 struct drumca_event {
   drumca_fast_cell *cells; /* sim->fast's padded array */
   int nx, ny;
   size_t stride;   /* ny + 2 */
-  int64_t off[6];  /* index offset of the target of direction d */
   uint8_t *mask;   /* by column (x ny + y): bit d set when (c, d) in S */
   uint32_t *order; /* the columns, bucket k at [start[k], start[k+1]) */
   uint32_t *pos;   /* index of each column in order */
   uint32_t start[MAX_PAIRS + 2];
   uint64_t total; /* |S| */
   uint64_t all;   /* P = 6 nx ny */
+  /* log(1 - |S| / P) by |S|, direct-mapped: |S| moves by a few a move,
+   * so nearly every skip finds its logarithm here (a total of 0 is never
+   * asked for, so the zeroed cache holds nothing wrong). */
+  uint64_t log_total[LOG_CACHE];
+  double log_q[LOG_CACHE];
 };
 
 void drumca_event_free(drumca_event *e) {
@@ -57,14 +64,16 @@ static size_t padded(const drumca_event *e, int x, int y) {
   return (size_t)(x + 1) * e->stride + (size_t)(y + 1);
 }
 
-/* Column (x, y)'s pairs in S, from its padded index p. */
-static inline unsigned mask_at(const drumca_event *e, size_t p) {
-  const drumca_fast_cell *c = e->cells;
-  const int32_t h = c[p].h, t = c[p].thr;
-  unsigned m = 0;
-  for (int d = 0; d < 6; d++)
-    m |= (unsigned)(h - c[(int64_t)p + e->off[d]].h >= t) << d;
-  return m;
+/* The pairs in S of the column at padded index p, from the padded array c
+ * of the given stride. Direction 1 (dx = dy = 0) is its own column, dh = 0,
+ * never in S. */
+static inline unsigned mask_at(const drumca_fast_cell *c, size_t stride,
+                               size_t p) {
+  const drumca_fast_cell *q = c + p, *r = q + stride;
+  const int32_t h = q->h, t = q->thr;
+  return (unsigned)(h - q[-1].h >= t) | (unsigned)(h - q[1].h >= t) << 2 |
+         (unsigned)(h - r[-1].h >= t) << 3 | (unsigned)(h - r[0].h >= t) << 4 |
+         (unsigned)(h - r[1].h >= t) << 5;
 }
 
 /* Puts column col, now at index i, at index j of order[], and the column
@@ -100,7 +109,7 @@ static void rebuild(drumca_event *e, drumca_sim *sim) {
       const size_t p = padded(e, x, y);
       if (e->cells[p].thr == 0)
         (void)drumca_fast_learn(sim->fast, sim, x, y);
-      const unsigned m = mask_at(e, p);
+      const unsigned m = mask_at(e->cells, e->stride, p);
       e->mask[drumca_col(sim->lat, x, y)] = (uint8_t)m;
       count[pairs_in[m]]++;
     }
@@ -134,27 +143,36 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
   int x_hi = x + dx + (sim->rules.ex < 0);
   x_hi = x_hi < e->nx ? x_hi : e->nx - 1;
   const int y_lo = y - 1 + (dy < 0 ? dy : 0), y_hi = y + 1 + (dy > 0 ? dy : 0);
+  const drumca_fast_cell *cells = e->cells;
+  const size_t stride = e->stride;
+  const int ny = e->ny;
   for (int xq = x_lo; xq <= x_hi; xq++) {
     const size_t row = padded(e, xq, 0);
-    const uint32_t base = (uint32_t)xq * (uint32_t)e->ny;
+    const uint32_t base = (uint32_t)xq * (uint32_t)ny;
     for (int yq = y_lo; yq <= y_hi; yq++) {
       int yw = yq;
-      if (yw < 0 || yw >= e->ny) {
+      if (yw < 0 || yw >= ny) {
         if (!periodic)
           continue;
-        yw = (yw % e->ny + e->ny) % e->ny; /* ny may be below the reach */
+        yw = (yw % ny + ny) % ny; /* ny may be below the reach */
       }
-      set_mask(e, base + (uint32_t)yw, mask_at(e, row + (size_t)yw));
+      set_mask(e, base + (uint32_t)yw,
+               mask_at(cells, stride, row + (size_t)yw));
     }
   }
 }
 
 /* The rejected attempts before the next move (S not empty). */
-static inline double draw_failures(const drumca_event *e, drumca_rng *rng) {
+static inline double draw_failures(drumca_event *e, drumca_rng *rng) {
   if (e->total == e->all)
     return 0;
+  const size_t i = e->total & (LOG_CACHE - 1);
+  if (e->log_total[i] != e->total) {
+    e->log_total[i] = e->total;
+    e->log_q[i] = log1p(-(double)e->total / (double)e->all);
+  }
   const double u = (double)((drumca_rng_next(rng) >> 11) + 1) * 0x1.0p-53;
-  return floor(log(u) / log1p(-(double)e->total / (double)e->all));
+  return floor(log(u) / e->log_q[i]);
 }
 
 /* The move, uniform over S (S not empty): column col, direction *d. */
@@ -181,7 +199,7 @@ uint64_t drumca_event_pairs(const drumca_sim *sim) { return sim->event->total; }
 
 bool drumca_event_next(const drumca_sim *sim, drumca_rng *rng, double *failures,
                        int *x, int *y, int *d) {
-  const drumca_event *e = sim->event;
+  drumca_event *e = sim->event;
   if (e->total == 0)
     return false;
   *failures = draw_failures(e, rng);
@@ -255,8 +273,6 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
     e->nx = sim->lat->nx;
     e->ny = sim->lat->ny;
     e->stride = (size_t)e->ny + 2;
-    for (int d = 0; d < 6; d++)
-      e->off[d] = (d / 3) * (int64_t)e->stride + (d % 3) - 1;
     e->all = 6 * cols;
     sim->event = e;
   }
