@@ -46,6 +46,8 @@ static uint64_t run_bytes(const drumca_config *cfg) {
   n += cols * 32;         /* the averaged maps, when written */
   if (cfg->engine == DRUMCA_ENGINE_FAST)
     n += (nx + 2) * (ny + 2) * 4;
+  if (cfg->engine == DRUMCA_ENGINE_EVENT) /* the fast workspace, the set */
+    n += (nx + 2) * (ny + 2) * 5 + cols * 9 + 16384;
   n += ny * 64 + nx * 16; /* the observer and its spectrum */
   return n;
 }
