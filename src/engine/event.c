@@ -9,7 +9,8 @@
  * The random stream is the sim's stream 0. A move takes two draws: one
  * 64-bit value for the geometric skip, by inversion, G - 1 =
  * floor(log(U) / log(1 - p)) with U = (v >> 11 + 1) 2^-53 in (0, 1] and
- * p = |S| / P (exact but for the rounding of two logarithms; no draw when
+ * p = |S| / P (exact but for the rounding of two logarithms and a
+ * reciprocal; 1 / log(1 - p) is cached by |S|; no draw when
  * p = 1), then drumca_rng_below(|S|) for the move, which picks the bucket
  * of k-pair columns by its weight k n_k, the column in it and the k-th
  * pair of the column at once.
@@ -37,7 +38,7 @@ struct drumca_event {
   uint32_t start[MAX_PAIRS + 2];
   uint64_t total; /* |S| */
   uint64_t all;   /* P = 6 nx ny */
-  /* log(1 - |S| / P) by |S|, direct-mapped: |S| moves by a few a move,
+  /* 1 / log(1 - |S| / P) by |S|, direct-mapped: |S| moves by a few a move,
    * so nearly every skip finds its logarithm here (a total of 0 is never
    * asked for, so the zeroed cache holds nothing wrong). */
   uint64_t log_total[LOG_CACHE];
@@ -169,10 +170,25 @@ static inline double draw_failures(drumca_event *e, drumca_rng *rng) {
   const size_t i = e->total & (LOG_CACHE - 1);
   if (e->log_total[i] != e->total) {
     e->log_total[i] = e->total;
-    e->log_q[i] = log1p(-(double)e->total / (double)e->all);
+    e->log_q[i] = 1 / log1p(-(double)e->total / (double)e->all);
   }
   const double u = (double)((drumca_rng_next(rng) >> 11) + 1) * 0x1.0p-53;
-  return floor(log(u) / e->log_q[i]);
+  return floor(log(u) * e->log_q[i]);
+}
+
+/* u / k for 1 <= k <= 6 without a division: with m = floor(2^64 / k) + 1
+ * the high word of u m is floor(u / k + u (m k - 2^64) / (k 2^64)), exact
+ * while u < 2^64 / k^2 (u < |S| <= 6 * 2^32 is). */
+static inline uint64_t quotient(uint64_t u, unsigned k) {
+  __extension__ typedef unsigned __int128 u128;
+  static const uint64_t m[MAX_PAIRS + 1] = {0,
+                                            0,
+                                            UINT64_MAX / 2 + 1,
+                                            UINT64_MAX / 3 + 1,
+                                            UINT64_MAX / 4 + 1,
+                                            UINT64_MAX / 5 + 1,
+                                            UINT64_MAX / 6 + 1};
+  return k == 1 ? u : (uint64_t)(((u128)u * m[k]) >> 64);
 }
 
 /* The move, uniform over S (S not empty): column col, direction *d. */
@@ -186,7 +202,7 @@ static inline uint32_t draw_move(const drumca_event *e, drumca_rng *rng,
       break;
     u -= w;
   }
-  const uint64_t i = u / k;
+  const uint64_t i = quotient(u, k);
   const uint32_t col = e->order[e->start[k] + i];
   unsigned m = e->mask[col];
   for (uint64_t j = u - i * k; j > 0; j--)
