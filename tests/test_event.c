@@ -9,10 +9,11 @@
  *    (drumca_slide, tried pair by pair) says would move, and the attempts
  *    it takes follow Geometric(|S| / 6 nx ny): chi-square tests over 10^6
  *    draws each, and the geometric law's mean and variance;
- * 2. small-drum ensembles, 32 seeds per engine, event against fast, in
- *    the default and literal readings at r = 100, relaxed, and with B
- *    walls: Welch two-sample tests of the radial index and the H side's
- *    mean height at the last step, and of the moves per step;
+ * 2. small-drum ensembles, 32 seeds per engine, event (as it runs, and
+ *    with S kept at every attempt) against fast, in the default and
+ *    literal readings at r = 100, relaxed, and with B walls: Welch
+ *    two-sample tests of the radial index and the H side's mean height at
+ *    the last step, and of the moves and attempts per step;
  * 3. invariants: S and the thresholds equal a recomputation between
  *    moves, grains are conserved and columns packed, and a run rebuilt
  *    from its lattice, stream and counters (what a checkpoint holds)
@@ -73,6 +74,7 @@ static drumca_sim *hand_made(const drumca_params *p, uint64_t seed) {
   assert_int_equal(drumca_lattice_check(lat, NULL), DRUMCA_OK);
   assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
                    DRUMCA_OK);
+  drumca_event_set_switch(sim, 1);
   return sim;
 }
 
@@ -238,6 +240,7 @@ static void test_sampler_lone_grain(void **state) {
   sim->lat->sigma[10 * 6] = DRUMCA_A;
   assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
                    DRUMCA_OK);
+  drumca_event_set_switch(sim, 1);
   assert_int_equal(check_sampler_sim(sim, 5), 5);
 }
 
@@ -254,16 +257,26 @@ static const char *const observable_name[OBSERVABLES] = {
     "radial index", "H side mean height", "moves, steps 1-10", "moves per step",
     "attempts per step"};
 
+/* The samples compared: the fast engine, the event engine as it runs
+ * (rejections where they are cheaper), and with S kept at every attempt. */
+enum { FAST, EVENT, EVENT_KEPT, VARIANTS };
+static const char *const variant_name[VARIANTS] = {"fast", "event",
+                                                   "event, S kept"};
+
 /* One run's observables at its last step. */
-static void observe_run(const drumca_params *p, drumca_engine engine, int steps,
+static void observe_run(const drumca_params *p, int variant, int steps,
                         double out[OBSERVABLES]) {
   drumca_sim *sim = NULL;
+  const drumca_engine engine =
+      variant == FAST ? DRUMCA_ENGINE_FAST : DRUMCA_ENGINE_EVENT;
   assert_int_equal(drumca_sim_new(p, &sim, NULL), DRUMCA_OK);
   assert_int_equal(drumca_sim_set_engine(sim, engine, NULL), DRUMCA_OK);
+  if (variant == EVENT_KEPT)
+    drumca_event_set_switch(sim, 1);
   drumca_error err;
   for (int t = 0; t < steps; t++) {
     if (drumca_sim_step(sim, &err) != DRUMCA_OK)
-      fail_msg("%s, seed %llu: %s", drumca_engine_name(engine),
+      fail_msg("%s, seed %llu: %s", variant_name[variant],
                (unsigned long long)p->seed, err.msg);
     if (t == 9)
       out[2] = (double)sim->accepted / 10;
@@ -303,40 +316,42 @@ static void test_ensembles_event_vs_fast(void **state) {
   walls.floor = DRUMCA_WALL_B;
   readings[3] = (reading){"B walls r = 100", walls, 100};
   for (int k = 0; k < 4; k++) {
-    double v[2][OBSERVABLES][SEEDS];
-    for (int e = 0; e < 2; e++)
+    double v[VARIANTS][OBSERVABLES][SEEDS];
+    for (int e = 0; e < VARIANTS; e++)
       for (int s = 0; s < SEEDS; s++) {
         drumca_params q = readings[k].p;
         q.seed = (uint64_t)(1 + s + 1000 * e);
         double o[OBSERVABLES];
-        observe_run(&q, e == 0 ? DRUMCA_ENGINE_FAST : DRUMCA_ENGINE_EVENT,
-                    readings[k].steps, o);
+        observe_run(&q, e, readings[k].steps, o);
         for (int i = 0; i < OBSERVABLES; i++)
           v[e][i][s] = o[i];
       }
     for (int i = 0; i < OBSERVABLES; i++) {
-      double m[2], var[2];
-      for (int e = 0; e < 2; e++) {
+      double m[VARIANTS], var[VARIANTS];
+      for (int e = 0; e < VARIANTS; e++) {
         m[e] = var[e] = 0;
         for (int s = 0; s < SEEDS; s++)
           m[e] += v[e][i][s] / SEEDS;
         for (int s = 0; s < SEEDS; s++)
           var[e] += (v[e][i][s] - m[e]) * (v[e][i][s] - m[e]) / (SEEDS - 1);
       }
-      const double se = sqrt(var[0] / SEEDS + var[1] / SEEDS);
-      if (se == 0) {
-        assert_true(m[0] == m[1]); /* the attempts of a fixed budget */
-        continue;
+      for (int e = EVENT; e < VARIANTS; e++) {
+        const double se = sqrt(var[FAST] / SEEDS + var[e] / SEEDS);
+        if (se == 0) {
+          assert_true(m[FAST] == m[e]); /* the attempts of a fixed budget */
+          continue;
+        }
+        const double t = (m[e] - m[FAST]) / se;
+        /* A shift of (Z + 0.84) se is detected with power 0.8. */
+        print_message("%-16s %-18s fast %9.4f %-13s %9.4f  t = %+5.2f  "
+                      "detects %.1f %%\n",
+                      readings[k].name, observable_name[i], m[FAST],
+                      variant_name[e], m[e], t,
+                      100 * (Z + 0.84) * se / fabs(m[FAST]));
+        if (fabs(t) > Z)
+          fail_msg("%s, %s: fast %.5f, %s %.5f, t = %.2f", readings[k].name,
+                   observable_name[i], m[FAST], variant_name[e], m[e], t);
       }
-      const double t = (m[1] - m[0]) / se;
-      /* A shift of (Z + 0.84) se is detected with power 0.8. */
-      print_message("%-16s %-18s fast %9.4f event %9.4f  t = %+5.2f  "
-                    "detects %.1f %%\n",
-                    readings[k].name, observable_name[i], m[0], m[1], t,
-                    100 * (Z + 0.84) * se / fabs(m[0]));
-      if (fabs(t) > Z)
-        fail_msg("%s, %s: fast %.5f, event %.5f, t = %.2f", readings[k].name,
-                 observable_name[i], m[0], m[1], t);
     }
   }
 }
@@ -360,6 +375,10 @@ static void test_invariants_random_parameters(void **state) {
     assert_int_equal(drumca_sim_new(&p, &sim, NULL), DRUMCA_OK);
     assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_EVENT, NULL),
                      DRUMCA_OK);
+    /* S kept at every attempt, so that every check sees it; or the
+     * engine as it runs, between the two ways. */
+    if (run % 2 == 0)
+      drumca_event_set_switch(sim, 1);
     assert_int_equal(drumca_sim_enable_flux(sim, NULL), DRUMCA_OK);
     uint64_t before[3], after[3];
     drumca_lattice_count(sim->lat, before);

@@ -38,6 +38,12 @@ struct drumca_event {
   uint32_t start[MAX_PAIRS + 2];
   uint64_t total; /* |S| */
   uint64_t all;   /* P = 6 nx ny */
+  /* Where rejections are cheaper than the set's upkeep: while |S| / P
+   * exceeds this, the attempts are made as the fast engine makes them,
+   * S is not kept (rejecting), and it is rebuilt once a sweep of them
+   * moves fewer than this fraction (docs/engines.md). */
+  double switch_rate;
+  bool rejecting;
   /* 1 / log(1 - |S| / P) by |S|, direct-mapped: |S| moves by a few a move,
    * so nearly every skip finds its logarithm here (a total of 0 is never
    * asked for, so the zeroed cache holds nothing wrong). */
@@ -104,6 +110,7 @@ static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
  * lays the buckets out in column order (a counting sort): the same
  * workspace for the same lattice, however it was reached. */
 static void rebuild(drumca_event *e, drumca_sim *sim) {
+  e->rejecting = false;
   uint32_t count[MAX_PAIRS + 1] = {0};
   for (int x = 0; x < e->nx; x++)
     for (int y = 0; y < e->ny; y++) {
@@ -225,9 +232,9 @@ bool drumca_event_next(const drumca_sim *sim, drumca_rng *rng, double *failures,
   return true;
 }
 
-/* n attempts: skips and moves until a skip passes the budget (or S is
- * empty, when the rest are rejections); the attempts counted are n. */
-static void event_slides(drumca_sim *sim, uint64_t n) {
+/* n attempts with S kept: skips and moves until a skip passes the budget
+ * (or S is empty, when the rest are rejections); counts n attempts. */
+static void skip_slides(drumca_sim *sim, uint64_t n) {
   drumca_event *e = sim->event;
   const uint32_t ny = (uint32_t)e->ny;
   drumca_rng rng = sim->rng;
@@ -249,7 +256,42 @@ static void event_slides(drumca_sim *sim, uint64_t n) {
   sim->accepted += accepted;
 }
 
-static bool event_can_slide(drumca_sim *sim) { return sim->event->total > 0; }
+/* Whether rejections are the cheaper way from this state (S just built). */
+static void choose_mode(drumca_event *e) {
+  e->rejecting = (double)e->total > e->switch_rate * (double)e->all;
+}
+
+/* n attempts: while rejecting, a sweep at a time (or what is left) by the
+ * fast engine's rejection loop, the same chain; then with S. Which way
+ * makes an attempt depends only on the trajectory so far, so the law is
+ * the chain's either way, and the run is a function of the seed. */
+static void event_slides(drumca_sim *sim, uint64_t n) {
+  drumca_event *e = sim->event;
+  const uint64_t sweep = (uint64_t)e->nx * (uint64_t)e->ny;
+  while (n > 0 && e->rejecting) {
+    const uint64_t chunk = n < sweep ? n : sweep;
+    const uint64_t before = sim->accepted;
+    drumca_fast_slides(sim->fast, sim, chunk);
+    n -= chunk;
+    if ((double)(sim->accepted - before) < e->switch_rate * (double)chunk)
+      rebuild(e, sim);
+  }
+  if (n > 0)
+    skip_slides(sim, n);
+}
+
+void drumca_event_set_switch(drumca_sim *sim, double rate) {
+  drumca_event *e = sim->event;
+  e->switch_rate = rate;
+  if (e->rejecting)
+    rebuild(e, sim);
+  choose_mode(e);
+}
+
+static bool event_can_slide(drumca_sim *sim) {
+  return sim->event->rejecting ? drumca_fast_can_slide(sim->fast, sim)
+                               : sim->event->total > 0;
+}
 
 /* The fast engine's rotation keeps the thresholds it can; rebuild learns
  * the rest. On an overflow nothing moved, and the rebuild gives the same
@@ -257,6 +299,7 @@ static bool event_can_slide(drumca_sim *sim) { return sim->event->total > 0; }
 static drumca_status event_rotate(drumca_sim *sim, drumca_error *err) {
   const drumca_status st = drumca_fast_rotate(sim->fast, sim, err);
   rebuild(sim->event, sim);
+  choose_mode(sim->event);
   return st;
 }
 
@@ -290,12 +333,14 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
     e->ny = sim->lat->ny;
     e->stride = (size_t)e->ny + 2;
     e->all = 6 * cols;
+    e->switch_rate = DRUMCA_EVENT_SWITCH;
     sim->event = e;
   }
   /* The lattice may have changed under another engine since. */
   drumca_fast_reload(sim->fast, sim);
   e->cells = drumca_fast_cells(sim->fast);
   rebuild(e, sim);
+  choose_mode(e);
   return DRUMCA_OK;
 }
 
@@ -326,7 +371,7 @@ static unsigned reference_mask(const drumca_sim *sim, int x, int y) {
 drumca_status drumca_event_check(const drumca_sim *sim, drumca_error *err) {
   const drumca_event *e = sim->event;
   drumca_status st = drumca_fast_check(sim->fast, sim, err);
-  if (st != DRUMCA_OK)
+  if (st != DRUMCA_OK || e->rejecting)
     return st;
   uint64_t total = 0;
   for (int x = 0; x < e->nx; x++)

@@ -15,11 +15,16 @@
  * The trajectory is not the reference's (the draws differ), its law is.
  * Serial only: the sector mode and MPI refuse it (drumca_engine_validate).
  *
- * Invariant (drumca_event_check): every threshold of the fast workspace it
- * builds on (sim->fast) is known and exact; mask[c] holds, bit d, whether
- * (c, d) is in S; the columns are partitioned in order[] by the number of
- * their pairs in S, the k-pair ones at [start[k], start[k + 1]), pos[]
- * inverting order[]; total = |S|. After every rotation and every
+ * Where the acceptance rate is high, rejections cost less than the upkeep
+ * of S: then the attempts go through the fast engine's own loop, the same
+ * chain, and S is rebuilt when a sweep of them moves little
+ * (DRUMCA_EVENT_SWITCH).
+ *
+ * Invariant (drumca_event_check) while S is kept: every threshold of the
+ * fast workspace it builds on (sim->fast) is known and exact; mask[c] holds,
+ * bit d, whether (c, d) is in S; the columns are partitioned in order[] by the
+ * number of their pairs in S, the k-pair ones at [start[k], start[k + 1]),
+ * pos[] inverting order[]; total = |S|. After every rotation and every
  * drumca_sim_set_engine the partition is rebuilt in column order, so at a
  * step's end the whole workspace is a function of the lattice alone, and
  * a run resumed from a checkpoint continues bit for bit.
@@ -39,10 +44,21 @@ typedef struct drumca_event drumca_event;
 
 void drumca_event_free(drumca_event *event);
 
-/* |S| of sim, whose engine is event: the pairs that would move now. */
+/* The acceptance rate above which the engine makes its attempts by
+ * rejection (the fast engine's loop) rather than keep S: there a move
+ * through S costs about as much as 1 / rate rejected attempts
+ * (docs/notes/2026-12-22-event-engine.md). */
+#define DRUMCA_EVENT_SWITCH 0.04
+
+/* Sets that rate for sim (engine event), 1 for S kept at every attempt
+ * (the tests of S and the sampler), and chooses the way anew. */
+void drumca_event_set_switch(drumca_sim *sim, double rate);
+
+/* |S| of sim, whose engine is event and S kept (not rejecting): the pairs
+ * that would move now. */
 uint64_t drumca_event_pairs(const drumca_sim *sim);
 
-/* Draws the next move of sim (engine event) from rng exactly as the
+/* Draws the next move of sim (engine event, S kept) from rng exactly as the
  * engine's slides do, without making it: into *failures the rejected
  * attempts before it (an integer-valued double, from the geometric law),
  * into *x, *y, *d its column and direction. False, drawing nothing, when S
