@@ -171,8 +171,9 @@ set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
                src/cli/sweep_summary.c src/cli/parent_death.c
                src/cli/children.c)
-# drumca bench's yardstick, a straightforward engine kept out of the library.
-target_sources(drumca_cli PRIVATE bench/straightforward.c)
+# drumca bench's yardsticks, two straightforward engines kept out of the
+# library.
+target_sources(drumca_cli PRIVATE bench/straightforward.c bench/compact.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot)
 # The program reaches the library's one whole-file and JSON reader

@@ -29,8 +29,10 @@ drumca_unit_test(test_event)
 drumca_unit_test(test_barrier)
 drumca_unit_test(test_checkpoint)
 drumca_unit_test(test_run)
-# The yardstick of drumca bench's whole-run rows (bench/straightforward.c).
-drumca_unit_test(test_bench ${PROJECT_SOURCE_DIR}/bench/straightforward.c)
+# The yardsticks of drumca bench's whole-run rows (bench/straightforward.c,
+# bench/compact.c).
+drumca_unit_test(test_bench ${PROJECT_SOURCE_DIR}/bench/straightforward.c
+                 ${PROJECT_SOURCE_DIR}/bench/compact.c)
 target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on

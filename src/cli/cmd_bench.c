@@ -27,6 +27,7 @@
 #include "cli.h"
 #include "drumca/config.h"
 #include "drumca/sim.h"
+#include "compact.h"
 #include "straightforward.h"
 
 enum { MAX_RUNS = 15 };
@@ -48,9 +49,10 @@ typedef struct bench_case {
   const char *label;
   drumca_engine engine;
   int sectors, threads;
-  bool straightforward; /* bench/straightforward.c instead of an engine */
-  long whole_steps;     /* > 0: time whole runs of this many steps from step
-                           0, not steps of a warmed-up drum */
+  int yardstick;    /* instead of an engine: 1 bench/straightforward.c, 2
+                       bench/compact.c; 0 none */
+  long whole_steps; /* > 0: time whole runs of this many steps from step
+                       0, not steps of a warmed-up drum */
 } bench_case;
 
 typedef struct bench_result {
@@ -144,7 +146,19 @@ static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
     return false;
   bool ok = true;
   uint64_t attempts = 0, accepted = 0;
-  if (c->straightforward) {
+  if (c->yardstick == 2) {
+    cp_sim *s = cp_alloc(sim);
+    ok = s != NULL;
+    if (!ok)
+      snprintf(err->msg, sizeof err->msg, "out of memory for the yardstick");
+    for (long t = 0; ok && t < steps; t++)
+      ok = cp_step(s);
+    if (s != NULL) {
+      attempts = cp_attempts(s);
+      accepted = cp_accepted(s);
+    }
+    cp_free(s);
+  } else if (c->yardstick == 1) {
     sf_sim *s = sf_alloc(sim);
     ok = s != NULL;
     if (!ok)
@@ -167,7 +181,7 @@ static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
   }
   drumca_sim_free(sim);
   const double t1 = cli_now();
-  if (ok && c->straightforward && attempts == 0)
+  if (ok && c->yardstick != 0 && attempts == 0)
     ok = false;
   *rep = (run_report){(t1 - t0) * 1e9 / (double)attempts, cpu_seconds() - cpu0,
                       (double)accepted / (double)attempts, t1 - t0,
@@ -248,7 +262,7 @@ quiet:
   return -1;
 }
 
-enum { MAX_CASES = 5 };
+enum { MAX_CASES = 6 };
 
 /* Measures n cases, each in a child of its own (its peak resident memory,
  * wait4's ru_maxrss, is its own), with the timed runs interleaved: run 1 of
@@ -428,10 +442,10 @@ static void size_table(int ny, int sectors, const bench_options *o) {
   snprintf(sec1, sizeof sec1, "fast --sectors %d", sectors);
   snprintf(sec2, sizeof sec2, "fast --sectors %d", sectors);
   const bench_case cases[] = {
-      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, false, 0},
-      {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, 0},
-      {sec1, DRUMCA_ENGINE_FAST, sectors, 1, false, 0},
-      {sec2, DRUMCA_ENGINE_FAST, sectors, 2, false, 0},
+      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, 0, 0},
+      {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, 0},
+      {sec1, DRUMCA_ENGINE_FAST, sectors, 1, 0, 0},
+      {sec2, DRUMCA_ENGINE_FAST, sectors, 2, 0, 0},
   };
   printf("\n%d x %d x %d, r = %ld, h0 = %d, seed %llu, %s reading: median of "
          "%d runs\n",
@@ -480,8 +494,8 @@ static void scaling_table(const bench_options *o) {
     one.runs = ny >= 100000 ? 1 : (o->runs < 3 ? o->runs : 3);
     int k = ny / 512;
     k = k < 2 ? 2 : k + (k % 2);
-    const bench_case serial = {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, 0};
-    const bench_case threads = {"fast", DRUMCA_ENGINE_FAST, k, 2, false, 0};
+    const bench_case serial = {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, 0};
+    const bench_case threads = {"fast", DRUMCA_ENGINE_FAST, k, 2, 0, 0};
     const bench_case both[2] = {serial, threads};
     bench_result ab[2];
     measure_cases(&p, both, 2, &one, ab);
@@ -503,8 +517,9 @@ static void scaling_table(const bench_options *o) {
 }
 
 /* Whole runs from step 0 on the drum of the speed targets (10 x 1024 x 40,
- * h0 = 14), the yardstick bench/straightforward.c first: a run pays for
- * its early steps, whose surface flows more than a warmed-up one's. */
+ * h0 = 14), the yardsticks bench/straightforward.c first and
+ * bench/compact.c last: a run pays for its early steps, whose surface
+ * flows more than a warmed-up one's. */
 static void whole_run_table(int sectors, const bench_options *o) {
   drumca_params p = drum(1024, 40);
   p.h0 = 14;
@@ -512,12 +527,14 @@ static void whole_run_table(int sectors, const bench_options *o) {
   snprintf(sec, sizeof sec, "fast --sectors %d", sectors);
   const long n = o->whole_steps;
   const bench_case cases[] = {
-      {"straightforward", DRUMCA_ENGINE_REFERENCE, 0, 1, true, n},
-      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, false, n},
-      {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, n},
-      {sec, DRUMCA_ENGINE_FAST, sectors, 1, false, n},
-      {sec, DRUMCA_ENGINE_FAST, sectors, 2, false, n},
+      {"straightforward", DRUMCA_ENGINE_REFERENCE, 0, 1, 1, n},
+      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, 0, n},
+      {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, n},
+      {sec, DRUMCA_ENGINE_FAST, sectors, 1, 0, n},
+      {sec, DRUMCA_ENGINE_FAST, sectors, 2, 0, n},
+      {"compact", DRUMCA_ENGINE_REFERENCE, 0, 1, 2, n},
   };
+  enum { N = sizeof cases / sizeof cases[0], COMPACT = N - 1 };
   bench_options whole = *o;
   whole.runs = o->whole_runs;
   printf("\nwhole runs: %d x %d x %d, h0 = %d, r = %ld, seed %llu, %s "
@@ -528,18 +545,21 @@ static void whole_run_table(int sectors, const bench_options *o) {
   printf("  %-24s %7s  %9s  %16s  %10s  %8s  %9s  %6s  %6s\n", "engine",
          "threads", "ns/att", "min-max", "attempts/s", "vs sf", "peak MB",
          "B/cell*", "other**");
-  bench_result r[5];
-  measure_cases(&p, cases, 5, &whole, r);
-  for (int i = 0; i < 5; i++)
+  bench_result r[N];
+  measure_cases(&p, cases, N, &whole, r);
+  for (int i = 0; i < N; i++)
     print_row(&p, &cases[i], &r[i], r[0].ok ? r[0].median_ns : 0.0);
   const double attempts = (double)n * (double)p.r * p.nx * (double)p.ny;
-  for (int i = 0; i < 5; i++)
+  for (int i = 0; i < N; i++)
     if (r[i].ok)
-      printf("  %-24s %7d  %8.2f s a run, %5.2f %% accepted\n", cases[i].label,
-             cases[i].threads, r[i].median_ns * attempts * 1e-9,
-             100 * r[i].accepted);
+      printf("  %-24s %7d  %8.2f s a run, %5.2f %% accepted, %5.2fx vs "
+             "compact\n",
+             cases[i].label, cases[i].threads, r[i].median_ns * attempts * 1e-9,
+             100 * r[i].accepted,
+             r[COMPACT].ok ? r[COMPACT].median_ns / r[i].median_ns : NAN);
   printf("  vs sf: the straightforward engine's time over this one's "
-         "(bench/straightforward.c)\n");
+         "(bench/straightforward.c); vs compact: the compact one's "
+         "(bench/compact.c)\n");
   if (r[3].ok && r[4].ok)
     printf("  sectors on 2 threads / on 1: %.2fx\n",
            r[3].median_ns / r[4].median_ns);
@@ -567,8 +587,8 @@ static void event_table(const bench_options *o) {
     if (u == 2)
       p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
     const bench_case cases[] = {
-        {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, n},
-        {"event", DRUMCA_ENGINE_EVENT, 0, 1, false, n},
+        {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, n},
+        {"event", DRUMCA_ENGINE_EVENT, 0, 1, 0, n},
     };
     bench_result r[2];
     measure_cases(&p, cases, 2, &whole, r);
@@ -606,8 +626,8 @@ static void shared_machine_table(int sectors, const bench_options *o) {
   char label[48];
   snprintf(label, sizeof label, "fast --sectors %d", sectors);
   const bench_case cases[] = {
-      {label, DRUMCA_ENGINE_FAST, sectors, 1, false, 0},
-      {label, DRUMCA_ENGINE_FAST, sectors, 2, false, 0},
+      {label, DRUMCA_ENGINE_FAST, sectors, 1, 0, 0},
+      {label, DRUMCA_ENGINE_FAST, sectors, 2, 0, 0},
   };
   printf("\n%d x %d x %d with %d other process%s keeping %s busy: median of "
          "%d runs\n",
@@ -640,12 +660,15 @@ static void bench_usage(FILE *out) {
   fputs("usage: drumca bench [--quick] [--runs N] [--attempts N] "
         "[--no-scaling]\n"
         "                    [--preset NAME] [--sectors K] [--whole-steps N]\n"
-        "                    [--whole-runs N] [--whole-only]\n"
+        "                    [--whole-runs N] [--whole-only] [--event-only]\n"
         "\n"
         "First times whole runs from step 0 (10 x 1024 x 40, h0 14): a\n"
         "straightforward implementation of the rules (the yardstick,\n"
-        "bench/straightforward.c), the reference engine, the fast engine and\n"
-        "its sector mode on 1 and 2 threads. Then it measures ns per slide\n"
+        "bench/straightforward.c), the reference engine, the fast engine,\n"
+        "its sector mode on 1 and 2 threads and a compact implementation\n"
+        "(the second yardstick, bench/compact.c); then the event engine\n"
+        "beside the fast one at r = 30, r = 100 and relax. Then it measures ns "
+        "per slide\n"
         "attempt of the reference engine, the fast\n"
         "engine and the fast engine's sector mode on 1 and 2 threads, on the\n"
         "paper's drum (10 x 1024 x 40) and a long one (10 x 16384 x 40),\n"
