@@ -75,6 +75,8 @@ CASES = [
     ("relax", dict(nx=6, ny=20, seed=3, slide_unit="relax", relax_cap=60),
      {"nx": "6", "ny": "20", "seed": "3", "slide-unit": "relax",
       "relax-cap": "60"}),
+    ("event", dict(nx=10, ny=40, seed=9, engine="event"),
+     {"nx": "10", "ny": "40", "seed": "9", "engine": "event"}),
     ("sectors", dict(nx=10, ny=40, seed=5, sectors=4, threads=2),
      {"nx": "10", "ny": "40", "seed": "5", "sectors": "4", "threads": "2"}),
     ("mixed", dict(nx=6, ny=24, nz=30, fill=0.35, faa=0.3, fab=0.5, fbb=0.9,
@@ -135,6 +137,7 @@ def test_observe_accepted_since_previous():
     (dict(nx=10.0), "nx"),
     (dict(preset="bogus"), "preset"),
     (dict(ny=8, sectors=3), "sector"),
+    (dict(ny=32, sectors=2, engine="event"), "runs serially"),
 ])
 def test_bad_values(kwargs, word):
     with pytest.raises(ValueError) as e:
