@@ -66,6 +66,7 @@ add_library(drumca STATIC
   src/engine/reference.c
   src/engine/sectors.c
   src/engine/fast.c
+  src/engine/event.c
   src/engine/barrier.c
   src/engine/team.c
   src/observe/observe.c
@@ -211,8 +212,9 @@ add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c sr
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
                src/cli/sweep_summary.c src/cli/parent_death.c)
-# drumca bench's yardstick, a straightforward engine kept out of the library.
-target_sources(drumca_cli PRIVATE bench/straightforward.c)
+# drumca bench's yardsticks, two straightforward engines kept out of the
+# library.
+target_sources(drumca_cli PRIVATE bench/straightforward.c bench/compact.c)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot
                       drumca_reproduce drumca_batch)

@@ -27,6 +27,7 @@
 #include "cli.h"
 #include "drumca/config.h"
 #include "drumca/sim.h"
+#include "compact.h"
 #include "straightforward.h"
 
 enum { MAX_RUNS = 15 };
@@ -40,16 +41,18 @@ typedef struct bench_options {
   int sectors;        /* K of the 10 x 1024 table (0: 8) */
   long whole_steps;   /* steps of a whole run from step 0 (0: no such rows) */
   int whole_runs;     /* timed whole runs per case */
-  bool whole_only;    /* the whole-run table alone */
+  bool whole_only;    /* the whole-run tables alone */
+  bool event_only;    /* the event engine's table alone */
 } bench_options;
 
 typedef struct bench_case {
   const char *label;
   drumca_engine engine;
   int sectors, threads;
-  bool straightforward; /* bench/straightforward.c instead of an engine */
-  long whole_steps;     /* > 0: time whole runs of this many steps from step
-                           0, not steps of a warmed-up drum */
+  int yardstick;    /* instead of an engine: 1 bench/straightforward.c, 2
+                       bench/compact.c; 0 none */
+  long whole_steps; /* > 0: time whole runs of this many steps from step
+                       0, not steps of a warmed-up drum */
 } bench_case;
 
 typedef struct bench_result {
@@ -58,6 +61,8 @@ typedef struct bench_result {
   long peak_kb;
   double other;    /* CPUs used by other processes meanwhile (-1: unknown) */
   double accepted; /* accepted slides / attempts in the timed runs */
+  double median_s; /* seconds a timed run, the median */
+  double moves;    /* accepted slides a timed run, the mean */
   int ok;
 } bench_result;
 
@@ -119,6 +124,8 @@ typedef struct run_report {
   double ns;       /* ns per attempt */
   double cpu;      /* the child's own CPU seconds (all its threads) */
   double accepted; /* accepted slides / attempts */
+  double seconds;  /* the run's wall time */
+  double moves;    /* its accepted slides */
 } run_report;
 
 static double cpu_seconds(void) {
@@ -139,7 +146,19 @@ static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
     return false;
   bool ok = true;
   uint64_t attempts = 0, accepted = 0;
-  if (c->straightforward) {
+  if (c->yardstick == 2) {
+    cp_sim *s = cp_alloc(sim);
+    ok = s != NULL;
+    if (!ok)
+      snprintf(err->msg, sizeof err->msg, "out of memory for the yardstick");
+    for (long t = 0; ok && t < steps; t++)
+      ok = cp_step(s);
+    if (s != NULL) {
+      attempts = cp_attempts(s);
+      accepted = cp_accepted(s);
+    }
+    cp_free(s);
+  } else if (c->yardstick == 1) {
     sf_sim *s = sf_alloc(sim);
     ok = s != NULL;
     if (!ok)
@@ -162,10 +181,11 @@ static bool whole_run(const drumca_params *p, const bench_case *c, long steps,
   }
   drumca_sim_free(sim);
   const double t1 = cli_now();
-  if (ok && c->straightforward && attempts == 0)
+  if (ok && c->yardstick != 0 && attempts == 0)
     ok = false;
   *rep = (run_report){(t1 - t0) * 1e9 / (double)attempts, cpu_seconds() - cpu0,
-                      (double)accepted / (double)attempts};
+                      (double)accepted / (double)attempts, t1 - t0,
+                      (double)accepted};
   return ok;
 }
 
@@ -228,8 +248,9 @@ static int serve_case(const drumca_params *p, const bench_case *c,
         goto fail;
     const double t1 = cli_now();
     const double n = (double)(drumca_sim_attempts(sim) - a0);
+    const double moves = (double)(drumca_sim_accepted(sim) - k0);
     const run_report rep = {(t1 - t0) * 1e9 / n, cpu_seconds() - cpu0,
-                            (double)(drumca_sim_accepted(sim) - k0) / n};
+                            moves / n, t1 - t0, moves};
     if (write_all(out, &rep, sizeof rep) != 0)
       goto quiet;
   }
@@ -242,7 +263,7 @@ quiet:
   return -1;
 }
 
-enum { MAX_CASES = 5 };
+enum { MAX_CASES = 6 };
 
 /* Measures n cases, each in a child of its own (its peak resident memory,
  * wait4's ru_maxrss, is its own), with the timed runs interleaved: run 1 of
@@ -255,7 +276,7 @@ static void measure_cases(const drumca_params *p, const bench_case *cases,
                           int n, const bench_options *o, bench_result *res) {
   int go[MAX_CASES], back[MAX_CASES];
   pid_t pid[MAX_CASES];
-  double times[MAX_CASES][MAX_RUNS];
+  double times[MAX_CASES][MAX_RUNS], secs[MAX_CASES][MAX_RUNS];
   double other[MAX_CASES], wall[MAX_CASES], accepted[MAX_CASES];
   bool known[MAX_CASES]; /* whether /proc/stat gave every busy time */
   memset(res, 0, sizeof *res * (size_t)n);
@@ -318,7 +339,9 @@ static void measure_cases(const drumca_params *p, const bench_case *cases,
       }
       const double busy1 = busy_seconds(), wall1 = cli_now();
       times[i][r] = rep.ns;
+      secs[i][r] = rep.seconds;
       accepted[i] += rep.accepted / o->runs;
+      res[i].moves += rep.moves / o->runs;
       known[i] = known[i] && busy0 >= 0 && busy1 >= 0;
       other[i] += busy1 - busy0 - rep.cpu;
       wall[i] += wall1 - wall0;
@@ -346,6 +369,10 @@ static void measure_cases(const drumca_params *p, const bench_case *cases,
     res[i].median_ns =
         o->runs % 2 ? times[i][o->runs / 2]
                     : 0.5 * (times[i][o->runs / 2 - 1] + times[i][o->runs / 2]);
+    qsort(secs[i], (size_t)o->runs, sizeof secs[i][0], compare_double);
+    res[i].median_s =
+        o->runs % 2 ? secs[i][o->runs / 2]
+                    : 0.5 * (secs[i][o->runs / 2 - 1] + secs[i][o->runs / 2]);
     res[i].min_ns = times[i][0];
     res[i].max_ns = times[i][o->runs - 1];
     res[i].peak_kb = usage.ru_maxrss;
@@ -416,10 +443,10 @@ static void size_table(int ny, int sectors, const bench_options *o) {
   snprintf(sec1, sizeof sec1, "fast --sectors %d", sectors);
   snprintf(sec2, sizeof sec2, "fast --sectors %d", sectors);
   const bench_case cases[] = {
-      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, false, 0},
-      {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, 0},
-      {sec1, DRUMCA_ENGINE_FAST, sectors, 1, false, 0},
-      {sec2, DRUMCA_ENGINE_FAST, sectors, 2, false, 0},
+      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, 0, 0},
+      {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, 0},
+      {sec1, DRUMCA_ENGINE_FAST, sectors, 1, 0, 0},
+      {sec2, DRUMCA_ENGINE_FAST, sectors, 2, 0, 0},
   };
   printf("\n%d x %d x %d, r = %ld, h0 = %d, seed %llu, %s reading: median of "
          "%d runs\n",
@@ -468,8 +495,8 @@ static void scaling_table(const bench_options *o) {
     one.runs = ny >= 100000 ? 1 : (o->runs < 3 ? o->runs : 3);
     int k = ny / 512;
     k = k < 2 ? 2 : k + (k % 2);
-    const bench_case serial = {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, 0};
-    const bench_case threads = {"fast", DRUMCA_ENGINE_FAST, k, 2, false, 0};
+    const bench_case serial = {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, 0};
+    const bench_case threads = {"fast", DRUMCA_ENGINE_FAST, k, 2, 0, 0};
     const bench_case both[2] = {serial, threads};
     bench_result ab[2];
     measure_cases(&p, both, 2, &one, ab);
@@ -491,8 +518,9 @@ static void scaling_table(const bench_options *o) {
 }
 
 /* Whole runs from step 0 on the drum of the speed targets (10 x 1024 x 40,
- * h0 = 14), the yardstick bench/straightforward.c first: a run pays for
- * its early steps, whose surface flows more than a warmed-up one's. */
+ * h0 = 14), the yardsticks bench/straightforward.c first and
+ * bench/compact.c last: a run pays for its early steps, whose surface
+ * flows more than a warmed-up one's. */
 static void whole_run_table(int sectors, const bench_options *o) {
   drumca_params p = drum(1024, 40);
   p.h0 = 14;
@@ -500,12 +528,14 @@ static void whole_run_table(int sectors, const bench_options *o) {
   snprintf(sec, sizeof sec, "fast --sectors %d", sectors);
   const long n = o->whole_steps;
   const bench_case cases[] = {
-      {"straightforward", DRUMCA_ENGINE_REFERENCE, 0, 1, true, n},
-      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, false, n},
-      {"fast", DRUMCA_ENGINE_FAST, 0, 1, false, n},
-      {sec, DRUMCA_ENGINE_FAST, sectors, 1, false, n},
-      {sec, DRUMCA_ENGINE_FAST, sectors, 2, false, n},
+      {"straightforward", DRUMCA_ENGINE_REFERENCE, 0, 1, 1, n},
+      {"reference", DRUMCA_ENGINE_REFERENCE, 0, 1, 0, n},
+      {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, n},
+      {sec, DRUMCA_ENGINE_FAST, sectors, 1, 0, n},
+      {sec, DRUMCA_ENGINE_FAST, sectors, 2, 0, n},
+      {"compact", DRUMCA_ENGINE_REFERENCE, 0, 1, 2, n},
   };
+  enum { N = sizeof cases / sizeof cases[0], COMPACT = N - 1 };
   bench_options whole = *o;
   whole.runs = o->whole_runs;
   printf("\nwhole runs: %d x %d x %d, h0 = %d, r = %ld, seed %llu, %s "
@@ -516,21 +546,62 @@ static void whole_run_table(int sectors, const bench_options *o) {
   printf("  %-24s %7s  %9s  %16s  %10s  %8s  %9s  %6s  %6s\n", "engine",
          "threads", "ns/att", "min-max", "attempts/s", "vs sf", "peak MB",
          "B/cell*", "other**");
-  bench_result r[5];
-  measure_cases(&p, cases, 5, &whole, r);
-  for (int i = 0; i < 5; i++)
+  bench_result r[N];
+  measure_cases(&p, cases, N, &whole, r);
+  for (int i = 0; i < N; i++)
     print_row(&p, &cases[i], &r[i], r[0].ok ? r[0].median_ns : 0.0);
   const double attempts = (double)n * (double)p.r * p.nx * (double)p.ny;
-  for (int i = 0; i < 5; i++)
+  for (int i = 0; i < N; i++)
     if (r[i].ok)
-      printf("  %-24s %7d  %8.2f s a run, %5.2f %% accepted\n", cases[i].label,
-             cases[i].threads, r[i].median_ns * attempts * 1e-9,
-             100 * r[i].accepted);
+      printf("  %-24s %7d  %8.2f s a run, %5.2f %% accepted, %5.2fx vs "
+             "compact\n",
+             cases[i].label, cases[i].threads, r[i].median_ns * attempts * 1e-9,
+             100 * r[i].accepted,
+             r[COMPACT].ok ? r[COMPACT].median_ns / r[i].median_ns : NAN);
   printf("  vs sf: the straightforward engine's time over this one's "
-         "(bench/straightforward.c)\n");
+         "(bench/straightforward.c); vs compact: the compact one's "
+         "(bench/compact.c)\n");
   if (r[3].ok && r[4].ok)
     printf("  sectors on 2 threads / on 1: %.2fx\n",
            r[3].median_ns / r[4].median_ns);
+}
+
+/* The event engine beside the fast one in whole runs from step 0 on the
+ * drum of the speed targets (10 x 1024 x 40, h0 = 14) in three time units:
+ * r = 30 and r = 100 sweeps, and the relax cycle (issue 23). The two of a
+ * unit are timed side by side, their runs alternating (measure_cases), so
+ * the ratio holds on a loaded machine too; the seconds are medians. */
+static void event_table(const bench_options *o) {
+  bench_options whole = *o;
+  whole.runs = o->whole_runs;
+  const long n = o->whole_steps;
+  printf("\nevent engine: whole runs, 10 x 1024 x 40, h0 = 14, %s reading, "
+         "steps 0 to %ld: median of %d alternating runs\n",
+         o->preset != NULL ? o->preset : "default", n, whole.runs);
+  printf("  %-10s  %12s  %12s  %10s  %12s  %12s  %8s\n", "unit", "fast s",
+         "event s", "fast/event", "moves fast", "moves event", "ns/move");
+  static const char *const units[] = {"r = 30", "r = 100", "relax"};
+  for (int u = 0; u < 3; u++) {
+    drumca_params p = drum(1024, 40);
+    p.h0 = 14;
+    p.r = u == 0 ? 30 : 100;
+    if (u == 2)
+      p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+    const bench_case cases[] = {
+        {"fast", DRUMCA_ENGINE_FAST, 0, 1, 0, n},
+        {"event", DRUMCA_ENGINE_EVENT, 0, 1, 0, n},
+    };
+    bench_result r[2];
+    measure_cases(&p, cases, 2, &whole, r);
+    const bool ok = r[0].ok && r[1].ok;
+    printf("  %-10s  %12.2f  %12.2f  %9.2fx  %12.4g  %12.4g  %8.1f\n", units[u],
+           r[0].ok ? r[0].median_s : NAN, r[1].ok ? r[1].median_s : NAN,
+           ok ? r[0].median_s / r[1].median_s : NAN, r[0].moves, r[1].moves,
+           r[1].ok ? r[1].median_s * 1e9 / r[1].moves : NAN);
+    fflush(stdout);
+  }
+  printf("  ns/move: the event run's time over its moves (set-up, "
+         "rotations and skips included)\n");
 }
 
 /* A process that keeps one processor busy until killed: the other work of
@@ -556,8 +627,8 @@ static void shared_machine_table(int sectors, const bench_options *o) {
   char label[48];
   snprintf(label, sizeof label, "fast --sectors %d", sectors);
   const bench_case cases[] = {
-      {label, DRUMCA_ENGINE_FAST, sectors, 1, false, 0},
-      {label, DRUMCA_ENGINE_FAST, sectors, 2, false, 0},
+      {label, DRUMCA_ENGINE_FAST, sectors, 1, 0, 0},
+      {label, DRUMCA_ENGINE_FAST, sectors, 2, 0, 0},
   };
   printf("\n%d x %d x %d with %d other process%s keeping %s busy: median of "
          "%d runs\n",
@@ -590,12 +661,15 @@ static void bench_usage(FILE *out) {
   fputs("usage: drumca bench [--quick] [--runs N] [--attempts N] "
         "[--no-scaling]\n"
         "                    [--preset NAME] [--sectors K] [--whole-steps N]\n"
-        "                    [--whole-runs N] [--whole-only]\n"
+        "                    [--whole-runs N] [--whole-only] [--event-only]\n"
         "\n"
         "First times whole runs from step 0 (10 x 1024 x 40, h0 14): a\n"
         "straightforward implementation of the rules (the yardstick,\n"
-        "bench/straightforward.c), the reference engine, the fast engine and\n"
-        "its sector mode on 1 and 2 threads. Then it measures ns per slide\n"
+        "bench/straightforward.c), the reference engine, the fast engine,\n"
+        "its sector mode on 1 and 2 threads and a compact implementation\n"
+        "(the second yardstick, bench/compact.c); then the event engine\n"
+        "beside the fast one at r = 30, r = 100 and relax. Then it measures ns "
+        "per slide\n"
         "attempt of the reference engine, the fast\n"
         "engine and the fast engine's sector mode on 1 and 2 threads, on the\n"
         "paper's drum (10 x 1024 x 40) and a long one (10 x 16384 x 40),\n"
@@ -611,7 +685,10 @@ static void bench_usage(FILE *out) {
         "  --whole-steps N steps of each whole run (default 1000, --quick\n"
         "                  100; 0 skips the whole-run rows)\n"
         "  --whole-runs N  timed whole runs per case (default 3)\n"
-        "  --whole-only    the whole-run rows alone\n"
+        "  --whole-only    the whole-run rows alone (the event engine's\n"
+        "                  included)\n"
+        "  --event-only    the event engine beside fast alone: whole runs\n"
+        "                  at r = 30, r = 100 and relax\n"
         "  --preset NAME   the reading of every drum (default, literal;\n"
         "                  default: drumca's default reading)\n"
         "  --sectors K     sectors of the 10 x 1024 x 40 table (default 8;\n"
@@ -624,7 +701,7 @@ static void bench_usage(FILE *out) {
 }
 
 int cli_bench(int argc, char **argv) {
-  bench_options o = {5, 6e7, false, true, NULL, 0, 1000, 3, false};
+  bench_options o = {5, 6e7, false, true, NULL, 0, 1000, 3, false, false};
   cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -637,7 +714,8 @@ int cli_bench(int argc, char **argv) {
       return CLI_EXIT_USAGE;
     }
     if ((takes_value || strcmp(a, "--quick") == 0 ||
-         strcmp(a, "--no-scaling") == 0 || strcmp(a, "--whole-only") == 0) &&
+         strcmp(a, "--no-scaling") == 0 || strcmp(a, "--whole-only") == 0 ||
+         strcmp(a, "--event-only") == 0) &&
         !cli_once(&seen, a))
       return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -653,6 +731,8 @@ int cli_bench(int argc, char **argv) {
       o.scaling = false;
     } else if (strcmp(a, "--whole-only") == 0) {
       o.whole_only = true;
+    } else if (strcmp(a, "--event-only") == 0) {
+      o.event_only = true;
     } else if ((strcmp(a, "--whole-steps") == 0 ||
                 strcmp(a, "--whole-runs") == 0) &&
                i + 1 < argc) {
@@ -719,9 +799,11 @@ int cli_bench(int argc, char **argv) {
          "OMP_WAIT_POLICY %s, OMP_PROC_BIND %s\n",
          omp_get_num_procs(), omp_get_max_threads(),
          wait != NULL ? wait : "(unset)", bind != NULL ? bind : "(unset)");
-  if (o.whole_steps > 0)
+  if (o.whole_steps > 0 && !o.event_only)
     whole_run_table(o.sectors > 0 ? o.sectors : 8, &o);
-  if (o.whole_only)
+  if (o.whole_steps > 0)
+    event_table(&o);
+  if (o.whole_only || o.event_only)
     return CLI_EXIT_OK;
   size_table(1024, o.sectors > 0 ? o.sectors : 8, &o);
   shared_machine_table(o.sectors > 0 ? o.sectors : 8, &o);

@@ -39,7 +39,8 @@ static void reproduce_usage(FILE *out) {
   fputs(
       "usage: drumca reproduce [--quick] [--seeds N] [--jobs J] "
       "[--threads T]\n"
-      "                        [--out DIR] [--force] [--report-only]\n"
+      "                        [--engine E] [--out DIR] [--force]\n"
+      "                        [--report-only]\n"
       "\n"
       "Runs the scenarios of the paper's figures (Fig. 1a-d, 3, 4, 5) and\n"
       "its regime sweeps with drumca's current defaults, each for the seeds\n"
@@ -63,6 +64,9 @@ static void reproduce_usage(FILE *out) {
       "                processors / J, at least 1. The Fig. 5 seeds start\n"
       "                first and may all run together, so J x T may not\n"
       "                exceed the processors when T > 1\n"
+      "  --engine E    the engine of every run: fast (default) or event\n"
+      "                (the same law without the rejected attempts;\n"
+      "                serial, so the Fig. 5 drum runs without sectors)\n"
       "  --out DIR     where to write (default drumca-reproduce; created)\n"
       "  --force       start over: run every run again, even in a DIR that\n"
       "                is not empty (drumca's own files are replaced, the\n"
@@ -82,9 +86,10 @@ static void reproduce_usage(FILE *out) {
       "stops the running runs after their current step, each with a\n"
       "checkpoint, and writes no report.\n"
       "\n"
-      "The same command run again into the same DIR (the same mode and\n"
-      "--seeds; --jobs and --threads may differ; no --force) continues a\n"
-      "stopped, killed or finished reproduce: the runs whose run.json says\n"
+      "The same command run again into the same DIR (the same mode,\n"
+      "--seeds and --engine; --jobs and --threads may differ; no --force)\n"
+      "continues a stopped, killed or finished reproduce: the runs whose\n"
+      "run.json says\n"
       "completed are kept, those stopped with a checkpoint resumed, the\n"
       "others started; then the report. DIR/reproduce.json holds the\n"
       "settings; a DIR of other settings, or with files reproduce does not\n"
@@ -165,13 +170,15 @@ static int finish(repro *R, double t0) {
  * the exit code to stop with (0 after --help). Touches no file. */
 static int parse_args(repro *R, int argc, char **argv, bool *force) {
   R->mode = &REPRO_MODE_FULL;
+  R->engine = DRUMCA_ENGINE_FAST;
   snprintf(R->out, sizeof R->out, "drumca-reproduce");
   cli_seen seen = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     const bool valued = strcmp(a, "--out") == 0 ||
                         strcmp(a, "--threads") == 0 ||
-                        strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0;
+                        strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0 ||
+                        strcmp(a, "--engine") == 0;
     const bool known =
         valued || strcmp(a, "--quick") == 0 || strcmp(a, "--tiny") == 0 ||
         strcmp(a, "--report-only") == 0 || strcmp(a, "--force") == 0;
@@ -195,7 +202,14 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
         return CLI_EXIT_USAGE;
       }
       const char *v = argv[++i];
-      if (strcmp(a, "--out") == 0) {
+      drumca_error err;
+      if (strcmp(a, "--engine") == 0) {
+        if (drumca_engine_parse(v, &R->engine, &err) != DRUMCA_OK ||
+            R->engine == DRUMCA_ENGINE_REFERENCE) {
+          cli_error("--engine: '%s' is not one of: fast, event", v);
+          return CLI_EXIT_USAGE;
+        }
+      } else if (strcmp(a, "--out") == 0) {
         if (snprintf(R->out, sizeof R->out, "%s", v) >= (int)sizeof R->out) {
           cli_error("--out path too long");
           return CLI_EXIT_USAGE;

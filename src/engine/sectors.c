@@ -61,8 +61,9 @@ drumca_status drumca_sim_set_sectors(drumca_sim *sim, int k, int threads,
   if (threads < 1)
     return drumca_fail(err, DRUMCA_EINVAL, "threads = %d must be >= 1",
                        threads);
-  const drumca_status st =
-      drumca_sectors_validate(&sim->params, k, threads, err);
+  drumca_status st = drumca_sectors_validate(&sim->params, k, threads, err);
+  if (st == DRUMCA_OK)
+    st = drumca_engine_validate(sim->engine, k, err);
   if (st != DRUMCA_OK)
     return st;
   drumca_sector *sectors = NULL;

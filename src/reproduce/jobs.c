@@ -159,7 +159,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
       repro_arg(&a, "drumca");
       repro_arg(&a, "resume");
       repro_arg(&a, "%s", dir);
-      if (repro_sectors_for(repro_ny_of(R, s)) > 0)
+      if (repro_run_sectors(R, repro_ny_of(R, s)) > 0)
         repro_arg(&a, "--threads=%d", R->threads);
     } else {
       unlink(log);

@@ -139,18 +139,24 @@ int repro_check_out(repro *R) {
   }
   const cJSON *mode = cJSON_GetObjectItemCaseSensitive(mark, "mode");
   const cJSON *seeds = cJSON_GetObjectItemCaseSensitive(mark, "seeds");
+  /* Absent: the default engine (a reproduce.json from before --engine). */
+  const cJSON *engine = cJSON_GetObjectItemCaseSensitive(mark, "engine");
+  const char *engine_name = cJSON_IsString(engine)
+                                ? engine->valuestring
+                                : drumca_engine_name(DRUMCA_ENGINE_FAST);
   const bool same = cJSON_IsString(mode) && cJSON_IsNumber(seeds) &&
                     strcmp(mode->valuestring, R->mode->name) == 0 &&
-                    seeds->valueint == R->seeds;
+                    seeds->valueint == R->seeds &&
+                    strcmp(engine_name, drumca_engine_name(R->engine)) == 0;
   if (!same) {
     repro_error(R,
                 "--out '%s' holds a drumca reproduce in %s mode with %d "
-                "seed(s), not %s mode with %d; run it with its own settings "
-                "to continue it, choose another directory, or add --force to "
-                "start over",
+                "seed(s) and engine %s, not %s mode with %d and engine %s; "
+                "run it with its own settings to continue it, choose another "
+                "directory, or add --force to start over",
                 R->out, cJSON_IsString(mode) ? mode->valuestring : "another",
-                cJSON_IsNumber(seeds) ? seeds->valueint : 0, R->mode->name,
-                R->seeds);
+                cJSON_IsNumber(seeds) ? seeds->valueint : 0, engine_name,
+                R->mode->name, R->seeds, drumca_engine_name(R->engine));
     cJSON_Delete(mark);
     return CLI_EXIT_USAGE;
   }
@@ -177,6 +183,8 @@ int repro_write_mark(const repro *R, const char *status) {
   if (o != NULL && cJSON_AddStringToObject(o, "program", "drumca reproduce") &&
       cJSON_AddStringToObject(o, "mode", R->mode->name) &&
       cJSON_AddNumberToObject(o, "seeds", R->seeds) &&
+      (R->engine == DRUMCA_ENGINE_FAST ||
+       cJSON_AddStringToObject(o, "engine", drumca_engine_name(R->engine))) &&
       cJSON_AddStringToObject(o, "status", status))
     text = cJSON_Print(o);
   cJSON_Delete(o);

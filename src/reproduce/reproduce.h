@@ -32,6 +32,7 @@
 
 #include "analysis/criteria.h"
 #include "batch/plan.h"
+#include "drumca/sim.h"
 
 /* The output directory's path is kept shorter than the paths built from it,
  * so that every "DIR/<scenario>/s<seed>/<file>" fits. */
@@ -123,10 +124,11 @@ typedef struct repro {
   const repro_mode *mode;
   char out[REPRO_OUT];
   int seeds, jobs, threads;
-  bool report_only; /* measure the runs already in out, run nothing */
-  bool force;       /* start every run again */
-  bool continuing;  /* out holds this same reproduce, stopped or done */
-  int lock;         /* rank 0: out's lock (drumca_rundir_lock), or -1 */
+  drumca_engine engine; /* of every run: fast, or event (serial only) */
+  bool report_only;     /* measure the runs already in out, run nothing */
+  bool force;           /* start every run again */
+  bool continuing;      /* out holds this same reproduce, stopped or done */
+  int lock;             /* rank 0: out's lock (drumca_rundir_lock), or -1 */
   repro_hooks hooks;
   repro_scenario sc[REPRO_MAX_SCENARIOS];
   int n;
@@ -162,6 +164,10 @@ void repro_arg(repro_argv *a, const char *fmt, ...)
 /* The sector count of a drum of ny slices (0: serial updating), and a
  * scenario's ny. */
 int repro_sectors_for(int ny);
+/* The sectors of a drum of ny slices in R's runs: none with the event
+ * engine, which runs serially (drumca_engine_validate), else
+ * repro_sectors_for. */
+int repro_run_sectors(const repro *R, int ny);
 int repro_ny_of(const repro *R, const repro_scenario *s);
 /* A run's directory, log and criteria file, into buf. */
 void repro_run_dir(const repro *R, const repro_scenario *s, int seed, char *buf,

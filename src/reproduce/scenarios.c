@@ -102,6 +102,10 @@ void repro_arg(repro_argv *a, const char *fmt, ...) {
  * least 4 (two slabs of each colour to share out), else serial updating. */
 int repro_sectors_for(int ny) { return ny / 128 >= 4 ? ny / 128 : 0; }
 
+int repro_run_sectors(const repro *R, int ny) {
+  return R->engine == DRUMCA_ENGINE_EVENT ? 0 : repro_sectors_for(ny);
+}
+
 int repro_ny_of(const repro *R, const repro_scenario *s) {
   return s->kind == SC_FIG5 ? R->mode->ny5 : R->mode->ny;
 }
@@ -169,11 +173,14 @@ void repro_run_args(const repro *R, const repro_scenario *s, int seed,
     repro_arg(a, "--sample-every=%ld", m->sample);
     break;
   }
-  const int k = repro_sectors_for(ny);
+  const int k = repro_run_sectors(R, ny);
   if (k > 0) {
     repro_arg(a, "--sectors=%d", k);
     repro_arg(a, "--threads=%d", R->threads);
   }
+  /* The default engine is not named: the runs' logs stay as they were. */
+  if (R->engine != DRUMCA_ENGINE_FAST)
+    repro_arg(a, "--engine=%s", drumca_engine_name(R->engine));
   repro_arg(a, "--seed=%d", seed);
   char dir[REPRO_PATH];
   repro_run_dir(R, s, seed, dir, sizeof dir);
