@@ -12,6 +12,7 @@ endif()
 option(DRUMCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRUMCA_WERROR "Treat warnings as errors" ON)
 option(DRUMCA_TESTS "Build the test suite" ON)
+option(DRUMCA_BENCH "Build the benchmark programs of bench/ (not installed)" ON)
 option(DRUMCA_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
 option(DRUMCA_MPI "Build the MPI parts (src/mpi/dist.c, mpirun drumca run/sweep) when Open MPI is found" ON)
 
@@ -212,16 +213,15 @@ add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c sr
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
 target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
                src/cli/sweep_summary.c src/cli/parent_death.c)
-# drumca bench's yardsticks, two straightforward engines kept out of the
-# library.
-target_sources(drumca_cli PRIVATE bench/straightforward.c bench/compact.c)
+# bench/: drumca bench's yardsticks (a library of their own, outside
+# libdrumca) and the benchmark programs of the studies.
+add_subdirectory(bench)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot
-                      drumca_reproduce drumca_batch)
+                      drumca_reproduce drumca_batch drumca_yardsticks)
 # The program reaches the library's one whole-file and JSON reader
 # (src/io/text_file.h).
-target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
-                           ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # cmake --install: the libraries, headers, drumca.pc, the CMake package,
 # the program and its man page (docs/library.md, "Install and link").

@@ -1,13 +1,14 @@
 #!/bin/sh
-# sector-sched.sh: builds bench/sector_sched.c against a Release build of
-# the library and prints it to stdout's path. Usage:
-#   bench/sector-sched.sh [BUILD_DIR]    (default build-speed)
-# then: OUT/sector_sched NY K THREADS STEPS RUNS lib|fixed|merged|dynamic|check
+# sector-sched.sh: builds bench/sector_sched.c (the CMake target sector_sched,
+# DRUMCA_BENCH) in a build of the project and prints the program's path.
+# Usage:
+#   bench/sector-sched.sh [BUILD_DIR]    (default build-speed; configured as a
+#   Release build when it is not one yet)
+# then: BUILD_DIR/bench/sector_sched NY K THREADS STEPS RUNS lib|fixed|merged|dynamic|check
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-speed}
-out=$build/sector_sched
-cc -O3 -std=c11 -fopenmp -I"$root/include" -I"$root/src" -I"$root/src/engine" \
-  "$root/bench/sector_sched.c" "$build/libdrumca.a" \
-  $(pkg-config --libs fftw3 libcjson inih zlib) -lm -o "$out"
-echo "$out"
+[ -f "$build/CMakeCache.txt" ] ||
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DDRUMCA_TESTS=OFF >/dev/null
+cmake --build "$build" --target sector_sched >/dev/null
+echo "$build/bench/sector_sched"

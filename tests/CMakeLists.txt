@@ -33,9 +33,8 @@ drumca_unit_test(test_run)
 drumca_unit_test(test_rundir)
 # The yardsticks of drumca bench's whole-run rows (bench/straightforward.c,
 # bench/compact.c).
-drumca_unit_test(test_bench ${PROJECT_SOURCE_DIR}/bench/straightforward.c
-                 ${PROJECT_SOURCE_DIR}/bench/compact.c)
-target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+drumca_unit_test(test_bench)
+target_link_libraries(test_bench PRIVATE drumca_yardsticks)
 
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
 # PATH usually does not, so prefer /usr/bin.
