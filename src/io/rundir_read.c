@@ -260,18 +260,6 @@ drumca_status drumca_rundir_read_profile(const char *dir, int nx, int nz,
 
 /* ------------------------------------------------------------------ npy -- */
 
-static size_t dtype_size(drumca_npy_dtype dt) {
-  switch (dt) {
-  case DRUMCA_NPY_U8:
-    return 1;
-  case DRUMCA_NPY_F32:
-    return 4;
-  case DRUMCA_NPY_F64:
-    return 8;
-  }
-  return 0;
-}
-
 static void shape_text(char *buf, size_t size, const size_t *shape, int ndim) {
   size_t n = 0;
   buf[0] = '\0';
@@ -379,7 +367,8 @@ drumca_status drumca_rundir_read_array(const char *dir, const char *name,
   st = check_header(path, ndim, want, &a, &offset, err);
   unsigned char *raw = NULL;
   if (st == DRUMCA_OK)
-    st = read_raw(path, offset, a.count * dtype_size(a.dtype), &raw, err);
+    st = read_raw(path, offset, a.count * drumca_npy_itemsize(a.dtype), &raw,
+                  err);
   if (st != DRUMCA_OK)
     return st;
   a.data = raw;

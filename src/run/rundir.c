@@ -187,7 +187,13 @@ bool drumca_rundir_is_run_file(const char *name) {
   return is_output(name, len);
 }
 
-drumca_status drumca_rundir_clear(const char *dir, drumca_error *err) {
+/* Calls each(path, err) for every file of dir that
+ * drumca_rundir_is_run_file accepts, until one fails; a missing dir has
+ * none. */
+static drumca_status each_run_file(const char *dir,
+                                   drumca_status (*each)(const char *path,
+                                                         drumca_error *err),
+                                   drumca_error *err) {
   DIR *d = opendir(dir);
   if (d == NULL)
     return errno == ENOENT ? DRUMCA_OK
@@ -199,32 +205,29 @@ drumca_status drumca_rundir_clear(const char *dir, drumca_error *err) {
     if (!drumca_rundir_is_run_file(e->d_name))
       continue;
     snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-    struct stat sb;
-    if (lstat(path, &sb) == 0 && S_ISREG(sb.st_mode) && unlink(path) != 0 &&
-        errno != ENOENT)
-      st = drumca_fail(err, DRUMCA_EIO, "cannot remove %s: %s", path,
-                       strerror(errno));
+    st = each(path, err);
   }
   closedir(d);
   return st;
 }
 
+/* Removes path when it is a regular file (a link or a directory of
+ * drumca's naming is refused before, by drumca_rundir_check_outputs). */
+static drumca_status remove_regular(const char *path, drumca_error *err) {
+  struct stat sb;
+  if (lstat(path, &sb) == 0 && S_ISREG(sb.st_mode) && unlink(path) != 0 &&
+      errno != ENOENT)
+    return drumca_fail(err, DRUMCA_EIO, "cannot remove %s: %s", path,
+                       strerror(errno));
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_rundir_clear(const char *dir, drumca_error *err) {
+  return each_run_file(dir, remove_regular, err);
+}
+
 drumca_status drumca_rundir_check_outputs(const char *dir, drumca_error *err) {
-  DIR *d = opendir(dir);
-  if (d == NULL)
-    return errno == ENOENT ? DRUMCA_OK
-                           : drumca_fail(err, DRUMCA_EIO, "cannot open %s: %s",
-                                         dir, strerror(errno));
-  drumca_status st = DRUMCA_OK;
-  char path[DRUMCA_PATH_MAX + 512];
-  for (struct dirent *e; st == DRUMCA_OK && (e = readdir(d)) != NULL;) {
-    if (!drumca_rundir_is_run_file(e->d_name))
-      continue;
-    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-    st = drumca_out_check(path, err);
-  }
-  closedir(d);
-  return st;
+  return each_run_file(dir, drumca_out_check, err);
 }
 
 /* ---------------------------------------------------------------- make -- */
