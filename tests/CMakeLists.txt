@@ -16,6 +16,8 @@ drumca_unit_test(test_rng)
 drumca_unit_test(test_params)
 drumca_unit_test(test_lattice)
 drumca_unit_test(test_slide)
+# The consistency argument of claim 7 (docs/interpretation.md) on drumca_friction.
+drumca_unit_test(test_consistency)
 drumca_unit_test(test_rotation)
 drumca_unit_test(test_sim)
 drumca_unit_test(test_observe)
