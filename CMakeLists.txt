@@ -178,11 +178,12 @@ target_include_directories(drumca_plot PUBLIC
 target_link_libraries(drumca_plot PUBLIC drumca drumca_analysis PkgConfig::PLPLOT)
 
 # The batch room (src/batch/): the child drumca processes, the job planning
-# and the share of the jobs on each MPI rank that drumca sweep and drumca
+# (a sweep's spec file read into its jobs included) and the share of the jobs on each MPI rank that drumca sweep and drumca
 # reproduce run; below the CLI, it never prints or exits (not installed).
 add_library(drumca_batch STATIC
   src/batch/children.c
   src/batch/plan.c
+  src/batch/sweep_spec.c
 )
 target_compile_options(drumca_batch PRIVATE ${DRUMCA_WARNINGS})
 target_include_directories(drumca_batch PUBLIC
@@ -211,7 +212,7 @@ add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c sr
                src/cli/cmd_criteria.c src/cli/cmd_reproduce.c
                src/cli/cli_mpi.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)
-target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c src/cli/sweep_spec.c
+target_sources(drumca_cli PRIVATE src/cli/cmd_sweep.c
                src/cli/sweep_summary.c src/cli/parent_death.c)
 # bench/: drumca bench's yardsticks (a library of their own, outside
 # libdrumca) and the benchmark programs of the studies.
@@ -269,5 +270,5 @@ if(DRUMCA_FUZZ)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   endforeach()
   target_sources(fuzz_args PRIVATE src/cli/run_args.c)
-  target_sources(fuzz_sweep PRIVATE src/cli/sweep_spec.c)
+  target_sources(fuzz_sweep PRIVATE src/batch/sweep_spec.c)
 endif()

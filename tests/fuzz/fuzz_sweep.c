@@ -1,11 +1,11 @@
 /*
  * fuzz_sweep.c: libFuzzer target for the sweep spec reader
- * (sweep_spec_load, src/cli/sweep_spec.c), then the job settings of every
+ * (sweep_spec_load, src/batch/sweep_spec.c), then the job settings of every
  * job. The reader takes a path, so each input goes through one file of
  * this process's own in the temporary directory.
  * Invariant: any bytes end in DRUMCA_OK or an error message, never a crash,
  * a leak or undefined behaviour; a spec that loads names every job by one
- * safe path component (sweep.h), or the target aborts.
+ * safe path component (sweep_spec.h), or the target aborts.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stddef.h>
@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "../../src/cli/sweep.h"
+#include "../../src/batch/sweep_spec.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -10,7 +10,7 @@
  * accepts; a mistake is one message naming the file and line (or the job),
  * and nothing here prints or touches any file but the spec.
  */
-#include "sweep.h"
+#include "sweep_spec.h"
 
 #include <errno.h>
 #include <ini.h>
