@@ -58,6 +58,7 @@ configure_file(include/drumca/version.h.in
 
 add_library(drumca STATIC
   src/model/status.c
+  src/model/version.c
   src/model/params.c
   src/model/lattice.c
   src/model/slide.c

@@ -14,6 +14,7 @@ endfunction()
 
 drumca_unit_test(test_rng)
 drumca_unit_test(test_params)
+drumca_unit_test(test_version)
 drumca_unit_test(test_lattice)
 drumca_unit_test(test_slide)
 drumca_unit_test(test_rotation)
@@ -152,7 +153,8 @@ endif()
 
 # cmake --install into a fresh prefix, then examples/c-pkgconfig (pkg-config)
 # and examples/cmake (find_package) built against it alone, shared and
-# static, and run; bin/drumca, the man page, the SONAME (install_test.sh).
+# static, and run, examples/cpp (C++) both ways; every header as C and C++;
+# bin/drumca, the man page, the SONAME (install_test.sh).
 # The sanitizer build's libdrumca.so needs its runtime in the examples too.
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
          ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}

@@ -1,8 +1,10 @@
 #!/bin/sh
 # drumca as a library others build on: `cmake --install` of the build into
-# a fresh prefix, then the two examples built against that prefix alone
-# (pkg-config, find_package), shared and static, and run; the program, the
-# man page and the shared library's SONAME.
+# a fresh prefix, then the examples built against that prefix alone
+# (pkg-config, find_package), the C one shared and static, the C++ one
+# (examples/cpp) shared, and run; every header compiled alone as C and as
+# C++, every declared symbol linked from C++; the program, the man page and
+# the shared library's SONAME.
 #
 # usage: install_test.sh CMAKE BUILD_DIR SOURCE_DIR WORK_DIR
 # Environment: DRUMCA_SAN_FLAGS, compiler flags every example is built
@@ -61,11 +63,21 @@ for h in $want; do
 done
 [ -z "$(find "$P" -name 'libdrumca_plot*')" ] ||
   fail "libdrumca_plot installed (it is internal to the program)"
-# Every installed header compiles on its own (nothing it needs is left out).
+# Every installed header compiles on its own (nothing it needs is left out),
+# as C and as C++ (C++11, the oldest a C++ program is likely to use), and
+# declares its API inside extern "C".
+command -v c++ >/dev/null || fail "c++ not found"
+CXXW="-Wall -Wextra -Wpedantic -Werror"
 for h in "$P"/include/drumca/*.h; do
   printf '#include "drumca/%s"\n' "$(basename "$h")" >"$WORK/hdr.c"
+  cp "$WORK/hdr.c" "$WORK/hdr.cpp"
   cc -std=c11 -fsyntax-only -I"$P/include" "$WORK/hdr.c" ||
     fail "include/drumca/$(basename "$h") does not compile alone"
+  # shellcheck disable=SC2086
+  c++ -std=c++11 $CXXW -fsyntax-only -I"$P/include" "$WORK/hdr.cpp" ||
+    fail "include/drumca/$(basename "$h") does not compile alone as C++"
+  grep -q '^extern "C" {$' "$h" ||
+    fail "include/drumca/$(basename "$h") has no extern \"C\" block"
 done
 PC=$LIBDIR/pkgconfig/drumca.pc
 [ -f "$PC" ] || fail "no $PC"
@@ -166,6 +178,72 @@ for f in "$WORK"/c/run_cli/*; do
 done
 note "C example (run.h): a whole run, the files of the installed drumca run"
 
+# ---------------------------------------------- C++: every symbol links --
+# Every function and variable of libdrumca.so that an installed header
+# declares (its name followed by '(' or '[' there), taken by address from
+# C++ through drumca/drumca.h and linked: a declaration without C linkage
+# would name a mangled symbol the library does not have.
+cat "$P"/include/drumca/*.h >"$WORK/all_headers.h"
+{
+  echo '#include <cstdio>'
+  echo '#include "drumca/drumca.h"'
+  echo 'static int kept;'
+  echo 'template <class T> static void keep(T *p) { kept += p != nullptr; }'
+  echo 'int main() {'
+  nm -D --defined-only "$REAL" | awk '$2 ~ /^[TDBR]$/ {print $3}' | sort |
+    while read -r sym; do
+      if grep -Eq "(^|[^A-Za-z0-9_])$sym[[(]" "$WORK/all_headers.h"; then
+        echo "  keep(&$sym);"
+      fi
+    done
+  echo '  std::printf("%d", kept);'
+  echo '  return 0;'
+  echo '}'
+} >"$WORK/symbols.cpp"
+nsym=$(grep -c 'keep(&' "$WORK/symbols.cpp")
+[ "$nsym" -ge 100 ] || fail "only $nsym public symbols found in $(basename "$REAL")"
+# shellcheck disable=SC2086
+c++ -std=c++11 $CXXW $SAN -o "$WORK/symbols" "$WORK/symbols.cpp" $FLAGS ||
+  fail "the $nsym symbols the headers declare do not link from C++"
+[ "$(LD_LIBRARY_PATH="$LIBDIR" "$WORK/symbols")" = "$nsym" ] ||
+  fail "the C++ program of the $nsym symbols did not run"
+note "C++: the $nsym functions and variables the headers declare link"
+
+# The initialisers are braced lists C++11 takes as well as C.
+cat >"$WORK/inits.cpp" <<'EOF_INITS'
+#include "drumca/drumca.h"
+int main() {
+  const drumca_resume_opts o = DRUMCA_RESUME_OPTS_INIT;
+  const drumca_run_hooks h = DRUMCA_RUN_HOOKS_INIT;
+  const drumca_vti_meta m = DRUMCA_VTI_META_INIT;
+  return (o.steps == -1 && h.stop == NULL && m.model == NULL) ? 0 : 1;
+}
+EOF_INITS
+cp "$WORK/inits.cpp" "$WORK/inits.c"
+# shellcheck disable=SC2086
+c++ -std=c++11 $CXXW $SAN -o "$WORK/inits" "$WORK/inits.cpp" $FLAGS &&
+  LD_LIBRARY_PATH="$LIBDIR" "$WORK/inits" || fail "the initialisers in C++"
+# shellcheck disable=SC2086
+cc -std=c11 -Wall -Wextra -Wpedantic -Werror $SAN -o "$WORK/inits_c" \
+  "$WORK/inits.c" $FLAGS && LD_LIBRARY_PATH="$LIBDIR" "$WORK/inits_c" ||
+  fail "the initialisers in C"
+
+# ----------------------------------------------- pkg-config, C++ example --
+# It prints drumca_version(), the default engine and the C example's number.
+cp -R "$SRC/examples/cpp" "$WORK/cpp"
+# shellcheck disable=SC2086
+make -s -C "$WORK/cpp" CXX=c++ CXXFLAGS="-std=c++11 -O2 $CXXW $SAN" \
+  >"$WORK/cpp.log" 2>&1 || { cat "$WORK/cpp.log" >&2; fail "make in examples/cpp"; }
+readelf -d "$WORK/cpp/drumca_step" | grep -q 'NEEDED.*\[libdrumca\.so\.0\]' ||
+  fail "the C++ example does not link libdrumca.so.0"
+LD_LIBRARY_PATH="$LIBDIR" "$WORK/cpp/drumca_step" >"$WORK/cpp/out.txt" ||
+  fail "the C++ example (pkg-config) exited $?"
+printf 'drumca %s (headers %s)\nengine fast\n%s\n' "$VERSION" "$VERSION" \
+  "$(cat "$WORK/c/drumca_step.out")" >"$WORK/cpp/want.txt"
+cmp -s "$WORK/cpp/out.txt" "$WORK/cpp/want.txt" ||
+  fail "the C++ example printed '$(cat "$WORK/cpp/out.txt")', not '$(cat "$WORK/cpp/want.txt")'"
+note "C++ example (pkg-config): drumca_version() $VERSION, engine fast, the C example's number"
+
 # ------------------------------------------------ find_package, CMake example --
 CM=$WORK/cmake
 "$CMAKE" -S "$SRC/examples/cmake" -B "$CM" -DCMAKE_PREFIX_PATH="$P" \
@@ -189,5 +267,21 @@ if ! cmp -s "$CM/shared.out" "$WORK/c/drumca_step.out" ||
   fail "the CMake example prints another number than the pkg-config one"
 fi
 note "CMake example (find_package): the same number, shared and static"
+
+CP=$WORK/cmake-cpp
+"$CMAKE" -S "$SRC/examples/cpp" -B "$CP" -DCMAKE_PREFIX_PATH="$P" \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="$CXXW $SAN" \
+  -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON \
+  >"$WORK/cmake-cpp.log" 2>&1 || { cat "$WORK/cmake-cpp.log" >&2; fail "configuring examples/cpp"; }
+DIR=$(sed -n 's/^drumca_DIR:PATH=//p' "$CP/CMakeCache.txt")
+[ "$DIR" = "$CMDIR" ] || fail "find_package(drumca) (C++) found '$DIR', not $CMDIR"
+"$CMAKE" --build "$CP" >>"$WORK/cmake-cpp.log" 2>&1 ||
+  { cat "$WORK/cmake-cpp.log" >&2; fail "building examples/cpp with CMake"; }
+[ -z "$(leaks "$CP")" ] || fail "the C++ CMake build names the source tree: $(leaks "$CP")"
+LD_LIBRARY_PATH="$LIBDIR" "$CP/drumca_step" >"$CP/out.txt" ||
+  fail "the C++ example (find_package) exited $?"
+cmp -s "$CP/out.txt" "$WORK/cpp/want.txt" ||
+  fail "the C++ example (find_package) printed '$(cat "$CP/out.txt")'"
+note "C++ example (find_package): the same lines"
 
 note "PASS"

@@ -234,7 +234,9 @@ static void test_completed_run_stays_complete(void **state) {
   drumca_run *run = NULL;
   drumca_error err = {{0}};
   assert_int_equal(drumca_run_open(&cfg, &run, &err), DRUMCA_OK);
-  const drumca_run_hooks hooks = {stop_at_25, NULL, run};
+  drumca_run_hooks hooks = DRUMCA_RUN_HOOKS_INIT;
+  hooks.stop = stop_at_25;
+  hooks.ctx = run;
   assert_int_equal(drumca_run_step(run, 1000, &hooks, &err), DRUMCA_OK);
   assert_int_equal(drumca_run_finish(run, DRUMCA_OK, NULL, &err), DRUMCA_OK);
   assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_STOPPED);
@@ -262,9 +264,10 @@ static void test_completed_run_stays_complete(void **state) {
   size_t before_len[N];
   for (int i = 0; i < N; i++)
     assert_non_null(before[i] = slurp(dir, names[i], &before_len[i]));
+  const drumca_resume_opts defaults = DRUMCA_RESUME_OPTS_INIT;
   const drumca_resume_opts same = {60, 0, false};
-  const drumca_resume_opts *refused[] = {NULL, &same};
-  for (int k = 0; k < 2; k++) {
+  const drumca_resume_opts *refused[] = {NULL, &defaults, &same};
+  for (int k = 0; k < 3; k++) {
     assert_int_equal(drumca_run_resume(dir, refused[k], &run, &err),
                      DRUMCA_EINVAL);
     assert_null(run);
@@ -287,6 +290,21 @@ static void test_completed_run_stays_complete(void **state) {
   assert_int_equal(drumca_run_outcome_of(run), DRUMCA_RUN_COMPLETED);
   assert_int_equal(drumca_run_t(run), 90);
   drumca_run_free(run);
+}
+
+/* The initialisers are what a NULL means: the documented defaults, and
+ * hooks that hear nothing (test_completed_run_stays_complete resumes with
+ * each). */
+static void test_option_initialisers(void **state) {
+  (void)state;
+  const drumca_resume_opts o = DRUMCA_RESUME_OPTS_INIT;
+  assert_int_equal(o.steps, -1);
+  assert_int_equal(o.threads, 0);
+  assert_false(o.prev);
+  const drumca_run_hooks h = DRUMCA_RUN_HOOKS_INIT;
+  assert_null(h.stop);
+  assert_null(h.progress);
+  assert_null(h.ctx);
 }
 
 static void test_refusals_write_nothing(void **state) {
@@ -420,6 +438,7 @@ int main(void) {
       cmocka_unit_test(test_chunks_give_the_same_bytes),
       cmocka_unit_test(test_stop_then_resume),
       cmocka_unit_test(test_completed_run_stays_complete),
+      cmocka_unit_test(test_option_initialisers),
       cmocka_unit_test(test_refusals_write_nothing),
       cmocka_unit_test(test_run_files),
       cmocka_unit_test(test_json_reader),

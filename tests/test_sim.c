@@ -3,7 +3,8 @@
  * steps on random parameters, determinism, the step's attempt count, and
  * the physics the paper reports at small sizes (a radial B core that forms
  * within a few hundred steps, and does not with fAB > fBB), and the relax
- * step (slide-unit = relax) by known answers on lattices built by hand.
+ * step (slide-unit = relax) by known answers on lattices built by hand;
+ * drumca_sim_new's default engine (fast).
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -145,6 +146,46 @@ static void test_constructor_status(void **state) {
   sim = (drumca_sim *)&err;
   assert_int_equal(drumca_sim_new_blank(&p, &sim, &err), DRUMCA_EINVAL);
   assert_null(sim);
+}
+
+/* drumca_sim_new starts on the fast engine, the default of the program
+ * and the Python module, and so gives the reference's trajectory bit for
+ * bit; a drum too tall for the fast engine gets the reference rather than
+ * a refusal, and the blank constructor (whose lattice the fast engine
+ * could not yet cache) the reference. */
+static void test_default_engine(void **state) {
+  (void)state;
+  drumca_params p = small_params();
+  drumca_sim *sim, *ref = sim_or_null(&p, NULL);
+  assert_int_equal(drumca_sim_new(&p, &sim, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_engine(sim), DRUMCA_ENGINE_FAST);
+  assert_int_equal(drumca_sim_engine(ref), DRUMCA_ENGINE_REFERENCE);
+  assert_null(ref->fast); /* freed when the reference took over */
+  run_steps(sim, 40);
+  run_steps(ref, 40);
+  assert_memory_equal(sim->lat->sigma, ref->lat->sigma, 6 * 8 * 16);
+  assert_memory_equal(sim->lat->h, ref->lat->h, 6 * 8 * sizeof(int32_t));
+  assert_int_equal(sim->accepted, ref->accepted);
+  drumca_sim_free(sim);
+  drumca_sim_free(ref);
+
+  assert_int_equal(drumca_sim_new_blank(&p, &sim, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_engine(sim), DRUMCA_ENGINE_REFERENCE);
+  drumca_sim_free(sim);
+
+  p.nx = 2;
+  p.ny = 2;
+  p.nz = DRUMCA_FAST_NZ_MAX + 1;
+  drumca_error err;
+  assert_int_equal(drumca_sim_new(&p, &sim, &err), DRUMCA_OK);
+  assert_int_equal(drumca_sim_engine(sim), DRUMCA_ENGINE_REFERENCE);
+  assert_int_equal(drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, &err),
+                   DRUMCA_EINVAL);
+  drumca_sim_free(sim);
+  p.nz = DRUMCA_FAST_NZ_MAX;
+  assert_int_equal(drumca_sim_new(&p, &sim, &err), DRUMCA_OK);
+  assert_int_equal(drumca_sim_engine(sim), DRUMCA_ENGINE_FAST);
+  drumca_sim_free(sim);
 }
 
 /* Overflow from a full start: h0 = nz leaves no room for the first
@@ -456,6 +497,7 @@ int main(void) {
       cmocka_unit_test(test_determinism),
       cmocka_unit_test(test_invalid_parameters_refused),
       cmocka_unit_test(test_constructor_status),
+      cmocka_unit_test(test_default_engine),
       cmocka_unit_test(test_overflow_reported),
       cmocka_unit_test(test_radial_core_forms),
       cmocka_unit_test(test_flux_sums_are_displacements),

@@ -14,11 +14,20 @@
 #include "drumca/sim.h"
 
 /* drumca_sim_new, drumca_observer_new and drumca_averages_new giving the
- * object, NULL on failure (err, which may be NULL, says why). */
+ * object, NULL on failure (err, which may be NULL, says why). The
+ * simulation runs the reference engine, not drumca_sim_new's fast default:
+ * the tests hold the other engines against it, and some edit its lattice
+ * by hand, which the reference, caching nothing, sees at once. */
 static inline drumca_sim *sim_or_null(const drumca_params *p,
                                       drumca_error *err) {
   drumca_sim *sim;
-  return drumca_sim_new(p, &sim, err) == DRUMCA_OK ? sim : NULL;
+  if (drumca_sim_new(p, &sim, err) != DRUMCA_OK)
+    return NULL;
+  if (drumca_sim_set_engine(sim, DRUMCA_ENGINE_REFERENCE, err) != DRUMCA_OK) {
+    drumca_sim_free(sim);
+    return NULL;
+  }
+  return sim;
 }
 static inline drumca_observer *observer_or_null(int nx, int ny,
                                                 drumca_error *err) {

@@ -155,7 +155,8 @@ static int write_pieces(const char *dir, const char *name,
   char files[N][256], path[4096];
   const char *sources[N];
   drumca_error err = {{0}};
-  const drumca_vti_meta meta = {7, NULL, 0};
+  drumca_vti_meta meta = DRUMCA_VTI_META_INIT;
+  meta.step = 7;
   for (int i = 0; i < N; i++) {
     first[i] = i * lat->ny / N;
     count[i] = (i + 1) * lat->ny / N - first[i];

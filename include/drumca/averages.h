@@ -16,6 +16,10 @@
 #include "drumca/lattice.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct drumca_averages drumca_averages;
 
 /* Workspace for nx x ny lattices, into *out. periodic_y makes the
@@ -65,5 +69,9 @@ void drumca_averages_export(const drumca_averages *avg,
 drumca_status drumca_averages_import(drumca_averages *avg,
                                      const drumca_averages_state *in,
                                      drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -34,6 +34,10 @@
 #include "drumca/sim.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The format written. Version 2 holds relax-cap where version 1 held a
  * zero; a version 1 file is still read, with the default relax-cap (it
  * cannot be of a relax run: version 1 knew no such slide unit). Version 3
@@ -47,7 +51,7 @@
 
 /* Where the run's outputs stood when the checkpoint was taken. */
 typedef struct drumca_checkpoint_marks {
-  uint64_t accepted_at_last_sample; /* sim->accepted at the last sample */
+  uint64_t accepted_at_last_sample; /* drumca_sim_accepted at the last sample */
   uint64_t next_snapshot;           /* index into cfg.snapshot_at */
   uint64_t timeseries_rows;         /* data rows of timeseries.csv */
   uint64_t timeseries_bytes;        /* its length, header line included */
@@ -99,5 +103,9 @@ drumca_status drumca_checkpoint_read(const char *path, int threads,
 /* Frees what a decoded checkpoint holds; the struct itself is the caller's.
  * Safe on a zeroed struct. */
 void drumca_checkpoint_free(drumca_checkpoint *ck);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

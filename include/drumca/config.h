@@ -17,6 +17,10 @@
 #include "drumca/sim.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define DRUMCA_PATH_MAX 4096
 
 typedef enum drumca_progress_mode {
@@ -130,5 +134,9 @@ typedef struct drumca_setting_info {
   drumca_setting_group group;
 } drumca_setting_info;
 const drumca_setting_info *drumca_config_setting(size_t i);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

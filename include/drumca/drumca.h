@@ -28,4 +28,15 @@
 #include "drumca/vti.h"
 #include "drumca/world.h"
 
+/* Every header above declares its API inside extern "C" itself, so that it
+ * may be included alone from C++; this one declares nothing of its own,
+ * and the block keeps anything added here later a C declaration too. */
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifdef __cplusplus
+}
+#endif
+
 #endif

@@ -18,6 +18,10 @@
 #include "drumca/rng.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum { DRUMCA_EMPTY = 0, DRUMCA_A = 1, DRUMCA_B = 2 };
 
 typedef struct drumca_lattice {
@@ -78,5 +82,9 @@ void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]);
  * that breaks it. */
 drumca_status drumca_lattice_check(const drumca_lattice *lat,
                                    drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

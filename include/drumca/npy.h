@@ -14,6 +14,10 @@
 
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum drumca_npy_dtype {
   DRUMCA_NPY_U8,  /* '|u1' */
   DRUMCA_NPY_F32, /* '<f4' */
@@ -85,5 +89,9 @@ drumca_status drumca_npy_stream_close(drumca_npy_stream *s, drumca_error *err);
 drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
                                      size_t shape[4], int *ndim,
                                      size_t *data_offset, drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

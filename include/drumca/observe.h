@@ -16,6 +16,10 @@
 #include "drumca/lattice.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Hysteresis half-width for counting bands: a slice joins a B band when
  * rho(y) > phi + delta and an A band when rho(y) < phi - delta. */
 #define DRUMCA_BAND_DELTA 0.1
@@ -182,5 +186,9 @@ const double *drumca_observer_profile_sums(const drumca_observer *obs,
 drumca_status drumca_observer_import_profile(drumca_observer *obs,
                                              const double *h_sum,
                                              long n_samples, drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

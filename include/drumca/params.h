@@ -15,6 +15,10 @@
 
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What a cell outside the box holds, as seen by the friction sum. The values
  * of A and B equal their sigma codes. PERIODIC is only valid for end-wall. */
 typedef enum drumca_wall {
@@ -104,5 +108,9 @@ drumca_status drumca_slide_unit_parse(const char *name, drumca_slide_unit *out,
 drumca_status drumca_friction_side_parse(const char *name,
                                          drumca_friction_side *out,
                                          drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

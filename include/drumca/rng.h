@@ -18,6 +18,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct drumca_rng {
   uint64_t s[4];
 } drumca_rng;
@@ -64,9 +68,15 @@ static inline uint64_t drumca_rng_below(drumca_rng *rng, uint64_t n) {
   return (uint64_t)(m >> 64);
 }
 
-/* A uniform double in [0, 1) with 53 random bits. */
+/* A uniform double in [0, 1) with 53 random bits. The factor is 2^-53
+ * exactly, as a quotient of decimals: C++ before C++17, which includes this
+ * header too, has no hexadecimal floating constants. */
 static inline double drumca_rng_uniform(drumca_rng *rng) {
-  return (double)(drumca_rng_next(rng) >> 11) * 0x1.0p-53;
+  return (double)(drumca_rng_next(rng) >> 11) * (1.0 / 9007199254740992.0);
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

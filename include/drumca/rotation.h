@@ -12,6 +12,10 @@
 #include "drumca/lattice.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* For every y and every low-side column xl >= nx/2 that is not empty, moves
  * its bottom particle to the bottom of the high-side column nx-1-xl (the low
  * column sinks one cell, the high one rises one). Conserves every species.
@@ -37,5 +41,9 @@ bool drumca_rotation_overflow(const drumca_lattice *lat, int y_lo, int y_hi,
  * returns DRUMCA_EOVERFLOW with err set. */
 drumca_status drumca_rotation_overflow_error(drumca_error *err, int x, int y,
                                              int nz);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -26,11 +26,16 @@
 #define DRUMCA_RUN_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "drumca/config.h"
 #include "drumca/sim.h"
 #include "drumca/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct drumca_run drumca_run;
 
@@ -48,6 +53,12 @@ typedef struct drumca_run_hooks {
   void *ctx;
 } drumca_run_hooks;
 
+/* Hooks that hear nothing (as passing NULL), to fill in member by member:
+ * `drumca_run_hooks h = DRUMCA_RUN_HOOKS_INIT; h.stop = my_stop;`. A
+ * braced list in member order, so C and C++ alike may use it. */
+#define DRUMCA_RUN_HOOKS_INIT                                                  \
+  { NULL, NULL, NULL }
+
 /* How a finished run ended (run.json's status). */
 typedef enum drumca_run_outcome {
   DRUMCA_RUN_COMPLETED = 0, /* every step made, every file written */
@@ -62,6 +73,12 @@ typedef struct drumca_resume_opts {
   int threads; /* threads of the sector mode; 0: one per processor */
   bool prev;   /* from checkpoint.prev.bin, the one before the last */
 } drumca_resume_opts;
+
+/* The defaults (as passing NULL): steps -1, threads 0, prev false; to
+ * change one member, `drumca_resume_opts o = DRUMCA_RESUME_OPTS_INIT;
+ * o.steps = 5000;`. A braced list in member order, for C and C++. */
+#define DRUMCA_RESUME_OPTS_INIT                                                \
+  { -1, 0, false }
 
 /* Starts a new run of cfg (validated, drumca_config_validate) in
  * cfg->out_dir: checks the MPI layout, that the state fits in this
@@ -82,7 +99,7 @@ drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **run,
                               drumca_error *err);
 
 /* Continues the run in `dir` from its checkpoint, with the settings the
- * checkpoint holds and o's (NULL: the defaults, steps -1, threads 0):
+ * checkpoint holds and o's (NULL: DRUMCA_RESUME_OPTS_INIT's defaults):
  * locks the directory, reads the checkpoint, checks that timeseries.csv
  * and rho_y.npy hold at least the rows it counts, and only then cuts them
  * back to those rows. A run whose checkpoint is at its last step but whose
@@ -213,5 +230,9 @@ drumca_status drumca_run_check_memory(const drumca_config *cfg, uint64_t extra,
  * exiting the process in the middle of a run. DRUMCA_ENOMEM naming the
  * count and the reason on failure. Writes nothing. */
 drumca_status drumca_threads_check(int sectors, int threads, drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

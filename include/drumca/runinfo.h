@@ -12,6 +12,10 @@
 #include "drumca/config.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct drumca_runinfo {
   char start_time[32]; /* ISO 8601 UTC */
   char end_time[32];   /* empty while running */
@@ -56,5 +60,9 @@ double drumca_runinfo_rate(const drumca_runinfo *info);
 
 /* Fills buf (>= 32 bytes) with the current UTC time as ISO 8601. */
 void drumca_utc_now(char *buf, size_t size);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

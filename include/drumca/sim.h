@@ -31,6 +31,10 @@
 #include "drumca/slide.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* How slide attempts are carried out. The reference and fast make the same
  * moves from the same draws: the reference follows docs/model.md line by
  * line; fast caches friction thresholds and pads the heights
@@ -42,6 +46,10 @@ typedef enum drumca_engine {
   DRUMCA_ENGINE_FAST = 1,
   DRUMCA_ENGINE_EVENT = 2
 } drumca_engine;
+
+/* The tallest drum the fast engine (and event, which shares its cache)
+ * runs: it keeps heights as int16, with room above for its ghosts. */
+#define DRUMCA_FAST_NZ_MAX 16383
 
 const char *drumca_engine_name(drumca_engine e);
 drumca_status drumca_engine_parse(const char *name, drumca_engine *out,
@@ -81,19 +89,22 @@ drumca_status drumca_engine_validate(drumca_engine e, int k, drumca_error *err);
 typedef struct drumca_sim drumca_sim;
 
 /* Validates p, allocates the lattice and draws the initial state into
- * *out; the engine is the reference until drumca_sim_set_engine says
- * otherwise. DRUMCA_OK, or with *out NULL and err set: DRUMCA_EINVAL (bad
- * parameters, a lattice too large to address), DRUMCA_ENOMEM; a failed
- * call frees what it took. The caller frees the result with
- * drumca_sim_free. */
+ * *out, with the fast engine (the default of `drumca run` and the Python
+ * module), or the reference when nz > DRUMCA_FAST_NZ_MAX, which the fast
+ * engine cannot run: the two make the same trajectory, so only the speed
+ * differs; drumca_sim_engine says which, drumca_sim_set_engine changes it.
+ * DRUMCA_OK, or with *out NULL and err set: DRUMCA_EINVAL (bad parameters,
+ * a lattice too large to address), DRUMCA_ENOMEM; a failed call frees what
+ * it took. The caller frees the result with drumca_sim_free. */
 drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
                              drumca_error *err);
 
-/* As drumca_sim_new, but draws nothing: the lattice is left empty and the
- * serial stream freshly seeded. For restoring a saved state (checkpoint.h),
+/* As drumca_sim_new, but draws nothing: the lattice is left empty, the
+ * serial stream freshly seeded and the engine the reference, which keeps
+ * nothing of the lattice. For restoring a saved state (checkpoint.h),
  * which then overwrites the lattice, the streams and the counters; the
- * caller must set the engine (drumca_sim_set_engine) only after the lattice
- * holds its final content, since the fast engine reads the heights. */
+ * caller sets the engine (drumca_sim_set_engine) only after the lattice
+ * holds its final content, since the fast engine caches the heights. */
 drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
                                    drumca_error *err);
 
@@ -101,9 +112,9 @@ void drumca_sim_free(drumca_sim *sim);
 
 /* Selects the engine for the following attempts; the trajectory does not
  * depend on it among reference and fast, its law does not with event.
- * DRUMCA_ENOMEM or DRUMCA_EINVAL (fast, event: nz > 16383; event: in the
- * sector mode, or more than 2^32 - 1 columns) with err set on failure, the
- * engine then unchanged. */
+ * DRUMCA_ENOMEM or DRUMCA_EINVAL (fast, event: nz > DRUMCA_FAST_NZ_MAX; event:
+ * in the sector mode, or more than 2^32 - 1 columns) with err set on failure,
+ * the engine then unchanged. */
 drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
                                     drumca_error *err);
 
@@ -133,10 +144,10 @@ drumca_status drumca_sectors_validate(const drumca_params *p, int k,
                                       int threads, drumca_error *err);
 
 /* Turns on the slide-flux sums: from now on every accepted slide adds its
- * dx and dy to its species' sums at its source column, in
- * sim->flux[(2 * (species - 1) + component) * nx * ny + x * ny + y]
- * (component 0 = dx, 1 = dy), and each completed step counts in
- * flux_steps; the mean flux per step is a sum over flux_steps. Calling it
+ * dx and dy to its species' sums at its source column, which
+ * drumca_sim_flux returns as flux[(2 * (species - 1) + component) * nx *
+ * ny + x * ny + y] (component 0 = dx, 1 = dy) with the completed steps
+ * they hold; the mean flux per step is a sum over those steps. Calling it
  * again keeps the sums. DRUMCA_ENOMEM with err set on failure. */
 drumca_status drumca_sim_enable_flux(drumca_sim *sim, drumca_error *err);
 
@@ -180,5 +191,9 @@ const int64_t *drumca_sim_flux(const drumca_sim *sim, long *steps);
 /* The engine, and the sectors of the sector mode (0: serial). */
 drumca_engine drumca_sim_engine(const drumca_sim *sim);
 int drumca_sim_sectors(const drumca_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -21,6 +21,10 @@
 #include "drumca/lattice.h"
 #include "drumca/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The Reach above along y, as numbers: an attempt at slice y reads the
  * slices y - DRUMCA_SLIDE_READ_REACH .. y + DRUMCA_SLIDE_READ_REACH and
  * writes y - DRUMCA_SLIDE_WRITE_REACH .. y + DRUMCA_SLIDE_WRITE_REACH. The
@@ -84,5 +88,9 @@ bool drumca_slide(drumca_lattice *lat, const drumca_rules *rules, int x, int y,
  * slide-unit = relax (sim.h). */
 bool drumca_slide_possible(const drumca_lattice *lat, const drumca_rules *rules,
                            int x, int y);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

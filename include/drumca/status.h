@@ -11,6 +11,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum drumca_status {
   DRUMCA_OK = 0,
   DRUMCA_EINVAL, /* a parameter or input value is out of range or malformed */
@@ -43,5 +47,9 @@ drumca_status drumca_fail(drumca_error *err, drumca_status code,
  * output is all printable, so escaping it again changes nothing. A text
  * that does not fit is cut before a whole character or \xNN. Returns dst. */
 char *drumca_escape(char *dst, size_t size, const char *text);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -13,6 +13,10 @@
 #include "drumca/observe.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The header line of timeseries.csv (without newline): t, accepted,
  * surface_b_fraction, radial_index, axial_index, k_star, n_bands,
  * mean_h_high, mean_h_low, h_max. */
@@ -43,5 +47,9 @@ drumca_status drumca_timeseries_close(drumca_timeseries *ts, drumca_error *err);
  * fsynced and renamed. DRUMCA_EIO on failure. */
 drumca_status drumca_profile_write(const char *path, const double *h_mean,
                                    int nx, drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -26,6 +26,10 @@
 #include "drumca/params.h"
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What a snapshot's FieldData says: "step" (Int64), "drumca-version", and
  * with a model its parameters under run.json's names (nx, ny, nz, h0, fill
  * when h0 comes from it, faa, fab, fbb, r, lambda, seed as UInt64, the
@@ -36,6 +40,11 @@ typedef struct drumca_vti_meta {
   const drumca_params *model; /* the whole drum's; NULL: only the step */
   int sectors;
 } drumca_vti_meta;
+
+/* Step 0 and no model (only "step" and "drumca-version" are written), to
+ * fill in member by member; a braced list in member order, for C and C++. */
+#define DRUMCA_VTI_META_INIT                                                   \
+  { 0, NULL, 0 }
 
 /* Writes lat's sigma to path, with meta's FieldData unless meta is NULL.
  * DRUMCA_OK, DRUMCA_ENOMEM, or DRUMCA_EIO naming the path. */
@@ -70,5 +79,9 @@ drumca_status drumca_pvti_write(const char *path, int nx, int ny, int nz,
  * Written atomically. DRUMCA_OK, or DRUMCA_EIO naming the path. */
 drumca_status drumca_pvd_write(const char *path, const long *steps, size_t n,
                                const char *const *suffixes, drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

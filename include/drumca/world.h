@@ -14,6 +14,10 @@
 
 #include "drumca/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Whether MPI is initialised and not yet finalised. */
 bool drumca_world_active(void);
 /* This process's rank in MPI_COMM_WORLD and the number of ranks (0 and 1
@@ -25,5 +29,9 @@ int drumca_world_max_int(int value);
 /* st agreed over the ranks: DRUMCA_OK when every rank passed, else the
  * status and message (into err) of the lowest rank that failed. */
 drumca_status drumca_world_agree(drumca_status st, drumca_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -36,10 +36,9 @@
 
 /* Heights are int16 so that a column's height and threshold share 4 bytes
  * and the padded array of a 10 x 1024 drum fits in a 48 KiB L1 cache. A
- * ghost's height exceeds every column's (nz <= FAST_NZ_MAX), and a
- * threshold never exceeds nz + 1. */
+ * ghost's height exceeds every column's (nz <= DRUMCA_FAST_NZ_MAX, sim.h),
+ * and a threshold never exceeds nz + 1. */
 #define GHOST_HEIGHT INT16_MAX
-#define FAST_NZ_MAX 16383
 
 typedef drumca_fast_cell fast_cell;
 
@@ -124,11 +123,11 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
                                 drumca_error *err) {
   const drumca_lattice *lat = sim->lat;
   *out = NULL;
-  if (lat->nz > FAST_NZ_MAX)
+  if (lat->nz > DRUMCA_FAST_NZ_MAX)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "the fast engine supports nz <= %d, not %d; use "
                        "--engine reference",
-                       FAST_NZ_MAX, lat->nz);
+                       DRUMCA_FAST_NZ_MAX, lat->nz);
   drumca_fast *f = calloc(1, sizeof *f);
   if (f == NULL)
     return drumca_fail(err, DRUMCA_ENOMEM, "out of memory for the fast engine");

@@ -54,12 +54,20 @@ drumca_status drumca_sim_new_blank(const drumca_params *p, drumca_sim **out,
   return DRUMCA_OK;
 }
 
+/* The fast engine is primed after the draw, since it caches the heights. */
 drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
                              drumca_error *err) {
-  const drumca_status st = drumca_sim_new_blank(p, out, err);
-  if (st == DRUMCA_OK)
-    drumca_lattice_init_mixed((*out)->lat, drumca_params_h0(p), p->lambda,
-                              &(*out)->rng);
+  drumca_status st = drumca_sim_new_blank(p, out, err);
+  if (st != DRUMCA_OK)
+    return st;
+  drumca_lattice_init_mixed((*out)->lat, drumca_params_h0(p), p->lambda,
+                            &(*out)->rng);
+  if (p->nz <= DRUMCA_FAST_NZ_MAX)
+    st = drumca_sim_set_engine(*out, DRUMCA_ENGINE_FAST, err);
+  if (st != DRUMCA_OK) {
+    drumca_sim_free(*out);
+    *out = NULL;
+  }
   return st;
 }
 
@@ -114,6 +122,13 @@ drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
     return st;
   sim->engine = engine;
   sim->ops = ops;
+  if (engine == DRUMCA_ENGINE_REFERENCE) {
+    /* The reference caches nothing: a sim moved to it (from drumca_sim_new's
+     * fast engine) holds no fast workspace, as the run's memory estimate
+     * (run_loop.c) assumes; priming fast or event again rebuilds it. */
+    drumca_fast_free(sim->fast);
+    sim->fast = NULL;
+  }
   return DRUMCA_OK;
 }
 

@@ -320,7 +320,7 @@ drumca_status drumca_run_step(drumca_run *rs, long n,
                               const drumca_run_hooks *hooks,
                               drumca_error *err) {
   const drumca_config *cfg = rs->cfg;
-  const drumca_run_hooks none = {NULL, NULL, NULL};
+  const drumca_run_hooks none = DRUMCA_RUN_HOOKS_INIT;
   const drumca_run_hooks *h = hooks != NULL ? hooks : &none;
   rs->stop_reason = 0;
   drumca_status st = rs->begun ? DRUMCA_OK : begin(rs, err);

@@ -422,7 +422,7 @@ static drumca_status resume_locked(drumca_run *rs, const char *dir,
 
 drumca_status drumca_run_resume(const char *dir, const drumca_resume_opts *o,
                                 drumca_run **out, drumca_error *err) {
-  const drumca_resume_opts defaults = {-1, 0, false};
+  const drumca_resume_opts defaults = DRUMCA_RESUME_OPTS_INIT;
   if (o == NULL)
     o = &defaults;
   *out = NULL;
