@@ -79,6 +79,7 @@ add_library(drumca STATIC
   src/io/npy.c
   src/io/vti.c
   src/io/config.c
+  src/io/suggest.c
   src/io/runinfo.c
   src/io/timeseries.c
   src/io/table.c
@@ -209,7 +210,7 @@ target_link_libraries(drumca_reproduce PUBLIC drumca_batch drumca_analysis
 
 add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
                src/cli/drive.c src/cli/cmd_resume.c src/cli/cmd_plot.c
-               src/cli/cmd_bench.c src/cli/progress.c
+               src/cli/cmd_bench.c src/cli/cmd_completion.c src/cli/progress.c
                src/cli/cmd_criteria.c src/cli/cmd_reproduce.c
                src/cli/cli_mpi.c)
 set_target_properties(drumca_cli PROPERTIES OUTPUT_NAME drumca)

@@ -121,6 +121,50 @@ expect_usage_error "a known option as a value" "'--out' needs a value before '--
 [ ! -e u1 ] && [ ! -e ./--bogus ] && [ ! -e ./--steps ] &&
   ok "unknown options wrote nothing" || bad "an unknown option wrote u1 or --bogus"
 
+# ------------------------------------------------ did you mean (#25) --
+# A near miss names what was meant, in the same one line and exit code 2;
+# a far one still points at the help.
+expect_usage_error "did you mean: run flag" "unknown option '--fbbb' (did you mean '--fbb'?)" run --fbbb 1
+expect_usage_error "did you mean: flag=value" "unknown option '--stpes' (did you mean '--steps'?)" run --stpes=3
+expect_usage_error "did you mean: flag as a value" "(did you mean '--out'?)" run --steps --ouy d
+expect_usage_error "did you mean: resume" "(did you mean '--steps'?)" resume u1 --stesp 9
+expect_usage_error "did you mean: resume --prev" "(did you mean '--prev'?)" resume u1 --perv
+expect_usage_error "did you mean: plot" "(did you mean '--only'?)" plot u1 --onyl fig1
+expect_usage_error "did you mean: criteria" "(did you mean '--t-late'?)" criteria u1 --t-lat 5
+expect_usage_error "did you mean: reproduce" "(did you mean '--seeds'?)" reproduce --seds 2
+expect_usage_error "did you mean: bench" "(did you mean '--no-scaling'?)" bench --no-scalng
+expect_usage_error "did you mean: sweep" "(did you mean '--jobs'?)" sweep u1.ini --jbos 2
+expect_usage_error "did you mean: command" "unknown command 'rnu' (did you mean 'run'?)" rnu
+expect_usage_error "did you mean: command sweep" "(did you mean 'sweep'?)" swep x.ini
+expect_usage_error "no guess for a far command" "unknown command 'walk' (try 'drumca --help')" walk
+expect_usage_error "no guess for a far flag" "unknown option '--colour' (see 'drumca run --help')" run --colour red
+expect_usage_error "no guess from one letter" "unknown option '--q' (see 'drumca run --help')" run --q 1
+expect_usage_error "did you mean: end wall" "end-wall: 'periodc' is not one of: B, A, empty, periodic (any case); did you mean 'periodic'?" run --end-wall periodc
+expect_usage_error "did you mean: engine" "engine: 'fats' is not one of: fast, reference, event; did you mean 'fast'?" run --engine fats
+expect_usage_error "did you mean: reproduce engine" "did you mean 'event'?" reproduce --engine evnet --out rpe
+expect_usage_error "no guess for a far value" "'wood' is not one of: B, A, empty, periodic (any case)" run --end-wall wood
+grep -q "did you mean" err.txt && bad "a far value got a guess: $(cat err.txt)"
+printf 'steps = 5\nfbbb = 0.7\n' >typo.ini
+expect_usage_error "did you mean: INI key" "typo.ini:2: unknown setting 'fbbb' (did you mean 'fbb'?)" run --config typo.ini
+printf '[sweep]\nsteps = 2\nslide-unti = relax\n[grid]\nfab = 0.2, 0.4\n' >typo_sweep.ini
+expect_usage_error "did you mean: sweep key" "typo_sweep.ini:3: unknown setting 'slide-unti' (did you mean 'slide-unit'?)" sweep typo_sweep.ini --out typo_sweep
+printf '[sweep]\nsteps = 2\n[grid]\nfbbb = 0.2, 0.4\n' >typo_grid.ini
+expect_usage_error "did you mean: grid key" "typo_grid.ini:4: unknown setting 'fbbb' (did you mean 'fbb'?)" sweep typo_grid.ini --out typo_sweep
+[ ! -e typo_sweep ] && ok "a mistyped sweep wrote nothing" || bad "a mistyped sweep wrote typo_sweep"
+# Every option of every command's help, mistyped (its last letter twice),
+# is named back: the candidates are the options each parser takes.
+missed=""
+for cmd in run resume plot criteria reproduce sweep bench; do
+  "$BIN" "$cmd" --help >opts.txt
+  for o in $(sed -n 's/^  \(--[a-z0-9-]*\).*/\1/p' opts.txt); do
+    [ ${#o} -le 4 ] && continue # --nx, --t1: too short to guess
+    "$BIN" "$cmd" "$o${o: -1}" x >out.txt 2>err.txt
+    grep -qF "(did you mean '$o'?)" err.txt || missed="$missed $cmd:$o"
+  done
+done
+[ -z "$missed" ] && ok "every option of every help is guessed from a typo" ||
+  bad "options not guessed from a typo:$missed"
+
 # Every run writes OUT/config.ini, which runs again to the same bytes;
 # a run.json given as --config is named as such.
 "$BIN" run "${small[@]}" --fbb 0.9 --seed 11 --snapshot-at 10,20 --checkpoint-every 10 \
@@ -140,7 +184,7 @@ grep -q -- '--friction-side S .*(default downhill)' out.txt &&
   ok "--help prints the defaults used" || bad "--help defaults: $(grep -- '--fill\|--friction-side' out.txt)"
 
 # -h and `drumca help CMD` are --help; --quiet prints nothing but errors.
-for cmd in run resume plot criteria reproduce sweep bench; do
+for cmd in run resume plot criteria reproduce sweep bench completion; do
   "$BIN" "$cmd" -h >h1.txt 2>&1
   rc1=$?
   "$BIN" help "$cmd" >h2.txt 2>&1

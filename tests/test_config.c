@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "drumca/config.h"
+#include "io/suggest.h"
 
 static void expect_error(drumca_config *cfg, const char *name,
                          const char *value, const char *needle) {
@@ -20,6 +21,68 @@ static void expect_error(drumca_config *cfg, const char *name,
   assert_int_equal(drumca_config_set(cfg, name, value, &err), DRUMCA_EINVAL);
   if (strstr(err.msg, needle) == NULL)
     fail_msg("message '%s' lacks '%s'", err.msg, needle);
+}
+
+/* Known answers of the edit distance, then the guesses drawn from it. */
+static void test_suggest(void **state) {
+  (void)state;
+  assert_int_equal(drumca_edit_distance("", ""), 0);
+  assert_int_equal(drumca_edit_distance("", "abc"), 3);
+  assert_int_equal(drumca_edit_distance("kitten", "sitting"), 3);
+  assert_int_equal(drumca_edit_distance("fbbb", "fbb"), 1);
+  assert_int_equal(drumca_edit_distance("fats", "fast"), 1); /* a swap */
+  assert_int_equal(drumca_edit_distance("rnu", "run"), 1);
+  assert_int_equal(drumca_edit_distance("ca", "abc"), 3); /* OSA, not 2 */
+  assert_int_equal(drumca_edit_distance("PERIODIC", "periodic"), 0);
+  assert_int_equal(drumca_edit_distance("periodc", "periodic"), 1);
+  assert_int_equal(drumca_edit_distance("fab", "fbb"), 1);
+  char longer[80];
+  memset(longer, 'a', sizeof longer - 1);
+  longer[sizeof longer - 1] = '\0';
+  assert_int_equal(drumca_edit_distance(longer, longer), 0);
+  assert_true(drumca_edit_distance(longer, "a") == SIZE_MAX);
+
+  static const char *const names[] = {"faa", "fab", "fbb", "fill",
+                                      "nx",  "ny",  "r",   "steps"};
+  const size_t n = sizeof names / sizeof names[0];
+  assert_string_equal(drumca_suggest("fbbb", names, n), "fbb");
+  assert_string_equal(drumca_suggest("stpes", names, n), "steps");
+  assert_string_equal(drumca_suggest("stps", names, n), "steps");
+  assert_string_equal(drumca_suggest("FBB", names, n), "fbb");
+  assert_string_equal(drumca_suggest("NX", names, n), "nx");
+  /* A tie goes to the first: fba is one from faa, fab and fbb. */
+  assert_string_equal(drumca_suggest("fba", names, n), "faa");
+  /* Too far for the word's length: none. */
+  assert_null(drumca_suggest("nq", names, n)); /* 2 letters: case only */
+  assert_null(drumca_suggest("q", names, n));
+  assert_null(drumca_suggest("fxxx", names, n)); /* 3 from fill */
+  assert_null(drumca_suggest("colour", names, n));
+  assert_null(drumca_suggest("fbb", names, 0));
+  assert_string_equal(drumca_suggest("stepsxx", names, n), "steps");
+  assert_null(drumca_suggest("stepsxxx", names, n));
+}
+
+/* The settings' own messages guess from the table. */
+static void test_suggest_in_messages(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  expect_error(&cfg, "fbbb", "1",
+               "unknown setting 'fbbb' (did you mean 'fbb'?)");
+  expect_error(&cfg, "colour", "1", "unknown setting 'colour'");
+  expect_error(&cfg, "end-wall", "periodc", "; did you mean 'periodic'?");
+  expect_error(&cfg, "x-wall", "emty", "; did you mean 'empty'?");
+  expect_error(&cfg, "slide-unit", "rlax", "; did you mean 'relax'?");
+  expect_error(&cfg, "friction-side", "uphil", "; did you mean 'uphill'?");
+  expect_error(&cfg, "engine", "fats", "; did you mean 'fast'?");
+  drumca_error err;
+  assert_int_equal(drumca_config_set(&cfg, "end-wall", "wood", &err),
+                   DRUMCA_EINVAL);
+  assert_null(strstr(err.msg, "did you mean"));
+  assert_int_equal(drumca_config_set(&cfg, "colour", "red", &err),
+                   DRUMCA_EINVAL);
+  assert_null(strstr(err.msg, "did you mean"));
+  drumca_config_free(&cfg);
 }
 
 static void test_set_by_name(void **state) {
@@ -654,6 +717,8 @@ int main(void) {
       cmocka_unit_test(test_ini_repeats),
       cmocka_unit_test(test_escaped_messages),
       cmocka_unit_test(test_presets),
+      cmocka_unit_test(test_suggest),
+      cmocka_unit_test(test_suggest_in_messages),
       cmocka_unit_test(test_settings_table),
       cmocka_unit_test(test_getters_and_ini),
       cmocka_unit_test(test_help_defaults_are_used),

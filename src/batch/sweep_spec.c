@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "drumca/runinfo.h"
+#include "io/suggest.h"
 #include "io/text_file.h"
 
 /* ------------------------------------------------------------ helpers -- */
@@ -329,11 +330,25 @@ static int same_setting(const sweep_axis *a, const char *value, uint64_t *hash,
   return found;
 }
 
+/* A key that is no setting, and the setting it may have meant. */
+static int unknown_setting(spec_ctx *c, int line, const char *key) {
+  const char *names[80];
+  size_t n = 0;
+  const drumca_setting_info *s;
+  for (; n < 80 && (s = drumca_config_setting(n)) != NULL; n++)
+    names[n] = s->name;
+  const char *near = drumca_suggest(key, names, n);
+  if (near != NULL)
+    return fail(c, line, "unknown setting '%s' (did you mean '%s'?)", key,
+                near);
+  return fail(c, line, "unknown setting '%s' (see 'drumca run --help')", key);
+}
+
 /* Checks one value with the run setting's own parser. */
 static int check_value(spec_ctx *c, int line, const char *key,
                        const char *value) {
   if (!is_setting(key))
-    return fail(c, line, "unknown setting '%s' (see 'drumca run --help')", key);
+    return unknown_setting(c, line, key);
   drumca_error e;
   if (drumca_config_set(&c->scratch, key, value, &e) != DRUMCA_OK)
     return fail(c, line, "%s", e.msg);
@@ -401,7 +416,7 @@ static int on_grid(spec_ctx *c, int line, const char *key, const char *value) {
   if (why != NULL)
     return fail(c, line, "%s: %s", key, why);
   if (!is_setting(key))
-    return fail(c, line, "unknown setting '%s' (see 'drumca run --help')", key);
+    return unknown_setting(c, line, key);
   sweep_axis *a = NULL;
   for (size_t i = 0; i < s->naxes; i++) {
     if (strcmp(s->axes[i].key, key) == 0)

@@ -50,6 +50,11 @@ int cli_bench(int argc, char **argv);
 int cli_criteria(int argc, char **argv);
 int cli_reproduce(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
+/* drumca completion bash|zsh: prints the shell's completion script, made
+ * from the settings table and the n commands given (main.c's table: each
+ * name and its help). Returns the exit code. */
+int cli_completion(int argc, char **argv, const char *const *commands,
+                   const char *const *helps, size_t n);
 
 /* ------------------------------------------------------- run arguments -- */
 
@@ -65,6 +70,13 @@ void cli_run_usage(FILE *out);
  * printing an error; `cmd` (run, resume) names the help to see. */
 int cli_next_flag(int argc, char **argv, int i, const char *cmd, char *name,
                   size_t size, const char **value);
+
+/* One error line for the unknown option arg ("--name" or "--name=value")
+ * of `drumca cmd`, given the names of cmd's options (without "--"):
+ * "unknown option '--name' (did you mean '--other'?)" when one is near
+ * (io/suggest.h), else "(see 'drumca cmd --help')". */
+void cli_unknown_option(const char *cmd, const char *arg,
+                        const char *const *names, size_t n);
 
 /* Fills cfg from the flags of `drumca run` (argv[0] is "run"). Returns -1
  * to go on, or the exit code to stop with (0 after --help). Touches no file

@@ -788,7 +788,12 @@ int cli_bench(int argc, char **argv) {
       else
         o.attempts = v;
     } else {
-      cli_error("unknown option '%s' (see 'drumca bench --help')", a);
+      static const char *const options[] = {
+          "quick",       "runs",       "attempts",   "no-scaling",
+          "whole-steps", "whole-runs", "whole-only", "event-only",
+          "preset",      "sectors",    "help"};
+      cli_unknown_option("bench", a, options,
+                         sizeof options / sizeof options[0]);
       return CLI_EXIT_USAGE;
     }
   }

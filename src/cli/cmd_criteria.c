@@ -157,7 +157,10 @@ int cli_criteria(int argc, char **argv) {
       continue;
     }
     if (strncmp(a, "--", 2) == 0) {
-      cli_error("unknown option '%s' (see 'drumca criteria --help')", a);
+      static const char *const options[] = {"json", "t-early", "t-late", "t1",
+                                            "help"};
+      cli_unknown_option("criteria", a, options,
+                         sizeof options / sizeof options[0]);
       return CLI_EXIT_USAGE;
     }
     if (dir != NULL) {

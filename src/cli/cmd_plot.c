@@ -88,11 +88,14 @@ static int parse_args(int argc, char **argv, plot_args *a) {
     }
     memcpy(name, arg + 2, len);
     name[len] = '\0';
-    const bool known = strcmp(name, "out") == 0 || strcmp(name, "only") == 0 ||
-                       strcmp(name, "t1") == 0 || strcmp(name, "t2") == 0 ||
-                       strcmp(name, "format") == 0;
-    if (!known) {
-      cli_error("unknown option '--%s' (see 'drumca plot --help')", name);
+    static const char *const options[] = {"out", "only",   "t1",
+                                          "t2",  "format", "help"};
+    const size_t n_options = sizeof options / sizeof options[0];
+    size_t k = 0;
+    while (k + 1 < n_options && strcmp(name, options[k]) != 0)
+      k++;
+    if (k + 1 == n_options) { /* --help=... is not --help */
+      cli_unknown_option("plot", arg, options, n_options);
       return CLI_EXIT_USAGE;
     }
     if (!cli_once(&seen, strcmp(name, "out") == 0      ? "--out"

@@ -33,6 +33,7 @@
 #include "cli.h"
 #include "cli_mpi.h"
 #include "drumca/config.h"
+#include "io/suggest.h"
 #include "reproduce/reproduce.h"
 
 static void reproduce_usage(FILE *out) {
@@ -206,7 +207,12 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
       if (strcmp(a, "--engine") == 0) {
         if (drumca_engine_parse(v, &R->engine, &err) != DRUMCA_OK ||
             R->engine == DRUMCA_ENGINE_REFERENCE) {
-          cli_error("--engine: '%s' is not one of: fast, event", v);
+          const char *engines[] = {drumca_engine_name(DRUMCA_ENGINE_FAST),
+                                   drumca_engine_name(DRUMCA_ENGINE_EVENT)};
+          const char *near = drumca_suggest(v, engines, 2);
+          cli_error("--engine: '%s' is not one of: fast, event%s%s%s", v,
+                    near ? "; did you mean '" : "", near ? near : "",
+                    near ? "'?" : "");
           return CLI_EXIT_USAGE;
         }
       } else if (strcmp(a, "--out") == 0) {
@@ -222,8 +228,14 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
         return CLI_EXIT_USAGE;
       }
     } else {
-      cli_error("unknown %s '%s' (see 'drumca reproduce --help')",
-                strncmp(a, "--", 2) == 0 ? "option" : "argument", a);
+      static const char *const options[] = {
+          "quick", "tiny", "report-only", "force",  "out",
+          "seeds", "jobs", "threads",     "engine", "help"};
+      if (strncmp(a, "--", 2) == 0)
+        cli_unknown_option("reproduce", a, options,
+                           sizeof options / sizeof options[0]);
+      else
+        cli_error("unknown argument '%s' (see 'drumca reproduce --help')", a);
       return CLI_EXIT_USAGE;
     }
   }

@@ -142,7 +142,9 @@ static int parse_sweep_args(int argc, char **argv, sweep_args *a) {
       continue;
     }
     if (strncmp(arg, "--", 2) == 0) {
-      cli_error("unknown option '%s' (see 'drumca sweep --help')", arg);
+      static const char *const options[] = {"jobs", "out", "help"};
+      cli_unknown_option("sweep", arg, options,
+                         sizeof options / sizeof options[0]);
       return CLI_EXIT_USAGE;
     }
     if (a->spec != NULL) {

@@ -4,13 +4,51 @@
  * cli_util.c, so no subcommand calls back into this file.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "cli_mpi.h"
 #include "drumca/version.h"
+#include "io/suggest.h"
 #include "parent_death.h"
+
+/* The subcommands, in the help's order: the one list that dispatches, the
+ * help's list of commands, "did you mean" and the completion scripts. */
+typedef struct command {
+  const char *name;
+  int (*fn)(int argc, char **argv); /* NULL: answered here */
+  const char *help;                 /* its lines in the help */
+  bool mpi;                         /* runs its work over MPI ranks */
+} command;
+
+static const command commands[] = {
+    {"run", cli_run,
+     "run a simulation and write its outputs (drumca run --help)", true},
+    {"resume", cli_resume,
+     "continue a stopped run from its checkpoint (drumca resume --help)", true},
+    {"plot", cli_plot, "draw a run's figures as PNG files (drumca plot --help)",
+     false},
+    {"bench", cli_bench,
+     "measure the engines' speed and memory (drumca bench --help)", false},
+    {"criteria", cli_criteria,
+     "measure the paper's claims on a run (drumca criteria --help)", false},
+    {"reproduce", cli_reproduce,
+     "run the paper's scenarios and write a report\n"
+     "             (drumca reproduce --help)",
+     true},
+    {"sweep", cli_sweep,
+     "run a grid of parameter sets, then a summary and a phase\n"
+     "             diagram (drumca sweep --help)",
+     true},
+    {"completion", NULL,
+     "print a bash or zsh completion script (drumca completion bash|zsh)",
+     false},
+    {"help", NULL, "show this help; 'drumca help CMD' that of CMD", false},
+};
+
+#define N_COMMANDS (sizeof commands / sizeof commands[0])
 
 static void usage(FILE *out) {
   fputs(
@@ -20,26 +58,15 @@ static void usage(FILE *out) {
       "A, rough B grains) in a slowly rotating drum, with the 3-D cellular\n"
       "automaton of T. Yanagita, Phys. Rev. Lett. 82, 3488 (1999).\n"
       "\n"
-      "commands:\n"
-      "  run        run a simulation and write its outputs (drumca run "
-      "--help)\n"
-      "  resume     continue a stopped run from its checkpoint (drumca resume "
-      "--help)\n"
-      "  plot       draw a run's figures as PNG files (drumca plot --help)\n"
-      "  bench      measure the engines' speed and memory (drumca bench "
-      "--help)\n"
-      "  criteria   measure the paper's claims on a run (drumca criteria "
-      "--help)\n"
-      "  reproduce  run the paper's scenarios and write a report\n"
-      "             (drumca reproduce --help)\n"
-      "  sweep      run a grid of parameter sets, then a summary and a phase\n"
-      "             diagram (drumca sweep --help)\n"
-      "  help       show this help; 'drumca help CMD' that of CMD\n"
-      "\n"
-      "options:\n"
-      "  --help     show this help\n"
-      "  --version  print the version\n",
+      "commands:\n",
       out);
+  for (size_t i = 0; i < N_COMMANDS; i++)
+    fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].help);
+  fputs("\n"
+        "options:\n"
+        "  --help     show this help\n"
+        "  --version  print the version\n",
+        out);
 }
 
 static int dispatch(int argc, char **argv);
@@ -68,29 +95,28 @@ static int dispatch(int argc, char **argv) {
               cli_mpi_launched_size());
     return CLI_EXIT_USAGE;
   }
-  if (drumca_world_size() > 1 && strcmp(cmd, "run") != 0 &&
-      strcmp(cmd, "resume") != 0 && strcmp(cmd, "sweep") != 0 &&
-      strcmp(cmd, "reproduce") != 0) {
+  const command *c = NULL;
+  for (size_t i = 0; i < N_COMMANDS && c == NULL; i++)
+    if (strcmp(cmd, commands[i].name) == 0)
+      c = &commands[i];
+  if (drumca_world_size() > 1 && (c == NULL || !c->mpi)) {
     if (drumca_world_rank() == 0)
       cli_error("'%s' runs in one process; under mpirun only run, resume, "
                 "sweep and reproduce use the ranks",
                 cmd);
     return CLI_EXIT_USAGE;
   }
-  if (strcmp(cmd, "run") == 0)
-    return cli_run(argc - 1, argv + 1);
-  if (strcmp(cmd, "resume") == 0)
-    return cli_resume(argc - 1, argv + 1);
-  if (strcmp(cmd, "plot") == 0)
-    return cli_plot(argc - 1, argv + 1);
-  if (strcmp(cmd, "bench") == 0)
-    return cli_bench(argc - 1, argv + 1);
-  if (strcmp(cmd, "criteria") == 0)
-    return cli_criteria(argc - 1, argv + 1);
-  if (strcmp(cmd, "reproduce") == 0)
-    return cli_reproduce(argc - 1, argv + 1);
-  if (strcmp(cmd, "sweep") == 0)
-    return cli_sweep(argc - 1, argv + 1);
+  if (c != NULL && c->fn != NULL)
+    return c->fn(argc - 1, argv + 1);
+  /* The completion scripts offer this table's commands. */
+  if (strcmp(cmd, "completion") == 0) {
+    const char *names[N_COMMANDS], *helps[N_COMMANDS];
+    for (size_t i = 0; i < N_COMMANDS; i++) {
+      names[i] = commands[i].name;
+      helps[i] = commands[i].help;
+    }
+    return cli_completion(argc - 1, argv + 1, names, helps, N_COMMANDS);
+  }
   /* `drumca help CMD` is `drumca CMD --help`. */
   if (strcmp(cmd, "help") == 0 && argc == 3 && strcmp(argv[2], "help") != 0) {
     char help_flag[] = "--help";
@@ -107,7 +133,18 @@ static int dispatch(int argc, char **argv) {
            cli_mpi_built() ? "on" : "off");
     return CLI_EXIT_OK;
   }
-  cli_error("unknown %s '%s' (try 'drumca --help')",
-            cmd[0] == '-' ? "option" : "command", cmd);
+  if (cmd[0] == '-') {
+    cli_error("unknown option '%s' (try 'drumca --help')", cmd);
+    return CLI_EXIT_USAGE;
+  }
+  const char *names[N_COMMANDS + 1];
+  for (size_t i = 0; i < N_COMMANDS; i++)
+    names[i] = commands[i].name;
+  names[N_COMMANDS] = "version";
+  const char *near = drumca_suggest(cmd, names, N_COMMANDS + 1);
+  if (near != NULL)
+    cli_error("unknown command '%s' (did you mean '%s'?)", cmd, near);
+  else
+    cli_error("unknown command '%s' (try 'drumca --help')", cmd);
   return CLI_EXIT_USAGE;
 }

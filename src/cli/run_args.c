@@ -14,6 +14,7 @@
 
 #include "cli.h"
 #include "drumca/config.h"
+#include "io/suggest.h"
 
 /* ------------------------------------------------------------ arguments -- */
 
@@ -78,6 +79,38 @@ static int setting_index(const char *name) {
   return -1;
 }
 
+void cli_unknown_option(const char *cmd, const char *arg,
+                        const char *const *names, size_t n) {
+  if (strncmp(arg, "--", 2) != 0) {
+    cli_error("unknown option '%.60s' (see 'drumca %s --help')", arg, cmd);
+    return;
+  }
+  char word[64];
+  snprintf(word, sizeof word, "%.*s", (int)strcspn(arg + 2, "="), arg + 2);
+  const char *near = drumca_suggest(word, names, n);
+  /* "--help=x" is the name itself misused, not a typo of it. */
+  if (near != NULL && strcmp(near, word) != 0)
+    cli_error("unknown option '--%.60s' (did you mean '--%s'?)", word, near);
+  else
+    cli_error("unknown option '--%.60s' (see 'drumca %s --help')", word, cmd);
+}
+
+/* An unknown option of run or resume, told the names cli_next_flag knows:
+ * help, config and every setting (and resume's own --prev, which it reads
+ * before calling cli_next_flag). */
+static void unknown_flag(const char *cmd, const char *arg) {
+  const char *names[80];
+  size_t n = 0;
+  names[n++] = "help";
+  names[n++] = "config";
+  if (strcmp(cmd, "resume") == 0)
+    names[n++] = "prev";
+  const drumca_setting_info *s;
+  for (size_t i = 0; n < 80 && (s = drumca_config_setting(i)) != NULL; i++)
+    names[n++] = s->name;
+  cli_unknown_option(cmd, arg, names, n);
+}
+
 /* Splits "--name=value" or "--name value"; returns the index of the next
  * argument, or -1 after printing an error. The name is checked before a
  * value is taken, so an unknown option is called that wherever it stands,
@@ -102,7 +135,7 @@ int cli_next_flag(int argc, char **argv, int i, const char *cmd, char *name,
   name[len] = '\0';
   const bool help = strcmp(name, "help") == 0;
   if (!help && strcmp(name, "config") != 0 && setting_index(name) < 0) {
-    cli_error("unknown option '--%s' (see 'drumca %s --help')", name, cmd);
+    unknown_flag(cmd, arg);
     return -1;
   }
   if (eq != NULL) {
@@ -132,7 +165,7 @@ int cli_next_flag(int argc, char **argv, int i, const char *cmd, char *name,
     if (len2 >= sizeof other ||
         (strcmp(other, "help") != 0 && strcmp(other, "config") != 0 &&
          setting_index(other) < 0))
-      cli_error("unknown option '%.60s' (see 'drumca %s --help')", next, cmd);
+      unknown_flag(cmd, next);
     else
       cli_error("option '--%s' needs a value before '%.60s' (a value that "
                 "starts with -- is given as --%s=VALUE)",

@@ -27,6 +27,7 @@
 
 #include "checkpoint_format.h"
 #include "settings.h"
+#include "suggest.h"
 #include "text_file.h"
 
 static int compare_long(const void *a, const void *b) {
@@ -566,6 +567,15 @@ static long long int_value(const drumca_config *c, const setting *s) {
   }
 }
 
+/* The name of the codec's nearest to a mistyped value, or NULL. */
+static const char *enum_suggest(const enum_codec *codec, const char *text) {
+  const char *names[8];
+  size_t n = 0;
+  for (int code = 0; code <= codec->max && n < 8; code++)
+    names[n++] = codec->name(code);
+  return drumca_suggest(text, names, n);
+}
+
 static drumca_status set_value(drumca_config *c, const setting *s,
                                const char *v, drumca_error *e) {
   const char *name = s->info.name;
@@ -593,9 +603,13 @@ static drumca_status set_value(drumca_config *c, const setting *s,
     break;
   case K_ENUM: {
     int code = 0;
-    if (!s->codec->parse(v, &code))
-      return drumca_fail(e, DRUMCA_EINVAL, "%s: '%s' is not one of: %s", name,
-                         v, s->codec->choices);
+    if (!s->codec->parse(v, &code)) {
+      const char *near = enum_suggest(s->codec, v);
+      return drumca_fail(e, DRUMCA_EINVAL, "%s: '%s' is not one of: %s%s%s%s",
+                         name, v, s->codec->choices,
+                         near ? "; did you mean '" : "", near ? near : "",
+                         near ? "'?" : "");
+    }
     memcpy(f, &code, sizeof code);
     break;
   }
@@ -704,6 +718,15 @@ static const setting *find_setting(const char *name) {
   return NULL;
 }
 
+const char *drumca_setting_choice(const char *name, size_t i) {
+  const setting *s = find_setting(name);
+  if (s != NULL && s->kind == K_ENUM && i <= (size_t)s->codec->max)
+    return s->codec->name((int)i);
+  if (s != NULL && s->kind == K_BOOL && s->info.arg != NULL && i < 2)
+    return i == 0 ? "on" : "off";
+  return NULL;
+}
+
 bool drumca_config_is_switch(const char *name) {
   const setting *s = find_setting(name);
   return s != NULL && s->info.arg == NULL;
@@ -734,8 +757,15 @@ drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
 drumca_status drumca_config_set(drumca_config *cfg, const char *name,
                                 const char *value, drumca_error *err) {
   const setting *s = find_setting(name);
-  if (s == NULL)
-    return drumca_fail(err, DRUMCA_EINVAL, "unknown setting '%s'", name);
+  if (s == NULL) {
+    const char *names[N_SETTINGS];
+    for (size_t i = 0; i < N_SETTINGS; i++)
+      names[i] = settings[i].info.name;
+    const char *near = drumca_suggest(name, names, N_SETTINGS);
+    return drumca_fail(err, DRUMCA_EINVAL, "unknown setting '%s'%s%s%s", name,
+                       near ? " (did you mean '" : "", near ? near : "",
+                       near ? "'?)" : "");
+  }
   return set_value(cfg, s, value, err);
 }
 
