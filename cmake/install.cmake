@@ -3,7 +3,8 @@
 #              libdrumca.a
 #   include/drumca/  the public headers and the generated version.h
 #   lib/pkgconfig/drumca.pc, lib/cmake/drumca/ (find_package(drumca))
-#   bin/drumca, share/man/man1/drumca.1, share/doc/drumca/
+#   bin/drumca, share/man/man1/drumca.1, share/doc/drumca/,
+#   share/bash-completion/completions/drumca, share/zsh/site-functions/_drumca
 # drumca_plot (PLplot figures) and drumca_analysis (the claim criteria) are
 # the program's own static libraries; their headers live beside their code
 # in src/ and are not installed. Paths follow GNUInstallDirs.
@@ -84,3 +85,25 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE)
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE
           DESTINATION ${CMAKE_INSTALL_DOCDIR})
 endif()
+
+# The shell completion scripts, written by the program itself from its
+# settings table at build time (drumca completion bash|zsh), where
+# bash-completion and zsh look for them.
+set(DRUMCA_COMPLETION_DIR ${CMAKE_CURRENT_BINARY_DIR}/completion)
+add_custom_command(
+  OUTPUT ${DRUMCA_COMPLETION_DIR}/drumca ${DRUMCA_COMPLETION_DIR}/_drumca
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${DRUMCA_COMPLETION_DIR}
+  COMMAND ${CMAKE_COMMAND} -DDRUMCA=$<TARGET_FILE:drumca_cli> -DSHELL=bash
+          -DOUT=${DRUMCA_COMPLETION_DIR}/drumca
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/completion.cmake
+  COMMAND ${CMAKE_COMMAND} -DDRUMCA=$<TARGET_FILE:drumca_cli> -DSHELL=zsh
+          -DOUT=${DRUMCA_COMPLETION_DIR}/_drumca
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/completion.cmake
+  DEPENDS drumca_cli ${CMAKE_CURRENT_SOURCE_DIR}/cmake/completion.cmake
+  VERBATIM)
+add_custom_target(drumca_completion ALL
+  DEPENDS ${DRUMCA_COMPLETION_DIR}/drumca ${DRUMCA_COMPLETION_DIR}/_drumca)
+install(FILES ${DRUMCA_COMPLETION_DIR}/drumca
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+install(FILES ${DRUMCA_COMPLETION_DIR}/_drumca
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/zsh/site-functions)

@@ -48,6 +48,10 @@ endif()
 
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+# drumca completion bash|zsh, and the scripts the build wrote for the install.
+add_test(NAME completion COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/completion_work
+         ${PROJECT_BINARY_DIR}/completion)
 add_test(NAME readers COMMAND ${DRUMCA_PYTHON}
          ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/readers_work)
@@ -177,8 +181,8 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 # kills, valgrind, sweeps, reproduce, MPI, Python: minutes).
 set_tests_properties(test_plot test_criteria test_analysis npy_vti_readers
                      format PROPERTIES LABELS unit)
-set_tests_properties(cli readers readers_nonblocking plot safety links install
-                     PROPERTIES LABELS cli)
+set_tests_properties(cli completion readers readers_nonblocking plot safety
+                     links install PROPERTIES LABELS cli)
 foreach(t reliability cli_valgrind reproduce sweep mpi)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS slow)

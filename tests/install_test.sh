@@ -4,7 +4,7 @@
 # (pkg-config, find_package), the C one shared and static, the C++ one
 # (examples/cpp) shared, and run; every header compiled alone as C and as
 # C++, every declared symbol linked from C++; the program, the man page and
-# the shared library's SONAME.
+# the shared library's SONAME; the completion scripts.
 #
 # usage: install_test.sh CMAKE BUILD_DIR SOURCE_DIR WORK_DIR
 # Environment: DRUMCA_SAN_FLAGS, compiler flags every example is built
@@ -88,6 +88,17 @@ done
 [ -x "$P/bin/drumca" ] || fail "no bin/drumca"
 MAN=$P/share/man/man1/drumca.1
 [ -f "$MAN" ] || fail "no share/man/man1/drumca.1"
+# The completion scripts where bash-completion and zsh look, as the
+# installed program writes them.
+for sh in bash zsh; do
+  f=$P/share/bash-completion/completions/drumca
+  [ $sh = zsh ] && f=$P/share/zsh/site-functions/_drumca
+  [ -f "$f" ] || fail "no ${f#"$P"/}"
+  "$P/bin/drumca" completion $sh >"$WORK/completion.$sh" ||
+    fail "bin/drumca completion $sh exited $?"
+  cmp -s "$f" "$WORK/completion.$sh" ||
+    fail "${f#"$P"/} is not what bin/drumca completion $sh writes"
+done
 if [ -f "$SRC/LICENSE" ]; then
   [ -f "$P/share/doc/drumca/LICENSE" ] || fail "LICENSE not installed"
 fi

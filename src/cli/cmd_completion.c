@@ -77,8 +77,9 @@ static void bash_script(const char *const *commands, size_t n) {
 }
 
 /* text inside a single-quoted zsh word and an _arguments description:
- * the quote closed and reopened, brackets and backslashes escaped, line
- * breaks and runs of blanks one blank. */
+ * the quote closed and reopened, brackets and backslashes escaped (a
+ * colon ends nothing inside the brackets, nor in a description of
+ * _describe), line breaks and runs of blanks one blank. */
 static void zsh_text(const char *text) {
   bool blank = false;
   for (const char *p = text; *p != '\0'; p++) {
@@ -91,7 +92,7 @@ static void zsh_text(const char *text) {
     blank = false;
     if (*p == '\'')
       fputs("'\\''", stdout);
-    else if (*p == '[' || *p == ']' || *p == '\\' || *p == ':')
+    else if (*p == '[' || *p == ']' || *p == '\\')
       printf("\\%c", *p);
     else
       putchar(*p);
@@ -149,13 +150,13 @@ int cli_completion(int argc, char **argv, const char *const *commands,
     completion_usage(stdout);
     return CLI_EXIT_OK;
   }
-  if (argc != 2 ||
-      (strcmp(argv[1], "bash") != 0 && strcmp(argv[1], "zsh") != 0)) {
-    cli_error("completion takes one shell, bash or zsh (got %s%s%s)",
-              argc < 2 ? "none" : "'", argc < 2 ? "" : argv[1],
-              argc < 2   ? ""
-              : argc > 2 ? "' and more"
-                         : "'");
+  if (argc != 2) {
+    cli_error("completion takes one shell: bash or zsh (see 'drumca "
+              "completion --help')");
+    return CLI_EXIT_USAGE;
+  }
+  if (strcmp(argv[1], "bash") != 0 && strcmp(argv[1], "zsh") != 0) {
+    cli_error("completion: '%s' is not one of: bash, zsh", argv[1]);
     return CLI_EXIT_USAGE;
   }
   if (strcmp(argv[1], "bash") == 0)
