@@ -121,6 +121,13 @@ expect_usage_error "a known option as a value" "'--out' needs a value before '--
 [ ! -e u1 ] && [ ! -e ./--bogus ] && [ ! -e ./--steps ] &&
   ok "unknown options wrote nothing" || bad "an unknown option wrote u1 or --bogus"
 
+# reproduce --tiny, the test suite's mode, is in the help and the man page.
+"$BIN" reproduce --help >out.txt
+grep -q -- '--tiny  *the smallest mode, for tests' out.txt &&
+  grep -q -- '\\-\\-tiny$' "$SRC/docs/drumca.1" &&
+  grep -q 'is the smallest mode, for tests' "$SRC/docs/drumca.1" &&
+  ok "reproduce --tiny documented" || bad "reproduce --tiny is not in the help or drumca.1"
+
 # ------------------------------------------------ did you mean (#25) --
 # A near miss names what was meant, in the same one line and exit code 2;
 # a far one still points at the help.

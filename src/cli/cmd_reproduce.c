@@ -38,7 +38,7 @@
 
 static void reproduce_usage(FILE *out) {
   fputs(
-      "usage: drumca reproduce [--quick] [--seeds N] [--jobs J] "
+      "usage: drumca reproduce [--quick | --tiny] [--seeds N] [--jobs J] "
       "[--threads T]\n"
       "                        [--engine E] [--out DIR] [--force]\n"
       "                        [--report-only]\n"
@@ -58,7 +58,11 @@ static void reproduce_usage(FILE *out) {
       "                Fig. 5 at ny = 512 for 10^4 steps) instead of the\n"
       "                paper's (ny = 200 for 10^4 steps, Fig. 5 at\n"
       "                ny = 1024 for 10^5 steps)\n"
-      "  --seeds N     seeds per scenario, 1..64 (default 8; 3 with --quick)\n"
+      "  --tiny        the smallest mode, for tests: ny = 64 for 300 steps,\n"
+      "                Fig. 5 at ny = 512 for 400 steps; its verdicts say\n"
+      "                nothing of the paper\n"
+      "  --seeds N     seeds per scenario, 1..64 (default 8; 3 with --quick,\n"
+      "                2 with --tiny)\n"
       "  --jobs J      runs at once (default: one per processor)\n"
       "  --threads T   threads of each sector-mode run (the long Fig. 5\n"
       "                drum; every other run is serial). Default: the\n"
@@ -191,7 +195,7 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
       return CLI_EXIT_OK;
     } else if (strcmp(a, "--quick") == 0) {
       R->mode = &REPRO_MODE_QUICK;
-    } else if (strcmp(a, "--tiny") == 0) { /* undocumented: the test suite */
+    } else if (strcmp(a, "--tiny") == 0) {
       R->mode = &REPRO_MODE_TINY;
     } else if (strcmp(a, "--report-only") == 0) {
       R->report_only = true;
