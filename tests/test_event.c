@@ -321,7 +321,7 @@ static void test_ensembles_event_vs_fast(void **state) {
       for (int s = 0; s < SEEDS; s++) {
         drumca_params q = readings[k].p;
         q.seed = (uint64_t)(1 + s + 1000 * e);
-        double o[OBSERVABLES];
+        double o[OBSERVABLES] = {0};
         observe_run(&q, e, readings[k].steps, o);
         for (int i = 0; i < OBSERVABLES; i++)
           v[e][i][s] = o[i];
