@@ -95,10 +95,19 @@ static inline void swap_to(drumca_event *e, uint32_t col, uint32_t i,
 }
 
 /* Sets column col's mask to m, moving it between buckets one boundary at a
- * time: a swap with the end of its bucket, which the boundary then passes. */
+ * time: a swap with the end of its bucket, which the boundary then passes.
+ * Most masks of a move's neighbourhood keep their value, and most that
+ * change keep their number of pairs: both return before the partition is
+ * touched (the mask's byte store may alias every field, so the common
+ * path stores nothing). */
 static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
-  const int k0 = pairs_in[e->mask[col]], k1 = pairs_in[m];
+  const unsigned old = e->mask[col];
+  if (m == old)
+    return;
   e->mask[col] = (uint8_t)m;
+  const int k0 = pairs_in[old], k1 = pairs_in[m];
+  if (k0 == k1)
+    return;
   for (int k = k0; k < k1; k++)
     swap_to(e, col, e->pos[col], --e->start[k + 1]);
   for (int k = k0; k > k1; k--)
@@ -154,9 +163,16 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
   const drumca_fast_cell *cells = e->cells;
   const size_t stride = e->stride;
   const int ny = e->ny;
+  const bool inside = y_lo >= 0 && y_hi < ny; /* nearly always */
   for (int xq = x_lo; xq <= x_hi; xq++) {
     const size_t row = padded(e, xq, 0);
     const uint32_t base = (uint32_t)xq * (uint32_t)ny;
+    if (inside) {
+      for (int yq = y_lo; yq <= y_hi; yq++)
+        set_mask(e, base + (uint32_t)yq,
+                 mask_at(cells, stride, row + (size_t)yq));
+      continue;
+    }
     for (int yq = y_lo; yq <= y_hi; yq++) {
       int yw = yq;
       if (yw < 0 || yw >= ny) {
