@@ -20,6 +20,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "drumca/slide.h"
 
@@ -83,6 +84,45 @@ static inline unsigned mask_at(const drumca_fast_cell *c, size_t stride,
          (unsigned)(h - r[1].h >= t) << 5;
 }
 
+#if defined(__GNUC__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+/* Four entries of the padded array as four lanes (height in the low half,
+ * threshold in the high), by an unaligned load; up to three past the last
+ * column of the last row read the array's slack (DRUMCA_FAST_SLACK). */
+typedef int32_t lanes __attribute__((vector_size(16)));
+
+static inline lanes entries(const drumca_fast_cell *c) {
+  lanes v;
+  memcpy(&v, c, sizeof v);
+  return v;
+}
+
+static inline lanes heights(const drumca_fast_cell *c) {
+  return entries(c) << 16 >> 16;
+}
+
+/* The masks of the n <= 4 consecutive columns from q, as mask_at's, four
+ * at once: a move's box is 2 or 3 rows of 3 or 4 columns, and comparing
+ * lane by lane with h - thr reads each entry once. Lanes past n are not
+ * used. */
+static inline void row_masks(const drumca_fast_cell *q, size_t stride, int n,
+                             unsigned m[4]) {
+  const drumca_fast_cell *r = q + stride;
+  const lanes h = heights(q), lim = h - (entries(q) >> 16 & 0xffff);
+  const lanes v = ((heights(q - 1) <= lim) & 1) |
+                  ((heights(q + 1) <= lim) & 4) |
+                  ((heights(r - 1) <= lim) & 8) | ((heights(r) <= lim) & 16) |
+                  ((heights(r + 1) <= lim) & 32);
+  for (int j = 0; j < n; j++)
+    m[j] = (unsigned)v[j];
+}
+#else
+static inline void row_masks(const drumca_fast_cell *q, size_t stride, int n,
+                             unsigned m[4]) {
+  for (int j = 0; j < n; j++)
+    m[j] = mask_at(q, stride, (size_t)j);
+}
+#endif
+
 /* Puts column col, now at index i, at index j of order[], and the column
  * there at i. */
 static inline void swap_to(drumca_event *e, uint32_t col, uint32_t i,
@@ -121,15 +161,22 @@ static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
 static void rebuild(drumca_event *e, drumca_sim *sim) {
   e->rejecting = false;
   uint32_t count[MAX_PAIRS + 1] = {0};
-  for (int x = 0; x < e->nx; x++)
-    for (int y = 0; y < e->ny; y++) {
-      const size_t p = padded(e, x, y);
-      if (e->cells[p].thr == 0)
+  for (int x = 0; x < e->nx; x++) {
+    const size_t row = padded(e, x, 0);
+    for (int y = 0; y < e->ny; y++)
+      if (e->cells[row + (size_t)y].thr == 0)
         (void)drumca_fast_learn(sim->fast, sim, x, y);
-      const unsigned m = mask_at(e->cells, e->stride, p);
-      e->mask[drumca_col(sim->lat, x, y)] = (uint8_t)m;
-      count[pairs_in[m]]++;
+    uint8_t *mask = e->mask + drumca_col(sim->lat, x, 0);
+    for (int y = 0; y < e->ny; y += 4) {
+      const int n = e->ny - y < 4 ? e->ny - y : 4;
+      unsigned m[4];
+      row_masks(e->cells + row + (size_t)y, e->stride, n, m);
+      for (int j = 0; j < n; j++) {
+        mask[y + j] = (uint8_t)m[j];
+        count[pairs_in[m[j]]]++;
+      }
     }
+  }
   uint32_t next[MAX_PAIRS + 1];
   e->start[0] = 0;
   e->total = 0;
@@ -168,9 +215,11 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
     const size_t row = padded(e, xq, 0);
     const uint32_t base = (uint32_t)xq * (uint32_t)ny;
     if (inside) {
-      for (int yq = y_lo; yq <= y_hi; yq++)
-        set_mask(e, base + (uint32_t)yq,
-                 mask_at(cells, stride, row + (size_t)yq));
+      unsigned m[4];
+      const int n = y_hi - y_lo + 1;
+      row_masks(cells + row + (size_t)y_lo, stride, n, m);
+      for (int j = 0; j < n; j++)
+        set_mask(e, base + (uint32_t)(y_lo + j), m[j]);
       continue;
     }
     for (int yq = y_lo; yq <= y_hi; yq++) {

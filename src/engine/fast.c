@@ -137,7 +137,7 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
   f->nz = lat->nz;
   f->stride = (size_t)lat->ny + 2;
   const size_t n = ((size_t)lat->nx + 2) * f->stride;
-  f->cells = calloc(n, sizeof *f->cells);
+  f->cells = calloc(n + DRUMCA_FAST_SLACK, sizeof *f->cells);
   f->state = calloc(n, sizeof *f->state);
   if (f->cells == NULL || f->state == NULL) {
     drumca_fast_free(f);

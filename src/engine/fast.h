@@ -73,10 +73,14 @@ typedef struct drumca_fast_cell {
   uint16_t thr;
 } drumca_fast_cell;
 
+/* Entries the padded array has past its end, zero, so that a read of a
+ * few entries at once from any column may run over (the event engine's). */
+#define DRUMCA_FAST_SLACK 4
+
 /* The padded array, owned by the workspace: column (x, y) at index
  * (x + 1) * (ny + 2) + y + 1, for -1 <= x <= nx and -1 <= y <= ny; the
- * target of direction d lies (d / 3) * (ny + 2) + d % 3 - 1 entries away.
- * Valid until drumca_fast_free. */
+ * target of direction d lies (d / 3) * (ny + 2) + d % 3 - 1 entries away;
+ * DRUMCA_FAST_SLACK entries follow it. Valid until drumca_fast_free. */
 drumca_fast_cell *drumca_fast_cells(drumca_fast *fast);
 
 /* Learns the threshold of column (x, y) from its stencil and returns it. */
