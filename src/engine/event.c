@@ -100,28 +100,36 @@ static inline lanes heights(const drumca_fast_cell *c) {
   return entries(c) << 16 >> 16;
 }
 
-/* The masks of the n <= 4 consecutive columns from q, as mask_at's, four
- * at once: a move's box is 2 or 3 rows of 3 or 4 columns, and comparing
- * lane by lane with h - thr reads each entry once. Lanes past n are not
- * used. */
-static inline void row_masks(const drumca_fast_cell *q, size_t stride, int n,
-                             unsigned m[4]) {
+/* The masks of the 4 consecutive columns from q, as mask_at's, in the
+ * bytes of the value (column j in bits 8 j ..), four at once: a
+ * move's box is 2 or 3 rows of 3 or 4 columns, and comparing lane by lane
+ * with h - thr reads each entry once. */
+static inline uint32_t row_masks(const drumca_fast_cell *q, size_t stride) {
   const drumca_fast_cell *r = q + stride;
   const lanes h = heights(q), lim = h - (entries(q) >> 16 & 0xffff);
   const lanes v = ((heights(q - 1) <= lim) & 1) |
                   ((heights(q + 1) <= lim) & 4) |
                   ((heights(r - 1) <= lim) & 8) | ((heights(r) <= lim) & 16) |
                   ((heights(r + 1) <= lim) & 32);
-  for (int j = 0; j < n; j++)
-    m[j] = (unsigned)v[j];
+  return (uint32_t)v[0] | (uint32_t)v[1] << 8 | (uint32_t)v[2] << 16 |
+         (uint32_t)v[3] << 24;
 }
 #else
-static inline void row_masks(const drumca_fast_cell *q, size_t stride, int n,
-                             unsigned m[4]) {
-  for (int j = 0; j < n; j++)
-    m[j] = mask_at(q, stride, (size_t)j);
+static inline uint32_t row_masks(const drumca_fast_cell *q, size_t stride) {
+  uint32_t all = 0;
+  for (int j = 0; j < 4; j++)
+    all |= mask_at(q, stride, (size_t)j) << 8 * j;
+  return all;
 }
 #endif
+
+/* The masks of the columns from m on, in the bytes of the value, as
+ * row_masks gives them; up to 3 past the last column read the mask
+ * array's slack. */
+static inline uint32_t stored_masks(const uint8_t *m) {
+  return (uint32_t)m[0] | (uint32_t)m[1] << 8 | (uint32_t)m[2] << 16 |
+         (uint32_t)m[3] << 24;
+}
 
 /* Puts column col, now at index i, at index j of order[], and the column
  * there at i. */
@@ -169,11 +177,11 @@ static void rebuild(drumca_event *e, drumca_sim *sim) {
     uint8_t *mask = e->mask + drumca_col(sim->lat, x, 0);
     for (int y = 0; y < e->ny; y += 4) {
       const int n = e->ny - y < 4 ? e->ny - y : 4;
-      unsigned m[4];
-      row_masks(e->cells + row + (size_t)y, e->stride, n, m);
+      const uint32_t m = row_masks(e->cells + row + (size_t)y, e->stride);
       for (int j = 0; j < n; j++) {
-        mask[y + j] = (uint8_t)m[j];
-        count[pairs_in[m[j]]]++;
+        const uint8_t mj = (uint8_t)(m >> 8 * j);
+        mask[y + j] = mj;
+        count[pairs_in[mj]]++;
       }
     }
   }
@@ -215,11 +223,17 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
     const size_t row = padded(e, xq, 0);
     const uint32_t base = (uint32_t)xq * (uint32_t)ny;
     if (inside) {
-      unsigned m[4];
+      /* Only the columns whose mask changed, in column order. */
+      const uint32_t col = base + (uint32_t)y_lo;
       const int n = y_hi - y_lo + 1;
-      row_masks(cells + row + (size_t)y_lo, stride, n, m);
-      for (int j = 0; j < n; j++)
-        set_mask(e, base + (uint32_t)(y_lo + j), m[j]);
+      const uint32_t in_box = n == 4 ? UINT32_MAX : (1u << 8 * n) - 1;
+      const uint32_t m = row_masks(cells + row + (size_t)y_lo, stride);
+      for (uint32_t diff = (m ^ stored_masks(e->mask + col)) & in_box;
+           diff != 0;) {
+        const int j = __builtin_ctz(diff) / 8;
+        set_mask(e, col + (uint32_t)j, m >> 8 * j & 0xffu);
+        diff &= ~(0xffu << 8 * j);
+      }
       continue;
     }
     for (int yq = y_lo; yq <= y_hi; yq++) {
@@ -384,7 +398,7 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
   if (e == NULL) {
     e = calloc(1, sizeof *e);
     if (e != NULL) {
-      e->mask = calloc((size_t)cols, sizeof *e->mask);
+      e->mask = calloc((size_t)cols + 3, sizeof *e->mask); /* + slack */
       e->order = calloc((size_t)cols, sizeof *e->order);
       e->pos = calloc((size_t)cols, sizeof *e->pos);
     }
