@@ -96,8 +96,10 @@ static inline lanes entries(const drumca_fast_cell *c) {
   return v;
 }
 
+/* Heights are never negative (a ghost's is INT16_MAX), nor thresholds
+ * above INT16_MAX, so no lane needs a sign extension. */
 static inline lanes heights(const drumca_fast_cell *c) {
-  return entries(c) << 16 >> 16;
+  return entries(c) & 0xffff;
 }
 
 /* The masks of the 4 consecutive columns from q, as mask_at's, in the
@@ -106,13 +108,17 @@ static inline lanes heights(const drumca_fast_cell *c) {
  * with h - thr reads each entry once. */
 static inline uint32_t row_masks(const drumca_fast_cell *q, size_t stride) {
   const drumca_fast_cell *r = q + stride;
-  const lanes h = heights(q), lim = h - (entries(q) >> 16 & 0xffff);
+  const lanes here = entries(q), lim = (here & 0xffff) - (here >> 16);
   const lanes v = ((heights(q - 1) <= lim) & 1) |
                   ((heights(q + 1) <= lim) & 4) |
                   ((heights(r - 1) <= lim) & 8) | ((heights(r) <= lim) & 16) |
                   ((heights(r + 1) <= lim) & 32);
-  return (uint32_t)v[0] | (uint32_t)v[1] << 8 | (uint32_t)v[2] << 16 |
-         (uint32_t)v[3] << 24;
+  /* Lanes 2 j and 2 j + 1 as one 64-bit word, the second 32 bits up:
+   * a shift by 24 brings its 6 bits beside the first's. */
+  uint64_t w[2];
+  memcpy(w, &v, sizeof w);
+  const uint64_t lo = w[0] | w[0] >> 24, hi = w[1] | w[1] >> 24;
+  return (uint32_t)(lo & 0xffffu) | (uint32_t)(hi & 0xffffu) << 16;
 }
 #else
 static inline uint32_t row_masks(const drumca_fast_cell *q, size_t stride) {
