@@ -255,8 +255,9 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
   }
 }
 
-/* The rejected attempts before the next move (S not empty). */
-static inline double draw_failures(drumca_event *e, drumca_rng *rng) {
+/* log(U) / log(1 - p), whose floor is the number of rejected attempts
+ * before the next move (S not empty). */
+static inline double draw_skip(drumca_event *e, drumca_rng *rng) {
   if (e->total == e->all)
     return 0;
   const size_t i = e->total & (LOG_CACHE - 1);
@@ -265,7 +266,7 @@ static inline double draw_failures(drumca_event *e, drumca_rng *rng) {
     e->log_q[i] = 1 / log1p(-(double)e->total / (double)e->all);
   }
   const double u = (double)((drumca_rng_next(rng) >> 11) + 1) * 0x1.0p-53;
-  return floor(log(u) * e->log_q[i]);
+  return log(u) * e->log_q[i];
 }
 
 /* u / k for 1 <= k <= 6 without a division: with m = floor(2^64 / k) + 1
@@ -310,7 +311,7 @@ bool drumca_event_next(const drumca_sim *sim, drumca_rng *rng, double *failures,
   drumca_event *e = sim->event;
   if (e->total == 0)
     return false;
-  *failures = draw_failures(e, rng);
+  *failures = floor(draw_skip(e, rng));
   const uint32_t col = draw_move(e, rng, d);
   *x = (int)(col / (uint32_t)e->ny);
   *y = (int)(col % (uint32_t)e->ny);
@@ -325,7 +326,9 @@ static void skip_slides(drumca_sim *sim, uint64_t n) {
   drumca_rng rng = sim->rng;
   uint64_t left = n, accepted = 0;
   while (left > 0 && e->total > 0) {
-    const double q = draw_failures(e, &rng);
+    /* floor(q) >= left exactly when q >= left, an integer; below it the
+     * conversion is the floor (q >= 0). */
+    const double q = draw_skip(e, &rng);
     if (q >= (double)left)
       break;
     left -= (uint64_t)q + 1;
