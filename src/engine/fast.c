@@ -264,17 +264,18 @@ static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim, int x,
      * columns are in the box. By the gravity invariant (lattice.h) a cell
      * at or above its column's height is empty, code 0, so their cells
      * z - 1 and z are counted as they lie, two bytes a column: A is code 1
-     * and B code 2, so bit 0 of a byte counts A and bit 1 counts B, at
-     * most 6 a byte over the six columns, with no carry between bytes. */
+     * and B code 2, so bit 0 of a byte counts A, and a byte summed over
+     * the six columns is na + 2 nb, at most 12: no carry between bytes. */
     const uint8_t *near = lat->sigma + (c - 1) * nz + (size_t)(z - 1);
     const uint8_t *far =
         lat->sigma + (drumca_col(lat, xq, y) - 1) * nz + (size_t)(z - 1);
-    unsigned a_bits = 0, b_bits = 0;
+    unsigned sum = 0, a_bits = 0;
     for (size_t k = 0; k < 3; k++) {
       const unsigned u = cell_pair(near + k * nz), v = cell_pair(far + k * nz);
+      sum += u + v;
       a_bits += (u & 0x0101u) + (v & 0x0101u);
-      b_bits += ((u >> 1) & 0x0101u) + ((v >> 1) & 0x0101u);
     }
+    const unsigned b_bits = (sum - a_bits) >> 1;
     na = (int)((a_bits & 0xffu) + (a_bits >> 8));
     nb = (int)((b_bits & 0xffu) + (b_bits >> 8));
     if (!rules->self_term) {
