@@ -246,9 +246,11 @@ static inline unsigned cell_pair(const uint8_t *cells) {
 }
 
 /* The stencil state of column (x, y), whose height is h (EMPTY_STATE for
- * an empty column); its threshold is thr_of[state]. */
-static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim, int x,
-                             int y, int32_t h) {
+ * an empty column); its threshold is thr_of[state]. Inlined: a move
+ * relearns two, and a call's prologue and spills cost a sixth of one. */
+static inline __attribute__((always_inline)) uint8_t
+stencil_state(const drumca_fast *f, const drumca_sim *sim, int x, int y,
+              int32_t h) {
   const drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const size_t c = drumca_col(lat, x, y);
