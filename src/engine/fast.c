@@ -397,12 +397,62 @@ static bool threshold_survives(const drumca_fast *f, const drumca_rules *rules,
   return true;
 }
 
+/* A row's rotation shifts, as rotation_shift gives them: column y's is
+ * sign * (feed[y].h > 0), feed the row's mirror (sign 1) or the row itself
+ * (sign -1); h the row's own entries. */
+typedef struct shift_row {
+  const fast_cell *h, *feed;
+  int sign;
+} shift_row;
+
+static shift_row shifts_of(const drumca_fast *f, int x) {
+  const bool fed = x < f->nx / 2;
+  return (shift_row){f->cells + padded(f, x, 0),
+                     f->cells + padded(f, fed ? f->nx - 1 - x : x, 0),
+                     fed ? 1 : -1};
+}
+
+/* Whether stencil column y of row r lets a threshold of shift `shift`
+ * survive, as in threshold_survives. */
+static inline bool keeps(const shift_row *r, int y, int shift) {
+  const int sq = r->sign * (r->feed[y].h > 0);
+  return sq == shift || (sq == 0 && r->h[y].h == 0);
+}
+
+/* threshold_survives over a row, with the shifts read from the rows
+ * rather than recomputed a column at a time: this O(columns) pass runs
+ * every step, and where the moves are few (the event engine at r >= 100)
+ * its cost shows. The ends of a row, whose stencils leave the box or wrap,
+ * take threshold_survives itself. */
 void drumca_fast_rotate_forget(drumca_fast *f, const drumca_sim *sim, int y_lo,
                                int y_hi) {
-  for (int x = 0; x < f->nx; x++)
-    for (int y = y_lo; y < y_hi; y++)
-      if (!threshold_survives(f, &sim->rules, x, y))
-        f->cells[padded(f, x, y)].thr = 0;
+  const drumca_rules *rules = &sim->rules;
+  for (int x = 0; x < f->nx; x++) {
+    const shift_row here = shifts_of(f, x);
+    const int xe = x + rules->ex;
+    const bool far_in = xe >= 0 && xe < f->nx;
+    const shift_row far = far_in ? shifts_of(f, xe) : here;
+    fast_cell *row = f->cells + padded(f, x, 0);
+    for (int y = y_lo; y < y_hi; y++) {
+      if (row[y].thr == 0)
+        continue;
+      if (y < 1 || y >= f->ny - 1) {
+        if (!threshold_survives(f, rules, x, y))
+          row[y].thr = 0;
+        continue;
+      }
+      const int32_t h = row[y].h;
+      const int shift = here.sign * (here.feed[y].h > 0);
+      const int32_t least = shift > 0 ? 2 : (shift < 0 ? 3 : 1);
+      const bool survives =
+          h >= least && keeps(&here, y - 1, shift) &&
+          keeps(&here, y + 1, shift) &&
+          (!far_in || (keeps(&far, y - 1, shift) && keeps(&far, y, shift) &&
+                       keeps(&far, y + 1, shift)));
+      if (!survives)
+        row[y].thr = 0;
+    }
+  }
 }
 
 void drumca_fast_rotate_slices(drumca_fast *f, drumca_sim *sim, int y_lo,
