@@ -50,6 +50,9 @@ struct drumca_event {
    * asked for, so the zeroed cache holds nothing wrong). */
   uint64_t log_total[LOG_CACHE];
   double log_q[LOG_CACHE];
+  /* The direction of the j-th pair (from bit 0) of a mask: a lookup rather
+   * than a loop whose length, j, is random. */
+  uint8_t nth_pair[64][MAX_PAIRS];
 };
 
 void drumca_event_free(drumca_event *e) {
@@ -297,10 +300,7 @@ static inline uint32_t draw_move(const drumca_event *e, drumca_rng *rng,
   }
   const uint64_t i = quotient(u, k);
   const uint32_t col = e->order[e->start[k] + i];
-  unsigned m = e->mask[col];
-  for (uint64_t j = u - i * k; j > 0; j--)
-    m &= m - 1; /* drops the lowest pair: the (u mod k)-th remains lowest */
-  *d = __builtin_ctz(m);
+  *d = e->nth_pair[e->mask[col]][u - i * k];
   return col;
 }
 
@@ -422,6 +422,10 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
     e->stride = (size_t)e->ny + 2;
     e->all = 6 * cols;
     e->switch_rate = DRUMCA_EVENT_SWITCH;
+    for (unsigned m = 0; m < 64; m++)
+      for (unsigned d = 0, j = 0; d < MAX_PAIRS; d++)
+        if (m >> d & 1)
+          e->nth_pair[m][j++] = (uint8_t)d;
     sim->event = e;
   }
   /* The lattice may have changed under another engine since. */
