@@ -20,6 +20,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "drumca/slide.h"
 
@@ -49,6 +50,9 @@ struct drumca_event {
    * asked for, so the zeroed cache holds nothing wrong). */
   uint64_t log_total[LOG_CACHE];
   double log_q[LOG_CACHE];
+  /* The direction of the j-th pair (from bit 0) of a mask: a lookup rather
+   * than a loop whose length, j, is random. */
+  uint8_t nth_pair[64][MAX_PAIRS];
 };
 
 void drumca_event_free(drumca_event *e) {
@@ -83,6 +87,59 @@ static inline unsigned mask_at(const drumca_fast_cell *c, size_t stride,
          (unsigned)(h - r[1].h >= t) << 5;
 }
 
+#if defined(__GNUC__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+/* Four entries of the padded array as four lanes (height in the low half,
+ * threshold in the high), by an unaligned load; up to three past the last
+ * column of the last row read the array's slack (DRUMCA_FAST_SLACK). */
+typedef int32_t lanes __attribute__((vector_size(16)));
+
+static inline lanes entries(const drumca_fast_cell *c) {
+  lanes v;
+  memcpy(&v, c, sizeof v);
+  return v;
+}
+
+/* Heights are never negative (a ghost's is INT16_MAX), nor thresholds
+ * above INT16_MAX, so no lane needs a sign extension. */
+static inline lanes heights(const drumca_fast_cell *c) {
+  return entries(c) & 0xffff;
+}
+
+/* The masks of the 4 consecutive columns from q, as mask_at's, in the
+ * bytes of the value (column j in bits 8 j ..), four at once: a
+ * move's box is 2 or 3 rows of 3 or 4 columns, and comparing lane by lane
+ * with h - thr reads each entry once. */
+static inline uint32_t row_masks(const drumca_fast_cell *q, size_t stride) {
+  const drumca_fast_cell *r = q + stride;
+  const lanes here = entries(q), lim = (here & 0xffff) - (here >> 16);
+  const lanes v = ((heights(q - 1) <= lim) & 1) |
+                  ((heights(q + 1) <= lim) & 4) |
+                  ((heights(r - 1) <= lim) & 8) | ((heights(r) <= lim) & 16) |
+                  ((heights(r + 1) <= lim) & 32);
+  /* Lanes 2 j and 2 j + 1 as one 64-bit word, the second 32 bits up:
+   * a shift by 24 brings its 6 bits beside the first's. */
+  uint64_t w[2];
+  memcpy(w, &v, sizeof w);
+  const uint64_t lo = w[0] | w[0] >> 24, hi = w[1] | w[1] >> 24;
+  return (uint32_t)(lo & 0xffffu) | (uint32_t)(hi & 0xffffu) << 16;
+}
+#else
+static inline uint32_t row_masks(const drumca_fast_cell *q, size_t stride) {
+  uint32_t all = 0;
+  for (int j = 0; j < 4; j++)
+    all |= mask_at(q, stride, (size_t)j) << 8 * j;
+  return all;
+}
+#endif
+
+/* The masks of the columns from m on, in the bytes of the value, as
+ * row_masks gives them; up to 3 past the last column read the mask
+ * array's slack. */
+static inline uint32_t stored_masks(const uint8_t *m) {
+  return (uint32_t)m[0] | (uint32_t)m[1] << 8 | (uint32_t)m[2] << 16 |
+         (uint32_t)m[3] << 24;
+}
+
 /* Puts column col, now at index i, at index j of order[], and the column
  * there at i. */
 static inline void swap_to(drumca_event *e, uint32_t col, uint32_t i,
@@ -95,10 +152,19 @@ static inline void swap_to(drumca_event *e, uint32_t col, uint32_t i,
 }
 
 /* Sets column col's mask to m, moving it between buckets one boundary at a
- * time: a swap with the end of its bucket, which the boundary then passes. */
+ * time: a swap with the end of its bucket, which the boundary then passes.
+ * Most masks of a move's neighbourhood keep their value, and most that
+ * change keep their number of pairs: both return before the partition is
+ * touched (the mask's byte store may alias every field, so the common
+ * path stores nothing). */
 static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
-  const int k0 = pairs_in[e->mask[col]], k1 = pairs_in[m];
+  const unsigned old = e->mask[col];
+  if (m == old)
+    return;
   e->mask[col] = (uint8_t)m;
+  const int k0 = pairs_in[old], k1 = pairs_in[m];
+  if (k0 == k1)
+    return;
   for (int k = k0; k < k1; k++)
     swap_to(e, col, e->pos[col], --e->start[k + 1]);
   for (int k = k0; k > k1; k--)
@@ -112,15 +178,22 @@ static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
 static void rebuild(drumca_event *e, drumca_sim *sim) {
   e->rejecting = false;
   uint32_t count[MAX_PAIRS + 1] = {0};
-  for (int x = 0; x < e->nx; x++)
-    for (int y = 0; y < e->ny; y++) {
-      const size_t p = padded(e, x, y);
-      if (e->cells[p].thr == 0)
+  for (int x = 0; x < e->nx; x++) {
+    const size_t row = padded(e, x, 0);
+    for (int y = 0; y < e->ny; y++)
+      if (e->cells[row + (size_t)y].thr == 0)
         (void)drumca_fast_learn(sim->fast, sim, x, y);
-      const unsigned m = mask_at(e->cells, e->stride, p);
-      e->mask[drumca_col(sim->lat, x, y)] = (uint8_t)m;
-      count[pairs_in[m]]++;
+    uint8_t *mask = e->mask + drumca_col(sim->lat, x, 0);
+    for (int y = 0; y < e->ny; y += 4) {
+      const int n = e->ny - y < 4 ? e->ny - y : 4;
+      const uint32_t m = row_masks(e->cells + row + (size_t)y, e->stride);
+      for (int j = 0; j < n; j++) {
+        const uint8_t mj = (uint8_t)(m >> 8 * j);
+        mask[y + j] = mj;
+        count[pairs_in[mj]]++;
+      }
     }
+  }
   uint32_t next[MAX_PAIRS + 1];
   e->start[0] = 0;
   e->total = 0;
@@ -154,9 +227,24 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
   const drumca_fast_cell *cells = e->cells;
   const size_t stride = e->stride;
   const int ny = e->ny;
+  const bool inside = y_lo >= 0 && y_hi < ny; /* nearly always */
   for (int xq = x_lo; xq <= x_hi; xq++) {
     const size_t row = padded(e, xq, 0);
     const uint32_t base = (uint32_t)xq * (uint32_t)ny;
+    if (inside) {
+      /* Only the columns whose mask changed, in column order. */
+      const uint32_t col = base + (uint32_t)y_lo;
+      const int n = y_hi - y_lo + 1;
+      const uint32_t in_box = n == 4 ? UINT32_MAX : (1u << 8 * n) - 1;
+      const uint32_t m = row_masks(cells + row + (size_t)y_lo, stride);
+      for (uint32_t diff = (m ^ stored_masks(e->mask + col)) & in_box;
+           diff != 0;) {
+        const int j = __builtin_ctz(diff) / 8;
+        set_mask(e, col + (uint32_t)j, m >> 8 * j & 0xffu);
+        diff &= ~(0xffu << 8 * j);
+      }
+      continue;
+    }
     for (int yq = y_lo; yq <= y_hi; yq++) {
       int yw = yq;
       if (yw < 0 || yw >= ny) {
@@ -170,8 +258,9 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
   }
 }
 
-/* The rejected attempts before the next move (S not empty). */
-static inline double draw_failures(drumca_event *e, drumca_rng *rng) {
+/* log(U) / log(1 - p), whose floor is the number of rejected attempts
+ * before the next move (S not empty). */
+static inline double draw_skip(drumca_event *e, drumca_rng *rng) {
   if (e->total == e->all)
     return 0;
   const size_t i = e->total & (LOG_CACHE - 1);
@@ -180,7 +269,7 @@ static inline double draw_failures(drumca_event *e, drumca_rng *rng) {
     e->log_q[i] = 1 / log1p(-(double)e->total / (double)e->all);
   }
   const double u = (double)((drumca_rng_next(rng) >> 11) + 1) * 0x1.0p-53;
-  return floor(log(u) * e->log_q[i]);
+  return log(u) * e->log_q[i];
 }
 
 /* u / k for 1 <= k <= 6 without a division: with m = floor(2^64 / k) + 1
@@ -211,10 +300,7 @@ static inline uint32_t draw_move(const drumca_event *e, drumca_rng *rng,
   }
   const uint64_t i = quotient(u, k);
   const uint32_t col = e->order[e->start[k] + i];
-  unsigned m = e->mask[col];
-  for (uint64_t j = u - i * k; j > 0; j--)
-    m &= m - 1; /* drops the lowest pair: the (u mod k)-th remains lowest */
-  *d = __builtin_ctz(m);
+  *d = e->nth_pair[e->mask[col]][u - i * k];
   return col;
 }
 
@@ -225,7 +311,7 @@ bool drumca_event_next(const drumca_sim *sim, drumca_rng *rng, double *failures,
   drumca_event *e = sim->event;
   if (e->total == 0)
     return false;
-  *failures = draw_failures(e, rng);
+  *failures = floor(draw_skip(e, rng));
   const uint32_t col = draw_move(e, rng, d);
   *x = (int)(col / (uint32_t)e->ny);
   *y = (int)(col % (uint32_t)e->ny);
@@ -240,7 +326,9 @@ static void skip_slides(drumca_sim *sim, uint64_t n) {
   drumca_rng rng = sim->rng;
   uint64_t left = n, accepted = 0;
   while (left > 0 && e->total > 0) {
-    const double q = draw_failures(e, &rng);
+    /* floor(q) >= left exactly when q >= left, an integer; below it the
+     * conversion is the floor (q >= 0). */
+    const double q = draw_skip(e, &rng);
     if (q >= (double)left)
       break;
     left -= (uint64_t)q + 1;
@@ -319,7 +407,7 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
   if (e == NULL) {
     e = calloc(1, sizeof *e);
     if (e != NULL) {
-      e->mask = calloc((size_t)cols, sizeof *e->mask);
+      e->mask = calloc((size_t)cols + 3, sizeof *e->mask); /* + slack */
       e->order = calloc((size_t)cols, sizeof *e->order);
       e->pos = calloc((size_t)cols, sizeof *e->pos);
     }
@@ -334,6 +422,10 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
     e->stride = (size_t)e->ny + 2;
     e->all = 6 * cols;
     e->switch_rate = DRUMCA_EVENT_SWITCH;
+    for (unsigned m = 0; m < 64; m++)
+      for (unsigned d = 0, j = 0; d < MAX_PAIRS; d++)
+        if (m >> d & 1)
+          e->nth_pair[m][j++] = (uint8_t)d;
     sim->event = e;
   }
   /* The lattice may have changed under another engine since. */

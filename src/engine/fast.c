@@ -136,7 +136,7 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
   f->nz = lat->nz;
   f->stride = (size_t)lat->ny + 2;
   const size_t n = ((size_t)lat->nx + 2) * f->stride;
-  f->cells = calloc(n, sizeof *f->cells);
+  f->cells = calloc(n + DRUMCA_FAST_SLACK, sizeof *f->cells);
   f->state = calloc(n, sizeof *f->state);
   if (f->cells == NULL || f->state == NULL) {
     drumca_fast_free(f);
@@ -245,9 +245,11 @@ static inline unsigned cell_pair(const uint8_t *cells) {
 }
 
 /* The stencil state of column (x, y), whose height is h (EMPTY_STATE for
- * an empty column); its threshold is thr_of[state]. */
-static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim, int x,
-                             int y, int32_t h) {
+ * an empty column); its threshold is thr_of[state]. Inlined: a move
+ * relearns two, and a call's prologue and spills cost a sixth of one. */
+static inline __attribute__((always_inline)) uint8_t
+stencil_state(const drumca_fast *f, const drumca_sim *sim, int x, int y,
+              int32_t h) {
   const drumca_lattice *lat = sim->lat;
   const drumca_rules *rules = &sim->rules;
   const size_t c = drumca_col(lat, x, y);
@@ -263,17 +265,18 @@ static uint8_t stencil_state(const drumca_fast *f, const drumca_sim *sim, int x,
      * columns are in the box. By the gravity invariant (lattice.h) a cell
      * at or above its column's height is empty, code 0, so their cells
      * z - 1 and z are counted as they lie, two bytes a column: A is code 1
-     * and B code 2, so bit 0 of a byte counts A and bit 1 counts B, at
-     * most 6 a byte over the six columns, with no carry between bytes. */
+     * and B code 2, so bit 0 of a byte counts A, and a byte summed over
+     * the six columns is na + 2 nb, at most 12: no carry between bytes. */
     const uint8_t *near = lat->sigma + (c - 1) * nz + (size_t)(z - 1);
     const uint8_t *far =
         lat->sigma + (drumca_col(lat, xq, y) - 1) * nz + (size_t)(z - 1);
-    unsigned a_bits = 0, b_bits = 0;
+    unsigned sum = 0, a_bits = 0;
     for (size_t k = 0; k < 3; k++) {
       const unsigned u = cell_pair(near + k * nz), v = cell_pair(far + k * nz);
+      sum += u + v;
       a_bits += (u & 0x0101u) + (v & 0x0101u);
-      b_bits += ((u >> 1) & 0x0101u) + ((v >> 1) & 0x0101u);
     }
+    const unsigned b_bits = (sum - a_bits) >> 1;
     na = (int)((a_bits & 0xffu) + (a_bits >> 8));
     nb = (int)((b_bits & 0xffu) + (b_bits >> 8));
     if (!rules->self_term) {
@@ -393,12 +396,62 @@ static bool threshold_survives(const drumca_fast *f, const drumca_rules *rules,
   return true;
 }
 
+/* A row's rotation shifts, as rotation_shift gives them: column y's is
+ * sign * (feed[y].h > 0), feed the row's mirror (sign 1) or the row itself
+ * (sign -1); h the row's own entries. */
+typedef struct shift_row {
+  const fast_cell *h, *feed;
+  int sign;
+} shift_row;
+
+static shift_row shifts_of(const drumca_fast *f, int x) {
+  const bool fed = x < f->nx / 2;
+  return (shift_row){f->cells + padded(f, x, 0),
+                     f->cells + padded(f, fed ? f->nx - 1 - x : x, 0),
+                     fed ? 1 : -1};
+}
+
+/* Whether stencil column y of row r lets a threshold of shift `shift`
+ * survive, as in threshold_survives. */
+static inline bool keeps(const shift_row *r, int y, int shift) {
+  const int sq = r->sign * (r->feed[y].h > 0);
+  return sq == shift || (sq == 0 && r->h[y].h == 0);
+}
+
+/* threshold_survives over a row, with the shifts read from the rows
+ * rather than recomputed a column at a time: this O(columns) pass runs
+ * every step, and where the moves are few (the event engine at r >= 100)
+ * its cost shows. The ends of a row, whose stencils leave the box or wrap,
+ * take threshold_survives itself. */
 void drumca_fast_rotate_forget(drumca_fast *f, const drumca_sim *sim, int y_lo,
                                int y_hi) {
-  for (int x = 0; x < f->nx; x++)
-    for (int y = y_lo; y < y_hi; y++)
-      if (!threshold_survives(f, &sim->rules, x, y))
-        f->cells[padded(f, x, y)].thr = 0;
+  const drumca_rules *rules = &sim->rules;
+  for (int x = 0; x < f->nx; x++) {
+    const shift_row here = shifts_of(f, x);
+    const int xe = x + rules->ex;
+    const bool far_in = xe >= 0 && xe < f->nx;
+    const shift_row far = far_in ? shifts_of(f, xe) : here;
+    fast_cell *row = f->cells + padded(f, x, 0);
+    for (int y = y_lo; y < y_hi; y++) {
+      if (row[y].thr == 0)
+        continue;
+      if (y < 1 || y >= f->ny - 1) {
+        if (!threshold_survives(f, rules, x, y))
+          row[y].thr = 0;
+        continue;
+      }
+      const int32_t h = row[y].h;
+      const int shift = here.sign * (here.feed[y].h > 0);
+      const int32_t least = shift > 0 ? 2 : (shift < 0 ? 3 : 1);
+      const bool survives =
+          h >= least && keeps(&here, y - 1, shift) &&
+          keeps(&here, y + 1, shift) &&
+          (!far_in || (keeps(&far, y - 1, shift) && keeps(&far, y, shift) &&
+                       keeps(&far, y + 1, shift)));
+      if (!survives)
+        row[y].thr = 0;
+    }
+  }
 }
 
 void drumca_fast_rotate_slices(drumca_fast *f, drumca_sim *sim, int y_lo,
