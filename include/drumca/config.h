@@ -134,6 +134,8 @@ typedef struct drumca_setting_info {
   drumca_setting_group group;
 } drumca_setting_info;
 const drumca_setting_info *drumca_config_setting(size_t i);
+/* Whether name (a flag without its dashes, an INI key) is a setting. */
+bool drumca_config_has_setting(const char *name);
 
 #ifdef __cplusplus
 }

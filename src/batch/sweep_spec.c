@@ -42,14 +42,6 @@ static void *grown(void *arr, size_t n, size_t size) {
   return bigger;
 }
 
-static bool is_setting(const char *name) {
-  const drumca_setting_info *s;
-  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++)
-    if (strcmp(s->name, name) == 0)
-      return true;
-  return false;
-}
-
 /* h0 and fill are one choice (config.h): either replaces the other. */
 static bool same_choice(const char *a, const char *b) {
   const bool ha = strcmp(a, "h0") == 0 || strcmp(a, "fill") == 0;
@@ -347,7 +339,7 @@ static int unknown_setting(spec_ctx *c, int line, const char *key) {
 /* Checks one value with the run setting's own parser. */
 static int check_value(spec_ctx *c, int line, const char *key,
                        const char *value) {
-  if (!is_setting(key))
+  if (!drumca_config_has_setting(key))
     return unknown_setting(c, line, key);
   drumca_error e;
   if (drumca_config_set(&c->scratch, key, value, &e) != DRUMCA_OK)
@@ -415,7 +407,7 @@ static int on_grid(spec_ctx *c, int line, const char *key, const char *value) {
     why = "its value is itself a list; set it in [sweep] or [run NAME]";
   if (why != NULL)
     return fail(c, line, "%s: %s", key, why);
-  if (!is_setting(key))
+  if (!drumca_config_has_setting(key))
     return unknown_setting(c, line, key);
   sweep_axis *a = NULL;
   for (size_t i = 0; i < s->naxes; i++) {

@@ -50,14 +50,6 @@ static void resume_usage(FILE *out) {
       out);
 }
 
-static bool is_setting(const char *name) {
-  const drumca_setting_info *s;
-  for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++)
-    if (strcmp(s->name, name) == 0)
-      return true;
-  return false;
-}
-
 typedef struct resume_args {
   const char *dir;
   long steps; /* -1: as saved */
@@ -127,7 +119,7 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
     if (strcmp(name, "steps") == 0 || strcmp(name, "threads") == 0 ||
         strcmp(name, "progress") == 0 || strcmp(name, "quiet") == 0) {
       st = drumca_config_set(&scratch, name, value, &err);
-    } else if (is_setting(name) || strcmp(name, "config") == 0) {
+    } else if (drumca_config_has_setting(name) || strcmp(name, "config") == 0) {
       st = DRUMCA_EFORMAT; /* a real setting, but not one resume may change */
     } else {
       cli_error("unknown option '--%s' (see 'drumca resume --help')", name);

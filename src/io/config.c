@@ -718,6 +718,10 @@ static const setting *find_setting(const char *name) {
   return NULL;
 }
 
+bool drumca_config_has_setting(const char *name) {
+  return find_setting(name) != NULL;
+}
+
 const char *drumca_setting_choice(const char *name, size_t i) {
   const setting *s = find_setting(name);
   if (s != NULL && s->kind == K_ENUM && i <= (size_t)s->codec->max)
