@@ -197,6 +197,7 @@ target_link_libraries(drumca_batch PUBLIC drumca)
 # and the analysis; below the CLI, it never prints or exits (not installed).
 add_library(drumca_reproduce STATIC
   src/reproduce/scenarios.c
+  src/reproduce/matrix.c
   src/reproduce/jobs.c
   src/reproduce/claims.c
   src/reproduce/report.c

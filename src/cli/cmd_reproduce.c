@@ -38,9 +38,10 @@
 
 static void reproduce_usage(FILE *out) {
   fputs(
-      "usage: drumca reproduce [--quick | --tiny] [--seeds N] [--jobs J] "
-      "[--threads T]\n"
-      "                        [--engine E] [--out DIR] [--force]\n"
+      "usage: drumca reproduce [--matrix] [--quick | --tiny] [--seeds N] "
+      "[--jobs J]\n"
+      "                        [--threads T]"
+      " [--engine E] [--out DIR] [--force]\n"
       "                        [--report-only]\n"
       "\n"
       "Runs the scenarios of the paper's figures (Fig. 1a-d, 3, 4, 5) and\n"
@@ -54,6 +55,12 @@ static void reproduce_usage(FILE *out) {
       "least partly; docs/criteria.md, \"Seed ensembles\").\n"
       "\n"
       "options:\n"
+      "  --matrix      the readings matrix of criteria version 2 instead\n"
+      "                (docs/criteria.md, V2.1): every claim under four\n"
+      "                readings of the paper (r = 30 or 100, B end walls or\n"
+      "                B at every wall), with identical-grain controls, the\n"
+      "                r-series and, in full mode, the paper's Fig. 5 drum\n"
+      "                in the default reading (run last)\n"
       "  --quick       reduced sizes and times (ny = 200 for 3000 steps,\n"
       "                Fig. 5 at ny = 512 for 10^4 steps) instead of the\n"
       "                paper's (ny = 200 for 10^4 steps, Fig. 5 at\n"
@@ -92,7 +99,8 @@ static void reproduce_usage(FILE *out) {
       "checkpoint, and writes no report.\n"
       "\n"
       "The same command run again into the same DIR (the same mode,\n"
-      "--seeds and --engine; --jobs and --threads may differ; no --force)\n"
+      "--matrix, --seeds and --engine; --jobs and --threads may differ; no "
+      "--force)\n"
       "continues a stopped, killed or finished reproduce: the runs whose\n"
       "run.json says\n"
       "completed are kept, those stopped with a checkpoint resumed, the\n"
@@ -184,9 +192,10 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
                         strcmp(a, "--threads") == 0 ||
                         strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0 ||
                         strcmp(a, "--engine") == 0;
-    const bool known =
-        valued || strcmp(a, "--quick") == 0 || strcmp(a, "--tiny") == 0 ||
-        strcmp(a, "--report-only") == 0 || strcmp(a, "--force") == 0;
+    const bool known = valued || strcmp(a, "--quick") == 0 ||
+                       strcmp(a, "--tiny") == 0 || strcmp(a, "--matrix") == 0 ||
+                       strcmp(a, "--report-only") == 0 ||
+                       strcmp(a, "--force") == 0;
     if (known && !cli_once(&seen, a))
       return CLI_EXIT_USAGE;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -197,6 +206,8 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
       R->mode = &REPRO_MODE_QUICK;
     } else if (strcmp(a, "--tiny") == 0) {
       R->mode = &REPRO_MODE_TINY;
+    } else if (strcmp(a, "--matrix") == 0) {
+      R->matrix = true;
     } else if (strcmp(a, "--report-only") == 0) {
       R->report_only = true;
     } else if (strcmp(a, "--force") == 0) {
@@ -233,8 +244,8 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
       }
     } else {
       static const char *const options[] = {
-          "quick", "tiny", "report-only", "force",  "out",
-          "seeds", "jobs", "threads",     "engine", "help"};
+          "quick", "tiny", "matrix",  "report-only", "force", "out",
+          "seeds", "jobs", "threads", "engine",      "help"};
       if (strncmp(a, "--", 2) == 0)
         cli_unknown_option("reproduce", a, options,
                            sizeof options / sizeof options[0]);

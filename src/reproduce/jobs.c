@@ -146,8 +146,8 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
     repro_arg(&a, "plot");
     repro_arg(&a, "%s", dir);
     repro_arg(&a, "--only=%s", repro_plot_only(s));
-    if (s->kind == SC_FIG5)
-      repro_arg(&a, "--t1=%ld", R->mode->t1_5);
+    if (repro_plot_t1(R, s) > 0)
+      repro_arg(&a, "--t1=%ld", repro_plot_t1(R, s));
   } else {
     j->t0 = batch_now();
     /* The run changes: an older measurement of it would lie beside it. */
@@ -159,7 +159,7 @@ static bool start_job(void *ctx, size_t i, pid_t *pid) {
       repro_arg(&a, "drumca");
       repro_arg(&a, "resume");
       repro_arg(&a, "%s", dir);
-      if (repro_run_sectors(R, repro_ny_of(R, s)) > 0)
+      if (repro_run_sectors(R, s) > 0)
         repro_arg(&a, "--threads=%d", R->threads);
     } else {
       unlink(log);

@@ -144,19 +144,25 @@ int repro_check_out(repro *R) {
   const char *engine_name = cJSON_IsString(engine)
                                 ? engine->valuestring
                                 : drumca_engine_name(DRUMCA_ENGINE_FAST);
+  /* Absent: version 1's scenarios (a reproduce.json from before
+   * --matrix). */
+  const bool was_matrix =
+      cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(mark, "matrix"));
   const bool same = cJSON_IsString(mode) && cJSON_IsNumber(seeds) &&
                     strcmp(mode->valuestring, R->mode->name) == 0 &&
-                    seeds->valueint == R->seeds &&
+                    seeds->valueint == R->seeds && was_matrix == R->matrix &&
                     strcmp(engine_name, drumca_engine_name(R->engine)) == 0;
   if (!same) {
     repro_error(R,
-                "--out '%s' holds a drumca reproduce in %s mode with %d "
-                "seed(s) and engine %s, not %s mode with %d and engine %s; "
+                "--out '%s' holds a drumca reproduce in %s mode%s with %d "
+                "seed(s) and engine %s, not %s mode%s with %d and engine %s; "
                 "run it with its own settings to continue it, choose another "
                 "directory, or add --force to start over",
                 R->out, cJSON_IsString(mode) ? mode->valuestring : "another",
+                was_matrix ? " (--matrix)" : "",
                 cJSON_IsNumber(seeds) ? seeds->valueint : 0, engine_name,
-                R->mode->name, R->seeds, drumca_engine_name(R->engine));
+                R->mode->name, R->matrix ? " (--matrix)" : "", R->seeds,
+                drumca_engine_name(R->engine));
     cJSON_Delete(mark);
     return CLI_EXIT_USAGE;
   }
@@ -183,6 +189,7 @@ int repro_write_mark(const repro *R, const char *status) {
   if (o != NULL && cJSON_AddStringToObject(o, "program", "drumca reproduce") &&
       cJSON_AddStringToObject(o, "mode", R->mode->name) &&
       cJSON_AddNumberToObject(o, "seeds", R->seeds) &&
+      (!R->matrix || cJSON_AddTrueToObject(o, "matrix")) &&
       (R->engine == DRUMCA_ENGINE_FAST ||
        cJSON_AddStringToObject(o, "engine", drumca_engine_name(R->engine))) &&
       cJSON_AddStringToObject(o, "status", status))

@@ -25,6 +25,7 @@
 #include "claims.h"
 #include "io/atomic_file.h"
 #include "io/text_file.h"
+#include "matrix.h"
 #include "reproduce.h"
 
 /* --------------------------------------------------------------- writer -- */
@@ -294,6 +295,9 @@ static void rep_runs(report *r, const repro *R) {
               "the top makes the runs, logs and criteria again.");
 }
 
+static int finish(const repro *R, drumca_atomic_file *md,
+                  drumca_atomic_file *html);
+
 int repro_write_report(const repro *R, double seconds) {
   /* Each of the two replaces its old self whole (atomic_file.h): a
    * failure leaves the earlier report and no .tmp. */
@@ -325,6 +329,23 @@ int repro_write_report(const repro *R, double seconds) {
   fprintf(r.md, "# drumca: reproduction of Yanagita, PRL 82, 3488 (1999)\n");
   fputs("<h1>drumca: reproduction of Yanagita, PRL 82, 3488 (1999)</h1>\n",
         r.html);
+  if (R->matrix) {
+    rep_para(&r,
+             "Written by drumca reproduce --matrix in %s mode with %d seeds "
+             "per scenario%s in %.0f s; judged by criteria version 2 of "
+             "docs/criteria.md (pre-registered 2026-12-22).%s",
+             R->mode->name, R->seeds,
+             R->report_only ? " (--report-only: the runs measured again)" : "",
+             seconds,
+             R->mode == &REPRO_MODE_FULL
+                 ? ""
+                 : " This mode is a check that the machinery runs, not a "
+                   "verdict.");
+    repro_matrix_sections(&r, R);
+    rep_runs(&r, R);
+    fputs("</body></html>\n", r.html);
+    return finish(R, &md, &html);
+  }
   rep_para(&r,
            "Written by drumca reproduce in %s mode with %d seeds per scenario"
            "%s in %.0f s. Each claim of the paper (docs/model.md, \"The "
@@ -360,19 +381,27 @@ int repro_write_report(const repro *R, double seconds) {
     claim_section(&r, R, &repro_claims[k]);
   rep_runs(&r, R);
   fputs("</body></html>\n", r.html);
-  if (ferror(r.md) != 0 || ferror(r.html) != 0) {
-    repro_error(R, "cannot write %s: %s", ferror(r.md) ? md.tmp : html.tmp,
+  return finish(R, &md, &html);
+}
+
+/* Installs the two files written whole, or leaves the earlier report and
+ * no .tmp; CLI_EXIT_OK or CLI_EXIT_FAILURE after one error line. */
+static int finish(const repro *R, drumca_atomic_file *md,
+                  drumca_atomic_file *html) {
+  drumca_error err;
+  if (ferror(md->f) != 0 || ferror(html->f) != 0) {
+    repro_error(R, "cannot write %s: %s", ferror(md->f) ? md->tmp : html->tmp,
                 strerror(errno));
-    drumca_atomic_abort(&md);
-    drumca_atomic_abort(&html);
+    drumca_atomic_abort(md);
+    drumca_atomic_abort(html);
     return CLI_EXIT_FAILURE;
   }
-  if (drumca_atomic_commit(&md, &err) != DRUMCA_OK) {
-    drumca_atomic_abort(&html);
+  if (drumca_atomic_commit(md, &err) != DRUMCA_OK) {
+    drumca_atomic_abort(html);
     repro_error(R, "%s", err.msg);
     return CLI_EXIT_FAILURE;
   }
-  if (drumca_atomic_commit(&html, &err) != DRUMCA_OK) {
+  if (drumca_atomic_commit(html, &err) != DRUMCA_OK) {
     repro_error(R, "%s", err.msg);
     return CLI_EXIT_FAILURE;
   }

@@ -42,7 +42,7 @@ enum {
   REPRO_ARGS = 48,
   REPRO_ARGBUF = 2048,
   REPRO_MAX_SEEDS = 64,
-  REPRO_MAX_SCENARIOS = 20
+  REPRO_MAX_SCENARIOS = 80
 };
 
 /* ---------------------------------------------------------------- modes -- */
@@ -67,13 +67,57 @@ extern const repro_mode REPRO_MODE_FULL, REPRO_MODE_QUICK, REPRO_MODE_TINY;
 /* ------------------------------------------------------------ scenarios -- */
 
 typedef enum repro_kind {
-  SC_FIG1,  /* the paper's drum: Fig. 1a-c, Fig. 3 at r = 30 */
-  SC_FIG1D, /* fbb = 0.7: Fig. 1d */
-  SC_SLOW,  /* a slower rotation: Fig. 3's straightening */
-  SC_FIG4,  /* fbb = 1.2: Fig. 4 */
-  SC_FIG5,  /* the long drum: Fig. 5 */
-  SC_SWEEP  /* one point of a regime sweep */
+  SC_MATRIX, /* a run of the readings matrix (its role says which) */
+  SC_FIG1,   /* the paper's drum: Fig. 1a-c, Fig. 3 at r = 30 */
+  SC_FIG1D,  /* fbb = 0.7: Fig. 1d */
+  SC_SLOW,   /* a slower rotation: Fig. 3's straightening */
+  SC_FIG4,   /* fbb = 1.2: Fig. 4 */
+  SC_FIG5,   /* the long drum: Fig. 5 */
+  SC_SWEEP   /* one point of a regime sweep */
 } repro_kind;
+
+/* The readings of the matrix (docs/criteria.md, V2.1): the time unit
+ * (r = 30 as printed, or r = 100) by the walls (B end walls only, as
+ * printed, or B at every wall). */
+typedef enum repro_reading {
+  RD_P,  /* printed: r = 30, B end walls */
+  RD_T,  /* r = 100, B end walls */
+  RD_W,  /* r = 30, B at every wall */
+  RD_TW, /* r = 100, B at every wall */
+  RD_COUNT
+} repro_reading;
+
+/* A reading's short name (P, T, W, TW), its r and whether B lines every
+ * wall. */
+const char *repro_reading_name(int reading);
+long repro_reading_r(int reading);
+bool repro_reading_b_walls(int reading);
+
+/* What a matrix scenario is for (V2.1's table). */
+typedef enum repro_role {
+  MX_NONE,    /* not a matrix scenario */
+  MX_FIG1,    /* m_fig1: the paper's drum */
+  MX_FIG1D,   /* m_fig1d: fbb = 0.7 */
+  MX_FIG4,    /* m_fig4: fbb = 1.2 */
+  MX_FAB,     /* m_fab_F: a point of the fab sweep */
+  MX_FBB,     /* m_fbb_F: a point of the fbb sweep */
+  MX_SAME,    /* m_same_F: identical grains, the control */
+  MX_FIG5,    /* m_fig5: the shorter long drum of the matrix cell */
+  MX_RSERIES, /* m_r_R and m_relax: claim 4's r-series, per wall reading */
+  MX_PAPER5   /* the paper's Fig. 5 drum, for the default reading */
+} repro_role;
+
+/* The settings of a matrix scenario's runs, all on its command line. */
+typedef struct repro_mx_run {
+  double faa;
+  long r; /* 0: the relax unit (--slide-unit relax --engine event) */
+  bool b_walls;
+  int ny;
+  long steps, sample, average_from; /* average_from 0: not given */
+  long snaps[3];
+  int nsnaps;
+  bool event; /* --engine event, serial */
+} repro_mx_run;
 
 /* One seed of one scenario. */
 typedef struct repro_run {
@@ -90,6 +134,12 @@ typedef struct repro_scenario {
   repro_kind kind;
   double fab, fbb;
   bool in_fab_sweep, in_fbb_sweep;
+  /* Matrix scenarios (kind SC_MATRIX): the reading (for the r-series,
+   * RD_P or RD_W stand for the wall reading), the role and the runs'
+   * settings; reading -1 and role MX_NONE otherwise. */
+  int reading;
+  repro_role role;
+  repro_mx_run mx;
   repro_run run[REPRO_MAX_SEEDS]; /* run[s] is seed s + 1 */
 } repro_scenario;
 
@@ -122,6 +172,7 @@ typedef struct repro_hooks {
 
 typedef struct repro {
   const repro_mode *mode;
+  bool matrix; /* the readings matrix of criteria version 2 (--matrix) */
   char out[REPRO_OUT];
   int seeds, jobs, threads;
   drumca_engine engine; /* of every run: fast, or event (serial only) */
@@ -145,8 +196,18 @@ void repro_say(const repro *R, const char *fmt, ...)
 void repro_error(const repro *R, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
-/* scenarios.c. Fills R->sc with the scenarios, in the report's order. */
+/* scenarios.c. Fills R->sc with the scenarios, in the report's order:
+ * version 1's, or with R->matrix the readings matrix's (docs/criteria.md,
+ * V2.1, in R->mode's sizes). */
 void repro_build_scenarios(repro *R);
+/* The reading drumca's defaults give (the one the paper's Fig. 5 drum of a
+ * matrix reproduce is run in): its r and walls. */
+int repro_default_reading(void);
+/* The matrix scenario of `role` in `reading` whose varied friction is f
+ * (fab for MX_FAB, fbb for MX_FBB, f for MX_SAME, r for MX_RSERIES with 0
+ * for relax; ignored for the other roles), or NULL. */
+const repro_scenario *repro_find_mx(const repro *R, int reading,
+                                    repro_role role, double f);
 /* The scenario of `kind` (the first, for SC_SWEEP), or NULL. */
 const repro_scenario *repro_find(const repro *R, repro_kind kind);
 
@@ -164,10 +225,12 @@ void repro_arg(repro_argv *a, const char *fmt, ...)
 /* The sector count of a drum of ny slices (0: serial updating), and a
  * scenario's ny. */
 int repro_sectors_for(int ny);
-/* The sectors of a drum of ny slices in R's runs: none with the event
- * engine, which runs serially (drumca_engine_validate), else
- * repro_sectors_for. */
-int repro_run_sectors(const repro *R, int ny);
+/* The engine of a scenario's runs: R's, or the event engine where the
+ * scenario names it (the relax unit of the matrix). */
+drumca_engine repro_scenario_engine(const repro *R, const repro_scenario *s);
+/* The sectors of a scenario's runs: none with the event engine, which runs
+ * serially (drumca_engine_validate), else repro_sectors_for its ny. */
+int repro_run_sectors(const repro *R, const repro_scenario *s);
 int repro_ny_of(const repro *R, const repro_scenario *s);
 /* A run's directory, log and criteria file, into buf. */
 void repro_run_dir(const repro *R, const repro_scenario *s, int seed, char *buf,
@@ -189,6 +252,9 @@ bool repro_run_config(const repro *R, const repro_scenario *s, int seed,
 /* The figure families a scenario's seed 1 draws (drumca plot --only), or
  * NULL for none. */
 const char *repro_plot_only(const repro_scenario *s);
+/* The --t1 of a scenario's plot (the early time of Fig. 5), or 0 for
+ * none. */
+long repro_plot_t1(const repro *R, const repro_scenario *s);
 /* The criteria's times for a scenario's runs. */
 drumca_criteria_opts repro_crit_opts(const repro *R, const repro_scenario *s);
 /* The work of a job's run, to start the longest first: slices x steps. */
