@@ -152,6 +152,7 @@ endif()
 add_library(drumca_analysis STATIC
   src/analysis/derive.c
   src/analysis/criteria.c
+  src/analysis/criteria_v2.c
   src/analysis/criteria_json.c
   src/analysis/growth_fit.c
   src/analysis/ensemble.c

@@ -294,6 +294,32 @@ drumca_fig4 drumca_crit_fig4(const double *grad, const double *flux_a,
 
 /* ------------------------------------------------------------------ C6 -- */
 
+void drumca_crit_window(const double *t, size_t n, double T, size_t m,
+                        size_t *lo, size_t *hi) {
+  if (m > n)
+    m = n;
+  /* The m samples nearest T form a contiguous window of the sorted times:
+   * grow it from the nearest sample towards the nearer neighbour (the
+   * earlier one on a tie). */
+  size_t near = 0;
+  for (size_t i = 1; i < n; i++)
+    if (fabs(t[i] - T) < fabs(t[near] - T))
+      near = i;
+  size_t a = near, b = near;
+  while (b - a + 1 < m) {
+    if (a == 0)
+      b++;
+    else if (b == n - 1)
+      a--;
+    else if (fabs(t[a - 1] - T) <= fabs(t[b + 1] - T))
+      a--;
+    else
+      b++;
+  }
+  *lo = a;
+  *hi = b;
+}
+
 drumca_coarsening drumca_crit_coarsening(const double *t, const double *k,
                                          size_t n, long t1) {
   drumca_coarsening c = {t1,  -1,  -1,  -1,  -1,    NAN,
@@ -302,24 +328,8 @@ drumca_coarsening drumca_crit_coarsening(const double *t, const double *k,
     return c;
   const size_t m =
       n < DRUMCA_CRIT_KSTAR_SAMPLES ? n : DRUMCA_CRIT_KSTAR_SAMPLES;
-  /* The m samples nearest t1 form a contiguous window of the sorted times:
-   * grow it from the nearest sample towards the nearer neighbour (the
-   * earlier one on a tie). */
-  size_t near = 0;
-  for (size_t i = 1; i < n; i++)
-    if (fabs(t[i] - (double)t1) < fabs(t[near] - (double)t1))
-      near = i;
-  size_t lo = near, hi = near;
-  while (hi - lo + 1 < m) {
-    if (lo == 0)
-      hi++;
-    else if (hi == n - 1)
-      lo--;
-    else if (fabs(t[lo - 1] - (double)t1) <= fabs(t[hi + 1] - (double)t1))
-      lo--;
-    else
-      hi++;
-  }
+  size_t lo, hi;
+  drumca_crit_window(t, n, (double)t1, DRUMCA_CRIT_KSTAR_SAMPLES, &lo, &hi);
   double se = 0.0, sl = 0.0;
   for (size_t i = lo; i <= hi; i++)
     se += k[i];

@@ -185,6 +185,13 @@ typedef struct drumca_coarsening {
                       with themselves) */
 } drumca_coarsening;
 
+/* The window of the m samples nearest T among n >= 1 increasing times
+ * t[0..n-1] (all n when n < m): grown from the nearest sample (the earlier
+ * on a tie) towards the nearer neighbour, the earlier on a tie; its first
+ * and last index into *lo and *hi. C6's windows and version 2's. */
+void drumca_crit_window(const double *t, size_t n, double T, size_t m,
+                        size_t *lo, size_t *hi);
+
 /* Mean k* over the DRUMCA_CRIT_KSTAR_SAMPLES samples nearest t1 (the earlier
  * one on a tie) and over the last ones, from n samples t[i], k[i] in
  * increasing t. With fewer than 2 * DRUMCA_CRIT_KSTAR_SAMPLES samples, or

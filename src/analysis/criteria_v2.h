@@ -18,7 +18,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "drumca/error.h"
+#include "drumca/status.h"
 
 /* The samples averaged by a windowed reading (<k>(T), k*(T)): version 1's
  * C6 count. */

@@ -25,8 +25,8 @@ double drumca_mean_wavenumber(const double *power, size_t n, int ny) {
   return total > 0.0 ? moment / total : NAN;
 }
 
-drumca_status drumca_wavelengths(const double *rho, size_t n_samples, int ny,
-                                 double *L, drumca_error *err) {
+drumca_status drumca_mean_wavenumbers(const double *rho, size_t n_samples,
+                                      int ny, double *k, drumca_error *err) {
   if (ny < 2)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "a wavelength needs ny >= 2 slices (got %d)", ny);
@@ -38,9 +38,19 @@ drumca_status drumca_wavelengths(const double *rho, size_t n_samples, int ny,
     drumca_spectrum_compute(spec, rho + i * (size_t)ny);
     size_t nm = 0;
     const double *p = drumca_spectrum_power(spec, &nm);
-    L[i] = FIT_TWO_PI / drumca_mean_wavenumber(p, nm, ny);
+    k[i] = drumca_mean_wavenumber(p, nm, ny);
   }
   drumca_spectrum_free(spec);
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_wavelengths(const double *rho, size_t n_samples, int ny,
+                                 double *L, drumca_error *err) {
+  const drumca_status st = drumca_mean_wavenumbers(rho, n_samples, ny, L, err);
+  if (st != DRUMCA_OK)
+    return st;
+  for (size_t i = 0; i < n_samples; i++)
+    L[i] = FIT_TWO_PI / L[i];
   return DRUMCA_OK;
 }
 

@@ -35,6 +35,13 @@
  * that power is zero (a constant profile) or n < 2. */
 double drumca_mean_wavenumber(const double *power, size_t n, int ny);
 
+/* k[i] = <k> of each of the n_samples profiles rho[i * ny .. + ny]
+ * (rho_y.npy's rows), NaN for a constant profile: the one computation of
+ * <k> behind drumca_wavelengths and criteria version 2's <k>(T).
+ * DRUMCA_EINVAL when ny < 2, DRUMCA_ENOMEM (err set). */
+drumca_status drumca_mean_wavenumbers(const double *rho, size_t n_samples,
+                                      int ny, double *k, drumca_error *err);
+
 /* L[i] = 2 pi / <k> of each of the n_samples profiles rho[i * ny .. + ny]
  * (rho_y.npy's rows), NaN where <k> is. DRUMCA_EINVAL when ny < 2,
  * DRUMCA_ENOMEM (err set). */
