@@ -125,6 +125,12 @@ add_executable(test_criteria test_criteria.c)
 target_compile_options(test_criteria PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(test_criteria PRIVATE drumca_analysis PkgConfig::CMOCKA)
 add_test(NAME test_criteria COMMAND test_criteria)
+# Criteria version 2's single-run measurements on known answers and on a
+# run made by the test, against version 1's reading of the same files.
+add_executable(test_criteria_v2 test_criteria_v2.c)
+target_compile_options(test_criteria_v2 PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(test_criteria_v2 PRIVATE drumca_analysis PkgConfig::CMOCKA)
+add_test(NAME test_criteria_v2 COMMAND test_criteria_v2)
 # The wavelength fit of C6 and the seed ensembles on known answers.
 add_executable(test_analysis test_analysis.c)
 target_compile_options(test_analysis PRIVATE ${DRUMCA_WARNINGS})
@@ -179,8 +185,8 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 # cmocka tests and the format check, under a minute); `cli` runs the
 # program on small drums (seconds each); `slow` is the rest (signals,
 # kills, valgrind, sweeps, reproduce, MPI, Python: minutes).
-set_tests_properties(test_plot test_criteria test_analysis npy_vti_readers
-                     format PROPERTIES LABELS unit)
+set_tests_properties(test_plot test_criteria test_criteria_v2 test_analysis
+                     npy_vti_readers format PROPERTIES LABELS unit)
 set_tests_properties(cli completion readers readers_nonblocking plot safety
                      links install PROPERTIES LABELS cli)
 foreach(t reliability cli_valgrind reproduce sweep mpi)

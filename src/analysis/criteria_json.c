@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "criteria.h"
+#include "criteria_v2.h"
 
 /* A number for JSON: NaN and infinities become null. */
 static void add_num(cJSON *o, const char *name, double v) {
@@ -39,7 +40,60 @@ static cJSON *banding_json(const drumca_banding *b) {
   return o;
 }
 
+static cJSON *align_json(const drumca_v2_align *a) {
+  cJSON *o = cJSON_CreateObject();
+  add_num(o, "pooled", a->pooled);
+  add_num(o, "per_row", a->per_row);
+  cJSON_AddNumberToObject(o, "rows", a->rows);
+  add_num(o, "cosine", a->cosine);
+  add_num(o, "slope", a->slope);
+  return o;
+}
+
+static cJSON *face_json(const drumca_v2_face *f) {
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "slices", f->slices);
+  add_num(o, "face_h", f->face_h);
+  add_num(o, "face_b", f->face_b);
+  add_num(o, "foot_h", f->foot_h);
+  add_num(o, "foot_empty", f->foot_empty);
+  add_num(o, "foot_b", f->foot_b);
+  add_num(o, "foot_bottom_b", f->foot_bottom_b);
+  return o;
+}
+
+static cJSON *snapshot_json(const drumca_v2_snapshot *s) {
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "t", (double)s->t);
+  add_num(o, "band_fraction", s->band_fraction);
+  add_num(o, "sandwich_margin", s->sandwich_margin);
+  cJSON_AddItemToObject(o, "b_rich", face_json(&s->b_rich));
+  cJSON_AddItemToObject(o, "a_rich", face_json(&s->a_rich));
+  return o;
+}
+
+/* Version 2's single-run values but the onset, which needs the controls'
+ * U. */
+static void add_v2(cJSON *root, const drumca_v2 *v) {
+  cJSON *o = cJSON_AddObjectToObject(root, "version2");
+  cJSON *noise = cJSON_AddObjectToObject(o, "window_noise");
+  add_num(noise, "kmean", drumca_v2_window_noise(v, v->kmean));
+  add_num(noise, "kstar", drumca_v2_window_noise(v, v->kstar));
+  cJSON *al = cJSON_AddObjectToObject(o, "alignment");
+  cJSON_AddBoolToObject(al, "measured", v->maps_measured);
+  cJSON_AddItemToObject(al, "a", align_json(&v->align_a));
+  cJSON_AddItemToObject(al, "b", align_json(&v->align_b));
+  cJSON *ob = cJSON_AddObjectToObject(o, "obstruction");
+  cJSON_AddItemToObject(ob, "at100", snapshot_json(&v->at100));
+  cJSON_AddItemToObject(ob, "last", snapshot_json(&v->last));
+}
+
 char *drumca_criteria_json(const char *dir, const drumca_criteria *c) {
+  return drumca_criteria_json_v2(dir, c, NULL);
+}
+
+char *drumca_criteria_json_v2(const char *dir, const drumca_criteria *c,
+                              const drumca_v2 *v2) {
   cJSON *root = cJSON_CreateObject();
   if (root == NULL)
     return NULL;
@@ -149,6 +203,8 @@ char *drumca_criteria_json(const char *dir, const drumca_criteria *c) {
   add_num(end, "axial_index", c->axial_end);
   add_num(end, "clean_fraction", c->clean_end);
   cJSON_AddNumberToObject(end, "n_bands", c->n_bands_end);
+  if (v2 != NULL)
+    add_v2(root, v2);
 
   char *text = cJSON_Print(root);
   cJSON_Delete(root);

@@ -20,6 +20,7 @@
 #include "drumca/config.h"
 #include "analysis/criteria.h"
 #include "analysis/criteria_json.h"
+#include "analysis/criteria_v2.h"
 
 static void criteria_usage(FILE *out) {
   fputs("usage: drumca criteria RUN_DIR [--json] [--t-early T] [--t-late T] "
@@ -29,7 +30,8 @@ static void criteria_usage(FILE *out) {
         "the run in RUN_DIR and prints them, as a table or as JSON.\n"
         "\n"
         "options:\n"
-        "  --json        one JSON object instead of the table\n"
+        "  --json        one JSON object instead of the table (with criteria\n"
+        "                version 2's single-run values, \"version2\")\n"
         "  --t-early T   C2's first time: the sample nearest T (default 1000)\n"
         "  --t-late T    C2's second time (default 10000, or the run's end)\n"
         "  --t1 T        C6's early time, and the start of its wavelength\n"
@@ -182,7 +184,15 @@ int cli_criteria(int argc, char **argv) {
                                                        : CLI_EXIT_FAILURE;
   }
   if (json) {
-    char *text = drumca_criteria_json(dir, &c);
+    drumca_v2 v2;
+    const drumca_status st2 = drumca_v2_load(dir, &v2, &err);
+    if (st2 != DRUMCA_OK) {
+      cli_error("%s", err.msg);
+      return st2 == DRUMCA_EINVAL || st2 == DRUMCA_EFORMAT ? CLI_EXIT_USAGE
+                                                           : CLI_EXIT_FAILURE;
+    }
+    char *text = drumca_criteria_json_v2(dir, &c, &v2);
+    drumca_v2_free(&v2);
     if (text == NULL) {
       cli_error("out of memory formatting JSON");
       return CLI_EXIT_FAILURE;
