@@ -253,6 +253,12 @@ expect_usage_error "criteria: t-late before the default t-early" \
   "t-late 5 is not after t-early 1000 (the default)" criteria u3 --t-late 5
 "$BIN" criteria u3 --t-early 5 --t-late 10 >out.txt 2>err.txt &&
   ok "criteria: t-late after t-early" || bad "criteria --t-early 5 --t-late 10: $(cat err.txt)"
+# criteria --json: criteria version 2's single-run values as "version2",
+# version 1's keys kept (issue 22).
+"$BIN" criteria u3 --json >crit.json 2>err.txt && grep -q '"C5_fig4":' crit.json &&
+  grep -q '"version2":' crit.json && grep -q '"window_noise":' crit.json &&
+  grep -q '"alignment":' crit.json && grep -q '"obstruction":' crit.json &&
+  ok "criteria --json: a version2 object" || bad "criteria --json, version2: $(cat err.txt)"
 
 # A flag given twice is refused (it silently kept the last); a flag still
 # overrides the --config file (tested below), and a file says each key once.
