@@ -34,7 +34,9 @@
 typedef struct drumca_v2_align {
   double pooled;  /* O1: Pearson of J[1] with g[1] over every column */
   double per_row; /* O2: mean over the x with at least ny/2 occupied columns
-                     of the Pearson over y of J[1](x, .) with g[1](x, .) */
+                     of the Pearson over y of J[1](x, .) with g[1](x, .)
+                     (a row whose Pearson is undefined is left out; NaN
+                     when no row is left) */
   int rows;       /* the rows O2 averaged */
   double cosine;  /* O3: sum(J.g) / sqrt(sum|J|^2 sum|g|^2), the axial
                      components of both times DRUMCA_V2_AXIAL_WEIGHT */
@@ -98,7 +100,8 @@ double drumca_v2_onset(const drumca_v2 *v, double U);
  * NaN when none. */
 double drumca_v2_window_mean(const drumca_v2 *v, const double *x, double T);
 /* The window noise of series x (V2.0): 1 - mean(last 5) / mean(the 5
- * before those); NaN when there are fewer than 10 samples. */
+ * before those), NaN values skipped; NaN when there are fewer than 10
+ * samples, or a window has no value, or the earlier mean is 0. */
 double drumca_v2_window_noise(const drumca_v2 *v, const double *x);
 
 /* Pure parts, for known-answer tests. The alignment of one species from
@@ -106,7 +109,10 @@ double drumca_v2_window_noise(const drumca_v2 *v, const double *x);
 drumca_v2_align drumca_v2_align_of(const double *grad, const double *flux,
                                    const double *h_xy, int nx, int ny);
 /* The face readings of sigma (nx, ny, nz, C order; 0 empty, 1 A, 2 B) over
- * the slices y whose B fraction rho[y] is in [lo, hi]. */
+ * the slices y whose B fraction rho[y] is in [lo, hi] (a NaN rho[y] is in
+ * none); with no such slice, slices = 0 and every mean NaN, and a B
+ * fraction of no grains is NaN. drumca_v2_load's rho[y] is the snapshot's
+ * own, NaN for an empty slice. */
 drumca_v2_face drumca_v2_face_of(const unsigned char *sigma, int nx, int ny,
                                  int nz, const double *rho, double lo,
                                  double hi);
