@@ -490,6 +490,65 @@ static void test_relax_refuses_sectors(void **state) {
   drumca_sim_free(sim);
 }
 
+/* drumca_sim_set_params between steps: the fast and event engines, whose
+ * caches hold friction thresholds, make after the change the moves the
+ * reference makes (the same draws, the new rule); a parameter that made
+ * the state or fixes a step's attempts is refused, nothing changed. */
+static void step_n(drumca_sim *sim, int n) {
+  for (int i = 0; i < n; i++)
+    assert_int_equal(drumca_sim_step(sim, NULL), DRUMCA_OK);
+}
+
+static void test_set_params_between_steps(void **state) {
+  (void)state;
+  drumca_params p = small_params();
+  p.ny = 24;
+  drumca_sim *ref = sim_or_null(&p, NULL), *fast = sim_or_null(&p, NULL),
+             *same = sim_or_null(&p, NULL);
+  assert_non_null(ref);
+  assert_non_null(fast);
+  assert_non_null(same);
+  assert_int_equal(drumca_sim_set_engine(ref, DRUMCA_ENGINE_REFERENCE, NULL),
+                   DRUMCA_OK);
+  step_n(ref, 20);
+  step_n(fast, 20);
+  step_n(same, 20);
+  drumca_params q = p;
+  q.fbb = 0.2;
+  q.fab = 0.9;
+  q.friction_side = DRUMCA_FRICTION_UPHILL;
+  q.x_wall = DRUMCA_WALL_B;
+  assert_int_equal(drumca_sim_set_params(ref, &q, NULL), DRUMCA_OK);
+  assert_int_equal(drumca_sim_set_params(fast, &q, NULL), DRUMCA_OK);
+  assert_true(drumca_sim_params(fast)->fbb == 0.2);
+  step_n(ref, 30);
+  step_n(fast, 30);
+  step_n(same, 30);
+  const size_t cells = (size_t)p.nx * (size_t)p.ny * (size_t)p.nz;
+  assert_memory_equal(ref->lat->sigma, fast->lat->sigma, cells);
+  assert_int_equal(ref->accepted, fast->accepted);
+  assert_true(memcmp(fast->lat->sigma, same->lat->sigma, cells) != 0);
+
+  const drumca_rng rng = fast->rng;
+  drumca_params bad = q;
+  bad.nx = 8;
+  drumca_error err;
+  assert_int_equal(drumca_sim_set_params(fast, &bad, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "the sizes cannot change"));
+  bad = q;
+  bad.r = 4;
+  assert_int_equal(drumca_sim_set_params(fast, &bad, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "r cannot change"));
+  bad = q;
+  bad.fbb = -1;
+  assert_int_equal(drumca_sim_set_params(fast, &bad, &err), DRUMCA_EINVAL);
+  assert_true(drumca_sim_params(fast)->fbb == 0.2);
+  assert_memory_equal(&fast->rng, &rng, sizeof rng);
+  drumca_sim_free(ref);
+  drumca_sim_free(fast);
+  drumca_sim_free(same);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_invariants_on_random_parameters),
@@ -507,6 +566,7 @@ int main(void) {
       cmocka_unit_test(test_relax_rest_on_random_parameters),
       cmocka_unit_test(test_relax_overflow),
       cmocka_unit_test(test_relax_refuses_sectors),
+      cmocka_unit_test(test_set_params_between_steps),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -118,6 +118,19 @@ void drumca_sim_free(drumca_sim *sim);
 drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
                                     drumca_error *err);
 
+/* Replaces, between steps, the parameters that only the slide rule reads:
+ * the frictions faa, fab and fbb, friction-side, self-term, x-wall and
+ * floor (the slide rule's table is rebuilt, the engine's caches read anew
+ * from the lattice as it is). Every other member of p must equal the
+ * simulation's: the sizes, h0 and fill, lambda and the seed made the
+ * initial state; end-wall shapes the sectors and the averages; r,
+ * slide-unit and relax-cap fix the attempts a step makes, which a
+ * checkpoint ties to t (checkpoint.h). DRUMCA_EINVAL with err naming the
+ * first bad or fixed parameter, and nothing changed; DRUMCA_ENOMEM when
+ * the engine cannot refresh its caches, the old parameters then kept. */
+drumca_status drumca_sim_set_params(drumca_sim *sim, const drumca_params *p,
+                                    drumca_error *err);
+
 /* Switches to the sector mode (k >= 1 sectors) or back to serial updating
  * (k = 0). In the sector mode the axis is cut into k slabs of near-equal
  * width; each sweep of a step updates the slabs of one colour (even or odd

@@ -132,6 +132,41 @@ drumca_status drumca_sim_set_engine(drumca_sim *sim, drumca_engine engine,
   return DRUMCA_OK;
 }
 
+drumca_status drumca_sim_set_params(drumca_sim *sim, const drumca_params *p,
+                                    drumca_error *err) {
+  drumca_status st = drumca_params_validate(p, err);
+  if (st != DRUMCA_OK)
+    return st;
+  const drumca_params *q = &sim->params;
+  const char *fixed =
+      p->nx != q->nx || p->ny != q->ny || p->nz != q->nz ? "the sizes"
+      : drumca_params_h0(p) != drumca_params_h0(q)       ? "h0 (or fill)"
+      : p->lambda != q->lambda                           ? "lambda"
+      : p->seed != q->seed                               ? "seed"
+      : p->end_wall != q->end_wall                       ? "end-wall"
+      : p->r != q->r                                     ? "r"
+      : p->slide_unit != q->slide_unit                   ? "slide-unit"
+      : p->relax_cap != q->relax_cap                     ? "relax-cap"
+                                                         : NULL;
+  if (fixed != NULL)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s cannot change once the simulation is made; only "
+                       "faa, fab, fbb, friction-side, self-term, x-wall and "
+                       "floor can",
+                       fixed);
+  const drumca_params old = sim->params;
+  sim->params = *p;
+  drumca_rules_init(&sim->rules, p);
+  st = sim->ops->prime(sim, err);
+  if (st != DRUMCA_OK) {
+    sim->params = old;
+    drumca_rules_init(&sim->rules, &old);
+    drumca_error ignored;
+    (void)sim->ops->prime(sim, &ignored);
+  }
+  return st;
+}
+
 drumca_status drumca_sim_enable_flux(drumca_sim *sim, drumca_error *err) {
   if (sim->flux != NULL)
     return DRUMCA_OK;
