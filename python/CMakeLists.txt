@@ -1,9 +1,13 @@
-# The Python module `drumca` (python/README.md): python/drumcamodule.c over
-# the static libdrumca, built as drumca.<SOABI>.so in this build directory
-# (e.g. build/python/drumca.cpython-311-x86_64-linux-gnu.so).
-Python3_add_library(drumca_python MODULE WITH_SOABI drumcamodule.c)
-set_target_properties(drumca_python PROPERTIES OUTPUT_NAME drumca
-  C_VISIBILITY_PRESET hidden)
+# The Python package `drumca` (python/README.md): python/drumca/__init__.py
+# over the C extension drumca._drumca (python/_drumcamodule.c, on the static
+# libdrumca), laid out as an importable package in this build directory:
+# build/python/drumca/{__init__.py,_drumca.<SOABI>.so}, so that
+# PYTHONPATH=build/python imports it. (pip builds the same package from
+# pyproject.toml and setup.py at the root.)
+Python3_add_library(drumca_python MODULE WITH_SOABI _drumcamodule.c)
+set_target_properties(drumca_python PROPERTIES OUTPUT_NAME _drumca
+  C_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/drumca)
 target_link_libraries(drumca_python PRIVATE drumca Python3::NumPy)
 # drumca.load reads a run directory through libdrumca's reader
 # (src/io/rundir_read.h), one of the library's private headers.
@@ -11,22 +15,41 @@ target_include_directories(drumca_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The project's warnings, all of them: Python's and numpy's headers are
 # system headers (-isystem), so their own code does not warn.
 target_compile_options(drumca_python PRIVATE ${DRUMCA_WARNINGS})
+configure_file(drumca/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/drumca/__init__.py
+               COPYONLY)
 
-# Where `cmake --install` puts the module, relative to the prefix:
-# Debian's python3 reads <prefix>/lib/python3/dist-packages for prefix /usr
-# (other prefixes: add the directory to PYTHONPATH).
-set(DRUMCA_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-    "Install directory of the Python module, relative to the prefix")
+# Where `cmake --install` puts the package, relative to the prefix: the
+# directory under CMAKE_INSTALL_PREFIX that the target Python searches, as
+# its sysconfig names it (Debian's python3: lib/python3/dist-packages for
+# /usr, lib/python3.X/dist-packages for /usr/local), else its posix_prefix
+# scheme's (lib/python3.X/site-packages: add it to PYTHONPATH).
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/install_dir.py
+          ${CMAKE_INSTALL_PREFIX}
+  OUTPUT_VARIABLE DRUMCA_PYTHON_DEFAULT_DIR OUTPUT_STRIP_TRAILING_WHITESPACE
+  RESULT_VARIABLE DRUMCA_PYTHON_DIR_RC)
+if(NOT DRUMCA_PYTHON_DIR_RC EQUAL 0 OR DRUMCA_PYTHON_DEFAULT_DIR STREQUAL "")
+  message(FATAL_ERROR "drumca: ${Python3_EXECUTABLE} could not name its "
+          "package directory under ${CMAKE_INSTALL_PREFIX}")
+endif()
+set(DRUMCA_PYTHON_INSTALL_DIR "${DRUMCA_PYTHON_DEFAULT_DIR}" CACHE STRING
+    "Install directory of the Python package, relative to the prefix")
 install(TARGETS drumca_python
-        LIBRARY DESTINATION ${DRUMCA_PYTHON_INSTALL_DIR})
+        LIBRARY DESTINATION ${DRUMCA_PYTHON_INSTALL_DIR}/drumca)
+install(FILES drumca/__init__.py
+        DESTINATION ${DRUMCA_PYTHON_INSTALL_DIR}/drumca)
+message(STATUS "drumca: the Python package installs to "
+        "<prefix>/${DRUMCA_PYTHON_INSTALL_DIR}")
 
 if(DRUMCA_TESTS)
+  # Run from the build's package directory, so that `import drumca` finds
+  # the built package (with its extension), not python/drumca/.
   add_test(NAME python
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                   ${CMAKE_CURRENT_SOURCE_DIR}/test_drumca.py
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python PROPERTIES ENVIRONMENT
-    "PYTHONPATH=$<TARGET_FILE_DIR:drumca_python>;DRUMCA_BIN=$<TARGET_FILE:drumca_cli>;DRUMCA_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;PYTHONDONTWRITEBYTECODE=1"
+    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DRUMCA_BIN=$<TARGET_FILE:drumca_cli>;DRUMCA_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;PYTHONDONTWRITEBYTECODE=1"
     LABELS slow)
 endif()
 
@@ -53,7 +76,7 @@ print("ok: %s is a PNG of %d bytes" % (out, size))
 ]=] ${CMAKE_BINARY_DIR}/rho_yt.png
                      ${PROJECT_SOURCE_DIR}/examples/python/rho_yt.py)
     set_tests_properties(python_example PROPERTIES ENVIRONMENT
-      "PYTHONPATH=$<TARGET_FILE_DIR:drumca_python>;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig;PYTHONDONTWRITEBYTECODE=1"
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig;PYTHONDONTWRITEBYTECODE=1"
       LABELS cli)
   else()
     message(STATUS "drumca: test python_example OFF (matplotlib does not import)")

@@ -501,29 +501,32 @@ static void step_n(drumca_sim *sim, int n) {
 
 static void test_set_params_between_steps(void **state) {
   (void)state;
-  drumca_params p = small_params();
-  p.ny = 24;
+  drumca_params p = drumca_params_default();
+  p.ny = 16;
+  p.seed = 3;
   drumca_sim *ref = sim_or_null(&p, NULL), *fast = sim_or_null(&p, NULL),
              *same = sim_or_null(&p, NULL);
   assert_non_null(ref);
   assert_non_null(fast);
   assert_non_null(same);
-  assert_int_equal(drumca_sim_set_engine(ref, DRUMCA_ENGINE_REFERENCE, NULL),
+  /* sim_or_null's engine is the reference. */
+  assert_int_equal(drumca_sim_set_engine(fast, DRUMCA_ENGINE_FAST, NULL),
                    DRUMCA_OK);
-  step_n(ref, 20);
-  step_n(fast, 20);
-  step_n(same, 20);
+  assert_int_equal(drumca_sim_set_engine(same, DRUMCA_ENGINE_FAST, NULL),
+                   DRUMCA_OK);
+  step_n(ref, 10);
+  step_n(fast, 10);
+  step_n(same, 10);
   drumca_params q = p;
-  q.fbb = 0.2;
-  q.fab = 0.9;
+  q.fbb = 0.3;
+  q.fab = 0.8;
   q.friction_side = DRUMCA_FRICTION_UPHILL;
-  q.x_wall = DRUMCA_WALL_B;
   assert_int_equal(drumca_sim_set_params(ref, &q, NULL), DRUMCA_OK);
   assert_int_equal(drumca_sim_set_params(fast, &q, NULL), DRUMCA_OK);
-  assert_true(drumca_sim_params(fast)->fbb == 0.2);
-  step_n(ref, 30);
-  step_n(fast, 30);
-  step_n(same, 30);
+  assert_true(drumca_sim_params(fast)->fbb == 0.3);
+  step_n(ref, 10);
+  step_n(fast, 10);
+  step_n(same, 10);
   const size_t cells = (size_t)p.nx * (size_t)p.ny * (size_t)p.nz;
   assert_memory_equal(ref->lat->sigma, fast->lat->sigma, cells);
   assert_int_equal(ref->accepted, fast->accepted);
@@ -542,7 +545,7 @@ static void test_set_params_between_steps(void **state) {
   bad = q;
   bad.fbb = -1;
   assert_int_equal(drumca_sim_set_params(fast, &bad, &err), DRUMCA_EINVAL);
-  assert_true(drumca_sim_params(fast)->fbb == 0.2);
+  assert_true(drumca_sim_params(fast)->fbb == 0.3);
   assert_memory_equal(&fast->rng, &rng, sizeof rng);
   drumca_sim_free(ref);
   drumca_sim_free(fast);

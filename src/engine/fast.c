@@ -146,7 +146,6 @@ drumca_status drumca_fast_alloc(const drumca_sim *sim, drumca_fast **out,
     f->off[d] = (d / 3) * (int64_t)f->stride + (d % 3) - 1;
   f->ny_inverse = UINT64_MAX / (uint64_t)lat->ny;
   f->stride_inverse = UINT64_MAX / (uint64_t)f->stride;
-  fill_tables(f, &sim->rules);
   drumca_fast_reload(f, sim);
   *out = f;
   return DRUMCA_OK;
@@ -171,8 +170,11 @@ static void copy_heights(drumca_fast *f, const drumca_sim *sim, int y_lo,
   }
 }
 
-/* Copies the heights and sets the ghosts; clears the threshold cache. */
+/* Fills the friction tables from the rules (which drumca_sim_set_params
+ * may have changed), copies the heights and sets the ghosts; clears the
+ * threshold cache. */
 void drumca_fast_reload(drumca_fast *f, const drumca_sim *sim) {
+  fill_tables(f, &sim->rules);
   const size_t n = ((size_t)f->nx + 2) * f->stride;
   for (size_t i = 0; i < n; i++)
     f->cells[i] = (fast_cell){GHOST_HEIGHT, 0};

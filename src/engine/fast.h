@@ -50,9 +50,10 @@ void drumca_fast_rotate_forget(drumca_fast *fast, const drumca_sim *sim,
 void drumca_fast_rotate_slices(drumca_fast *fast, drumca_sim *sim, int y_lo,
                                int y_hi);
 
-/* Re-reads every height from sim->lat and forgets every cached friction
- * threshold: to be called after anything but drumca_fast_slides changed the
- * lattice (the rotation). */
+/* Re-reads every height from sim->lat, forgets every cached friction
+ * threshold and fills the friction tables from sim->rules anew: to be
+ * called after anything but drumca_fast_slides changed the lattice, or the
+ * rules changed (drumca_sim_set_params). */
 void drumca_fast_reload(drumca_fast *fast, const drumca_sim *sim);
 
 /* As drumca_fast_reload for the slices y_lo <= y < y_hi only (after

@@ -119,15 +119,20 @@ def test_matches_cli(workdir, name, kwargs, flags):
     assert r.tobytes() == rho[-1].tobytes()
 
 
-def test_observe_accepted_since_previous():
+def test_observe_has_no_side_effect():
     sim = drumca.Sim(nx=10, ny=16, seed=3)
     assert sim.observe()["accepted"] == 0
     sim.step(3)
     a = sim.observe()["accepted"]
     assert a == sim.accepted > 0
+    assert sim.observe() == sim.observe()
+    assert sim.mark("three") == 3
     sim.step(2)
-    assert sim.observe()["accepted"] == sim.accepted - a
-    assert sim.observe()["accepted"] == 0
+    assert sim.observe()["accepted"] == sim.accepted
+    assert sim.observe(since="three")["accepted"] == sim.accepted - a
+    assert sim.observe(since="three")["accepted"] == sim.accepted - a
+    with pytest.raises(KeyError, match="no mark"):
+        sim.observe(since="nowhere")
 
 
 @pytest.mark.parametrize("kwargs,word", [
@@ -135,8 +140,8 @@ def test_observe_accepted_since_previous():
     (dict(fbb=-1), "fbb"),
     (dict(engine="bogus"), "engine"),
     (dict(lambda_=1.5), "lambda"),
-    (dict(end_wall="nowhere"), "end-wall"),
-    (dict(nx=10.0), "nx"),
+    (dict(end_wall="nowhere"), "end_wall"),
+    (dict(nx=10.5), "nx"),
     (dict(preset="bogus"), "preset"),
     (dict(ny=8, sectors=3), "sector"),
     (dict(ny=32, sectors=2, engine="event"), "runs serially"),
@@ -373,14 +378,19 @@ def test_load(workdir):
     out = load_run(workdir, "load")
     d = drumca.load(out)
     with open(os.path.join(out, "run.json")) as f:
-        assert d["run"] == json.load(f)
+        j = json.load(f)
+    j["parameters"]["seed"] = int(j["parameters"]["seed"])
+    assert d["run"] == j
     assert d["run"]["parameters"]["ny"] == 16
     ts = read_csv_columns(os.path.join(out, "timeseries.csv"))
     assert list(d["timeseries"].keys()) == COLUMNS == list(ts.keys())
     for k in COLUMNS:
         a = d["timeseries"][k]
-        assert a.dtype == np.float64 and a.shape == (5,)
+        want = np.int64 if k in INT_COLUMNS else np.float64
+        assert a.dtype == want and a.shape == (5,), k
         assert np.array_equal(a, ts[k]), k
+    assert type(d["run"]["parameters"]["seed"]) is int
+    assert d["run"]["parameters"]["seed"] == 3
     rho = d["rho_y"]
     assert rho.dtype == np.float32 and rho.shape == (5, 16)
     assert np.array_equal(rho, np.load(os.path.join(out, "rho_y.npy")))
@@ -449,7 +459,9 @@ def test_load_errors(workdir):
     with pytest.raises(ValueError):
         drumca.load_snapshot(out, -1)
     with pytest.raises(TypeError):
-        drumca.load_snapshot(out, 1.0)
+        drumca.load_snapshot(out, "1")
+    with pytest.raises(ValueError):
+        drumca.load_snapshot(out, 1.5)
     with pytest.raises(TypeError):
         drumca.load(None)
 

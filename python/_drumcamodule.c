@@ -1,7 +1,9 @@
 /*
- * drumcamodule.c: the Python module `drumca` (python/README.md), a thin
- * layer over libdrumca's C API (sim.h, config.h, observe.h) and its reader
- * of a run directory (src/io/rundir_read.h).
+ * _drumcamodule.c: drumca._drumca, the C part of the Python package drumca
+ * (python/README.md; python/drumca/__init__.py is the Python part that
+ * users call), a thin layer over libdrumca's C API (sim.h, config.h,
+ * observe.h, checkpoint.h, run.h) and its reader of a run directory
+ * (src/io/rundir_read.h).
  *
  * A Sim is set up exactly as `drumca run` sets up one process
  * (src/cli/run_args.c, src/run/run_part.c run_part_start): every keyword is
@@ -16,7 +18,10 @@
  * base is the SimObject, so the lattice outlives them; `busy` is set (with
  * the GIL held) while a call works on the sim without the GIL, and every
  * call that touches the sim refuses to run while it is set; __init__ runs
- * once (a second call would free memory that views may still show).
+ * once (a second call would free memory that views may still show). A
+ * borrowed SimObject (the view a run's callback gets) shows a run's sim
+ * without owning it: it never steps or changes it, its arrays are copies,
+ * and it forgets the sim (sim NULL, `ended`) before the run is freed.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -35,11 +40,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "drumca/averages.h"
+#include "drumca/checkpoint.h"
 #include "drumca/config.h"
 #include "drumca/observe.h"
 #include "drumca/run.h"
 #include "drumca/sim.h"
 #include "drumca/status.h"
+#include "drumca/version.h"
 #include "io/rundir_read.h"
 
 static PyObject *drumca_overflow_error; /* drumca.OverflowError */
@@ -47,9 +55,13 @@ static PyObject *drumca_overflow_error; /* drumca.OverflowError */
 typedef struct {
   PyObject_HEAD drumca_sim *sim;
   drumca_observer *obs;
-  uint64_t accepted_at_last_observe;
+  int threads; /* of the sector mode, resolved (>= 1) */
   bool busy;
+  bool borrowed; /* a run's sim, shown to its callback */
+  bool ended;    /* a borrowed sim whose run has ended */
 } SimObject;
+
+static PyTypeObject SimType;
 
 /* The keywords are the settings of config.h's table, so that a setting
  * added there is a keyword here too: its flag's name with '_' for '-'
@@ -72,6 +84,8 @@ static bool takes(const drumca_setting_info *s, bool run) {
 /* The setting of keyword k for Sim() (or run(), when `run`); NULL when it
  * takes no such keyword. */
 static const char *setting_of(const char *k, bool run) {
+  if (strcmp(k, "config") == 0)
+    return "config"; /* the INI file, read before the keywords */
   const drumca_setting_info *s;
   char kw[64];
   for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++) {
@@ -217,6 +231,21 @@ static int config_from_kwargs(drumca_config *cfg, PyObject *kwargs,
     PyErr_SetString(PyExc_ValueError, "give h0 or fill, not both");
     return -1;
   }
+  /* The file first, so that the keywords adjust what it sets. */
+  PyObject *ini = PyDict_GetItemString(kwargs, "config");
+  if (ini != NULL && ini != Py_None) {
+    PyObject *path = NULL;
+    if (!PyUnicode_FSConverter(ini, &path))
+      return -1;
+    drumca_error err = {{0}};
+    const drumca_status st =
+        drumca_config_load_ini(cfg, PyBytes_AS_STRING(path), &err);
+    Py_DECREF(path);
+    if (st != DRUMCA_OK) {
+      raise_status(st, &err);
+      return -1;
+    }
+  }
   /* In table order: the preset first, as `drumca run` does, so that the
    * single settings adjust the reading it sets. */
   const drumca_setting_info *s;
@@ -289,21 +318,29 @@ static int Sim_init(SimObject *self, PyObject *args, PyObject *kwargs) {
     return -1;
   self->sim = sim;
   self->obs = obs;
-  self->accepted_at_last_observe = 0;
+  self->threads = cfg.threads;
   return 0;
 }
 
 static void Sim_dealloc(SimObject *self) {
+  if (self->borrowed)
+    self->sim = NULL; /* the run's */
   Sim_release(self);
   Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
+/* Raises RuntimeError for a Sim without a sim; NULL. */
+static void *no_sim(const SimObject *self) {
+  PyErr_SetString(PyExc_RuntimeError,
+                  self->ended ? "this Sim showed a run that has ended"
+                              : "Sim is not initialised");
+  return NULL;
+}
+
 /* The sim, or NULL with an exception when there is none or it is busy. */
 static drumca_sim *usable(SimObject *self) {
-  if (self->sim == NULL) {
-    PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
-    return NULL;
-  }
+  if (self->sim == NULL)
+    return no_sim(self);
   if (self->busy) {
     PyErr_SetString(PyExc_RuntimeError, "Sim is busy in another thread");
     return NULL;
@@ -323,6 +360,13 @@ static PyObject *Sim_step(SimObject *self, PyObject *args, PyObject *kwargs) {
   drumca_sim *sim = usable(self);
   if (sim == NULL)
     return NULL;
+  if (self->borrowed) {
+    PyErr_SetString(PyExc_RuntimeError,
+                    "step: this Sim shows the run that drumca.run is "
+                    "writing, which makes its own steps (return True from "
+                    "the callback to stop the run)");
+    return NULL;
+  }
   self->busy = true;
   for (long i = 0; i < n; i++) {
     drumca_error err = {{0}};
@@ -349,8 +393,7 @@ static PyObject *Sim_observe(SimObject *self, PyObject *Py_UNUSED(ignored)) {
   drumca_sample s;
   drumca_observe(self->obs, drumca_sim_lattice(sim), &s);
   s.t = drumca_sim_t(sim);
-  s.accepted = drumca_sim_accepted(sim) - self->accepted_at_last_observe;
-  self->accepted_at_last_observe = drumca_sim_accepted(sim);
+  s.accepted = drumca_sim_accepted(sim);
   return Py_BuildValue(
       "{s:l,s:K,s:d,s:d,s:d,s:d,s:i,s:d,s:d,s:i}", "t", s.t, "accepted",
       (unsigned long long)s.accepted, "surface_b_fraction",
@@ -383,6 +426,12 @@ static PyObject *lattice_view(SimObject *self, int nd, npy_intp *dims, int type,
       PyArray_New(&PyArray_Type, nd, dims, type, NULL, data, 0, 0, NULL);
   if (arr == NULL)
     return NULL;
+  if (self->borrowed) {
+    /* The run frees its lattice when it ends: a view would outlive it. */
+    PyObject *copy = PyArray_NewCopy((PyArrayObject *)arr, NPY_CORDER);
+    Py_DECREF(arr);
+    return copy;
+  }
   PyArray_CLEARFLAGS((PyArrayObject *)arr, NPY_ARRAY_WRITEABLE);
   Py_INCREF(self);
   if (PyArray_SetBaseObject((PyArrayObject *)arr, (PyObject *)self) < 0) {
@@ -393,47 +442,162 @@ static PyObject *lattice_view(SimObject *self, int nd, npy_intp *dims, int type,
 }
 
 static PyObject *Sim_get_sigma(SimObject *self, void *Py_UNUSED(closure)) {
-  if (self->sim == NULL) {
-    PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
-    return NULL;
-  }
+  if (self->sim == NULL)
+    return no_sim(self);
   const drumca_lattice *lat = drumca_sim_lattice(self->sim);
   npy_intp dims[3] = {lat->nx, lat->ny, lat->nz};
   return lattice_view(self, 3, dims, NPY_UINT8, lat->sigma);
 }
 
 static PyObject *Sim_get_heights(SimObject *self, void *Py_UNUSED(closure)) {
-  if (self->sim == NULL) {
-    PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
-    return NULL;
-  }
+  if (self->sim == NULL)
+    return no_sim(self);
   const drumca_lattice *lat = drumca_sim_lattice(self->sim);
   npy_intp dims[2] = {lat->nx, lat->ny};
   return lattice_view(self, 2, dims, NPY_INT32, lat->h);
 }
 
 static PyObject *Sim_get_t(SimObject *self, void *Py_UNUSED(closure)) {
-  if (self->sim == NULL) {
-    PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
-    return NULL;
-  }
+  if (self->sim == NULL)
+    return no_sim(self);
   return PyLong_FromLong(drumca_sim_t(self->sim));
 }
 
 static PyObject *Sim_get_accepted(SimObject *self, void *Py_UNUSED(closure)) {
-  if (self->sim == NULL) {
-    PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
-    return NULL;
-  }
+  if (self->sim == NULL)
+    return no_sim(self);
   return PyLong_FromUnsignedLongLong(drumca_sim_accepted(self->sim));
 }
 
 static PyObject *Sim_get_attempts(SimObject *self, void *Py_UNUSED(closure)) {
-  if (self->sim == NULL) {
-    PyErr_SetString(PyExc_RuntimeError, "Sim is not initialised");
+  if (self->sim == NULL)
+    return no_sim(self);
+  return PyLong_FromUnsignedLongLong(drumca_sim_attempts(self->sim));
+}
+
+/* The settings a Sim runs as a config (its parameters, engine, sectors and
+ * threads; a run's settings left at their defaults). */
+static void config_of(const SimObject *self, drumca_config *cfg) {
+  drumca_config_init(cfg);
+  cfg->model = *drumca_sim_params(self->sim);
+  cfg->engine = drumca_sim_engine(self->sim);
+  cfg->sectors = drumca_sim_sectors(self->sim);
+  cfg->threads = self->threads;
+}
+
+/* {keyword: text or None} of the model's settings (the preset, not a
+ * value, left out), and the run's too when `run`, as drumca_config_get
+ * writes them. */
+static PyObject *settings_dict(const drumca_config *cfg, bool run) {
+  PyObject *d = PyDict_New();
+  const drumca_setting_info *s;
+  for (size_t i = 0; d != NULL && (s = drumca_config_setting(i)) != NULL; i++) {
+    if ((s->group != DRUMCA_SETTING_MODEL &&
+         (!run || s->group != DRUMCA_SETTING_RUN)) ||
+        strcmp(s->name, "preset") == 0)
+      continue;
+    char kw[64], buf[256];
+    keyword_of(s, kw, sizeof kw);
+    PyObject *v = drumca_config_get(cfg, s->name, buf, sizeof buf)
+                      ? PyUnicode_FromString(buf)
+                      : Py_NewRef(Py_None);
+    if (v == NULL || PyDict_SetItemString(d, kw, v) < 0)
+      Py_CLEAR(d);
+    Py_XDECREF(v);
+  }
+  return d;
+}
+
+static PyObject *Sim_settings(SimObject *self, PyObject *Py_UNUSED(ignored)) {
+  if (usable(self) == NULL)
+    return NULL;
+  drumca_config cfg;
+  config_of(self, &cfg);
+  PyObject *d = settings_dict(&cfg, false);
+  drumca_config_free(&cfg);
+  return d;
+}
+
+/* sim._set(**settings): the slide rule's parameters and the engine, changed
+ * between steps (drumca_sim_set_params); the keywords are Sim's. */
+static PyObject *Sim_set(SimObject *self, PyObject *args, PyObject *kwargs) {
+  if (PyTuple_GET_SIZE(args) != 0) {
+    PyErr_SetString(PyExc_TypeError, "set() takes keyword arguments only");
     return NULL;
   }
-  return PyLong_FromUnsignedLongLong(drumca_sim_attempts(self->sim));
+  drumca_sim *sim = usable(self);
+  if (sim == NULL)
+    return NULL;
+  if (self->borrowed) {
+    PyErr_SetString(PyExc_RuntimeError,
+                    "set: a run writing its directory cannot record a change "
+                    "of parameters; change them on a Sim of your own "
+                    "(Sim.from_run) or start a new run");
+    return NULL;
+  }
+  drumca_config cfg;
+  config_of(self, &cfg);
+  int rc = config_from_kwargs(&cfg, kwargs, "set", false);
+  drumca_error err = {{0}};
+  drumca_status st = DRUMCA_OK;
+  if (rc == 0 && (cfg.sectors != drumca_sim_sectors(sim) ||
+                  cfg.threads != self->threads)) {
+    PyErr_SetString(PyExc_ValueError,
+                    "set: sectors and threads cannot change once the "
+                    "simulation is made");
+    rc = -1;
+  }
+  if (rc == 0) {
+    st = drumca_sim_set_params(sim, &cfg.model, &err);
+    if (st == DRUMCA_OK && cfg.engine != drumca_sim_engine(sim))
+      st = drumca_sim_set_engine(sim, cfg.engine, &err);
+    if (st != DRUMCA_OK) {
+      raise_status(st, &err);
+      rc = -1;
+    }
+  }
+  drumca_config_free(&cfg);
+  if (rc < 0)
+    return NULL;
+  Py_RETURN_NONE;
+}
+
+/* sim._save_dir(dir): DIR/checkpoint.bin of the Sim, as a run that ends at
+ * this step with nothing written (no samples, snapshots or averages). */
+static PyObject *Sim_save_dir(SimObject *self, PyObject *arg) {
+  drumca_sim *sim = usable(self);
+  if (sim == NULL)
+    return NULL;
+  PyObject *dir = NULL;
+  if (!PyUnicode_FSConverter(arg, &dir))
+    return NULL;
+  drumca_config cfg;
+  config_of(self, &cfg);
+  cfg.steps = drumca_sim_t(sim);
+  cfg.sample_every = 1;
+  cfg.average_from = 0;
+  const drumca_lattice *lat = drumca_sim_lattice(sim);
+  drumca_error err = {{0}};
+  drumca_observer *obs = NULL;
+  drumca_averages *avg = NULL;
+  drumca_status st = drumca_observer_new(lat->nx, lat->ny, &obs, &err);
+  if (st == DRUMCA_OK)
+    st = drumca_averages_new(lat->nx, lat->ny,
+                             cfg.model.end_wall == DRUMCA_WALL_PERIODIC, &avg,
+                             &err);
+  const drumca_checkpoint_marks marks = {0, 0, 0, 0, 0};
+  if (st == DRUMCA_OK)
+    st = drumca_checkpoint_write(PyBytes_AS_STRING(dir), &cfg, sim, obs, avg,
+                                 &marks, &err);
+  drumca_averages_free(avg);
+  drumca_observer_free(obs);
+  drumca_config_free(&cfg);
+  Py_DECREF(dir);
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return NULL;
+  }
+  Py_RETURN_NONE;
 }
 
 static PyMethodDef Sim_methods[] = {
@@ -444,11 +608,16 @@ static PyMethodDef Sim_methods[] = {
      "KeyboardInterrupt after the current step on Ctrl-C."},
     {"observe", (PyCFunction)Sim_observe, METH_NOARGS,
      "observe()\n--\n\nThe columns of a timeseries.csv row for the current "
-     "state, as a dict; accepted counts the slides since the previous "
-     "observe() (or since step 0)."},
+     "state, as a dict; accepted counts the slides since step 0."},
     {"rho_y", (PyCFunction)Sim_rho_y, METH_NOARGS,
      "rho_y()\n--\n\nrho(y), the B fraction of each slice, as a new float32 "
      "array (ny,)."},
+    {"_settings", (PyCFunction)Sim_settings, METH_NOARGS,
+     "{keyword: text or None}: the settings as the library writes them."},
+    {"_set", (PyCFunction)(void (*)(void))Sim_set, METH_VARARGS | METH_KEYWORDS,
+     "Changes the slide rule's parameters or the engine between steps."},
+    {"_save_dir", (PyCFunction)Sim_save_dir, METH_O,
+     "Writes DIR/checkpoint.bin of this state."},
     {NULL, NULL, 0, NULL}};
 
 static PyGetSetDef Sim_getset[] = {
@@ -466,21 +635,13 @@ static PyGetSetDef Sim_getset[] = {
     {NULL, NULL, NULL, NULL, NULL}};
 
 static PyTypeObject SimType = {
-    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "drumca.Sim",
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "drumca._drumca.Sim",
     .tp_basicsize = sizeof(SimObject),
     .tp_itemsize = 0,
     .tp_dealloc = (destructor)Sim_dealloc,
-    .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "Sim(*, nx=10, ny=200, nz=40, h0=None, fill=None, faa=0.4, "
-              "fab=0.44, fbb=1.0, r=30, lambda_=0.5, seed=1, end_wall='B', "
-              "x_wall='empty', floor='empty', slide_unit='sweep', "
-              "relax_cap=1000, friction_side=..., self_term=True, "
-              "engine='fast', sectors=0, "
-              "threads=1, preset=None)\n--\n\n"
-              "A rotating-drum simulation set up as `drumca run` sets it up. "
-              "Keywords are the run flags with '_' for '-' (lambda_ for "
-              "--lambda); None or an omitted keyword keeps the default. "
-              "ValueError carries the library's message.",
+    .tp_flags = Py_TPFLAGS_DEFAULT | Py_TPFLAGS_BASETYPE,
+    .tp_doc = "The C part of drumca.Sim (python/drumca/__init__.py): a "
+              "simulation set up as `drumca run` sets it up.",
     .tp_methods = Sim_methods,
     .tp_getset = Sim_getset,
     .tp_init = (initproc)Sim_init,
@@ -795,14 +956,137 @@ static int run_stop(void *ctx) {
   return stop ? SIGINT : 0;
 }
 
+/* A borrowed SimObject of type `type` (Sim or a subclass: the Python
+ * layer's drumca.Sim) that shows the run's sim to its callback, or NULL
+ * with an exception. */
+static SimObject *run_view(drumca_run *run, PyTypeObject *type) {
+  SimObject *v = (SimObject *)type->tp_alloc(type, 0);
+  if (v == NULL)
+    return NULL;
+  const drumca_sim *sim = drumca_run_sim(run);
+  const drumca_lattice *lat = drumca_sim_lattice(sim);
+  drumca_error err = {{0}};
+  const drumca_status st = drumca_observer_new(lat->nx, lat->ny, &v->obs, &err);
+  if (st != DRUMCA_OK) {
+    Py_DECREF(v);
+    raise_status(st, &err);
+    return NULL;
+  }
+  /* Never written through: step and set refuse a borrowed sim. */
+  v->sim = (drumca_sim *)(uintptr_t)sim;
+  v->borrowed = true;
+  v->threads = drumca_run_config(run)->threads;
+  return v;
+}
+
+/* Steps run to its end (or a stop: Ctrl-C, an exception or a callback
+ * that returns true), calling callback(view) every `every` steps when it
+ * is not None, then finishes and frees it. Returns "completed" or
+ * "interrupted", or NULL with the exception that stopped it (the run then
+ * finished, with a checkpoint to resume from) or of the failure. */
+static PyObject *drive_run(drumca_run *run, PyObject *callback, long every,
+                           PyTypeObject *view_type) {
+  SimObject *view = NULL;
+  if (callback != Py_None && (view = run_view(run, view_type)) == NULL) {
+    drumca_error e1 = {{0}}, e2 = {{0}};
+    (void)drumca_run_finish(run, DRUMCA_ENOMEM, &e1, &e2);
+    drumca_run_free(run);
+    return NULL;
+  }
+  const drumca_run_hooks hooks = {run_stop, NULL, NULL};
+  drumca_error err = {{0}};
+  drumca_status st = DRUMCA_OK;
+  bool stop = false;
+  do {
+    const long t = drumca_run_t(run);
+    const long n = view != NULL ? every - t % every : drumca_run_steps(run) - t;
+    Py_BEGIN_ALLOW_THREADS st = drumca_run_step(run, n, &hooks, &err);
+    Py_END_ALLOW_THREADS if (st != DRUMCA_OK || PyErr_Occurred() ||
+                             drumca_run_stop_reason(run) != 0) break;
+    if (view != NULL) {
+      PyObject *r = PyObject_CallOneArg(callback, (PyObject *)view);
+      const int yes = r != NULL ? PyObject_IsTrue(r) : -1;
+      Py_XDECREF(r);
+      stop = yes != 0; /* true, or an exception (-1) */
+    }
+  } while (!stop && drumca_run_t(run) < drumca_run_steps(run));
+  drumca_error fin_err = {{0}};
+  Py_BEGIN_ALLOW_THREADS st = drumca_run_finish(run, st, &err, &fin_err);
+  Py_END_ALLOW_THREADS const drumca_run_outcome outcome =
+      drumca_run_outcome_of(run);
+  if (view != NULL) {
+    view->sim = NULL;
+    view->ended = true;
+    Py_DECREF(view);
+  }
+  drumca_run_free(run);
+  if (PyErr_Occurred())
+    return NULL; /* what stopped it, the checkpoint written */
+  if (st != DRUMCA_OK) {
+    raise_status(st, &fin_err);
+    return NULL;
+  }
+  return PyUnicode_FromString(outcome == DRUMCA_RUN_COMPLETED ? "completed"
+                                                              : "interrupted");
+}
+
+/* Takes the keyword `name` out of kwargs (a new dict, or NULL): a borrowed
+ * reference to its value, or dflt. */
+static PyObject *pop_keyword(PyObject *kwargs, const char *name,
+                             PyObject *dflt) {
+  PyObject *v = kwargs != NULL ? PyDict_GetItemString(kwargs, name) : NULL;
+  if (v == NULL)
+    return dflt;
+  Py_INCREF(v);
+  PyDict_DelItemString(kwargs, name);
+  Py_DECREF(v); /* the caller's dict keeps it alive */
+  return v;
+}
+
+/* callback, every and view_type: callback None or callable, every >= 1,
+ * view_type Sim or a subclass; -1 with an exception. */
+static int callback_args(const char *fn, PyObject *callback, PyObject *ev,
+                         long *every, PyObject *view_type) {
+  if (!PyType_Check(view_type) ||
+      !PyType_IsSubtype((PyTypeObject *)view_type, &SimType)) {
+    PyErr_Format(PyExc_TypeError, "%s: view_type must be a Sim class", fn);
+    return -1;
+  }
+  if (callback != Py_None && !PyCallable_Check(callback)) {
+    PyErr_Format(PyExc_TypeError, "%s: callback must be callable or None", fn);
+    return -1;
+  }
+  *every = PyLong_AsLong(ev);
+  if (*every == -1 && PyErr_Occurred())
+    return -1;
+  if (*every < 1) {
+    PyErr_Format(PyExc_ValueError, "%s: every must be >= 1", fn);
+    return -1;
+  }
+  return 0;
+}
+
 static PyObject *drumca_run_py(PyObject *Py_UNUSED(mod), PyObject *args,
                                PyObject *kwargs) {
   PyObject *out_bytes = NULL;
   if (!PyArg_ParseTuple(args, "O&:run", PyUnicode_FSConverter, &out_bytes))
     return NULL;
+  PyObject *kw = kwargs != NULL ? PyDict_Copy(kwargs) : PyDict_New();
+  if (kw == NULL) {
+    Py_DECREF(out_bytes);
+    return NULL;
+  }
+  PyObject *one = PyLong_FromLong(1);
+  PyObject *callback = pop_keyword(kw, "callback", Py_None);
+  PyObject *ev = pop_keyword(kw, "every", one);
+  PyObject *view_type = pop_keyword(kw, "view_type", (PyObject *)&SimType);
+  long every = 1;
+  int rc =
+      one != NULL ? callback_args("run", callback, ev, &every, view_type) : -1;
   drumca_config cfg;
   drumca_config_init(&cfg);
-  int rc = config_from_kwargs(&cfg, kwargs, "run", true);
+  if (rc == 0)
+    rc = config_from_kwargs(&cfg, kw, "run", true);
   const char *out = PyBytes_AS_STRING(out_bytes);
   if (rc == 0 && (strlen(out) == 0 || strlen(out) >= sizeof cfg.out_dir)) {
     PyErr_SetString(PyExc_ValueError, "run: out must be a directory's path");
@@ -820,59 +1104,164 @@ static PyObject *drumca_run_py(PyObject *Py_UNUSED(mod), PyObject *args,
       st = drumca_run_open(&cfg, &run, &err);
   }
   drumca_config_free(&cfg);
-  if (rc < 0)
+  PyObject *r = NULL;
+  if (rc == 0 && st != DRUMCA_OK)
+    raise_status(st, &err);
+  else if (rc == 0)
+    r = drive_run(run, callback, every, (PyTypeObject *)view_type);
+  Py_DECREF(kw);
+  Py_XDECREF(one);
+  return r;
+}
+
+static PyObject *drumca_resume_py(PyObject *Py_UNUSED(mod), PyObject *args,
+                                  PyObject *kwargs) {
+  static char *kwlist[] = {"run_dir",  "steps", "threads",   "prev",
+                           "callback", "every", "view_type", NULL};
+  PyObject *dir = NULL, *callback = Py_None, *view_type = (PyObject *)&SimType;
+  long steps = -1, every = 1;
+  int threads = 0, prev = 0;
+  if (!PyArg_ParseTupleAndKeywords(
+          args, kwargs, "O&|$lipOlO:resume", kwlist, PyUnicode_FSConverter,
+          &dir, &steps, &threads, &prev, &callback, &every, &view_type))
     return NULL;
+  PyObject *ev = PyLong_FromLong(every);
+  const int rc = ev != NULL
+                     ? callback_args("resume", callback, ev, &every, view_type)
+                     : -1;
+  Py_XDECREF(ev);
+  if (rc == 0 && (steps < -1 || threads < 0)) {
+    PyErr_SetString(PyExc_ValueError,
+                    "resume: steps must be >= 0 (or None) and threads >= 0");
+  } else if (rc == 0) {
+    drumca_resume_opts o = DRUMCA_RESUME_OPTS_INIT;
+    o.steps = steps;
+    o.threads = threads;
+    o.prev = prev != 0;
+    drumca_error err = {{0}};
+    drumca_run *run = NULL;
+    const drumca_status st =
+        drumca_run_resume(PyBytes_AS_STRING(dir), &o, &run, &err);
+    Py_DECREF(dir);
+    if (st != DRUMCA_OK) {
+      raise_status(st, &err);
+      return NULL;
+    }
+    return drive_run(run, callback, every, (PyTypeObject *)view_type);
+  }
+  Py_DECREF(dir);
+  return NULL;
+}
+
+/* _sim_from_checkpoint(cls, source, threads): a new cls (a subclass of
+ * Sim) holding the state of a checkpoint: the file at path `source` (str
+ * or path-like), or the bytes `source`. */
+static PyObject *drumca_sim_from_checkpoint(PyObject *Py_UNUSED(mod),
+                                            PyObject *args) {
+  PyObject *cls, *source;
+  int threads;
+  if (!PyArg_ParseTuple(args, "OOi:_sim_from_checkpoint", &cls, &source,
+                        &threads))
+    return NULL;
+  if (!PyType_Check(cls) || !PyType_IsSubtype((PyTypeObject *)cls, &SimType)) {
+    PyErr_SetString(PyExc_TypeError, "cls must be a subclass of Sim");
+    return NULL;
+  }
+  if (threads < 1) {
+    PyErr_SetString(PyExc_ValueError, "threads must be >= 1");
+    return NULL;
+  }
+  drumca_error err = {{0}};
+  drumca_checkpoint ck;
+  drumca_status st;
+  if (PyBytes_Check(source)) {
+    st = drumca_checkpoint_decode(PyBytes_AS_STRING(source),
+                                  (size_t)PyBytes_GET_SIZE(source),
+                                  "(pickled Sim)", threads, &ck, &err);
+  } else {
+    PyObject *path = NULL;
+    if (!PyUnicode_FSConverter(source, &path))
+      return NULL;
+    st = drumca_checkpoint_read(PyBytes_AS_STRING(path), threads, &ck, &err);
+    Py_DECREF(path);
+  }
+  if (st == DRUMCA_OK)
+    st = drumca_threads_check(drumca_sim_sectors(ck.sim), threads, &err);
   if (st != DRUMCA_OK) {
+    drumca_checkpoint_free(&ck);
     raise_status(st, &err);
     return NULL;
   }
-  const drumca_run_hooks hooks = {run_stop, NULL, NULL};
-  Py_BEGIN_ALLOW_THREADS st =
-      drumca_run_step(run, drumca_run_steps(run), &hooks, &err);
-  drumca_error fin_err = {{0}};
-  st = drumca_run_finish(run, st, &err, &fin_err);
-  err = fin_err;
-  Py_END_ALLOW_THREADS const drumca_run_outcome outcome =
-      drumca_run_outcome_of(run);
-  drumca_run_free(run);
-  if (PyErr_Occurred())
-    return NULL; /* the KeyboardInterrupt that stopped it, checkpoint written */
-  if (st != DRUMCA_OK) {
-    raise_status(st, &err);
+  PyObject *obj = PyObject_CallMethod(cls, "__new__", "O", cls);
+  if (obj == NULL) {
+    drumca_checkpoint_free(&ck);
     return NULL;
   }
-  return PyUnicode_FromString(outcome == DRUMCA_RUN_COMPLETED ? "completed"
-                                                              : "interrupted");
+  SimObject *self = (SimObject *)obj;
+  self->sim = ck.sim;
+  self->obs = ck.obs;
+  self->threads = threads;
+  ck.sim = NULL;
+  ck.obs = NULL;
+  drumca_checkpoint_free(&ck);
+  return obj;
+}
+
+/* settings(): (name, metavariable or None, group) of every setting, in the
+ * table's order (config.h), with its keyword. */
+static PyObject *drumca_settings_py(PyObject *Py_UNUSED(mod),
+                                    PyObject *Py_UNUSED(ignored)) {
+  PyObject *list = PyList_New(0);
+  const drumca_setting_info *s;
+  for (size_t i = 0; list != NULL && (s = drumca_config_setting(i)) != NULL;
+       i++) {
+    char kw[64];
+    keyword_of(s, kw, sizeof kw);
+    const char *group = s->group == DRUMCA_SETTING_MODEL ? "model"
+                        : s->group == DRUMCA_SETTING_RUN ? "run"
+                                                         : "session";
+    PyObject *t = Py_BuildValue("(sszs)", s->name, kw, s->arg, group);
+    if (t == NULL || PyList_Append(list, t) < 0)
+      Py_CLEAR(list);
+    Py_XDECREF(t);
+  }
+  return list;
+}
+
+/* defaults(): {keyword: text or None} of the model's and the run's
+ * settings as drumca_config_init sets them. */
+static PyObject *drumca_defaults_py(PyObject *Py_UNUSED(mod),
+                                    PyObject *Py_UNUSED(ignored)) {
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  PyObject *d = settings_dict(&cfg, true);
+  drumca_config_free(&cfg);
+  return d;
 }
 
 static PyMethodDef drumca_functions[] = {
     {"run", (PyCFunction)(void (*)(void))drumca_run_py,
      METH_VARARGS | METH_KEYWORDS,
-     "run(out, **params)\n--\n\nRuns as `drumca run --out out` with the "
-     "same settings (keywords as for Sim, plus steps, sample_every, "
-     "snapshot_at (a list of steps), average_from, checkpoint_every, force) "
-     "and writes the same files, byte for byte. Returns 'completed', or "
-     "raises: ValueError for a bad setting or a directory that is not "
-     "empty or in use, OSError for a file that cannot be written, "
-     "drumca.OverflowError; KeyboardInterrupt after the current step, with "
-     "a checkpoint written (`drumca resume out` continues)."},
+     "run(out, **settings): drumca.run's C part (drumca/__init__.py)."},
+    {"resume", (PyCFunction)(void (*)(void))drumca_resume_py,
+     METH_VARARGS | METH_KEYWORDS,
+     "resume(run_dir, *, steps, threads, prev, callback, every): "
+     "drumca.resume's C part."},
     {"load", (PyCFunction)drumca_load, METH_O,
-     "load(run_dir)\n--\n\nThe outputs of a `drumca run` directory as a dict: "
-     "'run' (run.json as a dict), 'timeseries' (column -> float64 array), "
-     "'rho_y' (rho_y.npy as an array), 'profile_h' (x, h_mean arrays), "
-     "each of 'rho_xy', 'h_xy', 'grad_h', 'flux_a', 'flux_b' whose .npy "
-     "exists, and 'snapshots' ({t: path of sigma_<t>.npy}, not read; see "
-     "load_snapshot). OSError for a missing directory or file, ValueError "
-     "for a malformed one."},
+     "load(run_dir): drumca.load's C part, the library's reader."},
     {"load_snapshot", (PyCFunction)drumca_load_snapshot, METH_VARARGS,
-     "load_snapshot(run_dir, t)\n--\n\nrun_dir/sigma_<t>.npy as an array "
-     "(uint8 (nx, ny, nz)). OSError when it is missing, ValueError when it "
-     "is malformed."},
+     "load_snapshot(run_dir, t): drumca.load_snapshot's C part."},
+    {"_sim_from_checkpoint", (PyCFunction)drumca_sim_from_checkpoint,
+     METH_VARARGS, "_sim_from_checkpoint(cls, path or bytes, threads)"},
+    {"settings", (PyCFunction)drumca_settings_py, METH_NOARGS,
+     "[(name, keyword, metavariable or None, group)] of every setting."},
+    {"defaults", (PyCFunction)drumca_defaults_py, METH_NOARGS,
+     "{keyword: text or None}: the model's and the run's defaults."},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef drumca_module = {
     PyModuleDef_HEAD_INIT,
-    "drumca",
+    "drumca._drumca",
     "drumca: the Yanagita rotating-drum segregation automaton (libdrumca).",
     -1,
     drumca_functions,
@@ -881,9 +1270,9 @@ static struct PyModuleDef drumca_module = {
     NULL,
     NULL};
 
-PyMODINIT_FUNC PyInit_drumca(void);
+PyMODINIT_FUNC PyInit__drumca(void);
 
-PyMODINIT_FUNC PyInit_drumca(void) {
+PyMODINIT_FUNC PyInit__drumca(void) {
   import_array();
   if (PyType_Ready(&SimType) < 0)
     return NULL;
@@ -902,6 +1291,10 @@ PyMODINIT_FUNC PyInit_drumca(void) {
   Py_INCREF(drumca_overflow_error);
   if (PyModule_AddObject(m, "OverflowError", drumca_overflow_error) < 0) {
     Py_DECREF(drumca_overflow_error);
+    Py_DECREF(m);
+    return NULL;
+  }
+  if (PyModule_AddStringConstant(m, "__version__", DRUMCA_VERSION) < 0) {
     Py_DECREF(m);
     return NULL;
   }

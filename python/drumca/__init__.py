@@ -1,0 +1,444 @@
+"""drumca: the Yanagita (PRL 82, 3488, 1999) rotating-drum segregation
+automaton, from Python (python/README.md).
+
+    import drumca
+    sim = drumca.Sim(nx=10, ny=200, seed=1)
+    sim.step(100)
+    sim.observe()            # the columns of timeseries.csv, now
+    drumca.run("out", steps=1000, ny=200)
+    drumca.load("out")       # the run directory's outputs
+
+The C extension drumca._drumca does the work, on libdrumca; this layer
+gives it Python's manners: real signatures, values checked and converted
+as Python types, messages in keyword terms, callbacks, saving and pickling.
+"""
+import inspect
+import math
+import numbers
+import operator
+import os
+import re
+import tempfile
+
+import numpy as np
+
+from . import _drumca
+from ._drumca import OverflowError  # noqa: A001 (drumca.OverflowError)
+
+__version__ = _drumca.__version__
+__all__ = ["Sim", "run", "resume", "load", "load_snapshot", "OverflowError",
+           "__version__"]
+
+# (setting, keyword, metavariable, group) of the library's settings table
+# (config.h), so that a setting added there is a keyword here too.
+_SETTINGS = _drumca.settings()
+_KEYWORD = {name: kw for name, kw, _, _ in _SETTINGS}
+_SETTING = {kw: name for name, kw, _, _ in _SETTINGS}
+
+
+def _kind(name, arg):
+    """How a setting's Python value is read, from its metavariable."""
+    if name == "snapshot-at":
+        return "steps"
+    if arg in ("N", "K", "T"):
+        return "int"
+    if arg == "F":
+        return "float"
+    if arg in (None, "on|off"):
+        return "bool"
+    return "str"
+
+
+_KIND = {kw: _kind(name, arg) for name, kw, arg, _ in _SETTINGS}
+_MODEL = [kw for _, kw, _, group in _SETTINGS if group == "model"]
+_RUN = [kw for _, kw, _, group in _SETTINGS if group == "run"]
+# What set() may change between steps (drumca_sim_set_params), and engine.
+_SETTABLE = ("faa", "fab", "fbb", "friction_side", "self_term", "x_wall",
+             "floor", "engine")
+
+
+def _from_text(kw, text):
+    """A setting's text, as the library writes it, as a Python value."""
+    if text is None:
+        return None
+    kind = _KIND[kw]
+    if kind == "steps":
+        return [int(x) for x in text.split(",")]
+    if kind == "int":
+        return int(text)
+    if kind == "float":
+        return float(text)
+    if kind == "bool":
+        return text in ("on", "true", "yes", "1")
+    return text
+
+
+def _defaults(threads, run=False):
+    """The library's defaults of the model's settings (and the run's, when
+    run), threads as given, each as its Python value (None: unset)."""
+    d = {kw: _from_text(kw, t) for kw, t in _drumca.defaults().items()
+         if run or kw in _MODEL}
+    d["threads"] = threads
+    return d
+
+
+def _integer(fn, kw, v):
+    if isinstance(v, (bool, np.bool_)):
+        raise TypeError(f"{fn}(): {kw} must be an integer, not bool")
+    if isinstance(v, (numbers.Integral, np.integer)) or (
+            hasattr(v, "__index__") and not isinstance(v, (float, np.floating))):
+        return operator.index(v)
+    if isinstance(v, (numbers.Real, np.floating)):
+        f = float(v)
+        if math.isfinite(f) and f == int(f):
+            return int(f)
+        raise ValueError(f"{fn}(): {kw} = {v!r} is not an integer")
+    raise TypeError(f"{fn}(): {kw} must be an integer, not "
+                    f"{type(v).__name__}")
+
+
+def _value(fn, kw, v):
+    """v as the type the C part takes for keyword kw: int, float, bool or
+    str (passed as it is: the library reads it as on the command line), a
+    list of ints for a list of steps. Numpy scalars are accepted, and
+    floats that are exact integers where an integer is due."""
+    kind = _KIND[kw]
+    if isinstance(v, str):
+        return v
+    if kind == "int":
+        return _integer(fn, kw, v)
+    if kind == "float":
+        if isinstance(v, (bool, np.bool_)) or not isinstance(
+                v, (numbers.Real, np.floating, np.integer)):
+            raise TypeError(f"{fn}(): {kw} must be a number, not "
+                            f"{type(v).__name__}")
+        return float(v)
+    if kind == "bool":
+        if isinstance(v, (bool, np.bool_)):
+            return bool(v)
+        raise TypeError(f"{fn}(): {kw} must be a bool, not "
+                        f"{type(v).__name__}")
+    if kind == "steps":
+        if isinstance(v, (numbers.Integral, np.integer)) and not isinstance(
+                v, (bool, np.bool_)):
+            return [operator.index(v)]
+        try:
+            items = list(np.asarray(v).ravel()) if isinstance(
+                v, np.ndarray) else list(v)
+        except TypeError:
+            raise TypeError(f"{fn}(): {kw} must be steps (a list, range or "
+                            f"array of ints), not {type(v).__name__}") from None
+        return [_integer(fn, kw, i) for i in items]
+    raise TypeError(f"{fn}(): {kw} must be str, not {type(v).__name__}")
+
+
+def _settings(fn, allowed, given):
+    """The keywords given to fn, checked and converted; None dropped."""
+    out = {}
+    for kw, v in given.items():
+        if kw not in allowed:
+            hint = " (use lambda_)" if kw == "lambda" else ""
+            raise TypeError(f"{fn}() got an unexpected keyword argument "
+                            f"'{kw}'{hint}")
+        if v is not None:
+            out[kw] = _value(fn, kw, v)
+    return out
+
+
+_FLAG = re.compile(r"--([a-z][a-z0-9-]*)")
+_DASHED = re.compile(r"\b(%s)\b" % "|".join(
+    re.escape(n) for n in sorted(_KEYWORD, key=len, reverse=True) if "-" in n))
+
+
+def _keyword_terms(msg):
+    """The library's message, which names command-line flags and settings
+    (--force, end-wall), in the keywords a Python caller gives."""
+    msg = msg.replace("--force", "force=True")
+    msg = _FLAG.sub(lambda m: _KEYWORD.get(m.group(1),
+                                           m.group(1).replace("-", "_")), msg)
+    return _DASHED.sub(lambda m: _KEYWORD[m.group(1)], msg)
+
+
+def _c(f, *args, **kwargs):
+    """Calls the C part, its messages put in keyword terms."""
+    try:
+        return f(*args, **kwargs)
+    except (ValueError, RuntimeError, MemoryError) as e:
+        if len(e.args) == 1 and isinstance(e.args[0], str):
+            e.args = (_keyword_terms(e.args[0]),)
+        raise
+
+
+def _signature(params, extra=(), first=()):
+    ps = [inspect.Parameter(n, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+          for n in first]
+    ps += [inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, default=d)
+           for n, d in list(extra) + list(params.items())]
+    return inspect.Signature(ps)
+
+
+class Sim(_drumca.Sim):
+    """A rotating-drum simulation, set up as `drumca run` sets it up.
+
+    The keywords are the settings of `drumca run` that describe the model
+    and its engine, a dash becoming an underscore (lambda_ for lambda);
+    the defaults shown are the library's (a preset changes the reading's
+    own: fill, friction_side, self_term, the walls, slide_unit). config
+    names an INI file (as `drumca run --config`), read before the
+    keywords. Integers may be numpy integers or exact floats (10.0), reals
+    numpy floats. A bad value raises ValueError with the library's message;
+    an unknown keyword or a value of the wrong type, TypeError.
+    """
+
+    def __init__(self, **settings):
+        given = _settings("Sim", ("config",) + tuple(_MODEL),
+                          {k: v for k, v in settings.items() if k != "config"})
+        config = settings.get("config")
+        if config is not None:
+            given["config"] = os.fspath(config)
+        _c(super().__init__, **given)
+
+    @property
+    def _marks(self):
+        # In __dict__, made on first use: a Sim from a checkpoint or a
+        # run's view was never given one by __init__.
+        return self.__dict__.setdefault("_marks_", {})
+
+    # ---------------------------------------------------------------- steps
+    def step(self, n=1, *, callback=None, every=1):
+        """Runs n time steps (the GIL released during each).
+
+        callback(sim), when given, is called after every `every` steps
+        (and not after the last ones unless they complete a multiple of
+        every); a true result stops the steps there. Raises
+        drumca.OverflowError when a rotation would overflow nz (t then not
+        advanced), KeyboardInterrupt after the current step on Ctrl-C."""
+        n = _integer("step", "n", n)
+        every = _integer("step", "every", every)
+        if n < 0:
+            raise ValueError("step(): n must be >= 0")
+        if callback is None:
+            return _c(super().step, n)
+        if every < 1:
+            raise ValueError("step(): every must be >= 1")
+        end = self.t + n
+        while self.t < end:
+            _c(super().step, min(every - self.t % every, end - self.t))
+            if self.t % every == 0 and callback(self):
+                break
+        return None
+
+    def set(self, **settings):
+        """Changes, between steps, the slide rule's parameters (faa, fab,
+        fbb, friction_side, self_term, x_wall, floor) or the engine; the
+        next steps run them. ValueError for a bad value or a setting that
+        cannot change (the sizes, h0, fill, lambda_, seed, end_wall, r,
+        slide_unit, relax_cap, sectors, threads); nothing then changes. A
+        Sim that a run's callback is shown cannot be changed (RuntimeError):
+        the run directory could not record it."""
+        given = _settings("set", _MODEL, settings)
+        fixed = [k for k in given if k not in _SETTABLE]
+        if fixed:
+            raise ValueError(f"set(): {fixed[0]} cannot change once the "
+                             "simulation is made; only " +
+                             ", ".join(_SETTABLE) + " can")
+        _c(self._set, **given)
+
+    # ------------------------------------------------------------- observe
+    def observe(self, since=None):
+        """The columns of timeseries.csv for the current state, as a dict
+        (t, accepted, surface_b_fraction, radial_index, axial_index,
+        k_star, n_bands, mean_h_high, mean_h_low, h_max). accepted counts
+        the slides since step 0, or since mark(since) when since names a
+        mark. No side effect: the same state gives the same dict."""
+        d = _c(super().observe)
+        if since is not None:
+            if since not in self._marks:
+                raise KeyError(f"observe(): no mark named {since!r} "
+                               "(see mark())")
+            d["accepted"] -= self._marks[since]
+        return d
+
+    def mark(self, name="mark"):
+        """Remembers the accepted slides so far under name, for
+        observe(since=name); returns the step t."""
+        self._marks[name] = self.accepted
+        return self.t
+
+    # ---------------------------------------------------------- parameters
+    @property
+    def params(self):
+        """The settings it runs, a dict of keyword -> value (h0 None while
+        fill is used, fill None while h0 is), for Sim(**sim.params)."""
+        return {kw: _from_text(kw, t) for kw, t in self._settings().items()}
+
+    nx = property(lambda self: self.params["nx"], doc="Cells along x.")
+    ny = property(lambda self: self.params["ny"], doc="Slices along y.")
+    nz = property(lambda self: self.params["nz"], doc="Cells along z.")
+    seed = property(lambda self: self.params["seed"], doc="The seed.")
+
+    def __repr__(self):
+        try:
+            p = self.params
+            t = self.t
+        except RuntimeError as e:
+            return f"<drumca.Sim ({e})>"
+        d = _defaults(1)
+        shown = ["nx", "ny", "nz", "seed"] + [
+            k for k in p if k not in ("nx", "ny", "nz", "seed") and
+            p[k] != d.get(k)]
+        args = ", ".join(f"{k}={p[k]!r}" for k in shown)
+        return f"<drumca.Sim t={t}: {args}>"
+
+    # ----------------------------------------------------- save and restore
+    @classmethod
+    def from_run(cls, run_dir, *, prev=False, threads=1):
+        """The state of a run directory's last checkpoint (checkpoint.bin,
+        or checkpoint.prev.bin with prev=True) as a Sim: its parameters,
+        step, lattice and random streams, so that stepping it continues
+        that run's trajectory. OSError when there is no checkpoint,
+        ValueError when it does not check out."""
+        name = "checkpoint.prev.bin" if prev else "checkpoint.bin"
+        path = os.path.join(os.fspath(run_dir), name)
+        sim = _c(_drumca._sim_from_checkpoint, cls, path,
+                 _integer("from_run", "threads", threads))
+        return sim
+
+    def save(self, path):
+        """Writes the state to the file path, in the checkpoint format of a
+        run directory (docs/reliability.md): Sim.load(path) continues it.
+        Written beside path and renamed, so path is either the old file or
+        the whole new one."""
+        path = os.fspath(path)
+        parent = os.path.dirname(os.path.abspath(path))
+        with tempfile.TemporaryDirectory(dir=parent,
+                                         prefix=".drumca-save-") as d:
+            _c(self._save_dir, d)
+            os.replace(os.path.join(d, "checkpoint.bin"), path)
+
+    @classmethod
+    def load(cls, path, *, threads=1):
+        """The Sim that save(path) wrote."""
+        sim = _c(_drumca._sim_from_checkpoint, cls, os.fspath(path),
+                 _integer("load", "threads", threads))
+        return sim
+
+    def _checkpoint_bytes(self):
+        with tempfile.TemporaryDirectory(prefix="drumca-pickle-") as d:
+            _c(self._save_dir, d)
+            with open(os.path.join(d, "checkpoint.bin"), "rb") as f:
+                return f.read()
+
+    def __reduce__(self):
+        # Pickle (and copy.deepcopy) through the checkpoint format.
+        return (_restore, (type(self), self._checkpoint_bytes(),
+                           dict(self._marks)))
+
+
+def _restore(cls, data, marks):
+    sim = _c(_drumca._sim_from_checkpoint, cls, data, 1)
+    sim._marks.update(marks)
+    return sim
+
+
+_SIM_FIRST = [("config", None), ("preset", None)]
+Sim.__init__.__signature__ = _signature(_defaults(1), _SIM_FIRST, ["self"])
+Sim.__signature__ = _signature(_defaults(1), _SIM_FIRST)
+
+
+def _driven(fn, callback, every):
+    every = _integer(fn, "every", every)
+    if callback is not None and not callable(callback):
+        raise TypeError(f"{fn}(): callback must be callable or None")
+    return every
+
+
+def run(out, **settings):
+    """Runs exactly as `drumca run --out out` with the same settings and
+    writes the same files, byte for byte; returns 'completed', or
+    'interrupted' when the callback stopped it (a checkpoint then written:
+    drumca.resume(out) continues it).
+
+    The keywords are Sim's (threads defaults to one per processor, as for
+    the program) and the run's: steps, sample_every, snapshot_at (steps:
+    a list, range or array), snapshot_every, average_from,
+    checkpoint_every, force; config names an INI file read first.
+    callback(sim) is called every `every` steps with a read-only Sim of
+    the run (its arrays copies; it cannot step or set); a true result stops
+    the run. ValueError for a bad setting or a directory that is not empty
+    (without force=True) or in use, OSError for a file that cannot be
+    written, drumca.OverflowError; KeyboardInterrupt (or the callback's
+    exception) after the current step, with a checkpoint written."""
+    callback = settings.pop("callback", None)
+    every = _driven("run", callback, settings.pop("every", 1))
+    config = settings.pop("config", None)
+    given = _settings("run", tuple(_MODEL) + tuple(_RUN) + ("force",),
+                      settings)
+    if config is not None:
+        given["config"] = os.fspath(config)
+    return _c(_drumca.run, out, callback=callback, every=every,
+              view_type=Sim, **given)
+
+
+run.__signature__ = _signature(
+    dict(_defaults(0, run=True), force=False),
+    _SIM_FIRST + [("callback", None), ("every", 1)], ["out"])
+
+
+def resume(run_dir, *, steps=None, threads=0, prev=False, callback=None,
+           every=1):
+    """Continues the run in run_dir from its checkpoint, as `drumca resume`:
+    to its last step, or to `steps` (only to extend it), on `threads`
+    threads (0: one per processor), from checkpoint.prev.bin with
+    prev=True; the bytes are those of the uninterrupted run. callback and
+    every as for run(). Returns 'completed' or 'interrupted'; ValueError
+    when there is nothing to resume (no checkpoint, a completed run, the
+    directory in use), and as run() otherwise."""
+    every = _driven("resume", callback, every)
+    steps = -1 if steps is None else _integer("resume", "steps", steps)
+    if steps < -1:
+        raise ValueError("resume(): steps must be >= 0")
+    return _c(_drumca.resume, os.fspath(run_dir), steps=steps,
+              threads=_integer("resume", "threads", threads),
+              prev=bool(prev), callback=callback, every=every,
+              view_type=Sim)
+
+
+_INT_COLUMNS = ("t", "accepted", "n_bands", "h_max")
+
+
+def load(run_dir):
+    """The outputs of a `drumca run` directory, as a dict:
+
+    - 'run': run.json (json.loads), its seed an int;
+    - 'timeseries': column -> array, a row of timeseries.csv a value (t,
+      accepted, n_bands and h_max int64, the others float64);
+    - 'rho_y': rho_y.npy; 'profile_h': {'x', 'h_mean'} float64 arrays;
+    - each of 'rho_xy', 'h_xy', 'grad_h', 'flux_a', 'flux_b' that exists;
+    - 'snapshots': {t: path of sigma_<t>.npy} in order of t (read one with
+      load_snapshot).
+
+    The files are read and checked by libdrumca's reader of a run
+    directory, the one `drumca plot` and `drumca criteria` use, so each is
+    accepted or refused alike. OSError for a missing directory or file,
+    ValueError (its first word the path) for a malformed one."""
+    d = _c(_drumca.load, run_dir)
+    ts = d["timeseries"]
+    for k in _INT_COLUMNS:
+        if k in ts:
+            a = ts[k]
+            if np.all(a == np.floor(a)) and np.all(np.abs(a) < 2.0**63):
+                ts[k] = a.astype(np.int64)
+    params = d["run"].get("parameters") if isinstance(d["run"], dict) else None
+    if isinstance(params, dict) and isinstance(params.get("seed"), str) and \
+            params["seed"].isdigit():
+        params["seed"] = int(params["seed"])
+    return d
+
+
+def load_snapshot(run_dir, t):
+    """run_dir/sigma_<t>.npy as a uint8 (nx, ny, nz) array, checked (cells
+    0, 1 or 2, columns packed). t is an int (or an exact float, a numpy
+    integer). OSError when it is missing, ValueError when it is
+    malformed."""
+    return _c(_drumca.load_snapshot, run_dir, _integer("load_snapshot", "t", t))

@@ -1,0 +1,296 @@
+"""Tests of the Python layer of drumca (python/drumca/__init__.py, issue 25
+item 2): signatures, repr and parameters, the values it takes, observe()
+without side effects, messages in keyword terms, callbacks, config=,
+resume(), Sim.from_run, save and pickle, set(). Run by ctest's `python`
+test with test_drumca.py (PYTHONPATH: build/python)."""
+import copy
+import inspect
+import os
+import pickle
+import pydoc
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+import drumca
+from drumca import _drumca
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__))))
+SMALL = dict(nx=10, ny=16, seed=3)
+
+
+def same_files(a, b, skip=("run.json", "checkpoint.bin",
+                           "checkpoint.prev.bin")):
+    names = sorted(f for f in os.listdir(a) if not f.startswith(".") and
+                   f not in skip)
+    assert names == sorted(f for f in os.listdir(b) if not f.startswith(".")
+                           and f not in skip)
+    for f in names:
+        with open(os.path.join(a, f), "rb") as fa, \
+                open(os.path.join(b, f), "rb") as fb:
+            assert fa.read() == fb.read(), f
+
+
+def test_version():
+    with open(os.path.join(ROOT, "CMakeLists.txt")) as f:
+        m = re.search(r"project\(drumca VERSION (\S+)", f.read())
+    assert drumca.__version__ == m.group(1)
+
+
+def test_signatures_show_every_keyword_and_default():
+    model = [kw for _, kw, _, group in _drumca.settings() if group == "model"]
+    sig = inspect.signature(drumca.Sim)
+    assert list(sig.parameters) == ["config", "preset"] + [
+        k for k in model if k != "preset"]
+    for p in sig.parameters.values():
+        assert p.kind is inspect.Parameter.KEYWORD_ONLY
+        assert p.default is not Ellipsis and p.default is not p.empty
+    assert sig.parameters["fbb"].default == 1.0
+    assert sig.parameters["nx"].default == 10
+    assert sig.parameters["threads"].default == 1
+    assert sig.parameters["h0"].default is None
+    assert sig.parameters["friction_side"].default == "downhill"
+    text = pydoc.render_doc(drumca.Sim)
+    assert "Ellipsis" not in text and "..." not in text.split("\n")[2]
+    for word in ("friction_side='downhill'", "fbb=1.0", "lambda_=0.5",
+                 "self_term=True", "config=None"):
+        assert word in text, word
+    run = inspect.signature(drumca.run)
+    assert list(run.parameters)[0] == "out"
+    assert run.parameters["steps"].default == 1000
+    assert run.parameters["sample_every"].default == 10
+    assert run.parameters["snapshot_every"].default == 0
+    assert run.parameters["threads"].default == 0
+    assert run.parameters["force"].default is False
+    assert "snapshot_every" in drumca.run.__doc__
+    assert "callback" in inspect.signature(drumca.Sim.step).parameters
+    assert list(inspect.signature(drumca.resume).parameters) == [
+        "run_dir", "steps", "threads", "prev", "callback", "every"]
+
+
+def test_repr_params_and_sizes():
+    sim = drumca.Sim(nx=6, ny=20, nz=30, seed=5, fbb=0.8)
+    sim.step(2)
+    r = repr(sim)
+    assert r.startswith("<drumca.Sim t=2: nx=6, ny=20, nz=30, seed=5")
+    assert "fbb=0.8" in r and "faa" not in r
+    p = sim.params
+    assert p["fbb"] == 0.8 and p["nz"] == 30 and p["engine"] == "fast"
+    assert type(p["seed"]) is int and type(p["self_term"]) is bool
+    assert (sim.nx, sim.ny, sim.nz, sim.seed) == (6, 20, 30, 5)
+    again = drumca.Sim(**p)
+    again.step(2)
+    assert np.array_equal(again.sigma, sim.sigma)
+    assert "not initialised" in repr(drumca.Sim.__new__(drumca.Sim))
+
+
+def test_numpy_scalars_and_exact_floats():
+    a = drumca.Sim(nx=10, ny=16, fill=0.4, faa=0.25, seed=4)
+    b = drumca.Sim(nx=10.0, ny=np.int16(16), fill=np.float64(0.4),
+                   faa=np.float32(0.25), seed=np.uint64(4))
+    assert np.array_equal(a.sigma, b.sigma)
+    assert b.params["faa"] == 0.25
+    drumca.Sim(ny=16, fbb=np.float32(0.4))  # no TypeError
+    with pytest.raises(TypeError, match="nx must be an integer, not bool"):
+        drumca.Sim(nx=True)
+    with pytest.raises(ValueError, match="nx = 10.5 is not an integer"):
+        drumca.Sim(nx=10.5)
+    with pytest.raises(TypeError, match="fbb must be a number"):
+        drumca.Sim(fbb=[1])
+    with pytest.raises(TypeError, match="self_term must be a bool"):
+        drumca.Sim(self_term=1)
+    assert drumca.Sim(ny=16, self_term=np.bool_(False)).params[
+        "self_term"] is False
+
+
+def test_step_lists_as_ranges_and_arrays(tmp_path):
+    want = None
+    for i, at in enumerate([[0, 5, 10], range(0, 11, 5), np.arange(0, 11, 5),
+                            (0, 5.0, np.int64(10)), "0,5,10"]):
+        out = tmp_path / str(i)
+        drumca.run(out, steps=10, sample_every=5, snapshot_at=at, **SMALL)
+        got = sorted(f for f in os.listdir(out) if f.endswith(".npy") and
+                     f.startswith("sigma_"))
+        assert got == ["sigma_0.npy", "sigma_10.npy", "sigma_5.npy"], at
+        if want is None:
+            want = out
+        else:
+            same_files(want, out)
+    drumca.run(tmp_path / "one", steps=4, snapshot_at=np.int32(4), **SMALL)
+    assert os.path.exists(tmp_path / "one" / "sigma_4.npy")
+    with pytest.raises(TypeError, match="snapshot_at must be steps"):
+        drumca.run(tmp_path / "bad", steps=4, snapshot_at=object())
+    with pytest.raises(ValueError, match="snapshot_at = 0.5"):
+        drumca.run(tmp_path / "bad", steps=4, snapshot_at=[0.5])
+    assert not os.path.exists(tmp_path / "bad")
+
+
+def test_messages_in_keyword_terms(tmp_path):
+    out = tmp_path / "r"
+    drumca.run(out, steps=2, **SMALL)
+    with pytest.raises(ValueError) as e:
+        drumca.run(out, steps=2, **SMALL)
+    msg = str(e.value)
+    assert "force=True" in msg and "--" not in msg, msg
+    with pytest.raises(ValueError) as e:
+        drumca.Sim(ny=32, sectors=2, engine="event")
+    assert "--" not in str(e.value) and "engine" in str(e.value)
+    with pytest.raises(ValueError, match="end_wall") as e:
+        drumca.Sim(end_wall="nowhere")
+    with pytest.raises(ValueError, match="slide_unit"):
+        drumca.Sim(slide_unit="bogus")
+    drumca.run(tmp_path / "c", steps=4, checkpoint_every=2, **SMALL)
+    with pytest.raises(ValueError) as e:
+        drumca.resume(tmp_path / "c", steps=2)
+    assert str(e.value).startswith("steps 2 is below"), str(e.value)
+
+
+def test_step_callback_every_n_and_stop():
+    sim = drumca.Sim(**SMALL)
+    seen = []
+    sim.step(10, callback=lambda s: seen.append(s.t), every=3)
+    assert seen == [3, 6, 9] and sim.t == 10
+    seen.clear()
+    sim.step(20, callback=lambda s: seen.append(s.t) or s.t >= 15, every=3)
+    assert seen == [12, 15] and sim.t == 15
+    with pytest.raises(ValueError, match="every must be >= 1"):
+        sim.step(1, callback=print, every=0)
+    with pytest.raises(ZeroDivisionError):
+        sim.step(5, callback=lambda s: 1 / 0)
+    assert sim.t == 16  # the step before the exception stays done
+
+
+def test_run_callback_stop_then_resume(tmp_path):
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    flags = dict(steps=40, sample_every=5, snapshot_at=range(0, 41, 10),
+                 **SMALL)
+    assert drumca.run(whole, **flags) == "completed"
+    seen, views = [], []
+
+    def cb(sim):
+        seen.append((sim.t, sim.observe()["t"], sim.sigma.shape))
+        views.append(sim)
+        with pytest.raises(RuntimeError, match="makes its own steps"):
+            sim.step(1)
+        with pytest.raises(RuntimeError, match="cannot record"):
+            sim.set(fbb=0.5)
+        return sim.t == 20
+    assert drumca.run(cut, callback=cb, every=10, **flags) == "interrupted"
+    assert seen == [(10, 10, (10, 16, 40)), (20, 20, (10, 16, 40))]
+    with pytest.raises(RuntimeError, match="run that has ended"):
+        views[0].sigma
+    info = drumca.load(cut)["run"]
+    assert info["status"] == "interrupted" and info["steps_done"] == 20
+    later = []
+    assert drumca.resume(cut, callback=lambda s: later.append(s.t),
+                         every=15) == "completed"
+    assert later == [30, 40]
+    same_files(whole, cut)
+    with pytest.raises(ValueError, match="is complete"):
+        drumca.resume(cut)
+    assert drumca.resume(cut, steps=45) == "completed"
+    assert drumca.load(cut)["run"]["steps_done"] == 45
+
+
+def test_run_callback_exception_leaves_a_checkpoint(tmp_path):
+    out = tmp_path / "r"
+
+    def boom(sim):
+        raise RuntimeError("from the callback")
+    with pytest.raises(RuntimeError, match="from the callback"):
+        drumca.run(out, steps=30, callback=boom, every=10, **SMALL)
+    assert drumca.load(out)["run"]["status"] == "interrupted"
+    assert drumca.Sim.from_run(out).t == 10
+
+
+def test_config_ini(tmp_path):
+    ini = tmp_path / "a.ini"
+    ini.write_text("[run]\nnx = 6\nny = 20\nfbb = 0.8\nsteps = 7\n")
+    sim = drumca.Sim(config=ini)
+    assert (sim.nx, sim.ny, sim.params["fbb"]) == (6, 20, 0.8)
+    assert drumca.Sim(config=str(ini), fbb=0.6).params["fbb"] == 0.6
+    drumca.run(tmp_path / "r", config=ini)
+    assert drumca.load(tmp_path / "r")["run"]["steps_done"] == 7
+    bad = tmp_path / "bad.ini"
+    bad.write_text("nx = 7\n")
+    with pytest.raises(ValueError, match="nx"):
+        drumca.Sim(config=bad)
+    with pytest.raises(OSError):
+        drumca.Sim(config=tmp_path / "missing.ini")
+
+
+def test_from_run_continues_the_trajectory(tmp_path):
+    out = tmp_path / "r"
+    drumca.run(out, steps=20, checkpoint_every=10, snapshot_at=[20],
+               threads=1, **SMALL)
+    sim = drumca.Sim.from_run(out)
+    assert sim.t == 20 and sim.params == drumca.Sim(**SMALL).params
+    assert np.array_equal(sim.sigma, drumca.load_snapshot(out, 20))
+    prev = drumca.Sim.from_run(out, prev=True)
+    assert prev.t == 10
+    sim.step(10)
+    ref = drumca.Sim(**SMALL)
+    ref.step(30)
+    assert np.array_equal(sim.sigma, ref.sigma)
+    assert sim.accepted == ref.accepted
+    with pytest.raises(OSError):
+        drumca.Sim.from_run(tmp_path / "none")
+
+
+def test_save_load_and_pickle(tmp_path):
+    sim = drumca.Sim(nx=10, ny=24, seed=8, sectors=2, fbb=0.9)
+    sim.step(7)
+    sim.mark("seven")
+    path = tmp_path / "state.bin"
+    sim.save(path)
+    assert os.listdir(tmp_path) == ["state.bin"]
+    back = drumca.Sim.load(path)
+    pick = pickle.loads(pickle.dumps(sim))
+    deep = copy.deepcopy(sim)
+    for other in (back, pick, deep):
+        assert isinstance(other, drumca.Sim)
+        assert other.t == 7 and other.params == sim.params
+        assert np.array_equal(other.sigma, sim.sigma)
+    assert pick.observe(since="seven")["accepted"] == 0
+    sim.step(5)
+    for other in (back, pick, deep):
+        other.step(5)
+        assert np.array_equal(other.sigma, sim.sigma)
+        assert other.accepted == sim.accepted
+    path.write_bytes(path.read_bytes()[:-3] + b"xyz")
+    with pytest.raises(ValueError, match="checksum"):
+        drumca.Sim.load(path)
+
+
+def test_set_between_steps():
+    fast = drumca.Sim(**SMALL)
+    ref = drumca.Sim(engine="reference", **SMALL)
+    plain = drumca.Sim(**SMALL)
+    for s in (fast, ref, plain):
+        s.step(10)
+    for s in (fast, ref):
+        s.set(fbb=0.3, fab=np.float64(0.8), friction_side="uphill")
+    assert fast.params["fbb"] == 0.3 and "fbb=0.3" in repr(fast)
+    for s in (fast, ref, plain):
+        s.step(10)
+    assert np.array_equal(fast.sigma, ref.sigma)
+    assert not np.array_equal(fast.sigma, plain.sigma)
+    before = fast.sigma.copy()
+    for bad, word in [(dict(nx=12), "nx cannot change"),
+                      (dict(r=3), "r cannot change"),
+                      (dict(sectors=2), "sectors cannot change"),
+                      (dict(fbb=-1), "fbb")]:
+        with pytest.raises(ValueError, match=word):
+            fast.set(**bad)
+    assert fast.params["fbb"] == 0.3
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        fast.set(bogus=1)
+    fast.set(engine="reference")
+    assert fast.params["engine"] == "reference"
+    assert np.array_equal(fast.sigma, before)
+    # A changed Sim saves and restores with its new parameters.
+    again = pickle.loads(pickle.dumps(fast))
+    assert again.params == fast.params
