@@ -98,8 +98,15 @@ extension = Extension(
     libraries=[f[2:] for f in flags if f.startswith("-l")] + ["m"],
 )
 
+# setuptools' own build directory and egg-info, out of CMake's build/ and
+# out of the sources (.gitignore: /build*/).
+BUILD_BASE = os.path.join(ROOT, "build-python")
+os.makedirs(BUILD_BASE, exist_ok=True)
+
 setup(
     version=VERSION,
+    options={"build": {"build_base": BUILD_BASE},
+             "egg_info": {"egg_base": BUILD_BASE}},
     packages=["drumca"],
     package_dir={"": "python"},
     ext_modules=[extension],

@@ -32,14 +32,14 @@ if(NOT DRUMCA_PYTHON_DIR_RC EQUAL 0 OR DRUMCA_PYTHON_DEFAULT_DIR STREQUAL "")
   message(FATAL_ERROR "drumca: ${Python3_EXECUTABLE} could not name its "
           "package directory under ${CMAKE_INSTALL_PREFIX}")
 endif()
-set(DRUMCA_PYTHON_INSTALL_DIR "${DRUMCA_PYTHON_DEFAULT_DIR}" CACHE STRING
+set(DRUMCA_PYTHON_PACKAGE_DIR "${DRUMCA_PYTHON_DEFAULT_DIR}" CACHE STRING
     "Install directory of the Python package, relative to the prefix")
 install(TARGETS drumca_python
-        LIBRARY DESTINATION ${DRUMCA_PYTHON_INSTALL_DIR}/drumca)
+        LIBRARY DESTINATION ${DRUMCA_PYTHON_PACKAGE_DIR}/drumca)
 install(FILES drumca/__init__.py
-        DESTINATION ${DRUMCA_PYTHON_INSTALL_DIR}/drumca)
+        DESTINATION ${DRUMCA_PYTHON_PACKAGE_DIR}/drumca)
 message(STATUS "drumca: the Python package installs to "
-        "<prefix>/${DRUMCA_PYTHON_INSTALL_DIR}")
+        "<prefix>/${DRUMCA_PYTHON_PACKAGE_DIR}")
 
 if(DRUMCA_TESTS)
   # Run from the build's package directory, so that `import drumca` finds
@@ -51,6 +51,16 @@ if(DRUMCA_TESTS)
   set_tests_properties(python PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DRUMCA_BIN=$<TARGET_FILE:drumca_cli>;DRUMCA_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;PYTHONDONTWRITEBYTECODE=1"
     LABELS slow)
+  # pip install --no-build-isolation . into a venv and --user, and the
+  # CMake install into a prefix, each imported and (venv, prefix) put
+  # through the Python tests (tests/pip_install_test.sh; a minute or two:
+  # pip compiles libdrumca again).
+  add_test(NAME python_install
+           COMMAND sh ${PROJECT_SOURCE_DIR}/tests/pip_install_test.sh
+                   ${Python3_EXECUTABLE} ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_work)
+  set_tests_properties(python_install PROPERTIES ENVIRONMENT
+    "DRUMCA_BIN=$<TARGET_FILE:drumca_cli>" LABELS slow)
 endif()
 
 # The example examples/python/rho_yt.py (a short run of it, then a check

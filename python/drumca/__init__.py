@@ -191,6 +191,7 @@ class Sim(_drumca.Sim):
     """
 
     def __init__(self, **settings):
+        """A new simulation at step 0 (the keywords: see the class)."""
         given = _settings("Sim", ("config",) + tuple(_MODEL),
                           {k: v for k, v in settings.items() if k != "config"})
         config = settings.get("config")
