@@ -13,10 +13,13 @@ build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
 # (scripts/fuzz.sh); clang-format checks the sources' format (ctest format);
 # util-linux gives mount/unshare for the disk-fault cases;
 # strace injects a kill or ENOSPC at a chosen file (tests/safety_test.sh);
-# python3-dev and python3-pytest build and test the Python module (python/).
+# python3-dev and python3-pytest build and test the Python package (python/);
+# python3-venv, -pip, -setuptools and -wheel install it with pip, offline
+# (tests/pip_install_test.sh).
 # python3-matplotlib runs its example (examples/python, ctest python_example).
 test_pkgs=(python3-numpy python3-vtk9 valgrind clang clang-format libclang-rt-14-dev
-  libomp-dev util-linux strace python3-dev python3-pytest python3-matplotlib)
+  libomp-dev util-linux strace python3-dev python3-pytest python3-matplotlib
+  python3-venv python3-pip python3-setuptools python3-wheel)
 want=("${build_pkgs[@]}")
 [ "${1:-build}" = test ] && want+=("${test_pkgs[@]}")
 

@@ -9,7 +9,7 @@
 # exit 1 naming it, the old figure kept, no temp file left, for `plot` and a
 # sweep's phase.png; a figures/NAME.png.tmp link to a file outside is
 # removed, never written through. (The Python module's loaders on a FIFO:
-# python/test_drumca.py.) A case that cannot run here prints "skip:
+# python/tests/test_drumca.py.) A case that cannot run here prints "skip:
 # <reason>" and passes.
 set -u
 BIN=$(realpath "$1")
