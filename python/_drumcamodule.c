@@ -426,6 +426,11 @@ static PyObject *lattice_view(SimObject *self, int nd, npy_intp *dims, int type,
       PyArray_New(&PyArray_Type, nd, dims, type, NULL, data, 0, 0, NULL);
   if (arr == NULL)
     return NULL;
+  if (self->borrowed && self->busy) {
+    Py_DECREF(arr);
+    (void)usable(self); /* raises "busy" */
+    return NULL;
+  }
   if (self->borrowed) {
     /* The run frees its lattice when it ends: a view would outlive it. */
     PyObject *copy = PyArray_NewCopy((PyArrayObject *)arr, NPY_CORDER);
@@ -1000,9 +1005,12 @@ static PyObject *drive_run(drumca_run *run, PyObject *callback, long every,
   do {
     const long t = drumca_run_t(run);
     const long n = view != NULL ? every - t % every : drumca_run_steps(run) - t;
+    if (view != NULL)
+      view->busy = true; /* another thread must not read it mid-step */
     Py_BEGIN_ALLOW_THREADS st = drumca_run_step(run, n, &hooks, &err);
-    Py_END_ALLOW_THREADS if (st != DRUMCA_OK || PyErr_Occurred() ||
-                             drumca_run_stop_reason(run) != 0) break;
+    Py_END_ALLOW_THREADS if (view != NULL) view->busy = false;
+    if (st != DRUMCA_OK || PyErr_Occurred() || drumca_run_stop_reason(run) != 0)
+      break;
     if (view != NULL) {
       PyObject *r = PyObject_CallOneArg(callback, (PyObject *)view);
       const int yes = r != NULL ? PyObject_IsTrue(r) : -1;

@@ -333,11 +333,11 @@ class Sim(_drumca.Sim):
     def __reduce__(self):
         # Pickle (and copy.deepcopy) through the checkpoint format.
         return (_restore, (type(self), self._checkpoint_bytes(),
-                           dict(self._marks)))
+                           dict(self._marks), self.params["threads"]))
 
 
-def _restore(cls, data, marks):
-    sim = _c(_drumca._sim_from_checkpoint, cls, data, 1)
+def _restore(cls, data, marks, threads=1):
+    sim = _c(_drumca._sim_from_checkpoint, cls, data, threads)
     sim._marks.update(marks)
     return sim
 
