@@ -145,7 +145,8 @@ def _settings(fn, allowed, given):
     return out
 
 
-_FLAG = re.compile(r"--([a-z][a-z0-9-]*)")
+# A flag, and the metavariable after it (N, K, DIR/config.ini), if any.
+_FLAG = re.compile(r"--([a-z][a-z0-9-]*)(?: ([A-Z]+\b(?:/[\w.]+)?))?")
 _DASHED = re.compile(r"\b(%s)\b" % "|".join(
     re.escape(n) for n in sorted(_KEYWORD, key=len, reverse=True) if "-" in n))
 
@@ -154,16 +155,19 @@ def _keyword_terms(msg):
     """The library's message, which names command-line flags and settings
     (--force, end-wall), in the keywords a Python caller gives."""
     msg = msg.replace("--force", "force=True")
-    msg = _FLAG.sub(lambda m: _KEYWORD.get(m.group(1),
-                                           m.group(1).replace("-", "_")), msg)
-    return _DASHED.sub(lambda m: _KEYWORD[m.group(1)], msg)
+    msg = msg.replace("drumca run --config", "--config")
+
+    def keyword(m):
+        kw = _KEYWORD.get(m.group(1), m.group(1).replace("-", "_"))
+        return kw + ("=" + m.group(2) if m.group(2) else "")
+    return _DASHED.sub(lambda m: _KEYWORD[m.group(1)], _FLAG.sub(keyword, msg))
 
 
 def _c(f, *args, **kwargs):
     """Calls the C part, its messages put in keyword terms."""
     try:
         return f(*args, **kwargs)
-    except (ValueError, RuntimeError, MemoryError) as e:
+    except (ValueError, RuntimeError, MemoryError, OSError) as e:
         if len(e.args) == 1 and isinstance(e.args[0], str):
             e.args = (_keyword_terms(e.args[0]),)
         raise

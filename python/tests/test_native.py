@@ -146,6 +146,14 @@ def test_messages_in_keyword_terms(tmp_path):
     with pytest.raises(ValueError) as e:
         drumca.resume(tmp_path / "c", steps=2)
     assert str(e.value).startswith("steps 2 is below"), str(e.value)
+    drumca.run(tmp_path / "n", steps=4, **SMALL)
+    with pytest.raises(ValueError, match=r"one with checkpoint_every=N,"):
+        drumca.resume(tmp_path / "n")
+    with pytest.raises(ValueError, match=r"\(config=DIR/config.ini\)"):
+        drumca.Sim(config=tmp_path / "n" / "run.json")
+    with pytest.raises(drumca.OverflowError) as e:
+        drumca.Sim(nx=10, ny=8, nz=10, fill=0.7, r=1).step(100)
+    assert "use a larger nz or a smaller fill/h0" in str(e.value)
 
 
 def test_step_callback_every_n_and_stop():
