@@ -239,6 +239,8 @@ def test_from_run_continues_the_trajectory(tmp_path):
     assert np.array_equal(sim.sigma, drumca.load_snapshot(out, 20))
     prev = drumca.Sim.from_run(out, prev=True)
     assert prev.t == 10
+    # A run's state (its flux sums on) saves as a Sim's.
+    sim = pickle.loads(pickle.dumps(sim))
     sim.step(10)
     ref = drumca.Sim(**SMALL)
     ref.step(30)
