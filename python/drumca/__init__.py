@@ -33,7 +33,6 @@ __all__ = ["Sim", "run", "resume", "load", "load_snapshot", "OverflowError",
 # (config.h), so that a setting added there is a keyword here too.
 _SETTINGS = _drumca.settings()
 _KEYWORD = {name: kw for name, kw, _, _ in _SETTINGS}
-_SETTING = {kw: name for name, kw, _, _ in _SETTINGS}
 
 
 def _kind(name, arg):
@@ -196,9 +195,8 @@ class Sim(_drumca.Sim):
 
     def __init__(self, **settings):
         """A new simulation at step 0 (the keywords: see the class)."""
-        given = _settings("Sim", ("config",) + tuple(_MODEL),
-                          {k: v for k, v in settings.items() if k != "config"})
-        config = settings.get("config")
+        config = settings.pop("config", None)
+        given = _settings("Sim", _MODEL, settings)
         if config is not None:
             given["config"] = os.fspath(config)
         _c(super().__init__, **given)
