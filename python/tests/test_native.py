@@ -305,3 +305,15 @@ def test_set_between_steps():
     # A changed Sim saves and restores with its new parameters.
     again = pickle.loads(pickle.dumps(fast))
     assert again.params == fast.params
+
+
+def test_cmake_install_dir_is_searched():
+    # python/install_dir.py, which names the directory `cmake --install`
+    # puts the package in: under this interpreter's own prefix it is one
+    # that the interpreter searches.
+    import subprocess
+    import sys
+    script = os.path.join(ROOT, "python", "install_dir.py")
+    rel = subprocess.run([sys.executable, script, sys.prefix], check=True,
+                         capture_output=True, text=True).stdout.strip()
+    assert os.path.join(sys.prefix, rel) in sys.path, (sys.prefix, rel)
