@@ -3,7 +3,9 @@
 #              libdrumca.a
 #   include/drumca/  the public headers and the generated version.h
 #   lib/pkgconfig/drumca.pc, lib/cmake/drumca/ (find_package(drumca))
-#   bin/drumca, share/man/man1/drumca.1, share/doc/drumca/,
+#   bin/drumca, share/man/man1/drumca.1,
+#   share/doc/drumca/ (README.md, LICENSE, docs/*.md: the reference pages),
+#   share/drumca/sweeps/ (the example sweep specs of scripts/sweeps/),
 #   share/bash-completion/completions/drumca, share/zsh/site-functions/_drumca
 # drumca_plot (PLplot figures) and drumca_analysis (the claim criteria) are
 # the program's own static libraries; their headers live beside their code
@@ -85,6 +87,17 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE)
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE
           DESTINATION ${CMAKE_INSTALL_DOCDIR})
 endif()
+# The reference pages in a docs/ folder beside README.md, as in the source,
+# so that README.md's links (docs/model.md) and theirs to each other hold.
+# The top-level pages only: reproduction/ is a report with its figures.
+file(GLOB DRUMCA_DOC_PAGES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/docs/*.md)
+install(FILES ${DRUMCA_DOC_PAGES} DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+# The example sweep specs (drumca sweep PREFIX/share/drumca/sweeps/X.ini).
+file(GLOB DRUMCA_SWEEP_SPECS CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweeps/*.ini)
+install(FILES ${DRUMCA_SWEEP_SPECS}
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/drumca/sweeps)
 
 # The shell completion scripts, written by the program itself from its
 # settings table at build time (drumca completion bash|zsh), where

@@ -4,7 +4,8 @@
 # (pkg-config, find_package), the C one shared and static, the C++ one
 # (examples/cpp) shared, and run; every header compiled alone as C and as
 # C++, every declared symbol linked from C++; the program, the man page and
-# the shared library's SONAME; the completion scripts.
+# the shared library's SONAME; the completion scripts; the reference pages
+# and the example sweep specs.
 #
 # usage: install_test.sh CMAKE BUILD_DIR SOURCE_DIR WORK_DIR
 # Environment: DRUMCA_SAN_FLAGS, compiler flags every example is built
@@ -102,6 +103,26 @@ done
 if [ -f "$SRC/LICENSE" ]; then
   [ -f "$P/share/doc/drumca/LICENSE" ] || fail "LICENSE not installed"
 fi
+# The documentation and the example sweep specs the man page sends a reader
+# to: every reference page of docs/ beside README.md (whose links name
+# docs/X.md), every spec of scripts/sweeps/, each as in the source.
+cmp -s "$SRC/README.md" "$P/share/doc/drumca/README.md" ||
+  fail "share/doc/drumca/README.md is not the source's README.md"
+n_docs=0
+for f in "$SRC"/docs/*.md; do
+  cmp -s "$f" "$P/share/doc/drumca/docs/$(basename "$f")" ||
+    fail "docs/$(basename "$f") is not installed as share/doc/drumca/docs/$(basename "$f")"
+  n_docs=$((n_docs + 1))
+done
+[ "$n_docs" -ge 10 ] || fail "only $n_docs pages in docs/"
+n_specs=0
+for f in "$SRC"/scripts/sweeps/*.ini; do
+  cmp -s "$f" "$P/share/drumca/sweeps/$(basename "$f")" ||
+    fail "scripts/sweeps/$(basename "$f") is not installed as share/drumca/sweeps/$(basename "$f")"
+  n_specs=$((n_specs + 1))
+done
+[ -f "$P/share/drumca/sweeps/regimes.ini" ] || fail "no share/drumca/sweeps/regimes.ini"
+note "share/doc/drumca/docs: $n_docs pages; share/drumca/sweeps: $n_specs specs"
 
 # ------------------------------------------------- SONAME and the program --
 command -v readelf >/dev/null || fail "readelf not found"
@@ -121,7 +142,9 @@ case $REAL in *".so.$VERSION") ;; *) fail "$(basename "$REAL") is not libdrumca.
 if command -v groff >/dev/null; then
   groff -man -Tutf8 -wall -z "$MAN" 2>"$WORK/man.err" || fail "groff exited $?"
   [ ! -s "$WORK/man.err" ] || { cat "$WORK/man.err" >&2; fail "groff warnings on drumca.1"; }
-  for s in run resume plot criteria reproduce sweep bench 'EXIT STATUS' FILES EXAMPLES; do
+  # SEE ALSO and FILES name where the docs and the sweep specs were put.
+  for s in run resume plot criteria reproduce sweep bench 'EXIT STATUS' FILES EXAMPLES \
+    share/doc/drumca/docs/ share/drumca/sweeps/; do
     groff -man -Tutf8 "$MAN" 2>/dev/null | sed 's/.\x08//g' | grep -q "$s" ||
       fail "drumca.1 does not mention '$s'"
   done
