@@ -491,6 +491,58 @@ rc=$?
 grep -q 'steps/s' err.txt && grep -q 'ETA' err.txt && ok "--progress" ||
   bad "--progress printed: $(cat err.txt)"
 
+# --thermo: the progress line shows the last sample's observables, the
+# numbers of timeseries.csv's last row (the finishing line's are the last
+# step's), in the order of the table whatever the order given; it changes
+# no output byte and is recorded nowhere.
+"$BIN" run "${small[@]}" --out rth --progress --thermo bands,axial,radial,kstar,surface \
+  >/dev/null 2>err.txt
+tr '\r' '\n' <err.txt | grep '^step 20/20 ' | tail -n 1 >line.txt
+"${PYTHON:-/usr/bin/python3}" - line.txt rth/timeseries.csv <<'EOF'
+import csv, re, sys
+line = open(sys.argv[1]).read()
+m = re.search(r"\| radial +(\S+) axial +(\S+) bands +(\d+) kstar +(\S+) "
+              r"surface +(\S+) $", line.rstrip("\n"))
+assert m, "no thermo columns in %r" % line
+last = list(csv.DictReader(open(sys.argv[2])))[-1]
+assert last["t"] == "20", last
+want = ["%.4f" % float(last["radial_index"]), "%.4f" % float(last["axial_index"]),
+        last["n_bands"], "%.4f" % float(last["k_star"]),
+        "%.4f" % float(last["surface_b_fraction"])]
+assert list(m.groups()) == want, "line %s, timeseries.csv %s" % (m.groups(), want)
+EOF
+[ $? -eq 0 ] && ok "--thermo: the progress line shows the last sample's observables" ||
+  bad "--thermo progress line: $(tr '\r' '\n' <err.txt | tail -n 3)"
+same=yes
+for f in rp/*; do
+  case ${f##*/} in run.json) continue ;; esac
+  cmp -s "$f" "rth/${f##*/}" || same="no (${f##*/})"
+done
+"${PYTHON:-/usr/bin/python3}" -c '
+import json, sys
+a, b = (json.load(open(d + "/run.json")) for d in sys.argv[1:])
+for d in a, b:
+    del d["parameters"]["out"]
+assert a["parameters"] == b["parameters"] and "thermo" not in b["parameters"]
+assert sorted(a) == sorted(b)' rp rth || same="no (run.json)"
+[ "$same" = yes ] && ok "--thermo changes no output and is not recorded" ||
+  bad "--thermo changed an output: $same"
+printf 'thermo = axial\n' >thermo.ini
+"$BIN" run "${small[@]}" --config thermo.ini --out rti --progress >/dev/null 2>err.txt &&
+  tr '\r' '\n' <err.txt | grep -q '| axial  *[-0-9.]* $' && ! grep -q radial err.txt &&
+  ok "thermo = axial in a --config file" || bad "thermo from INI: $(tr '\r' '\n' <err.txt | tail -n 2)"
+"$BIN" run "${small[@]}" --checkpoint-every 10 --out rtr --quiet &&
+  "$BIN" resume rtr --steps 30 --progress --thermo bands >/dev/null 2>err.txt &&
+  tr '\r' '\n' <err.txt | grep -q '^step 30/30 .*| bands  *[0-9][0-9]* $' &&
+  ok "resume --thermo" || bad "resume --thermo: $(tr '\r' '\n' <err.txt | tail -n 2)"
+expect_usage_error "--thermo: a misspelt column, with a guess" \
+  "thermo: 'radail' is not one of: radial, axial, bands, kstar, surface" \
+  run "${small[@]}" --out rtb --thermo axial,radail
+grep -qF "did you mean 'radial'?" err.txt && [ ! -e rtb ] &&
+  ok "--thermo's error guesses and writes nothing" || bad "--thermo error: $(cat err.txt)"
+expect_usage_error "--thermo: an empty column" "thermo: '' is not one of" \
+  run "${small[@]}" --out rtb --thermo radial,,axial
+
 # On a terminal the progress line appears without --progress (script(1)
 # gives the program a pseudo-terminal).
 if command -v script >/dev/null 2>&1; then

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "drumca/config.h"
+#include "io/settings.h"
 #include "io/suggest.h"
 
 static void expect_error(drumca_config *cfg, const char *name,
@@ -550,7 +551,7 @@ static void assert_getters_round_trip(const drumca_config *cfg) {
     const bool had = drumca_config_get(cfg, s->name, text, sizeof text);
     if (strcmp(s->name, "out") == 0 || strcmp(s->name, "force") == 0 ||
         strcmp(s->name, "progress") == 0 || strcmp(s->name, "quiet") == 0 ||
-        strcmp(s->name, "threads") == 0)
+        strcmp(s->name, "thermo") == 0 || strcmp(s->name, "threads") == 0)
       continue; /* where and how, not what: not in the file */
     const bool has = drumca_config_get(&back, s->name, again, sizeof again);
     assert_int_equal(had, has);
@@ -597,7 +598,8 @@ static void test_getters_and_ini(void **state) {
                                            {"snapshot-at", "0,10,500"},
                                            {"snapshot-every", "25"},
                                            {"average-from", "100"},
-                                           {"checkpoint-every", "50"}};
+                                           {"checkpoint-every", "50"},
+                                           {"thermo", "surface,radial"}};
   drumca_error err;
   for (size_t i = 0; i < sizeof changed / sizeof changed[0]; i++)
     if (drumca_config_set(&cfg, changed[i][0], changed[i][1], &err) !=
@@ -674,6 +676,43 @@ static void test_snapshot_every(void **state) {
   drumca_config_free(&cfg);
 }
 
+/* thermo: a set of the progress line's columns, in the table's order
+ * whatever the order given, each once; none is unset (no default to print,
+ * nothing in config.ini); a misspelt column is named, with a guess. */
+static void test_thermo(void **state) {
+  (void)state;
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  drumca_error err;
+  char text[64];
+  assert_int_equal(cfg.thermo, 0);
+  assert_false(drumca_config_get(&cfg, "thermo", text, sizeof text));
+  assert_int_equal(
+      drumca_config_set(&cfg, "thermo", "bands, axial,radial,axial", &err),
+      DRUMCA_OK);
+  assert_int_equal(cfg.thermo, DRUMCA_THERMO_RADIAL | DRUMCA_THERMO_AXIAL |
+                                   DRUMCA_THERMO_BANDS);
+  assert_true(drumca_config_get(&cfg, "thermo", text, sizeof text));
+  assert_string_equal(text, "radial,axial,bands");
+  assert_int_equal(drumca_config_set(&cfg, "thermo", "none", &err), DRUMCA_OK);
+  assert_int_equal(cfg.thermo, 0);
+  assert_int_equal(drumca_config_set(&cfg, "thermo", "kstar,surface", &err),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.thermo, DRUMCA_THERMO_KSTAR | DRUMCA_THERMO_SURFACE);
+  expect_error(&cfg, "thermo", "radial,bnads",
+               "thermo: 'bnads' is not one of: radial, axial, bands, kstar, "
+               "surface (comma-separated), or none; did you mean 'bands'?");
+  expect_error(&cfg, "thermo", "radial,", "thermo: '' is not one of");
+  expect_error(&cfg, "thermo", "all", "thermo: 'all' is not one of");
+  /* The completion scripts offer the columns. */
+  for (int i = 0; i < DRUMCA_THERMO_COUNT; i++)
+    assert_string_equal(drumca_setting_choice("thermo", (size_t)i),
+                        drumca_thermo_name(i));
+  assert_null(drumca_setting_choice("thermo", DRUMCA_THERMO_COUNT));
+  assert_null(drumca_thermo_name(DRUMCA_THERMO_COUNT));
+  drumca_config_free(&cfg);
+}
+
 static void test_settings_table(void **state) {
   (void)state;
   size_t n = 0;
@@ -682,8 +721,9 @@ static void test_settings_table(void **state) {
   /* The core contract's flags (issue: nx ny nz h0 fill faa fab fbb r lambda
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
    * sample-every snapshot-at out) plus preset, engine, sectors, threads,
-   * average-from, force, progress, quiet, checkpoint-every, relax-cap. */
-  assert_int_equal(n, 32); /* and snapshot-every */
+   * average-from, force, progress, quiet, checkpoint-every, relax-cap,
+   * snapshot-every and thermo. */
+  assert_int_equal(n, 33);
   assert_true(drumca_config_is_switch("quiet"));
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
@@ -699,7 +739,7 @@ static void test_settings_table(void **state) {
   assert_int_equal(run, 6);     /* steps, sample-every, snapshot-at,
                                    snapshot-every, checkpoint-every,
                                    average-from */
-  assert_int_equal(session, 4); /* out, force, progress, quiet */
+  assert_int_equal(session, 5); /* out, force, progress, quiet, thermo */
 }
 
 int main(void) {
@@ -719,6 +759,7 @@ int main(void) {
       cmocka_unit_test(test_presets),
       cmocka_unit_test(test_suggest),
       cmocka_unit_test(test_suggest_in_messages),
+      cmocka_unit_test(test_thermo),
       cmocka_unit_test(test_settings_table),
       cmocka_unit_test(test_getters_and_ini),
       cmocka_unit_test(test_help_defaults_are_used),

@@ -29,6 +29,23 @@ typedef enum drumca_progress_mode {
   DRUMCA_PROGRESS_OFF = 2
 } drumca_progress_mode;
 
+/* The observables the progress line may show (--thermo), as bits of
+ * drumca_config.thermo: each the last sample's value of a column of
+ * timeseries.csv, shown in this order whatever the order they were given
+ * in. drumca_thermo_name gives each bit's name. */
+enum {
+  DRUMCA_THERMO_RADIAL = 1 << 0,  /* radial_index */
+  DRUMCA_THERMO_AXIAL = 1 << 1,   /* axial_index */
+  DRUMCA_THERMO_BANDS = 1 << 2,   /* n_bands */
+  DRUMCA_THERMO_KSTAR = 1 << 3,   /* k_star */
+  DRUMCA_THERMO_SURFACE = 1 << 4, /* surface_b_fraction */
+  DRUMCA_THERMO_COUNT = 5
+};
+
+/* The name --thermo takes for the bit 1 << i ("radial", "axial", "bands",
+ * "kstar", "surface"), or NULL for i >= DRUMCA_THERMO_COUNT. Static text. */
+const char *drumca_thermo_name(int i);
+
 typedef struct drumca_config {
   drumca_params model;
   drumca_engine engine;
@@ -45,7 +62,8 @@ typedef struct drumca_config {
   char out_dir[DRUMCA_PATH_MAX];
   bool force;
   drumca_progress_mode progress;
-  bool quiet; /* the CLI prints nothing but errors */
+  bool quiet;      /* the CLI prints nothing but errors */
+  unsigned thermo; /* DRUMCA_THERMO_* bits: the progress line's observables */
 } drumca_config;
 
 /* The defaults: drumca_params_default() and a 1000-step demonstration run
@@ -84,7 +102,7 @@ bool drumca_config_get(const drumca_config *cfg, const char *name, char *buf,
                        size_t size);
 
 /* Writes cfg as an INI file to f: every setting that changes what a run
- * computes or writes (not out, force, progress, quiet, threads; not an
+ * computes or writes (not out, force, progress, quiet, thermo, threads; not an
  * unset one, nor snapshot-every while 0), so that a run of this file gives
  * the bytes of the run of cfg. DRUMCA_EIO on failure. */
 drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
@@ -123,7 +141,7 @@ typedef enum drumca_setting_group {
                                 sectors, threads): Python's Sim() */
   DRUMCA_SETTING_RUN = 1,    /* how long a run goes and what it writes */
   DRUMCA_SETTING_SESSION = 2 /* where it writes and what the terminal shows
-                                (out, force, progress, quiet) */
+                                (out, force, progress, quiet, thermo) */
 } drumca_setting_group;
 
 /* The i-th setting in help order, or NULL past the last. */

@@ -30,6 +30,7 @@
 #include <stdint.h>
 
 #include "drumca/config.h"
+#include "drumca/observe.h"
 #include "drumca/sim.h"
 #include "drumca/status.h"
 
@@ -161,6 +162,11 @@ double drumca_run_seconds(const drumca_run *run);
 double drumca_run_rate(const drumca_run *run);
 /* The stop reason that ended the last drumca_run_step early, 0 if none. */
 int drumca_run_stop_reason(const drumca_run *run);
+/* The last sample this process took (timeseries.csv's last row): true with
+ * it in *out, false (out untouched) before the first one (a resumed run
+ * before its next sample) and on every MPI rank but 0. Costs nothing: the
+ * sample is the one written, so asking never changes an output. */
+bool drumca_run_last_sample(const drumca_run *run, drumca_sample *out);
 /* After drumca_run_finish: how the run ended, and for a stopped run the
  * line that says how to continue it ("stopped by SIGINT at step N;
  * continue with: drumca resume DIR"). */

@@ -269,6 +269,10 @@ static const char *refused_key(const char *key) {
            "[sweep]";
   if (strcmp(key, "force") == 0 || strcmp(key, "progress") == 0)
     return "the sweep sets it for every job";
+  /* Nothing would show it, and a job name that differs by it alone would
+   * name the same run (run.json does not record it). */
+  if (strcmp(key, "thermo") == 0)
+    return "a sweep's jobs show no progress line";
   if (strcmp(key, "jobs") == 0)
     return "jobs belongs in [sweep]";
   return NULL;

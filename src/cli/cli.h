@@ -90,9 +90,15 @@ typedef struct cli_progress {
   long first,
       total; /* the step counted from (a resumed run's start), the last */
   double start, last_print;
+  /* The observables shown after the ETA (DRUMCA_THERMO_* bits), read from
+   * the run's last sample; run is NULL when thermo is 0. */
+  unsigned thermo;
+  const struct drumca_run *run;
 } cli_progress;
 
 double cli_now(void);
+/* Starts the line (thermo 0, run NULL: none); nothing is shown while
+ * enabled is false. */
 void cli_progress_start(cli_progress *p, bool enabled, long first, long total);
 void cli_progress_update(cli_progress *p, long done);
 void cli_progress_finish(cli_progress *p, long done);

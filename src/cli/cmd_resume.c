@@ -6,10 +6,10 @@
  * had it never stopped: timeseries.csv and rho_y.npy are cut back to the
  * rows the checkpoint counts and continued; snapshots and the whole-run
  * files are rewritten as the run reaches them. Only what does not change
- * the trajectory may be given anew (--threads, --progress, --quiet), and
- * --steps
- * only to extend the run. A checkpoint or stream that does not check out
- * is refused (exit 2) before any file is changed (drumca_run_resume).
+ * the trajectory may be given anew (--threads, --progress, --quiet,
+ * --thermo), and --steps only to extend the run. A checkpoint or stream that
+ * does not check out is refused (exit 2) before any file is changed
+ * (drumca_run_resume).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdbool.h>
@@ -25,9 +25,8 @@
 
 static void resume_usage(FILE *out) {
   fputs(
-      "usage: drumca resume DIR [--steps N] [--threads N] [--progress] "
-      "[--quiet] "
-      "[--prev]\n"
+      "usage: drumca resume DIR [--steps N] [--threads N] [--progress]\n"
+      "                         [--thermo COLS] [--quiet] [--prev]\n"
       "\n"
       "Continues the run in DIR from DIR/checkpoint.bin (written by 'drumca\n"
       "run --checkpoint-every N', at the end of such a run, or when a run is\n"
@@ -42,6 +41,9 @@ static void resume_usage(FILE *out) {
       "  --quiet              print nothing but errors and a stop\n"
       "  --progress           show the progress line even when not a "
       "terminal\n"
+      "  --thermo COLS        observables on the progress line: radial, "
+      "axial,\n"
+      "                       bands, kstar, surface (comma-separated)\n"
       "  --prev               resume from DIR/checkpoint.prev.bin, the one "
       "before\n"
       "  --help               show this help\n"
@@ -56,6 +58,7 @@ typedef struct resume_args {
   int threads;
   bool progress;
   bool quiet;
+  unsigned thermo; /* DRUMCA_THERMO_* bits */
   bool prev;
 } resume_args;
 
@@ -66,12 +69,13 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
   a->threads = 0;
   a->progress = false;
   a->quiet = false;
+  a->thermo = 0;
   a->prev = false;
   char name[64];
   const char *value;
   /* Each flag once, as for `drumca run`: a second would silently win. */
   bool steps_given = false, threads_given = false, progress_given = false,
-       quiet_given = false;
+       quiet_given = false, thermo_given = false;
   for (int i = 1; i < argc;) {
     if (strncmp(argv[i], "--", 2) != 0 && strcmp(argv[i], "-h") != 0) {
       if (a->dir != NULL) {
@@ -103,6 +107,7 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
                   : strcmp(name, "threads") == 0  ? &threads_given
                   : strcmp(name, "progress") == 0 ? &progress_given
                   : strcmp(name, "quiet") == 0    ? &quiet_given
+                  : strcmp(name, "thermo") == 0   ? &thermo_given
                                                   : NULL;
     if (given != NULL && *given) {
       cli_error("--%s is given twice; give each option once", name);
@@ -110,14 +115,13 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
     }
     if (given != NULL)
       *given = true;
-    /* The three settings resume takes go through the config's own parsers,
-     * so their ranges and messages are those of `drumca run`. */
+    /* The settings resume takes go through the config's own parsers, so
+     * their ranges and messages are those of `drumca run`. */
     drumca_config scratch;
     drumca_config_init(&scratch);
     drumca_error err;
     drumca_status st = DRUMCA_OK;
-    if (strcmp(name, "steps") == 0 || strcmp(name, "threads") == 0 ||
-        strcmp(name, "progress") == 0 || strcmp(name, "quiet") == 0) {
+    if (given != NULL) {
       st = drumca_config_set(&scratch, name, value, &err);
     } else if (drumca_config_has_setting(name) || strcmp(name, "config") == 0) {
       st = DRUMCA_EFORMAT; /* a real setting, but not one resume may change */
@@ -129,7 +133,7 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
     if (st == DRUMCA_EFORMAT) {
       cli_error("--%s cannot be given to resume: the run's parameters come "
                 "from its checkpoint (only --steps, --threads, --progress, "
-                "--quiet)",
+                "--quiet, --thermo)",
                 name);
     } else if (st != DRUMCA_OK) {
       cli_error("--%s", err.msg);
@@ -137,6 +141,8 @@ static int parse_resume_args(int argc, char **argv, resume_args *a) {
       a->steps = scratch.steps;
     } else if (strcmp(name, "threads") == 0) {
       a->threads = scratch.threads;
+    } else if (strcmp(name, "thermo") == 0) {
+      a->thermo = scratch.thermo;
     } else {
       a->progress = a->progress || scratch.progress == DRUMCA_PROGRESS_ON;
       a->quiet = a->quiet || scratch.quiet;
@@ -166,5 +172,5 @@ int cli_resume(int argc, char **argv) {
       cli_error("%s", err.msg);
     return cli_exit_code(st);
   }
-  return cli_drive(run, a.progress || isatty(2), a.quiet);
+  return cli_drive(run, a.progress || isatty(2), a.quiet, a.thermo);
 }

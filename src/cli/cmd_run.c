@@ -30,11 +30,12 @@ int cli_run(int argc, char **argv) {
   const bool progress = cfg.progress == DRUMCA_PROGRESS_ON ||
                         (cfg.progress == DRUMCA_PROGRESS_AUTO && isatty(2));
   const bool quiet = cfg.quiet;
+  const unsigned thermo = cfg.thermo;
   drumca_config_free(&cfg);
   if (st != DRUMCA_OK) {
     if (drumca_world_rank() == 0)
       cli_error("%s", err.msg);
     return cli_exit_code(st);
   }
-  return cli_drive(run, progress, quiet);
+  return cli_drive(run, progress, quiet, thermo);
 }

@@ -82,12 +82,14 @@ static void report(const drumca_run *run, drumca_status st,
          drumca_run_seconds(run), drumca_run_rate(run), cfg->out_dir);
 }
 
-int cli_drive(drumca_run *run, bool progress, bool quiet) {
+int cli_drive(drumca_run *run, bool progress, bool quiet, unsigned thermo) {
   cli_install_stop_signals();
   cli_progress line;
   const bool rank0 = drumca_run_rank(run) == 0;
   cli_progress_start(&line, progress && !quiet && rank0, drumca_run_t(run),
                      drumca_run_steps(run));
+  line.thermo = thermo;
+  line.run = thermo != 0 ? run : NULL;
   const drumca_run_hooks hooks = {poll_stop, show_progress, &line};
   drumca_error err = {{0}};
   drumca_status st = drumca_run_step(run, drumca_run_steps(run), &hooks, &err);

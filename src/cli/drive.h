@@ -24,8 +24,9 @@
 void cli_install_stop_signals(void);
 
 /* Runs `run` to its last step (or a stop signal), with the progress line
- * when `progress` is true, finishes it, prints the outcome (with `quiet`,
+ * when `progress` is true (showing the observables of `thermo`'s
+ * DRUMCA_THERMO_* bits), finishes it, prints the outcome (with `quiet`,
  * only an error or the stop), frees the run and returns the exit code. */
-int cli_drive(drumca_run *run, bool progress, bool quiet);
+int cli_drive(drumca_run *run, bool progress, bool quiet, unsigned thermo);
 
 #endif

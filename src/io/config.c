@@ -267,22 +267,68 @@ static drumca_status parse_snapshots(drumca_config *cfg, const char *text,
   return DRUMCA_OK;
 }
 
+static const char *const thermo_names[DRUMCA_THERMO_COUNT] = {
+    "radial", "axial", "bands", "kstar", "surface"};
+
+const char *drumca_thermo_name(int i) {
+  return i >= 0 && i < DRUMCA_THERMO_COUNT ? thermo_names[i] : NULL;
+}
+
+/* "radial,axial,..." into bits (blanks around a name allowed, a name given
+ * twice counted once); "" or "none" is no column. */
+static drumca_status parse_thermo(const char *name, const char *text,
+                                  unsigned *out, drumca_error *err) {
+  unsigned bits = 0;
+  const char *p = text;
+  if (strcmp(text, "") != 0 && strcmp(text, "none") != 0)
+    for (;;) {
+      p += strspn(p, " \t");
+      size_t len = strcspn(p, ",");
+      const char *next = p[len] == ',' ? p + len + 1 : NULL;
+      while (len > 0 && (p[len - 1] == ' ' || p[len - 1] == '\t'))
+        len--;
+      char word[32];
+      snprintf(word, sizeof word, "%.*s", (int)(len < 31 ? len : 31), p);
+      int i = 0;
+      while (i < DRUMCA_THERMO_COUNT &&
+             (len != strlen(thermo_names[i]) || strcmp(word, thermo_names[i])))
+        i++;
+      if (i == DRUMCA_THERMO_COUNT) {
+        const char *near =
+            drumca_suggest(word, thermo_names, DRUMCA_THERMO_COUNT);
+        return drumca_fail(err, DRUMCA_EINVAL,
+                           "%s: '%.*s' is not one of: radial, axial, bands, "
+                           "kstar, surface (comma-separated), or none%s%s%s",
+                           name, (int)(len < 60 ? len : 60), p,
+                           near ? "; did you mean '" : "", near ? near : "",
+                           near ? "'?" : "");
+      }
+      bits |= 1u << i;
+      if (next == NULL)
+        break;
+      p = next;
+    }
+  *out = bits;
+  return DRUMCA_OK;
+}
+
 /* ----------------------------------------------------------- the table -- */
 
 /* What a setting's value is, which says how the text of a flag or INI line
  * becomes the value, the value the text again (the help's defaults,
  * config.ini), a run.json value and a checkpoint field. */
 typedef enum kind {
-  K_INT,    /* int, in [lo, hi] */
-  K_LONG,   /* long, in [lo, hi] */
-  K_REAL,   /* double, finite, in [rlo, rhi] */
-  K_SEED,   /* uint64_t; a string in run.json (a double would round it) */
-  K_BOOL,   /* bool: on|off (also true/false, yes/no, 1/0) */
-  K_ENUM,   /* an enum, named by its codec */
-  K_LIST,   /* the snapshot list (sorted, without duplicates) */
-  K_TEXT,   /* a directory name (out_dir) */
-  K_PRESET, /* not a value: sets a whole reading of the paper */
-  K_SWITCH3 /* the progress mode: on, off, or (unset) the terminal's */
+  K_INT,     /* int, in [lo, hi] */
+  K_LONG,    /* long, in [lo, hi] */
+  K_REAL,    /* double, finite, in [rlo, rhi] */
+  K_SEED,    /* uint64_t; a string in run.json (a double would round it) */
+  K_BOOL,    /* bool: on|off (also true/false, yes/no, 1/0) */
+  K_ENUM,    /* an enum, named by its codec */
+  K_LIST,    /* the snapshot list (sorted, without duplicates) */
+  K_TEXT,    /* a directory name (out_dir) */
+  K_PRESET,  /* not a value: sets a whole reading of the paper */
+  K_SWITCH3, /* the progress mode: on, off, or (unset) the terminal's */
+  K_COLUMNS  /* a set of the progress line's observables (unsigned bits) */
 } kind;
 
 /* An enum setting's names: code -> name, name -> code, the largest code
@@ -350,7 +396,7 @@ enum {
 };
 
 /* A row's group, from its flags: the model's, else a run's if config.ini
- * holds it, else the session's (out, force, progress, quiet). */
+ * holds it, else the session's (out, force, progress, quiet, thermo). */
 #define GROUP_OF(flags)                                                        \
   ((flags)&G_MODEL  ? DRUMCA_SETTING_MODEL                                     \
    : (flags)&IN_INI ? DRUMCA_SETTING_RUN                                       \
@@ -532,6 +578,10 @@ static const setting settings[] = {
             "print nothing but errors (no progress, no "
             "summary)",
             K_BOOL, quiet, 0, NO_CK),
+    OF_KIND("thermo", "COLS",
+            "observables on the progress line: radial, axial, bands, kstar, "
+            "surface",
+            K_COLUMNS, thermo, 0, NO_CK),
 };
 
 #define N_SETTINGS (sizeof settings / sizeof settings[0])
@@ -562,6 +612,8 @@ static long long int_value(const drumca_config *c, const setting *s) {
     return *(const bool *)f;
   case K_LIST:
     return (long long)c->n_snapshots;
+  case K_COLUMNS:
+    return *(const unsigned *)f;
   default:
     return 0;
   }
@@ -635,6 +687,9 @@ static drumca_status set_value(drumca_config *c, const setting *s,
       c->progress = on ? DRUMCA_PROGRESS_ON : DRUMCA_PROGRESS_OFF;
     break;
   }
+  case K_COLUMNS:
+    st = parse_thermo(name, v, (unsigned *)f, e);
+    break;
   }
   if (st == DRUMCA_OK && s->after_set != NULL)
     s->after_set(c);
@@ -653,7 +708,8 @@ static void put_real(char *buf, size_t size, double v) {
 /* The value as the text its setter reads back to the same value: true and
  * written into buf (NUL-terminated) when the setting has one, false when
  * it is unset (h0 while fill is used, no snapshots, the average-from of
- * steps / 2, progress left to the terminal) or not a value (preset). */
+ * steps / 2, progress left to the terminal, no thermo column) or not a
+ * value (preset). */
 static bool get_text(const drumca_config *c, const setting *s, char *buf,
                      size_t size) {
   if (size == 0 || (s->unset != NULL && s->unset(c)))
@@ -698,6 +754,18 @@ static bool get_text(const drumca_config *c, const setting *s, char *buf,
       return false;
     snprintf(buf, size, "%s", c->progress == DRUMCA_PROGRESS_ON ? "on" : "off");
     return true;
+  case K_COLUMNS: {
+    const unsigned bits = *(const unsigned *)f;
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < DRUMCA_THERMO_COUNT && used < size; i++)
+      if (bits & (1u << i)) {
+        const int n = snprintf(buf + used, size - used, "%s%s", used ? "," : "",
+                               thermo_names[i]);
+        used += n > 0 ? (size_t)n : 0;
+      }
+    return used > 0 && used < size; /* none: unset, as progress's auto */
+  }
   }
   return false;
 }
@@ -728,6 +796,8 @@ const char *drumca_setting_choice(const char *name, size_t i) {
     return s->codec->name((int)i);
   if (s != NULL && s->kind == K_BOOL && s->info.arg != NULL && i < 2)
     return i == 0 ? "on" : "off";
+  if (s != NULL && s->kind == K_COLUMNS)
+    return drumca_thermo_name((int)i);
   return NULL;
 }
 

@@ -35,6 +35,8 @@ struct drumca_run {
   drumca_timeseries ts;
   drumca_npy_stream *rho;
   uint64_t accepted_at_last_sample;
+  drumca_sample last_sample; /* rank 0's: the last row of timeseries.csv */
+  bool has_sample;           /* last_sample is one this process took */
   size_t next_snapshot;
   uint64_t ts_rows;     /* data rows in timeseries.csv */
   long last_checkpoint; /* t of the last checkpoint written; -1: none */

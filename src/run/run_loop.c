@@ -110,8 +110,11 @@ static drumca_status take_sample(drumca_run *rs, drumca_error *err) {
   }
   if (st == DRUMCA_OK && rs->rank == 0)
     st = drumca_timeseries_append(&rs->ts, &s, err);
-  if (st == DRUMCA_OK)
+  if (st == DRUMCA_OK) {
     rs->ts_rows++;
+    rs->last_sample = s;
+    rs->has_sample = true;
+  }
   if (st == DRUMCA_OK && rs->rank == 0)
     st = drumca_npy_stream_append(rs->rho, drumca_observer_rho_y(rs->obs), err);
   return run_part_agree(rs, st, err);
@@ -471,6 +474,11 @@ double drumca_run_rate(const drumca_run *rs) {
   return drumca_runinfo_rate(&rs->info);
 }
 int drumca_run_stop_reason(const drumca_run *rs) { return rs->stop_reason; }
+bool drumca_run_last_sample(const drumca_run *rs, drumca_sample *out) {
+  if (rs->has_sample && rs->rank == 0)
+    *out = rs->last_sample;
+  return rs->has_sample && rs->rank == 0;
+}
 drumca_run_outcome drumca_run_outcome_of(const drumca_run *rs) {
   return rs->outcome;
 }
