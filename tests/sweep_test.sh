@@ -58,6 +58,9 @@ grep -q 'i % ranks' out.txt && ! grep -q '%%' out.txt &&
 # --jobs and jobs follow the one number rule; a flag is given once.
 expect_spec_error "jobs in hex" "jobs: '0x2' is not an integer" \
   '[sweep]\nout = bad_out\nny = 20\njobs = 0x2\n'
+# The progress line's columns: no job shows one (issue 25).
+expect_spec_error "thermo in a spec" "a sweep's jobs show no progress line" \
+  '[sweep]\nout = bad_out\nny = 20\nthermo = radial\n'
 printf '[sweep]\nout = bad_out\nny = 20\nsteps = 5\n' >ok.ini
 for args in "--jobs| 5" "--jobs|1|--jobs|2" "--out|a|--out|b"; do
   IFS='|' read -r -a argv <<<"$args"
