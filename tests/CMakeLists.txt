@@ -65,13 +65,16 @@ add_executable(write_fixtures write_fixtures.c)
 target_compile_options(write_fixtures PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(write_fixtures PRIVATE drumca)
 
-# drumca plot: the plot module's readers and derived values (cmocka), then
-# every figure of a small real run and the bad inputs (plot_test.sh).
+# drumca plot: the plot module's readers and derived values and the layout
+# of every figure's text (cmocka), then every figure of a small real run
+# and the bad inputs (plot_test.sh).
 add_executable(test_plot test_plot.c)
 target_compile_options(test_plot PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(test_plot PRIVATE drumca_plot PkgConfig::CMOCKA)
 target_include_directories(test_plot PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME test_plot COMMAND test_plot)
+set_tests_properties(test_plot PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_plplot.supp:print_suppressions=0")
 add_test(NAME plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/plot_work)
 

@@ -3,8 +3,11 @@
  * drawing: the CSV table keyed by column name (good files and every kind of
  * bad one), the B-core height of a column, the plateaus of a profile, the
  * --only parser, run loading on a missing or foreign directory, and the
- * check that a figure's file is whole (PNG, SVG, PDF, good and cut short).
- * (tests/plot_test.sh draws every figure of a real run.)
+ * check that a figure's file is whole (PNG, SVG, PDF, good and cut short);
+ * and the layout of every figure's text: each line one line, within the
+ * page's width, clear of the tick labels and of the next line (measured
+ * by drawing it with cairo). (tests/plot_test.sh draws every figure of a
+ * real run as drumca plot does.)
  */
 #define _XOPEN_SOURCE 700
 
@@ -21,6 +24,8 @@
 #include <sys/stat.h>
 #include <zlib.h>
 
+#include "drumca/config.h"
+#include "drumca/run.h"
 #include "plot/plot.h"
 #include "plot/plot_internal.h"
 #include "tempdir.h"
@@ -230,6 +235,30 @@ static void test_select(void **state) {
               sel[DRUMCA_FIG4_FLUX_B] && !sel[DRUMCA_FIG5_RHO]);
   assert_int_equal(drumca_figure_select("fig9", sel, &err), DRUMCA_EINVAL);
   assert_non_null(strstr(err.msg, "fig9"));
+  /* The error lists every figure of the table and every group (issue 25:
+   * it left out indices), each as a whole word; and guesses. */
+  for (int f = 0; f < DRUMCA_FIG_COUNT; f++) {
+    const char *name = drumca_figure_name((drumca_figure)f);
+    char word[72];
+    snprintf(word, sizeof word, " %s,", name);
+    char last[72];
+    snprintf(last, sizeof last, " %s)", name);
+    if (strstr(err.msg, word) == NULL && strstr(err.msg, last) == NULL)
+      fail_msg("the --only error omits %s: %s", name, err.msg);
+    const char *us = strchr(name, '_');
+    if (strncmp(name, "fig", 3) != 0 || us == NULL)
+      continue;
+    int members = 0;
+    for (int g = 0; g < DRUMCA_FIG_COUNT; g++)
+      members += strncmp(drumca_figure_name((drumca_figure)g), name,
+                         (size_t)(us - name) + 1) == 0;
+    snprintf(word, sizeof word, " %.*s%s", (int)(us - name), name,
+             members >= 2 ? "" : "_");
+    if (members >= 2 && strstr(err.msg, word) == NULL)
+      fail_msg("the --only error omits the group %s: %s", word + 1, err.msg);
+  }
+  assert_int_equal(drumca_figure_select("indics", sel, &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "did you mean 'indices'?"));
   assert_int_equal(drumca_figure_select("fig1_", sel, &err), DRUMCA_EINVAL);
   assert_int_equal(drumca_figure_select("bands,", sel, &err), DRUMCA_EINVAL);
   assert_int_equal(drumca_figure_select("", sel, &err), DRUMCA_EINVAL);
@@ -405,6 +434,175 @@ static void test_file_whole(void **state) {
                                strlen(pdf_crlf), DRUMCA_PLOT_PNG));
 }
 
+/* ---------------------------------------------------------- the layout -- */
+
+/* The width in mm of text's ink drawn at character height h (mm) by cairo,
+ * as the figures' devices draw it: PLplot's memcairo device into a
+ * buffer, the dark pixels' extent. */
+static double ink_width_mm(const char *text, double h) {
+  enum { W = 4000, H = 120 };
+  static unsigned char rgb[W * H * 3];
+  memset(rgb, 255, sizeof rgb);
+  plsdev("memcairo");
+  plsmem(W, H, rgb);
+  plspage(0.0, 0.0, W, H, 0, 0);
+  plinit();
+  pladv(0);
+  plvpor(0.0, 1.0, 0.0, 0.5);
+  plwind(0.0, 1.0, 0.0, 1.0);
+  plscol0(1, 0, 0, 0);
+  plcol0(1);
+  plschr(h, 1.0);
+  PLFLT x0, x1, y0, y1;
+  plgspa(&x0, &x1, &y0, &y1);
+  plmtex("t", 1.0, 0.02, 0.0, text);
+  plend1();
+  int lo = W, hi = -1;
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++) {
+      const unsigned char *p = rgb + 3 * ((size_t)y * W + (size_t)x);
+      if (p[0] < 160 || p[1] < 160 || p[2] < 160) {
+        lo = x < lo ? x : lo;
+        hi = x > hi ? x : hi;
+      }
+    }
+  assert_true(hi >= lo);
+  return (hi - lo + 1) * (x1 - x0) / W;
+}
+
+/* A small run of every file drumca plot reads, made by the library. */
+static void make_run(const char *dir) {
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  drumca_error err;
+  static const char *const set[][2] = {{"nx", "10"},
+                                       {"ny", "64"},
+                                       {"nz", "40"},
+                                       {"h0", "12"},
+                                       {"steps", "300"},
+                                       {"sample-every", "10"},
+                                       {"snapshot-at", "0,300"}};
+  for (size_t i = 0; i < sizeof set / sizeof set[0]; i++)
+    assert_int_equal(drumca_config_set(&cfg, set[i][0], set[i][1], &err),
+                     DRUMCA_OK);
+  snprintf(cfg.out_dir, sizeof cfg.out_dir, "%s", dir);
+  drumca_run *run = NULL;
+  assert_int_equal(drumca_run_open(&cfg, &run, &err), DRUMCA_OK);
+  drumca_status st = drumca_run_step(run, cfg.steps, NULL, &err);
+  assert_int_equal(drumca_run_finish(run, st, NULL, &err), DRUMCA_OK);
+  drumca_run_free(run);
+  drumca_config_free(&cfg);
+}
+
+/* Every figure's title, subtitle and note (issue 25: titles ran to three
+ * lines above the plot and fig5_kstar's third ran into its 10^0 tick
+ * label): one title and one subtitle above the plot, the note under it;
+ * each one line, within the width the page leaves it (by the estimate the
+ * layout uses and by cairo's own drawing), no smaller than 3/4 of its
+ * size, and clear of its neighbours. */
+/* Names a line that breaks the layout's rules; counted in `bad`. */
+#define bad_line(...) (print_error(__VA_ARGS__), print_error("\n"), bad++)
+
+static void test_titles_layout(void **state) {
+  fixture *fx = *state;
+  char run_dir[160], out[160];
+  snprintf(run_dir, sizeof run_dir, "%s/run", fx->dir);
+  snprintf(out, sizeof out, "%s/figures", fx->dir);
+  make_run(run_dir);
+  assert_int_equal(mkdir(out, 0777), 0);
+  drumca_plot_run *run = NULL;
+  drumca_error err;
+  assert_int_equal(drumca_plot_run_load(run_dir, &run, &err), DRUMCA_OK);
+  static plot_text_line lines[DRUMCA_FIG_COUNT][16];
+  size_t n[DRUMCA_FIG_COUNT];
+  for (int f = 0; f < DRUMCA_FIG_COUNT; f++) {
+    plot_layout_trace(lines[f], 16);
+    if (drumca_plot_figure(run, (drumca_figure)f, out, NULL, NULL, NULL,
+                           &err) != DRUMCA_OK)
+      fail_msg("%s: %s", drumca_figure_name((drumca_figure)f), err.msg);
+    n[f] = plot_layout_count();
+    plot_layout_trace(NULL, 0);
+  }
+  drumca_plot_run_free(run);
+  int bad = 0; /* every bad line is named before the test fails */
+  static const char *const role[] = {"title", "subtitle", "note"};
+  for (int f = 0; f < DRUMCA_FIG_COUNT; f++) {
+    const char *name = drumca_figure_name((drumca_figure)f);
+    /* fig1 draws one page per snapshot; 16 lines hold both. */
+    assert_true(n[f] >= 1 && n[f] <= 16);
+    int count[3] = {0, 0, 0};
+    for (size_t i = 0; i < n[f]; i++) {
+      const plot_text_line *l = &lines[f][i];
+      count[l->role]++;
+      if (strchr(l->text, '\n') != NULL)
+        bad_line("%s: the %s '%s' is more than one line", name, role[l->role],
+                 l->text);
+      if (l->width_mm > l->room_mm)
+        bad_line("%s: the %s '%s' is %.0f mm wide in %.0f mm", name,
+                 role[l->role], l->text, l->width_mm, l->room_mm);
+      if (l->scale < 0.75)
+        bad_line("%s: the %s '%s' is shrunk to %.2f of its size", name,
+                 role[l->role], l->text, l->scale);
+      if (l->clear_mm < 0.0)
+        bad_line("%s: the %s '%s' overlaps its neighbour by %.1f mm", name,
+                 role[l->role], l->text, -l->clear_mm);
+    }
+    /* One title and one subtitle per page (fig1: per snapshot). */
+    assert_true(count[PLOT_TEXT_TITLE] >= 1);
+    if (count[PLOT_TEXT_SUB] != count[PLOT_TEXT_TITLE] ||
+        count[PLOT_TEXT_NOTE] > count[PLOT_TEXT_TITLE])
+      bad_line("%s: %d titles, %d subtitles, %d notes", name,
+               count[PLOT_TEXT_TITLE], count[PLOT_TEXT_SUB],
+               count[PLOT_TEXT_NOTE]);
+  }
+  /* A sweep's phase diagram: the page's title and subtitle above the two
+   * panels' (the sweep's own words, its longest subtitle). */
+  static const double fab[2] = {0.3, 0.8}, fbb[2] = {0.5, 1.0};
+  static const double radial[4] = {0.74, 0.36, 0.55, 0.08};
+  static const double axial[4] = {0.006, 0.008, 0.014, 0.011};
+  const drumca_phase_map map = {
+      2,
+      2,
+      fab,
+      fbb,
+      radial,
+      axial,
+      0.4,
+      "Segregation over f#dAB#u × f#dBB#u",
+      "10×32×40, h#d0#u = 16, f#dAA#u = 0.4, r = 30, λ = 0.5, downhill "
+      "friction side; at step 200, each cell the mean over its seeds"};
+  plot_text_line phase[16];
+  plot_layout_trace(phase, 16);
+  assert_int_equal(drumca_plot_phase(&map, out, "phase.png", &err), DRUMCA_OK);
+  const size_t np = plot_layout_count();
+  plot_layout_trace(NULL, 0);
+  int titles = 0, subs = 0;
+  for (size_t i = 0; i < np && i < 16; i++) {
+    const plot_text_line *l = &phase[i];
+    titles += l->role == PLOT_TEXT_TITLE;
+    subs += l->role == PLOT_TEXT_SUB;
+    if (l->width_mm > l->room_mm || l->scale < 0.75 || l->clear_mm < 0.0 ||
+        strchr(l->text, '\n') != NULL)
+      bad_line("phase: '%s': %.0f mm in %.0f, scale %.2f, clear %.1f mm",
+               l->text, l->width_mm, l->room_mm, l->scale, l->clear_mm);
+  }
+  assert_int_equal(titles, 3); /* the page's and each panel's */
+  assert_int_equal(subs, 3);
+  /* The estimate is what the layout trusts: it must not fall short of
+   * what cairo draws (the first page of each figure is enough). */
+  for (int f = 0; f < DRUMCA_FIG_COUNT; f++)
+    for (size_t i = 0; i < n[f] && i < 3; i++) {
+      const plot_text_line *l = &lines[f][i];
+      const double ink = ink_width_mm(l->text, l->height_mm);
+      if (ink > l->width_mm || ink > l->room_mm)
+        bad_line("%s: '%s' draws %.1f mm wide, estimated %.1f, room %.1f",
+                 drumca_figure_name((drumca_figure)f), l->text, ink,
+                 l->width_mm, l->room_mm);
+    }
+  drumca_plot_shutdown();
+  assert_int_equal(bad, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_table_by_name, setup, teardown),
@@ -417,6 +615,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_run_missing, setup, teardown),
       cmocka_unit_test_setup_teardown(test_run_not_snapshots, setup, teardown),
       cmocka_unit_test(test_file_whole),
+      cmocka_unit_test_setup_teardown(test_titles_layout, setup, teardown),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -55,7 +55,7 @@ static void draw_phase_panel(const phase_ctx *c, int k) {
   const drumca_phase_map *m = c->m;
   const double *val = k == 0 ? m->radial : m->axial;
   const PLFLT x0 = k == 0 ? 0.07 : 0.57;
-  plvpor(x0, x0 + 0.34, 0.12, 0.74);
+  plvpor(x0, x0 + 0.34, 0.12, 0.72);
   plwind(c->ex[0], c->ex[m->nfab], c->ey[0], c->ey[m->nfbb]);
   cmap1_index();
   const double span = c->hi[k] - c->lo[k];
@@ -156,14 +156,9 @@ static void draw_phase(const void *p) {
   const phase_ctx *c = p;
   draw_phase_panel(c, 0);
   draw_phase_panel(c, 1);
-  plvpor(0.07, 0.91, 0.12, 0.74);
+  plvpor(0.07, 0.91, 0.12, 0.72);
   plwind(0.0, 1.0, 0.0, 1.0);
-  plcol0(C_FG);
-  plschr(0.0, 1.45 * CH);
-  plmtex("t", 6.4, 0.5, 0.5, c->m->title);
-  plschr(0.0, 1.0 * CH);
-  plmtex("t", 4.6, 0.5, 0.5, c->m->subtitle);
-  plschr(0.0, CH);
+  plot_page_titles(c->m->title, c->m->subtitle);
 }
 
 /* A colour range for the values v[0..n-1] that are finite: from min(0,

@@ -76,7 +76,7 @@ static void draw_rho(const void *p) {
 static void draw_spectrum(const void *p) {
   const rho_ctx *c = p;
   const drumca_plot_run *run = c->run;
-  plvpor(0.10, 0.97, 0.12, 0.84);
+  plvpor(0.10, 0.97, 0.16, 0.84);
   const PLFLT kmax = c->k[c->nk - 1];
   plwind(0.0, kmax, c->pmin, c->pmax);
   /* k* markers. */
@@ -147,7 +147,7 @@ static void draw_series(const void *p, const char *ylab, const char *title,
                         const char *sub2, bool log_y, PLINT colour) {
   const rho_ctx *c = p;
   const drumca_plot_run *run = c->run;
-  plvpor(0.10, 0.97, 0.12, 0.80);
+  plvpor(0.10, 0.97, 0.135, 0.80);
   PLFLT y0, y1;
   /* The t axis spans the samples (log or not), not whole decades: a
    * 2000-step run's axis ends at 2000. */

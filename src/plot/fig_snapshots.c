@@ -116,7 +116,7 @@ static void draw_core(const void *p) {
   /* A long box like the paper's: the axis 6.5 units long, the width 1.6
    * (x is stretched: 4 times y's scale when ny = 200, nx = 10), the height
    * 1.5. */
-  plvpor(0.0, 0.90, 0.08, 0.86);
+  plvpor(0.0, 0.90, 0.14, 0.87);
   plwind(-3.9, 3.9, -1.9, 2.9);
   enum { ALT = 32, AZ = 28 };
   const PLFLT basex = 6.5, basey = 1.6, height = 1.5;
@@ -193,7 +193,7 @@ static void draw_core(const void *p) {
   pllightsource((PLFLT)run->ny, (PLFLT)run->nx * 3.0, zmax * 4.0);
   plsurf3d(c->xs, c->ys, PLOT_MAT(c->zh), run->ny, run->nx, 0, NULL, 0);
 
-  plvpor(0.0, 0.90, 0.08, 0.86);
+  plvpor(0.0, 0.90, 0.14, 0.87);
   plwind(0.0, 1.0, 0.0, 1.0);
   char title[160], sub2[400];
   snprintf(title, sizeof title,
@@ -298,7 +298,7 @@ drumca_status plot_fig_snapshots(const drumca_plot_run *run, drumca_figure fig,
       } else if (fig == DRUMCA_FIG1_CORE) {
         draw = draw_core;
         stem = "fig1_core";
-        c.height = 820;
+        c.height = 880;
       }
       snprintf(name, sizeof name, "%s_%ld.png", stem, c.t);
       st = plot_figure_file(dest, name, c.width, c.height, draw, &c, report,

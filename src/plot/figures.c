@@ -29,6 +29,7 @@
 #include <zlib.h>
 
 #include "io/atomic_file.h"
+#include "io/suggest.h"
 #include "plot_internal.h"
 
 /* ------------------------------------------------------------ colours -- */
@@ -325,19 +326,171 @@ void plot_skip(drumca_plot_report report, void *rctx, const char *fmt, ...) {
     report(rctx, NULL, note);
 }
 
-/* -------------------------------------------------------- draw helpers -- */
+/* ------------------------------------------------------ the text layout -- */
 
-/* Title (large), one or two subtitle lines (small: the run's parameters,
- * then details; sub2 may be NULL) and axis labels. */
+/* The recording of plot_layout_trace: NULL when off. */
+static plot_text_line *g_trace;
+static size_t g_trace_cap, g_trace_n;
+/* The page's note (plot_titles) as a legend under the viewport must clear
+ * it: how far under the viewport its ink starts (mm; NaN: no note on this
+ * page) and its line in the recording. */
+static double g_note_top = NAN;
+static size_t g_note_line;
+/* How far above the viewport's top the last plot_titles' ink reaches (mm),
+ * where plot_page_titles starts. */
+static double g_header_top;
+
+void plot_layout_trace(plot_text_line *buf, size_t cap) {
+  g_trace = buf;
+  g_trace_cap = buf != NULL ? cap : 0;
+  g_trace_n = 0;
+}
+
+size_t plot_layout_count(void) { return g_trace_n; }
+
+static void trace(plot_text_role role, const char *text, double h, double scale,
+                  double room, double clear) {
+  if (g_trace == NULL || text == NULL || text[0] == '\0')
+    return;
+  if (g_trace_n < g_trace_cap) {
+    plot_text_line *l = &g_trace[g_trace_n];
+    l->role = role;
+    snprintf(l->text, sizeof l->text, "%s", text);
+    l->height_mm = h;
+    l->scale = scale;
+    l->width_mm = plot_text_width(text, h);
+    l->room_mm = room;
+    l->clear_mm = clear;
+  }
+  g_trace_n++;
+}
+
+/* Glyph advances of the cairo device's sans face (DejaVu Sans), in
+ * character heights, by class; measured on memcairo renderings, so that
+ * the sum is a few per cent over the drawn width of a title (and of
+ * "xxxx", "WWWW", "0123"). */
+double plot_text_width(const char *text, double h) {
+  double w = 0.0;
+  for (const unsigned char *c = (const unsigned char *)text; *c; c++) {
+    if (*c == '#' && (c[1] == 'u' || c[1] == 'd')) {
+      c++;
+      continue;
+    }
+    if ((*c & 0xC0) == 0x80)
+      continue; /* a UTF-8 continuation byte: its glyph is counted */
+    if (*c >= 0x80)
+      w += 1.0; /* Greek, arrows, mathematical signs */
+    else if (strchr(" ilj!|'.,:;()[]ftrIJ", *c) != NULL)
+      w += 0.45;
+    else if (strchr("mwMW", *c) != NULL)
+      w += 1.35;
+    else if (*c >= 'A' && *c <= 'Z')
+      w += 1.0;
+    else
+      w += 0.85;
+  }
+  return w * h;
+}
+
+/* How far a line's ink reaches above and below plmtex's reference, in its
+ * character heights (memcairo: capitals 0.48 above, the baseline 0.42
+ * below, descenders 0.66, a subscript 1.1 and its descender 1.3, a
+ * superscript 1.15 above). */
+static double ink_above(const char *text) {
+  return strstr(text, "#u") != NULL ? 1.2 : 0.5;
+}
+static double ink_below(const char *text) {
+  return strstr(text, "#d") != NULL ? 1.3 : 0.7;
+}
+
+/* The page's and the viewport's extent in mm. */
+typedef struct page_box {
+  double w, h;           /* the page */
+  double x0, x1, y0, y1; /* the viewport */
+  double def;            /* the device's default character height */
+} page_box;
+
+static page_box page_now(void) {
+  PLFLT px0, px1, py0, py1, vx0, vx1, vy0, vy1, def, ht;
+  plgspa(&px0, &px1, &py0, &py1);
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  /* def: the height plschr's scale multiplies (nothing sets another). */
+  plgchr(&def, &ht);
+  const page_box b = {px1 - px0,
+                      py1 - py0,
+                      vx0 * (px1 - px0),
+                      vx1 * (px1 - px0),
+                      vy0 * (py1 - py0),
+                      vy1 * (py1 - py0),
+                      def};
+  return b;
+}
+
+/* The character height, at most h, at which text fits in room (a margin
+ * of 3 per cent kept), and that height over h in *scale. */
+static double fitted(const char *text, double h, double room, double *scale) {
+  const double w = plot_text_width(text, h);
+  *scale = w > 0.97 * room ? 0.97 * room / w : 1.0;
+  return h * *scale;
+}
+
+static bool has_text(const char *text) {
+  return text != NULL && text[0] != '\0';
+}
+
+/* Draws text centred over the viewport, its ink's foot a gap above
+ * *floor_mm (mm above the viewport's top), at most `size` times CH high
+ * and fitted to the page's width; records it and moves *floor_mm to the
+ * top of its ink. */
+static void header_line(plot_text_role role, const char *text, double size,
+                        const page_box *b, double *floor_mm) {
+  if (!has_text(text))
+    return;
+  const double cx = 0.5 * (b->x0 + b->x1);
+  const double room = 2.0 * fmin(cx - 0.01 * b->w, 0.99 * b->w - cx);
+  const double gap = 0.25 * CH * b->def;
+  double scale;
+  const double h = fitted(text, size * CH * b->def, room, &scale);
+  const double d = (*floor_mm + gap) / h + ink_below(text);
+  plschr(0.0, h / b->def);
+  plmtex("t", d, 0.5, 0.5, text);
+  trace(role, text, h, scale, room, (d - ink_below(text)) * h - *floor_mm);
+  *floor_mm = (d + ink_above(text)) * h;
+}
+
+/* Over the viewport, from the bottom up: the tick labels at its top (a
+ * log axis's 10^k reaching 1.2 of their height above it), the subtitle,
+ * the title; the note at the page's foot, under the x axis label. Every
+ * line is placed by its ink's reach (ink_above, ink_below) with a gap of
+ * a quarter of a tick label's height, so none touches the next whatever
+ * its sub- and superscripts. */
 void plot_titles(const char *xlab, const char *ylab, const char *title,
-                 const char *sub, const char *sub2) {
+                 const char *sub, const char *note) {
+  const page_box b = page_now();
+  const double tick = CH * b.def;
   plcol0(C_FG);
-  plschr(0.0, 1.3 * CH);
-  plmtex("t", sub2 != NULL ? 3.7 : 2.2, 0.5, 0.5, title);
-  plschr(0.0, 0.95 * CH);
-  plmtex("t", sub2 != NULL ? 2.9 : 0.9, 0.5, 0.5, sub);
-  if (sub2 != NULL)
-    plmtex("t", 0.9, 0.5, 0.5, sub2);
+  g_note_top = NAN;
+  double floor_mm = 1.2 * tick; /* the ink below the next line up */
+  header_line(PLOT_TEXT_SUB, sub, 0.95, &b, &floor_mm);
+  header_line(PLOT_TEXT_TITLE, title, 1.3, &b, &floor_mm);
+  g_header_top = floor_mm;
+  const double hx = 1.05 * CH * b.def;
+  if (has_text(note)) {
+    double scale;
+    const double h = fitted(note, 0.9 * CH * b.def, 0.98 * b.w, &scale);
+    /* Its ink's foot 0.4 of its height over the page's edge; centred on
+     * the page, not the viewport, for the whole width. */
+    const double d = (b.y0 - 0.4 * h) / h - ink_below(note);
+    plschr(0.0, h / b.def);
+    plmtex("b", d, (0.5 * b.w - b.x0) / (b.x1 - b.x0), 0.5, note);
+    /* What is above it: the x axis label, else the tick labels (their
+     * 10^k reaching 2.2 of their height under the viewport). */
+    const double above =
+        has_text(xlab) ? (3.0 + ink_below(xlab)) * hx : 2.2 * tick;
+    g_note_top = (d - ink_above(note)) * h;
+    g_note_line = g_trace_n;
+    trace(PLOT_TEXT_NOTE, note, h, scale, 0.98 * b.w, g_note_top - above);
+  }
   plschr(0.0, 1.05 * CH);
   if (xlab != NULL)
     plmtex("b", 3.0, 0.5, 0.5, xlab);
@@ -345,6 +498,17 @@ void plot_titles(const char *xlab, const char *ylab, const char *title,
     plmtex("l", 4.0, 0.5, 0.5, ylab);
   plschr(0.0, CH);
 }
+
+void plot_page_titles(const char *title, const char *sub) {
+  const page_box b = page_now();
+  double floor_mm = g_header_top;
+  plcol0(C_FG);
+  header_line(PLOT_TEXT_SUB, sub, 1.0, &b, &floor_mm);
+  header_line(PLOT_TEXT_TITLE, title, 1.45, &b, &floor_mm);
+  plschr(0.0, CH);
+}
+
+/* -------------------------------------------------------- draw helpers -- */
 
 /* A filled axis-aligned rectangle. */
 void plot_rect(PLFLT x0, PLFLT x1, PLFLT y0, PLFLT y1) {
@@ -390,6 +554,14 @@ void plot_box_legend(int n, const PLINT *colors, PLCHAR_VECTOR *text,
            y_offset, 0.04, C_LGREY, C_FG, 1, 1, n, n, opt, 1.0, CH, 2.0, 0.0,
            tcol, text, colors, pat, scale, bw, lcol, lsty, lw, scol, ss, snum,
            sym);
+  /* The legend hangs from y_offset under the viewport, h high (both in
+   * the viewport's heights): it must end above the page's note. */
+  if (isfinite(g_note_top) && g_trace != NULL && g_note_line < g_trace_cap) {
+    const page_box b = page_now();
+    const double bottom = (y_offset + h) * (b.y1 - b.y0);
+    plot_text_line *l = &g_trace[g_note_line];
+    l->clear_mm = fmin(l->clear_mm, g_note_top - bottom);
+  }
 }
 
 /* A legend of n line entries (colour, style), top right inside. */
@@ -476,6 +648,51 @@ const char *drumca_figure_name(drumca_figure fig) {
   return (unsigned)fig < DRUMCA_FIG_COUNT ? fig_names[fig] : "?";
 }
 
+/* A group is the "figN" of two figures or more named "figN_...". */
+static bool is_group_head(int f, char group[8]) {
+  const char *fn = fig_names[f];
+  const char *us = strchr(fn, '_');
+  if (strncmp(fn, "fig", 3) != 0 || us == NULL || us - fn >= 8)
+    return false;
+  const size_t len = (size_t)(us - fn);
+  int members = 0;
+  for (int g = 0; g < DRUMCA_FIG_COUNT; g++)
+    if (strncmp(fig_names[g], fn, len + 1) == 0) {
+      if (g < f)
+        return false; /* its first member names it */
+      members++;
+    }
+  snprintf(group, 8, "%.*s", (int)len, fn);
+  return members >= 2;
+}
+
+/* The error of an unknown --only name: every figure and group of the
+ * table (so that a new one is listed), and the nearest of them. */
+static drumca_status unknown_figure(const char *name, drumca_error *err) {
+  char known[512] = "", groups[64] = "";
+  char group_names[DRUMCA_FIG_COUNT][8];
+  const char *cands[2 * DRUMCA_FIG_COUNT];
+  size_t nc = 0;
+  for (int f = 0; f < DRUMCA_FIG_COUNT; f++) {
+    size_t used = strlen(known);
+    snprintf(known + used, sizeof known - used, "%s%s", f ? ", " : "",
+             fig_names[f]);
+    cands[nc++] = fig_names[f];
+    if (is_group_head(f, group_names[f])) {
+      used = strlen(groups);
+      snprintf(groups + used, sizeof groups - used, "%s%s",
+               groups[0] ? ", " : "", group_names[f]);
+      cands[nc++] = group_names[f];
+    }
+  }
+  const char *near = drumca_suggest(name, cands, nc);
+  return drumca_fail(err, DRUMCA_EINVAL,
+                     "--only: unknown figure '%s' (known: %s, or the groups "
+                     "%s)%s%s%s",
+                     name, known, groups, near ? "; did you mean '" : "",
+                     near ? near : "", near ? "'?" : "");
+}
+
 drumca_status drumca_figure_select(const char *list,
                                    bool selected[DRUMCA_FIG_COUNT],
                                    drumca_error *err) {
@@ -508,12 +725,7 @@ drumca_status drumca_figure_select(const char *list,
       }
     }
     if (!any)
-      return drumca_fail(err, DRUMCA_EINVAL,
-                         "--only: unknown figure '%s' (known: fig1_core, "
-                         "fig1_top, fig1_front, fig3_profile, fig4_grad, "
-                         "fig4_flux_a, fig4_flux_b, fig5_rho, fig5_spectrum, "
-                         "fig5_kstar, spacetime, bands, or fig1, fig4, fig5)",
-                         name);
+      return unknown_figure(name, err);
     if (comma == NULL)
       break;
     s = comma + 1;

@@ -116,10 +116,53 @@ void plot_skip(drumca_plot_report report, void *rctx, const char *fmt, ...)
 /* cmap1 for a mixing ratio: all A (0) light .. all B (1) dark. */
 void plot_cmap1_rho(void);
 
-/* Title, one or two subtitle lines (sub2 may be NULL) and axis labels (may
- * be NULL). */
+/* The figure's title (one line above the viewport), its subtitle (one
+ * small line under the title: the run's parameters), its note (NULL for
+ * none: one small line at the page's foot, what the figure shows in
+ * detail) and the axis labels (may be NULL). Each is drawn on one line,
+ * smaller when it would not fit the page's width, and clear of the tick
+ * labels at the viewport's top and of the x axis label. */
 void plot_titles(const char *xlab, const char *ylab, const char *title,
-                 const char *sub, const char *sub2);
+                 const char *sub, const char *note);
+
+/* A page's own title and subtitle over panels that plot_titles gave
+ * theirs (the phase diagram's two), above the last panel's, in a viewport
+ * whose top is the panels'. */
+void plot_page_titles(const char *title, const char *sub);
+
+/* One line of text plot_titles placed, as the test of the layout reads it
+ * back (mm of the page throughout). */
+typedef enum plot_text_role {
+  PLOT_TEXT_TITLE,
+  PLOT_TEXT_SUB,
+  PLOT_TEXT_NOTE
+} plot_text_role;
+typedef struct plot_text_line {
+  plot_text_role role;
+  char text[256];   /* cut to 255 bytes */
+  double height_mm; /* the character height it is drawn at */
+  double scale;     /* that height over the role's own (< 1: shrunk) */
+  double width_mm;  /* its width by plot_text_width */
+  double room_mm;   /* the width the page leaves it */
+  /* The room between its ink and what it must not touch (the title: the
+   * subtitle; the subtitle: the tick labels at the viewport's top; the
+   * note: the x axis label above it and the page's foot below); negative
+   * where they overlap. */
+  double clear_mm;
+} plot_text_line;
+
+/* Records every line plot_titles lays out from now on into buf (the first
+ * cap of them; the count goes on past cap), or stops recording (buf NULL).
+ * The buffer stays the caller's. */
+void plot_layout_trace(plot_text_line *buf, size_t cap);
+/* The lines laid out since plot_layout_trace started the recording. */
+size_t plot_layout_count(void);
+
+/* The width of text drawn at character height h, in h's unit: an estimate
+ * from the widths of the classes of the cairo device's sans glyphs (narrow,
+ * wide, capital, other), a little over the drawn width; PLplot's #u and #d
+ * (super- and subscript) take no width, their text its full width. */
+double plot_text_width(const char *text, double h);
 
 /* A filled axis-aligned rectangle. */
 void plot_rect(PLFLT x0, PLFLT x1, PLFLT y0, PLFLT y1);
