@@ -198,6 +198,7 @@ target_link_libraries(drumca_batch PUBLIC drumca)
 add_library(drumca_reproduce STATIC
   src/reproduce/scenarios.c
   src/reproduce/matrix.c
+  src/reproduce/judge_v2.c
   src/reproduce/jobs.c
   src/reproduce/claims.c
   src/reproduce/report.c

@@ -130,6 +130,12 @@ add_executable(test_analysis test_analysis.c)
 target_compile_options(test_analysis PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(test_analysis PRIVATE drumca_analysis PkgConfig::CMOCKA)
 add_test(NAME test_analysis COMMAND test_analysis)
+# Criteria version 2's terms and rules on known answers (the readings
+# matrix's judging, src/reproduce/judge_v2.h).
+add_executable(test_matrix test_matrix.c)
+target_compile_options(test_matrix PRIVATE ${DRUMCA_WARNINGS})
+target_link_libraries(test_matrix PRIVATE drumca_reproduce PkgConfig::CMOCKA)
+add_test(NAME test_matrix COMMAND test_matrix)
 add_test(NAME reproduce COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/reproduce_work)
 
@@ -179,7 +185,8 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 # cmocka tests and the format check, under a minute); `cli` runs the
 # program on small drums (seconds each); `slow` is the rest (signals,
 # kills, valgrind, sweeps, reproduce, MPI, Python: minutes).
-set_tests_properties(test_plot test_criteria test_analysis npy_vti_readers
+set_tests_properties(test_plot test_criteria test_analysis test_matrix
+                     npy_vti_readers
                      format PROPERTIES LABELS unit)
 set_tests_properties(cli completion readers readers_nonblocking plot safety
                      links install PROPERTIES LABELS cli)
