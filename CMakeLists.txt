@@ -200,6 +200,7 @@ add_library(drumca_reproduce STATIC
   src/reproduce/scenarios.c
   src/reproduce/matrix.c
   src/reproduce/judge_v2.c
+  src/reproduce/matrix_judge.c
   src/reproduce/jobs.c
   src/reproduce/claims.c
   src/reproduce/report.c

@@ -144,6 +144,7 @@ int cli_reproduce(int argc, char **argv) {
   const int code = reproduce(R, argc, argv);
   if (R->lock >= 0)
     close(R->lock); /* held to the end, the report's writing included */
+  repro_free_runs(R);
   free(R->list);
   free(R->mine);
   free(R);

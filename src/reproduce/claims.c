@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "analysis/growth_fit.h"
+#include "matrix.h"
 
 /* ------------------------------------------------------ seed ensembles -- */
 
@@ -819,19 +820,8 @@ drumca_ensemble_verdict repro_vote(const repro *R, const repro_claim *c,
 /* The figures are the claims': drumca plot writes each whole, through a
  * .tmp, so one that is there is complete. */
 bool repro_have_figures(const repro *R, const repro_scenario *s) {
-  if (s->kind == SC_MATRIX) {
-    /* The matrix's figures are its plot's families: the spacetime diagram
-     * of one scenario or the fig1_front of the other stands for its plot
-     * having ended (drumca plot writes every figure before it exits 0). */
-    char path[REPRO_PATH + 64];
-    repro_run_dir(R, s, 1, path, REPRO_PATH);
-    const size_t len = strlen(path);
-    snprintf(path + len, sizeof path - len, "/figures/%s",
-             s->role == MX_FIG1D  ? "fig1_front.png"
-             : s->role == MX_FIG4 ? "fig4.png"
-                                  : "spacetime.png");
-    return repro_plot_only(s) == NULL || access(path, R_OK) == 0;
-  }
+  if (s->kind == SC_MATRIX)
+    return repro_mx_have_figures(R, s);
   for (size_t k = 0; k < repro_nclaims; k++)
     for (int i = 0; i < repro_claims[k].nfigures; i++) {
       const repro_figure *f = &repro_claims[k].figures[i];

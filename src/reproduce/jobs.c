@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "analysis/criteria_json.h"
+#include "analysis/criteria_v2.h"
 #include "batch/children.h"
 #include "batch/exit_code.h"
 #include "drumca/config.h"
@@ -60,17 +61,42 @@ typedef struct repro_queue {
   int done, total; /* this rank's jobs over, and all of them */
 } repro_queue;
 
-/* Measures a finished run (or, with --report-only, one found in DIR) and
- * writes its criteria file when `write`; false when it could not be
- * measured (the reason appended to its log when `write`). */
+/* A matrix run's criteria version 2 measurements into u->v2 (replacing
+ * any earlier ones); false, with u->v2 NULL and the reason in *err, when
+ * they cannot be read. */
+static bool load_v2(const char *dir, repro_run *u, drumca_error *err) {
+  if (u->v2 != NULL) {
+    drumca_v2_free(u->v2);
+    free(u->v2);
+    u->v2 = NULL;
+  }
+  drumca_v2 *v = malloc(sizeof *v);
+  if (v == NULL) {
+    drumca_fail(err, DRUMCA_ENOMEM, "out of memory");
+    return false;
+  }
+  if (drumca_v2_load(dir, v, err) != DRUMCA_OK) {
+    free(v);
+    return false;
+  }
+  u->v2 = v;
+  return true;
+}
+
+/* Measures a finished run (or, with --report-only, one found in DIR) by
+ * version 1's criteria, and a matrix run by version 2's too, and writes its
+ * criteria file when `write`; false when it could not be measured (the
+ * reason appended to its log when `write`). */
 static bool load_criteria(const repro *R, const repro_scenario *s, int seed,
-                          drumca_criteria *crit, bool write) {
+                          repro_run *u, bool write) {
+  drumca_criteria *crit = &u->crit;
   char dir[REPRO_PATH], log[REPRO_PATH];
   repro_run_dir(R, s, seed, dir, sizeof dir);
   repro_run_log(R, s, seed, log, sizeof log);
   drumca_error err = {{0}};
   const drumca_criteria_opts o = repro_crit_opts(R, s);
-  const bool ok = drumca_criteria_load(dir, &o, crit, &err) == DRUMCA_OK;
+  const bool ok = drumca_criteria_load(dir, &o, crit, &err) == DRUMCA_OK &&
+                  (s->kind != SC_MATRIX || load_v2(dir, u, &err));
   if (!write)
     return ok;
   drumca_error ignored;
@@ -104,7 +130,7 @@ static void measure(repro *R, const repro_job *j, int done, int total) {
   repro_scenario *s = &R->sc[j->sc];
   repro_run *u = &s->run[j->seed - 1];
   if (u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW)
-    u->measured = load_criteria(R, s, j->seed, &u->crit, true);
+    u->measured = load_criteria(R, s, j->seed, u, true);
   u->seconds = batch_now() - j->t0;
   char how[256];
   if ((u->run_code == CLI_EXIT_OK || u->run_code == CLI_EXIT_OVERFLOW) &&
@@ -433,8 +459,8 @@ int repro_gather_runs(repro *R, int code) {
       continue;
     u->run_code = v[3 * c];
     u->plot_code = v[3 * c + 1];
-    u->measured = v[3 * c + 2] == 1 &&
-                  load_criteria(R, s, c % R->seeds + 1, &u->crit, false);
+    u->measured =
+        v[3 * c + 2] == 1 && load_criteria(R, s, c % R->seeds + 1, u, false);
   }
   return v[3 * total];
 }
@@ -449,4 +475,16 @@ bool repro_all_ran(const repro *R) {
           u->plot_code == CLI_EXIT_OK && u->measured;
     }
   return all_ran;
+}
+
+void repro_free_runs(repro *R) {
+  for (int k = 0; k < R->n; k++)
+    for (int i = 0; i < R->seeds; i++) {
+      repro_run *u = &R->sc[k].run[i];
+      if (u->v2 != NULL) {
+        drumca_v2_free(u->v2);
+        free(u->v2);
+        u->v2 = NULL;
+      }
+    }
 }

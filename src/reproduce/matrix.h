@@ -16,5 +16,8 @@
 
 /* Writes the matrix's sections of the report of a --matrix reproduce. */
 void repro_matrix_sections(report *r, const repro *R);
+/* Whether every figure of seed 1 of matrix scenario s that the report
+ * shows is in its figures/. */
+bool repro_mx_have_figures(const repro *R, const repro_scenario *s);
 
 #endif

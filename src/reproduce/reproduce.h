@@ -126,6 +126,10 @@ typedef struct repro_run {
   bool measured;
   bool here; /* run (or measured) by this MPI rank */
   drumca_criteria crit;
+  /* A matrix run's criteria version 2 measurements (criteria_v2.h), owned
+   * here and freed by repro_free_runs; NULL for version 1's scenarios and
+   * a run not measured. */
+  struct drumca_v2 *v2;
 } repro_run;
 
 typedef struct repro_scenario {
@@ -280,6 +284,8 @@ int repro_run_all(repro *R);
 int repro_gather_runs(repro *R, int code);
 /* Whether every seed of every scenario ran, plotted and was measured. */
 bool repro_all_ran(const repro *R);
+/* Frees every run's criteria version 2 measurements (repro_run.v2). */
+void repro_free_runs(repro *R);
 
 /* outdir.c: DIR, its lock and DIR/reproduce.json (each -1 to go on, or
  * the exit code after one error line). Rank 0's checks of DIR, before
