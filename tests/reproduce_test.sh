@@ -17,7 +17,10 @@
 # into a busy --out is refused, changing nothing; a reproduce stopped by
 # SIGUSR1, or killed with -9 with its children, continues when run again
 # (finished runs untouched, stopped ones resumed) to the uninterrupted
-# report but for the wall times. Nothing asserts that a claim is reproduced at these sizes: only
+# report but for the wall times. With --matrix (the readings matrix of
+# criteria version 2) the report has the matrix of claim x reading verdicts,
+# the score and a winner; a continued matrix keeps every run, and a matrix
+# directory continued without --matrix is refused. Nothing asserts that a claim is reproduced at these sizes: only
 # that every value was measured (the physics of the fab > fbb run, which
 # depends on the reading, is pinned in tests/test_sim.c).
 set -u
@@ -143,6 +146,46 @@ for side in ('upper', 'lower'):
 " && ok "criteria --json: null, not -1, for an absent plateau" ||
     bad "criteria --json has a placeholder plateau bound"
 fi
+
+# ------------------------------------------------- the readings matrix -- #
+# --matrix --tiny (criteria version 2, 26 scenarios x 2 seeds of a few
+# hundred steps): the report's first line names the criteria version; the
+# matrix table has the four readings, the seven claims, the score row and
+# a winner; reproduce.json says "matrix": true; the same command again keeps
+# every run (and every figure: nothing to plot again); the directory
+# continued without --matrix is refused, changing nothing.
+MX=$WORK/matrix
+"$BIN" reproduce --matrix --tiny --jobs 2 --out "$MX" >mx1.txt 2>mx1.err
+code=$?
+[ $code -eq 0 ] && [ -s "$MX/report.md" ] && [ -s "$MX/report.html" ] && ok "reproduce --matrix --tiny exits 0, report written" ||
+  { bad "reproduce --matrix --tiny: exit $code"; cat mx1.err; }
+grep -q 'tiny mode with 2 seeds.*judged by criteria version 2 of docs/criteria.md (pre-registered 2026-12-22)' "$MX/report.md" &&
+  ok "matrix report: mode, seeds, criteria version 2" || bad "matrix report: first line"
+grep -q '^| claim | P (r = 30, B end walls) | T (r = 100, B end walls) | W (r = 30, B at every wall) | TW (r = 100, B at every wall) |$' "$MX/report.md" &&
+  ok "matrix table: the four readings" || bad "matrix table: readings header"
+VERDICT='(reproduced|partly|not reproduced|not measured|not measurable), [0-9] of 2; '
+k=0
+for c in 1 2 3 4 5 6 7; do
+  row=$(grep -E "^\| $c [A-Za-z]" "$MX/report.md" | head -1)
+  cells=$(echo "$row" | grep -oE "\|($VERDICT|not measured \(quick\))" | wc -l)
+  [ "$cells" -eq 4 ] && k=$((k + 1))
+done
+[ $k -eq 7 ] && ok "matrix table: seven claims, a verdict in each reading" || bad "matrix table: $k of 7 claim rows complete"
+grep -qE '^\| score \(V2\.9\)(\|R [0-9], Q [0-9], D [0-9.]+ [^|]*){4} \|$' "$MX/report.md" &&
+  [ "$(grep -c ': the winner' "$MX/report.md")" -eq 1 ] && grep -qE 'P, W, T, TW\): (P|T|W|TW) \(r = ' "$MX/report.md" &&
+  ok "matrix table: the score row and one winner" || bad "matrix table: score row or winner"
+grep -q '"matrix":[[:space:]]*true' "$MX/reproduce.json" && ok 'reproduce.json: "matrix": true' || bad "reproduce.json: no matrix"
+"$BIN" reproduce --matrix --tiny --jobs 2 --out "$MX" >mx2.txt 2>mx2.err
+code=$?
+[ $code -eq 0 ] && grep -q '52 run(s) finished before and kept (0 of them to plot), 0 to resume, 0 to start' mx2.txt &&
+  ok "matrix continued: every run (and figure) kept" || { bad "matrix continued: exit $code"; grep continuing mx2.txt; }
+before=$(cd "$MX" && find . -printf '%p %s %T@\n' | sort | md5sum)
+"$BIN" reproduce --tiny --out "$MX" >mx3.txt 2>mx3.err
+code=$?
+[ $code -eq 2 ] && [ "$(wc -l <mx3.err)" -eq 1 ] && grep -q '(--matrix)' mx3.err &&
+  [ "$(cd "$MX" && find . -printf '%p %s %T@\n' | sort | md5sum)" = "$before" ] &&
+  ok "a --matrix directory continued without --matrix: refused (exit 2, one line), nothing changed" ||
+  { bad "a --matrix directory without --matrix: exit $code"; cat mx3.err; }
 
 # ------------------------------------------------- stops and reruns -- #
 # The same small reproduce (one seed: 13 runs, 5 plots, --jobs 2) three

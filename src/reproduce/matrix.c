@@ -172,7 +172,7 @@ static void matrix_table(report *r, const repro *R, const mx_all *a) {
            "The winner by V2.9's score (larger R, the claims reproduced; "
            "then larger Q, reproduced or partly; then smaller D, the "
            "distance to the printed numbers, rounded to 0.01; then the order "
-           "P, W, T, TW): **%s** (r = %ld, %s). drumca's default reading "
+           "P, W, T, TW): %s (r = %ld, %s). drumca's default reading "
            "today is %s%s",
            repro_reading_name(w), repro_reading_r(w),
            repro_reading_b_walls(w) ? "B at every wall" : "B end walls",
@@ -345,8 +345,8 @@ static void obstruction_table(report *r, mx_all *a) {
               "feeds x = 0 (Rule 2 moves its bottom grain to the bottom of x "
               "= 0): its mean height, the fraction of slices where it is "
               "empty, the B fraction of its grains and of its bottom cell.");
-  const char *head[] = {"reading",      "run",         "slices",
-                        "n (mean)",     "face height", "face B fraction",
+  const char *head[] = {"reading",      "run",         "class",
+                        "slices",       "face height", "face B fraction",
                         "foot height",  "foot empty",  "foot B fraction",
                         "foot bottom B"};
   rep_table_start(r, head, 10);
@@ -389,9 +389,23 @@ static void obstruction_table(report *r, mx_all *a) {
   rep_table_end(r);
 }
 
+/* The band fraction of x = 0 at the last snapshot of each identical-grain
+ * control. */
+static void same_faces(const mx_ctx *c, char *buf, size_t size) {
+  size_t used = 0;
+  buf[0] = '\0';
+  for (int k = 0; k < MX_SAMES && used < size; k++)
+    if (c->same[k] != NULL)
+      used += (size_t)snprintf(buf + used, size - used, "%s%s %s",
+                               used ? "; " : "", c->same[k]->name,
+                               mx_cell(c, c->same[k], mx_q_bf_last, 0, 3).s);
+}
+
 /* V2.4's statement of what keeps the face A, from the default reading's
  * m_fig1 B-rich slices. */
 static void obstruction_words(report *r, const mx_ctx *c) {
+  char same[256];
+  same_faces(c, same, sizeof same);
   double fh[REPRO_MAX_SEEDS], fb[REPRO_MAX_SEEDS], ft[REPRO_MAX_SEEDS],
       fe[REPRO_MAX_SEEDS], fbb[REPRO_MAX_SEEDS];
   for (int i = 0; i < c->N; i++) {
@@ -425,6 +439,10 @@ static void obstruction_words(report *r, const mx_ctx *c) {
             "x = 0 is A: its composition keeps the face A."
           : "the foot column is occupied and mostly B, yet the face stays "
             "A: neither supply nor composition explains it alone.";
+  rep_para(r,
+           "The identical grains' face x = 0 at 10^4 (a mixed face; reported, "
+           "not used): %s.",
+           same);
   rep_para(r,
            "In reading %s's m_fig1 at 10^4, in the B-rich slices: the face x "
            "= 0 has mean height %.2f and B fraction %.3f; the foot column x = "
