@@ -474,7 +474,7 @@ static const char *const O_NAME[3] = {"O1 pooled", "O2 per row",
 static void judge5(mx_ctx *c, mx_claim *out, report *r) {
   const repro_scenario *d = mx_claim5_drum(c);
   const double ta =
-      thr_I(c, r, "5: |asymmetry - 1| (t = 9000..10^4)",
+      thr_I(c, r, "5: abs(asymmetry - 1) (t = 9000..10^4)",
             DRUMCA_CRIT_ASYMMETRY_MIN, q_asym1, 0, d, 0, false, 3);
   double tg[3];
   for (int o = 0; o < 3; o++) {
@@ -516,9 +516,9 @@ static void judge5(mx_ctx *c, mx_claim *out, report *r) {
              c->U);
     return;
   }
-  key(out, "|asym-1|", mx_stat(c, d, q_asym1, 0), ">=", ta, 3);
+  key(out, "abs(asym - 1)", mx_stat(c, d, q_asym1, 0), ">=", ta, 3);
   snprintf(out->note, sizeof out->note,
-           "on %s: |asymmetry - 1| >= %.3f; B follows under O1, O2, O3 when "
+           "on %s: abs(asymmetry - 1) >= %.3f; B follows under O1, O2, O3 when "
            "value_B >= 0.3 and the gap >= %.3f, %.3f, %.3f (reproduced: "
            "asymmetric and all three; partly: either)",
            d->name, ta, tg[0], tg[1], tg[2]);
