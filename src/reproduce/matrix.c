@@ -401,15 +401,14 @@ static void same_faces(const mx_ctx *c, char *buf, size_t size) {
                                mx_cell(c, c->same[k], mx_q_bf_last, 0, 3).s);
 }
 
-/* V2.4's statement of what keeps the face A, from the default reading's
- * m_fig1 B-rich slices. */
-static void obstruction_words(report *r, const mx_ctx *c) {
-  char same[256];
-  same_faces(c, same, sizeof same);
+/* V2.4's statement of what keeps the face A, from the B-rich slices of
+ * run s (m_fig1 or m_fig1d) of the default reading. */
+static void obstruction_words(report *r, const mx_ctx *c,
+                              const repro_scenario *s) {
   double fh[REPRO_MAX_SEEDS], fb[REPRO_MAX_SEEDS], ft[REPRO_MAX_SEEDS],
       fe[REPRO_MAX_SEEDS], fbb[REPRO_MAX_SEEDS];
   for (int i = 0; i < c->N; i++) {
-    const repro_run *u = c->fig1 != NULL ? &c->fig1->run[i] : NULL;
+    const repro_run *u = s != NULL ? &s->run[i] : NULL;
     const bool ok =
         u != NULL && u->measured && u->v2 != NULL && u->v2->last.t >= 0;
     const drumca_v2_face *f = ok ? &u->v2->last.b_rich : NULL;
@@ -425,8 +424,10 @@ static void obstruction_words(report *r, const mx_ctx *c) {
                foot_b = v2_stat_of(fbb, c->N).mean,
                face_h = v2_stat_of(fh, c->N).mean;
   if (isnan(face_b)) {
-    rep_para(r, "The obstruction was not measured (no B-rich slice at the "
-                "last snapshot of m_fig1).");
+    rep_para(r,
+             "%s: the obstruction was not measured (no B-rich slice at its "
+             "last snapshot).",
+             s != NULL ? s->name : "-");
     return;
   }
   const char *cause =
@@ -440,16 +441,11 @@ static void obstruction_words(report *r, const mx_ctx *c) {
           : "the foot column is occupied and mostly B, yet the face stays "
             "A: neither supply nor composition explains it alone.";
   rep_para(r,
-           "The identical grains' face x = 0 at 10^4 (a mixed face; reported, "
-           "not used): %s.",
-           same);
-  rep_para(r,
-           "In reading %s's m_fig1 at 10^4, in the B-rich slices: the face x "
+           "%s at 10^4, in the B-rich slices: the face x "
            "= 0 has mean height %.2f and B fraction %.3f; the foot column x = "
            "nx-1 has mean height %.2f, is empty in %.0f%% of them and holds "
            "a B fraction %.3f: %s",
-           repro_reading_name(c->rd), face_h, face_b, foot_h, 100 * foot_e,
-           foot_b, cause);
+           s->name, face_h, face_b, foot_h, 100 * foot_e, foot_b, cause);
 }
 
 /* ------------------------------------------- the default's sections -- */
@@ -536,8 +532,16 @@ static void default_sections(report *r, mx_all *a) {
     const mx_claim *m = &a->claim[d][id - 1];
     if (id == 2)
       beside2(r, c);
-    if (id == 3)
-      obstruction_words(r, c);
+    if (id == 3) {
+      char same[256];
+      same_faces(c, same, sizeof same);
+      rep_para(r,
+               "The identical grains' face x = 0 at 10^4 (a mixed face; "
+               "reported, not used): %s.",
+               same);
+      obstruction_words(r, c, c->fig1);
+      obstruction_words(r, c, c->fig1d);
+    }
     if (id == 5)
       beside5(r, c);
     char why[600];
