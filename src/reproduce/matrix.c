@@ -544,7 +544,7 @@ static void default_sections(report *r, mx_all *a) {
     }
     if (id == 5)
       beside5(r, c);
-    char why[600];
+    char why[sizeof m->note + sizeof m->key + 16];
     snprintf(why, sizeof why, "%s; key value %s.", m->note, m->key);
     rep_verdict(r, id, m->v, &m->e, m->cut != NULL ? m->note : why);
     if (id == 6 && c->paper5 != NULL) {
