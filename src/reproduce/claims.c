@@ -513,6 +513,12 @@ static void growth_fits(report *r, const repro *R, const repro_scenario *s,
              m.daic, n_log, n_pow, n_fit);
 }
 
+void repro_growth_fits(report *r, const repro *R, const repro_scenario *s) {
+  const drumca_criteria *c = any_crit(R, s);
+  if (c != NULL)
+    growth_fits(r, R, s, c);
+}
+
 static void rows6(report *r, const repro *R, char *why, size_t size) {
   const repro_scenario *s = repro_find(R, SC_FIG5);
   const drumca_criteria *c = any_crit(R, s);

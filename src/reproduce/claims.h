@@ -86,5 +86,9 @@ typedef struct repro_cell {
 /* "mean ± s.e." of the finite v[0..n-1] with `prec` decimals; "mean (1
  * seed)" for one value, "n/a" for none. */
 repro_cell repro_ms(const double *v, int n, int prec);
+/* C6's wavelength fits of scenario s (per seed, their means and the fit of
+ * the seed-mean wavelength) as version 1 reports them; nothing when no seed
+ * of s was measured. */
+void repro_growth_fits(report *r, const repro *R, const repro_scenario *s);
 
 #endif

@@ -288,6 +288,33 @@ static void rseries_table(report *r, const repro *R, int walls) {
   }
 }
 
+/* Claim 7 (c)'s points: the seed-mean axial index at 10^4 and the
+ * wavelength (2 pi over the mean k* of the last 5 samples) at fbb 0.5, 0.6
+ * and 0.7 (m_fig1d), faa 0.4, fab 0.44. */
+static void fbb_table(report *r, mx_all *a) {
+  if (!a->c[0].full) {
+    rep_para(r, "Part (c), slower and longer as fbb falls: not measured "
+                "(quick).");
+    return;
+  }
+  const char *head[RD_COUNT + 1] = {"fbb", "P", "T", "W", "TW"};
+  rep_table_start(r, head, RD_COUNT + 1);
+  static const double f[] = {0.5, 0.6, 0.7};
+  for (int j = 0; j < 3; j++) {
+    char cell[RD_COUNT][200];
+    for (int k = 0; k < RD_COUNT; k++) {
+      const mx_ctx *c = &a->c[k];
+      const repro_scenario *s =
+          j == 2 ? c->fig1d : repro_find_mx(c->R, k, MX_FBB, f[j]);
+      snprintf(cell[k], sizeof cell[k], "axial %s, wavelength %s",
+               mx_cell(c, s, mx_q_axial, (double)c->T3, 4).s,
+               mx_cell(c, s, mx_q_wl, 0, 1).s);
+    }
+    rep_row(r, "%g|%s|%s|%s|%s", f[j], cell[0], cell[1], cell[2], cell[3]);
+  }
+  rep_table_end(r);
+}
+
 static void window_table(report *r, mx_all *a) {
   rep_heading(r, 2, "Claim 7: the window in fab");
   rep_para(r, "For each fab (faa 0.4, fbb 1.0; 0.44 is m_fig1) and reading: "
@@ -326,6 +353,7 @@ static void window_table(report *r, mx_all *a) {
   rep_row(r, "thresholds, edge|%s|%s|%s|%s", cell[0], cell[1], cell[2],
           cell[3]);
   rep_table_end(r);
+  fbb_table(r, a);
   rep_para(r, "Part (a), no segregation when fab > fbb, is expected to fail in "
               "every reading: for any friction that sums pair terms over a "
               "stencil, the expected difference F_A - F_B over a random 50/50 "
@@ -547,6 +575,8 @@ static void default_sections(report *r, mx_all *a) {
     char why[sizeof m->note + sizeof m->key + 16];
     snprintf(why, sizeof why, "%s; key value %s.", m->note, m->key);
     rep_verdict(r, id, m->v, &m->e, m->cut != NULL ? m->note : why);
+    if (id == 6 && c->fig5 != NULL)
+      repro_growth_fits(r, c->R, c->fig5);
     if (id == 6 && c->paper5 != NULL) {
       mx_claim p;
       memset(&p, 0, sizeof p);
@@ -556,6 +586,7 @@ static void default_sections(report *r, mx_all *a) {
                "key value %s.",
                c->paper5->name, drumca_verdict_name(p.v),
                drumca_ensemble_support(&p.e, p.v), c->N, p.note, p.key);
+      repro_growth_fits(r, c->R, c->paper5);
     }
   }
 }

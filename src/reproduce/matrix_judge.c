@@ -169,7 +169,7 @@ double mx_q_nbands_t3(const repro_run *u, double T) {
   (void)T;
   return u->crit.late.n_bands;
 }
-static double q_wl(const repro_run *u, double T) {
+double mx_q_wl(const repro_run *u, double T) {
   (void)T;
   return u->crit.coarsening.wl_late;
 }
@@ -625,7 +625,7 @@ static c7_parts judge7_parts(const mx_ctx *c, int seed, report *r) {
         continue;
       fbb[m] = f[k]->fbb;
       ax3[m] = point(c, f[k], mx_q_axial, T3, seed, &ax_se[m]);
-      wl[m] = point(c, f[k], q_wl, 0, seed, &wl_se[m]);
+      wl[m] = point(c, f[k], mx_q_wl, 0, seed, &wl_se[m]);
       m += !isnan(ax3[m]);
     }
     p.trend = v2_fbb_trend(fbb, ax3, ax_se, wl, wl_se, m, c->U);

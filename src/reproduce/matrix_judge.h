@@ -65,6 +65,8 @@ double mx_q_asym(const repro_run *u, double T);
 double mx_q_slope_a(const repro_run *u, double T);
 double mx_q_slope_b(const repro_run *u, double T);
 double mx_q_fall6(const repro_run *u, double U);
+/* 2 pi over the mean k* of the last 5 samples (version 1's C7). */
+double mx_q_wl(const repro_run *u, double T);
 /* Claim 5's value_B, value_A and their gap under O1, O2, O3 (T = 0, 1, 2). */
 double mx_q_val_b(const repro_run *u, double T);
 double mx_q_val_a(const repro_run *u, double T);
