@@ -343,10 +343,7 @@ static void window_table(report *r, mx_all *a) {
   char cell[RD_COUNT][120];
   for (int k = 0; k < RD_COUNT; k++) {
     char e[32];
-    if (isinf(w[k].e))
-      snprintf(e, sizeof e, "above 1.2");
-    else
-      snprintf(e, sizeof e, "%g", w[k].e);
+    mx_edge_name(w[k].e, e, sizeof e);
     snprintf(cell[k], sizeof cell[k], "U = %.4f, NB(radial) = %.3f; e %s",
              a->c[k].U, w[k].nb_radial, e);
   }

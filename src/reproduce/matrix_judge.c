@@ -484,8 +484,15 @@ static void judge5(mx_ctx *c, mx_claim *out, report *r) {
     tg[o] = thr_I(c, r, test, DRUMCA_CRIT_CORR_GAP_MIN, mx_q_gap, o, d, o,
                   false, 3);
   }
+  /* Not measured, rather than without bands, when neither drum was. */
+  const bool none = mx_stat(c, c->fig1, mx_q_axial, (double)c->T3).n == 0 &&
+                    mx_stat(c, c->fig4, mx_q_axial, (double)c->T3).n == 0;
   drumca_verdict per[REPRO_MAX_SEEDS];
   for (int i = 0; i < c->N; i++) {
+    if (none) {
+      per[i] = DRUMCA_VERDICT_NOT_MEASURED;
+      continue;
+    }
     if (d == NULL || !(mx_at(d, i, mx_q_axial, (double)c->T3) >= c->U)) {
       per[i] = d != NULL && isnan(mx_at(d, i, mx_q_axial, (double)c->T3))
                    ? DRUMCA_VERDICT_NOT_MEASURED
@@ -663,7 +670,25 @@ void mx_window_of(const mx_ctx *c, mx_window *w) {
     w->axial[j] = mx_stat(c, s, mx_q_axial, T3).mean >= c->U;
     w->radial[j] = mx_stat(c, s, mx_q_radial, T3).mean > w->nb_radial;
   }
-  w->e = v2_window_edge(w->fab, w->axial, w->n);
+  /* The edge from the points some seed measured; none: no edge. */
+  double fab[MX_WINDOW];
+  bool seg[MX_WINDOW];
+  int m = 0;
+  for (int j = 0; j < w->n; j++)
+    if (mx_stat(c, w->s[j], mx_q_axial, T3).n > 0) {
+      fab[m] = w->fab[j];
+      seg[m++] = w->axial[j];
+    }
+  w->e = m > 0 ? v2_window_edge(fab, seg, m) : NAN;
+}
+
+void mx_edge_name(double e, char *buf, size_t size) {
+  if (isnan(e))
+    snprintf(buf, size, "not measured");
+  else if (isinf(e))
+    snprintf(buf, size, "above 1.2");
+  else
+    snprintf(buf, size, "%g", e);
 }
 
 static void judge7(mx_ctx *c, mx_claim *out, report *r) {
@@ -677,15 +702,11 @@ static void judge7(mx_ctx *c, mx_claim *out, report *r) {
   mx_window_of(c, &w);
   const repro_scenario *fab12 = repro_find_mx(c->R, c->rd, MX_FAB, 1.2);
   char e[32];
-  if (isinf(w.e))
-    snprintf(e, sizeof e, "above 1.2");
-  else
-    snprintf(e, sizeof e, "%g", w.e);
+  mx_edge_name(w.e, e, sizeof e);
   const v2_stat ra = mx_stat(c, fab12, mx_q_radial, (double)c->T3);
-  char nb[32];
-  num(nb, sizeof nb, m.nb_radial, 3);
-  snprintf(out->key, sizeof out->key, "e %s; radial(fab 1.2) %.3f ± %.3f <= %s",
-           e, ra.mean, isnan(ra.se) ? 0.0 : ra.se, nb);
+  char head[64];
+  snprintf(head, sizeof head, "e %s; radial(fab 1.2)", e);
+  key(out, head, ra, "<=", m.nb_radial, 3);
   snprintf(out->note, sizeof out->note,
            "on the seed means: (a) no segregation at fab 1.2: %s; (b) "
            "complete banding at fab 0.44 and 0.6: %s; (c) slower and longer "

@@ -105,9 +105,11 @@ typedef struct mx_window {
   const repro_scenario *s[MX_WINDOW];
   bool axial[MX_WINDOW], radial[MX_WINDOW];
   double nb_radial; /* NB_I of the radial index at 10^4 */
-  double e;
+  double e;         /* NaN when no point was measured */
 } mx_window;
 void mx_window_of(const mx_ctx *c, mx_window *w);
+/* The edge in words: "0.8", "above 1.2" (INFINITY), "not measured" (NaN). */
+void mx_edge_name(double e, char *buf, size_t size);
 
 /* V2.9's score of a reading from its claims. */
 typedef struct mx_score {
