@@ -392,7 +392,8 @@ static void judge3(mx_ctx *c, mx_claim *out, report *r) {
   snprintf(out->note, sizeof out->note,
            "band fraction of x = 0: m_fig1 >= %.3f, m_fig1d <= %.3f, "
            "m_fig1d's axial index >= U = %.4f (reproduced: three; partly: "
-           "two); the face x = nx-1 by the same rule: %s, %zu of %d",
+           "two); the face x = nx-1 by the same rule (and the x = 0 face's t = "
+           "100 bound): %s, %zu of %d",
            reach, noreach, c->U, drumca_verdict_name(el.verdict), el.support,
            c->N);
 }
