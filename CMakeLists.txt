@@ -86,6 +86,7 @@ add_library(drumca STATIC
   src/io/rundir_read.c
   src/io/checkpoint_format.c
   src/state/checkpoint.c
+  src/state/init_state.c
   src/mpi/world.c
   src/run/rundir.c
   src/run/threads.c

@@ -334,10 +334,10 @@ static void test_refusals(void **state) {
                      DRUMCA_EFORMAT);
     buf[bit / 8] = (char)(buf[bit / 8] ^ (1 << (bit % 8)));
   }
-  buf[8] = 4; /* version 4 */
+  buf[8] = 5; /* version 5 */
   assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
                    DRUMCA_EFORMAT);
-  assert_non_null(strstr(err.msg, "format version 4"));
+  assert_non_null(strstr(err.msg, "format version 5"));
   buf[8] = 0;
   assert_int_equal(drumca_checkpoint_decode(buf, len, "t", 1, &ck, &err),
                    DRUMCA_EFORMAT);

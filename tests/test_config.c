@@ -639,6 +639,7 @@ static void test_help_defaults_are_used(void **state) {
     drumca_error err;
     if (drumca_config_set(&again, s->name, text, &err) != DRUMCA_OK)
       fail_msg("--%s's default '%s': %s", s->name, text, err.msg);
+    again.state_set = NULL; /* the note that h0, fill or lambda was given */
     if (memcmp(&again, &init, sizeof init) != 0)
       fail_msg("--%s's printed default '%s' is not the default used", s->name,
                text);
@@ -683,7 +684,7 @@ static void test_settings_table(void **state) {
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
    * sample-every snapshot-at out) plus preset, engine, sectors, threads,
    * average-from, force, progress, quiet, checkpoint-every, relax-cap. */
-  assert_int_equal(n, 32); /* and snapshot-every */
+  assert_int_equal(n, 34); /* and snapshot-every, init, init-checksum */
   assert_true(drumca_config_is_switch("quiet"));
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
@@ -696,7 +697,8 @@ static void test_settings_table(void **state) {
     session += s->group == DRUMCA_SETTING_SESSION;
   }
   assert_int_equal(model, 22);  /* preset .. threads */
-  assert_int_equal(run, 6);     /* steps, sample-every, snapshot-at,
+  assert_int_equal(run, 8);     /* init, init-checksum, steps,
+                                   sample-every, snapshot-at,
                                    snapshot-every, checkpoint-every,
                                    average-from */
   assert_int_equal(session, 4); /* out, force, progress, quiet */

@@ -38,13 +38,16 @@
 extern "C" {
 #endif
 
-/* The format written. Version 2 holds relax-cap where version 1 held a
- * zero; a version 1 file is still read, with the default relax-cap (it
- * cannot be of a relax run: version 1 knew no such slide unit). Version 3
- * adds snapshot-every at the end of the fixed part (280 bytes, 272
+/* The newest format, read with every older one. Version 2 holds relax-cap where
+ * version 1 held a zero; a version 1 file is still read, with the default
+ * relax-cap (it cannot be of a relax run: version 1 knew no such slide unit).
+ * Version 3 adds snapshot-every at the end of the fixed part (280 bytes, 272
  * before); a version 1 or 2 file is read with snapshot-every 0, which is
- * all those versions knew. */
-#define DRUMCA_CHECKPOINT_VERSION 3u
+ * all those versions knew. Version 4 adds the --init record (its file's
+ * checksum, grains, A grains and path length, 312 bytes; the path after
+ * the snapshot list); it is written only for a run from --init, every
+ * other run writing version 3 as before. */
+#define DRUMCA_CHECKPOINT_VERSION 4u
 #define DRUMCA_CHECKPOINT_OLDEST_VERSION 1u
 #define DRUMCA_CHECKPOINT_FILE "checkpoint.bin"
 #define DRUMCA_CHECKPOINT_PREV_FILE "checkpoint.prev.bin"

@@ -11,6 +11,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "drumca/params.h"
@@ -43,6 +44,18 @@ typedef struct drumca_config {
   size_t n_snapshots;
   long snapshot_every; /* also a snapshot at every multiple; 0: none */
   char out_dir[DRUMCA_PATH_MAX];
+  /* The initial state's file (empty: the mixture of h0, fill and lambda),
+   * and the FNV-1a 64 of its bytes (init.h; 0: not given, the run fills it
+   * in from the file; given, the file must match). docs/init.md. */
+  char init[DRUMCA_PATH_MAX];
+  uint64_t init_checksum;
+  /* The grains and A grains of the --init state, which the checkpoint's
+   * lattice must still hold; set with init_checksum when the run reads
+   * the file (0 without --init). */
+  uint64_t init_grains, init_a;
+  /* The last of h0, fill and lambda set by name (NULL: none): a setting of
+   * the drawn mixture, refused beside init. */
+  const char *state_set;
   bool force;
   drumca_progress_mode progress;
   bool quiet; /* the CLI prints nothing but errors */
@@ -110,7 +123,9 @@ drumca_status drumca_config_load_ini_file(drumca_config *cfg, FILE *f,
 
 /* Checks the model's parameters and the run's settings together (steps >= 0,
  * sample-every >= 1, snapshots within [0, steps], snapshot-every at most
- * steps). */
+ * steps; init-checksum only with init, and h0, fill or lambda set by name
+ * not with init: the file gives the initial state). Reads no file: the
+ * run checks the --init file itself (drumca_run_open). */
 drumca_status drumca_config_validate(const drumca_config *cfg,
                                      drumca_error *err);
 

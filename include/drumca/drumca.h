@@ -12,6 +12,7 @@
 #include "drumca/averages.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
+#include "drumca/init.h"
 #include "drumca/lattice.h"
 #include "drumca/npy.h"
 #include "drumca/observe.h"

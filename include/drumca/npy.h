@@ -90,6 +90,15 @@ drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
                                      size_t shape[4], int *ndim,
                                      size_t *data_offset, drumca_error *err);
 
+/* The header of an .npy file held in memory (buf, len bytes: the file or
+ * at least its header), with drumca_npy_read_header's checks; name labels
+ * the messages. DRUMCA_EFORMAT when buf does not start with such a header
+ * (the data after it is not looked at), DRUMCA_ENOMEM. */
+drumca_status drumca_npy_parse_header(const void *buf, size_t len,
+                                      const char *name, drumca_npy_dtype *dtype,
+                                      size_t shape[4], int *ndim,
+                                      size_t *data_offset, drumca_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -99,6 +99,21 @@ typedef struct drumca_sim drumca_sim;
 drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
                              drumca_error *err);
 
+/* As drumca_sim_new, but from the given initial state instead of a drawn
+ * mixture: sigma is nx * ny * nz bytes in lattice.h's layout (a snapshot's
+ * array, init.h), copied (the caller keeps it). Nothing is drawn, so the
+ * streams are fresh and a step from here is a step of a run from --init;
+ * the sim's parameters (drumca_sim_params) then describe the state: h0
+ * its mean column height rounded (every column's when they are equal),
+ * fill NaN, lambda its fraction of A grains (p's when it holds none).
+ * p's h0, fill and lambda are not used. DRUMCA_OK, or with *out NULL and
+ * err set: DRUMCA_EINVAL (bad parameters, a cell that is not 0, 1 or 2,
+ * a column with a hole: drumca_sigma_check's message, naming "the
+ * initial state"), DRUMCA_ENOMEM. The caller frees the result with
+ * drumca_sim_free. */
+drumca_status drumca_sim_new_from(const drumca_params *p, const uint8_t *sigma,
+                                  drumca_sim **out, drumca_error *err);
+
 /* As drumca_sim_new, but draws nothing: the lattice is left empty, the
  * serial stream freshly seeded and the engine the reference, which keeps
  * nothing of the lattice. For restoring a saved state (checkpoint.h),

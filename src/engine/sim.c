@@ -9,9 +9,11 @@
  */
 #include "drumca/sim.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "drumca/init.h"
 #include "engine/event.h"
 #include "engine/fast.h"
 #include "engine/sectors.h"
@@ -66,6 +68,42 @@ drumca_status drumca_sim_new(const drumca_params *p, drumca_sim **out,
     st = drumca_sim_set_engine(*out, DRUMCA_ENGINE_FAST, err);
   if (st != DRUMCA_OK) {
     drumca_sim_free(*out);
+    *out = NULL;
+  }
+  return st;
+}
+
+drumca_status drumca_sim_new_from(const drumca_params *p, const uint8_t *sigma,
+                                  drumca_sim **out, drumca_error *err) {
+  *out = NULL;
+  drumca_status st = drumca_params_validate(p, err);
+  uint64_t counts[3];
+  if (st == DRUMCA_OK)
+    st = drumca_sigma_check(sigma, p->nx, p->ny, p->nz, "the initial state",
+                            counts, err);
+  if (st == DRUMCA_OK)
+    st = drumca_sim_new_blank(p, out, err);
+  if (st != DRUMCA_OK)
+    return st;
+  drumca_sim *sim = *out;
+  drumca_lattice *lat = sim->lat;
+  const size_t cols = (size_t)p->nx * (size_t)p->ny, nz = (size_t)p->nz;
+  memcpy(lat->sigma, sigma, cols * nz);
+  for (size_t c = 0; c < cols; c++) {
+    size_t h = 0;
+    while (h < nz && lat->sigma[c * nz + h] != DRUMCA_EMPTY)
+      h++;
+    lat->h[c] = (int32_t)h;
+  }
+  const uint64_t grains = counts[DRUMCA_A] + counts[DRUMCA_B];
+  sim->params.h0 = (int)llround((double)grains / (double)cols);
+  sim->params.fill = NAN;
+  if (grains > 0)
+    sim->params.lambda = (double)counts[DRUMCA_A] / (double)grains;
+  if (p->nz <= DRUMCA_FAST_NZ_MAX)
+    st = drumca_sim_set_engine(sim, DRUMCA_ENGINE_FAST, err);
+  if (st != DRUMCA_OK) {
+    drumca_sim_free(sim);
     *out = NULL;
   }
   return st;

@@ -39,6 +39,8 @@ uint64_t drumca_ck_mul_sat(uint64_t a, uint64_t b) {
 void drumca_ck_layout(const ck_head *h, ck_layout *l) {
   const uint64_t cols = drumca_ck_mul_sat((uint64_t)h->nx, (uint64_t)h->ny);
   l->snapshots = drumca_ck_mul_sat(h->n_snapshots, 8);
+  /* The path's bytes, padded with zeros to a multiple of 8. */
+  l->init = drumca_ck_add_sat(h->init_path_len, 7) / 8 * 8;
   l->sectors = drumca_ck_mul_sat((uint64_t)h->n_sectors, 32);
   l->flux = h->has_flux ? drumca_ck_mul_sat(cols, 32) : 0;
   l->profile = drumca_ck_mul_sat((uint64_t)h->nx, 8);
@@ -48,6 +50,7 @@ void drumca_ck_layout(const ck_head *h, ck_layout *l) {
   l->head = drumca_ck_head_len(h->version);
   uint64_t t = l->head;
   t = drumca_ck_add_sat(t, l->snapshots);
+  t = drumca_ck_add_sat(t, l->init);
   t = drumca_ck_add_sat(t, l->sectors);
   t = drumca_ck_add_sat(t, l->flux);
   t = drumca_ck_add_sat(t, l->profile);
@@ -63,7 +66,9 @@ void drumca_ck_head_of(ck_head *h, const drumca_config *cfg, int has_flux) {
   memset(h, 0, sizeof *h);
   drumca_settings_to_ck(cfg, h);
   h->has_flux = has_flux != 0;
-  h->version = DRUMCA_CHECKPOINT_VERSION;
+  h->init_grains = cfg->init_grains;
+  h->init_a = cfg->init_a;
+  h->version = cfg->init[0] != '\0' ? 4u : 3u;
 }
 
 /* ----------------------------------------------------- fixed part codec -- */
@@ -86,8 +91,10 @@ uint64_t drumca_ck_head_len(uint32_t version) {
 void drumca_ck_head_encode(const ck_head *h, uint8_t *buf) {
   size_t off = CK_PREFIX;
 #define PUT(field, since)                                                      \
-  memcpy(buf + off, &h->field, sizeof h->field);                               \
-  off += sizeof h->field;
+  if (h->version >= (since)) {                                                 \
+    memcpy(buf + off, &h->field, sizeof h->field);                             \
+    off += sizeof h->field;                                                    \
+  }
   CK_FIELDS(PUT)
 #undef PUT
 }
@@ -105,19 +112,25 @@ void drumca_ck_head_decode(ck_head *h, const uint8_t *buf) {
 #undef GET
 }
 
-/* The fields of the version written fill CK_HEAD exactly, and those of
- * versions 1 and 2 the 272 bytes they had (checked at compile time). */
+/* The fields of the newest version fill CK_HEAD exactly, and those of
+ * versions 1 and 2 the 272 bytes they had, version 3 its 280 (checked at
+ * compile time). */
 #define SIZE_OF(field, since) +sizeof(((ck_head *)0)->field)
 #define SIZE_TO_2(field, since)                                                \
   +((since) <= 2 ? sizeof(((ck_head *)0)->field) : 0)
+#define SIZE_TO_3(field, since)                                                \
+  +((since) <= 3 ? sizeof(((ck_head *)0)->field) : 0)
 _Static_assert(CK_PREFIX CK_FIELDS(SIZE_OF) == CK_HEAD,
                "the fixed part of a checkpoint is CK_HEAD bytes");
 _Static_assert(CK_PREFIX CK_FIELDS(SIZE_TO_2) == 272,
                "the fixed part of versions 1 and 2 is 272 bytes");
+_Static_assert(CK_PREFIX CK_FIELDS(SIZE_TO_3) == 280,
+               "the fixed part of version 3 is 280 bytes");
 _Static_assert(CK_HEAD % 8 == 0, "the arrays after the fixed part start at "
                                  "a multiple of 8");
 #undef SIZE_OF
 #undef SIZE_TO_2
+#undef SIZE_TO_3
 
 /* The checks on the fixed part that need no allocation. */
 drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
@@ -157,6 +170,13 @@ drumca_status drumca_ck_check_head(const ck_head *h, const char *name,
     return REFUSE("checkpoint %s: output marks out of range", name);
   if ((h->rng[0] | h->rng[1] | h->rng[2] | h->rng[3]) == 0)
     return REFUSE("checkpoint %s: the random stream's state is zero", name);
+  /* A run from --init records its file, checksum and grains together. */
+  if (h->init_path_len >= DRUMCA_PATH_MAX ||
+      (h->init_path_len == 0) !=
+          (h->init_checksum == 0 && h->init_grains == 0 && h->init_a == 0) ||
+      h->init_a > h->init_grains)
+    return REFUSE("checkpoint %s: the initial state's record is out of range",
+                  name);
   return DRUMCA_OK;
 }
 
@@ -184,6 +204,15 @@ drumca_status drumca_ck_config_of(const ck_head *h, const uint8_t *snaps,
     }
     cfg->n_snapshots = (size_t)h->n_snapshots;
   }
+  const uint8_t *path = snaps + 8 * h->n_snapshots;
+  const size_t plen = (size_t)h->init_path_len;
+  for (size_t i = 0; i < (plen + 7) / 8 * 8; i++)
+    if ((path[i] == '\0') != (i >= plen))
+      return REFUSE("checkpoint %s: the --init path is not a text", name);
+  memcpy(cfg->init, path, plen);
+  cfg->init[plen] = '\0';
+  cfg->init_grains = h->init_grains;
+  cfg->init_a = h->init_a;
   drumca_error inner;
   if (drumca_config_validate(cfg, &inner) != DRUMCA_OK)
     return REFUSE("checkpoint %s: invalid settings: %s", name, inner.msg);

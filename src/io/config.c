@@ -14,6 +14,7 @@
 
 #include <cjson/cJSON.h>
 
+#include <ctype.h>
 #include <errno.h>
 #include <float.h>
 #include <ini.h>
@@ -273,16 +274,18 @@ static drumca_status parse_snapshots(drumca_config *cfg, const char *text,
  * becomes the value, the value the text again (the help's defaults,
  * config.ini), a run.json value and a checkpoint field. */
 typedef enum kind {
-  K_INT,    /* int, in [lo, hi] */
-  K_LONG,   /* long, in [lo, hi] */
-  K_REAL,   /* double, finite, in [rlo, rhi] */
-  K_SEED,   /* uint64_t; a string in run.json (a double would round it) */
-  K_BOOL,   /* bool: on|off (also true/false, yes/no, 1/0) */
-  K_ENUM,   /* an enum, named by its codec */
-  K_LIST,   /* the snapshot list (sorted, without duplicates) */
-  K_TEXT,   /* a directory name (out_dir) */
-  K_PRESET, /* not a value: sets a whole reading of the paper */
-  K_SWITCH3 /* the progress mode: on, off, or (unset) the terminal's */
+  K_INT,     /* int, in [lo, hi] */
+  K_LONG,    /* long, in [lo, hi] */
+  K_REAL,    /* double, finite, in [rlo, rhi] */
+  K_SEED,    /* uint64_t; a string in run.json (a double would round it) */
+  K_BOOL,    /* bool: on|off (also true/false, yes/no, 1/0) */
+  K_ENUM,    /* an enum, named by its codec */
+  K_LIST,    /* the snapshot list (sorted, without duplicates) */
+  K_TEXT,    /* a directory name (out_dir) */
+  K_PRESET,  /* not a value: sets a whole reading of the paper */
+  K_SWITCH3, /* the progress mode: on, off, or (unset) the terminal's */
+  K_FILE,    /* a file's path (init), as config.ini can hold it */
+  K_HASH     /* uint64_t, 16 hex digits (init-checksum); 0: not given */
 } kind;
 
 /* An enum setting's names: code -> name, name -> code, the largest code
@@ -346,7 +349,11 @@ enum {
   CK_RESOLVED = 16,
   /* The drum and how it is computed, not how long or what a run writes
    * (drumca_setting_group; the Python module's Sim() takes these). */
-  G_MODEL = 32
+  G_MODEL = 32,
+  /* Says how the initial mixture is drawn (h0, fill, lambda): refused
+   * beside init, whose file is the initial state, and left out of its
+   * config.ini (run.json holds the state's own values, docs/init.md). */
+  STATE = 64
 };
 
 /* A row's group, from its flags: the model's, else a run's if config.ini
@@ -396,6 +403,10 @@ static long h0_resolved(const drumca_config *c) {
 static long average_from_resolved(const drumca_config *c) {
   return drumca_config_average_from(c);
 }
+static bool init_unset(const drumca_config *c) { return c->init[0] == '\0'; }
+static bool init_checksum_unset(const drumca_config *c) {
+  return c->init_checksum == 0;
+}
 
 #define AT(member) offsetof(drumca_config, member)
 #define CK(field, since)                                                       \
@@ -431,6 +442,12 @@ static long average_from_resolved(const drumca_config *c) {
     INFO(n, a, h, flags), k, AT(m), 0, 0, 0, 0, NULL, flags, ck, NULL, NULL,   \
         NULL                                                                   \
   }
+/* A file's path or a checksum, unset while empty or 0. */
+#define UNSETTABLE(n, a, h, k, m, flags, ck, unset)                            \
+  {                                                                            \
+    INFO(n, a, h, flags), k, AT(m), 0, 0, 0, 0, NULL, flags, ck, unset, NULL,  \
+        NULL                                                                   \
+  }
 /* A number with the hooks of the odd ones (h0, fill, average-from). */
 #define HOOKED(k, n, a, h, m, lo, hi, rlo, rhi, flags, ck, unset, after, res)  \
   {                                                                            \
@@ -459,11 +476,12 @@ static const setting settings[] = {
     INT("nz", "N", "cells in height", model.nz, 1, MODEL, CK(nz, 1)),
     HOOKED(K_INT, "h0", "N",
            "initial column height in cells (instead of --fill)", model.h0, 0,
-           INT_MAX, 0, 0, MODEL | JSON_RESOLVED, CK(h0, 1), h0_unset, h0_set,
-           h0_resolved),
+           INT_MAX, 0, 0, MODEL | JSON_RESOLVED | STATE, CK(h0, 1), h0_unset,
+           h0_set, h0_resolved),
     HOOKED(K_REAL, "fill", "F",
            "initial height as a fraction of nz, h0 = round(F*nz)", model.fill,
-           0, 0, 0.0, 1.0, MODEL, CK(fill, 1), fill_unset, fill_set, NULL),
+           0, 0, 0.0, 1.0, MODEL | STATE, CK(fill, 1), fill_unset, fill_set,
+           NULL),
     REAL("faa", "F", "friction between two A grains", model.faa, 0.0,
          DRUMCA_FRICTION_MAX, MODEL, CK(faa, 1)),
     REAL("fab", "F", "friction between an A and a B grain", model.fab, 0.0,
@@ -472,8 +490,21 @@ static const setting settings[] = {
          DRUMCA_FRICTION_MAX, MODEL, CK(fbb, 1)),
     LONG("r", "N", "slide sweeps per rotation, omega = 1/r (unused by relax)",
          model.r, 1, MODEL, CK(r, 1)),
-    REAL("lambda", "F", "fraction of A grains", model.lambda, 0.0, 1.0, MODEL,
-         CK(lambda, 1)),
+    REAL("lambda", "F", "fraction of A grains", model.lambda, 0.0, 1.0,
+         MODEL | STATE, CK(lambda, 1)),
+    /* A run's setting, not the model's: Python's Sim() takes its state as
+     * an array (drumca_sim_new_from), not as a file. The field of init
+     * holds the path's length; the path is a region after the snapshot
+     * list (checkpoint_format.h). */
+    UNSETTABLE("init", "FILE",
+               "start from this sigma array (.npy of shape nx,ny,nz) instead "
+               "of a mixture",
+               K_FILE, init, RUN | OMIT_ZERO, CK(init_path_len, 4), init_unset),
+    UNSETTABLE("init-checksum", "HEX",
+               "the --init file's FNV-1a 64 (16 hex digits), checked when "
+               "given",
+               K_HASH, init_checksum, RUN | OMIT_ZERO, CK(init_checksum, 4),
+               init_checksum_unset),
     LONG("steps", "N", "time steps (rotations) to run", steps, 0, RUN,
          CK(steps, 1)),
     OF_KIND("seed", "N", "random seed, 0 .. 2^64-1", K_SEED, model.seed, MODEL,
@@ -562,6 +593,10 @@ static long long int_value(const drumca_config *c, const setting *s) {
     return *(const bool *)f;
   case K_LIST:
     return (long long)c->n_snapshots;
+  case K_FILE:
+    return (long long)strlen((const char *)f);
+  case K_HASH:
+    return *(const uint64_t *)f != 0;
   default:
     return 0;
   }
@@ -574,6 +609,47 @@ static const char *enum_suggest(const enum_codec *codec, const char *text) {
   for (int code = 0; code <= codec->max && n < 8; code++)
     names[n++] = codec->name(code);
   return drumca_suggest(text, names, n);
+}
+
+/* A path config.ini can hold again as it is: on one line of at most 199
+ * characters with "init = " (INI_MAX_LINE), without the blanks around it
+ * that the reader strips, nor a ';' or '#' that could start a comment. */
+static drumca_status parse_file(const char *name, const char *v, char *to,
+                                drumca_error *e) {
+  const size_t len = strlen(v);
+  if (len == 0)
+    return drumca_fail(e, DRUMCA_EINVAL, "%s: the file name is empty", name);
+  if (len > 180)
+    return drumca_fail(e, DRUMCA_EINVAL,
+                       "%s: the path is %zu characters, more than the 180 "
+                       "config.ini records; give a shorter (relative) path",
+                       name, len);
+  if (strpbrk(v, "\n\r;#") != NULL || v[0] == ' ' || v[0] == '\t' ||
+      v[len - 1] == ' ' || v[len - 1] == '\t')
+    return drumca_fail(e, DRUMCA_EINVAL,
+                       "%s: '%s' cannot be recorded in config.ini (a ';', "
+                       "'#', line break or blank at either end); rename the "
+                       "file",
+                       name, v);
+  memcpy(to, v, len + 1);
+  return DRUMCA_OK;
+}
+
+static drumca_status parse_hash(const char *name, const char *v, uint64_t *to,
+                                drumca_error *e) {
+  uint64_t h = 0;
+  size_t n = 0;
+  for (; n < 16 && isxdigit((unsigned char)v[n]); n++)
+    h = h << 4 | (uint64_t)(isdigit((unsigned char)v[n])
+                                ? v[n] - '0'
+                                : tolower((unsigned char)v[n]) - 'a' + 10);
+  if (n != 16 || v[n] != '\0' || h == 0)
+    return drumca_fail(e, DRUMCA_EINVAL,
+                       "%s: '%s' is not a checksum: 16 hexadecimal digits "
+                       "(the FNV-1a 64 run.json records), not all 0",
+                       name, v);
+  *to = h;
+  return DRUMCA_OK;
 }
 
 static drumca_status set_value(drumca_config *c, const setting *s,
@@ -635,9 +711,17 @@ static drumca_status set_value(drumca_config *c, const setting *s,
       c->progress = on ? DRUMCA_PROGRESS_ON : DRUMCA_PROGRESS_OFF;
     break;
   }
+  case K_FILE:
+    st = parse_file(name, v, (char *)f, e);
+    break;
+  case K_HASH:
+    st = parse_hash(name, v, (uint64_t *)f, e);
+    break;
   }
   if (st == DRUMCA_OK && s->after_set != NULL)
     s->after_set(c);
+  if (st == DRUMCA_OK && (s->flags & STATE))
+    c->state_set = name;
   return st;
 }
 
@@ -698,6 +782,12 @@ static bool get_text(const drumca_config *c, const setting *s, char *buf,
       return false;
     snprintf(buf, size, "%s", c->progress == DRUMCA_PROGRESS_ON ? "on" : "off");
     return true;
+  case K_FILE:
+    snprintf(buf, size, "%s", (const char *)f);
+    return true;
+  case K_HASH:
+    snprintf(buf, size, "%016" PRIx64, *(const uint64_t *)f);
+    return true;
   }
   return false;
 }
@@ -751,6 +841,7 @@ drumca_status drumca_config_write_ini(const drumca_config *cfg, FILE *f,
                   f) < 0;
   for (size_t i = 0; i < N_SETTINGS && !bad; i++)
     if ((settings[i].flags & IN_INI) && !omitted(cfg, &settings[i]) &&
+        !((settings[i].flags & STATE) && cfg->init[0] != '\0') &&
         get_text(cfg, &settings[i], value, sizeof value))
       bad = fprintf(f, "%s = %s\n", settings[i].info.name, value) < 0;
   return bad ? drumca_fail(err, DRUMCA_EIO, "cannot write the settings: %s",
@@ -827,7 +918,7 @@ void drumca_settings_to_ck(const drumca_config *cfg, ck_head *h) {
     uint8_t *f = (uint8_t *)h + s->ck.at;
     const long long v =
         (s->flags & CK_RESOLVED) ? s->resolved(cfg) : int_value(cfg, s);
-    if (s->kind == K_REAL) {
+    if (s->kind == K_REAL || s->kind == K_HASH) {
       memcpy(f, cfield_of(cfg, s), 8);
     } else if (s->kind == K_SEED) {
       memcpy(f, cfield_of(cfg, s), 8);
@@ -854,7 +945,8 @@ const char *drumca_settings_table_check(void) {
     if (w != 0 &&
         (s->ck.at < offsetof(ck_head, nx) || s->ck.at + w > sizeof(ck_head) ||
          (w != 1 && w != 4 && w != 8) ||
-         ((s->kind == K_REAL || s->kind == K_SEED) && w != 8) ||
+         ((s->kind == K_REAL || s->kind == K_SEED || s->kind == K_HASH) &&
+          w != 8) ||
          s->ck.since < 1 || s->ck.since > DRUMCA_CHECKPOINT_VERSION))
       return s->info.name;
     for (size_t j = 0; w != 0 && j < i; j++)
@@ -868,13 +960,15 @@ drumca_status drumca_settings_from_ck(const ck_head *h, drumca_config *cfg,
                                       const char *name, drumca_error *err) {
   for (size_t i = 0; i < N_SETTINGS; i++) {
     const setting *s = &settings[i];
-    /* The list is the caller's region; an older file keeps the default. */
-    if (s->ck.width == 0 || s->kind == K_LIST || h->version < s->ck.since)
+    /* The list and the path are the caller's regions; an older file keeps
+     * the default. */
+    if (s->ck.width == 0 || s->kind == K_LIST || s->kind == K_FILE ||
+        h->version < s->ck.since)
       continue;
     const uint8_t *f = (const uint8_t *)h + s->ck.at;
     void *to = field_of(cfg, s);
     long long v = 0;
-    if (s->kind == K_REAL || s->kind == K_SEED) {
+    if (s->kind == K_REAL || s->kind == K_SEED || s->kind == K_HASH) {
       memcpy(to, f, 8);
       continue;
     }
@@ -1103,6 +1197,15 @@ drumca_status drumca_config_validate(const drumca_config *cfg,
     st = drumca_engine_validate(cfg->engine, cfg->sectors, err);
   if (st != DRUMCA_OK)
     return st;
+  if (cfg->init[0] != '\0' && cfg->state_set != NULL)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s does not go with init: the initial state, its "
+                       "heights and species, is the file '%s'; drop %s",
+                       cfg->state_set, cfg->init, cfg->state_set);
+  if (cfg->init[0] == '\0' && cfg->init_checksum != 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "init-checksum is given without init: it checks the "
+                       "file of --init");
   if (cfg->steps < 0)
     return drumca_fail(err, DRUMCA_EINVAL, "steps = %ld is negative",
                        cfg->steps);

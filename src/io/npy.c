@@ -579,6 +579,62 @@ static const char *parse_dict(npy_cursor *c, drumca_npy_dtype *dtype,
   return NULL;
 }
 
+/* The checks on a header's text (hlen bytes, NUL-terminated) common to
+ * the file and the memory reader: the dict, its dtype and shape. */
+static drumca_status header_text(const char *name, const char *text,
+                                 size_t hlen, drumca_npy_dtype *dt,
+                                 size_t shp[NPY_MAX_DIMS], int *nd,
+                                 drumca_error *err) {
+  if (hlen == 0 || text[hlen - 1] != '\n')
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "%s: .npy header does not end in a newline", name);
+  npy_cursor c = {text, text + hlen};
+  const char *why = parse_dict(&c, dt, shp, nd);
+  if (why == NULL && *nd < 1)
+    why = "0-dimensional arrays are not supported";
+  if (why != NULL)
+    return drumca_fail(err, DRUMCA_EFORMAT, "%s: %s", name, why);
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_npy_parse_header(const void *buf, size_t len,
+                                      const char *name, drumca_npy_dtype *dtype,
+                                      size_t shape[4], int *ndim,
+                                      size_t *data_offset, drumca_error *err) {
+  const unsigned char *b = buf;
+  if (len < NPY_PREFIX_LEN)
+    return drumca_fail(err, DRUMCA_EFORMAT, "%s: not a .npy file (truncated)",
+                       name);
+  if (memcmp(b, npy_magic, NPY_MAGIC_LEN) != 0)
+    return drumca_fail(err, DRUMCA_EFORMAT, "%s: not a .npy file (bad magic)",
+                       name);
+  if (b[6] != 1 || b[7] != 0)
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "%s: .npy format version %u.%u (only 1.0 is supported)",
+                       name, (unsigned)b[6], (unsigned)b[7]);
+  const size_t hlen = (size_t)b[8] | ((size_t)b[9] << 8);
+  if (len - NPY_PREFIX_LEN < hlen)
+    return drumca_fail(err, DRUMCA_EFORMAT, "%s: .npy header truncated", name);
+  char *text = malloc(hlen + 1);
+  if (text == NULL)
+    return drumca_fail(err, DRUMCA_ENOMEM, "out of memory reading %s", name);
+  memcpy(text, b + NPY_PREFIX_LEN, hlen);
+  text[hlen] = '\0';
+  drumca_npy_dtype dt = DRUMCA_NPY_U8;
+  size_t shp[NPY_MAX_DIMS] = {0, 0, 0, 0};
+  int nd = 0;
+  const drumca_status st = header_text(name, text, hlen, &dt, shp, &nd, err);
+  free(text);
+  if (st != DRUMCA_OK)
+    return st;
+  *dtype = dt;
+  for (int i = 0; i < NPY_MAX_DIMS; i++)
+    shape[i] = i < nd ? shp[i] : 0;
+  *ndim = nd;
+  *data_offset = NPY_PREFIX_LEN + hlen;
+  return DRUMCA_OK;
+}
+
 drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
                                      size_t shape[4], int *ndim,
                                      size_t *data_offset, drumca_error *err) {
@@ -622,23 +678,12 @@ drumca_status drumca_npy_read_header(const char *path, drumca_npy_dtype *dtype,
     goto done;
   }
   text[hlen] = '\0';
-  if (hlen == 0 || text[hlen - 1] != '\n') {
-    st = drumca_fail(err, DRUMCA_EFORMAT,
-                     "%s: .npy header does not end in a newline", path);
-    goto done;
-  }
-
   drumca_npy_dtype dt = DRUMCA_NPY_U8;
   size_t shp[NPY_MAX_DIMS] = {0, 0, 0, 0};
   int nd = 0;
-  npy_cursor c = {text, text + hlen};
-  const char *why = parse_dict(&c, &dt, shp, &nd);
-  if (why == NULL && nd < 1)
-    why = "0-dimensional arrays are not supported";
-  if (why != NULL) {
-    st = drumca_fail(err, DRUMCA_EFORMAT, "%s: %s", path, why);
+  st = header_text(path, text, hlen, &dt, shp, &nd, err);
+  if (st != DRUMCA_OK)
     goto done;
-  }
 
   int ok;
   const size_t nbytes = npy_nbytes(dt, shp, nd, &ok);

@@ -175,8 +175,8 @@ static uint8_t *lead_bytes(const drumca_config *cfg, const ck_head *h,
   if (buf == NULL)
     return NULL;
   memcpy(buf, drumca_ck_magic, 8);
-  const uint32_t version = DRUMCA_CHECKPOINT_VERSION, bom = CK_BOM;
-  memcpy(buf + 8, &version, 4);
+  const uint32_t bom = CK_BOM;
+  memcpy(buf + 8, &h->version, 4);
   memcpy(buf + 12, &bom, 4);
   memcpy(buf + 16, &l->total, 8);
   drumca_ck_head_encode(h, buf);
@@ -436,6 +436,13 @@ static drumca_status check_fixed(const ck_head *h, ck_layout *l,
     return drumca_fail(err, DRUMCA_EINVAL,
                        "checkpoint %s is of a run without sectors: resume it "
                        "in one process (without mpirun)",
+                       name);
+  /* A run from --init starts in one process (run_open.c), so its
+   * checkpoints have no ranks' layout to resume into. */
+  if (h->init_path_len != 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "checkpoint %s is of a run from --init: resume it in "
+                       "one process (without mpirun)",
                        name);
   if (h->n_sectors < ranks)
     return drumca_fail(err, DRUMCA_EINVAL,

@@ -447,6 +447,7 @@ void drumca_run_free(drumca_run *rs) {
     drumca_timeseries_close(&rs->ts, &ignored);
   drumca_npy_stream_close(rs->rho, &ignored);
   run_part_free(rs);
+  free(rs->init_sigma);
   drumca_config_free(&rs->own);
   if (rs->lock_fd >= 0)
     close(rs->lock_fd);

@@ -12,6 +12,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
+#include <inttypes.h>
+#include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,6 +22,7 @@
 #include <unistd.h>
 
 #include "drumca/checkpoint.h"
+#include "drumca/init.h"
 #include "drumca/world.h"
 #include "io/atomic_file.h"
 #include "io/out_file.h"
@@ -174,6 +177,52 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
   return st;
 }
 
+/* With --init: reads and checks the file, and its checksum against
+ * init-checksum when that is given (a rerun of config.ini, a --force
+ * rerun), all before the first write; then records what the state fixes:
+ * its checksum and grains, and the h0 (mean column height, rounded),
+ * fill (none) and lambda (A fraction) that run.json and the checkpoint
+ * hold, as drumca_sim_new_from sets them (docs/init.md). */
+static drumca_status load_init(drumca_run *rs, drumca_error *err) {
+  drumca_config *cfg = rs->cfg;
+  if (cfg->init[0] == '\0')
+    return DRUMCA_OK;
+  if (drumca_world_active() && cfg->sectors > 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "--init runs in one process: the ranks of an MPI run "
+                       "draw their parts of a mixture (run it without "
+                       "mpirun)");
+  const drumca_params *p = &cfg->model;
+  uint64_t sum = 0, counts[3];
+  drumca_status st = drumca_init_read(cfg->init, p->nx, p->ny, p->nz,
+                                      &rs->init_sigma, &sum, counts, err);
+  if (st != DRUMCA_OK)
+    return st;
+  if (cfg->init_checksum != 0 && cfg->init_checksum != sum)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s: its checksum is %016" PRIx64 ", init-checksum "
+                       "says %016" PRIx64
+                       ": not the file the run was made from",
+                       cfg->init, sum, cfg->init_checksum);
+  cfg->init_checksum = sum;
+  cfg->init_grains = counts[DRUMCA_A] + counts[DRUMCA_B];
+  cfg->init_a = counts[DRUMCA_A];
+  const double cols = (double)p->nx * (double)p->ny;
+  cfg->model.h0 = (int)llround((double)cfg->init_grains / cols);
+  cfg->model.fill = NAN;
+  if (cfg->init_grains > 0)
+    cfg->model.lambda = (double)cfg->init_a / (double)cfg->init_grains;
+  return DRUMCA_OK;
+}
+
+/* The --init state held beside the run's own while it starts. */
+static uint64_t init_bytes(const drumca_config *cfg) {
+  return cfg->init[0] == '\0'
+             ? 0
+             : (uint64_t)cfg->model.nx * (uint64_t)cfg->model.ny *
+                   (uint64_t)cfg->model.nz;
+}
+
 /* Opens timeseries.csv and rho_y.npy of a new run (rank 0). */
 static drumca_status open_streams(drumca_run *rs, drumca_error *err) {
   if (rs->rank != 0)
@@ -199,9 +248,11 @@ drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **out,
   if (st == DRUMCA_OK)
     st = check_layout(rs->cfg, err);
   if (st == DRUMCA_OK)
-    st = drumca_run_check_memory(rs->cfg, 0, err);
+    st = drumca_run_check_memory(rs->cfg, init_bytes(rs->cfg), err);
   if (st == DRUMCA_OK)
     st = drumca_threads_check(rs->cfg->sectors, rs->cfg->threads, err);
+  if (st == DRUMCA_OK)
+    st = load_init(rs, err);
   st = drumca_world_agree(st, err);
   /* Rank 0 alone prepares the directory (the others would see its files);
    * the others learn its verdict. */
@@ -212,6 +263,8 @@ drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **out,
     rs->started = run_now();
     drumca_utc_now(rs->info.start_time, sizeof rs->info.start_time);
     st = run_part_start(rs, err);
+    free(rs->init_sigma);
+    rs->init_sigma = NULL;
   }
   if (st == DRUMCA_OK)
     st = run_part_agree(rs, write_config_ini(rs, err), err);

@@ -53,7 +53,10 @@ drumca_status run_part_start(drumca_run *rs, drumca_error *err) {
     return drumca_dist_agree(rs->dist, st, err);
   }
 #endif
-  drumca_status st = drumca_sim_new(&cfg->model, &rs->sim, err);
+  drumca_status st =
+      rs->init_sigma != NULL
+          ? drumca_sim_new_from(&cfg->model, rs->init_sigma, &rs->sim, err)
+          : drumca_sim_new(&cfg->model, &rs->sim, err);
   if (st == DRUMCA_OK)
     st = drumca_sim_set_engine(rs->sim, cfg->engine, err);
   if (st == DRUMCA_OK && cfg->sectors > 0)

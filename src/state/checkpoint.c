@@ -106,8 +106,8 @@ drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
   uint8_t head[CK_HEAD];
   memset(head, 0, sizeof head);
   memcpy(head, drumca_ck_magic, sizeof drumca_ck_magic);
-  const uint32_t version = DRUMCA_CHECKPOINT_VERSION, bom = CK_BOM;
-  memcpy(head + 8, &version, 4);
+  const uint32_t bom = CK_BOM;
+  memcpy(head + 8, &h.version, 4);
   memcpy(head + 12, &bom, 4);
   memcpy(head + 16, &l.total, 8);
   drumca_ck_head_encode(&h, head);
@@ -118,10 +118,15 @@ drumca_status drumca_checkpoint_write(const char *dir, const drumca_config *cfg,
     goto done;
   ck_writer w = {af.f, crc32_z(0L, Z_NULL, 0), 0};
   const uint64_t cols = (uint64_t)h.nx * (uint64_t)h.ny;
-  put(&w, head, sizeof head);
+  put(&w, head, l.head);
   for (size_t i = 0; i < cfg->n_snapshots; i++) {
     const int64_t s = cfg->snapshot_at[i];
     put(&w, &s, 8);
+  }
+  if (l.init > 0) {
+    uint8_t pad[DRUMCA_PATH_MAX + 8] = {0};
+    memcpy(pad, cfg->init, (size_t)h.init_path_len);
+    put(&w, pad, l.init);
   }
   for (int i = 0; i < sim->n_sectors; i++)
     put(&w, sim->sectors[i].rng.s, 32);
@@ -178,11 +183,12 @@ void drumca_checkpoint_free(drumca_checkpoint *ck) {
 
 #define REFUSE(...) drumca_fail(err, DRUMCA_EFORMAT, __VA_ARGS__)
 
-/* The lattice must be packed and hold the grains the parameters put in at
- * step 0: h0 per column, round(lambda N) of them A. Slides and rotations
- * conserve both, so any other count means the file does not belong to its
- * parameters. */
-static drumca_status check_lattice(const drumca_sim *sim, const char *name,
+/* The lattice must be packed and hold the grains the run had at step 0:
+ * h0 per column, round(lambda N) of them A, or those of its --init state.
+ * Slides and rotations conserve both, so any other count means the file
+ * does not belong to its parameters. */
+static drumca_status check_lattice(const drumca_sim *sim,
+                                   const drumca_config *cfg, const char *name,
                                    drumca_error *err) {
   drumca_error inner;
   if (drumca_lattice_check(sim->lat, &inner) != DRUMCA_OK)
@@ -190,9 +196,12 @@ static drumca_status check_lattice(const drumca_sim *sim, const char *name,
   const drumca_params *p = &sim->params;
   uint64_t counts[3];
   drumca_lattice_count(sim->lat, counts);
+  const bool given = cfg->init[0] != '\0';
   const uint64_t n =
-      (uint64_t)p->nx * (uint64_t)p->ny * (uint64_t)drumca_params_h0(p);
-  const uint64_t n_a = (uint64_t)llround(p->lambda * (double)n);
+      given ? cfg->init_grains
+            : (uint64_t)p->nx * (uint64_t)p->ny * (uint64_t)drumca_params_h0(p);
+  const uint64_t n_a =
+      given ? cfg->init_a : (uint64_t)llround(p->lambda * (double)n);
   if (counts[1] + counts[2] != n || counts[1] != n_a)
     return REFUSE("checkpoint %s: the lattice holds %llu A and %llu B grains, "
                   "its parameters %llu and %llu (wrong parameters?)",
@@ -231,7 +240,7 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
   memset(out, 0, sizeof *out);
   const uint8_t *p = buf + l.head;
   st = drumca_ck_config_of(&h, p, threads, &out->cfg, name, err);
-  p += l.snapshots;
+  p += l.snapshots + l.init;
   if (st != DRUMCA_OK)
     goto fail;
   const drumca_config *cfg = &out->cfg;
@@ -289,7 +298,7 @@ static drumca_status decode_aligned(const uint8_t *buf, size_t len,
   memcpy(sim->lat->h, p, 4 * cols);
   p += l.heights;
   memcpy(sim->lat->sigma, p, (size_t)l.sigma);
-  st = check_lattice(sim, name, err);
+  st = check_lattice(sim, cfg, name, err);
   if (st != DRUMCA_OK)
     goto fail;
   if (h.has_flux) {
