@@ -210,7 +210,8 @@ target_include_directories(drumca_reproduce PUBLIC
 target_link_libraries(drumca_reproduce PUBLIC drumca_batch drumca_analysis
                       drumca)
 
-add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c src/cli/run_args.c
+add_executable(drumca_cli src/cli/main.c src/cli/cli_util.c src/cli/cmd_run.c
+               src/cli/cmd_init.c src/cli/run_args.c
                src/cli/drive.c src/cli/cmd_resume.c src/cli/cmd_plot.c
                src/cli/cmd_bench.c src/cli/cmd_completion.c src/cli/progress.c
                src/cli/cmd_criteria.c src/cli/cmd_reproduce.c

@@ -50,6 +50,7 @@ int cli_bench(int argc, char **argv);
 int cli_criteria(int argc, char **argv);
 int cli_reproduce(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
+int cli_init(int argc, char **argv);
 /* drumca completion bash|zsh: prints the shell's completion script, made
  * from the settings table and the n commands given (main.c's table: each
  * name and its help). Returns the exit code. */

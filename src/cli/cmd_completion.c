@@ -57,8 +57,8 @@ static void bash_script(const char *const *commands, size_t n) {
     put_choices(stdout, s->name);
     printf("\" -- \"$cur\")); return ;;\n");
   }
-  printf("    --config|--out) COMPREPLY=($(compgen -f -- \"$cur\")); return "
-         ";;\n"
+  printf("    --config|--out|--init) COMPREPLY=($(compgen -f -- \"$cur\")); "
+         "return ;;\n"
          "    esac\n"
          "    COMPREPLY=($(compgen -W \"--config");
   for (size_t i = 0; (s = drumca_config_setting(i)) != NULL; i++)
@@ -126,6 +126,8 @@ static void zsh_script(const char *const *commands, const char *const *helps,
     printf("]");
     if (strcmp(s->name, "out") == 0) {
       printf(":DIR:_files -/");
+    } else if (strcmp(s->name, "init") == 0) {
+      printf(":FILE:_files -g \"*.npy\"");
     } else if (s->arg != NULL) {
       printf(":%s:", s->arg);
       if (drumca_setting_choice(s->name, 0) != NULL) {

@@ -38,6 +38,10 @@ static const command commands[] = {
      "run the paper's scenarios and write a report\n"
      "             (drumca reproduce --help)",
      true},
+    {"init", cli_init,
+     "write an initial state for --init: a sinusoid, bands or a\n"
+     "             core (drumca init --help)",
+     false},
     {"sweep", cli_sweep,
      "run a grid of parameter sets, then a summary and a phase\n"
      "             diagram (drumca sweep --help)",
