@@ -32,6 +32,8 @@ drumca_unit_test(test_engines)
 drumca_unit_test(test_event)
 drumca_unit_test(test_barrier)
 drumca_unit_test(test_checkpoint)
+# A given initial state (--init, drumca init): include/drumca/init.h.
+drumca_unit_test(test_init)
 drumca_unit_test(test_run)
 drumca_unit_test(test_rundir)
 # The yardsticks of drumca bench's whole-run rows (bench/straightforward.c,
