@@ -77,6 +77,12 @@ add_test(NAME test_plot COMMAND test_plot)
 add_test(NAME plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/plot_work)
 
+# A given initial state: drumca run --init (the file at t = 0 byte for byte,
+# its record, the bad arrays refused) and drumca init's states.
+add_test(NAME init COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/init_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/init_work)
+set_tests_properties(init PROPERTIES ENVIRONMENT "PYTHON=${DRUMCA_PYTHON}")
+
 # Runs that survive: checkpoints, resume, signals, kill -9, refused
 # checkpoints, memory refusal, and (as root) a full and a read-only disk.
 add_test(NAME reliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh
@@ -183,7 +189,7 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 # kills, valgrind, sweeps, reproduce, MPI, Python: minutes).
 set_tests_properties(test_plot test_criteria test_analysis npy_vti_readers
                      format PROPERTIES LABELS unit)
-set_tests_properties(cli completion readers readers_nonblocking plot safety
+set_tests_properties(cli completion readers readers_nonblocking plot safety init
                      links install PROPERTIES LABELS cli)
 foreach(t reliability cli_valgrind reproduce sweep mpi)
   if(TEST ${t})
