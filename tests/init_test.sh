@@ -187,6 +187,13 @@ EOF
   cmp -s fromcore/sigma_0.npy core.npy && ok "a run from drumca init's state starts from it" ||
   bad "run from a generated state"
 
+# A sweep from a state finds its finished jobs again (their run.json holds
+# what the file fixes, which the plan resolves alike).
+printf '[sweep]\nout = sw\njobs = 1\nnx = 10\nny = 64\nnz = 30\nr = 3\ninit = core.npy\nsteps = 6\nsample-every = 3\n[grid]\nseed = 1, 2\n' >sw.ini
+"$BIN" sweep sw.ini >/dev/null 2>&1 && "$BIN" sweep sw.ini >sw.txt 2>&1 &&
+  grep -q '2 done before, 0 to resume, 0 to start' sw.txt &&
+  ok "a sweep from --init keeps its finished jobs" || bad "sweep with init: $(head -3 sw.txt)"
+
 "$BIN" init "${g[@]}" --kind core --out core.npy 2>err.txt
 code=$?
 [ $code -eq 2 ] && one_error_line err.txt "exists; add --force" && ok "drumca init keeps an existing file" ||

@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "drumca/config.h"
 #include "drumca/params.h"
 #include "drumca/status.h"
 
@@ -50,6 +51,18 @@ uint64_t drumca_fnv1a64(const void *data, size_t n, uint64_t h);
 drumca_status drumca_init_read(const char *path, int nx, int ny, int nz,
                                uint8_t **sigma, uint64_t *checksum,
                                uint64_t counts[3], drumca_error *err);
+
+/* With cfg->init set: reads that file for cfg's drum (drumca_init_read),
+ * checks it against cfg->init_checksum when that is not 0, and records in
+ * cfg what the state fixes, as run.json and the checkpoint hold it: the
+ * checksum, init_grains and init_a, h0 (the mean column height,
+ * rounded), fill (NaN) and lambda (the A fraction; unchanged for an empty
+ * state). *sigma (when sigma is not NULL) gets the state, which the
+ * caller frees. Without init: DRUMCA_OK, nothing read or changed. On
+ * failure cfg is unchanged and err set: drumca_init_read's, or
+ * DRUMCA_EINVAL "PATH: its checksum is X, init-checksum says Y". */
+drumca_status drumca_config_load_init(drumca_config *cfg, uint8_t **sigma,
+                                      drumca_error *err);
 
 /* The generated states of `drumca init`. */
 typedef enum drumca_init_kind {

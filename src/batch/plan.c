@@ -14,6 +14,7 @@
 
 #include "children.h"
 #include "drumca/checkpoint.h"
+#include "drumca/init.h"
 #include "drumca/config.h"
 #include "drumca/run.h"
 #include "drumca/runinfo.h"
@@ -40,7 +41,13 @@ batch_plan batch_plan_run(const char *dir, const drumca_config *cfg,
       *why = "its run.json cannot be read";
     return BATCH_PLAN_START;
   }
-  char *text = drumca_runinfo_parameters_text(cfg);
+  /* A run from --init records what its file fixes (the checksum, h0,
+   * lambda): the settings are compared as the run resolved them, so a
+   * finished run is found again, and a changed file is another run. */
+  drumca_config resolved = *cfg;
+  if (drumca_config_load_init(&resolved, NULL, &ignored) != DRUMCA_OK)
+    resolved = *cfg;
+  char *text = drumca_runinfo_parameters_text(&resolved);
   cJSON *want = text != NULL ? cJSON_Parse(text) : NULL;
   free(text);
   cJSON *have = cJSON_GetObjectItemCaseSensitive(info, "parameters");

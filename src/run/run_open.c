@@ -12,8 +12,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
-#include <inttypes.h>
-#include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -177,42 +175,17 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
   return st;
 }
 
-/* With --init: reads and checks the file, and its checksum against
- * init-checksum when that is given (a rerun of config.ini, a --force
- * rerun), all before the first write; then records what the state fixes:
- * its checksum and grains, and the h0 (mean column height, rounded),
- * fill (none) and lambda (A fraction) that run.json and the checkpoint
- * hold, as drumca_sim_new_from sets them (docs/init.md). */
+/* With --init: the file read and checked (against init-checksum when
+ * given: a rerun of config.ini, a --force rerun) before the first write,
+ * its state kept for the start, and what it fixes recorded in the
+ * settings (drumca_config_load_init, docs/init.md). */
 static drumca_status load_init(drumca_run *rs, drumca_error *err) {
-  drumca_config *cfg = rs->cfg;
-  if (cfg->init[0] == '\0')
-    return DRUMCA_OK;
-  if (drumca_world_active() && cfg->sectors > 0)
+  if (rs->cfg->init[0] != '\0' && drumca_world_active() && rs->cfg->sectors > 0)
     return drumca_fail(err, DRUMCA_EINVAL,
                        "--init runs in one process: the ranks of an MPI run "
                        "draw their parts of a mixture (run it without "
                        "mpirun)");
-  const drumca_params *p = &cfg->model;
-  uint64_t sum = 0, counts[3];
-  drumca_status st = drumca_init_read(cfg->init, p->nx, p->ny, p->nz,
-                                      &rs->init_sigma, &sum, counts, err);
-  if (st != DRUMCA_OK)
-    return st;
-  if (cfg->init_checksum != 0 && cfg->init_checksum != sum)
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "%s: its checksum is %016" PRIx64 ", init-checksum "
-                       "says %016" PRIx64
-                       ": not the file the run was made from",
-                       cfg->init, sum, cfg->init_checksum);
-  cfg->init_checksum = sum;
-  cfg->init_grains = counts[DRUMCA_A] + counts[DRUMCA_B];
-  cfg->init_a = counts[DRUMCA_A];
-  const double cols = (double)p->nx * (double)p->ny;
-  cfg->model.h0 = (int)llround((double)cfg->init_grains / cols);
-  cfg->model.fill = NAN;
-  if (cfg->init_grains > 0)
-    cfg->model.lambda = (double)cfg->init_a / (double)cfg->init_grains;
-  return DRUMCA_OK;
+  return drumca_config_load_init(rs->cfg, &rs->init_sigma, err);
 }
 
 /* The --init state held beside the run's own while it starts. */

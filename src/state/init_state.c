@@ -11,6 +11,7 @@
 #include "drumca/init.h"
 
 #include <errno.h>
+#include <inttypes.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -156,6 +157,43 @@ drumca_status drumca_init_read(const char *path, int nx, int ny, int nz,
   *checksum = drumca_fnv1a64(buf, len, DRUMCA_FNV1A64_INIT);
   memmove(buf, buf + offset, cells);
   *sigma = buf;
+  return DRUMCA_OK;
+}
+
+drumca_status drumca_config_load_init(drumca_config *cfg, uint8_t **sigma,
+                                      drumca_error *err) {
+  if (sigma != NULL)
+    *sigma = NULL;
+  if (cfg->init[0] == '\0')
+    return DRUMCA_OK;
+  const drumca_params *p = &cfg->model;
+  uint8_t *state = NULL;
+  uint64_t sum = 0, counts[3];
+  const drumca_status st = drumca_init_read(cfg->init, p->nx, p->ny, p->nz,
+                                            &state, &sum, counts, err);
+  if (st != DRUMCA_OK)
+    return st;
+  if (cfg->init_checksum != 0 && cfg->init_checksum != sum) {
+    free(state);
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "%s: its checksum is %016" PRIx64 ", init-checksum "
+                       "says %016" PRIx64 ": not the file the run was made "
+                       "from",
+                       cfg->init, sum, cfg->init_checksum);
+  }
+  cfg->init_checksum = sum;
+  cfg->init_grains = counts[DRUMCA_A] + counts[DRUMCA_B];
+  cfg->init_a = counts[DRUMCA_A];
+  /* As drumca_sim_new_from sets the sim's own parameters. */
+  const double cols = (double)p->nx * (double)p->ny;
+  cfg->model.h0 = (int)llround((double)cfg->init_grains / cols);
+  cfg->model.fill = NAN;
+  if (cfg->init_grains > 0)
+    cfg->model.lambda = (double)cfg->init_a / (double)cfg->init_grains;
+  if (sigma != NULL)
+    *sigma = state;
+  else
+    free(state);
   return DRUMCA_OK;
 }
 
