@@ -21,8 +21,9 @@
 void cli_run_usage(FILE *out) {
   fputs("usage: drumca run [--config FILE] [options]\n"
         "\n"
-        "Runs the automaton from a homogeneous mixture and writes run.json,\n"
-        "timeseries.csv, rho_y.npy, profile_h.csv and snapshots into --out.\n"
+        "Runs the automaton from a homogeneous mixture (or the state of\n"
+        "--init FILE.npy: docs/init.md) and writes run.json, timeseries.csv,\n"
+        "rho_y.npy, profile_h.csv and snapshots into --out.\n"
         "Every option can also be a 'name = value' line of the --config file;\n"
         "a flag overrides the file. Each option is given once (once per\n"
         "file). Numbers are decimal: digits with an optional sign, no spaces,\n"

@@ -51,8 +51,8 @@ struct drumca_run {
                                local drum), or NULL: one process */
   int rank;                 /* the MPI rank (0 without MPI); rank 0 alone
                                writes the streams, run.json and whole files */
-  uint8_t *init_sigma; /* a new run's --init state, read and checked before
-                          the first write; freed once the sim holds it */
+  uint8_t *init_sigma;      /* a new run's --init state, read and checked before
+                               the first write; freed once the sim holds it */
 };
 
 /* A fresh run of nothing yet: counters at zero, no checkpoint, no lock,
