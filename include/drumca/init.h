@@ -16,6 +16,7 @@
 #include <stdint.h>
 
 #include "drumca/config.h"
+#include "drumca/lattice.h"
 #include "drumca/params.h"
 #include "drumca/status.h"
 
@@ -23,15 +24,7 @@
 extern "C" {
 #endif
 
-/* Checks that sigma (nx * ny * nz bytes) is a state drumca can run: every
- * code 0, 1 or 2 and every column packed. Returns DRUMCA_OK with the
- * counts (when not NULL: counts[1] A grains, counts[2] B, counts[0] empty
- * cells), or DRUMCA_EINVAL naming `name` and the first cell at fault:
- * "NAME: cell (x=1, y=2, z=3) holds 7, not 0 (empty), 1 (A) or 2 (B)",
- * "NAME: column (x=3, y=17) has an empty cell at z=4 under a grain". */
-drumca_status drumca_sigma_check(const uint8_t *sigma, int nx, int ny, int nz,
-                                 const char *name, uint64_t counts[3],
-                                 drumca_error *err);
+/* The checks of a given state are lattice.h's drumca_sigma_check. */
 
 /* The FNV-1a 64-bit hash of n bytes, continuing from h
  * (DRUMCA_FNV1A64_INIT to start): the checksum run.json and config.ini

@@ -83,6 +83,17 @@ void drumca_lattice_count(const drumca_lattice *lat, uint64_t counts[3]);
 drumca_status drumca_lattice_check(const drumca_lattice *lat,
                                    drumca_error *err);
 
+/* Checks that sigma (nx * ny * nz bytes, this layout) is a state drumca
+ * can run (a given initial state, init.h): every code 0, 1 or 2 and
+ * every column packed. Returns DRUMCA_OK with the
+ * counts (when not NULL: counts[1] A grains, counts[2] B, counts[0] empty
+ * cells), or DRUMCA_EINVAL naming `name` and the first cell at fault:
+ * "NAME: cell (x=1, y=2, z=3) holds 7, not 0 (empty), 1 (A) or 2 (B)",
+ * "NAME: column (x=3, y=17) has an empty cell at z=4 under a grain". */
+drumca_status drumca_sigma_check(const uint8_t *sigma, int nx, int ny, int nz,
+                                 const char *name, uint64_t counts[3],
+                                 drumca_error *err);
+
 #ifdef __cplusplus
 }
 #endif

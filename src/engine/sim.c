@@ -13,7 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "drumca/init.h"
 #include "engine/event.h"
 #include "engine/fast.h"
 #include "engine/sectors.h"

@@ -167,3 +167,35 @@ drumca_status drumca_lattice_check(const drumca_lattice *lat,
   }
   return DRUMCA_OK;
 }
+
+drumca_status drumca_sigma_check(const uint8_t *sigma, int nx, int ny, int nz,
+                                 const char *name, uint64_t counts[3],
+                                 drumca_error *err) {
+  uint64_t c[3] = {0, 0, 0};
+  for (int x = 0; x < nx; x++)
+    for (int y = 0; y < ny; y++) {
+      const uint8_t *col =
+          sigma + ((size_t)x * (size_t)ny + (size_t)y) * (size_t)nz;
+      int empty_at = -1; /* the lowest empty cell so far */
+      for (int z = 0; z < nz; z++) {
+        const uint8_t s = col[z];
+        if (s > DRUMCA_B)
+          return drumca_fail(err, DRUMCA_EINVAL,
+                             "%s: cell (x=%d, y=%d, z=%d) holds %u, not 0 "
+                             "(empty), 1 (A) or 2 (B)",
+                             name, x, y, z, (unsigned)s);
+        if (s == DRUMCA_EMPTY && empty_at < 0)
+          empty_at = z;
+        if (s != DRUMCA_EMPTY && empty_at >= 0)
+          return drumca_fail(err, DRUMCA_EINVAL,
+                             "%s: column (x=%d, y=%d) has an empty cell at "
+                             "z=%d under a grain (at z=%d): columns are "
+                             "packed",
+                             name, x, y, empty_at, z);
+        c[s]++;
+      }
+    }
+  if (counts != NULL)
+    memcpy(counts, c, sizeof c);
+  return DRUMCA_OK;
+}
