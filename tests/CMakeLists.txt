@@ -32,6 +32,8 @@ drumca_unit_test(test_engines)
 drumca_unit_test(test_event)
 drumca_unit_test(test_barrier)
 drumca_unit_test(test_checkpoint)
+# A given initial state (--init, drumca init): include/drumca/init.h.
+drumca_unit_test(test_init)
 drumca_unit_test(test_run)
 drumca_unit_test(test_rundir)
 # The yardsticks of drumca bench's whole-run rows (bench/straightforward.c,
@@ -77,6 +79,12 @@ set_tests_properties(test_plot PROPERTIES ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_plplot.supp:print_suppressions=0")
 add_test(NAME plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/plot_work)
+
+# A given initial state: drumca run --init (the file at t = 0 byte for byte,
+# its record, the bad arrays refused) and drumca init's states.
+add_test(NAME init COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/init_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/init_work)
+set_tests_properties(init PROPERTIES ENVIRONMENT "PYTHON=${DRUMCA_PYTHON}")
 
 # Runs that survive: checkpoints, resume, signals, kill -9, refused
 # checkpoints, memory refusal, and (as root) a full and a read-only disk.
@@ -196,7 +204,7 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 # kills, valgrind, sweeps, reproduce, MPI, Python: minutes).
 set_tests_properties(test_plot test_criteria test_criteria_v2 test_analysis
                      test_matrix npy_vti_readers format PROPERTIES LABELS unit)
-set_tests_properties(cli completion readers readers_nonblocking plot safety
+set_tests_properties(cli completion readers readers_nonblocking plot safety init
                      links install PROPERTIES LABELS cli)
 foreach(t reliability cli_valgrind reproduce sweep mpi)
   if(TEST ${t})

@@ -641,6 +641,7 @@ static void test_help_defaults_are_used(void **state) {
     drumca_error err;
     if (drumca_config_set(&again, s->name, text, &err) != DRUMCA_OK)
       fail_msg("--%s's default '%s': %s", s->name, text, err.msg);
+    again.state_set = NULL; /* the note that h0, fill or lambda was given */
     if (memcmp(&again, &init, sizeof init) != 0)
       fail_msg("--%s's printed default '%s' is not the default used", s->name,
                text);
@@ -722,8 +723,8 @@ static void test_settings_table(void **state) {
    * steps seed end-wall x-wall floor slide-unit friction-side self-term
    * sample-every snapshot-at out) plus preset, engine, sectors, threads,
    * average-from, force, progress, quiet, checkpoint-every, relax-cap,
-   * snapshot-every and thermo. */
-  assert_int_equal(n, 33);
+   * snapshot-every, thermo, init and init-checksum. */
+  assert_int_equal(n, 35);
   assert_true(drumca_config_is_switch("quiet"));
   assert_true(drumca_config_is_switch("force"));
   assert_false(drumca_config_is_switch("nx"));
@@ -736,7 +737,8 @@ static void test_settings_table(void **state) {
     session += s->group == DRUMCA_SETTING_SESSION;
   }
   assert_int_equal(model, 22);  /* preset .. threads */
-  assert_int_equal(run, 6);     /* steps, sample-every, snapshot-at,
+  assert_int_equal(run, 8);     /* init, init-checksum, steps,
+                                   sample-every, snapshot-at,
                                    snapshot-every, checkpoint-every,
                                    average-from */
   assert_int_equal(session, 5); /* out, force, progress, quiet, thermo */

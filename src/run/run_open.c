@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "drumca/checkpoint.h"
+#include "drumca/init.h"
 #include "drumca/world.h"
 #include "io/atomic_file.h"
 #include "io/out_file.h"
@@ -174,6 +175,27 @@ static drumca_status prepare_dir(const drumca_config *cfg, int *lock_fd,
   return st;
 }
 
+/* With --init: the file read and checked (against init-checksum when
+ * given: a rerun of config.ini, a --force rerun) before the first write,
+ * its state kept for the start, and what it fixes recorded in the
+ * settings (drumca_config_load_init, docs/init.md). */
+static drumca_status load_init(drumca_run *rs, drumca_error *err) {
+  if (rs->cfg->init[0] != '\0' && drumca_world_active() && rs->cfg->sectors > 0)
+    return drumca_fail(err, DRUMCA_EINVAL,
+                       "--init runs in one process: the ranks of an MPI run "
+                       "draw their parts of a mixture (run it without "
+                       "mpirun)");
+  return drumca_config_load_init(rs->cfg, &rs->init_sigma, err);
+}
+
+/* The --init state held beside the run's own while it starts. */
+static uint64_t init_bytes(const drumca_config *cfg) {
+  return cfg->init[0] == '\0'
+             ? 0
+             : (uint64_t)cfg->model.nx * (uint64_t)cfg->model.ny *
+                   (uint64_t)cfg->model.nz;
+}
+
 /* Opens timeseries.csv and rho_y.npy of a new run (rank 0). */
 static drumca_status open_streams(drumca_run *rs, drumca_error *err) {
   if (rs->rank != 0)
@@ -199,9 +221,11 @@ drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **out,
   if (st == DRUMCA_OK)
     st = check_layout(rs->cfg, err);
   if (st == DRUMCA_OK)
-    st = drumca_run_check_memory(rs->cfg, 0, err);
+    st = drumca_run_check_memory(rs->cfg, init_bytes(rs->cfg), err);
   if (st == DRUMCA_OK)
     st = drumca_threads_check(rs->cfg->sectors, rs->cfg->threads, err);
+  if (st == DRUMCA_OK)
+    st = load_init(rs, err);
   st = drumca_world_agree(st, err);
   /* Rank 0 alone prepares the directory (the others would see its files);
    * the others learn its verdict. */
@@ -212,6 +236,8 @@ drumca_status drumca_run_open(const drumca_config *cfg, drumca_run **out,
     rs->started = run_now();
     drumca_utc_now(rs->info.start_time, sizeof rs->info.start_time);
     st = run_part_start(rs, err);
+    free(rs->init_sigma);
+    rs->init_sigma = NULL;
   }
   if (st == DRUMCA_OK)
     st = run_part_agree(rs, write_config_ini(rs, err), err);
