@@ -15,6 +15,11 @@ option(DRUMCA_TESTS "Build the test suite" ON)
 option(DRUMCA_BENCH "Build the benchmark programs of bench/ (not installed)" ON)
 option(DRUMCA_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
 option(DRUMCA_MPI "Build the MPI parts (src/mpi/dist.c, mpirun drumca run/sweep) when Open MPI is found" ON)
+# The FFT of the spectrum (src/observe/fft.h): FFTW (GPL-2.0-or-later,
+# double precision, the default: its bytes are those of every earlier run)
+# or kissfft (BSD-3-Clause, single precision): README, "License".
+set(DRUMCA_FFT fftw CACHE STRING "The FFT library: fftw or kissfft")
+set_property(CACHE DRUMCA_FFT PROPERTY STRINGS fftw kissfft)
 
 set(DRUMCA_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion
     -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wundef)
@@ -35,7 +40,24 @@ endif()
 include(GNUInstallDirs)
 
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# Both FFT libraries are looked for: the chosen one is required, the other
+# is only what the comparison test (tests/fft_test.sh) runs beside it.
+if(DRUMCA_FFT STREQUAL "fftw")
+  pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+  pkg_check_modules(KISSFFT QUIET IMPORTED_TARGET kissfft-float)
+  set(DRUMCA_FFT_TARGET PkgConfig::FFTW3)
+  set(DRUMCA_FFT_PC fftw3)
+  set(DRUMCA_FFT_DEP FFTW3:fftw3)
+elseif(DRUMCA_FFT STREQUAL "kissfft")
+  pkg_check_modules(KISSFFT REQUIRED IMPORTED_TARGET kissfft-float)
+  pkg_check_modules(FFTW3 QUIET IMPORTED_TARGET fftw3)
+  set(DRUMCA_FFT_TARGET PkgConfig::KISSFFT)
+  set(DRUMCA_FFT_PC kissfft-float)
+  set(DRUMCA_FFT_DEP KISSFFT:kissfft-float)
+else()
+  message(FATAL_ERROR "DRUMCA_FFT is fftw or kissfft, not '${DRUMCA_FFT}'")
+endif()
+message(STATUS "drumca: FFT ${DRUMCA_FFT}")
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 find_package(ZLIB REQUIRED)
@@ -72,6 +94,7 @@ add_library(drumca STATIC
   src/engine/barrier.c
   src/engine/team.c
   src/observe/observe.c
+  src/observe/fft_${DRUMCA_FFT}.c
   src/observe/averages.c
   src/io/atomic_file.c
   src/io/out_file.c
@@ -86,19 +109,13 @@ add_library(drumca STATIC
   src/io/rundir_read.c
   src/io/checkpoint_format.c
   src/state/checkpoint.c
-  src/mpi/world.c
+  src/run/world.c
   src/run/rundir.c
   src/run/threads.c
   src/run/run_part.c
   src/run/run_loop.c
   src/run/run_open.c
 )
-if(DRUMCA_HAVE_MPI)
-  target_sources(drumca PRIVATE src/mpi/dist.c src/mpi/dist_io.c
-                 src/mpi/dist_checkpoint.c)
-  target_compile_definitions(drumca PUBLIC DRUMCA_HAVE_MPI=1)
-  target_link_libraries(drumca PUBLIC MPI::MPI_C)
-endif()
 target_include_directories(drumca PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
@@ -106,7 +123,10 @@ target_include_directories(drumca PUBLIC
 # (engine/sim_internal.h); only include/ is public.
 target_include_directories(drumca PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(drumca PRIVATE ${DRUMCA_WARNINGS})
-target_link_libraries(drumca PUBLIC PkgConfig::FFTW3 PkgConfig::CJSON
+# The FFT is the library's own business (fft.h is internal): PRIVATE, so
+# that kissfft's compile flags stay out of the programs that link drumca.
+target_link_libraries(drumca PRIVATE ${DRUMCA_FFT_TARGET})
+target_link_libraries(drumca PUBLIC PkgConfig::CJSON
                       PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
                       $<BUILD_INTERFACE:${MATH_LIBRARY}> $<INSTALL_INTERFACE:m>)
 
@@ -132,18 +152,43 @@ set_target_properties(drumca_shared PROPERTIES OUTPUT_NAME drumca
 target_include_directories(drumca_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
-target_link_libraries(drumca_shared PRIVATE PkgConfig::FFTW3 PkgConfig::CJSON
+target_link_libraries(drumca_shared PRIVATE ${DRUMCA_FFT_TARGET} PkgConfig::CJSON
                       PkgConfig::INIH ZLIB::ZLIB OpenMP::OpenMP_C
                       ${MATH_LIBRARY})
-if(DRUMCA_HAVE_MPI)
-  # The run driver spreads a run over the ranks of a program that started
-  # MPI: the program links MPI too, and shares the library's MPI.
-  target_compile_definitions(drumca_shared PUBLIC DRUMCA_HAVE_MPI=1)
-  target_link_libraries(drumca_shared PUBLIC MPI::MPI_C)
-endif()
 if(NOT DRUMCA_SANITIZE AND NOT DRUMCA_FUZZ)
   # Every symbol resolved at link time: the list of dependencies is whole.
   target_link_options(drumca_shared PRIVATE LINKER:--no-undefined)
+endif()
+
+# The MPI parts (src/mpi/, drumca/mpi.h) are a library of their own,
+# libdrumca_mpi, so that libdrumca, the program's serial paths and the
+# Python module need no MPI: drumca_mpi_use() plugs them into libdrumca
+# (src/run/mpi_hooks.h). Static and shared as libdrumca is, from the same
+# objects; the program links the static one.
+if(DRUMCA_HAVE_MPI)
+  add_library(drumca_mpi STATIC src/mpi/mpi_use.c src/mpi/dist.c
+              src/mpi/dist_io.c src/mpi/dist_checkpoint.c)
+  set_target_properties(drumca_mpi PROPERTIES POSITION_INDEPENDENT_CODE ON
+                        EXPORT_NAME drumca_mpi_static)
+  target_include_directories(drumca_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(drumca_mpi PRIVATE ${DRUMCA_WARNINGS})
+  if(DRUMCA_NO_SEM_INTERPOSITION)
+    target_compile_options(drumca_mpi PRIVATE -fno-semantic-interposition)
+  endif()
+  # DRUMCA_HAVE_MPI tells a program linking it that drumca_mpi_use exists.
+  target_compile_definitions(drumca_mpi PUBLIC DRUMCA_HAVE_MPI=1)
+  target_link_libraries(drumca_mpi PUBLIC drumca MPI::MPI_C)
+  add_library(drumca_mpi_shared SHARED $<TARGET_OBJECTS:drumca_mpi>)
+  set_target_properties(drumca_mpi_shared PROPERTIES OUTPUT_NAME drumca_mpi
+    EXPORT_NAME drumca_mpi VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR})
+  target_compile_definitions(drumca_mpi_shared PUBLIC DRUMCA_HAVE_MPI=1)
+  target_link_libraries(drumca_mpi_shared PUBLIC drumca_shared MPI::MPI_C)
+  target_link_libraries(drumca_mpi_shared PRIVATE ZLIB::ZLIB OpenMP::OpenMP_C
+                        ${MATH_LIBRARY})
+  if(NOT DRUMCA_SANITIZE AND NOT DRUMCA_FUZZ)
+    target_link_options(drumca_mpi_shared PRIVATE LINKER:--no-undefined)
+  endif()
 endif()
 
 # The claim criteria of docs/criteria.md, the seed ensembles and the growth
@@ -223,6 +268,9 @@ add_subdirectory(bench)
 target_compile_options(drumca_cli PRIVATE ${DRUMCA_WARNINGS})
 target_link_libraries(drumca_cli PRIVATE drumca drumca_analysis drumca_plot
                       drumca_reproduce drumca_batch drumca_yardsticks)
+if(DRUMCA_HAVE_MPI)
+  target_link_libraries(drumca_cli PRIVATE drumca_mpi)
+endif()
 # The program reaches the library's one whole-file and JSON reader
 # (src/io/text_file.h).
 target_include_directories(drumca_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -1,8 +1,9 @@
 # Install rules (included from the top-level CMakeLists.txt):
 #   lib/       libdrumca.so.X.Y.Z, libdrumca.so.0 (SONAME), libdrumca.so,
-#              libdrumca.a
+#              libdrumca.a, and in an MPI build libdrumca_mpi likewise
 #   include/drumca/  the public headers and the generated version.h
-#   lib/pkgconfig/drumca.pc, lib/cmake/drumca/ (find_package(drumca))
+#   lib/pkgconfig/drumca.pc (and drumca_mpi.pc), lib/cmake/drumca/
+#              (find_package(drumca))
 #   bin/drumca, share/man/man1/drumca.1, share/doc/drumca/,
 #   share/bash-completion/completions/drumca, share/zsh/site-functions/_drumca
 # drumca_plot (PLplot figures) and drumca_analysis (the claim criteria) are
@@ -12,14 +13,19 @@ include(CMakePackageConfigHelpers)
 
 set(DRUMCA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/drumca)
 
-install(TARGETS drumca_shared drumca EXPORT drumcaTargets
+set(DRUMCA_INSTALLED_LIBS drumca_shared drumca)
+if(DRUMCA_HAVE_MPI)
+  list(APPEND DRUMCA_INSTALLED_LIBS drumca_mpi_shared drumca_mpi)
+endif()
+install(TARGETS ${DRUMCA_INSTALLED_LIBS} EXPORT drumcaTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS drumca_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The public headers: exactly include/drumca/*.h (the internal headers,
-# MPI's included, live in src/: a program runs over MPI through run.h).
+# MPI's included, live in src/: a program runs over MPI through run.h once
+# it called drumca_mpi_use, drumca/mpi.h).
 file(GLOB DRUMCA_PUBLIC_HEADERS CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/include/drumca/*.h)
 install(FILES ${DRUMCA_PUBLIC_HEADERS}
@@ -40,16 +46,15 @@ else()
   set(DRUMCA_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
   set(DRUMCA_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
 endif()
-set(DRUMCA_PC_REQUIRES "")
-set(DRUMCA_PC_CFLAGS "")
-set(DRUMCA_PC_LIBS "")
+# libdrumca links no MPI; drumca_mpi.pc (libdrumca_mpi) requires drumca
+# and the MPI's own module, or names MPI's flags where it has none.
 if(DRUMCA_HAVE_MPI)
-  # The library links MPI (its run driver spreads a run over the ranks of a
-  # program that initialised MPI): a requirement of the static library.
-  set(DRUMCA_PC_CFLAGS " -DDRUMCA_HAVE_MPI=1")
+  set(DRUMCA_PC_REQUIRES "drumca")
+  set(DRUMCA_PC_CFLAGS "")
+  set(DRUMCA_PC_LIBS "")
   pkg_search_module(DRUMCA_MPI_PC QUIET ompi-c mpich mpi-c)
   if(DRUMCA_MPI_PC_FOUND)
-    set(DRUMCA_PC_REQUIRES "${DRUMCA_MPI_PC_MODULE_NAME}")
+    string(APPEND DRUMCA_PC_REQUIRES " ${DRUMCA_MPI_PC_MODULE_NAME}")
   else()
     foreach(dir IN LISTS MPI_C_INCLUDE_DIRS)
       string(APPEND DRUMCA_PC_CFLAGS " -I${dir}")
@@ -58,13 +63,18 @@ if(DRUMCA_HAVE_MPI)
       string(APPEND DRUMCA_PC_LIBS " ${lib}")
     endforeach()
   endif()
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/drumca_mpi.pc.in
+                 ${CMAKE_CURRENT_BINARY_DIR}/drumca_mpi.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/drumca_mpi.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/drumca.pc.in
                ${CMAKE_CURRENT_BINARY_DIR}/drumca.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/drumca.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-# The CMake package: drumca::drumca (shared) and drumca::drumca_static.
+# The CMake package: drumca::drumca (shared) and drumca::drumca_static,
+# and in an MPI build drumca::drumca_mpi and drumca::drumca_mpi_static.
 install(EXPORT drumcaTargets NAMESPACE drumca:: DESTINATION ${DRUMCA_CMAKE_DIR})
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/drumcaConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/drumcaConfig.cmake

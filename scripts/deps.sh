@@ -5,9 +5,12 @@
 set -euo pipefail
 # Open MPI (libopenmpi-dev, openmpi-bin) builds the MPI parts (mpirun
 # drumca run/resume/sweep); CMake leaves them out where it is missing.
+# libfftw3-dev is the default build's FFT, libkissfft-dev the permissive
+# build's (-DDRUMCA_FFT=kissfft, README "License"); with both, the ctest
+# fft compares them.
 build_pkgs=(cmake make gcc pkg-config libcmocka-dev libinih-dev libcjson-dev
-  libfftw3-dev zlib1g-dev libplplot-dev plplot-driver-cairo libopenmpi-dev
-  openmpi-bin)
+  libfftw3-dev libkissfft-dev zlib1g-dev libplplot-dev plplot-driver-cairo
+  libopenmpi-dev openmpi-bin)
 # Tests: numpy and VTK read the outputs back; valgrind runs the CLI tests
 # under memcheck; clang + libclang-rt-14-dev build the libFuzzer targets
 # (scripts/fuzz.sh); clang-format checks the sources' format (ctest format);

@@ -39,6 +39,27 @@ drumca_unit_test(test_rundir)
 drumca_unit_test(test_bench)
 target_link_libraries(test_bench PRIVATE drumca_yardsticks)
 
+# The FFT libraries side by side (fft_test.sh), where both are found: the
+# spectrum code of libdrumca on each, the fixed profiles and a short run.
+# Each dump links its own fft_<lib>.c ahead of libdrumca.a (fft_dump.c).
+if(FFTW3_FOUND AND KISSFFT_FOUND)
+  foreach(lib fftw kissfft)
+    add_executable(fft_dump_${lib} fft_dump.c
+                   ${PROJECT_SOURCE_DIR}/src/observe/fft_${lib}.c)
+    target_compile_options(fft_dump_${lib} PRIVATE ${DRUMCA_WARNINGS})
+    target_include_directories(fft_dump_${lib} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(fft_dump_${lib} PRIVATE drumca_analysis drumca)
+  endforeach()
+  target_link_libraries(fft_dump_fftw PRIVATE PkgConfig::FFTW3)
+  target_link_libraries(fft_dump_kissfft PRIVATE PkgConfig::KISSFFT)
+  add_test(NAME fft COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fft_test.sh
+           $<TARGET_FILE:fft_dump_fftw> $<TARGET_FILE:fft_dump_kissfft>
+           ${CMAKE_CURRENT_BINARY_DIR}/fft_work)
+  set_tests_properties(fft PROPERTIES LABELS unit)
+else()
+  message(STATUS "drumca: test fft OFF (it needs both fftw3 and kissfft-float)")
+endif()
+
 # Debian's python3 has python3-numpy and python3-vtk9; a pyenv python3 on
 # PATH usually does not, so prefer /usr/bin.
 find_program(DRUMCA_PYTHON NAMES python3 HINTS /usr/bin NO_DEFAULT_PATH)
@@ -165,8 +186,9 @@ endif()
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
          ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/install_work)
+set_tests_properties(install PROPERTIES ENVIRONMENT "DRUMCA_FFT=${DRUMCA_FFT}")
 if(DRUMCA_SANITIZE)
-  set_tests_properties(install PROPERTIES ENVIRONMENT
+  set_property(TEST install APPEND PROPERTY ENVIRONMENT
     "DRUMCA_SAN_FLAGS=-fsanitize=address,undefined -fno-omit-frame-pointer")
 endif()
 

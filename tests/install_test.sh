@@ -4,11 +4,14 @@
 # (pkg-config, find_package), the C one shared and static, the C++ one
 # (examples/cpp) shared, and run; every header compiled alone as C and as
 # C++, every declared symbol linked from C++; the program, the man page and
-# the shared library's SONAME; the completion scripts.
+# the shared library's SONAME; the completion scripts; what the libraries
+# need (ldd: no MPI in libdrumca or the Python module, no FFTW in the
+# kissfft build); libdrumca_mpi through drumca_mpi.pc and its CMake target.
 #
 # usage: install_test.sh CMAKE BUILD_DIR SOURCE_DIR WORK_DIR
 # Environment: DRUMCA_SAN_FLAGS, compiler flags every example is built
-# with (the sanitizer build's -fsanitize=..., as its libdrumca.so needs).
+# with (the sanitizer build's -fsanitize=..., as its libdrumca.so needs);
+# DRUMCA_FFT, the build's FFT library (fftw when unset).
 set -eu
 
 CMAKE=$1
@@ -103,6 +106,36 @@ if [ -f "$SRC/LICENSE" ]; then
   [ -f "$P/share/doc/drumca/LICENSE" ] || fail "LICENSE not installed"
 fi
 
+# ------------------------------------------------ what the libraries need --
+# The serial libdrumca and the Python module link no MPI (it is
+# libdrumca_mpi's); the permissive build (DRUMCA_FFT=kissfft) links no
+# FFTW, the GPL library (README, "License").
+command -v ldd >/dev/null || fail "ldd not found"
+FFT=${DRUMCA_FFT:-fftw}
+mpi_libs='libmpi|libopen-rte|libopen-pal|libhwloc|libpmix'
+ldd "$SO0" >"$WORK/ldd.txt" || fail "ldd $SO0"
+! grep -Eq "$mpi_libs" "$WORK/ldd.txt" ||
+  fail "libdrumca.so.0 needs MPI: $(grep -E "$mpi_libs" "$WORK/ldd.txt" | tr -s ' \t' ' ')"
+note "ldd libdrumca.so.0: no MPI"
+if [ "$FFT" = kissfft ]; then
+  ! grep -q 'libfftw' "$WORK/ldd.txt" ||
+    fail "the kissfft build's libdrumca.so.0 needs FFTW: $(grep libfftw "$WORK/ldd.txt")"
+  grep -q 'libkissfft' "$WORK/ldd.txt" || fail "the kissfft build's libdrumca.so.0 needs no kissfft"
+  note "ldd libdrumca.so.0: kissfft, no FFTW"
+else
+  grep -q 'libfftw3' "$WORK/ldd.txt" || fail "the fftw build's libdrumca.so.0 needs no libfftw3"
+fi
+PYMOD=$(find "$P" -name 'drumca*.so' ! -name 'libdrumca*' | head -n 1)
+if [ -n "$PYMOD" ]; then
+  ldd "$PYMOD" >"$WORK/ldd_py.txt" || fail "ldd $PYMOD"
+  ! grep -Eq "$mpi_libs" "$WORK/ldd_py.txt" ||
+    fail "the Python module needs MPI: $(grep -E "$mpi_libs" "$WORK/ldd_py.txt" | tr -s ' \t' ' ')"
+  if [ "$FFT" = kissfft ]; then
+    ! grep -q libfftw "$WORK/ldd_py.txt" || fail "the kissfft build's Python module needs FFTW"
+  fi
+  note "ldd of the Python module ${PYMOD#"$P"/}: no MPI$([ "$FFT" = kissfft ] && echo ", no FFTW")"
+fi
+
 # ------------------------------------------------- SONAME and the program --
 command -v readelf >/dev/null || fail "readelf not found"
 readelf -d "$REAL" | grep -q 'SONAME.*\[libdrumca\.so\.0\]' ||
@@ -146,8 +179,14 @@ case "$FLAGS" in *"$SRC/include"* | *"$BUILD/include"* | *"-L$BUILD "*)
   fail "pkg-config flags name the source or build tree: $FLAGS" ;;
 esac
 note "pkg-config --cflags --libs drumca: $FLAGS"
+# drumca.pc asks for no MPI (libdrumca links none).
+reqs=$(pkg-config --print-requires --print-requires-private drumca) ||
+  fail "pkg-config --print-requires drumca"
+case " $(echo "$reqs" | tr '\n' ' ')" in *ompi* | *mpich* | *mpi-c*)
+  fail "drumca.pc requires MPI: $(echo "$reqs" | tr '\n' ' ')" ;;
+esac
 # The MPI parts' headers are internal (a program runs over MPI through
-# run.h).
+# run.h, once it called drumca_mpi_use of drumca/mpi.h).
 for h in dist.h dist_checkpoint.h; do
   [ ! -e "$P/include/drumca/$h" ] || fail "include/drumca/$h installed (it is internal)"
 done
@@ -294,5 +333,65 @@ LD_LIBRARY_PATH="$LIBDIR" "$CP/drumca_step" >"$CP/out.txt" ||
 cmp -s "$CP/out.txt" "$WORK/cpp/want.txt" ||
   fail "the C++ example (find_package) printed '$(cat "$CP/out.txt")'"
 note "C++ example (find_package): the same lines"
+
+# ------------------------------------------------------- libdrumca_mpi --
+# In an MPI build: libdrumca_mpi.so.0 (MPI and libdrumca.so.0), its
+# drumca_mpi.pc and CMake target; a program that calls drumca_mpi_use and
+# runs without mpirun is one rank of one.
+MPISO=$LIBDIR/libdrumca_mpi.so.0
+if [ -e "$MPISO" ]; then
+  [ -f "$LIBDIR/libdrumca_mpi.a" ] || fail "no libdrumca_mpi.a in $LIBDIR"
+  readelf -d "$MPISO" | grep -q 'SONAME.*\[libdrumca_mpi\.so\.0\]' ||
+    fail "the SONAME of libdrumca_mpi.so.0 is not libdrumca_mpi.so.0"
+  ldd "$MPISO" >"$WORK/ldd_mpi.txt" || fail "ldd $MPISO"
+  grep -q 'libmpi' "$WORK/ldd_mpi.txt" && grep -q 'libdrumca\.so\.0' "$WORK/ldd_mpi.txt" ||
+    fail "libdrumca_mpi.so.0 does not need libmpi and libdrumca.so.0"
+  note "ldd libdrumca_mpi.so.0: $(grep -Eo 'lib(mpi|drumca)\.so\.[0-9]+' "$WORK/ldd_mpi.txt" | sort -u | tr '\n' ' ')"
+  [ -f "$LIBDIR/pkgconfig/drumca_mpi.pc" ] || fail "no drumca_mpi.pc"
+  MFLAGS=$(pkg-config --cflags --libs drumca_mpi) || fail "pkg-config --cflags --libs drumca_mpi"
+  cat >"$WORK/mpi_use.c" <<'EOF_MPI'
+#include <stdio.h>
+
+#include "drumca/drumca.h"
+
+int main(void) {
+  drumca_mpi_use();
+  printf("%d %d\n", drumca_world_rank(), drumca_world_size());
+  return drumca_world_active() ? 1 : 0;
+}
+EOF_MPI
+  # shellcheck disable=SC2086
+  cc -std=c11 -Wall -Wextra -Werror $SAN -o "$WORK/mpi_use" "$WORK/mpi_use.c" $MFLAGS ||
+    fail "cc ... \$(pkg-config --cflags --libs drumca_mpi)"
+  readelf -d "$WORK/mpi_use" | grep -q 'NEEDED.*\[libdrumca_mpi\.so\.0\]' ||
+    fail "the drumca_mpi.pc program does not link libdrumca_mpi.so.0"
+  [ "$(LD_LIBRARY_PATH="$LIBDIR" "$WORK/mpi_use")" = "0 1" ] ||
+    fail "drumca_mpi_use without mpirun is not one rank of one"
+  CMM=$WORK/cmake-mpi
+  mkdir -p "$CMM/src"
+  cp "$WORK/mpi_use.c" "$CMM/src/"
+  cat >"$CMM/src/CMakeLists.txt" <<'EOF_CMM'
+cmake_minimum_required(VERSION 3.18)
+project(drumca_mpi_use LANGUAGES C)
+find_package(drumca 0.1 REQUIRED)
+if(NOT drumca_HAVE_MPI OR NOT TARGET drumca::drumca_mpi OR
+   NOT TARGET drumca::drumca_mpi_static)
+  message(FATAL_ERROR "no drumca::drumca_mpi in an MPI build")
+endif()
+add_executable(mpi_use mpi_use.c)
+target_link_libraries(mpi_use PRIVATE drumca::drumca_mpi)
+EOF_CMM
+  "$CMAKE" -S "$CMM/src" -B "$CMM/build" -DCMAKE_PREFIX_PATH="$P" \
+    -DCMAKE_C_FLAGS="$SAN" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
+    -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON >"$WORK/cmake-mpi.log" 2>&1 &&
+    "$CMAKE" --build "$CMM/build" >>"$WORK/cmake-mpi.log" 2>&1 ||
+    { cat "$WORK/cmake-mpi.log" >&2; fail "building against drumca::drumca_mpi"; }
+  [ "$(LD_LIBRARY_PATH="$LIBDIR" "$CMM/build/mpi_use")" = "0 1" ] ||
+    fail "the drumca::drumca_mpi program is not one rank of one"
+  note "libdrumca_mpi: drumca_mpi.pc and drumca::drumca_mpi link and run"
+else
+  [ ! -e "$LIBDIR/pkgconfig/drumca_mpi.pc" ] || fail "drumca_mpi.pc without libdrumca_mpi"
+  note "no libdrumca_mpi (a build without MPI)"
+fi
 
 note "PASS"

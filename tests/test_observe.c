@@ -16,6 +16,7 @@
 #include "drumca/observe.h"
 #include "drumca/rng.h"
 #include "drumca/status.h"
+#include "observe/fft.h"
 #include "testutil.h"
 
 #define TWO_PI 6.28318530717958647692528676655900577
@@ -307,6 +308,13 @@ static void test_mean_heights(void **state) {
 
 /* ------------------------------------------------------------- spectrum -- */
 
+/* How near a power of the spectrum must come to a peak `peak`: 1e-10 under
+ * FFTW's doubles; kissfft computes in float (src/observe/fft.h), whose
+ * rounding carries through the transform as 100 FLT_EPSILON of the peak. */
+static double power_eps(double peak) {
+  return fmax(1e-10, 100.0 * drumca_fft_epsilon() * peak);
+}
+
 static void test_spectrum_cosine(void **state) {
   (void)state;
   enum { NY = 64 };
@@ -328,11 +336,13 @@ static void test_spectrum_cosine(void **state) {
   /* The DFT of A cos(2 pi m y / ny) at m is A ny / 2 = 0.3 * 32 = 9.6, so
    * P(5) = 9.6^2 / 64 = 92.16 / 64 = 1.44. Every other m, 0 included (the
    * mean is removed), holds no power. */
-  assert_near(p[5], (amp * NY / 2) * (amp * NY / 2) / NY, 1e-10);
-  assert_near(p[5], 1.44, 1e-10);
+  assert_near(p[5], (amp * NY / 2) * (amp * NY / 2) / NY, power_eps(1.44));
+  assert_near(p[5], 1.44, power_eps(1.44));
+  /* Nothing but rounding: below 1e-20 in doubles. */
+  const double off = drumca_fft_epsilon() < 1e-10 ? 1e-20 : power_eps(1.44);
   for (size_t m = 0; m < n; m++)
     if (m != 5)
-      assert_true(p[m] < 1e-20);
+      assert_true(p[m] < off);
   drumca_spectrum_free(spec);
 }
 

@@ -13,6 +13,7 @@
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
 #include "drumca/lattice.h"
+#include "drumca/mpi.h"
 #include "drumca/npy.h"
 #include "drumca/observe.h"
 #include "drumca/params.h"

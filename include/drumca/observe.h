@@ -4,8 +4,8 @@
  * the code of record.
  *
  * Pure functions take the lattice (or an array derived from it) and write
- * into caller-owned buffers. drumca_observer bundles the workspaces (the FFTW
- * plan and buffers) allocated once per run, never in the sampling loop.
+ * into caller-owned buffers. drumca_observer bundles the workspaces (the FFT
+ * and buffers) allocated once per run, never in the sampling loop.
  */
 #ifndef DRUMCA_OBSERVE_H
 #define DRUMCA_OBSERVE_H
@@ -100,9 +100,9 @@ int drumca_max_height(const drumca_lattice *lat);
 
 typedef struct drumca_spectrum drumca_spectrum;
 
-/* Workspace for power spectra of length-ny signals (FFTW r2c plan made
- * once), into *out. DRUMCA_OK, or with *out NULL and err set:
- * DRUMCA_EINVAL (ny < 1), DRUMCA_ENOMEM. */
+/* Workspace for power spectra of length-ny signals (the FFT made once: FFTW,
+ * or kissfft in single precision, as configured), into *out. DRUMCA_OK, or with
+ * *out NULL and err set: DRUMCA_EINVAL (ny < 1), DRUMCA_ENOMEM. */
 drumca_status drumca_spectrum_alloc(int ny, drumca_spectrum **out,
                                     drumca_error *err);
 void drumca_spectrum_free(drumca_spectrum *spec);

@@ -1,7 +1,8 @@
 /*
- * world.h: the MPI job a program runs in, as the library sees it. A build
- * without MPI, or a program that did not initialise MPI, is one rank of
- * one; the program (not the library) initialises and finalises MPI.
+ * world.h: the MPI job a program runs in, as the library sees it. A
+ * program that did not call drumca_mpi_use (drumca/mpi.h, libdrumca_mpi)
+ * or did not initialise MPI is one rank of one; the program (not the
+ * library) initialises and finalises MPI.
  *
  * Invariant: every call is valid at any time; between MPI_Init and
  * MPI_Finalize the collective ones (drumca_world_max_int,

@@ -29,7 +29,12 @@ int cli_mpi_launched_size(void) {
 #ifdef DRUMCA_HAVE_MPI
 #include <mpi.h>
 
+#include "drumca/mpi.h"
+
 void cli_mpi_start(int *argc, char ***argv) {
+  /* libdrumca_mpi's hooks in libdrumca: a program started without a
+   * launcher stays one rank all the same (they ask MPI first). */
+  drumca_mpi_use();
   if (!launched())
     return;
   int provided = 0;

@@ -3,17 +3,17 @@
  * a step; docs/observables.md defines each one.
  *
  * Invariant: nothing here writes to a lattice, and nothing allocates after
- * drumca_spectrum_alloc / drumca_observer_alloc: the FFTW plan and every
- * buffer are made once, so sampling inside the run loop cannot fail, and the
- * same lattice always gives the same bytes (an FFTW_ESTIMATE plan does not
- * depend on timing, as an FFTW_MEASURE plan would).
+ * drumca_spectrum_alloc / drumca_observer_alloc: the transform (fft.h) and
+ * every buffer are made once, so sampling inside the run loop cannot fail,
+ * and the same lattice always gives the same bytes.
  *
  * Every count relies on the lattice invariant (lattice.h): a column holds
  * exactly h particles, in cells z < h, so only those cells are read.
  */
 #include "drumca/observe.h"
 
-#include <fftw3.h>
+#include "observe/fft.h"
+
 #include <math.h>
 #include <stddef.h>
 #include <stdbool.h>
@@ -22,10 +22,9 @@
 
 struct drumca_spectrum {
   int ny;
-  double *in;        /* ny: rho - mean, the plan's input */
-  fftw_complex *out; /* ny/2 + 1 */
-  double *power;     /* ny/2 + 1 */
-  fftw_plan plan;    /* NULL only while alloc is unwinding */
+  double *in;      /* ny: rho - mean, the transform's input */
+  double *power;   /* ny/2 + 1 */
+  drumca_fft *fft; /* NULL only while alloc is unwinding */
 };
 
 struct drumca_observer {
@@ -214,18 +213,12 @@ int drumca_max_height(const drumca_lattice *lat) {
 void drumca_spectrum_free(drumca_spectrum *spec) {
   if (spec == NULL)
     return;
-  if (spec->plan != NULL)
-    fftw_destroy_plan(spec->plan);
-  if (spec->in != NULL)
-    fftw_free(spec->in);
-  if (spec->out != NULL)
-    fftw_free(spec->out);
+  drumca_fft_free(spec->fft);
+  free(spec->in);
   free(spec->power);
   free(spec);
 }
 
-/* FFTW's planner is not thread-safe: two threads must not call this (or any
- * other FFTW planning) at once. Executing distinct plans concurrently is. */
 drumca_status drumca_spectrum_alloc(int ny, drumca_spectrum **out,
                                     drumca_error *err) {
   *out = NULL;
@@ -240,23 +233,18 @@ drumca_status drumca_spectrum_alloc(int ny, drumca_spectrum **out,
   }
   spec->ny = ny;
   const size_t nm = (size_t)ny / 2 + 1;
-  spec->in = fftw_malloc(sizeof(double) * (size_t)ny);
-  spec->out = fftw_malloc(sizeof(fftw_complex) * nm);
+  spec->in = malloc(sizeof(double) * (size_t)ny);
   /* calloc so that the power reads as zeros before the first compute. */
   spec->power = calloc(nm, sizeof *spec->power);
-  if (spec->in == NULL || spec->out == NULL || spec->power == NULL) {
+  if (spec->in == NULL || spec->power == NULL) {
     drumca_spectrum_free(spec);
     return drumca_fail(err, DRUMCA_ENOMEM,
                        "out of memory allocating a spectrum of length %d", ny);
   }
-  /* FFTW_ESTIMATE leaves in and out untouched while planning. */
-  spec->plan = fftw_plan_dft_r2c_1d(ny, spec->in, spec->out, FFTW_ESTIMATE);
-  if (spec->plan == NULL) {
+  const drumca_status st = drumca_fft_new(ny, &spec->fft, err);
+  if (st != DRUMCA_OK) {
     drumca_spectrum_free(spec);
-    return drumca_fail(err, DRUMCA_ENOMEM,
-                       "FFTW could not plan a length-%d r2c "
-                       "transform",
-                       ny);
+    return st;
   }
   *out = spec;
   return DRUMCA_OK;
@@ -282,12 +270,11 @@ double drumca_spectrum_compute(drumca_spectrum *spec, const double *rho) {
   mean /= (double)ny;
   for (int y = 0; y < ny; y++)
     spec->in[y] = rho[y] - mean;
-  fftw_execute(spec->plan);
+  drumca_fft_power(spec->fft, spec->in, spec->power);
   size_t best = 0;
   double best_power = 0.0;
   for (size_t m = 0; m < nm; m++) {
-    const double re = spec->out[m][0], im = spec->out[m][1];
-    const double p = (re * re + im * im) / (double)ny;
+    const double p = spec->power[m] / (double)ny;
     spec->power[m] = p;
     /* Strictly greater, so ties go to the smallest m. */
     if (m >= 1 && p > best_power) {

@@ -1,8 +1,9 @@
 /*
  * run_part.c: the run as one process or as one MPI rank's part of the
- * drum (run_internal.h, "one process or a part"). The MPI branch goes
- * through dist.h, which keeps every output byte for byte that of one
- * process with the same sectors.
+ * drum (run_internal.h, "one process or a part"). The MPI branch is
+ * libdrumca_mpi's (mpi_hooks.h, src/mpi/dist.h), which keeps every output
+ * byte for byte that of one process with the same sectors; this library
+ * links no MPI.
  *
  * Invariant: under MPI every function here is entered by every rank in
  * the same order, and returns the same status on every rank.
@@ -14,13 +15,8 @@
 #include "drumca/checkpoint.h"
 #include "drumca/vti.h"
 #include "drumca/world.h"
+#include "mpi_hooks.h"
 #include "run_internal.h"
-
-#ifdef DRUMCA_HAVE_MPI
-#include "mpi/dist.h"
-#include "mpi/dist_checkpoint.h"
-#include "mpi/dist_io.h"
-#endif
 
 /* The part's observer and averages: the observer sees the whole drum (only
  * rank 0's is fed), the averages this process's lattice. */
@@ -41,18 +37,14 @@ drumca_status run_part_start(drumca_run *rs, drumca_error *err) {
     cfg->threads = omp_get_num_procs();
   const bool periodic = cfg->model.end_wall == DRUMCA_WALL_PERIODIC;
   rs->rank = drumca_world_rank();
-#ifdef DRUMCA_HAVE_MPI
+  const drumca_mpi_hooks *mpi = drumca_mpi_hooks_get();
   if (drumca_world_active() && cfg->sectors > 0) {
-    drumca_status st =
-        drumca_dist_alloc(MPI_COMM_WORLD, &cfg->model, cfg->sectors,
-                          cfg->threads, cfg->engine, true, &rs->dist, err);
+    drumca_status st = mpi->start(rs, err);
     if (st != DRUMCA_OK)
       return st;
-    rs->sim = rs->dist->sim;
-    st = alloc_observers(rs, periodic && rs->dist->size == 1, err);
-    return drumca_dist_agree(rs->dist, st, err);
+    st = alloc_observers(rs, periodic && mpi->ranks(rs) == 1, err);
+    return mpi->agree_run(rs, st, err);
   }
-#endif
   drumca_status st = drumca_sim_new(&cfg->model, &rs->sim, err);
   if (st == DRUMCA_OK)
     st = drumca_sim_set_engine(rs->sim, cfg->engine, err);
@@ -68,65 +60,51 @@ void run_part_free(drumca_run *rs) {
   drumca_observer_free(rs->obs);
   rs->avg = NULL;
   rs->obs = NULL;
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
-    drumca_dist_free(rs->dist);
+    drumca_mpi_hooks_get()->free(rs);
     rs->dist = NULL;
     rs->sim = NULL;
     return;
   }
-#endif
   drumca_sim_free(rs->sim);
   rs->sim = NULL;
 }
 
 drumca_status run_part_step(drumca_run *rs, drumca_error *err) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
-    return drumca_dist_step(rs->dist, err);
-#endif
+    return drumca_mpi_hooks_get()->step(rs, err);
   return drumca_sim_step(rs->sim, err);
 }
 
 void run_part_observe(drumca_run *rs, drumca_sample *s) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
-    drumca_dist_observe(rs->dist, rs->rank == 0 ? rs->obs : NULL, s);
+    drumca_mpi_hooks_get()->observe(rs, s);
     return;
   }
-#endif
   drumca_observe(rs->obs, rs->sim->lat, s);
 }
 
 void run_part_add_profile(drumca_run *rs) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
-    drumca_dist_add_profile(rs->dist, rs->rank == 0 ? rs->obs : NULL);
+    drumca_mpi_hooks_get()->add_profile(rs);
     return;
   }
-#endif
   drumca_observer_add_profile(rs->obs, rs->sim->lat);
 }
 
 void run_part_counters(drumca_run *rs, uint64_t *attempts, uint64_t *accepted) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL) {
-    drumca_dist_counters(rs->dist, attempts, accepted);
+    drumca_mpi_hooks_get()->counters(rs, attempts, accepted);
     return;
   }
-#endif
   *attempts = rs->sim->attempts;
   *accepted = rs->sim->accepted;
 }
 
 drumca_status run_part_agree(drumca_run *rs, drumca_status st,
                              drumca_error *err) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
-    return drumca_dist_agree(rs->dist, st, err);
-#endif
-  (void)rs;
-  (void)err;
+    return drumca_mpi_hooks_get()->agree_run(rs, st, err);
   return st;
 }
 
@@ -135,10 +113,8 @@ int run_part_stop(drumca_run *rs, int sig) {
 }
 
 drumca_status run_part_snapshot(drumca_run *rs, drumca_error *err) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
-    return drumca_dist_write_snapshot(rs->dist, rs->cfg->out_dir, err);
-#endif
+    return drumca_mpi_hooks_get()->snapshot(rs, err);
   const drumca_lattice *lat = rs->sim->lat;
   char name[64];
   snprintf(name, sizeof name, "sigma_%ld.npy", rs->sim->t);
@@ -153,12 +129,9 @@ drumca_status run_part_snapshot(drumca_run *rs, drumca_error *err) {
 }
 
 const char *run_part_vti_suffix(const drumca_run *rs) {
-#ifdef DRUMCA_HAVE_MPI
   /* One rank writes the whole .vti itself (drumca_dist_write_snapshot). */
-  if (rs->dist != NULL && rs->dist->size > 1)
+  if (rs->dist != NULL && drumca_mpi_hooks_get()->ranks(rs) > 1)
     return ".pvti";
-#endif
-  (void)rs;
   return ".vti";
 }
 
@@ -166,22 +139,17 @@ drumca_status run_part_write_npy(drumca_run *rs, const char *name,
                                  drumca_npy_dtype dtype, const void *data,
                                  const size_t *shape, int ndim,
                                  drumca_error *err) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
-    return drumca_dist_write_npy(rs->dist, run_path(rs, name), dtype, data,
-                                 shape, ndim, ndim - 1, err);
-#endif
+    return drumca_mpi_hooks_get()->write_npy(rs, run_path(rs, name), dtype,
+                                             data, shape, ndim, err);
   return drumca_npy_write(run_path(rs, name), dtype, data, shape, ndim, err);
 }
 
 drumca_status run_part_checkpoint(drumca_run *rs,
                                   const drumca_checkpoint_marks *marks,
                                   drumca_error *err) {
-#ifdef DRUMCA_HAVE_MPI
   if (rs->dist != NULL)
-    return drumca_dist_checkpoint_write(rs->dist, rs->cfg->out_dir, rs->cfg,
-                                        rs->obs, rs->avg, marks, err);
-#endif
+    return drumca_mpi_hooks_get()->checkpoint(rs, marks, err);
   return drumca_checkpoint_write(rs->cfg->out_dir, rs->cfg, rs->sim, rs->obs,
                                  rs->avg, marks, err);
 }
@@ -191,22 +159,8 @@ drumca_status run_part_restore(drumca_run *rs, const char *path, int threads,
                                drumca_checkpoint_marks *marks,
                                drumca_error *err) {
   rs->rank = drumca_world_rank();
-#ifdef DRUMCA_HAVE_MPI
-  if (drumca_world_active()) {
-    drumca_dist_checkpoint ck;
-    const drumca_status st =
-        drumca_dist_checkpoint_read(MPI_COMM_WORLD, path, threads, &ck, err);
-    if (st != DRUMCA_OK)
-      return st;
-    rs->dist = ck.dist;
-    rs->sim = ck.dist->sim;
-    rs->obs = ck.obs;
-    rs->avg = ck.avg;
-    *cfg = ck.cfg;
-    *marks = ck.marks;
-    return DRUMCA_OK;
-  }
-#endif
+  if (drumca_world_active())
+    return drumca_mpi_hooks_get()->restore(rs, path, threads, cfg, marks, err);
   drumca_checkpoint ck;
   const drumca_status st = drumca_checkpoint_read(path, threads, &ck, err);
   if (st != DRUMCA_OK)
