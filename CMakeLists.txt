@@ -14,7 +14,7 @@ option(DRUMCA_WERROR "Treat warnings as errors" ON)
 option(DRUMCA_TESTS "Build the test suite" ON)
 option(DRUMCA_BENCH "Build the benchmark programs of bench/ (not installed)" ON)
 option(DRUMCA_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
-option(DRUMCA_MPI "Build the MPI parts (src/mpi/dist.c, mpirun drumca run/sweep) when Open MPI is found" ON)
+option(DRUMCA_MPI "Build the MPI parts (libdrumca_mpi, src/mpi/; mpirun drumca run/sweep) when Open MPI is found" ON)
 # The FFT of the spectrum (src/observe/fft.h): FFTW (GPL-2.0-or-later,
 # double precision, the default: its bytes are those of every earlier run)
 # or kissfft (BSD-3-Clause, single precision): README, "License".
