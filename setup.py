@@ -37,7 +37,8 @@ def library_sources(text):
     if m is None:
         raise SystemExit("setup.py: no add_library(drumca STATIC ...) in "
                          "CMakeLists.txt")
-    sources = [s for s in m.group(1).split() if s.endswith(".c")]
+    sources = [s.replace("${DRUMCA_FFT}", FFT) for s in m.group(1).split()
+               if s.endswith(".c")]
     for s in sources:
         if not os.path.exists(os.path.join(ROOT, s)):
             raise SystemExit(f"setup.py: {s}, listed in CMakeLists.txt, "
@@ -52,10 +53,18 @@ def pkg_config(*packages):
     except (OSError, subprocess.CalledProcessError) as e:
         msg = getattr(e, "stderr", "") or str(e)
         raise SystemExit("setup.py: pkg-config %s failed (install "
-                         "libfftw3-dev libcjson-dev libinih-dev zlib1g-dev "
+                         "libfftw3-dev (or libkissfft-dev) libcjson-dev libinih-dev "
+                         "zlib1g-dev "
                          "pkg-config): %s" % (" ".join(packages), msg.strip()))
     return shlex.split(out.stdout)
 
+
+# The FFT library, as CMake's -DDRUMCA_FFT: fftw (the default) or kissfft
+# (the build with no GPL library), from the environment.
+FFT = os.environ.get("DRUMCA_FFT", "fftw")
+if FFT not in ("fftw", "kissfft"):
+    raise SystemExit(f"setup.py: DRUMCA_FFT is fftw or kissfft, not '{FFT}'")
+FFT_PC = {"fftw": "fftw3", "kissfft": "kissfft-float"}[FFT]
 
 TEXT = cmake_text()
 MAJOR, MINOR, PATCH = project_version(TEXT)
@@ -86,7 +95,7 @@ class BuildExt(build_ext):
         super().build_extensions()
 
 
-flags = pkg_config("fftw3", "libcjson", "inih", "zlib")
+flags = pkg_config(FFT_PC, "libcjson", "inih", "zlib")
 extension = Extension(
     "drumca._drumca",
     sources=["python/_drumcamodule.c"] + library_sources(TEXT),

@@ -14,6 +14,7 @@
 #include "drumca/config.h"
 #include "drumca/init.h"
 #include "drumca/lattice.h"
+#include "drumca/mpi.h"
 #include "drumca/npy.h"
 #include "drumca/observe.h"
 #include "drumca/params.h"
