@@ -8,9 +8,12 @@
  * A Sim is set up exactly as `drumca run` sets up one process
  * (src/cli/run_args.c, src/run/run_part.c run_part_start): every keyword is
  * given to drumca_config_set as text ("preset" first, then the others),
- * then drumca_config_validate, drumca_threads_check, drumca_sim_new,
- * drumca_sim_set_engine and drumca_sim_set_sectors, so every value passes
- * the library's own checks and a failure carries the library's message.
+ * then drumca_config_validate, drumca_threads_check, drumca_sim_new (or,
+ * from a given state, `init`, drumca_sim_new_from as for `drumca run
+ * --init`), drumca_sim_set_engine and drumca_sim_set_sectors, so every
+ * value passes the library's own checks and a failure carries the
+ * library's message. initial_state() is `drumca init`'s generator
+ * (init.h) returning the array instead of writing it.
  *
  * Invariants: a live SimObject owns a valid sim and observer (both non-NULL
  * after a successful __init__, freed only in dealloc); the arrays that
@@ -31,9 +34,12 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
+#include <math.h>
 #include <omp.h>
 #include <signal.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,6 +49,8 @@
 #include "drumca/averages.h"
 #include "drumca/checkpoint.h"
 #include "drumca/config.h"
+#include "drumca/init.h"
+#include "drumca/npy.h"
 #include "drumca/observe.h"
 #include "drumca/run.h"
 #include "drumca/sim.h"
@@ -59,6 +67,12 @@ typedef struct {
   bool busy;
   bool borrowed; /* a run's sim, shown to its callback */
   bool ended;    /* a borrowed sim whose run has ended */
+  /* The given initial state's record (config.h: init, init_checksum,
+   * init_grains, init_a; init empty for a drawn mixture), which the Sim's
+   * checkpoints carry: the reader checks the lattice against its grain
+   * counts, which a state of uneven columns does not share with h0. */
+  char init[DRUMCA_PATH_MAX];
+  uint64_t init_checksum, init_grains, init_a;
 } SimObject;
 
 static PyTypeObject SimType;
@@ -261,6 +275,190 @@ static int config_from_kwargs(drumca_config *cfg, PyObject *kwargs,
   return 0;
 }
 
+/* Takes the keyword `name` out of kwargs (a new dict, or NULL): a borrowed
+ * reference to its value, or dflt. */
+static PyObject *pop_keyword(PyObject *kwargs, const char *name,
+                             PyObject *dflt) {
+  PyObject *v = kwargs != NULL ? PyDict_GetItemString(kwargs, name) : NULL;
+  if (v == NULL)
+    return dflt;
+  Py_INCREF(v);
+  PyDict_DelItemString(kwargs, name);
+  Py_DECREF(v); /* the caller's dict keeps it alive */
+  return v;
+}
+
+/* ------------------------------------------------- a given initial state -- */
+
+/* Sim(init=...): a numpy array (held, and read in place) or the path of an
+ * .npy file, as `drumca run --init` reads it (init.h, docs/init.md). */
+typedef struct init_arg {
+  PyArrayObject *array; /* borrowed: the caller's kwargs keep it */
+  PyObject *path;       /* bytes (PyUnicode_FSConverter), owned */
+} init_arg;
+
+/* The keyword of one of the settings h0, fill, lambda. */
+static const char *state_keyword(const char *setting) {
+  return strcmp(setting, "lambda") == 0 ? "lambda_" : setting;
+}
+
+/* Reads the init keyword into a and puts the sizes it fixes into cfg (the
+ * array's shape, or the file's when its header reads as 3 dimensions), so
+ * that keywords and the config file given after must agree with them
+ * rather than replace them. 0, or -1 with TypeError (neither an array nor
+ * a path; an array of another dtype) or ValueError (another number of
+ * dimensions, not C-contiguous). */
+static int init_begin(drumca_config *cfg, PyObject *v, init_arg *a) {
+  if (PyArray_Check(v)) {
+    PyArrayObject *arr = (PyArrayObject *)v;
+    if (PyArray_TYPE(arr) != NPY_UINT8) {
+      PyErr_Format(PyExc_TypeError,
+                   "Sim(): init has dtype %S, not uint8: a state holds the "
+                   "codes 0 (empty), 1 (A) and 2 (B) as sim.sigma does",
+                   (PyObject *)PyArray_DESCR(arr));
+      return -1;
+    }
+    if (PyArray_NDIM(arr) != 3) {
+      PyErr_Format(PyExc_ValueError,
+                   "init: an array of %d dimensions, not 3: a state's shape "
+                   "is (nx, ny, nz)",
+                   PyArray_NDIM(arr));
+      return -1;
+    }
+    if (!PyArray_IS_C_CONTIGUOUS(arr)) {
+      PyErr_SetString(PyExc_ValueError,
+                      "init: the array is not C-contiguous (a transposed or "
+                      "strided view, or Fortran order); pass "
+                      "np.ascontiguousarray(init)");
+      return -1;
+    }
+    const npy_intp *d = PyArray_DIMS(arr);
+    for (int i = 0; i < 3; i++)
+      if (d[i] > INT_MAX) {
+        PyErr_SetString(PyExc_ValueError, "init: the array is too large");
+        return -1;
+      }
+    cfg->model.nx = (int)d[0];
+    cfg->model.ny = (int)d[1];
+    cfg->model.nz = (int)d[2];
+    a->array = arr;
+    return 0;
+  }
+  if (!PyUnicode_Check(v) && !PyBytes_Check(v) &&
+      !PyObject_HasAttrString(v, "__fspath__")) {
+    PyErr_Format(PyExc_TypeError,
+                 "Sim(): init must be a numpy uint8 array of shape (nx, ny, "
+                 "nz) or the path of an .npy file, not %.100s",
+                 Py_TYPE(v)->tp_name);
+    return -1;
+  }
+  if (!PyUnicode_FSConverter(v, &a->path))
+    return -1;
+  /* Only the sizes: drumca_init_read reads the file and checks it all. */
+  drumca_npy_dtype dt;
+  size_t shape[4], offset;
+  int nd = 0;
+  drumca_error ignored = {{0}};
+  if (drumca_npy_read_header(PyBytes_AS_STRING(a->path), &dt, shape, &nd,
+                             &offset, &ignored) == DRUMCA_OK &&
+      nd == 3 && shape[0] <= INT_MAX && shape[1] <= INT_MAX &&
+      shape[2] <= INT_MAX) {
+    cfg->model.nx = (int)shape[0];
+    cfg->model.ny = (int)shape[1];
+    cfg->model.nz = (int)shape[2];
+  }
+  return 0;
+}
+
+/* The given state into cfg, after the other keywords: refuses h0, fill and
+ * lambda_ (the state gives the grains, as `drumca run --init` refuses
+ * them) and sizes other than the array's; checks the state (the array's
+ * cells and columns, or the whole file as drumca_init_read does) and
+ * records it in cfg as drumca_config_load_init does. *sigma gets the
+ * state: the array's own memory, or *owned (malloc'd, the caller frees it)
+ * for a file. 0, or -1 with ValueError (a bad state, a setting refused) or
+ * the library's error. */
+static int init_finish(drumca_config *cfg, const init_arg *a,
+                       const uint8_t **sigma, uint8_t **owned) {
+  drumca_error err = {{0}};
+  drumca_status st = DRUMCA_OK;
+  if (cfg->state_set != NULL) {
+    const char *kw = state_keyword(cfg->state_set);
+    if (a->array != NULL)
+      PyErr_Format(PyExc_ValueError,
+                   "%s does not go with init: the initial state, its heights "
+                   "and species, is the array; drop %s",
+                   kw, kw);
+    else
+      PyErr_Format(PyExc_ValueError,
+                   "%s does not go with init: the initial state, its heights "
+                   "and species, is the file '%s'; drop %s",
+                   kw, PyBytes_AS_STRING(a->path), kw);
+    return -1;
+  }
+  if (a->path != NULL) {
+    st = drumca_config_set(cfg, "init", PyBytes_AS_STRING(a->path), &err);
+    if (st == DRUMCA_OK)
+      st = drumca_config_validate(cfg, &err);
+    if (st == DRUMCA_OK)
+      st = drumca_config_load_init(cfg, owned, &err);
+    if (st != DRUMCA_OK) {
+      raise_status(st, &err);
+      return -1;
+    }
+    *sigma = *owned;
+    return 0;
+  }
+  const npy_intp *d = PyArray_DIMS(a->array);
+  const drumca_params *p = &cfg->model;
+  if (p->nx != d[0] || p->ny != d[1] || p->nz != d[2]) {
+    const char *kw = p->nx != d[0] ? "nx" : p->ny != d[1] ? "ny" : "nz";
+    const int given = p->nx != d[0] ? p->nx : p->ny != d[1] ? p->ny : p->nz;
+    PyErr_Format(PyExc_ValueError,
+                 "init: the array's shape is (%zd, %zd, %zd), but %s = %d: "
+                 "the sizes come from the array (leave nx, ny, nz out or "
+                 "give the array's)",
+                 (Py_ssize_t)d[0], (Py_ssize_t)d[1], (Py_ssize_t)d[2], kw,
+                 given);
+    return -1;
+  }
+  const uint8_t *data = PyArray_DATA(a->array);
+  uint64_t counts[3];
+  st = drumca_sigma_check(data, p->nx, p->ny, p->nz, "init", counts, &err);
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return -1;
+  }
+  /* The record of the file np.save(init) would write (its header is
+   * drumca_npy_write's), as `drumca run --init` would record it. */
+  const size_t shape[3] = {(size_t)p->nx, (size_t)p->ny, (size_t)p->nz};
+  char header[DRUMCA_NPY_HEADER_MAX];
+  const size_t hlen =
+      drumca_npy_header(header, sizeof header, DRUMCA_NPY_U8, shape, 3);
+  snprintf(cfg->init, sizeof cfg->init, "(array)");
+  cfg->init_checksum =
+      drumca_fnv1a64(data, shape[0] * shape[1] * shape[2],
+                     drumca_fnv1a64(header, hlen, DRUMCA_FNV1A64_INIT));
+  cfg->init_grains = counts[DRUMCA_A] + counts[DRUMCA_B];
+  cfg->init_a = counts[DRUMCA_A];
+  /* As drumca_sim_new_from sets the sim's own parameters. */
+  cfg->model.h0 =
+      (int)llround((double)cfg->init_grains / ((double)p->nx * (double)p->ny));
+  cfg->model.fill = NAN;
+  if (cfg->init_grains > 0)
+    cfg->model.lambda = (double)cfg->init_a / (double)cfg->init_grains;
+  *sigma = data;
+  return 0;
+}
+
+/* The record of cfg's given state into self (none: init empty). */
+static void keep_init(SimObject *self, const drumca_config *cfg) {
+  snprintf(self->init, sizeof self->init, "%s", cfg->init);
+  self->init_checksum = cfg->init_checksum;
+  self->init_grains = cfg->init_grains;
+  self->init_a = cfg->init_a;
+}
+
 static void Sim_release(SimObject *self) {
   drumca_observer_free(self->obs);
   self->obs = NULL;
@@ -281,7 +479,19 @@ static int Sim_init(SimObject *self, PyObject *args, PyObject *kwargs) {
   drumca_config cfg;
   drumca_config_init(&cfg);
   cfg.threads = 1; /* the module's default; 0 = one per processor */
-  int rc = config_from_kwargs(&cfg, kwargs, "Sim", false);
+  /* init is no setting of the model's: taken out before the others. */
+  PyObject *kw = kwargs != NULL ? PyDict_Copy(kwargs) : NULL;
+  int rc = kwargs != NULL && kw == NULL ? -1 : 0;
+  PyObject *init = pop_keyword(kw, "init", Py_None);
+  init_arg ia = {NULL, NULL};
+  const uint8_t *state = NULL;
+  uint8_t *owned = NULL;
+  if (rc == 0 && init != Py_None)
+    rc = init_begin(&cfg, init, &ia);
+  if (rc == 0)
+    rc = config_from_kwargs(&cfg, kw, "Sim", false);
+  if (rc == 0 && init != Py_None)
+    rc = init_finish(&cfg, &ia, &state, &owned);
   drumca_error err = {{0}};
   drumca_status st = DRUMCA_OK;
   if (rc == 0) {
@@ -300,7 +510,8 @@ static int Sim_init(SimObject *self, PyObject *args, PyObject *kwargs) {
     if (cfg.threads == 0)
       cfg.threads = omp_get_num_procs();
     if (st == DRUMCA_OK)
-      st = drumca_sim_new(&cfg.model, &sim, &err);
+      st = state != NULL ? drumca_sim_new_from(&cfg.model, state, &sim, &err)
+                         : drumca_sim_new(&cfg.model, &sim, &err);
     if (st == DRUMCA_OK)
       st = drumca_sim_set_engine(sim, cfg.engine, &err);
     if (st == DRUMCA_OK && cfg.sectors > 0)
@@ -313,13 +524,17 @@ static int Sim_init(SimObject *self, PyObject *args, PyObject *kwargs) {
       rc = -1;
     }
   }
+  free(owned);
+  Py_XDECREF(ia.path);
+  Py_XDECREF(kw);
+  if (rc == 0) {
+    self->sim = sim;
+    self->obs = obs;
+    self->threads = cfg.threads;
+    keep_init(self, &cfg);
+  }
   drumca_config_free(&cfg);
-  if (rc < 0)
-    return -1;
-  self->sim = sim;
-  self->obs = obs;
-  self->threads = cfg.threads;
-  return 0;
+  return rc;
 }
 
 static void Sim_dealloc(SimObject *self) {
@@ -480,14 +695,19 @@ static PyObject *Sim_get_attempts(SimObject *self, void *Py_UNUSED(closure)) {
   return PyLong_FromUnsignedLongLong(drumca_sim_attempts(self->sim));
 }
 
-/* The settings a Sim runs as a config (its parameters, engine, sectors and
- * threads; a run's settings left at their defaults). */
+/* The settings a Sim runs as a config (its parameters, engine, sectors,
+ * threads and the record of its given state; a run's settings left at
+ * their defaults). */
 static void config_of(const SimObject *self, drumca_config *cfg) {
   drumca_config_init(cfg);
   cfg->model = *drumca_sim_params(self->sim);
   cfg->engine = drumca_sim_engine(self->sim);
   cfg->sectors = drumca_sim_sectors(self->sim);
   cfg->threads = self->threads;
+  snprintf(cfg->init, sizeof cfg->init, "%s", self->init);
+  cfg->init_checksum = self->init_checksum;
+  cfg->init_grains = self->init_grains;
+  cfg->init_a = self->init_a;
 }
 
 /* {keyword: text or None} of the model's settings (the preset, not a
@@ -981,6 +1201,7 @@ static SimObject *run_view(drumca_run *run, PyTypeObject *type) {
   v->sim = (drumca_sim *)(uintptr_t)sim;
   v->borrowed = true;
   v->threads = drumca_run_config(run)->threads;
+  keep_init(v, drumca_run_config(run));
   return v;
 }
 
@@ -1036,19 +1257,6 @@ static PyObject *drive_run(drumca_run *run, PyObject *callback, long every,
   }
   return PyUnicode_FromString(outcome == DRUMCA_RUN_COMPLETED ? "completed"
                                                               : "interrupted");
-}
-
-/* Takes the keyword `name` out of kwargs (a new dict, or NULL): a borrowed
- * reference to its value, or dflt. */
-static PyObject *pop_keyword(PyObject *kwargs, const char *name,
-                             PyObject *dflt) {
-  PyObject *v = kwargs != NULL ? PyDict_GetItemString(kwargs, name) : NULL;
-  if (v == NULL)
-    return dflt;
-  Py_INCREF(v);
-  PyDict_DelItemString(kwargs, name);
-  Py_DECREF(v); /* the caller's dict keeps it alive */
-  return v;
 }
 
 /* callback, every and view_type: callback None or callable, every >= 1,
@@ -1209,6 +1417,7 @@ static PyObject *drumca_sim_from_checkpoint(PyObject *Py_UNUSED(mod),
   self->sim = ck.sim;
   self->obs = ck.obs;
   self->threads = threads;
+  keep_init(self, &ck.cfg);
   ck.sim = NULL;
   ck.obs = NULL;
   drumca_checkpoint_free(&ck);
@@ -1247,6 +1456,111 @@ static PyObject *drumca_defaults_py(PyObject *Py_UNUSED(mod),
   return d;
 }
 
+/* ---------------------------------------------------- initial_state -- */
+
+/* The keywords of the drum that initial_state() takes, as `drumca init`
+ * takes its flags (src/cli/cmd_init.c), with config. */
+static const char *const state_drum_keywords[] = {
+    "config", "preset", "nx", "ny", "nz", "h0", "fill", "lambda_", "seed"};
+
+/* The integer or real keyword `name` of initial_state() parsed by the rule
+ * `drumca init` parses its flag by (config.h), into *l or *x; absent: the
+ * default left. 0, or -1 with an exception. */
+static int state_number(PyObject *kw, const char *name, bool real, long lo,
+                        long *l, double *x) {
+  PyObject *v = pop_keyword(kw, name, Py_None);
+  if (v == Py_None)
+    return 0;
+  PyObject *text = value_text("initial_state", name, v, false);
+  const char *t = text != NULL ? PyUnicode_AsUTF8(text) : NULL;
+  drumca_error err = {{0}};
+  drumca_status st = DRUMCA_OK;
+  if (t != NULL)
+    st = real ? drumca_parse_real(name, t, 0.0, 1.0, x, &err)
+              : drumca_parse_integer(name, t, lo, INT_MAX, l, &err);
+  Py_XDECREF(text);
+  if (t == NULL)
+    return -1;
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return -1;
+  }
+  return 0;
+}
+
+/* initial_state(kind, **keywords): drumca.initial_state's C part, the
+ * state `drumca init` writes for the same options, as a new uint8 array
+ * (nx, ny, nz). */
+static PyObject *drumca_initial_state_py(PyObject *Py_UNUSED(mod),
+                                         PyObject *args, PyObject *kwargs) {
+  const char *kind = NULL;
+  if (!PyArg_ParseTuple(args, "s:initial_state", &kind))
+    return NULL;
+  PyObject *kw = kwargs != NULL ? PyDict_Copy(kwargs) : PyDict_New();
+  if (kw == NULL)
+    return NULL;
+  drumca_init_spec spec = {DRUMCA_INIT_SINE, 0, 0.0, 10};
+  drumca_error err = {{0}};
+  drumca_status st = drumca_init_kind_parse(kind, &spec.kind, &err);
+  int rc = 0;
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    rc = -1;
+  }
+  long m = spec.m, width = spec.band_width;
+  if (rc == 0)
+    rc = state_number(kw, "m", false, 0, &m, NULL);
+  if (rc == 0)
+    rc = state_number(kw, "band_width", false, 1, &width, NULL);
+  if (rc == 0)
+    rc = state_number(kw, "amplitude", true, 0, NULL, &spec.a);
+  spec.m = (int)m;
+  spec.band_width = (int)width;
+  PyObject *key, *value;
+  Py_ssize_t pos = 0;
+  while (rc == 0 && PyDict_Next(kw, &pos, &key, &value)) {
+    const char *k = PyUnicode_Check(key) ? PyUnicode_AsUTF8(key) : NULL;
+    bool known = false;
+    for (size_t i = 0; k != NULL && i < sizeof state_drum_keywords /
+                                            sizeof state_drum_keywords[0];
+         i++)
+      known = known || strcmp(k, state_drum_keywords[i]) == 0;
+    if (!known) {
+      PyErr_Clear();
+      PyErr_Format(PyExc_TypeError,
+                   "initial_state() got an unexpected keyword argument %R",
+                   key);
+      rc = -1;
+    }
+  }
+  drumca_config cfg;
+  drumca_config_init(&cfg);
+  if (rc == 0)
+    rc = config_from_kwargs(&cfg, kw, "initial_state", false);
+  const drumca_params p = cfg.model;
+  drumca_config_free(&cfg);
+  Py_DECREF(kw);
+  if (rc < 0)
+    return NULL;
+  st = drumca_params_validate(&p, &err);
+  if (st != DRUMCA_OK) {
+    raise_status(st, &err);
+    return NULL;
+  }
+  npy_intp dims[3] = {p.nx, p.ny, p.nz};
+  PyObject *arr = PyArray_ZEROS(3, dims, NPY_UINT8, 0);
+  if (arr == NULL)
+    return NULL;
+  uint8_t *sigma = PyArray_DATA((PyArrayObject *)arr);
+  Py_BEGIN_ALLOW_THREADS st = drumca_init_make(&p, &spec, sigma, &err);
+  Py_END_ALLOW_THREADS if (st != DRUMCA_OK) {
+    Py_DECREF(arr);
+    raise_status(st, &err);
+    return NULL;
+  }
+  return arr;
+}
+
 static PyMethodDef drumca_functions[] = {
     {"run", (PyCFunction)(void (*)(void))drumca_run_py,
      METH_VARARGS | METH_KEYWORDS,
@@ -1263,6 +1577,10 @@ static PyMethodDef drumca_functions[] = {
      METH_VARARGS, "_sim_from_checkpoint(cls, path or bytes, threads)"},
     {"settings", (PyCFunction)drumca_settings_py, METH_NOARGS,
      "[(name, keyword, metavariable or None, group)] of every setting."},
+    {"initial_state", (PyCFunction)(void (*)(void))drumca_initial_state_py,
+     METH_VARARGS | METH_KEYWORDS,
+     "initial_state(kind, **keywords): drumca.initial_state's C part, the "
+     "state of `drumca init`."},
     {"defaults", (PyCFunction)drumca_defaults_py, METH_NOARGS,
      "{keyword: text or None}: the model's and the run's defaults."},
     {NULL, NULL, 0, NULL}};

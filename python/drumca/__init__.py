@@ -26,8 +26,8 @@ from . import _drumca
 from ._drumca import OverflowError  # noqa: A001 (drumca.OverflowError)
 
 __version__ = _drumca.__version__
-__all__ = ["Sim", "run", "resume", "load", "load_snapshot", "OverflowError",
-           "__version__"]
+__all__ = ["Sim", "run", "resume", "load", "load_snapshot", "initial_state",
+           "OverflowError", "__version__"]
 
 # (setting, keyword, metavariable, group) of the library's settings table
 # (config.h), so that a setting added there is a keyword here too.
@@ -191,14 +191,27 @@ class Sim(_drumca.Sim):
     keywords. Integers may be numpy integers or exact floats (10.0), reals
     numpy floats. A bad value raises ValueError with the library's message;
     an unknown keyword or a value of the wrong type, TypeError.
+
+    init starts from a given state instead of the drawn mixture, as
+    `drumca run --init` does (docs/init.md): a C-contiguous numpy uint8
+    array of shape (nx, ny, nz) (codes 0 empty, 1 A, 2 B, columns packed;
+    initial_state() makes one, sim.sigma is one), or the path of such an
+    .npy file. The sizes come from it (nx, ny, nz, if given, must agree);
+    h0, fill and lambda_ are refused beside it. sigma at t = 0 is the
+    state byte for byte.
     """
 
     def __init__(self, **settings):
         """A new simulation at step 0 (the keywords: see the class)."""
         config = settings.pop("config", None)
+        init = settings.pop("init", None)
         given = _settings("Sim", _MODEL, settings)
         if config is not None:
             given["config"] = os.fspath(config)
+        if isinstance(init, os.PathLike):
+            init = os.fspath(init)
+        if init is not None:
+            given["init"] = init
         _c(super().__init__, **given)
 
     @property
@@ -345,8 +358,9 @@ def _restore(cls, data, marks, threads=1):
 
 
 _SIM_FIRST = [("config", None), ("preset", None)]
-Sim.__init__.__signature__ = _signature(_defaults(1), _SIM_FIRST, ["self"])
-Sim.__signature__ = _signature(_defaults(1), _SIM_FIRST)
+_SIM_INIT = _SIM_FIRST + [("init", None)]
+Sim.__init__.__signature__ = _signature(_defaults(1), _SIM_INIT, ["self"])
+Sim.__signature__ = _signature(_defaults(1), _SIM_INIT)
 
 
 def _driven(fn, callback, every):
@@ -445,3 +459,50 @@ def load_snapshot(run_dir, t):
     integer). OSError when it is missing, ValueError when it is
     malformed."""
     return _c(_drumca.load_snapshot, run_dir, _integer("load_snapshot", "t", t))
+
+
+# The drum's settings that `drumca init` takes (src/cli/cmd_init.c), and
+# its own options with their defaults, under the flags' names.
+_STATE_DRUM = ("preset", "nx", "ny", "nz", "h0", "fill", "lambda_", "seed")
+_STATE_OWN = {"m": 0, "amplitude": 0.0, "band_width": 10}
+
+
+def initial_state(kind, **settings):
+    """The state `drumca init --kind KIND` writes for the same options, as a
+    new uint8 array of shape (nx, ny, nz), the same bytes (docs/init.md),
+    from the same C generators; for Sim(init=...) or np.save.
+
+    kind is 'sine', 'bands' or 'core'. The drum: nx, ny, nz, h0 or fill,
+    lambda_, seed, preset, config (an INI file read first), with
+    `drumca run`'s defaults; every column is h0 grains high. m (>= 0, the
+    wavenumber index: k = 2 pi m / ny) and amplitude (in [0, min(lambda_,
+    1 - lambda_)]) shape sine and core, band_width (>= 1) bands.
+    ValueError for a bad value (the library's message), TypeError for an
+    unknown keyword or a value of the wrong type."""
+    if not isinstance(kind, str):
+        raise TypeError("initial_state(): kind must be a str ('sine', "
+                        f"'bands' or 'core'), not {type(kind).__name__}")
+    config = settings.pop("config", None)
+    own = {}
+    for kw in _STATE_OWN:
+        v = settings.pop(kw, None)
+        if v is None:
+            continue
+        if kw == "amplitude":
+            if isinstance(v, (bool, np.bool_)) or not isinstance(
+                    v, (numbers.Real, np.floating, np.integer)):
+                raise TypeError("initial_state(): amplitude must be a "
+                                f"number, not {type(v).__name__}")
+            own[kw] = float(v)
+        else:
+            own[kw] = _integer("initial_state", kw, v)
+    given = _settings("initial_state", _STATE_DRUM, settings)
+    if config is not None:
+        given["config"] = os.fspath(config)
+    return _c(_drumca.initial_state, kind, **own, **given)
+
+
+initial_state.__signature__ = _signature(
+    dict({k: v for k, v in _defaults(1).items() if k in _STATE_DRUM},
+         **_STATE_OWN),
+    _SIM_FIRST, ["kind"])

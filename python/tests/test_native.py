@@ -43,7 +43,7 @@ def test_version():
 def test_signatures_show_every_keyword_and_default():
     model = [kw for _, kw, _, group in _drumca.settings() if group == "model"]
     sig = inspect.signature(drumca.Sim)
-    assert list(sig.parameters) == ["config", "preset"] + [
+    assert list(sig.parameters) == ["config", "preset", "init"] + [
         k for k in model if k != "preset"]
     for p in sig.parameters.values():
         assert p.kind is inspect.Parameter.KEYWORD_ONLY
@@ -56,7 +56,7 @@ def test_signatures_show_every_keyword_and_default():
     text = pydoc.render_doc(drumca.Sim)
     assert "Ellipsis" not in text
     for word in ("friction_side='downhill'", "fbb=1.0", "lambda_=0.5",
-                 "self_term=True", "config=None"):
+                 "self_term=True", "config=None", "init=None"):
         assert word in text, word
     run = inspect.signature(drumca.run)
     assert list(run.parameters)[0] == "out"
