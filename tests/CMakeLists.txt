@@ -184,6 +184,13 @@ add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
 set_tests_properties(sweep PROPERTIES
   ENVIRONMENT "DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}")
 
+# The pipelines of issue 24's studies (studies/2026-12-22-*) in their
+# --pilot mode: runs, a rerun that does nothing, the analyses' tables.
+add_test(NAME study_pilots COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pilots_test.sh
+         $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/study_pilots_work)
+set_tests_properties(study_pilots PROPERTIES ENVIRONMENT "PYTHON=${DRUMCA_PYTHON}"
+  SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The MPI parts on 1 to 4 ranks of mpirun --oversubscribe (docs/mpi.md):
 # bytes equal to one process, checkpoints, resume on other rank counts,
 # SIGUSR1, overflow, refusals; reproduce over 2 ranks.
@@ -228,7 +235,7 @@ set_tests_properties(test_plot test_criteria test_criteria_v2 test_analysis
                      test_matrix npy_vti_readers format PROPERTIES LABELS unit)
 set_tests_properties(cli completion readers readers_nonblocking plot safety init
                      links install PROPERTIES LABELS cli)
-foreach(t reliability cli_valgrind reproduce sweep mpi)
+foreach(t reliability cli_valgrind reproduce sweep study_pilots mpi)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS slow)
   endif()

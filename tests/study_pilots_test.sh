@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# study_pilots_test.sh DRUMCA WORKDIR: the pipelines of issue 24's studies
+# (studies/2026-12-22-instability, -coarsening-law, -drum-size,
+# -rotation-rate) end to end in their --pilot mode: each run script makes
+# its runs, a second invocation finds them done, and each analysis writes
+# its tables from them. PYTHON: a python3 with numpy (skipped, 77, without).
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=tests/lib.sh
+source "$here/lib.sh"
+bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+work=$2
+py=${PYTHON:-python3}
+"$py" -c 'import numpy' 2>/dev/null || { echo "skip: $py has no numpy"; exit 77; }
+rm -rf "$work"
+mkdir -p "$work"
+work=$(cd "$work" && pwd)
+studies=$here/../studies
+export DRUMCA=$bin JOBS=2
+
+# study NAME ANALYSE_ARGS TABLES...: run, rerun, analyse, check the tables
+study() {
+  local name=$1 args=$2 t missing=
+  shift 2
+  if "$studies/2026-12-22-$name/run.sh" --pilot "$work/$name" >"$work/$name.log" 2>&1; then
+    ok "$name: the pilot's runs"
+  else
+    bad "$name: run.sh --pilot failed"; tail -5 "$work/$name.log"; return
+  fi
+  "$studies/2026-12-22-$name/run.sh" --pilot "$work/$name" >"$work/$name.again" 2>&1
+  if ! grep -q ' to start' "$work/$name.again" ||
+    grep ' to start' "$work/$name.again" | grep -qv ' 0 to resume, 0 to start'; then
+    bad "$name: a second run.sh started jobs again"
+  else
+    ok "$name: a second run.sh starts nothing"
+  fi
+  # shellcheck disable=SC2086
+  if MPLBACKEND=Agg "$py" "$studies/2026-12-22-$name/analyze.py" $args "$work/$name" "$work/$name-fig" \
+    >"$work/$name.analysis" 2>&1; then
+    ok "$name: the analysis"
+  else
+    bad "$name: analyze.py failed"; tail -5 "$work/$name.analysis"; return
+  fi
+  for t in "$@"; do
+    [ -s "$work/$name-fig/$t" ] && [ "$(wc -l <"$work/$name-fig/$t")" -ge 2 ] || missing="$missing $t"
+  done
+  if [ -z "$missing" ]; then ok "$name: its tables"; else bad "$name: tables missing or empty:$missing"; fi
+}
+
+study instability "" default_sigma_k.csv default_prediction.csv default_onset.csv \
+  r100-bwalls_sigma_k.csv r100-bwalls_amplitude.csv
+study coarsening-law "--per-decade 40" laws.csv fits_per_seed.csv agreement.csv mergers_summary.csv \
+  waiting_times.csv L_ny64-periodic.csv
+study drum-size "" per_run.csv trends.csv lambda_over_D.csv onset.csv growth.csv
+study rotation-rate "" rscan_per_run.csv growth_vs_r.csv wavelength_vs_r.csv maximum.csv \
+  reversal_per_seed.csv reversal.csv phase_summary_mean.csv
+
+# the reversal's legs record where they started: the previous leg's last state
+c=$work/rotation-rate/reversal/C/s1/run.json
+if grep -q '"init":.*reversal/B/s1/sigma_600.npy' "$c" && grep -q '"init-checksum":' "$c" &&
+  grep -q '"r":[[:space:]]*100' "$c" && grep -q '"r":[[:space:]]*12,' "$work/rotation-rate/reversal/B/s1/run.json"; then
+  ok "rotation-rate: leg C starts from leg B's last snapshot, r recorded per leg"
+else
+  bad "rotation-rate: the reversal legs' run.json do not record the chain"
+fi
+
+echo "study pilots: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
