@@ -49,7 +49,7 @@ study() {
 
 study instability "" default_sigma_k.csv default_prediction.csv default_onset.csv \
   r100-bwalls_sigma_k.csv r100-bwalls_amplitude.csv
-study coarsening-law "--per-decade 40" laws.csv fits_per_seed.csv agreement.csv mergers_summary.csv \
+study coarsening-law "--per-decade 40" laws.csv fits_per_seed.csv agreement.csv lengths.csv mergers_summary.csv \
   waiting_times.csv L_ny64-periodic.csv
 study drum-size "" per_run.csv trends.csv lambda_over_D.csv onset.csv growth.csv
 study rotation-rate "" rscan_per_run.csv growth_vs_r.csv wavelength_vs_r.csv maximum.csv \

@@ -19,7 +19,9 @@ waiting times between samples with a vanishing.
 
 Writes FIGDIR/fits_per_seed.csv, laws.csv (per group, estimator and law:
 parameters mean +- s.e. over seeds, seeds won, mean AICc above the best),
-agreement.csv (L_spec / L_bands), L_<group>.{png,csv}, mergers.csv (every
+agreement.csv (L_spec / L_bands), lengths.csv (each law's slope, exponent
+and arrest length at the shortest and the longest Ny of each end wall, and
+their difference in standard errors: the issue's acceptance), L_<group>.{png,csv}, mergers.csv (every
 vanished band), mergers_summary.csv, waiting_times.{png,csv}."""
 import math
 import os
@@ -33,6 +35,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import beyond as B  # noqa: E402
 
 JOB = re.compile(r"^(.+)_seed=(\d+)$")
+GROUP = re.compile(r"^ny(\d+)-(.+)$")
 START_FACTOR = 3.0
 PER_DECADE = 10
 
@@ -177,6 +180,33 @@ def main():
     B.write_table(os.path.join(figdir, "laws.csv"),
                   ["group", "estimator", "law", "seeds", "seeds_won_by_2", "aicc_above_best_mean", "se",
                    "params_mean_se"], laws)
+    # the acceptance test: the same law and slope at every length
+    lengths = []
+    sizes = {}
+    for g in groups:
+        m = GROUP.match(g)
+        if m:
+            sizes.setdefault(m.group(2), []).append((int(m.group(1)), g))
+    for wall, gs in sorted(sizes.items()):
+        gs.sort()
+        for est in ("bands", "spec"):
+            for law, key in (("log", "b"), ("power", "alpha"), ("power+offset", "alpha"),
+                             ("power+offset", "L0")):
+                vals = []
+                for ny, g in gs:
+                    runs = groups[g]
+                    vals.append(B.mean_se([runs[s][1]["fits"][est][law]["params"][key]
+                                           for s in runs if est in runs[s][1]["fits"]]))
+                row = [wall, est, law, key]
+                for (ny, _), v in zip(gs, vals):
+                    row += [ny, v[0], v[1], v[2]]
+                if len(vals) >= 2:
+                    (m0, e0, _), (m1, e1, _) = vals[0], vals[-1]
+                    row += [(m1 - m0) / math.hypot(e0, e1) if e0 > 0 or e1 > 0 else math.nan]
+                lengths.append(row)
+    B.write_table(os.path.join(figdir, "lengths.csv"),
+                  ["wall", "estimator", "law", "parameter", "ny_1", "mean_1", "se_1", "seeds_1", "ny_2",
+                   "mean_2", "se_2", "seeds_2", "difference_in_se"], lengths)
     B.write_table(os.path.join(figdir, "agreement.csv"),
                   ["group", "seeds", "L_spec_over_L_bands", "se", "within_10pc", "onset", "onset_se"], agree)
     B.write_table(os.path.join(figdir, "mergers.csv"),

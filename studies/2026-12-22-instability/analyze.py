@@ -5,17 +5,22 @@
 Per reading:
 - sigma(k): the growth (or decay) rate of each imposed mode, the slope of
   ln <a_M>(t), <a_M> the seed mean of the projection of rho(y) on the
-  imposed cos(2 pi M y / ny); fitted from fit_from (after the core has
-  formed) for as long as <a_M> stays above twice its standard error and
-  below LINEAR_MAX (the linear regime); error by the jackknife over seeds.
+  imposed cos(2 pi M y / ny); fitted from fit_from (once the pile's slope
+  has formed) for as long as <a_M> stays above twice its standard error
+  and below LINEAR_MAX (the linear regime); error by the jackknife over
+  seeds.
 - the fastest-growing k: the vertex of the parabola through the largest
   sigma and its two neighbours in k (jackknife error).
 - the prediction of the homogeneous runs' onset: their seed-mean mode
-  powers P_m at fit_from, each grown by exp(2 sigma(k_m) (t - fit_from))
+  powers P_m at predict_from (once their core has formed), each grown by
+  exp(2 sigma(k_m) (t - predict_from))
   with sigma interpolated in k (clamped at the ends of the measured
   range), scaled to their axial index at fit_from; the onset is where that
   reaches the 0.02 threshold. Against the measured onset (mean +- s.e.)
   and k* of those runs at their onset.
+
+The instability and homogeneous runs may be sampled at different
+intervals; the fit and the prediction each use their own runs' times.
 
 Writes FIGDIR/<reading>_sigma_k.{png,csv}, _amplitude.{png,csv},
 _onset.{png,csv} and _prediction.csv."""
@@ -79,7 +84,7 @@ def predicted_axial(t, t0, p0, axial0, ks, ms_k, sig):
 
 def analyse(reading_dir, spec, figdir):
     name = spec["reading"]
-    ny, t0 = spec["ny"], spec["fit_from"]
+    ny, t0, tp = spec["ny"], spec["fit_from"], spec["predict_from"]
     runs, homo = {}, {}
     for d in B.run_dirs(os.path.join(reading_dir, "runs")):
         job = os.path.basename(d)
@@ -121,7 +126,7 @@ def analyse(reading_dir, spec, figdir):
     # the homogeneous runs: measured onset and k*, and the prediction
     hs = [homo[s] for s in sorted(homo)]
     th = hs[0]["t"]
-    i0 = int(np.argmin(np.abs(th - t0)))
+    i0 = int(np.argmin(np.abs(th - tp)))
     p0 = np.mean([B.power(h["rho"][i0:i0 + 1])[0] for h in hs], axis=0)
     msh = np.arange(len(p0))
     p0, kh = p0[1:], 2 * np.pi * msh[1:] / ny
@@ -158,6 +163,9 @@ def analyse(reading_dir, spec, figdir):
                     2 * np.pi / kon_m if kon_m else math.nan,
                     2 * np.pi * kon_se / kon_m ** 2 if kon_m else math.nan, len(k_on)],
                    ["k at onset (grown spectrum peak)", pk, pk_se, kon_m, kon_se, len(k_on)],
+                   ["largest sigma at an end of the measured k (1 yes: k_max is a bound)",
+                    float(np.isfinite(sig).any() and int(np.nanargmax(sig)) in (0, len(ms) - 1)),
+                    math.nan, math.nan, math.nan, 0],
                    ["onset (steps)", pon, pon_se, on_m, on_se, on_n],
                    ["onset (revolutions)", pon / B.steps_per_revolution(hs[0]["p"]),
                     pon_se / B.steps_per_revolution(hs[0]["p"]),

@@ -18,13 +18,15 @@ jobs=${JOBS:-2}
 
 if [ $pilot = 1 ]; then
   drum="nx=6 ny=48 nz=24 h0=10"; ms="2 4 8"; seeds=2; amp=0.05
-  # reading:flags:instability steps:homogeneous steps:sample-every
-  readings=("default:r=30:300:600:10" "r100-bwalls:r=100 x-wall=B floor=B:300:600:10")
-  fit_from=20
+  # reading:flags:instability steps:homogeneous steps
+  readings=("default:r=30:300:600" "r100-bwalls:r=100 x-wall=B floor=B:300:600")
+  every_i=5; every_h=10; fit_from=10; predict_from=50
 else
   drum="nx=10 ny=256 nz=40 h0=16"; ms="2 3 4 5 6 7 8 10 12 16 20 24"; seeds=16; amp=0.05
-  readings=("default:r=30:4000:20000:20" "r100-bwalls:r=100 x-wall=B floor=B:2000:8000:20")
-  fit_from=200
+  readings=("default:r=30:4000:20000" "r100-bwalls:r=100 x-wall=B floor=B:2000:8000")
+  # the shortest imposed modes decay within tens of steps: dense samples,
+  # and the fit from step 20 (the pile's slope builds in the first ones)
+  every_i=5; every_h=20; fit_from=20; predict_from=200
 fi
 
 kv() { for a in $1; do echo "${a%%=*} = ${a#*=}"; done; }
@@ -32,7 +34,7 @@ val() { for a in $1; do [ "${a%%=*}" = "$2" ] && echo "${a#*=}"; done; }
 
 status=0
 for reading in "${readings[@]}"; do
-  IFS=: read -r name flags steps_i steps_h every <<<"$reading"
+  IFS=: read -r name flags steps_i steps_h <<<"$reading"
   dir=$out/$name
   mkdir -p "$dir/inits"
   spec=$dir.ini
@@ -45,7 +47,7 @@ for reading in "${readings[@]}"; do
     kv "$flags"
     echo "end-wall = periodic"
     echo "engine = event"
-    echo "sample-every = $every"
+    echo "sample-every = $every_i"
     echo "steps = $steps_i"
     echo "checkpoint-every = $((steps_i / 4))"
     for m in $ms; do
@@ -59,13 +61,13 @@ for reading in "${readings[@]}"; do
       done
     done
     for s in $(seq 1 "$seeds"); do
-      printf '[run homogeneous_s%s]\nh0 = %s\nseed = %s\nsteps = %s\ncheckpoint-every = %s\n' \
-        "$s" "$(val "$drum" h0)" "$s" "$steps_h" $((steps_h / 4))
+      printf '[run homogeneous_s%s]\nh0 = %s\nseed = %s\nsteps = %s\nsample-every = %s\ncheckpoint-every = %s\n' \
+        "$s" "$(val "$drum" h0)" "$s" "$steps_h" "$every_h" $((steps_h / 4))
     done
   } >"$spec"
   cat >"$dir.json" <<JSON
 {"reading": "$name", "flags": "$flags", "ms": [${ms// /, }], "seeds": $seeds,
- "amplitude": $amp, "ny": $(val "$drum" ny), "fit_from": $fit_from,
+ "amplitude": $amp, "ny": $(val "$drum" ny), "fit_from": $fit_from, "predict_from": $predict_from,
  "steps_instability": $steps_i, "steps_homogeneous": $steps_h}
 JSON
   "$bin" sweep "$spec" --out "$dir/runs" || status=$?
