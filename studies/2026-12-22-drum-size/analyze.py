@@ -49,21 +49,11 @@ EXPERIMENT = {
 
 
 def measure(r):
-    p, t = r["p"], r["t"]
-    ax = r["ts"]["axial_index"]
-    spr = B.steps_per_revolution(p)
-    sat = B.saturation(ax)
-    seg = sat >= B.ONSET_AXIAL
-    lam = math.nan
-    if seg:
-        i = B.first_at_least(t, ax, sat / 2)
-        lam = 2 * np.pi / B.k_peak(r["rho"][i])[0]
-    g, _ = B.peak_growth(t, ax, WINDOW)
-    half = B.onset(t, ax, sat / 2) / spr if seg else math.nan
-    return {"nx": p["nx"], "segregated": 1.0 if seg else 0.0, "saturation": sat,
-            "onset_rev": B.onset(t, ax) / spr,
-            "onset_5x_rev": B.onset(t, ax, 5 * B.mixture_axial(p)) / spr, "t_half_rev": half,
-            "lambda": lam, "lambda_over_D": lam / p["nx"], "growth_per_rev": g * spr}
+    x = B.homogeneous_run(r, WINDOW)
+    x["nx"] = r["p"]["nx"]
+    x["lambda"] = x["lambda_half"]
+    x["lambda_over_D"] = x["lambda_half"] / r["p"]["nx"]
+    return x
 
 
 def main():

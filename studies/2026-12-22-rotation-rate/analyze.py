@@ -49,26 +49,18 @@ def rscan(out, figdir):
         if r is None:
             print(f"{d}: not completed or not a job of run.sh, left out")
             continue
-        t, ax, p = r["t"], r["ts"]["axial_index"], r["p"]
-        spr, sps = B.steps_per_revolution(p), B.sweeps_per_step(r)
-        sat = B.saturation(ax)
-        seg = sat >= B.ONSET_AXIAL
-        g, _ = B.peak_growth(t, ax, WINDOW)
-        lam = math.nan
-        if seg:
-            lam = 2 * np.pi / B.k_peak(r["rho"][B.first_at_least(t, ax, sat / 2)])[0]
-        n = max(1, len(t) // 5)
-        groups.setdefault(m.group(1), []).append({
-            "seed": int(m.group(3)), "sweeps_per_step": sps, "segregated": 1.0 if seg else 0.0,
-            "onset_rev": B.onset(t, ax) / spr,
-            "t_half_rev": B.onset(t, ax, sat / 2) / spr if seg else math.nan,
-            "growth_per_step": g, "growth_per_rev": g * spr, "growth_per_sweep": g / sps,
-            "lambda_half": lam, "k_late": float(np.nanmean(B.k_peak(r["rho"][-n:])))})
+        x = B.homogeneous_run(r, WINDOW)
+        sps = B.sweeps_per_step(r)
+        n = max(1, len(r["t"]) // 5)
+        x.update({"seed": int(m.group(3)), "sweeps_per_step": sps,
+                  "growth_per_sweep": x["growth_per_step"] / sps,
+                  "k_late": float(np.nanmean(B.k_peak(r["rho"][-n:])))})
+        groups.setdefault(m.group(1), []).append(x)
     if not groups:
         return
     order = sorted(groups, key=lambda k: np.mean([x["sweeps_per_step"] for x in groups[k]]))
-    cols = ["sweeps_per_step", "segregated", "onset_rev", "t_half_rev", "growth_per_step", "growth_per_rev",
-            "growth_per_sweep", "lambda_half", "k_late"]
+    cols = ["sweeps_per_step", "segregated", "onset_rev", "onset_5x_rev", "t_half_rev", "growth_per_step",
+            "growth_per_rev", "growth_per_sweep", "lambda_half", "k_late"]
     B.write_table(os.path.join(figdir, "rscan_per_run.csv"), ["setting", "seed"] + cols,
                   [[g, x["seed"]] + [x[c] for c in cols] for g in order for x in groups[g]])
     summary = {g: {c: B.mean_se([x[c] for x in groups[g]]) for c in cols} for g in order}

@@ -213,6 +213,30 @@ def peak_growth(t, axial, window):
     return best, when
 
 
+def homogeneous_run(run, window=8):
+    """What the drum-size and rotation-rate studies measure of a run from
+    the mixture, a dict: 'saturation' (the axial index's plateau),
+    'segregated' (1.0 when it reaches ONSET_AXIAL), 'onset_rev' (the index
+    reaching ONSET_AXIAL), 'onset_5x_rev' (reaching 5 x mixture_axial),
+    't_half_rev' (reaching half the plateau), all in revolutions;
+    'lambda_half' (2 pi / k* of rho(y) at the first sample at half the
+    plateau), 'growth_per_step' and 'growth_per_rev' (peak_growth over
+    WINDOW samples). nan where a run never gets there."""
+    p, t, ax = run["p"], run["t"], run["ts"]["axial_index"]
+    spr = steps_per_revolution(p)
+    sat = saturation(ax)
+    seg = sat >= ONSET_AXIAL
+    lam = math.nan
+    if seg:
+        lam = 2 * np.pi / k_peak(run["rho"][first_at_least(t, ax, sat / 2)])[0]
+    g, _ = peak_growth(t, ax, window)
+    return {"saturation": sat, "segregated": 1.0 if seg else 0.0,
+            "onset_rev": onset(t, ax) / spr,
+            "onset_5x_rev": onset(t, ax, 5 * mixture_axial(p)) / spr,
+            "t_half_rev": onset(t, ax, sat / 2) / spr if seg else math.nan,
+            "lambda_half": lam, "growth_per_step": g, "growth_per_rev": g * spr}
+
+
 def log_samples(t, t0, per_decade=10):
     """Indices of the samples with t >= t0 nearest to PER_DECADE
     log-spaced times (each once), so that a fit weighs every decade
