@@ -188,7 +188,8 @@ set_tests_properties(sweep PROPERTIES
 # --pilot mode: runs, a rerun that does nothing, the analyses' tables.
 add_test(NAME study_pilots COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pilots_test.sh
          $<TARGET_FILE:drumca_cli> ${CMAKE_CURRENT_BINARY_DIR}/study_pilots_work)
-set_tests_properties(study_pilots PROPERTIES ENVIRONMENT "PYTHON=${DRUMCA_PYTHON}"
+set_tests_properties(study_pilots PROPERTIES
+  ENVIRONMENT "PYTHON=${DRUMCA_PYTHON};DRUMCA_SLOW_BUILD=${DRUMCA_SLOW_BUILD}"
   SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The MPI parts on 1 to 4 ranks of mpirun --oversubscribe (docs/mpi.md):

@@ -4,14 +4,18 @@
 # -rotation-rate) end to end in their --pilot mode: each run script makes
 # its runs, a second invocation finds them done, and each analysis writes
 # its tables from them. PYTHON: a python3 with numpy (skipped, 77, without).
+# About 40 s on the shared 2-core machine.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source=tests/lib.sh
 source "$here/lib.sh"
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 work=$2
-py=${PYTHON:-python3}
+py=${PYTHON:-/usr/bin/python3}
 "$py" -c 'import numpy' 2>/dev/null || { echo "skip: $py has no numpy"; exit 77; }
+# the scripts, not the C, are under test here: a sanitizer build (~10x
+# slower) would only take minutes to say the same
+[ "${DRUMCA_SLOW_BUILD:-0}" = 1 ] && { echo "skip: a slow (sanitizer) build"; exit 77; }
 rm -rf "$work"
 mkdir -p "$work"
 work=$(cd "$work" && pwd)
