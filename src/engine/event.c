@@ -6,14 +6,15 @@
  * h(c) - h(target) >= thr(c) in the padded array (a ghost target gives
  * dh < 0; an empty column's threshold, nz + 1, exceeds every dh).
  *
- * The random stream is the sim's stream 0. A move takes two draws: one
- * 64-bit value for the geometric skip, by inversion, G - 1 =
- * floor(log(U) / log(1 - p)) with U = (v >> 11 + 1) 2^-53 in (0, 1] and
- * p = |S| / P (exact but for the rounding of two logarithms and a
- * reciprocal; 1 / log(1 - p) is cached by |S|; no draw when
- * p = 1), then drumca_rng_below(|S|) for the move, which picks the bucket
- * of k-pair columns by its weight k n_k, the column in it and the k-th
- * pair of the column at once.
+ * The random stream is the sim's stream 0. A move draws the geometric
+ * skip as G - 1 = floor(E / lambda), E ~ Exp(1) by the ziggurat (one
+ * 64-bit draw nearly always) and lambda = -log(1 - p), p = |S| / P (exact
+ * but for the rounding of the tables, a logarithm and a reciprocal;
+ * 1 / lambda is cached by |S|; no draw when p = 1), then the move by
+ * rejection within the columns that have a pair in S: drumca_rng_below of
+ * 5 times their number picks one of them and one of the five directions
+ * that can move (direction 1, the column itself, never does), kept when
+ * the pair is in S, so uniform over S.
  */
 #include "event.h"
 #include "fast.h"
@@ -25,18 +26,19 @@
 #include "drumca/slide.h"
 
 enum {
-  MAX_PAIRS = 6, /* pairs a column has: its directions */
-  LOG_CACHE = 1024
+  MOVING_DIRS = 5, /* those that can be in S: all but direction 1 */
+  LOG_CACHE = 1024,
+  ZIG_LAYERS = 256
 };
 
 struct drumca_event {
   drumca_fast_cell *cells; /* sim->fast's padded array */
   int nx, ny;
-  size_t stride;   /* ny + 2 */
-  uint8_t *mask;   /* by column (x ny + y): bit d set when (c, d) in S */
-  uint32_t *order; /* the columns, bucket k at [start[k], start[k+1]) */
-  uint32_t *pos;   /* index of each column in order */
-  uint32_t start[MAX_PAIRS + 2];
+  size_t stride;  /* ny + 2 */
+  uint8_t *mask;  /* by column (x ny + y): bit d set when (c, d) in S */
+  uint32_t *live; /* the columns whose mask is not 0, n_live of them */
+  uint32_t *pos;  /* index in live of each such column */
+  uint32_t n_live;
   uint64_t total; /* |S| */
   uint64_t all;   /* P = 6 nx ny */
   /* Where rejections are cheaper than the set's upkeep: while |S| / P
@@ -45,21 +47,23 @@ struct drumca_event {
    * moves fewer than this fraction (docs/engines.md). */
   double switch_rate;
   bool rejecting;
-  /* 1 / log(1 - |S| / P) by |S|, direct-mapped: |S| moves by a few a move,
-   * so nearly every skip finds its logarithm here (a total of 0 is never
-   * asked for, so the zeroed cache holds nothing wrong). */
+  /* -1 / log(1 - |S| / P) by |S|, direct-mapped: |S| moves by a few a
+   * move, so nearly every skip finds its logarithm here (a total of 0 is
+   * never asked for, so the zeroed cache holds nothing wrong). */
   uint64_t log_total[LOG_CACHE];
   double log_q[LOG_CACHE];
-  /* The direction of the j-th pair (from bit 0) of a mask: a lookup rather
-   * than a loop whose length, j, is random. */
-  uint8_t nth_pair[64][MAX_PAIRS];
+  /* The exponential ziggurat (Marsaglia and Tsang 2000), scaled for a
+   * 56-bit uniform: layer i's rectangle is [0, zig_w[i] 2^56), the part
+   * below zig_k[i] lies under the density, zig_f[i] = exp(-x_i). */
+  uint64_t zig_k[ZIG_LAYERS];
+  double zig_w[ZIG_LAYERS], zig_f[ZIG_LAYERS];
 };
 
 void drumca_event_free(drumca_event *e) {
   if (e == NULL)
     return;
   free(e->mask);
-  free(e->order);
+  free(e->live);
   free(e->pos);
   free(e);
 }
@@ -140,44 +144,32 @@ static inline uint32_t stored_masks(const uint8_t *m) {
          (uint32_t)m[3] << 24;
 }
 
-/* Puts column col, now at index i, at index j of order[], and the column
- * there at i. */
-static inline void swap_to(drumca_event *e, uint32_t col, uint32_t i,
-                           uint32_t j) {
-  const uint32_t other = e->order[j];
-  e->order[i] = other;
-  e->pos[other] = i;
-  e->order[j] = col;
-  e->pos[col] = j;
-}
-
-/* Sets column col's mask to m, moving it between buckets one boundary at a
- * time: a swap with the end of its bucket, which the boundary then passes.
- * Most masks of a move's neighbourhood keep their value, and most that
- * change keep their number of pairs: both return before the partition is
- * touched (the mask's byte store may alias every field, so the common
- * path stores nothing). */
+/* Sets column col's mask to m: the list of live columns changes only when
+ * the mask becomes or stops being 0 (a swap with the last). Most masks of
+ * a move's neighbourhood keep their value: that path stores nothing (the
+ * mask's byte store may alias every field). */
 static inline void set_mask(drumca_event *e, uint32_t col, unsigned m) {
   const unsigned old = e->mask[col];
   if (m == old)
     return;
   e->mask[col] = (uint8_t)m;
-  const int k0 = pairs_in[old], k1 = pairs_in[m];
-  if (k0 == k1)
-    return;
-  for (int k = k0; k < k1; k++)
-    swap_to(e, col, e->pos[col], --e->start[k + 1]);
-  for (int k = k0; k > k1; k--)
-    swap_to(e, col, e->pos[col], e->start[k]++);
-  e->total = e->total + (uint64_t)k1 - (uint64_t)k0;
+  e->total = e->total + (uint64_t)pairs_in[m] - (uint64_t)pairs_in[old];
+  if (old == 0) {
+    e->pos[col] = e->n_live;
+    e->live[e->n_live++] = col;
+  } else if (m == 0) {
+    const uint32_t i = e->pos[col], last = e->live[--e->n_live];
+    e->live[i] = last;
+    e->pos[last] = i;
+  }
 }
 
 /* Learns every threshold the workspace lacks, computes every mask and
- * lays the buckets out in column order (a counting sort): the same
- * workspace for the same lattice, however it was reached. */
+ * lists the live columns in column order: the same workspace for the same
+ * lattice, however it was reached. */
 static void rebuild(drumca_event *e, drumca_sim *sim) {
   e->rejecting = false;
-  uint32_t count[MAX_PAIRS + 1] = {0};
+  uint64_t total = 0;
   for (int x = 0; x < e->nx; x++) {
     const size_t row = padded(e, x, 0);
     for (int y = 0; y < e->ny; y++)
@@ -190,24 +182,19 @@ static void rebuild(drumca_event *e, drumca_sim *sim) {
       for (int j = 0; j < n; j++) {
         const uint8_t mj = (uint8_t)(m >> 8 * j);
         mask[y + j] = mj;
-        count[pairs_in[mj]]++;
+        total += pairs_in[mj];
       }
     }
   }
-  uint32_t next[MAX_PAIRS + 1];
-  e->start[0] = 0;
-  e->total = 0;
-  for (int k = 0; k <= MAX_PAIRS; k++) {
-    next[k] = e->start[k];
-    e->start[k + 1] = e->start[k] + count[k];
-    e->total += (uint64_t)k * count[k];
-  }
-  const uint32_t cols = e->start[MAX_PAIRS + 1];
-  for (uint32_t c = 0; c < cols; c++) {
-    const int k = pairs_in[e->mask[c]];
-    e->order[next[k]] = c;
-    e->pos[c] = next[k]++;
-  }
+  e->total = total;
+  uint32_t n_live = 0;
+  const uint32_t cols = (uint32_t)e->nx * (uint32_t)e->ny;
+  for (uint32_t c = 0; c < cols; c++)
+    if (e->mask[c] != 0) {
+      e->live[n_live] = c;
+      e->pos[c] = n_live++;
+    }
+  e->n_live = n_live;
 }
 
 /* After the move of the top of (x, y) in direction d: the masks that can
@@ -258,50 +245,89 @@ static void refresh_near(drumca_event *e, const drumca_sim *sim, int x, int y,
   }
 }
 
-/* log(U) / log(1 - p), whose floor is the number of rejected attempts
- * before the next move (S not empty). */
+/* The start of the exponential's tail, the ziggurat's x_255, and the
+ * area of each layer (Marsaglia and Tsang 2000, 256 layers). */
+#define ZIG_R 7.697117470131487
+#define ZIG_AREA 3.949659822581572e-3
+
+/* Fills the ziggurat's tables (Marsaglia and Tsang's setup, with 2^56 for
+ * their 2^32: the draws below carry 56 bits besides the layer's 8). */
+static void zig_tables(drumca_event *e) {
+  const double m = 0x1.0p56, q = ZIG_AREA / exp(-ZIG_R);
+  double de = ZIG_R, te = ZIG_R;
+  e->zig_k[0] = (uint64_t)(ZIG_R / q * m);
+  e->zig_k[1] = 0;
+  e->zig_w[0] = q / m;
+  e->zig_w[ZIG_LAYERS - 1] = ZIG_R / m;
+  e->zig_f[0] = 1;
+  e->zig_f[ZIG_LAYERS - 1] = exp(-ZIG_R);
+  for (int i = ZIG_LAYERS - 2; i >= 1; i--) {
+    de = -log(ZIG_AREA / de + exp(-de));
+    e->zig_k[i + 1] = (uint64_t)(de / te * m);
+    te = de;
+    e->zig_f[i] = exp(-de);
+    e->zig_w[i] = de / m;
+  }
+}
+
+/* A uniform double in (0, 1]. */
+static inline double open_uniform(drumca_rng *rng) {
+  return (double)((drumca_rng_next(rng) >> 11) + 1) * 0x1.0p-53;
+}
+
+/* E ~ Exp(1) by the ziggurat: the layer from a draw's low 8 bits, the
+ * abscissa from its other 56, so the two are independent; nearly every
+ * draw lands inside its layer's part under the density and ends here. */
+static inline double draw_exponential(const drumca_event *e, drumca_rng *rng) {
+  for (;;) {
+    const uint64_t v = drumca_rng_next(rng);
+    const unsigned i = (unsigned)(v & (ZIG_LAYERS - 1));
+    const uint64_t j = v >> 8;
+    if (j < e->zig_k[i])
+      return (double)j * e->zig_w[i];
+    if (i == 0) /* the tail past ZIG_R, memoryless */
+      return ZIG_R - log(open_uniform(rng));
+    const double x = (double)j * e->zig_w[i];
+    const double f_lo = e->zig_f[i], f_hi = e->zig_f[i - 1];
+    if (f_lo + drumca_rng_uniform(rng) * (f_hi - f_lo) < exp(-x))
+      return x;
+  }
+}
+
+/* E / lambda, lambda = -log(1 - p), whose floor is the number of rejected
+ * attempts before the next move (S not empty): P(floor >= k) =
+ * exp(-lambda k) = (1 - p)^k. */
 static inline double draw_skip(drumca_event *e, drumca_rng *rng) {
   if (e->total == e->all)
     return 0;
   const size_t i = e->total & (LOG_CACHE - 1);
   if (e->log_total[i] != e->total) {
     e->log_total[i] = e->total;
-    e->log_q[i] = 1 / log1p(-(double)e->total / (double)e->all);
+    e->log_q[i] = -1 / log1p(-(double)e->total / (double)e->all);
   }
-  const double u = (double)((drumca_rng_next(rng) >> 11) + 1) * 0x1.0p-53;
-  return log(u) * e->log_q[i];
+  return draw_exponential(e, rng) * e->log_q[i];
 }
 
-/* u / k for 1 <= k <= 6 without a division: with m = floor(2^64 / k) + 1
- * the high word of u m is floor(u / k + u (m k - 2^64) / (k 2^64)), exact
- * while u < 2^64 / k^2 (u < |S| <= 6 * 2^32 is). */
-static inline uint64_t quotient(uint64_t u, unsigned k) {
-  __extension__ typedef unsigned __int128 u128;
-  static const uint64_t m[MAX_PAIRS + 1] = {0,
-                                            0,
-                                            UINT64_MAX / 2 + 1,
-                                            UINT64_MAX / 3 + 1,
-                                            UINT64_MAX / 4 + 1,
-                                            UINT64_MAX / 5 + 1,
-                                            UINT64_MAX / 6 + 1};
-  return k == 1 ? u : (uint64_t)(((u128)u * m[k]) >> 64);
-}
+/* The directions that can be in S, by index. */
+static const uint8_t moving_dir[MOVING_DIRS] = {0, 2, 3, 4, 5};
 
-/* The move, uniform over S (S not empty): column col, direction *d. */
+/* The move, uniform over S (S not empty): column col, direction *d. A
+ * live column and one of its five directions that can move, uniformly,
+ * until the pair is in S: each try succeeds with |S| / (5 n_live), about
+ * 0.45 at r = 100. */
 static inline uint32_t draw_move(const drumca_event *e, drumca_rng *rng,
                                  int *d) {
-  uint64_t u = drumca_rng_below(rng, e->total);
-  unsigned k = 1;
-  for (;; k++) {
-    const uint64_t w = (uint64_t)k * (e->start[k + 1] - e->start[k]);
-    if (u < w)
-      break;
-    u -= w;
+  const uint64_t choices = (uint64_t)MOVING_DIRS * e->n_live;
+  for (;;) {
+    const uint64_t u = drumca_rng_below(rng, choices);
+    const uint64_t i = u / MOVING_DIRS;
+    const unsigned dir = moving_dir[u - i * MOVING_DIRS];
+    const uint32_t col = e->live[i];
+    if (e->mask[col] >> dir & 1) {
+      *d = (int)dir;
+      return col;
+    }
   }
-  const uint64_t i = quotient(u, k);
-  const uint32_t col = e->order[e->start[k] + i];
-  *d = e->nth_pair[e->mask[col]][u - i * k];
-  return col;
 }
 
 uint64_t drumca_event_pairs(const drumca_sim *sim) { return sim->event->total; }
@@ -408,10 +434,10 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
     e = calloc(1, sizeof *e);
     if (e != NULL) {
       e->mask = calloc((size_t)cols + 3, sizeof *e->mask); /* + slack */
-      e->order = calloc((size_t)cols, sizeof *e->order);
+      e->live = calloc((size_t)cols, sizeof *e->live);
       e->pos = calloc((size_t)cols, sizeof *e->pos);
     }
-    if (e == NULL || e->mask == NULL || e->order == NULL || e->pos == NULL) {
+    if (e == NULL || e->mask == NULL || e->live == NULL || e->pos == NULL) {
       drumca_event_free(e);
       return drumca_fail(err, DRUMCA_ENOMEM,
                          "out of memory for the event engine's %llu columns",
@@ -422,10 +448,7 @@ static drumca_status event_prime(drumca_sim *sim, drumca_error *err) {
     e->stride = (size_t)e->ny + 2;
     e->all = 6 * cols;
     e->switch_rate = DRUMCA_EVENT_SWITCH;
-    for (unsigned m = 0; m < 64; m++)
-      for (unsigned d = 0, j = 0; d < MAX_PAIRS; d++)
-        if (m >> d & 1)
-          e->nth_pair[m][j++] = (uint8_t)d;
+    zig_tables(e);
     sim->event = e;
   }
   /* The lattice may have changed under another engine since. */
@@ -466,6 +489,7 @@ drumca_status drumca_event_check(const drumca_sim *sim, drumca_error *err) {
   if (st != DRUMCA_OK || e->rejecting)
     return st;
   uint64_t total = 0;
+  uint32_t n_live = 0;
   for (int x = 0; x < e->nx; x++)
     for (int y = 0; y < e->ny; y++) {
       const uint32_t col = (uint32_t)drumca_col(sim->lat, x, y);
@@ -479,15 +503,23 @@ drumca_status drumca_event_check(const drumca_sim *sim, drumca_error *err) {
                            "event engine: pairs of (%d, %d) are %#x, the "
                            "rules say %#x",
                            x, y, (unsigned)e->mask[col], want);
-      const int k = pairs_in[want];
-      const uint32_t i = e->pos[col];
-      if (e->order[i] != col || i < e->start[k] || i >= e->start[k + 1])
-        return drumca_fail(err, DRUMCA_EFORMAT,
-                           "event engine: column (%d, %d) is not in bucket %d",
-                           x, y, k);
-      total += (uint64_t)k;
+      if (want != 0) {
+        const uint32_t i = e->pos[col];
+        if (i >= e->n_live || e->live[i] != col)
+          return drumca_fail(err, DRUMCA_EFORMAT,
+                             "event engine: column (%d, %d) is not listed as "
+                             "live",
+                             x, y);
+        n_live++;
+      }
+      total += pairs_in[want];
     }
-  if (total != e->total || e->start[0] != 0)
+  if (n_live != e->n_live)
+    return drumca_fail(err, DRUMCA_EFORMAT,
+                       "event engine: %u live columns listed, the pairs say "
+                       "%u",
+                       (unsigned)e->n_live, (unsigned)n_live);
+  if (total != e->total)
     return drumca_fail(err, DRUMCA_EFORMAT,
                        "event engine: |S| = %llu, the pairs say %llu",
                        (unsigned long long)e->total, (unsigned long long)total);

@@ -22,12 +22,12 @@
  *
  * Invariant (drumca_event_check) while S is kept: every threshold of the
  * fast workspace it builds on (sim->fast) is known and exact; mask[c] holds,
- * bit d, whether (c, d) is in S; the columns are partitioned in order[] by the
- * number of their pairs in S, the k-pair ones at [start[k], start[k + 1]),
- * pos[] inverting order[]; total = |S|. After every rotation and every
- * drumca_sim_set_engine the partition is rebuilt in column order, so at a
- * step's end the whole workspace is a function of the lattice alone, and
- * a run resumed from a checkpoint continues bit for bit.
+ * bit d, whether (c, d) is in S; live[0 .. n_live) lists the columns whose
+ * mask is not 0, each once, pos[] inverting it; total = |S|. After every
+ * rotation and every drumca_sim_set_engine the list is rebuilt in column
+ * order, so at a step's end the whole workspace is a function of the
+ * lattice alone, and a run resumed from a checkpoint continues bit for
+ * bit.
  */
 #ifndef DRUMCA_ENGINE_EVENT_H
 #define DRUMCA_ENGINE_EVENT_H
