@@ -430,8 +430,11 @@ static void same_faces(const mx_ctx *c, char *buf, size_t size) {
  * run s (m_fig1 or m_fig1d) of the default reading. */
 static void obstruction_words(report *r, const mx_ctx *c,
                               const repro_scenario *s) {
-  double fh[REPRO_MAX_SEEDS], fb[REPRO_MAX_SEEDS], ft[REPRO_MAX_SEEDS],
-      fe[REPRO_MAX_SEEDS], fbb[REPRO_MAX_SEEDS];
+  /* Zeroed: gcc -O3 cannot see that v2_stat_of reads only the c->N
+   * values the loop sets. */
+  double fh[REPRO_MAX_SEEDS] = {0}, fb[REPRO_MAX_SEEDS] = {0},
+         ft[REPRO_MAX_SEEDS] = {0}, fe[REPRO_MAX_SEEDS] = {0},
+         fbb[REPRO_MAX_SEEDS] = {0};
   for (int i = 0; i < c->N; i++) {
     const repro_run *u = s != NULL ? &s->run[i] : NULL;
     const bool ok =
