@@ -483,6 +483,14 @@ grep -q '"ny":[[:space:]]*24' rc2/run.json && ok "flag overrides config in any o
 grep -q '"fill":[[:space:]]*0.35' rpre/run.json && grep -q '"friction-side":[[:space:]]*"uphill"' rpre/run.json &&
   ok "--preset applies before the other flags" || bad "--preset order"
 expect_usage_error "unknown preset" "preset" run --preset paper
+# A preset sets r and the walls too: over a config file's, under the flags.
+printf 'r = 77\nx-wall = B\nfloor = B\n' >rpre.ini
+"$BIN" run --config rpre.ini --preset printed --nx 6 --ny 12 --nz 16 --steps 2 --out rpre2 >/dev/null 2>&1
+"$BIN" run --r 50 --preset printed --floor A --nx 6 --ny 12 --nz 16 --steps 2 --out rpre3 >/dev/null 2>&1
+grep -q '"r":[[:space:]]*30,' rpre2/run.json && grep -q '"x-wall":[[:space:]]*"empty"' rpre2/run.json &&
+  grep -q '"floor":[[:space:]]*"empty"' rpre2/run.json && grep -q '"end-wall":[[:space:]]*"B"' rpre2/run.json &&
+  grep -q '"r":[[:space:]]*50,' rpre3/run.json && grep -q '"floor":[[:space:]]*"A"' rpre3/run.json &&
+  ok "--preset printed: r = 30, B end walls only, over --config and under --r" || bad "--preset printed"
 
 # ----------------------------------------------------------- overflow ---
 "$BIN" run --nx 6 --ny 4 --nz 10 --h0 10 --steps 5 --out ro >out.txt 2>err.txt

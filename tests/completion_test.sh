@@ -45,6 +45,9 @@ complete_line() {
 [ "$(complete_line run --end-wall p)" = "periodic" ] &&
   ok "run --end-wall p<TAB>: periodic" ||
   bad "run --end-wall p<TAB>: '$(complete_line run --end-wall p)'"
+[ "$(complete_line run --preset '' | tr '\n' ' ')" = "default literal printed " ] &&
+  ok "run --preset <TAB>: the presets" ||
+  bad "run --preset <TAB>: '$(complete_line run --preset '' | tr '\n' ' ')'"
 [ "$(complete_line run --nx 10 --engine '' | tr '\n' ' ')" = "event fast reference " ] &&
   ok "run --engine <TAB>: the engines" ||
   bad "run --engine <TAB>: '$(complete_line run --nx 10 --engine '' | tr '\n' ' ')'"

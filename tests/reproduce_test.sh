@@ -20,7 +20,9 @@
 # report but for the wall times. With --matrix (the readings matrix of
 # criteria version 2) the report has the matrix of claim x reading verdicts,
 # the score and a winner; a continued matrix keeps every run, and a matrix
-# directory continued without --matrix is refused. Nothing asserts that a claim is reproduced at these sizes: only
+# directory continued without --matrix is refused; --preset printed gives
+# P's per-claim sections instead of the default reading's, on the same
+# runs (--report-only, or continued). Nothing asserts that a claim is reproduced at these sizes: only
 # that every value was measured (the physics of the fab > fbb run, which
 # depends on the reading, is pinned in tests/test_sim.c).
 set -u
@@ -175,10 +177,32 @@ grep -qE '^\| score \(V2\.9\)(\|R [0-9], Q [0-9], D [0-9.]+ [^|]*){4} \|$' "$MX/
   [ "$(grep -c ': the winner' "$MX/report.md")" -eq 1 ] && grep -qE 'P, W, T, TW\): (P|T|W|TW) \(r = ' "$MX/report.md" &&
   ok "matrix table: the score row and one winner" || bad "matrix table: score row or winner"
 grep -q '"matrix":[[:space:]]*true' "$MX/reproduce.json" && ok 'reproduce.json: "matrix": true' || bad "reproduce.json: no matrix"
-"$BIN" reproduce --matrix --tiny --jobs 2 --out "$MX" >mx2.txt 2>mx2.err
+grep -qE '^## The default reading (P|T|W|TW): the claims$' "$MX/report.md" && ! grep -q 'The printed reading' "$MX/report.md" &&
+  ok "matrix report: the default reading's per-claim sections" || bad "matrix report: no default reading's sections"
+# --preset printed changes the report alone: measured again on the same
+# DIR it gives P's per-claim sections, and it continues the DIR (every run
+# kept) with reproduce.json unchanged.
+cp "$MX/reproduce.json" mx.json
+"$BIN" reproduce --matrix --tiny --preset printed --report-only --out "$MX" >mxp.txt 2>mxp.err
+code=$?
+[ $code -eq 0 ] && grep -q '^## The printed reading P: the claims$' "$MX/report.md" &&
+  ! grep -q '^## The default reading' "$MX/report.md" && cmp -s mx.json "$MX/reproduce.json" &&
+  ok "--matrix --preset printed --report-only: P's per-claim sections, reproduce.json unchanged" ||
+  { bad "--matrix --preset printed --report-only: exit $code"; cat mxp.err; }
+"$BIN" reproduce --matrix --tiny --jobs 2 --preset printed --out "$MX" >mx2.txt 2>mx2.err
 code=$?
 [ $code -eq 0 ] && grep -q '52 run(s) finished before and kept (0 of them to plot), 0 to resume, 0 to start' mx2.txt &&
-  ok "matrix continued: every run (and figure) kept" || { bad "matrix continued: exit $code"; grep continuing mx2.txt; }
+  grep -q '^## The printed reading P: the claims$' "$MX/report.md" && cmp -s mx.json "$MX/reproduce.json" &&
+  ok "matrix continued (with --preset printed): every run (and figure) kept" ||
+  { bad "matrix continued: exit $code"; grep continuing mx2.txt; cat mx2.err; }
+for bad_preset in "--matrix --preset literal" "--preset printed"; do
+  # shellcheck disable=SC2086
+  "$BIN" reproduce --tiny $bad_preset --out "$WORK/nowhere" >/dev/null 2>mxb.err
+  code=$?
+  [ $code -eq 2 ] && [ "$(wc -l <mxb.err)" -eq 1 ] && grep -q 'preset' mxb.err && [ ! -e "$WORK/nowhere" ] &&
+    ok "reproduce $bad_preset: refused (exit 2, one line), nothing written" ||
+    { bad "reproduce $bad_preset: exit $code"; cat mxb.err; }
+done
 before=$(cd "$MX" && find . -printf '%p %s %T@\n' | sort | md5sum)
 "$BIN" reproduce --tiny --out "$MX" >mx3.txt 2>mx3.err
 code=$?

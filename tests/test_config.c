@@ -510,6 +510,20 @@ static void test_presets(void **state) {
   assert_int_equal(drumca_config_set(&cfg, "preset", "default", NULL),
                    DRUMCA_OK);
   assert_int_equal(cfg.model.friction_side, DRUMCA_DEFAULT_FRICTION_SIDE);
+  /* A preset sets r too: an INI's or a flag's r after it adjusts it. */
+  assert_int_equal(drumca_config_set(&cfg, "r", "100", NULL), DRUMCA_OK);
+  assert_int_equal(drumca_config_set(&cfg, "x-wall", "B", NULL), DRUMCA_OK);
+  assert_int_equal(drumca_config_set(&cfg, "preset", "printed", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.model.r, 30);
+  assert_int_equal(cfg.model.x_wall, DRUMCA_WALL_EMPTY);
+  assert_true(cfg.model.fill == DRUMCA_DEFAULT_FILL && cfg.model.fbb == 0.7);
+  assert_int_equal(drumca_config_set(&cfg, "r", "100", NULL), DRUMCA_OK);
+  assert_int_equal(drumca_config_set(&cfg, "preset", "default", NULL),
+                   DRUMCA_OK);
+  assert_int_equal(cfg.model.r, DRUMCA_DEFAULT_R);
+  assert_string_equal(drumca_setting_choice("preset", 1), "printed");
+  assert_null(drumca_setting_choice("preset", 3));
   drumca_error err;
   assert_int_equal(drumca_config_set(&cfg, "preset", "paper", &err),
                    DRUMCA_EINVAL);

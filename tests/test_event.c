@@ -306,6 +306,7 @@ static void test_ensembles_event_vs_fast(void **state) {
   drumca_params lit = p;
   assert_int_equal(drumca_params_preset(&lit, "literal", NULL), DRUMCA_OK);
   lit.h0 = 5;
+  lit.r = 100; /* the preset sets the printed r */
   readings[1] = (reading){"literal r = 100", lit, 100};
   drumca_params relax = p;
   relax.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;

@@ -40,6 +40,75 @@ static void test_defaults_are_the_papers(void **state) {
   assert_true(p.faa == 0.4 && p.fbb == 1.0 && p.nx == 10);
 }
 
+/* A reading changed every way a preset may set it. */
+static drumca_params changed_reading(void) {
+  drumca_params p = drumca_params_default();
+  p.r = 77;
+  p.fill = 0.25;
+  p.end_wall = DRUMCA_WALL_PERIODIC;
+  p.x_wall = DRUMCA_WALL_A;
+  p.floor = DRUMCA_WALL_A;
+  p.slide_unit = DRUMCA_SLIDE_UNIT_RELAX;
+  p.friction_side = DRUMCA_FRICTION_UPHILL;
+  p.self_term = false;
+  p.ny = 64;
+  p.fbb = 0.7;
+  p.relax_cap = 9;
+  return p;
+}
+
+/* Every preset sets r and the open choices, and leaves sizes, frictions,
+ * relax-cap, lambda and seed alone (docs/model.md, "Parameters"):
+ * "default" gives the default reading, "printed" the default at the
+ * paper's r = 30 with B end walls only, "literal" the printed text at
+ * r = 30. */
+static void test_presets(void **state) {
+  (void)state;
+  const drumca_params d = drumca_params_default();
+  drumca_params p = changed_reading();
+  assert_int_equal(drumca_params_preset(&p, "default", NULL), DRUMCA_OK);
+  assert_int_equal(p.r, d.r);
+  assert_int_equal(p.r, DRUMCA_DEFAULT_R);
+  assert_true(p.fill == d.fill && p.h0 == d.h0);
+  assert_int_equal(p.end_wall, d.end_wall);
+  assert_int_equal(p.x_wall, DRUMCA_DEFAULT_X_WALL);
+  assert_int_equal(p.floor, DRUMCA_DEFAULT_FLOOR);
+  assert_int_equal(p.x_wall, d.x_wall);
+  assert_int_equal(p.floor, d.floor);
+  assert_int_equal(p.slide_unit, d.slide_unit);
+  assert_int_equal(p.friction_side, d.friction_side);
+  assert_true(p.self_term == d.self_term);
+  assert_true(p.ny == 64 && p.fbb == 0.7 && p.relax_cap == 9);
+
+  p = changed_reading();
+  assert_int_equal(drumca_params_preset(&p, "printed", NULL), DRUMCA_OK);
+  assert_int_equal(p.r, 30);
+  assert_int_equal(p.end_wall, DRUMCA_WALL_B);
+  assert_int_equal(p.x_wall, DRUMCA_WALL_EMPTY);
+  assert_int_equal(p.floor, DRUMCA_WALL_EMPTY);
+  assert_true(p.fill == DRUMCA_DEFAULT_FILL && p.h0 < 0);
+  assert_int_equal(p.friction_side, DRUMCA_DEFAULT_FRICTION_SIDE);
+  assert_int_equal(p.slide_unit, DRUMCA_SLIDE_UNIT_SWEEP);
+  assert_true(p.self_term);
+  assert_true(p.ny == 64 && p.fbb == 0.7 && p.relax_cap == 9);
+
+  p = changed_reading();
+  assert_int_equal(drumca_params_preset(&p, "literal", NULL), DRUMCA_OK);
+  assert_int_equal(p.r, 30);
+  assert_int_equal(p.x_wall, DRUMCA_WALL_EMPTY);
+  assert_int_equal(p.floor, DRUMCA_WALL_EMPTY);
+  assert_int_equal(p.friction_side, DRUMCA_FRICTION_UPHILL);
+  assert_true(p.fill == DRUMCA_LITERAL_FILL);
+
+  assert_string_equal(drumca_params_preset_name(0), "default");
+  assert_string_equal(drumca_params_preset_name(1), "printed");
+  assert_string_equal(drumca_params_preset_name(2), "literal");
+  assert_null(drumca_params_preset_name(3));
+  drumca_error err;
+  assert_int_equal(drumca_params_preset(&p, "paper", &err), DRUMCA_EINVAL);
+  assert_non_null(strstr(err.msg, "default, printed, literal"));
+}
+
 static void expect_invalid(drumca_params p, const char *needle) {
   drumca_error err;
   assert_int_equal(drumca_params_validate(&p, &err), DRUMCA_EINVAL);
@@ -144,6 +213,7 @@ static void test_relax_cap_validation(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_are_the_papers),
+      cmocka_unit_test(test_presets),
       cmocka_unit_test(test_validation),
       cmocka_unit_test(test_names),
       cmocka_unit_test(test_relax_cap_validation),

@@ -11,6 +11,7 @@
 #define DRUMCA_PARAMS_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "drumca/status.h"
@@ -47,6 +48,18 @@ typedef enum drumca_friction_side {
 #define DRUMCA_DEFAULT_FILL 0.4
 #define DRUMCA_DEFAULT_FRICTION_SIDE DRUMCA_FRICTION_DOWNHILL
 
+/* The paper's printed time unit, which the presets "literal" and "printed"
+ * keep. */
+#define DRUMCA_PRINTED_R 30
+/* The time unit and the walls of drumca's default reading: the reading
+ * that docs/criteria.md's score (version 2, V2.9) picks among r = 30 or
+ * 100 and B at the end walls or at every wall. drumca_params_default and
+ * the preset "default" read them, and nothing else names them. */
+#define DRUMCA_DEFAULT_R 30
+#define DRUMCA_DEFAULT_END_WALL DRUMCA_WALL_B
+#define DRUMCA_DEFAULT_X_WALL DRUMCA_WALL_EMPTY
+#define DRUMCA_DEFAULT_FLOOR DRUMCA_WALL_EMPTY
+
 /* The default and the largest relax-cap: the most sweeps one step of
  * slide-unit = relax makes before it rotates anyway (docs/model.md, Rule 3,
  * says why 1000). */
@@ -78,14 +91,21 @@ typedef struct drumca_params {
  * DRUMCA_DEFAULT_RELAX_CAP. */
 drumca_params drumca_params_default(void);
 
-/* Sets the open choices of the reading called `name` (friction side, self
- * term, fill, walls, floor, slide unit), leaving sizes, frictions, r,
- * relax-cap, lambda and seed alone: "literal" is the paper's most literal
- * reading (docs/model.md), "default" is drumca's default
- * (docs/interpretation.md says why they differ). DRUMCA_EINVAL naming the valid
- * presets for any other name. */
+/* Sets the reading called `name`: its r and its open choices (friction
+ * side, self term, fill, walls, floor, slide unit), leaving sizes,
+ * frictions, relax-cap, lambda and seed alone. "default" is drumca's
+ * default reading (docs/interpretation.md says why); "printed" is the
+ * default but for the printed time unit and walls (r = 30, B end walls,
+ * empty x-wall and floor); "literal" is the paper's most literal reading
+ * (docs/model.md), at r = 30. DRUMCA_EINVAL naming the valid presets for
+ * any other name. */
 drumca_status drumca_params_preset(drumca_params *p, const char *name,
                                    drumca_error *err);
+
+/* The name of the i-th preset ("default", "printed", "literal"), or NULL
+ * past the last: the one list that help texts and completions read. A
+ * static string. */
+const char *drumca_params_preset_name(size_t i);
 
 /* The initial column height the parameters ask for (h0, or fill * nz). */
 int drumca_params_h0(const drumca_params *p);

@@ -186,7 +186,7 @@ class Sim(_drumca.Sim):
     The keywords are the settings of `drumca run` that describe the model
     and its engine, a dash becoming an underscore (lambda_ for lambda);
     the defaults shown are the library's (a preset changes the reading's
-    own: fill, friction_side, self_term, the walls, slide_unit). config
+    own: r, fill, friction_side, self_term, the walls, slide_unit). config
     names an INI file (as `drumca run --config`), read before the
     keywords. Integers may be numpy integers or exact floats (10.0), reals
     numpy floats. A bad value raises ValueError with the library's message;

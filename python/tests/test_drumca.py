@@ -74,6 +74,11 @@ CASES = [
      {"nx": "10", "ny": "40", "nz": "40", "seed": "7"}),
     ("literal", dict(nx=10, ny=40, seed=11, preset="literal"),
      {"nx": "10", "ny": "40", "seed": "11", "preset": "literal"}),
+    # A preset sets r and the walls; a keyword after it adjusts them.
+    ("printed", dict(nx=10, ny=40, seed=13, x_wall="B", preset="printed",
+                     r=20),
+     {"x-wall": "B", "nx": "10", "ny": "40", "seed": "13",
+      "preset": "printed", "r": "20"}),
     ("relax", dict(nx=6, ny=20, seed=3, slide_unit="relax", relax_cap=60),
      {"nx": "6", "ny": "20", "seed": "3", "slide-unit": "relax",
       "relax-cap": "60"}),

@@ -1,11 +1,11 @@
 /*
- * cmd_reproduce.c: `drumca reproduce [--quick] [--seeds N] [--jobs J]
- * [--threads T] [--out DIR]`: runs the scenarios of the paper's Figs. 1a-d,
- * 3, 4, 5 and its regime sweeps, each for the seeds 1..N, as child `drumca
- * run` processes into DIR/<scenario>/s<seed>/ (J at a time; under mpirun
- * the runs are shared out over the ranks, J at a time on each), draws the
- * figures of seed 1 with a child `drumca plot`, measures the criteria of
- * docs/criteria.md on every run, and writes DIR/report.md and
+ * cmd_reproduce.c: `drumca reproduce [--matrix [--preset P]] [--quick]
+ * [--seeds N] [--jobs J] [--threads T] [--out DIR]`: runs the scenarios of the
+ * paper's Figs. 1a-d, 3, 4, 5 and its regime sweeps, each for the seeds 1..N,
+ * as child `drumca run` processes into DIR/<scenario>/s<seed>/ (J at a time;
+ * under mpirun the runs are shared out over the ranks, J at a time on each),
+ * draws the figures of seed 1 with a child `drumca plot`, measures the criteria
+ * of docs/criteria.md on every run, and writes DIR/report.md and
  * DIR/report.html: claim by claim the paper's sentence, the figures, every
  * measured value as mean ± standard error over the seeds with the count of
  * seeds that meet its threshold, and a verdict from the seeds' verdicts
@@ -38,11 +38,11 @@
 
 static void reproduce_usage(FILE *out) {
   fputs(
-      "usage: drumca reproduce [--matrix] [--quick | --tiny] [--seeds N] "
-      "[--jobs J]\n"
-      "                        [--threads T]"
-      " [--engine E] [--out DIR] [--force]\n"
-      "                        [--report-only]\n"
+      "usage: drumca reproduce [--matrix [--preset P]] [--quick | --tiny] "
+      "[--seeds N]\n"
+      "                        [--jobs J] [--threads T]"
+      " [--engine E] [--out DIR]\n"
+      "                        [--force] [--report-only]\n"
       "\n"
       "Runs the scenarios of the paper's figures (Fig. 1a-d, 3, 4, 5) and\n"
       "its regime sweeps with drumca's current defaults, each for the seeds\n"
@@ -61,6 +61,11 @@ static void reproduce_usage(FILE *out) {
       "                B at every wall), with identical-grain controls, the\n"
       "                r-series and, in full mode, the paper's Fig. 5 drum\n"
       "                in the default reading (run last)\n"
+      "  --preset P    with --matrix, whose reading's per-claim sections\n"
+      "                follow the matrix: default (drumca's default\n"
+      "                reading) or printed (P: r = 30, B end walls). The\n"
+      "                report's alone: it changes no run, so it may differ\n"
+      "                when a DIR is continued or with --report-only\n"
       "  --quick       reduced sizes and times (ny = 200 for 3000 steps,\n"
       "                Fig. 5 at ny = 512 for 10^4 steps) instead of the\n"
       "                paper's (ny = 200 for 10^4 steps, Fig. 5 at\n"
@@ -187,12 +192,13 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
   R->engine = DRUMCA_ENGINE_FAST;
   snprintf(R->out, sizeof R->out, "drumca-reproduce");
   cli_seen seen = {0};
+  bool preset = false;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    const bool valued = strcmp(a, "--out") == 0 ||
-                        strcmp(a, "--threads") == 0 ||
-                        strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0 ||
-                        strcmp(a, "--engine") == 0;
+    const bool valued =
+        strcmp(a, "--out") == 0 || strcmp(a, "--threads") == 0 ||
+        strcmp(a, "--seeds") == 0 || strcmp(a, "--jobs") == 0 ||
+        strcmp(a, "--engine") == 0 || strcmp(a, "--preset") == 0;
     const bool known = valued || strcmp(a, "--quick") == 0 ||
                        strcmp(a, "--tiny") == 0 || strcmp(a, "--matrix") == 0 ||
                        strcmp(a, "--report-only") == 0 ||
@@ -231,6 +237,14 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
                     near ? "'?" : "");
           return CLI_EXIT_USAGE;
         }
+      } else if (strcmp(a, "--preset") == 0) {
+        /* Only the readings of the matrix have sections of their own. */
+        if (strcmp(v, "printed") != 0 && strcmp(v, "default") != 0) {
+          cli_error("--preset: '%s' is not one of: default, printed", v);
+          return CLI_EXIT_USAGE;
+        }
+        R->printed_sections = strcmp(v, "printed") == 0;
+        preset = true;
       } else if (strcmp(a, "--out") == 0) {
         if (snprintf(R->out, sizeof R->out, "%s", v) >= (int)sizeof R->out) {
           cli_error("--out path too long");
@@ -245,8 +259,8 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
       }
     } else {
       static const char *const options[] = {
-          "quick", "tiny", "matrix",  "report-only", "force", "out",
-          "seeds", "jobs", "threads", "engine",      "help"};
+          "quick", "tiny", "matrix",  "report-only", "force",  "out",
+          "seeds", "jobs", "threads", "engine",      "preset", "help"};
       if (strncmp(a, "--", 2) == 0)
         cli_unknown_option("reproduce", a, options,
                            sizeof options / sizeof options[0]);
@@ -254,6 +268,11 @@ static int parse_args(repro *R, int argc, char **argv, bool *force) {
         cli_error("unknown argument '%s' (see 'drumca reproduce --help')", a);
       return CLI_EXIT_USAGE;
     }
+  }
+  if (preset && !R->matrix) {
+    cli_error("--preset chooses the reading of the matrix's per-claim "
+              "sections: it needs --matrix (see 'drumca reproduce --help')");
+    return CLI_EXIT_USAGE;
   }
   /* The Fig. 5 seeds, the costliest runs, start first and may all run at
    * once: J of them with T threads each must fit the processors. */

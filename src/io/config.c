@@ -507,14 +507,14 @@ static bool init_checksum_unset(const drumca_config *c) {
 /* The one list of settings, in the help's order. Each row is the flag
  * --name, the INI key `name` and run.json's "name"; the defaults are not
  * repeated here: they are drumca_config_init's (the model's from
- * drumca_params_default, whose open choices the presets share), read
+ * drumca_params_default, the reading of the preset "default"), read
  * through the row, so the help, config.ini and run.json cannot name
  * another. A new setting is one row here (and a ck_head field, with a new
  * checkpoint version, when it changes what a run computes or writes). */
 static const setting settings[] = {
     OF_KIND("preset", "NAME",
-            "the reading of the paper: default or literal (applied before "
-            "the other flags)",
+            "the reading of the paper: default, printed (r = 30, B end "
+            "walls only) or literal (applied before the other flags)",
             K_PRESET, model, G_MODEL, NO_CK), /* sets others, which are saved */
     INT("nx", "N", "cells across the drum, even", model.nx, 1, MODEL,
         CK(nx, 1)),
@@ -888,6 +888,8 @@ const char *drumca_setting_choice(const char *name, size_t i) {
     return i == 0 ? "on" : "off";
   if (s != NULL && s->kind == K_COLUMNS)
     return drumca_thermo_name((int)i);
+  if (s != NULL && s->kind == K_PRESET)
+    return drumca_params_preset_name(i);
   return NULL;
 }
 

@@ -19,7 +19,8 @@ cJSON *drumca_settings_json(const drumca_config *cfg);
 /* The i-th spelling a setting's value may take, for the completion
  * scripts: an enumerated setting's names (end-wall: B, A, empty,
  * periodic), a boolean's on and off, thermo's columns (radial, axial,
- * ...: one of a comma-separated list); NULL past the last, and for a
+ * ...: one of a comma-separated list), the presets' names (default,
+ * printed, literal); NULL past the last, and for a
  * setting of free values or an unknown name. */
 const char *drumca_setting_choice(const char *name, size_t i);
 

@@ -13,10 +13,11 @@
 #define DRUMCA_AXIS_MAX (1 << 30)
 
 /* The literal reading of the open choices (docs/model.md, "The open
- * choices"). */
+ * choices"), at the printed r. */
 static void literal_reading(drumca_params *p) {
   p->h0 = -1;
   p->fill = DRUMCA_LITERAL_FILL;
+  p->r = DRUMCA_PRINTED_R;
   p->end_wall = DRUMCA_WALL_B;
   p->x_wall = DRUMCA_WALL_EMPTY;
   p->floor = DRUMCA_WALL_EMPTY;
@@ -25,23 +26,50 @@ static void literal_reading(drumca_params *p) {
   p->self_term = true;
 }
 
-/* drumca's default: the literal reading but for the study's choices. */
+/* drumca's default: the literal reading but for the study's choices
+ * (docs/interpretation.md) and the score's (docs/criteria.md, V2.9). */
 static void default_reading(drumca_params *p) {
   literal_reading(p);
   p->fill = DRUMCA_DEFAULT_FILL;
   p->friction_side = DRUMCA_DEFAULT_FRICTION_SIDE;
+  p->r = DRUMCA_DEFAULT_R;
+  p->end_wall = DRUMCA_DEFAULT_END_WALL;
+  p->x_wall = DRUMCA_DEFAULT_X_WALL;
+  p->floor = DRUMCA_DEFAULT_FLOOR;
+}
+
+/* The default but for the paper's printed r and walls: the reading the
+ * score of docs/criteria.md calls P, kept a flag away whatever it picks. */
+static void printed_reading(drumca_params *p) {
+  default_reading(p);
+  p->r = DRUMCA_PRINTED_R;
+  p->end_wall = DRUMCA_WALL_B;
+  p->x_wall = DRUMCA_WALL_EMPTY;
+  p->floor = DRUMCA_WALL_EMPTY;
+}
+
+static const struct {
+  const char *name;
+  void (*set)(drumca_params *p);
+} presets[] = {{"default", default_reading},
+               {"printed", printed_reading},
+               {"literal", literal_reading}};
+
+const char *drumca_params_preset_name(size_t i) {
+  return i < sizeof presets / sizeof presets[0] ? presets[i].name : NULL;
 }
 
 drumca_status drumca_params_preset(drumca_params *p, const char *name,
                                    drumca_error *err) {
-  if (strcmp(name, "literal") == 0)
-    literal_reading(p);
-  else if (strcmp(name, "default") == 0)
-    default_reading(p);
-  else
-    return drumca_fail(err, DRUMCA_EINVAL,
-                       "preset: '%s' is not one of: default, literal", name);
-  return DRUMCA_OK;
+  for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++) {
+    if (strcmp(name, presets[i].name) == 0) {
+      presets[i].set(p);
+      return DRUMCA_OK;
+    }
+  }
+  return drumca_fail(err, DRUMCA_EINVAL,
+                     "preset: '%s' is not one of: default, printed, literal",
+                     name);
 }
 
 drumca_params drumca_params_default(void) {
@@ -53,7 +81,6 @@ drumca_params drumca_params_default(void) {
   p.faa = 0.4;
   p.fab = 0.44;
   p.fbb = 1.0;
-  p.r = 30;
   p.lambda = 0.5;
   p.seed = 1;
   p.relax_cap = DRUMCA_DEFAULT_RELAX_CAP;

@@ -537,18 +537,33 @@ static void beside5(report *r, const mx_ctx *c) {
   rep_table_end(r);
 }
 
-static void default_sections(report *r, mx_all *a) {
-  const int d = repro_default_reading();
+/* The per-claim sections of one reading: the default's, or with --preset
+ * printed P's, whatever the default is. */
+static void claim_sections(report *r, const repro *R, mx_all *a) {
+  const int d = R->printed_sections ? RD_P : repro_default_reading();
   mx_ctx *c = &a->c[d];
   char title[128];
-  snprintf(title, sizeof title, "The default reading %s: the claims",
-           repro_reading_name(d));
-  rep_heading(r, 2, title);
-  rep_para(r,
-           "drumca's default reading (r = %ld, %s) is judged here claim "
-           "by claim, with seed 1's figures.",
-           repro_reading_r(d),
-           repro_reading_b_walls(d) ? "B at every wall" : "B end walls");
+  if (R->printed_sections) {
+    snprintf(title, sizeof title, "The printed reading %s: the claims",
+             repro_reading_name(d));
+    rep_heading(r, 2, title);
+    rep_para(r,
+             "The printed reading (r = %ld, %s; `--preset printed`) is judged "
+             "here claim by claim, with seed 1's figures; drumca's default "
+             "reading is %s.",
+             repro_reading_r(d),
+             repro_reading_b_walls(d) ? "B at every wall" : "B end walls",
+             repro_reading_name(repro_default_reading()));
+  } else {
+    snprintf(title, sizeof title, "The default reading %s: the claims",
+             repro_reading_name(d));
+    rep_heading(r, 2, title);
+    rep_para(r,
+             "drumca's default reading (r = %ld, %s) is judged here claim "
+             "by claim, with seed 1's figures.",
+             repro_reading_r(d),
+             repro_reading_b_walls(d) ? "B at every wall" : "B end walls");
+  }
   for (int id = 1; id <= MX_CLAIMS; id++) {
     const repro_claim *v1 = &repro_claims[id - 1];
     rep_heading(r, 3, v1->heading);
@@ -574,6 +589,12 @@ static void default_sections(report *r, mx_all *a) {
     rep_verdict(r, id, m->v, &m->e, m->cut != NULL ? m->note : why);
     if (id == 6 && c->fig5 != NULL)
       repro_growth_fits(r, c->R, c->fig5);
+    if (id == 6 && c->paper5 == NULL &&
+        repro_find_mx(R, repro_default_reading(), MX_PAPER5, 0) != NULL)
+      rep_para(r,
+               "The paper's Fig. 5 drum is run in the default reading only "
+               "(%s); its claim 6 is in the report without --preset.",
+               repro_reading_name(repro_default_reading()));
     if (id == 6 && c->paper5 != NULL) {
       mx_claim p;
       memset(&p, 0, sizeof p);
@@ -649,7 +670,7 @@ void repro_matrix_sections(report *r, const repro *R) {
   rseries_table(r, R, RD_W);
   window_table(r, &a);
   obstruction_table(r, &a);
-  default_sections(r, &a);
+  claim_sections(r, R, &a);
   rep_heading(r, 2, "The scenarios' measured quantities");
   rep_para(r, "Each reading's scenarios (V2.1): mean ± s.e. over the seeds "
               "that measured the quantity.");

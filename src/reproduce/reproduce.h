@@ -177,6 +177,10 @@ typedef struct repro_hooks {
 typedef struct repro {
   const repro_mode *mode;
   bool matrix; /* the readings matrix of criteria version 2 (--matrix) */
+  /* The per-claim sections after the matrix are the printed reading P's
+   * (--preset printed), not the default reading's. The report's alone:
+   * no run, and not reproduce.json, depends on it. */
+  bool printed_sections;
   char out[REPRO_OUT];
   int seeds, jobs, threads;
   drumca_engine engine; /* of every run: fast, or event (serial only) */
