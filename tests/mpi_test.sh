@@ -187,7 +187,7 @@ if mpi 2 resume res5 --prev && same_outputs ck1 res5; then
 else bad "one process resumed on 2 ranks"; fi
 
 # ------------------------------------------------------------ signal -- #
-long="--nx 10 --ny 1000 --nz 40 --steps 1000 --sample-every 50 --sectors 8
+long="--preset printed --nx 10 --ny 1000 --nz 40 --steps 1000 --sample-every 50 --sectors 8
       --threads 1 --average-from 0"
 # shellcheck disable=SC2086
 timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" run $long --out sig >sig.out 2>sig.err &
@@ -217,7 +217,7 @@ fi
 # later here (exit 195, wherever they are then), with the signal they are
 # gone in under 0.1 s; they are given 0.5 s. The last --checkpoint-every
 # checkpoint then resumes to the uninterrupted bytes.
-k9="--nx 10 --ny 160 --nz 40 --steps 1000 --sample-every 20 --sectors 8
+k9="--preset printed --nx 10 --ny 160 --nz 40 --steps 1000 --sample-every 20 --sectors 8
     --threads 1 --average-from 0 --checkpoint-every 50"
 # shellcheck disable=SC2086
 timeout 300 "${MPIRUN[@]}" -n 2 "$BIN" run $k9 --out k9 >k9.out 2>k9.err &

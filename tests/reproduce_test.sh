@@ -50,6 +50,10 @@ grep -q 'report in' stdout.txt && ok "report line" || bad "no report line"
 [ -f "$OUT/fig1/s1/run.json" ] && [ -f "$OUT/fig1/s2/run.json" ] && [ -f "$OUT/logs/fig5_s2.log" ] &&
   grep -q -- '--seed=2 ' "$OUT/logs/fig5_s2.log" && ok "run layout <scenario>/s<seed>/, logs/<scenario>_s<seed>.log" ||
   bad "run layout"
+# Version 1's scenarios are the printed reading's, whatever the default.
+grep -q -- 'run --preset=printed ' "$OUT/logs/fig1_s1.log" && grep -q '"r":[[:space:]]*30,' "$OUT/fig1/s1/run.json" &&
+  grep -q '"x-wall":[[:space:]]*"empty"' "$OUT/fig1/s1/run.json" && grep -q '"floor":[[:space:]]*"empty"' "$OUT/fig4/s1/run.json" &&
+  ok "version 1's runs: --preset printed (r = 30, B end walls only)" || bad "version 1's runs are not the printed reading's"
 
 VERDICTS='(reproduced|partly|not reproduced|not measured|not measurable)'
 for f in report.md report.html; do

@@ -30,7 +30,7 @@ small=("${tiny[@]}" --steps 60 --snapshot-at 0,33,60)
 # DRUMCA_SLOW_BUILD=1 (the sanitizer build, ~10x slower): a tenth of it.
 long_steps=4000
 [ "${DRUMCA_SLOW_BUILD:-0}" = 1 ] && long_steps=400
-long_base=(--ny 400 --sample-every 50 --checkpoint-every $((long_steps / 8)))
+long_base=(--preset printed --ny 400 --sample-every 50 --checkpoint-every $((long_steps / 8)))
 long=("${long_base[@]}" --steps $long_steps)
 
 # ------------------------------------------------ one writer per directory --

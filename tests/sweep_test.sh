@@ -170,6 +170,7 @@ cat >long.ini <<EOF
 [sweep]
 out = s2
 jobs = 2
+preset = printed
 nx = 10
 ny = 32
 nz = 40
@@ -199,8 +200,8 @@ if [ $rc -eq 4 ]; then
     bad "SIGINT: $(cat out4.txt err.txt)"
   "$BIN" sweep long.ini >out5.txt 2>err.txt
   rc=$?
-  "$BIN" run --nx 10 --ny 32 --nz 40 --steps $LONG_STEPS --sample-every 100 \
-    --seed 1 --out ref_long >/dev/null 2>&1
+  "$BIN" run --preset printed --nx 10 --ny 32 --nz 40 --steps $LONG_STEPS \
+    --sample-every 100 --seed 1 --out ref_long >/dev/null 2>&1
   [ $rc -eq 0 ] && grep -qE '[12] to resume' out5.txt &&
     [ "$(status_of s2/seed=1)" = completed ] && [ "$(status_of s2/seed=3)" = completed ] &&
     same_outputs ref_long s2/seed=1 && [ "$(wc -l <s2/summary.csv)" -eq 4 ] &&

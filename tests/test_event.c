@@ -10,7 +10,7 @@
  *    it takes follow Geometric(|S| / 6 nx ny): chi-square tests over 10^6
  *    draws each, and the geometric law's mean and variance;
  * 2. small-drum ensembles, 32 seeds per engine, event (as it runs, and
- *    with S kept at every attempt) against fast, in the default and
+ *    with S kept at every attempt) against fast, in the printed and
  *    literal readings at r = 100, relaxed, and with B walls: Welch
  *    two-sample tests of the radial index and the H side's mean height at
  *    the last step, and of the moves and attempts per step;
@@ -232,6 +232,8 @@ static void test_sampler_walls_and_patterns(void **state) {
 static void test_sampler_lone_grain(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
+  /* On an empty floor: a floor of grains holds a lone grain in place. */
+  assert_int_equal(drumca_params_preset(&p, "printed", NULL), DRUMCA_OK);
   p.ny = 20;
   p.nz = 6;
   drumca_sim *sim = NULL;
@@ -296,13 +298,16 @@ static void observe_run(const drumca_params *p, int variant, int steps,
 static void test_ensembles_event_vs_fast(void **state) {
   (void)state;
   reading readings[4];
+  /* The readings differ from the printed one (r = 100 aside) one choice
+   * each: the stencil, the time unit, the walls. */
   drumca_params p = drumca_params_default();
+  assert_int_equal(drumca_params_preset(&p, "printed", NULL), DRUMCA_OK);
   p.nx = 10;
   p.ny = 12;
   p.nz = 24;
   p.h0 = 5;
   p.r = 100;
-  readings[0] = (reading){"default r = 100", p, 100};
+  readings[0] = (reading){"printed r = 100", p, 100};
   drumca_params lit = p;
   assert_int_equal(drumca_params_preset(&lit, "literal", NULL), DRUMCA_OK);
   lit.h0 = 5;

@@ -13,7 +13,8 @@
 /* The paper: fAA = 0.4, fAB = 0.44, fBB = 1.0, r = 30, lambda = 0.5,
  * Nx = 10, Ny = 200, Nz = 40 (Fig. 1); the open choices are the literal
  * ones of docs/model.md but for the friction side and the fill, which the
- * study of docs/interpretation.md chose. */
+ * study of docs/interpretation.md chose, and r and the walls, which
+ * criteria version 2's score chose (docs/criteria.md, V2.9). */
 static void test_defaults_are_the_papers(void **state) {
   (void)state;
   drumca_params p = drumca_params_default();
@@ -21,17 +22,24 @@ static void test_defaults_are_the_papers(void **state) {
   assert_int_equal(p.ny, 200);
   assert_int_equal(p.nz, 40);
   assert_true(p.faa == 0.4 && p.fab == 0.44 && p.fbb == 1.0);
-  assert_int_equal(p.r, 30);
   assert_true(p.lambda == 0.5);
+  /* The reading TW of criteria version 2: r = 100, B at every wall. */
+  assert_int_equal(p.r, 100);
   assert_int_equal(p.end_wall, DRUMCA_WALL_B);
-  assert_int_equal(p.x_wall, DRUMCA_WALL_EMPTY);
-  assert_int_equal(p.floor, DRUMCA_WALL_EMPTY);
+  assert_int_equal(p.x_wall, DRUMCA_WALL_B);
+  assert_int_equal(p.floor, DRUMCA_WALL_B);
   assert_int_equal(p.slide_unit, DRUMCA_SLIDE_UNIT_SWEEP);
   assert_int_equal(p.relax_cap, 1000);
   assert_int_equal(p.friction_side, DRUMCA_FRICTION_DOWNHILL);
   assert_true(p.self_term);
   assert_int_equal(drumca_params_validate(&p, NULL), DRUMCA_OK);
   assert_int_equal(drumca_params_h0(&p), 16); /* fill 0.4 of nz = 40 */
+  /* The printed preset: the paper's r and walls. */
+  assert_int_equal(drumca_params_preset(&p, "printed", NULL), DRUMCA_OK);
+  assert_int_equal(p.r, 30);
+  assert_int_equal(p.end_wall, DRUMCA_WALL_B);
+  assert_int_equal(p.x_wall, DRUMCA_WALL_EMPTY);
+  assert_int_equal(p.floor, DRUMCA_WALL_EMPTY);
   /* The literal preset: every open choice as the paper prints it
    * (docs/model.md, "The open choices"). */
   assert_int_equal(drumca_params_preset(&p, "literal", NULL), DRUMCA_OK);

@@ -55,10 +55,10 @@ typedef enum drumca_friction_side {
  * that docs/criteria.md's score (version 2, V2.9) picks among r = 30 or
  * 100 and B at the end walls or at every wall. drumca_params_default and
  * the preset "default" read them, and nothing else names them. */
-#define DRUMCA_DEFAULT_R 30
+#define DRUMCA_DEFAULT_R 100
 #define DRUMCA_DEFAULT_END_WALL DRUMCA_WALL_B
-#define DRUMCA_DEFAULT_X_WALL DRUMCA_WALL_EMPTY
-#define DRUMCA_DEFAULT_FLOOR DRUMCA_WALL_EMPTY
+#define DRUMCA_DEFAULT_X_WALL DRUMCA_WALL_B
+#define DRUMCA_DEFAULT_FLOOR DRUMCA_WALL_B
 
 /* The default and the largest relax-cap: the most sweeps one step of
  * slide-unit = relax makes before it rotates anyway (docs/model.md, Rule 3,

@@ -214,8 +214,10 @@ static void rep_reading(report *r, const repro *R) {
       break;
   }
   rep_para(r,
-           "Every run uses drumca's defaults for what its scenario does not "
-           "set; for these runs (from %s/s1/run.json): %s; seed = 1..%d.",
+           "Every run uses the printed reading (`--preset printed`: "
+           "drumca's defaults at r = 30 with B end walls only) for what its "
+           "scenario does not set; for these runs (from %s/s1/run.json): %s; "
+           "seed = 1..%d.",
            R->sc[0].name, buf, R->seeds);
   cJSON_Delete(root);
 }

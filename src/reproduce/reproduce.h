@@ -10,7 +10,8 @@
  * Invariant: every run is made by this same program's `run` subcommand
  * (through /proc/self/exe), with only the scenario's own parameters and its
  * seed on its command line (repro_run_args), so each run directory is
- * exactly what `drumca run` writes with drumca's current defaults; the
+ * exactly what `drumca run` writes with drumca's current defaults (or,
+ * for version 1's scenarios, the preset printed's: r = 30, B end walls); the
  * criteria are computed by the same library calls `drumca criteria` uses.
  * At most J children run at once (on each rank) and each sector-mode run
  * has T threads. The report always has one verdict line per claim, with

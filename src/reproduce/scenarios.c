@@ -5,7 +5,8 @@
  *
  * Invariant: a run's command line holds only what its scenario sets, its
  * seed and its place (repro_run_args), so that its run directory is what
- * `drumca run` writes with drumca's current defaults; the same flags give
+ * `drumca run` writes with drumca's current defaults (version 1's
+ * scenarios: with the preset printed); the same flags give
  * the same scenarios and command lines on every rank.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -357,6 +358,11 @@ void repro_run_args(const repro *R, const repro_scenario *s, int seed,
   const repro_mode *m = R->mode;
   repro_arg(a, "drumca");
   repro_arg(a, "run");
+  /* Criteria version 1 judges the printed reading, whatever the default:
+   * its runs (and a DIR made before the default changed) stay P's. First,
+   * as repro_run_config reads the words in order and a preset sets r. */
+  if (s->kind != SC_MATRIX)
+    repro_arg(a, "--preset=printed");
   const int ny = repro_ny_of(R, s);
   /* The paper's drum and frictions (Fig. 1 caption), then the scenario's
    * own changes. */
