@@ -99,12 +99,7 @@ def main():
     warnings.simplefilter("ignore", RuntimeWarning)  # nan means of sample-less times
     os.makedirs(figdir, exist_ok=True)
     groups = {}
-    for d in B.run_dirs(out):
-        m = JOB.match(os.path.basename(d))
-        r = B.read_run(d) if m else None
-        if r is None:
-            print(f"{d}: not completed or not a job of run.sh, left out")
-            continue
+    for m, r in B.job_runs(out, JOB):
         groups.setdefault(m.group(1), {})[int(m.group(2))] = (r, analyse_run(r))
     if not groups:
         sys.exit(f"analyze.py: no completed run under {out}")

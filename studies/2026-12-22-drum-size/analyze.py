@@ -57,17 +57,9 @@ def measure(r):
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: analyze.py OUT FIGDIR")
-    out, figdir = sys.argv[1], sys.argv[2]
-    os.makedirs(figdir, exist_ok=True)
+    out, figdir = B.out_and_figdir(sys.argv)
     res = {}
-    for d in B.run_dirs(out):
-        m = JOB.match(os.path.basename(d))
-        r = B.read_run(d) if m else None
-        if r is None:
-            print(f"{d}: not completed or not a job of run.sh, left out")
-            continue
+    for m, r in B.job_runs(out, JOB):
         res.setdefault(m.group(2), {}).setdefault(int(m.group(1)), []).append((int(m.group(3)), measure(r)))
     if not res:
         sys.exit(f"analyze.py: no completed run under {out}")

@@ -230,10 +230,7 @@ def analyse(reading_dir, spec, figdir):
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: analyze.py OUT FIGDIR")
-    out, figdir = sys.argv[1], sys.argv[2]
-    os.makedirs(figdir, exist_ok=True)
+    out, figdir = B.out_and_figdir(sys.argv)
     found = False
     for f in sorted(os.listdir(out)):
         if f.endswith(".json") and os.path.isdir(os.path.join(out, f[:-5], "runs")):

@@ -43,12 +43,7 @@ LEGS = ("A", "B", "B0", "C")
 
 def rscan(out, figdir):
     groups = {}
-    for d in B.run_dirs(out):
-        m = RSCAN.match(os.path.basename(d))
-        r = B.read_run(d) if m else None
-        if r is None:
-            print(f"{d}: not completed or not a job of run.sh, left out")
-            continue
+    for m, r in B.job_runs(out, RSCAN):
         x = B.homogeneous_run(r, WINDOW)
         sps = B.sweeps_per_step(r)
         n = max(1, len(r["t"]) // 5)
@@ -169,10 +164,7 @@ def phase(out, figdir):
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: analyze.py OUT FIGDIR")
-    out, figdir = sys.argv[1], sys.argv[2]
-    os.makedirs(figdir, exist_ok=True)
+    out, figdir = B.out_and_figdir(sys.argv)
     found = False
     if os.path.isdir(os.path.join(out, "rscan")):
         found = True

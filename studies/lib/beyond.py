@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import os
+import sys
 
 import numpy as np
 
@@ -406,3 +407,24 @@ def run_dirs(sweep_dir):
         if os.path.isfile(os.path.join(d, "run.json")):
             out.append(d)
     return out
+
+
+def job_runs(sweep_dir, pattern):
+    """(match, run) for each completed job directory of sweep_dir whose
+    name the compiled regex pattern matches; every other one is named as
+    left out."""
+    for d in run_dirs(sweep_dir):
+        m = pattern.match(os.path.basename(d))
+        r = read_run(d) if m else None
+        if r is None:
+            print(f"{d}: not completed or not a job of run.sh, left out")
+            continue
+        yield m, r
+
+
+def out_and_figdir(argv):
+    """OUT and FIGDIR from `analyze.py OUT FIGDIR` (FIGDIR created)."""
+    if len(argv) != 3:
+        sys.exit("usage: analyze.py OUT FIGDIR")
+    os.makedirs(argv[2], exist_ok=True)
+    return argv[1], argv[2]
