@@ -68,6 +68,10 @@ for f in report.md report.html; do
   [ "$k" -ge 20 ] && ok "$f: $k values as mean ± s.e." || bad "$f: $k mean ± s.e. values"
   k=$(grep -cE '(\||<td>)[0-9] of 2(\||</td>)' "$OUT/$f")
   [ "$k" -ge 5 ] && ok "$f: seeds meeting thresholds, k of 2" || bad "$f: $k lines of 'k of 2' counts"
+  # The report is kept elsewhere too (docs/reproduction/): no path of
+  # this machine in it, the runs' folders named inside DIR.
+  ! grep -qF "$OUT" "$OUT/$f" && grep -qF -- '--out=DIR/fig1/s1' "$OUT/$f" &&
+    ok "$f: no machine path, the runs' folders as DIR/..." || bad "$f names $OUT"
   grep -q 'seed-mean L(t)' "$OUT/$f" && grep -q ' ln t' "$OUT/$f" && grep -q ' t^' "$OUT/$f" &&
     ok "$f: claim 6 wavelength fits" || bad "$f: no wavelength fits"
 done

@@ -264,9 +264,18 @@ static void rep_runs(report *r, const repro *R) {
     repro_run_args(R, s, 1, &a);
     char line[1024] = "", bad[512] = "";
     size_t u = 0, ub = 0;
+    /* The run's folder is named inside DIR: the report is kept elsewhere
+     * too (docs/reproduction/), where this machine's path means nothing. */
+    char place[REPRO_PATH];
+    repro_run_dir(R, s, 1, place, sizeof place);
+    char out_word[REPRO_PATH + 8];
+    snprintf(out_word, sizeof out_word, "--out=%s", place);
     for (int i = 1; i < a.argc && u < sizeof line; i++)
-      u += (size_t)snprintf(line + u, sizeof line - u, "%s%s", i > 1 ? " " : "",
-                            a.argv[i]);
+      u += (size_t)snprintf(
+          line + u, sizeof line - u, "%s%s%s", i > 1 ? " " : "",
+          strcmp(a.argv[i], out_word) == 0 ? "--out=DIR/" : "",
+          strcmp(a.argv[i], out_word) == 0 ? place + strlen(R->out) + 1
+                                           : a.argv[i]);
     double t[REPRO_MAX_SEEDS];
     for (int i = 0; i < R->seeds; i++) {
       const repro_run *x = &s->run[i];
